@@ -1,0 +1,83 @@
+cmake_minimum_required(VERSION 3.16)
+project(ceres_gait VERSION 0.1.0 LANGUAGES CXX)
+
+# Autodiff code is very slow without optimisation: Release unless told.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(CERES_GAIT_BUILD_EXAMPLES "Build the examples" ON)
+option(CERES_GAIT_BUILD_BENCHMARKS "Build bench/" ON)
+include(CTest)
+
+find_package(Ceres 2.1 REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(gflags REQUIRED)
+
+set(CERES_GAIT_WARNINGS -Wall -Wextra -Wpedantic)
+
+# ---- built-in problem files, compiled into the library -----------------------
+set(CERES_GAIT_PROBLEM_FILES
+  ${PROJECT_SOURCE_DIR}/problems/hopper_passive.json
+)
+set(CERES_GAIT_BUILTIN_SOURCE ${PROJECT_BINARY_DIR}/generated/builtin_problems_data.cc)
+add_custom_command(
+  OUTPUT ${CERES_GAIT_BUILTIN_SOURCE}
+  COMMAND ${CMAKE_COMMAND} "-DPROBLEM_FILES=${CERES_GAIT_PROBLEM_FILES}"
+          -DOUTPUT=${CERES_GAIT_BUILTIN_SOURCE}
+          -P ${PROJECT_SOURCE_DIR}/cmake/embed_problems.cmake
+  DEPENDS ${CERES_GAIT_PROBLEM_FILES} ${PROJECT_SOURCE_DIR}/cmake/embed_problems.cmake
+  COMMENT "Embedding the built-in problem files")
+
+# ---- the library ------------------------------------------------------------
+add_library(ceres_gait
+  # residuals/
+  residuals/augmented_lagrangian_cost_function.cc
+  # homotopy/
+  homotopy/homotopy_options.cc
+  homotopy/homotopy_solver.cc
+  # ceres_gait/: problem specification and transcription
+  ceres_gait/scheme.cc
+  ceres_gait/trajectory.cc
+  ceres_gait/model_catalog.cc
+  ceres_gait/problem_spec.cc
+  ceres_gait/builtin_problems.cc
+  ${CERES_GAIT_BUILTIN_SOURCE}
+  ceres_gait/constraint_set.cc
+  ceres_gait/gait_problem.cc
+  # ceres_gait/: analysis and output
+  ceres_gait/passive_hopper_analytic.cc
+  ceres_gait/metrics.cc
+  ceres_gait/atomic_file.cc
+  ceres_gait/result_writer.cc
+  ceres_gait/passive_comparison.cc
+)
+add_library(ceres_gait::ceres_gait ALIAS ceres_gait)
+target_compile_features(ceres_gait PUBLIC cxx_std_17)
+target_compile_options(ceres_gait PRIVATE ${CERES_GAIT_WARNINGS})
+target_include_directories(ceres_gait PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:include/ceres_gait>)
+target_link_libraries(ceres_gait
+  PUBLIC Ceres::ceres Eigen3::Eigen
+  PRIVATE nlohmann_json::nlohmann_json)
+
+# ---- the command-line tool --------------------------------------------------
+add_executable(ceres_gait_cli
+  ceres_gait/cli/main.cc
+  ceres_gait/cli/flags.cc
+)
+set_target_properties(ceres_gait_cli PROPERTIES OUTPUT_NAME ceres_gait)
+target_compile_options(ceres_gait_cli PRIVATE ${CERES_GAIT_WARNINGS})
+target_link_libraries(ceres_gait_cli PRIVATE ceres_gait::ceres_gait gflags nlohmann_json::nlohmann_json)
+
+if(CERES_GAIT_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(CERES_GAIT_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

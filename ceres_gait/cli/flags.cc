@@ -1,0 +1,253 @@
+#include "ceres_gait/cli/flags.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "ceres_gait/builtin_problems.h"
+#include "ceres_gait/scheme.h"
+#include "gflags/gflags.h"
+
+DEFINE_string(scheme, "",
+              "Discretisation: backward_euler or partial_trapezoid "
+              "(default: the problem's).");
+DEFINE_double(h, 0.0, "Time step [sqrt(l0/g)] (default: the problem's).");
+DEFINE_double(duration, 0.0,
+              "Duration [sqrt(l0/g)] (default: the problem's).");
+DEFINE_int32(knots, 0, "Number of knots N (default: the problem's).");
+DEFINE_string(output_dir, "",
+              "Directory for result.json and trajectory.csv "
+              "(default: out/<problem>).");
+DEFINE_bool(verbose, false, "Print the homotopy stage log on stderr.");
+DEFINE_double(initial_relaxation, 0.0,
+              "HomotopyOptions::initial_relaxation (default: the problem's).");
+DEFINE_double(final_relaxation, 0.0,
+              "HomotopyOptions::final_relaxation (default: the problem's).");
+DEFINE_int32(max_iterations_per_stage, 0,
+             "HomotopyOptions::max_iterations_per_stage (default: the "
+             "problem's).");
+DEFINE_int32(num_threads, 0,
+             "HomotopyOptions::num_threads (default: the problem's).");
+DEFINE_string(time_steps, "0.5,0.2,0.1,0.05,0.02",
+              "compare: comma-separated time steps.");
+DEFINE_string(schemes, "backward_euler,partial_trapezoid",
+              "compare: comma-separated schemes.");
+
+namespace ceres_gait {
+namespace cli {
+namespace {
+
+const std::set<std::string>& KnownFlags() {
+  static const std::set<std::string> flags = {
+      "scheme",           "h",
+      "duration",         "knots",
+      "output_dir",       "verbose",
+      "initial_relaxation", "final_relaxation",
+      "max_iterations_per_stage", "num_threads",
+      "time_steps",       "schemes"};
+  return flags;
+}
+
+bool IsBoolFlag(const std::string& name) { return name == "verbose"; }
+
+std::vector<std::string> SplitCommas(const std::string& text) {
+  std::vector<std::string> items;
+  std::stringstream stream(text);
+  std::string item;
+  while (std::getline(stream, item, ',')) items.push_back(item);
+  return items;
+}
+
+std::string Show(double value) {
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
+
+}  // namespace
+
+bool ParseCommandLine(int argc,
+                      char** argv,
+                      ParsedCommandLine* parsed,
+                      std::string* error) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--help" || arg == "-h" || arg == "help") {
+      parsed->help = true;
+      continue;
+    }
+    if (arg.rfind("--", 0) != 0) {
+      if (parsed->command.empty()) {
+        parsed->command = arg;
+      } else {
+        parsed->positional.push_back(arg);
+      }
+      continue;
+    }
+    const std::string body = arg.substr(2);
+    const size_t equals = body.find('=');
+    std::string name = body.substr(0, equals);
+    std::string value;
+    if (equals == std::string::npos) {
+      if (IsBoolFlag(name)) {
+        value = "true";
+      } else if (name.rfind("no", 0) == 0 && IsBoolFlag(name.substr(2))) {
+        name = name.substr(2);
+        value = "false";
+      } else if (KnownFlags().count(name)) {
+        *error = "--" + name + " needs a value (--" + name + "=...)";
+        return false;
+      }
+    } else {
+      value = body.substr(equals + 1);
+    }
+    if (KnownFlags().count(name) == 0) {
+      *error = "unknown flag --" + name + " (see ceres_gait --help)";
+      return false;
+    }
+    if (gflags::SetCommandLineOption(name.c_str(), value.c_str()).empty()) {
+      *error = "--" + name + "=" + value + ": not a valid value";
+      return false;
+    }
+    parsed->set_flags.insert(name);
+  }
+  return true;
+}
+
+bool ApplyProblemFlags(const std::set<std::string>& set_flags,
+                       nlohmann::json* problem,
+                       std::string* error) {
+  const auto given = [&set_flags](const char* name) {
+    return set_flags.count(name) > 0;
+  };
+  if (given("scheme")) {
+    Scheme scheme;
+    if (!SchemeFromString(FLAGS_scheme, &scheme)) {
+      *error = "--scheme=" + FLAGS_scheme +
+               ": expected backward_euler or partial_trapezoid";
+      return false;
+    }
+    (*problem)["scheme"] = FLAGS_scheme;
+  }
+  if (given("h") && !(FLAGS_h > 0.0 && std::isfinite(FLAGS_h))) {
+    *error = "--h=" + Show(FLAGS_h) + ": the time step must be > 0";
+    return false;
+  }
+  if (given("duration") &&
+      !(FLAGS_duration > 0.0 && std::isfinite(FLAGS_duration))) {
+    *error = "--duration=" + Show(FLAGS_duration) + ": must be > 0";
+    return false;
+  }
+  if (given("knots") && FLAGS_knots < 2) {
+    *error = "--knots=" + std::to_string(FLAGS_knots) + ": must be >= 2";
+    return false;
+  }
+  // Time grid: the flags given win; of the problem's settings, the duration
+  // is kept before h, and knots follow from the other two.
+  if (given("h") || given("duration") || given("knots")) {
+    nlohmann::json time = problem->contains("time") ? (*problem)["time"]
+                                                    : nlohmann::json::object();
+    const int num_given = given("h") + given("duration") + given("knots");
+    if (num_given < 3) {
+      if (!given("knots")) time.erase("knots");
+      if (given("knots") && !given("h") &&
+          (given("duration") || time.contains("duration"))) {
+        time.erase("h");
+      }
+      if (given("knots") && given("h")) time.erase("duration");
+    }
+    if (given("h")) time["h"] = FLAGS_h;
+    if (given("duration")) time["duration"] = FLAGS_duration;
+    if (given("knots")) time["knots"] = FLAGS_knots;
+    (*problem)["time"] = time;
+  }
+  nlohmann::json& homotopy = (*problem)["homotopy"];
+  if (!homotopy.is_object()) homotopy = nlohmann::json::object();
+  if (given("initial_relaxation")) {
+    homotopy["initial_relaxation"] = FLAGS_initial_relaxation;
+  }
+  if (given("final_relaxation")) {
+    homotopy["final_relaxation"] = FLAGS_final_relaxation;
+  }
+  if (given("max_iterations_per_stage")) {
+    homotopy["max_iterations_per_stage"] = FLAGS_max_iterations_per_stage;
+  }
+  if (given("num_threads")) homotopy["num_threads"] = FLAGS_num_threads;
+  return true;
+}
+
+std::string OutputDirectory(const std::set<std::string>& set_flags,
+                            const std::string& problem_name) {
+  if (set_flags.count("output_dir") && !FLAGS_output_dir.empty()) {
+    return FLAGS_output_dir;
+  }
+  return "out/" + problem_name;
+}
+
+bool Verbose() { return FLAGS_verbose; }
+
+bool ComparisonTimeSteps(std::vector<double>* steps, std::string* error) {
+  steps->clear();
+  for (const std::string& item : SplitCommas(FLAGS_time_steps)) {
+    char* end = nullptr;
+    const double value = std::strtod(item.c_str(), &end);
+    if (item.empty() || *end != '\0' || !(value > 0.0)) {
+      *error = "--time_steps=" + FLAGS_time_steps + ": '" + item +
+               "' is not a time step > 0";
+      return false;
+    }
+    steps->push_back(value);
+  }
+  if (steps->empty()) {
+    *error = "--time_steps: give at least one time step";
+    return false;
+  }
+  return true;
+}
+
+bool ComparisonSchemes(std::vector<std::string>* schemes, std::string* error) {
+  *schemes = SplitCommas(FLAGS_schemes);
+  for (const std::string& name : *schemes) {
+    Scheme scheme;
+    if (!SchemeFromString(name, &scheme)) {
+      *error = "--schemes=" + FLAGS_schemes + ": '" + name +
+               "' is not backward_euler or partial_trapezoid";
+      return false;
+    }
+  }
+  if (schemes->empty()) {
+    *error = "--schemes: give at least one scheme";
+    return false;
+  }
+  return true;
+}
+
+std::string Usage() {
+  std::ostringstream usage;
+  usage << "ceres_gait: optimal gaits and motions without a prescribed "
+           "contact sequence.\n\n"
+           "Usage:\n"
+           "  ceres_gait solve PROBLEM [flags]    solve, write "
+           "OUTPUT_DIR/result.json and trajectory.csv\n"
+           "  ceres_gait check FILE               validate a problem file\n"
+           "  ceres_gait compare hopper_passive [flags]\n"
+           "                                      both schemes at several "
+           "h against the analytic solution\n"
+           "  ceres_gait --help\n\n"
+           "PROBLEM is a built-in name ("
+        << BuiltinProblemNames()
+        << ") or a path to a problem file (JSON, see "
+           "ceres_gait/problem_spec.h).\n\n"
+           "Flags (each overrides the problem file's setting of that name):\n";
+  for (const std::string& name : KnownFlags()) {
+    gflags::CommandLineFlagInfo info;
+    gflags::GetCommandLineFlagInfo(name.c_str(), &info);
+    usage << "  --" << name << "  " << info.description << "\n";
+  }
+  usage << "\nExit codes: 0 usable, 1 solved but not usable (result still "
+           "written, marked usable: false), 2 usage or input error (nothing "
+           "written).\n";
+  return usage.str();
+}
+
+}  // namespace cli
+}  // namespace ceres_gait

@@ -1,0 +1,55 @@
+// The command-line flags of the ceres_gait tool and their mapping onto the
+// problem file: every flag overrides the setting of the same name.
+//
+// gflags holds the values; ParseCommandLine checks each argument against the
+// flags defined here (anything else, including gflags's own flags, is an
+// unknown flag) and reports bad values as one-line errors instead of exiting,
+// so that the tool controls its exit codes.
+#ifndef CERES_GAIT_CERES_GAIT_CLI_FLAGS_H_
+#define CERES_GAIT_CERES_GAIT_CLI_FLAGS_H_
+
+#include <set>
+#include <string>
+#include <vector>
+
+#include "nlohmann/json.hpp"
+
+namespace ceres_gait {
+namespace cli {
+
+struct ParsedCommandLine {
+  std::string command;                 // solve, check, compare, help
+  std::vector<std::string> positional;  // e.g. the PROBLEM
+  std::set<std::string> set_flags;     // names of the flags given
+  bool help = false;
+};
+
+// Parses argv (argv[0] is the program). False with a one-line *error for an
+// unknown flag, a malformed value or a flag without a value.
+bool ParseCommandLine(int argc,
+                      char** argv,
+                      ParsedCommandLine* parsed,
+                      std::string* error);
+
+// Applies the problem-setting flags that were given (scheme, h, duration,
+// knots, homotopy options) onto a problem file's JSON document. False with a
+// one-line *error naming the flag when a value is out of range.
+bool ApplyProblemFlags(const std::set<std::string>& set_flags,
+                       nlohmann::json* problem,
+                       std::string* error);
+
+// The value of --output_dir, or out/<problem name> when not given.
+std::string OutputDirectory(const std::set<std::string>& set_flags,
+                            const std::string& problem_name);
+bool Verbose();
+// --time_steps and --schemes of `compare`, as lists. False with *error.
+bool ComparisonTimeSteps(std::vector<double>* steps, std::string* error);
+bool ComparisonSchemes(std::vector<std::string>* schemes, std::string* error);
+
+// The usage text of --help.
+std::string Usage();
+
+}  // namespace cli
+}  // namespace ceres_gait
+
+#endif  // CERES_GAIT_CERES_GAIT_CLI_FLAGS_H_

@@ -1,0 +1,165 @@
+// The ceres_gait command: solve a problem, check a problem file, or run the
+// passive-hopper comparison. See `ceres_gait --help`.
+//
+// Exit codes: 0 usable, 1 solved but not usable (the result is still written
+// and marked usable: false), 2 usage or input error (nothing written).
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "ceres_gait/builtin_problems.h"
+#include "ceres_gait/cli/flags.h"
+#include "ceres_gait/gait_problem.h"
+#include "ceres_gait/passive_comparison.h"
+#include "ceres_gait/result_writer.h"
+#include "glog/logging.h"
+#include "homotopy/homotopy_solver.h"
+#include "nlohmann/json.hpp"
+
+namespace ceres_gait {
+namespace cli {
+namespace {
+
+constexpr int kUsable = 0;
+constexpr int kNotUsable = 1;
+constexpr int kUsageError = 2;
+
+int UsageError(const std::string& message) {
+  std::cerr << "ceres_gait: " << message << "\n";
+  return kUsageError;
+}
+
+// Loads PROBLEM, applies the flags and validates the result.
+bool LoadSpec(const ParsedCommandLine& command_line,
+              ProblemSpec* spec,
+              std::string* error) {
+  if (command_line.positional.size() != 1) {
+    *error = command_line.command + " takes exactly one PROBLEM (got " +
+             std::to_string(command_line.positional.size()) + ")";
+    return false;
+  }
+  std::string text, source;
+  if (!LoadProblemText(command_line.positional[0], &text, &source, error)) {
+    return false;
+  }
+  nlohmann::json document;
+  try {
+    document = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& parse_error) {
+    *error = source + ": JSON: " + parse_error.what();
+    return false;
+  }
+  if (!document.is_object()) {
+    *error = source + ": must hold a JSON object";
+    return false;
+  }
+  if (!ApplyProblemFlags(command_line.set_flags, &document, error)) {
+    return false;
+  }
+  const std::string label =
+      command_line.set_flags.empty() ? source : source + " with the flags";
+  return ParseProblemSpec(document.dump(), label, spec, error);
+}
+
+int Solve(const ParsedCommandLine& command_line) {
+  ProblemSpec spec;
+  std::string error;
+  if (!LoadSpec(command_line, &spec, &error)) return UsageError(error);
+  std::unique_ptr<GaitProblem> problem;
+  if (!BuildGaitProblem(spec, nullptr, &problem, &error)) {
+    return UsageError(error);
+  }
+  HomotopyOptions options = spec.homotopy;
+  if (Verbose()) options.verbosity = std::max(options.verbosity, 1);
+  HomotopySummary summary;
+  SolveHomotopy(options, problem.get(), &summary);
+  const std::string output_dir =
+      OutputDirectory(command_line.set_flags, spec.name);
+  if (!WriteResult(*problem, summary, output_dir, &error)) {
+    std::cerr << "ceres_gait: " << error << "\n";
+    return kNotUsable;
+  }
+  std::cout << summary.BriefReport() << "\n" << summary.message << "\n"
+            << "wrote " << output_dir << "/result.json, " << output_dir
+            << "/trajectory.csv\n";
+  return summary.IsSolutionUsable() ? kUsable : kNotUsable;
+}
+
+int Check(const ParsedCommandLine& command_line) {
+  ProblemSpec spec;
+  std::string error;
+  if (!LoadSpec(command_line, &spec, &error)) return UsageError(error);
+  std::cout << command_line.positional[0] << ": ok (problem " << spec.name
+            << ", model " << spec.model << ", " << ToString(spec.scheme)
+            << ", " << spec.knots << " knots, h = " << spec.h
+            << ", duration = " << spec.duration << ")\n";
+  return kUsable;
+}
+
+int Compare(const ParsedCommandLine& command_line) {
+  PassiveComparisonOptions options;
+  std::string error;
+  if (command_line.set_flags.count("h") ||
+      command_line.set_flags.count("knots") ||
+      command_line.set_flags.count("scheme")) {
+    return UsageError(
+        "compare runs its own grid: use --time_steps and --schemes, not "
+        "--h, --knots or --scheme");
+  }
+  if (!LoadSpec(command_line, &options.problem, &error)) {
+    return UsageError(error);
+  }
+  std::vector<std::string> schemes;
+  if (!ComparisonTimeSteps(&options.time_steps, &error) ||
+      !ComparisonSchemes(&schemes, &error)) {
+    return UsageError(error);
+  }
+  options.schemes.clear();
+  for (const std::string& name : schemes) {
+    Scheme scheme;
+    SchemeFromString(name, &scheme);
+    options.schemes.push_back(scheme);
+  }
+  options.output_dir = OutputDirectory(command_line.set_flags,
+                                       options.problem.name + "_comparison");
+  options.verbosity = Verbose() ? 1 : 0;
+  std::vector<PassiveComparisonRun> runs;
+  if (!RunPassiveComparison(options, &runs, &error)) {
+    return UsageError(error);
+  }
+  std::cout << PassiveComparisonTable(runs, options.energy_report_time)
+            << "wrote " << options.output_dir << "/comparison.json, "
+            << options.output_dir << "/analytic.csv and one result "
+            << "directory per run\n";
+  for (const PassiveComparisonRun& run : runs) {
+    if (!run.usable) return kNotUsable;
+  }
+  return kUsable;
+}
+
+int Main(int argc, char** argv) {
+  ParsedCommandLine command_line;
+  std::string error;
+  if (!ParseCommandLine(argc, argv, &command_line, &error)) {
+    return UsageError(error);
+  }
+  if (command_line.help || command_line.command.empty()) {
+    std::cout << Usage();
+    return command_line.help ? kUsable : kUsageError;
+  }
+  if (command_line.command == "solve") return Solve(command_line);
+  if (command_line.command == "check") return Check(command_line);
+  if (command_line.command == "compare") return Compare(command_line);
+  return UsageError("unknown command '" + command_line.command +
+                    "' (expected solve, check or compare; see --help)");
+}
+
+}  // namespace
+}  // namespace cli
+}  // namespace ceres_gait
+
+int main(int argc, char** argv) {
+  google::InitGoogleLogging(argv[0]);
+  FLAGS_logtostderr = true;
+  return ceres_gait::cli::Main(argc, argv);
+}

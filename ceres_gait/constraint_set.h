@@ -1,0 +1,67 @@
+// ConstraintSet: the constraint residual blocks of a transcribed problem,
+// grouped (dynamics, contact, boundary), each an augmented-Lagrangian cost
+// function with its knot and parameter blocks, so that the homotopy driver
+// can measure violations, update multipliers and set penalties between
+// ceres::Solve calls without knowing the model.
+#ifndef CERES_GAIT_CERES_GAIT_CONSTRAINT_SET_H_
+#define CERES_GAIT_CERES_GAIT_CONSTRAINT_SET_H_
+
+#include <array>
+#include <vector>
+
+#include "residuals/augmented_lagrangian_cost_function.h"
+
+namespace ceres_gait {
+
+enum class ConstraintGroup {
+  kDynamics = 0,  // discretised equations of motion, one block per interval
+  kContact = 1,   // relaxed complementarity, one block per knot
+  kBoundary = 2,  // initial / final state conditions
+};
+constexpr int kNumConstraintGroups = 3;
+const char* ToString(ConstraintGroup group);
+
+// The worst violation within one group, and where it is.
+struct GroupViolation {
+  double max_violation = 0.0;
+  int knot = -1;  // knot of the worst row (interval k -> k+1 reports k+1)
+  int row = -1;   // row within that block
+};
+
+class ConstraintSet {
+ public:
+  struct Block {
+    ConstraintGroup group;
+    int knot;
+    AugmentedLagrangianCostFunction* cost;  // owned by the ceres::Problem
+    std::vector<double*> parameters;
+  };
+
+  // Penalty rho of each group; the cost functions read it through a pointer.
+  const double* penalty(ConstraintGroup group) const {
+    return &penalties_[static_cast<int>(group)];
+  }
+  void SetPenalty(double rho) { penalties_.fill(rho); }
+  double penalty_value() const { return penalties_[0]; }
+
+  void Add(const Block& block) { blocks_.push_back(block); }
+  const std::vector<Block>& blocks() const { return blocks_; }
+
+  // Worst violation per group at the current parameter values.
+  std::array<GroupViolation, kNumConstraintGroups> Violations() const;
+  // One first-order multiplier update on every block. False if a constraint
+  // could not be evaluated.
+  bool UpdateMultipliers();
+  bool MultipliersFinite() const;
+  // All multipliers, block after block (for snapshots).
+  std::vector<double> Multipliers() const;
+  void SetMultipliers(const std::vector<double>& values);
+
+ private:
+  std::vector<Block> blocks_;
+  std::array<double, kNumConstraintGroups> penalties_{1.0, 1.0, 1.0};
+};
+
+}  // namespace ceres_gait
+
+#endif  // CERES_GAIT_CERES_GAIT_CONSTRAINT_SET_H_

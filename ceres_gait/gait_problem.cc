@@ -1,0 +1,265 @@
+#include "ceres_gait/gait_problem.h"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+#include "ceres/manifold.h"
+#include "ceres_gait/model_parameters.h"
+#include "glog/logging.h"
+#include "models/continuous_coordinates.h"
+#include "models/hopper1d.h"
+#include "residuals/backward_euler_dynamics.h"
+#include "residuals/contact_complementarity.h"
+#include "residuals/fixed_values.h"
+#include "residuals/partial_trapezoidal_dynamics.h"
+
+namespace ceres_gait {
+
+GaitProblem::GaitProblem(const ProblemSpec& spec,
+                         const ModelDescription& model,
+                         std::vector<bool> continuous_coordinates,
+                         ModelFunctions functions,
+                         int num_knots)
+    : spec_(spec),
+      model_(model),
+      continuous_coordinates_(std::move(continuous_coordinates)),
+      functions_(std::move(functions)),
+      trajectory_(num_knots,
+                  static_cast<int>(model.coordinates.size()),
+                  static_cast<int>(model.inputs.size()),
+                  static_cast<int>(model.contact_forces.size())) {
+  ceres::Problem::Options options;
+  options.enable_fast_removal = false;
+  problem_ = std::make_unique<ceres::Problem>(options);
+}
+
+GroupViolation GaitProblem::ComplementarityViolation() const {
+  GroupViolation worst;
+  std::vector<double> gaps(num_contacts());
+  for (int k = 0; k < trajectory_.num_knots(); ++k) {
+    functions_.contact_gaps(trajectory_.q(k), gaps.data());
+    for (int c = 0; c < num_contacts(); ++c) {
+      const double force = trajectory_.lambda(k)[normal_force_index(c)];
+      double violation = std::max(
+          {0.0, -gaps[c], -force, gaps[c] * force});
+      if (std::isnan(violation)) violation = INFINITY;
+      if (worst.knot < 0 || violation > worst.max_violation) {
+        worst = {violation, k, c};
+      }
+    }
+  }
+  return worst;
+}
+
+double GaitProblem::Objective() const { return 0.0; }
+
+std::vector<double> GaitProblem::Energies() const {
+  std::vector<double> energies(trajectory_.num_knots());
+  for (int k = 0; k < trajectory_.num_knots(); ++k) {
+    energies[k] = functions_.energy(trajectory_.q(k), trajectory_.qd(k));
+  }
+  return energies;
+}
+
+std::vector<double> GaitProblem::ContactGaps(int knot) const {
+  std::vector<double> gaps(num_contacts());
+  functions_.contact_gaps(trajectory_.q(knot), gaps.data());
+  return gaps;
+}
+
+namespace {
+
+// Adds one augmented-Lagrangian constraint block to the problem and the set.
+void AddConstraint(ceres::CostFunction* constraint,
+                   ConstraintGroup group,
+                   int knot,
+                   std::vector<double*> parameters,
+                   ceres::Problem* problem,
+                   ConstraintSet* constraints) {
+  auto* cost = new AugmentedLagrangianCostFunction(
+      constraint, ConstraintKind::kEquality, constraints->penalty(group));
+  problem->AddResidualBlock(cost, nullptr, parameters);
+  constraints->Add({group, knot, cost, std::move(parameters)});
+}
+
+template <typename Model>
+bool BuildForModel(const ProblemSpec& spec,
+                   const ModelDescription& description,
+                   const Trajectory* initial_guess,
+                   std::unique_ptr<GaitProblem>* out,
+                   std::string* error) {
+  constexpr int kN = Model::kNumCoordinates;
+  typename Model::Parameters parameters;
+  if (!ApplyParameterMap(spec.model_parameters, &parameters, error) ||
+      !parameters.IsValid(error)) {
+    *error = "model.parameters: " + *error;
+    return false;
+  }
+  const Model model(parameters);
+  const std::array<bool, kN> continuous = DetectContinuousCoordinates(model);
+
+  GaitProblem::ModelFunctions functions;
+  functions.contact_gaps = [model](const double* q, double* gaps) {
+    const Vec<double, Model::kNumContacts> values =
+        model.ContactGaps(Vec<double, kN>(ConstVecMap<double, kN>(q)));
+    std::copy(values.data(), values.data() + Model::kNumContacts, gaps);
+  };
+  functions.energy = [model](const double* q, const double* qd) {
+    const Vec<double, kN> position = ConstVecMap<double, kN>(q);
+    const Vec<double, kN> velocity = ConstVecMap<double, kN>(qd);
+    return model.KineticEnergy(position, velocity) +
+           model.PotentialEnergy(position);
+  };
+  for (int c = 0; c < Model::kNumContacts; ++c) {
+    functions.normal_force_indices.push_back(Model::NormalForceIndex(c));
+  }
+
+  auto problem = std::make_unique<GaitProblem>(
+      spec, description,
+      std::vector<bool>(continuous.begin(), continuous.end()),
+      std::move(functions), spec.knots);
+  Trajectory* trajectory = problem->mutable_trajectory();
+  const int num_knots = spec.knots;
+
+  // Indices of the fixed initial entries and of the locked coordinates.
+  std::vector<int> locked;
+  for (const std::string& name : spec.locked_coordinates) {
+    locked.push_back(IndexOf(description.coordinates, name));
+  }
+  std::sort(locked.begin(), locked.end());
+  std::vector<std::pair<int, double>> fixed_q, fixed_qd;
+  for (const auto& [name, value] : spec.initial_q) {
+    const int index = IndexOf(description.coordinates, name);
+    if (!std::binary_search(locked.begin(), locked.end(), index)) {
+      fixed_q.emplace_back(index, value);
+    }
+  }
+  for (const auto& [name, value] : spec.initial_qd) {
+    const int index = IndexOf(description.coordinates, name);
+    if (std::binary_search(locked.begin(), locked.end(), index)) {
+      if (value != 0.0) {
+        *error = "initial_state.qd." + name +
+                 ": a locked coordinate has zero velocity";
+        return false;
+      }
+    } else {
+      fixed_qd.emplace_back(index, value);
+    }
+  }
+
+  // Initial guess.
+  if (initial_guess != nullptr) {
+    if (!initial_guess->SameShape(*trajectory)) {
+      *error = "initial guess: shape differs from the problem (" +
+               std::to_string(initial_guess->num_knots()) + " knots, " +
+               std::to_string(num_knots) + " expected)";
+      return false;
+    }
+    if (!initial_guess->AllFinite()) {
+      *error = "initial guess: contains a non-finite value";
+      return false;
+    }
+    trajectory->CopyValuesFrom(*initial_guess);
+  } else {
+    Vec<double, kN> q0 = model.NominalConfiguration();
+    Vec<double, kN> qd0 = Vec<double, kN>::Zero();
+    for (const auto& [index, value] : fixed_q) q0[index] = value;
+    for (const auto& [index, value] : fixed_qd) qd0[index] = value;
+    for (int k = 0; k < num_knots; ++k) {
+      std::copy(q0.data(), q0.data() + kN, trajectory->q(k));
+      std::copy(qd0.data(), qd0.data() + kN, trajectory->qd(k));
+    }
+  }
+  *trajectory->h() = spec.h;
+  for (int k = 0; k < num_knots; ++k) {
+    for (int index : locked) {
+      trajectory->q(k)[index] =
+          spec.initial_q.at(description.coordinates[index]);
+      trajectory->qd(k)[index] = 0.0;
+    }
+  }
+
+  ceres::Problem* ceres_problem = problem->mutable_problem();
+  ConstraintSet* constraints = problem->mutable_constraints();
+  constraints->SetPenalty(spec.homotopy.initial_penalty);
+  problem->SetRelaxation(spec.homotopy.initial_relaxation);
+
+  // Parameter blocks.
+  for (int k = 0; k < num_knots; ++k) {
+    for (double* block : {trajectory->q(k), trajectory->qd(k)}) {
+      ceres_problem->AddParameterBlock(block, kN);
+      if (static_cast<int>(locked.size()) == kN) {
+        ceres_problem->SetParameterBlockConstant(block);
+      } else if (!locked.empty()) {
+        ceres_problem->SetManifold(block,
+                                   new ceres::SubsetManifold(kN, locked));
+      }
+    }
+    ceres_problem->AddParameterBlock(trajectory->lambda(k),
+                                     Model::kNumContactForces);
+    if (k > 0) {
+      ceres_problem->AddParameterBlock(trajectory->tau(k), Model::kNumInputs);
+    }
+  }
+  ceres_problem->AddParameterBlock(trajectory->h(), 1);
+  ceres_problem->SetParameterBlockConstant(trajectory->h());
+
+  // Dynamics, one block per interval.
+  for (int k = 0; k + 1 < num_knots; ++k) {
+    ceres::CostFunction* dynamics =
+        spec.scheme == Scheme::kBackwardEuler
+            ? BackwardEulerDynamics<Model>::Create(model)
+            : PartialTrapezoidalDynamics<Model>::Create(model, continuous);
+    AddConstraint(dynamics, ConstraintGroup::kDynamics, k + 1,
+                  {trajectory->q(k), trajectory->qd(k), trajectory->q(k + 1),
+                   trajectory->qd(k + 1), trajectory->tau(k + 1),
+                   trajectory->lambda(k + 1), trajectory->h()},
+                  ceres_problem, constraints);
+  }
+  // Contact complementarity, one block per knot.
+  for (int k = 0; k < num_knots; ++k) {
+    AddConstraint(ContactComplementarity<Model>::Create(
+                      model, problem->relaxation_pointer(), spec.h),
+                  ConstraintGroup::kContact, k,
+                  {trajectory->q(k), trajectory->lambda(k)}, ceres_problem,
+                  constraints);
+  }
+  // Fixed initial state.
+  if (!fixed_q.empty()) {
+    AddConstraint(FixedValues<kN>::Create(fixed_q), ConstraintGroup::kBoundary,
+                  0, {trajectory->q(0)}, ceres_problem, constraints);
+  }
+  if (!fixed_qd.empty()) {
+    AddConstraint(FixedValues<kN>::Create(fixed_qd),
+                  ConstraintGroup::kBoundary, 0, {trajectory->qd(0)},
+                  ceres_problem, constraints);
+  }
+  *out = std::move(problem);
+  return true;
+}
+
+}  // namespace
+
+bool BuildGaitProblem(const ProblemSpec& spec,
+                      const Trajectory* initial_guess,
+                      std::unique_ptr<GaitProblem>* problem,
+                      std::string* error) {
+  ModelDescription description;
+  if (!FindModelDescription(spec.model, &description)) {
+    *error = "model.name: '" + spec.model + "' is not a known model";
+    return false;
+  }
+  if (spec.knots < 2 || !(spec.h > 0.0)) {
+    *error = "time: the spec needs knots >= 2 and h > 0";
+    return false;
+  }
+  if (spec.model == Hopper1D::Name()) {
+    return BuildForModel<Hopper1D>(spec, description, initial_guess, problem,
+                                   error);
+  }
+  *error = "model.name: '" + spec.model + "' cannot be transcribed";
+  return false;
+}
+
+}  // namespace ceres_gait

@@ -1,0 +1,398 @@
+#include "ceres_gait/problem_spec.h"
+
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <set>
+#include <sstream>
+
+#include "ceres_gait/model_catalog.h"
+#include "nlohmann/json.hpp"
+
+namespace ceres_gait {
+namespace {
+
+using nlohmann::json;
+
+// Collects the first error of a parse, prefixed with the file name.
+class ErrorSink {
+ public:
+  explicit ErrorSink(std::string source) : source_(std::move(source)) {}
+  bool Fail(const std::string& field, const std::string& what) {
+    if (message_.empty()) message_ = source_ + ": " + field + ": " + what;
+    return false;
+  }
+  const std::string& message() const { return message_; }
+
+ private:
+  std::string source_;
+  std::string message_;
+};
+
+std::string Show(double value) {
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
+
+bool CheckKeys(const json& object,
+               const std::string& path,
+               const std::set<std::string>& allowed,
+               ErrorSink* errors) {
+  if (!object.is_object()) return errors->Fail(path, "must be an object");
+  for (const auto& item : object.items()) {
+    if (allowed.count(item.key()) == 0) {
+      std::string list;
+      for (const std::string& key : allowed) list += (list.empty() ? "" : ", ") + key;
+      return errors->Fail(path.empty() ? item.key() : path + "." + item.key(),
+                          "unknown field (expected one of: " + list + ")");
+    }
+  }
+  return true;
+}
+
+bool ReadNumber(const json& value,
+                const std::string& path,
+                double* out,
+                ErrorSink* errors) {
+  if (!value.is_number()) return errors->Fail(path, "must be a number");
+  *out = value.get<double>();
+  if (!std::isfinite(*out)) return errors->Fail(path, "must be finite");
+  return true;
+}
+
+bool ReadInteger(const json& value,
+                 const std::string& path,
+                 int* out,
+                 ErrorSink* errors) {
+  if (!value.is_number_integer()) {
+    return errors->Fail(path, "must be an integer");
+  }
+  *out = value.get<int>();
+  return true;
+}
+
+bool ReadString(const json& value,
+                const std::string& path,
+                std::string* out,
+                ErrorSink* errors) {
+  if (!value.is_string()) return errors->Fail(path, "must be a string");
+  *out = value.get<std::string>();
+  return true;
+}
+
+// The HomotopyOptions fields a problem file may set.
+struct HomotopyField {
+  const char* name;
+  double HomotopyOptions::*real;
+  int HomotopyOptions::*integer;
+};
+
+const std::vector<HomotopyField>& HomotopyFields() {
+  using H = HomotopyOptions;
+  static const std::vector<HomotopyField> fields = {
+      {"initial_relaxation", &H::initial_relaxation, nullptr},
+      {"final_relaxation", &H::final_relaxation, nullptr},
+      {"relaxation_reduction", &H::relaxation_reduction, nullptr},
+      {"initial_penalty", &H::initial_penalty, nullptr},
+      {"penalty_growth", &H::penalty_growth, nullptr},
+      {"stall_ratio", &H::stall_ratio, nullptr},
+      {"max_penalty", &H::max_penalty, nullptr},
+      {"max_polish_stages", nullptr, &H::max_polish_stages},
+      {"max_iterations_per_stage", nullptr, &H::max_iterations_per_stage},
+      {"feasibility_tolerance", &H::feasibility_tolerance, nullptr},
+      {"cost_change_tolerance", &H::cost_change_tolerance, nullptr},
+      {"num_threads", nullptr, &H::num_threads},
+      {"verbosity", nullptr, &H::verbosity},
+  };
+  return fields;
+}
+
+bool ParseHomotopy(const json& object,
+                   HomotopyOptions* options,
+                   ErrorSink* errors) {
+  std::set<std::string> allowed;
+  for (const HomotopyField& field : HomotopyFields()) allowed.insert(field.name);
+  if (!CheckKeys(object, "homotopy", allowed, errors)) return false;
+  for (const HomotopyField& field : HomotopyFields()) {
+    if (!object.contains(field.name)) continue;
+    const std::string path = std::string("homotopy.") + field.name;
+    const bool ok =
+        field.real != nullptr
+            ? ReadNumber(object[field.name], path, &(options->*field.real),
+                         errors)
+            : ReadInteger(object[field.name], path, &(options->*field.integer),
+                          errors);
+    if (!ok) return false;
+  }
+  std::string why;
+  if (!options->IsValid(&why)) return errors->Fail("homotopy", why);
+  return true;
+}
+
+bool ParseStateValues(const json& object,
+                      const std::string& path,
+                      const ModelDescription& model,
+                      std::map<std::string, double>* values,
+                      ErrorSink* errors) {
+  if (!object.is_object()) return errors->Fail(path, "must be an object");
+  for (const auto& item : object.items()) {
+    const std::string field = path + "." + item.key();
+    if (IndexOf(model.coordinates, item.key()) < 0) {
+      return errors->Fail(field, "not a coordinate of model " + model.name);
+    }
+    double value = 0.0;
+    if (!ReadNumber(item.value(), field, &value, errors)) return false;
+    (*values)[item.key()] = value;
+  }
+  return true;
+}
+
+// Resolves any two of (h, duration, knots) into all three.
+bool ParseTime(const json& object, ProblemSpec* spec, ErrorSink* errors) {
+  if (!CheckKeys(object, "time", {"h", "duration", "knots"}, errors)) {
+    return false;
+  }
+  const bool has_h = object.contains("h");
+  const bool has_duration = object.contains("duration");
+  const bool has_knots = object.contains("knots");
+  if (has_h && !ReadNumber(object["h"], "time.h", &spec->h, errors)) {
+    return false;
+  }
+  if (has_duration && !ReadNumber(object["duration"], "time.duration",
+                                  &spec->duration, errors)) {
+    return false;
+  }
+  if (has_knots &&
+      !ReadInteger(object["knots"], "time.knots", &spec->knots, errors)) {
+    return false;
+  }
+  if (has_h && !(spec->h > 0.0)) {
+    return errors->Fail("time.h", Show(spec->h) + ": must be > 0");
+  }
+  if (has_duration && !(spec->duration > 0.0)) {
+    return errors->Fail("time.duration",
+                        Show(spec->duration) + ": must be > 0");
+  }
+  if (has_knots && spec->knots < 2) {
+    return errors->Fail("time.knots",
+                        std::to_string(spec->knots) + ": must be >= 2");
+  }
+  if (has_h + has_duration + has_knots < 2) {
+    return errors->Fail("time", "give at least two of h, duration, knots");
+  }
+  if (!has_knots) {
+    const double intervals = spec->duration / spec->h;
+    const double rounded = std::round(intervals);
+    if (std::abs(intervals - rounded) > 1e-6 * std::max(1.0, intervals) ||
+        rounded < 1.0) {
+      return errors->Fail(
+          "time", "duration " + Show(spec->duration) +
+                      " is not a whole number of steps h = " + Show(spec->h));
+    }
+    if (rounded > 1e7) {
+      return errors->Fail("time", "more than 1e7 knots");
+    }
+    spec->knots = static_cast<int>(rounded) + 1;
+  } else if (!has_h) {
+    spec->h = spec->duration / (spec->knots - 1);
+  } else if (!has_duration) {
+    spec->duration = spec->h * (spec->knots - 1);
+  } else if (std::abs(spec->duration - spec->h * (spec->knots - 1)) >
+             1e-9 * spec->duration) {
+    return errors->Fail(
+        "time", "inconsistent: duration " + Show(spec->duration) +
+                    " != h " + Show(spec->h) + " * (knots " +
+                    std::to_string(spec->knots) + " - 1)");
+  }
+  return true;
+}
+
+bool ParseDocument(const json& root, ProblemSpec* spec, ErrorSink* errors) {
+  if (!CheckKeys(root, "",
+                 {"name", "description", "model", "scheme", "time",
+                  "initial_state", "locked_coordinates", "cost", "homotopy"},
+                 errors)) {
+    return false;
+  }
+  if (!root.contains("name")) return errors->Fail("name", "missing");
+  if (!ReadString(root["name"], "name", &spec->name, errors)) return false;
+  if (spec->name.empty()) return errors->Fail("name", "must not be empty");
+  if (root.contains("description") &&
+      !ReadString(root["description"], "description", &spec->description,
+                  errors)) {
+    return false;
+  }
+
+  if (!root.contains("model")) return errors->Fail("model", "missing");
+  const json& model_object = root["model"];
+  if (!CheckKeys(model_object, "model", {"name", "parameters"}, errors)) {
+    return false;
+  }
+  if (!model_object.contains("name")) {
+    return errors->Fail("model.name", "missing");
+  }
+  if (!ReadString(model_object["name"], "model.name", &spec->model, errors)) {
+    return false;
+  }
+  ModelDescription model;
+  if (!FindModelDescription(spec->model, &model)) {
+    return errors->Fail("model.name", "'" + spec->model +
+                                          "' is not a known model (" +
+                                          KnownModelNames() + ")");
+  }
+  std::map<std::string, double> parameters = model.default_parameters;
+  if (model_object.contains("parameters")) {
+    const json& values = model_object["parameters"];
+    if (!values.is_object()) {
+      return errors->Fail("model.parameters", "must be an object");
+    }
+    for (const auto& item : values.items()) {
+      const std::string field = "model.parameters." + item.key();
+      if (model.default_parameters.count(item.key()) == 0) {
+        return errors->Fail(field, "not a parameter of model " + model.name);
+      }
+      double value = 0.0;
+      if (!ReadNumber(item.value(), field, &value, errors)) return false;
+      spec->model_parameters[item.key()] = value;
+      parameters[item.key()] = value;
+    }
+  }
+  std::string why;
+  if (!model.validate_parameters(parameters, &why)) {
+    return errors->Fail("model.parameters", why);
+  }
+
+  if (root.contains("scheme")) {
+    std::string scheme;
+    if (!ReadString(root["scheme"], "scheme", &scheme, errors)) return false;
+    if (!SchemeFromString(scheme, &spec->scheme)) {
+      return errors->Fail("scheme", "'" + scheme +
+                                        "' (expected backward_euler or "
+                                        "partial_trapezoid)");
+    }
+  }
+  if (!root.contains("time")) return errors->Fail("time", "missing");
+  if (!ParseTime(root["time"], spec, errors)) return false;
+
+  if (root.contains("initial_state")) {
+    const json& state = root["initial_state"];
+    if (!CheckKeys(state, "initial_state", {"q", "qd"}, errors)) return false;
+    if (state.contains("q") &&
+        !ParseStateValues(state["q"], "initial_state.q", model,
+                          &spec->initial_q, errors)) {
+      return false;
+    }
+    if (state.contains("qd") &&
+        !ParseStateValues(state["qd"], "initial_state.qd", model,
+                          &spec->initial_qd, errors)) {
+      return false;
+    }
+  }
+  if (root.contains("locked_coordinates")) {
+    const json& locked = root["locked_coordinates"];
+    if (!locked.is_array()) {
+      return errors->Fail("locked_coordinates", "must be a list of names");
+    }
+    for (const json& entry : locked) {
+      std::string name;
+      if (!ReadString(entry, "locked_coordinates", &name, errors)) return false;
+      if (IndexOf(model.coordinates, name) < 0) {
+        return errors->Fail("locked_coordinates",
+                            "'" + name + "' is not a coordinate of model " +
+                                model.name);
+      }
+      if (spec->initial_q.count(name) == 0) {
+        return errors->Fail("locked_coordinates",
+                            "'" + name + "' needs a value in initial_state.q");
+      }
+      if (IndexOf(spec->locked_coordinates, name) >= 0) {
+        return errors->Fail("locked_coordinates", "'" + name + "' twice");
+      }
+      spec->locked_coordinates.push_back(name);
+    }
+  }
+  if (root.contains("cost")) {
+    if (!ReadString(root["cost"], "cost", &spec->cost, errors)) return false;
+    if (spec->cost != "none") {
+      return errors->Fail("cost", "'" + spec->cost + "' (expected none)");
+    }
+  }
+  if (root.contains("homotopy") &&
+      !ParseHomotopy(root["homotopy"], &spec->homotopy, errors)) {
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+bool ParseProblemSpec(const std::string& text,
+                      const std::string& source,
+                      ProblemSpec* spec,
+                      std::string* error) {
+  ErrorSink errors(source);
+  json root;
+  try {
+    root = json::parse(text);
+  } catch (const json::parse_error& parse_error) {
+    errors.Fail("JSON", parse_error.what());
+    *error = errors.message();
+    return false;
+  }
+  ProblemSpec parsed;
+  if (!ParseDocument(root, &parsed, &errors)) {
+    *error = errors.message();
+    return false;
+  }
+  *spec = parsed;
+  return true;
+}
+
+bool ReadProblemSpecFile(const std::string& path,
+                         ProblemSpec* spec,
+                         std::string* error) {
+  std::ifstream file(path);
+  if (!file) {
+    *error = path + ": cannot be read";
+    return false;
+  }
+  std::stringstream text;
+  text << file.rdbuf();
+  return ParseProblemSpec(text.str(), path, spec, error);
+}
+
+std::string ProblemSpecToJson(const ProblemSpec& spec) {
+  json root;
+  root["name"] = spec.name;
+  root["description"] = spec.description;
+  ModelDescription model;
+  json parameters = json::object();
+  if (FindModelDescription(spec.model, &model)) {
+    for (const auto& [name, value] : model.default_parameters) {
+      parameters[name] = value;
+    }
+  }
+  for (const auto& [name, value] : spec.model_parameters) {
+    parameters[name] = value;
+  }
+  root["model"] = {{"name", spec.model}, {"parameters", parameters}};
+  root["scheme"] = ToString(spec.scheme);
+  root["time"] = {
+      {"h", spec.h}, {"duration", spec.duration}, {"knots", spec.knots}};
+  root["initial_state"] = {{"q", spec.initial_q}, {"qd", spec.initial_qd}};
+  root["locked_coordinates"] = spec.locked_coordinates;
+  root["cost"] = spec.cost;
+  json homotopy;
+  for (const HomotopyField& field : HomotopyFields()) {
+    if (field.real != nullptr) {
+      homotopy[field.name] = spec.homotopy.*field.real;
+    } else {
+      homotopy[field.name] = spec.homotopy.*field.integer;
+    }
+  }
+  root["homotopy"] = homotopy;
+  return root.dump(2);
+}
+
+}  // namespace ceres_gait

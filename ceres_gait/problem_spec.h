@@ -1,0 +1,77 @@
+// ProblemSpec: every setting of a gait or motion problem, read from a problem
+// file (JSON) and validated.
+//
+// Problem file format (all keys optional unless noted; unknown keys are
+// errors):
+//
+//   {
+//     "name": "hopper_passive",                 // required
+//     "description": "free text",
+//     "model": {"name": "hopper1d",             // required
+//               "parameters": {"zeta_l": 0.0}}, // overrides of the defaults
+//     "scheme": "partial_trapezoid",            // or "backward_euler"
+//     "time": {"h": 0.1, "duration": 6.0,       // any two of h, duration,
+//              "knots": 61},                    // knots; all three must agree
+//     "initial_state": {"q": {"y": 1.3, "l": 1.0},   // fixed at knot 1
+//                       "qd": {"y": 0.0}},
+//     "locked_coordinates": ["u_l"],            // held at their initial value,
+//                                               // zero velocity, every knot
+//     "cost": "none",
+//     "homotopy": {"final_relaxation": 1e-9, ...}    // HomotopyOptions fields
+//   }
+//
+// Built-in problems are such files, shipped under problems/ and compiled into
+// the binary (ceres_gait/builtin_problems.h).
+#ifndef CERES_GAIT_CERES_GAIT_PROBLEM_SPEC_H_
+#define CERES_GAIT_CERES_GAIT_PROBLEM_SPEC_H_
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "ceres_gait/scheme.h"
+#include "homotopy/homotopy_options.h"
+
+namespace ceres_gait {
+
+struct ProblemSpec {
+  std::string name;
+  std::string description;
+  std::string model = "hopper1d";
+  // Model parameters that differ from the model's defaults, by field name.
+  std::map<std::string, double> model_parameters;
+  Scheme scheme = Scheme::kPartialTrapezoid;
+  // The time grid: knots = duration / h + 1 (all three resolved).
+  int knots = 0;
+  double h = 0.0;
+  double duration = 0.0;
+  // Fixed entries of q and q' at the first knot, by coordinate name.
+  std::map<std::string, double> initial_q;
+  std::map<std::string, double> initial_qd;
+  // Coordinates held at their initial value with zero velocity at every knot.
+  std::vector<std::string> locked_coordinates;
+  // The objective; "none" (a pure simulation) is the only one so far.
+  std::string cost = "none";
+  HomotopyOptions homotopy;
+};
+
+// Parses and validates a problem file's text. `source` names the file in
+// error messages ("problems/x.json: time.h = -1: must be > 0"). Returns false
+// with a one-line *error on any problem.
+bool ParseProblemSpec(const std::string& text,
+                      const std::string& source,
+                      ProblemSpec* spec,
+                      std::string* error);
+
+// Reads a problem file from disk and parses it.
+bool ReadProblemSpecFile(const std::string& path,
+                         ProblemSpec* spec,
+                         std::string* error);
+
+// The JSON text of a spec, with every setting explicit (for result.json and
+// for round trips: ParseProblemSpec(ProblemSpecToJson(s)) == s).
+std::string ProblemSpecToJson(const ProblemSpec& spec);
+
+}  // namespace ceres_gait
+
+#endif  // CERES_GAIT_CERES_GAIT_PROBLEM_SPEC_H_

@@ -1,0 +1,175 @@
+#include "ceres_gait/result_writer.h"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "ceres_gait/atomic_file.h"
+#include "ceres_gait/metrics.h"
+#include "nlohmann/json.hpp"
+
+namespace ceres_gait {
+namespace {
+
+using nlohmann::json;
+
+json Number(double value) {
+  return std::isfinite(value) ? json(value) : json(nullptr);
+}
+
+json Row(const double* values, int size) {
+  json row = json::array();
+  for (int i = 0; i < size; ++i) row.push_back(Number(values[i]));
+  return row;
+}
+
+json ViolationJson(const GroupViolation& violation) {
+  return {{"max", Number(violation.max_violation)},
+          {"knot", violation.knot}};
+}
+
+json StageJson(const HomotopyStage& stage) {
+  return {{"index", stage.index},
+          {"relaxation", stage.relaxation},
+          {"penalty", stage.penalty},
+          {"ceres_iterations", stage.ceres_iterations},
+          {"ceres_termination", stage.ceres_termination},
+          {"objective", Number(stage.objective)},
+          {"dynamics_defect", ViolationJson(stage.dynamics)},
+          {"boundary_defect", ViolationJson(stage.boundary)},
+          {"contact_residual", ViolationJson(stage.contact_residual)},
+          {"complementarity_violation", ViolationJson(stage.complementarity)},
+          {"time_s", stage.time_in_seconds}};
+}
+
+}  // namespace
+
+std::string ResultJson(const GaitProblem& problem,
+                       const HomotopySummary& summary) {
+  const Trajectory& trajectory = problem.trajectory();
+  const ModelDescription& model = problem.model();
+  const ProblemSpec& spec = problem.spec();
+  json root;
+  root["problem"] = json::parse(ProblemSpecToJson(spec));
+  json parameters = model.default_parameters;
+  for (const auto& [name, value] : spec.model_parameters) {
+    parameters[name] = value;
+  }
+  json continuous = json::array();
+  for (size_t i = 0; i < model.coordinates.size(); ++i) {
+    if (problem.continuous_coordinates()[i]) {
+      continuous.push_back(model.coordinates[i]);
+    }
+  }
+  root["model"] = {{"name", model.name},
+                   {"parameters", parameters},
+                   {"coordinates", model.coordinates},
+                   {"inputs", model.inputs},
+                   {"contact_forces", model.contact_forces},
+                   {"continuous_coordinates", continuous}};
+  root["scheme"] = ToString(spec.scheme);
+  root["knots"] = trajectory.num_knots();
+  root["h"] = trajectory.h_value();
+  root["usable"] = summary.IsSolutionUsable();
+  root["message"] = summary.message;
+  root["failed_constraint"] = summary.failed_constraint;
+  root["termination"] = ToString(summary.termination);
+
+  const HomotopyStage* last =
+      summary.stages.empty() ? nullptr : &summary.stages.back();
+  json metrics;
+  metrics["positive_work"] =
+      Number(PositiveWork(trajectory, model.motor_coordinates));
+  metrics["cost_of_transport"] = nullptr;
+  metrics["max_dynamics_defect"] =
+      last ? Number(last->dynamics.max_violation) : json(nullptr);
+  metrics["max_boundary_defect"] =
+      last ? Number(last->boundary.max_violation) : json(nullptr);
+  metrics["max_complementarity_violation"] =
+      last ? Number(last->complementarity.max_violation) : json(nullptr);
+  metrics["solve_time_s"] = summary.total_time_in_seconds;
+  metrics["ceres_iterations"] = summary.total_ceres_iterations;
+  metrics["homotopy_stages"] = summary.stages.size();
+  metrics["final_relaxation"] = last ? json(last->relaxation) : json(nullptr);
+  metrics["final_objective_change"] = Number(summary.final_objective_change);
+  root["metrics"] = metrics;
+
+  json stages = json::array();
+  for (const HomotopyStage& stage : summary.stages) {
+    stages.push_back(StageJson(stage));
+  }
+  root["stages"] = stages;
+
+  const int n = trajectory.num_coordinates();
+  const int nu = trajectory.num_inputs();
+  const int nc = trajectory.num_contact_forces();
+  const std::vector<double> energies = problem.Energies();
+  json t = json::array(), q = json::array(), qd = json::array(),
+       tau = json::array(), lambda = json::array(), energy = json::array();
+  for (int k = 0; k < trajectory.num_knots(); ++k) {
+    t.push_back(trajectory.time(k));
+    q.push_back(Row(trajectory.q(k), n));
+    qd.push_back(Row(trajectory.qd(k), n));
+    if (k == 0) {
+      tau.push_back(json(std::vector<std::nullptr_t>(nu, nullptr)));
+    } else {
+      tau.push_back(Row(trajectory.tau(k), nu));
+    }
+    lambda.push_back(Row(trajectory.lambda(k), nc));
+    energy.push_back(Number(energies[k]));
+  }
+  root["trajectory"] = {{"t", t},     {"q", q},           {"qd", qd},
+                        {"tau", tau}, {"lambda", lambda}, {"energy", energy}};
+  return root.dump(1) + "\n";
+}
+
+std::string TrajectoryCsv(const GaitProblem& problem) {
+  const Trajectory& trajectory = problem.trajectory();
+  const ModelDescription& model = problem.model();
+  std::ostringstream csv;
+  csv.precision(17);
+  csv << "t";
+  for (const std::string& name : model.coordinates) csv << ",q:" << name;
+  for (const std::string& name : model.coordinates) csv << ",qd:" << name;
+  for (const std::string& name : model.inputs) csv << ",tau:" << name;
+  for (const std::string& name : model.contact_forces) {
+    csv << ",lambda:" << name;
+  }
+  csv << ",energy\n";
+  const std::vector<double> energies = problem.Energies();
+  for (int k = 0; k < trajectory.num_knots(); ++k) {
+    csv << trajectory.time(k);
+    for (int i = 0; i < trajectory.num_coordinates(); ++i) {
+      csv << "," << trajectory.q(k)[i];
+    }
+    for (int i = 0; i < trajectory.num_coordinates(); ++i) {
+      csv << "," << trajectory.qd(k)[i];
+    }
+    for (int i = 0; i < trajectory.num_inputs(); ++i) {
+      if (k == 0) {
+        csv << ",nan";
+      } else {
+        csv << "," << trajectory.tau(k)[i];
+      }
+    }
+    for (int i = 0; i < trajectory.num_contact_forces(); ++i) {
+      csv << "," << trajectory.lambda(k)[i];
+    }
+    csv << "," << energies[k] << "\n";
+  }
+  return csv.str();
+}
+
+bool WriteResult(const GaitProblem& problem,
+                 const HomotopySummary& summary,
+                 const std::string& output_dir,
+                 std::string* error) {
+  // Render both files before touching the disk.
+  const std::string result = ResultJson(problem, summary);
+  const std::string csv = TrajectoryCsv(problem);
+  return MakeDirectories(output_dir, error) &&
+         WriteFileAtomically(output_dir + "/trajectory.csv", csv, error) &&
+         WriteFileAtomically(output_dir + "/result.json", result, error);
+}
+
+}  // namespace ceres_gait

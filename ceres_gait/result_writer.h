@@ -1,0 +1,47 @@
+// Writing a solve's result directory: result.json (settings, model, verdict,
+// metrics, stage log and the trajectory) and trajectory.csv (one row per
+// knot), both written atomically.
+//
+// result.json keys:
+//   problem   the full problem spec (every setting used, see problem_spec.h)
+//   model     name, parameters, coordinates, inputs, contact_forces (names of
+//             the lambda columns), continuous_coordinates
+//   scheme, knots, h, usable, message, failed_constraint
+//   metrics   positive_work, cost_of_transport (null where undefined),
+//             max_dynamics_defect, max_boundary_defect,
+//             max_complementarity_violation, solve_time_s, ceres_iterations,
+//             homotopy_stages, final_relaxation, final_objective_change
+//   stages    one object per homotopy stage
+//   trajectory  arrays t, q, qd, tau, lambda, energy, one row per knot; the
+//             columns of q/qd, tau and lambda follow model.coordinates,
+//             model.inputs and model.contact_forces. tau and lambda of row k
+//             act on (t_{k-1}, t_k]; row 0's tau acts on no interval and is
+//             null.
+#ifndef CERES_GAIT_CERES_GAIT_RESULT_WRITER_H_
+#define CERES_GAIT_CERES_GAIT_RESULT_WRITER_H_
+
+#include <string>
+
+#include "ceres_gait/gait_problem.h"
+#include "homotopy/homotopy_solver.h"
+
+namespace ceres_gait {
+
+// The text of result.json.
+std::string ResultJson(const GaitProblem& problem,
+                       const HomotopySummary& summary);
+
+// The text of trajectory.csv: header t,q:<name>...,qd:<name>...,
+// tau:<name>...,lambda:<name>...,energy.
+std::string TrajectoryCsv(const GaitProblem& problem);
+
+// Writes output_dir/result.json and output_dir/trajectory.csv, creating the
+// directory. False with *error.
+bool WriteResult(const GaitProblem& problem,
+                 const HomotopySummary& summary,
+                 const std::string& output_dir,
+                 std::string* error);
+
+}  // namespace ceres_gait
+
+#endif  // CERES_GAIT_CERES_GAIT_RESULT_WRITER_H_

@@ -1,0 +1,68 @@
+// HomotopyOptions: the settings of the outer relaxation / augmented-Lagrangian
+// loop (DESIGN.md section 5.5), in the style of ceres::Solver::Options.
+//
+// Tuning guide. The defaults solve the hopper problems. If a solve ends
+// "not usable" with the complementarity violation stuck near epsilon, lower
+// final_relaxation; if the dynamics defect stalls, raise initial_penalty or
+// max_polish_stages; if intermediate stages are slow, lower
+// max_iterations_per_stage (intermediate stages need not converge).
+#ifndef CERES_GAIT_HOMOTOPY_HOMOTOPY_OPTIONS_H_
+#define CERES_GAIT_HOMOTOPY_HOMOTOPY_OPTIONS_H_
+
+#include <string>
+
+namespace ceres_gait {
+
+struct HomotopyOptions {
+  // ---- relaxation schedule ------------------------------------------------
+  // epsilon of stage 0 (complementarity phi * lambda = epsilon). Larger
+  // values smooth the first stage more; lower it when warm-starting from a
+  // nearly converged point.
+  double initial_relaxation = 1e-2;
+  // The last epsilon. The contact error of a solution is proportional to it:
+  // 1e-9 gives ~1e-6 agreement with an exact simulation of the hopper.
+  double final_relaxation = 1e-9;
+  // epsilon_{s+1} = relaxation_reduction * epsilon_s, in (0, 1). Closer to 1
+  // means more, easier stages.
+  double relaxation_reduction = 0.1;
+
+  // ---- penalties and multipliers -------------------------------------------
+  // rho of every constraint group at stage 0. Raise it when a problem with a
+  // cost trades feasibility for cost in the first stages.
+  double initial_penalty = 1e3;
+  // rho is multiplied by penalty_growth at a final-epsilon stage whose
+  // violation fell by less than the factor 1 / stall_ratio.
+  double penalty_growth = 10.0;
+  double stall_ratio = 0.25;
+  // Upper limit of rho: larger values make Levenberg-Marquardt stall.
+  double max_penalty = 1e6;
+
+  // ---- stages ----------------------------------------------------------------
+  // Stages at the final epsilon after the schedule has reached it, used to
+  // polish the multipliers and to confirm convergence (two consecutive
+  // feasible stages with a settled cost are required).
+  int max_polish_stages = 6;
+  // Ceres iterations per stage. Intermediate stages ending at this limit are
+  // normal.
+  int max_iterations_per_stage = 1000;
+
+  // ---- the usable test ---------------------------------------------------------
+  // Largest dynamics defect, boundary defect and complementarity violation
+  // (normalised units) of a usable solution.
+  double feasibility_tolerance = 1e-6;
+  // Largest relative change of the objective over the last stage of a usable
+  // solution (absolute below 1e-12).
+  double cost_change_tolerance = 1e-4;
+
+  // ---- Ceres ----------------------------------------------------------------
+  // Threads for Jacobian evaluation and the linear solver.
+  int num_threads = 2;
+  // Print one log line per stage (and Ceres's progress when > 1).
+  int verbosity = 0;
+
+  bool IsValid(std::string* error) const;
+};
+
+}  // namespace ceres_gait
+
+#endif  // CERES_GAIT_HOMOTOPY_HOMOTOPY_OPTIONS_H_
