@@ -320,7 +320,7 @@ def pick_reference_h(hs, reference=REFERENCE_H):
     for h in hs:
         if math.isclose(h, reference, rel_tol=1e-9, abs_tol=1e-12):
             return h
-    return min(hs, key=lambda h: (abs(h - reference), h))
+    return min(hs, key=lambda h: (round(abs(h - reference), 12), h))
 
 
 def h_colours(hs):
@@ -385,7 +385,15 @@ def lambda_limits(analytic, runs, factor):
              for r in runs] or [np.zeros(0)])
         peak = float(np.median(positive)) if positive.size else 1.0
         basis = "median discrete force" if positive.size else "unit"
-    top = factor * peak
+    # No more room than the data need: the limit only bites where the
+    # discrete force exceeds it (impact knots).
+    data_max = peak
+    for r in runs:
+        lam = r["lambda"][1:]
+        lam = lam[np.isfinite(lam)]
+        if lam.size:
+            data_max = max(data_max, float(np.max(lam)))
+    top = min(factor * peak, 1.08 * data_max)
     return -0.05 * top, top, basis
 
 
@@ -430,7 +438,8 @@ def plot_fig2(analytic, runs, duration, directory, lambda_factor):
         for row, (a_key, r_key, ylabel) in enumerate(FIG2_ROWS):
             ax = axes[row][col]
             shade_stance(ax, stance)
-            ax.axhline(0.0, color="0.6", lw=0.6, zorder=1)
+            if a_key != "y":
+                ax.axhline(0.0, color="0.6", lw=0.6, zorder=1)
             ax.plot(analytic["t"], analytic[a_key], color="black", lw=1.6,
                     label="analytic", zorder=3)
             for run in scheme_runs:
@@ -457,17 +466,22 @@ def plot_fig2(analytic, runs, duration, directory, lambda_factor):
                 ax.set_ylabel(ylabel)
             if row == 0:
                 ax.set_title(scheme_title(scheme), fontsize=13,
-                             fontweight="bold")
+                             fontweight="bold", pad=30)
             if row == 3:
                 ax.set_xlabel(T_LABEL)
                 ax.set_title(
-                    rf"$\lambda$ axis limited to {lambda_factor:g}$\times$ "
-                    f"{lam_basis}; ▲ = off-scale impact knot (impulse / h)",
+                    rf"$\lambda$ axis limited to $\leq${lambda_factor:g}"
+                    rf"$\times$ {lam_basis}" "\n"
+                    "steps: interval averages over (t$_{k-1}$, t$_k$]; "
+                    "▲: off-scale knot (impact impulse / h)",
                     fontsize=8.5)
         if not scheme_runs:
             axes[0][col].text(0.5, 0.5, "no runs", transform=axes[0][col]
                               .transAxes, ha="center", va="center")
-        axes[0][col].legend(loc="upper right", fontsize=8.5, framealpha=0.9)
+        handles, _ = axes[0][col].get_legend_handles_labels()
+        axes[0][col].legend(loc="lower center", bbox_to_anchor=(0.5, 1.0),
+                            ncol=min(len(handles), 4), fontsize=9,
+                            frameon=False, handlelength=2.5)
     axes[3][0].set_ylim(lam_bottom, lam_top * 1.0)
     axes[0][0].set_xlim(0.0, duration)
     fig.suptitle("Passive 1D hopper: discrete solutions vs analytic solution "
@@ -556,7 +570,7 @@ def plot_fig3(analytic, runs, duration, directory):
         if c == 0:
             ax.set_ylabel(ylabel)
         ax.grid(True, lw=0.4, alpha=0.5)
-        ax.legend(loc="lower left", fontsize=8.5, framealpha=0.9)
+        ax.legend(loc="best", fontsize=8.5, framealpha=0.9)
     main.set_xlim(0.0, duration)
     fig.tight_layout()
     return save(fig, directory, FIG3_NAME)

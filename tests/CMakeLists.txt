@@ -1,1 +1,43 @@
-# tests
+# GoogleTest suites mirroring the source folders, plus end-to-end CLI tests.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# ceres_gait_add_test(NAME SOURCE...): one executable per test file; each
+# TEST becomes its own ctest case.
+function(ceres_gait_add_test name)
+  add_executable(${name} ${ARGN})
+  target_compile_options(${name} PRIVATE ${CERES_GAIT_WARNINGS})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE ceres_gait::ceres_gait GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    CERES_GAIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "CERES_GAIT_BINARY=$<TARGET_FILE:ceres_gait_cli>")
+endfunction()
+
+# models/
+ceres_gait_add_test(hopper1d_test models/hopper1d_test.cc)
+ceres_gait_add_test(continuous_coordinates_test models/continuous_coordinates_test.cc)
+# residuals/
+ceres_gait_add_test(residual_gradient_test residuals/residual_gradient_test.cc)
+ceres_gait_add_test(dynamics_residual_test residuals/dynamics_residual_test.cc)
+ceres_gait_add_test(augmented_lagrangian_test residuals/augmented_lagrangian_test.cc)
+# test oracles
+ceres_gait_add_test(discrete_passive_hopper_test oracles/discrete_passive_hopper_test.cc)
+# ceres_gait/
+ceres_gait_add_test(passive_hopper_analytic_test ceres_gait/passive_hopper_analytic_test.cc)
+ceres_gait_add_test(problem_spec_test ceres_gait/problem_spec_test.cc)
+ceres_gait_add_test(passive_hopper_solve_test ceres_gait/passive_hopper_solve_test.cc)
+# homotopy/
+ceres_gait_add_test(homotopy_solver_test homotopy/homotopy_solver_test.cc)
+# cli: end-to-end runs of the ceres_gait binary
+ceres_gait_add_test(cli_test cli/cli_test.cc)
+add_dependencies(cli_test ceres_gait_cli)
+
+# scripts/: the plotting script on a synthetic comparison directory.
+# Debian's interpreter, which has python3-matplotlib (scripts/setup.sh).
+find_program(CERES_GAIT_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(CERES_GAIT_PYTHON)
+  add_test(NAME plot_passive_hopper_test
+    COMMAND ${CERES_GAIT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/plot_passive_hopper_test.py)
+endif()

@@ -1,0 +1,149 @@
+// Problem files: every built-in problem parses; the time grid resolves from
+// any two of h, duration and knots; bad input gives one-line errors naming the
+// file and the field; a spec survives a round trip through its JSON.
+#include "ceres_gait/problem_spec.h"
+
+#include <string>
+
+#include "ceres_gait/builtin_problems.h"
+#include "gtest/gtest.h"
+
+namespace ceres_gait {
+namespace {
+
+const char kMinimal[] = R"({
+  "name": "drop",
+  "model": {"name": "hopper1d"},
+  "time": {"h": 0.1, "duration": 1.0}
+})";
+
+std::string ErrorOf(const std::string& text) {
+  ProblemSpec spec;
+  std::string error;
+  EXPECT_FALSE(ParseProblemSpec(text, "file.json", &spec, &error));
+  EXPECT_EQ(error.find('\n'), std::string::npos) << "one line: " << error;
+  EXPECT_EQ(error.rfind("file.json: ", 0), 0u) << error;
+  return error;
+}
+
+TEST(ProblemSpec, EveryBuiltinProblemParses) {
+  ASSERT_FALSE(BuiltinProblems().empty());
+  for (const BuiltinProblem& problem : BuiltinProblems()) {
+    ProblemSpec spec;
+    std::string error;
+    EXPECT_TRUE(LoadProblem(problem.name, &spec, &error)) << error;
+    EXPECT_EQ(spec.name, problem.name);
+  }
+}
+
+TEST(ProblemSpec, PassiveHopperSettings) {
+  ProblemSpec spec;
+  std::string error;
+  ASSERT_TRUE(LoadProblem("hopper_passive", &spec, &error)) << error;
+  EXPECT_EQ(spec.model, "hopper1d");
+  EXPECT_EQ(spec.knots, 61);
+  EXPECT_DOUBLE_EQ(spec.h, 0.1);
+  EXPECT_DOUBLE_EQ(spec.duration, 6.0);
+  EXPECT_DOUBLE_EQ(spec.initial_q.at("y"), 1.3);
+  EXPECT_DOUBLE_EQ(spec.model_parameters.at("zeta_l"), 0.0);
+  EXPECT_EQ(spec.locked_coordinates, std::vector<std::string>{"u_l"});
+  EXPECT_LE(spec.homotopy.final_relaxation, 1e-8);
+}
+
+TEST(ProblemSpec, TimeGridFromAnyTwo) {
+  ProblemSpec spec;
+  std::string error;
+  ASSERT_TRUE(ParseProblemSpec(kMinimal, "m", &spec, &error)) << error;
+  EXPECT_EQ(spec.knots, 11);
+  const std::string knots_duration = R"({"name": "a",
+    "model": {"name": "hopper1d"}, "time": {"knots": 5, "duration": 2.0}})";
+  ASSERT_TRUE(ParseProblemSpec(knots_duration, "m", &spec, &error)) << error;
+  EXPECT_DOUBLE_EQ(spec.h, 0.5);
+  const std::string knots_h = R"({"name": "a",
+    "model": {"name": "hopper1d"}, "time": {"knots": 5, "h": 0.25}})";
+  ASSERT_TRUE(ParseProblemSpec(knots_h, "m", &spec, &error)) << error;
+  EXPECT_DOUBLE_EQ(spec.duration, 1.0);
+}
+
+TEST(ProblemSpec, BadInputNamesTheField) {
+  EXPECT_NE(ErrorOf("{").find("JSON"), std::string::npos);
+  EXPECT_NE(ErrorOf(R"({"model": {"name": "hopper1d"}})").find("name"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(R"({"name": "a", "model": {"name": "robot"},
+                        "time": {"h": 1, "knots": 3}})")
+                .find("model.name"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(R"({"name": "a", "model": {"name": "hopper1d",
+                        "parameters": {"m3": -1}}, "time": {"h": 1, "knots": 3}})")
+                .find("m3"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(R"({"name": "a", "model": {"name": "hopper1d",
+                        "parameters": {"mass": 1}}, "time": {"h": 1, "knots": 3}})")
+                .find("model.parameters.mass"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(R"({"name": "a", "model": {"name": "hopper1d"},
+                        "time": {"h": -1, "knots": 3}})")
+                .find("time.h"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(R"({"name": "a", "model": {"name": "hopper1d"},
+                        "time": {"h": 0.3, "duration": 1.0}})")
+                .find("whole number"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(R"({"name": "a", "model": {"name": "hopper1d"},
+                        "time": {"h": 0.1, "duration": 1.0, "knots": 4}})")
+                .find("inconsistent"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(R"({"name": "a", "model": {"name": "hopper1d"},
+                        "time": {"h": 0.1, "knots": 4}, "scheme": "rk4"})")
+                .find("scheme"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(R"({"name": "a", "model": {"name": "hopper1d"},
+                        "time": {"h": 0.1, "knots": 4}, "speed": 1})")
+                .find("speed"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(R"({"name": "a", "model": {"name": "hopper1d"},
+                        "time": {"h": 0.1, "knots": 4},
+                        "initial_state": {"q": {"x": 1}}})")
+                .find("initial_state.q.x"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(R"({"name": "a", "model": {"name": "hopper1d"},
+                        "time": {"h": 0.1, "knots": 4},
+                        "locked_coordinates": ["u_l"]})")
+                .find("locked_coordinates"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(R"({"name": "a", "model": {"name": "hopper1d"},
+                        "time": {"h": 0.1, "knots": 4},
+                        "homotopy": {"relaxation_reduction": 2}})")
+                .find("relaxation_reduction"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(R"({"name": "a", "model": {"name": "hopper1d"},
+                        "time": {"h": 0.1, "knots": 4},
+                        "homotopy": {"final_relaxation": "small"}})")
+                .find("homotopy.final_relaxation"),
+            std::string::npos);
+}
+
+TEST(ProblemSpec, RoundTripThroughJson) {
+  ProblemSpec spec;
+  std::string error;
+  ASSERT_TRUE(LoadProblem("hopper_passive", &spec, &error)) << error;
+  ProblemSpec again;
+  ASSERT_TRUE(ParseProblemSpec(ProblemSpecToJson(spec), "round trip", &again,
+                               &error))
+      << error;
+  EXPECT_EQ(again.name, spec.name);
+  EXPECT_EQ(again.scheme, spec.scheme);
+  EXPECT_EQ(again.knots, spec.knots);
+  EXPECT_EQ(again.h, spec.h);
+  EXPECT_EQ(again.initial_q, spec.initial_q);
+  EXPECT_EQ(again.initial_qd, spec.initial_qd);
+  EXPECT_EQ(again.locked_coordinates, spec.locked_coordinates);
+  EXPECT_EQ(again.homotopy.final_relaxation, spec.homotopy.final_relaxation);
+  // Every parameter is written out explicitly; the values agree.
+  for (const auto& [name, value] : spec.model_parameters) {
+    EXPECT_EQ(again.model_parameters.at(name), value) << name;
+  }
+}
+
+}  // namespace
+}  // namespace ceres_gait

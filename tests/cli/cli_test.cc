@@ -1,0 +1,209 @@
+// End-to-end tests of the ceres_gait binary: exit codes, the result format
+// contract (result.json keys, trajectory.csv), and bad input that must exit 2
+// with a one-line message naming the field and write nothing.
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "gtest/gtest.h"
+#include "nlohmann/json.hpp"
+
+namespace ceres_gait {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct ToolRun {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr
+};
+
+ToolRun RunTool(const std::string& arguments) {
+  const char* binary = std::getenv("CERES_GAIT_BINARY");
+  EXPECT_NE(binary, nullptr) << "CERES_GAIT_BINARY is not set";
+  ToolRun run;
+  if (binary == nullptr) return run;
+  const std::string command = std::string(binary) + " " + arguments + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  char buffer[4096];
+  size_t n;
+  while ((n = fread(buffer, 1, sizeof(buffer), pipe)) > 0) {
+    run.output.append(buffer, n);
+  }
+  const int status = pclose(pipe);
+  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return run;
+}
+
+class CliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    directory_ = fs::temp_directory_path() /
+                 ("ceres_gait_cli_test_" + std::to_string(getpid()) + "_" +
+                  ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(directory_);
+    fs::create_directories(directory_);
+  }
+  void TearDown() override { fs::remove_all(directory_); }
+
+  std::string Path(const std::string& name) const {
+    return (directory_ / name).string();
+  }
+  std::string WriteFile(const std::string& name, const std::string& text) {
+    std::ofstream(Path(name)) << text;
+    return Path(name);
+  }
+  // Runs a command that must fail with a usage error and write nothing.
+  void ExpectUsageError(const std::string& arguments,
+                        const std::string& expected_in_message) {
+    const std::string output_dir = Path("must_not_exist");
+    const ToolRun run = RunTool(arguments + " --output_dir=" + output_dir);
+    EXPECT_EQ(run.exit_code, 2) << arguments << "\n" << run.output;
+    EXPECT_NE(run.output.find(expected_in_message), std::string::npos)
+        << arguments << "\n" << run.output;
+    EXPECT_EQ(std::count(run.output.begin(), run.output.end(), '\n'), 1)
+        << "one line: " << run.output;
+    EXPECT_FALSE(fs::exists(output_dir)) << arguments;
+  }
+
+  fs::path directory_;
+};
+
+nlohmann::json ReadJson(const std::string& path) {
+  std::ifstream file(path);
+  return nlohmann::json::parse(file);
+}
+
+TEST_F(CliTest, SolveWritesTheResultContract) {
+  const std::string out = Path("passive");
+  const ToolRun run = RunTool("solve hopper_passive --h=0.5 --scheme=backward_euler "
+                          "--output_dir=" + out);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const nlohmann::json result = ReadJson(out + "/result.json");
+  for (const char* key : {"problem", "model", "scheme", "knots", "h", "usable",
+                          "message", "metrics", "stages", "trajectory"}) {
+    EXPECT_TRUE(result.contains(key)) << key;
+  }
+  EXPECT_EQ(result["problem"]["name"], "hopper_passive");
+  EXPECT_EQ(result["scheme"], "backward_euler");
+  EXPECT_EQ(result["knots"], 13);
+  EXPECT_EQ(result["h"], 0.5);
+  EXPECT_EQ(result["usable"], true);
+  const nlohmann::json& model = result["model"];
+  EXPECT_EQ(model["name"], "hopper1d");
+  EXPECT_EQ(model["coordinates"], nlohmann::json({"y", "l", "u_l"}));
+  EXPECT_EQ(model["inputs"], nlohmann::json({"tau_l"}));
+  EXPECT_EQ(model["contact_forces"], nlohmann::json({"lambda_y"}));
+  EXPECT_EQ(model["continuous_coordinates"], nlohmann::json({"y", "u_l"}));
+  EXPECT_EQ(model["parameters"]["zeta_l"], 0.0);
+  EXPECT_EQ(model["parameters"]["m_mb"], 0.95);
+  const nlohmann::json& metrics = result["metrics"];
+  for (const char* key :
+       {"positive_work", "cost_of_transport", "max_dynamics_defect",
+        "max_boundary_defect", "max_complementarity_violation", "solve_time_s",
+        "ceres_iterations"}) {
+    EXPECT_TRUE(metrics.contains(key)) << key;
+  }
+  EXPECT_TRUE(metrics["cost_of_transport"].is_null());
+  EXPECT_LE(metrics["max_dynamics_defect"].get<double>(), 1e-6);
+  EXPECT_GE(result["stages"].size(), 2u);
+  const nlohmann::json& trajectory = result["trajectory"];
+  for (const char* key : {"t", "q", "qd", "tau", "lambda", "energy"}) {
+    ASSERT_EQ(trajectory[key].size(), 13u) << key;
+  }
+  EXPECT_EQ(trajectory["q"][0].size(), 3u);
+  EXPECT_NEAR(trajectory["q"][0][0].get<double>(), 1.3, 1e-12);
+  EXPECT_EQ(trajectory["t"][12], 6.0);
+
+  std::ifstream csv(out + "/trajectory.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_EQ(header,
+            "t,q:y,q:l,q:u_l,qd:y,qd:l,qd:u_l,tau:tau_l,lambda:lambda_y,energy");
+  int rows = 0;
+  for (std::string line; std::getline(csv, line);) ++rows;
+  EXPECT_EQ(rows, 13);
+}
+
+TEST_F(CliTest, NotUsableExitsOneAndStillWritesTheMarkedResult) {
+  const std::string out = Path("bad");
+  const ToolRun run = RunTool(
+      "solve hopper_passive --h=0.1 --final_relaxation=1e-2 "
+      "--max_iterations_per_stage=1 --output_dir=" + out);
+  EXPECT_EQ(run.exit_code, 1) << run.output;
+  const nlohmann::json result = ReadJson(out + "/result.json");
+  EXPECT_EQ(result["usable"], false);
+  EXPECT_NE(result["message"].get<std::string>().find("at knot"),
+            std::string::npos)
+      << result["message"];
+}
+
+TEST_F(CliTest, BadFlagsExitTwoAndWriteNothing) {
+  ExpectUsageError("solve hopper_passive --h=-1", "--h");
+  ExpectUsageError("solve hopper_passive --h=0", "--h");
+  ExpectUsageError("solve hopper_passive --h=abc", "--h");
+  ExpectUsageError("solve hopper_passive --duration=-2", "--duration");
+  ExpectUsageError("solve hopper_passive --knots=1", "--knots");
+  ExpectUsageError("solve hopper_passive --scheme=rk4", "--scheme");
+  ExpectUsageError("solve hopper_passive --no_such_flag=1", "no_such_flag");
+  ExpectUsageError("solve hopper_passive --logtostderr", "logtostderr");
+  ExpectUsageError("solve hopper_passive --h=0.3 --duration=1", "time");
+  ExpectUsageError("solve hopper_passive --h=0.1 --duration=1 --knots=5",
+                   "inconsistent");
+  ExpectUsageError("solve hopper_passive --final_relaxation=-1",
+                   "final_relaxation");
+  ExpectUsageError("solve no_such_problem", "no_such_problem");
+  ExpectUsageError("solve", "PROBLEM");
+  ExpectUsageError("frobnicate hopper_passive", "frobnicate");
+}
+
+TEST_F(CliTest, BadProblemFilesExitTwoNamingFileAndField) {
+  const std::string malformed = WriteFile("malformed.json", "{\"name\": ");
+  ExpectUsageError("solve " + malformed, "malformed.json");
+  const std::string negative_mass = WriteFile(
+      "negative_mass.json",
+      R"({"name": "x", "model": {"name": "hopper1d", "parameters": {"m3": -0.05}},
+          "time": {"h": 0.1, "knots": 5}})");
+  ExpectUsageError("solve " + negative_mass, "m3");
+  ExpectUsageError("check " + negative_mass, "negative_mass.json");
+  const std::string unknown_field = WriteFile(
+      "unknown.json",
+      R"({"name": "x", "model": {"name": "hopper1d"},
+          "time": {"h": 0.1, "knots": 5}, "colour": "red"})");
+  ExpectUsageError("check " + unknown_field, "colour");
+}
+
+TEST_F(CliTest, CheckAcceptsAValidFileAndHelpWorks) {
+  const ToolRun check = RunTool(std::string("check ") + CERES_GAIT_SOURCE_DIR +
+                            "/problems/hopper_passive.json");
+  EXPECT_EQ(check.exit_code, 0) << check.output;
+  EXPECT_NE(check.output.find("61 knots"), std::string::npos) << check.output;
+  const ToolRun help = RunTool("--help");
+  EXPECT_EQ(help.exit_code, 0);
+  EXPECT_NE(help.output.find("solve PROBLEM"), std::string::npos);
+  EXPECT_NE(help.output.find("hopper_passive"), std::string::npos);
+}
+
+TEST_F(CliTest, CompareWritesTheComparison) {
+  const std::string out = Path("comparison");
+  const ToolRun run = RunTool("compare hopper_passive --time_steps=0.5,0.2 "
+                          "--output_dir=" + out);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const nlohmann::json comparison = ReadJson(out + "/comparison.json");
+  ASSERT_EQ(comparison["runs"].size(), 4u);
+  for (const auto& entry : comparison["runs"]) {
+    EXPECT_TRUE(fs::exists(out + "/" + entry["directory"].get<std::string>() +
+                           "/result.json"));
+    EXPECT_EQ(entry["usable"], true);
+  }
+  EXPECT_TRUE(fs::exists(out + "/analytic.csv"));
+  EXPECT_NE(run.output.find("partial_trapezoid"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace ceres_gait

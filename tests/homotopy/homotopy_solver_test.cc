@@ -1,0 +1,98 @@
+// The homotopy driver: invalid options are reported, not solved; the
+// relaxation schedule reaches its final value with the expected number of
+// stages; a non-convergent run says which constraint failed and where.
+#include "homotopy/homotopy_solver.h"
+
+#include <cmath>
+#include <memory>
+#include <string>
+
+#include "ceres_gait/builtin_problems.h"
+#include "gtest/gtest.h"
+
+namespace ceres_gait {
+namespace {
+
+std::unique_ptr<GaitProblem> PassiveProblem(double h) {
+  ProblemSpec spec;
+  std::string error;
+  EXPECT_TRUE(LoadProblem("hopper_passive", &spec, &error)) << error;
+  spec.h = h;
+  spec.knots = static_cast<int>(std::round(spec.duration / h)) + 1;
+  std::unique_ptr<GaitProblem> problem;
+  EXPECT_TRUE(BuildGaitProblem(spec, nullptr, &problem, &error)) << error;
+  return problem;
+}
+
+TEST(HomotopyOptions, IsValidNamesTheField) {
+  HomotopyOptions options;
+  std::string error;
+  EXPECT_TRUE(options.IsValid(&error));
+  options.relaxation_reduction = 1.5;
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_NE(error.find("relaxation_reduction"), std::string::npos);
+  options = HomotopyOptions();
+  options.final_relaxation = 1.0;  // above initial_relaxation
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_NE(error.find("final_relaxation"), std::string::npos);
+}
+
+TEST(HomotopySolver, InvalidOptionsSolveNothing) {
+  auto problem = PassiveProblem(0.5);
+  const Trajectory before = problem->trajectory();
+  HomotopyOptions options;
+  options.initial_penalty = -1.0;
+  HomotopySummary summary;
+  SolveHomotopy(options, problem.get(), &summary);
+  EXPECT_EQ(summary.termination, HomotopyTermination::kInvalidOptions);
+  EXPECT_NE(summary.message.find("initial_penalty"), std::string::npos);
+  EXPECT_TRUE(summary.stages.empty());
+  EXPECT_FALSE(summary.IsSolutionUsable());
+  EXPECT_EQ(problem->trajectory().q(3)[0], before.q(3)[0]);
+}
+
+TEST(HomotopySolver, ScheduleReachesTheFinalRelaxation) {
+  auto problem = PassiveProblem(0.2);
+  HomotopyOptions options = problem->spec().homotopy;
+  options.initial_relaxation = 1e-2;
+  options.final_relaxation = 1e-9;
+  options.relaxation_reduction = 0.1;
+  HomotopySummary summary;
+  SolveHomotopy(options, problem.get(), &summary);
+  ASSERT_TRUE(summary.IsSolutionUsable()) << summary.FullReport();
+  // ceil(log(final/initial) / log(reduction)) + 1 schedule stages, then at
+  // least one more at the final relaxation to confirm convergence.
+  const int schedule = static_cast<int>(std::ceil(
+                           std::log(1e-9 / 1e-2) / std::log(0.1) - 1e-9)) +
+                       1;
+  ASSERT_GE(static_cast<int>(summary.stages.size()), schedule + 1);
+  for (int s = 0; s < schedule; ++s) {
+    EXPECT_NEAR(summary.stages[s].relaxation, 1e-2 * std::pow(0.1, s),
+                1e-12 * std::pow(0.1, s));
+  }
+  EXPECT_LE(summary.stages.back().relaxation, 1e-9);
+  EXPECT_LE(summary.stages.back().complementarity.max_violation, 1e-6);
+  EXPECT_EQ(summary.termination, HomotopyTermination::kConverged);
+  EXPECT_EQ(summary.failed_constraint, "");
+  EXPECT_NE(summary.FullReport().find("stage  0"), std::string::npos);
+}
+
+TEST(HomotopySolver, NotConvergedSaysWhichConstraintAndWhere) {
+  auto problem = PassiveProblem(0.1);
+  HomotopyOptions options = problem->spec().homotopy;
+  // Stop far from zero relaxation with one iteration per stage: the
+  // complementarity (or the dynamics) cannot be met.
+  options.final_relaxation = 1e-2;
+  options.max_iterations_per_stage = 1;
+  options.max_polish_stages = 1;
+  HomotopySummary summary;
+  SolveHomotopy(options, problem.get(), &summary);
+  EXPECT_FALSE(summary.IsSolutionUsable());
+  EXPECT_EQ(summary.termination, HomotopyTermination::kNotConverged);
+  EXPECT_NE(summary.failed_constraint.find("at knot"), std::string::npos)
+      << summary.failed_constraint;
+  EXPECT_NE(summary.message.find(summary.failed_constraint), std::string::npos);
+}
+
+}  // namespace
+}  // namespace ceres_gait
