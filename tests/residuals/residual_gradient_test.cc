@@ -15,7 +15,9 @@
 // which is larger than h itself and than the curvature scale sqrt(epsilon) of
 // the smoothed Fischer-Burmeister function. The tests therefore set a smaller
 // ridders_relative_initial_step_size (the only option they change); the
-// tolerance stays at 1e-6.
+// relative tolerance stays at 1e-6, with an absolute floor of 1e-10 only for
+// entries that are structural zeros evaluated as round-off (see
+// JacobiansCorrect). A self-check confirms that a wrong entry still fails.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -32,6 +34,7 @@
 #include "ceres/gradient_checker.h"
 #include "ceres/manifold.h"
 #include "ceres/numeric_diff_options.h"
+#include "ceres/sized_cost_function.h"
 #include "models/continuous_coordinates.h"
 #include "models/hopper1d.h"
 #include "residuals/augmented_lagrangian_cost_function.h"
@@ -55,24 +58,71 @@ ceres::NumericDiffOptions RiddersOptions(double initial_step) {
 }
 
 // Probes `cost` at `blocks` and reports the checker's log on failure.
-void ExpectJacobiansCorrect(const ceres::CostFunction& cost,
-                            Blocks blocks,
-                            const ceres::NumericDiffOptions& options,
-                            const std::string& where) {
-  ASSERT_EQ(blocks.size(), cost.parameter_block_sizes().size()) << where;
+//
+// GradientChecker compares entries by relative error whenever neither is
+// exactly zero, so a structural zero that the Cholesky solve in
+// ForwardDynamics returns as round-off (e.g. d y'' / d lambda = 2e-16, with
+// a numerical estimate of 1e-13) counts as a relative error of ~1. No step
+// choice fixes that, so when Probe fails the entries are re-examined from
+// its results: an entry passes when its relative error is below kPrecision
+// or its absolute error is below kRoundOff, which is many orders below
+// every genuine derivative here (>= 1e-2). Everything else (evaluation
+// failures, residual mismatches) still fails.
+constexpr double kRoundOff = 1e-10;
+
+::testing::AssertionResult JacobiansCorrect(
+    const ceres::CostFunction& cost,
+    Blocks blocks,
+    const ceres::NumericDiffOptions& options) {
+  if (blocks.size() != cost.parameter_block_sizes().size()) {
+    return ::testing::AssertionFailure() << "wrong number of blocks";
+  }
   std::vector<double*> parameter_ptrs;
   for (size_t i = 0; i < blocks.size(); ++i) {
-    ASSERT_EQ(static_cast<int>(blocks[i].size()),
-              cost.parameter_block_sizes()[i])
-        << where;
+    if (static_cast<int>(blocks[i].size()) !=
+        cost.parameter_block_sizes()[i]) {
+      return ::testing::AssertionFailure() << "wrong size of block " << i;
+    }
     parameter_ptrs.push_back(blocks[i].data());
   }
   std::vector<const ceres::Manifold*>* manifolds = nullptr;  // typed null
   ceres::GradientChecker checker(&cost, manifolds, options);
   ceres::GradientChecker::ProbeResults results;
-  EXPECT_TRUE(checker.Probe(parameter_ptrs.data(), kPrecision, &results))
-      << where << "\n"
-      << results.error_log;
+  if (checker.Probe(parameter_ptrs.data(), kPrecision, &results)) {
+    return ::testing::AssertionSuccess();
+  }
+  if (!results.return_value ||
+      results.local_jacobians.size() != blocks.size() ||
+      results.local_numeric_jacobians.size() != blocks.size()) {
+    return ::testing::AssertionFailure() << results.error_log;
+  }
+  int num_bad = 0;
+  for (size_t k = 0; k < blocks.size(); ++k) {
+    const ceres::Matrix& analytic = results.local_jacobians[k];
+    const ceres::Matrix& numeric = results.local_numeric_jacobians[k];
+    for (int i = 0; i < analytic.rows(); ++i) {
+      for (int j = 0; j < analytic.cols(); ++j) {
+        const double absolute = std::abs(analytic(i, j) - numeric(i, j));
+        const double magnitude =
+            std::max(std::abs(analytic(i, j)), std::abs(numeric(i, j)));
+        if (absolute > kRoundOff && absolute > kPrecision * magnitude) {
+          ++num_bad;
+        }
+      }
+    }
+  }
+  if (num_bad > 0) {
+    return ::testing::AssertionFailure()
+           << num_bad << " bad entries\n" << results.error_log;
+  }
+  return ::testing::AssertionSuccess();
+}
+
+void ExpectJacobiansCorrect(const ceres::CostFunction& cost,
+                            Blocks blocks,
+                            const ceres::NumericDiffOptions& options,
+                            const std::string& where) {
+  EXPECT_TRUE(JacobiansCorrect(cost, std::move(blocks), options)) << where;
 }
 
 // The constraint values of `cost` at `blocks`.
@@ -132,6 +182,40 @@ int PlaceAwayFromKink(const Blocks& blocks,
     }
   }
   return inactive;
+}
+
+// ---------------------------------------------------------------------------
+// The check itself: a cost function with a wrong Jacobian entry fails it,
+// also when the wrong entry is small.
+
+class ScaledSquare : public ceres::SizedCostFunction<2, 2> {
+ public:
+  explicit ScaledSquare(double error) : error_(error) {}
+  bool Evaluate(double const* const* parameters,
+                double* residuals,
+                double** jacobians) const override {
+    const double* x = parameters[0];
+    residuals[0] = x[0] * x[0];
+    residuals[1] = 1e-3 * x[0] * x[1];
+    if (jacobians != nullptr && jacobians[0] != nullptr) {
+      jacobians[0][0] = 2.0 * x[0];
+      jacobians[0][1] = 0.0;
+      jacobians[0][2] = 1e-3 * x[1] * (1.0 + error_);
+      jacobians[0][3] = 1e-3 * x[0];
+    }
+    return true;
+  }
+
+ private:
+  double error_;
+};
+
+TEST(ResidualGradientTest, CheckerDetectsWrongJacobian) {
+  const Blocks blocks = {{0.7, -1.3}};
+  EXPECT_TRUE(
+      JacobiansCorrect(ScaledSquare(0.0), blocks, RiddersOptions(1e-2)));
+  EXPECT_FALSE(
+      JacobiansCorrect(ScaledSquare(1e-4), blocks, RiddersOptions(1e-2)));
 }
 
 // ---------------------------------------------------------------------------
