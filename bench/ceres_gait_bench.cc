@@ -53,15 +53,19 @@
 #include "homotopy/homotopy_solver.h"
 #include "nlohmann/json.hpp"
 
-DEFINE_string(time_steps, "0.1,0.05,0.02,0.01,0.005,0.002",
+DEFINE_string(time_steps,
+              "0.1,0.05,0.02,0.01,0.005,0.002",
               "Comma-separated time steps h; each must divide the duration "
               "T = 6 (knots = T/h + 1).");
-DEFINE_string(schemes, "backward_euler,partial_trapezoid",
+DEFINE_string(schemes,
+              "backward_euler,partial_trapezoid",
               "Comma-separated schemes: backward_euler, partial_trapezoid.");
 DEFINE_int32(repetitions, 3, "Solves per (scheme, h), >= 1.");
-DEFINE_int32(num_threads, 2,
+DEFINE_int32(num_threads,
+             2,
              "HomotopyOptions::num_threads (Ceres threads), >= 1.");
-DEFINE_string(json, "",
+DEFINE_string(json,
+              "",
               "Optional: also write the rows to this file as a JSON list.");
 
 namespace {
@@ -157,8 +161,7 @@ std::vector<double> TimeSteps(double duration) {
     }
     const double intervals = duration / h;
     const double rounded = std::round(intervals);
-    if (rounded < 1.0 ||
-        std::abs(duration - h * rounded) > 1e-9 * duration) {
+    if (rounded < 1.0 || std::abs(duration - h * rounded) > 1e-9 * duration) {
       UsageError("--time_steps: h = " + item + " does not divide the " +
                  "duration T = " + Show(duration));
     }
@@ -240,9 +243,14 @@ Row Measure(ceres_gait::ProblemSpec spec,
     runs.push_back(SolveOnce(spec));
     const Run& run = runs.back();
     if (run.summary.IsSolutionUsable()) ++row.num_usable;
-    std::fprintf(stderr, "  %-17s h=%-6g N=%-5d run %d/%d: %8.3f s, %s%s\n",
-                 ceres_gait::ToString(scheme), h, spec.knots, r + 1,
-                 repetitions, run.wall_s,
+    std::fprintf(stderr,
+                 "  %-17s h=%-6g N=%-5d run %d/%d: %8.3f s, %s%s\n",
+                 ceres_gait::ToString(scheme),
+                 h,
+                 spec.knots,
+                 r + 1,
+                 repetitions,
+                 run.wall_s,
                  run.summary.IsSolutionUsable() ? "usable" : "NOT usable: ",
                  run.summary.IsSolutionUsable()
                      ? ""
@@ -262,42 +270,63 @@ Row Measure(ceres_gait::ProblemSpec spec,
 
 std::string SecondsAndPercent(double seconds, double wall) {
   char text[64];
-  std::snprintf(text, sizeof(text), "%8.3f (%4.1f%%)", seconds,
+  std::snprintf(text,
+                sizeof(text),
+                "%8.3f (%4.1f%%)",
+                seconds,
                 wall > 0.0 ? 100.0 * seconds / wall : 0.0);
   return text;
 }
 
-void PrintTable(const std::vector<Row>& rows, int repetitions,
+void PrintTable(const std::vector<Row>& rows,
+                int repetitions,
                 int num_threads) {
   std::printf(
       "\n%s: wall time of SolveHomotopy over %d repetition(s), %d thread(s); "
       "time split of the median run [s (%% of its wall time)]\n\n",
-      kProblem, repetitions, num_threads);
-  std::printf(
-      "%-17s %6s %5s %6s %6s %6s %9s %9s %9s %16s %16s %16s %16s %8s\n",
-      "scheme", "h", "knots", "usable", "stages", "iters", "median_s",
-      "min_s", "max_s", "residual", "jacobian", "linear_solver",
-      "preprocessor", "ms/iter");
+      kProblem,
+      repetitions,
+      num_threads);
+  std::printf("%-17s %6s %5s %6s %6s %6s %9s %9s %9s %16s %16s %16s %16s %8s\n",
+              "scheme",
+              "h",
+              "knots",
+              "usable",
+              "stages",
+              "iters",
+              "median_s",
+              "min_s",
+              "max_s",
+              "residual",
+              "jacobian",
+              "linear_solver",
+              "preprocessor",
+              "ms/iter");
   for (const Row& row : rows) {
     const ceres_gait::HomotopySummary& s = row.median.summary;
-    const std::string usable =
-        row.usable() ? "yes"
-                     : std::to_string(row.num_usable) + "/" +
-                           std::to_string(row.repetitions);
+    const std::string usable = row.usable()
+                                   ? "yes"
+                                   : std::to_string(row.num_usable) + "/" +
+                                         std::to_string(row.repetitions);
     std::printf(
         "%-17s %6g %5d %6s %6d %6d %9.3f %9.3f %9.3f %16s %16s %16s %16s "
         "%8.3f\n",
-        ceres_gait::ToString(row.scheme), row.h, row.knots, usable.c_str(),
-        static_cast<int>(s.stages.size()), s.total_ceres_iterations,
-        row.median_s, row.min_s, row.max_s,
+        ceres_gait::ToString(row.scheme),
+        row.h,
+        row.knots,
+        usable.c_str(),
+        static_cast<int>(s.stages.size()),
+        s.total_ceres_iterations,
+        row.median_s,
+        row.min_s,
+        row.max_s,
         SecondsAndPercent(s.residual_evaluation_time_in_seconds, row.median_s)
             .c_str(),
         SecondsAndPercent(s.jacobian_evaluation_time_in_seconds, row.median_s)
             .c_str(),
         SecondsAndPercent(s.linear_solver_time_in_seconds, row.median_s)
             .c_str(),
-        SecondsAndPercent(s.preprocessor_time_in_seconds, row.median_s)
-            .c_str(),
+        SecondsAndPercent(s.preprocessor_time_in_seconds, row.median_s).c_str(),
         row.ms_per_iteration());
   }
 }
@@ -342,15 +371,16 @@ Fit FitPowerLaw(const std::vector<double>& x, const std::vector<double>& y) {
 std::string ShowFit(const Fit& fit) {
   if (!std::isfinite(fit.exponent)) return "n/a (needs two or more N)";
   char text[64];
-  std::snprintf(text, sizeof(text), "p = %.2f (R^2 = %.3f)", fit.exponent,
-                fit.r_squared);
+  std::snprintf(
+      text, sizeof(text), "p = %.2f (R^2 = %.3f)", fit.exponent, fit.r_squared);
   return text;
 }
 
 void PrintFits(const std::vector<Row>& rows,
                const std::vector<ceres_gait::Scheme>& schemes) {
-  std::printf("\nScaling with the number of knots N (least squares on log "
-              "time vs log N):\n");
+  std::printf(
+      "\nScaling with the number of knots N (least squares on log "
+      "time vs log N):\n");
   std::vector<ceres_gait::Scheme> done;
   for (ceres_gait::Scheme scheme : schemes) {
     if (std::find(done.begin(), done.end(), scheme) != done.end()) continue;
@@ -364,17 +394,17 @@ void PrintFits(const std::vector<Row>& rows,
       time_per_iteration.push_back(row.ms_per_iteration());
       if (!row.usable()) ++num_unusable;
     }
-    std::printf("  %-17s time ~ N^p: %s;  time/iteration ~ N^p: %s  [%zu "
-                "rows%s]\n",
-                ceres_gait::ToString(scheme),
-                ShowFit(FitPowerLaw(knots, time)).c_str(),
-                ShowFit(FitPowerLaw(knots, time_per_iteration)).c_str(),
-                knots.size(),
-                num_unusable > 0
-                    ? (", " + std::to_string(num_unusable) +
-                       " of them not usable in every run")
-                          .c_str()
-                    : "");
+    std::printf(
+        "  %-17s time ~ N^p: %s;  time/iteration ~ N^p: %s  [%zu "
+        "rows%s]\n",
+        ceres_gait::ToString(scheme),
+        ShowFit(FitPowerLaw(knots, time)).c_str(),
+        ShowFit(FitPowerLaw(knots, time_per_iteration)).c_str(),
+        knots.size(),
+        num_unusable > 0 ? (", " + std::to_string(num_unusable) +
+                            " of them not usable in every run")
+                               .c_str()
+                         : "");
   }
 }
 
@@ -382,7 +412,8 @@ void PrintFits(const std::vector<Row>& rows,
 // time_s (median), time_min_s, time_max_s, usable (every repetition), stages,
 // iterations, residual_s, jacobian_s, linear_solver_s, preprocessor_s}; the
 // counts and the time split are those of the median run.
-bool WriteJson(const std::string& path, const std::vector<Row>& rows,
+bool WriteJson(const std::string& path,
+               const std::vector<Row>& rows,
                std::string* error) {
   nlohmann::json records = nlohmann::json::array();
   for (const Row& row : rows) {
@@ -421,7 +452,8 @@ int main(int argc, char** argv) {
   gflags::SetUsageMessage("ceres_gait_bench [flags]; see --help");
   CheckArguments(argc, argv);
   gflags::ParseCommandLineFlags(&argc, &argv, /*remove_flags=*/true);
-  if (argc > 1) UsageError(std::string("unexpected argument '") + argv[1] + "'");
+  if (argc > 1)
+    UsageError(std::string("unexpected argument '") + argv[1] + "'");
 
   if (FLAGS_repetitions < 1) {
     UsageError("--repetitions=" + std::to_string(FLAGS_repetitions) +

@@ -27,9 +27,8 @@ bool LoadProblemText(const std::string& name_or_path,
   }
   std::ifstream file(name_or_path);
   if (!file) {
-    *error = "PROBLEM: '" + name_or_path +
-             "' is neither a built-in problem (" + BuiltinProblemNames() +
-             ") nor a readable problem file";
+    *error = "PROBLEM: '" + name_or_path + "' is neither a built-in problem (" +
+             BuiltinProblemNames() + ") nor a readable problem file";
     return false;
   }
   std::stringstream contents;

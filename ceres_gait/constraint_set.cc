@@ -64,7 +64,8 @@ bool ConstraintSet::MultipliersFinite() const {
 std::vector<double> ConstraintSet::Multipliers() const {
   std::vector<double> all;
   for (const Block& block : blocks_) {
-    all.insert(all.end(), block.cost->multipliers().begin(),
+    all.insert(all.end(),
+               block.cost->multipliers().begin(),
                block.cost->multipliers().end());
   }
   return all;
@@ -75,7 +76,8 @@ void ConstraintSet::SetMultipliers(const std::vector<double>& values) {
   for (const Block& block : blocks_) {
     std::vector<double>* target = block.cost->mutable_multipliers();
     CHECK_LE(offset + target->size(), values.size());
-    std::copy(values.begin() + offset, values.begin() + offset + target->size(),
+    std::copy(values.begin() + offset,
+              values.begin() + offset + target->size(),
               target->begin());
     offset += target->size();
   }

@@ -41,8 +41,7 @@ GroupViolation GaitProblem::ComplementarityViolation() const {
     functions_.contact_gaps(trajectory_.q(k), gaps.data());
     for (int c = 0; c < num_contacts(); ++c) {
       const double force = trajectory_.lambda(k)[normal_force_index(c)];
-      double violation = std::max(
-          {0.0, -gaps[c], -force, gaps[c] * force});
+      double violation = std::max({0.0, -gaps[c], -force, gaps[c] * force});
       if (std::isnan(violation)) violation = INFINITY;
       if (worst.knot < 0 || violation > worst.max_violation) {
         worst = {violation, k, c};
@@ -116,9 +115,11 @@ bool BuildForModel(const ProblemSpec& spec,
   }
 
   auto problem = std::make_unique<GaitProblem>(
-      spec, description,
+      spec,
+      description,
       std::vector<bool>(continuous.begin(), continuous.end()),
-      std::move(functions), spec.knots);
+      std::move(functions),
+      spec.knots);
   Trajectory* trajectory = problem->mutable_trajectory();
   const int num_knots = spec.knots;
 
@@ -211,29 +212,45 @@ bool BuildForModel(const ProblemSpec& spec,
         spec.scheme == Scheme::kBackwardEuler
             ? BackwardEulerDynamics<Model>::Create(model)
             : PartialTrapezoidalDynamics<Model>::Create(model, continuous);
-    AddConstraint(dynamics, ConstraintGroup::kDynamics, k + 1,
-                  {trajectory->q(k), trajectory->qd(k), trajectory->q(k + 1),
-                   trajectory->qd(k + 1), trajectory->tau(k + 1),
-                   trajectory->lambda(k + 1), trajectory->h()},
-                  ceres_problem, constraints);
+    AddConstraint(dynamics,
+                  ConstraintGroup::kDynamics,
+                  k + 1,
+                  {trajectory->q(k),
+                   trajectory->qd(k),
+                   trajectory->q(k + 1),
+                   trajectory->qd(k + 1),
+                   trajectory->tau(k + 1),
+                   trajectory->lambda(k + 1),
+                   trajectory->h()},
+                  ceres_problem,
+                  constraints);
   }
   // Contact complementarity, one block per knot.
   for (int k = 0; k < num_knots; ++k) {
     AddConstraint(ContactComplementarity<Model>::Create(
                       model, problem->relaxation_pointer(), spec.h),
-                  ConstraintGroup::kContact, k,
-                  {trajectory->q(k), trajectory->lambda(k)}, ceres_problem,
+                  ConstraintGroup::kContact,
+                  k,
+                  {trajectory->q(k), trajectory->lambda(k)},
+                  ceres_problem,
                   constraints);
   }
   // Fixed initial state.
   if (!fixed_q.empty()) {
-    AddConstraint(FixedValues<kN>::Create(fixed_q), ConstraintGroup::kBoundary,
-                  0, {trajectory->q(0)}, ceres_problem, constraints);
+    AddConstraint(FixedValues<kN>::Create(fixed_q),
+                  ConstraintGroup::kBoundary,
+                  0,
+                  {trajectory->q(0)},
+                  ceres_problem,
+                  constraints);
   }
   if (!fixed_qd.empty()) {
     AddConstraint(FixedValues<kN>::Create(fixed_qd),
-                  ConstraintGroup::kBoundary, 0, {trajectory->qd(0)},
-                  ceres_problem, constraints);
+                  ConstraintGroup::kBoundary,
+                  0,
+                  {trajectory->qd(0)},
+                  ceres_problem,
+                  constraints);
   }
   *out = std::move(problem);
   return true;
@@ -255,8 +272,8 @@ bool BuildGaitProblem(const ProblemSpec& spec,
     return false;
   }
   if (spec.model == Hopper1D::Name()) {
-    return BuildForModel<Hopper1D>(spec, description, initial_guess, problem,
-                                   error);
+    return BuildForModel<Hopper1D>(
+        spec, description, initial_guess, problem, error);
   }
   *error = "model.name: '" + spec.model + "' cannot be transcribed";
   return false;

@@ -10,8 +10,7 @@ double PositiveWork(const Trajectory& trajectory,
   for (int k = 0; k + 1 < trajectory.num_knots(); ++k) {
     for (size_t i = 0; i < motor_coordinates.size(); ++i) {
       const int u = motor_coordinates[i];
-      const double displacement =
-          trajectory.q(k + 1)[u] - trajectory.q(k)[u];
+      const double displacement = trajectory.q(k + 1)[u] - trajectory.q(k)[u];
       work += std::max(trajectory.tau(k + 1)[i] * displacement, 0.0);
     }
   }

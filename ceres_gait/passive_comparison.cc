@@ -24,8 +24,7 @@ std::string RunDirectory(Scheme scheme, double h) {
   return name.str();
 }
 
-std::string AnalyticCsv(const PassiveHopperAnalytic& analytic,
-                        double spacing) {
+std::string AnalyticCsv(const PassiveHopperAnalytic& analytic, double spacing) {
   std::vector<double> times;
   const int count = static_cast<int>(std::ceil(analytic.duration() / spacing));
   for (int i = 0; i <= count; ++i) {
@@ -71,8 +70,11 @@ bool RunPassiveComparison(const PassiveComparisonOptions& options,
     return false;
   }
   PassiveHopperAnalytic analytic;
-  if (!PassiveHopperAnalytic::Create(parameters, base.initial_q.at("y"),
-                                     base.duration, &analytic, error)) {
+  if (!PassiveHopperAnalytic::Create(parameters,
+                                     base.initial_q.at("y"),
+                                     base.duration,
+                                     &analytic,
+                                     error)) {
     *error = "compare: " + *error;
     return false;
   }
@@ -135,8 +137,10 @@ bool RunPassiveComparison(const PassiveComparisonOptions& options,
       run.min_energy_ratio = std::min(run.min_energy_ratio, energies[k] / e0);
       run.max_energy_ratio = std::max(run.max_energy_ratio, energies[k] / e0);
     }
-    if (!WriteResult(*problem, summary,
-                     options.output_dir + "/" + run.directory, error)) {
+    if (!WriteResult(*problem,
+                     summary,
+                     options.output_dir + "/" + run.directory,
+                     error)) {
       return false;
     }
     entries.push_back({{"scheme", ToString(run.scheme)},
@@ -168,31 +172,51 @@ bool RunPassiveComparison(const PassiveComparisonOptions& options,
                              AnalyticCsv(analytic, options.analytic_spacing),
                              error) &&
          WriteFileAtomically(options.output_dir + "/comparison.json",
-                             comparison.dump(1) + "\n", error);
+                             comparison.dump(1) + "\n",
+                             error);
 }
 
 std::string PassiveComparisonTable(
-    const std::vector<PassiveComparisonRun>& runs,
-    double energy_report_time) {
+    const std::vector<PassiveComparisonRun>& runs, double energy_report_time) {
   std::ostringstream table;
   char line[256];
-  std::snprintf(line, sizeof(line),
+  std::snprintf(line,
+                sizeof(line),
                 "%-18s %5s %5s %-6s %6s %6s %8s %11s %9s %9s %11s %9s\n",
-                "scheme", "h", "knots", "usable", "stages", "iters", "time_s",
-                "max|y-y_a|", "E/E0", "E_a/E0", "max|E-E_a|", "max E/E0");
+                "scheme",
+                "h",
+                "knots",
+                "usable",
+                "stages",
+                "iters",
+                "time_s",
+                "max|y-y_a|",
+                "E/E0",
+                "E_a/E0",
+                "max|E-E_a|",
+                "max E/E0");
   table << line;
   for (const PassiveComparisonRun& run : runs) {
-    std::snprintf(line, sizeof(line),
+    std::snprintf(line,
+                  sizeof(line),
                   "%-18s %5.3g %5d %-6s %6d %6d %8.3f %11.2e %9.4f %9.4f "
                   "%11.4f %9.4f\n",
-                  ToString(run.scheme), run.h, run.knots,
-                  run.usable ? "yes" : "NO", run.stages, run.ceres_iterations,
-                  run.solve_time_s, run.max_height_error, run.energy_ratio,
-                  run.analytic_energy_ratio, run.max_energy_error,
+                  ToString(run.scheme),
+                  run.h,
+                  run.knots,
+                  run.usable ? "yes" : "NO",
+                  run.stages,
+                  run.ceres_iterations,
+                  run.solve_time_s,
+                  run.max_height_error,
+                  run.energy_ratio,
+                  run.analytic_energy_ratio,
+                  run.max_energy_error,
                   run.max_energy_ratio);
     table << line;
   }
-  std::snprintf(line, sizeof(line),
+  std::snprintf(line,
+                sizeof(line),
                 "E/E0 and E_a/E0: energy at t = %g relative to t = 0 (solve, "
                 "analytic); max|E-E_a| relative to E0, over all knots.\n",
                 energy_report_time);

@@ -63,8 +63,7 @@ bool RunPassiveComparison(const PassiveComparisonOptions& options,
 
 // The table printed by `ceres_gait compare`.
 std::string PassiveComparisonTable(
-    const std::vector<PassiveComparisonRun>& runs,
-    double energy_report_time);
+    const std::vector<PassiveComparisonRun>& runs, double energy_report_time);
 
 }  // namespace ceres_gait
 

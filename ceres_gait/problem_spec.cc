@@ -43,7 +43,8 @@ bool CheckKeys(const json& object,
   for (const auto& item : object.items()) {
     if (allowed.count(item.key()) == 0) {
       std::string list;
-      for (const std::string& key : allowed) list += (list.empty() ? "" : ", ") + key;
+      for (const std::string& key : allowed)
+        list += (list.empty() ? "" : ", ") + key;
       return errors->Fail(path.empty() ? item.key() : path + "." + item.key(),
                           "unknown field (expected one of: " + list + ")");
     }
@@ -112,17 +113,18 @@ bool ParseHomotopy(const json& object,
                    HomotopyOptions* options,
                    ErrorSink* errors) {
   std::set<std::string> allowed;
-  for (const HomotopyField& field : HomotopyFields()) allowed.insert(field.name);
+  for (const HomotopyField& field : HomotopyFields())
+    allowed.insert(field.name);
   if (!CheckKeys(object, "homotopy", allowed, errors)) return false;
   for (const HomotopyField& field : HomotopyFields()) {
     if (!object.contains(field.name)) continue;
     const std::string path = std::string("homotopy.") + field.name;
     const bool ok =
         field.real != nullptr
-            ? ReadNumber(object[field.name], path, &(options->*field.real),
-                         errors)
-            : ReadInteger(object[field.name], path, &(options->*field.integer),
-                          errors);
+            ? ReadNumber(
+                  object[field.name], path, &(options->*field.real), errors)
+            : ReadInteger(
+                  object[field.name], path, &(options->*field.integer), errors);
     if (!ok) return false;
   }
   std::string why;
@@ -159,8 +161,9 @@ bool ParseTime(const json& object, ProblemSpec* spec, ErrorSink* errors) {
   if (has_h && !ReadNumber(object["h"], "time.h", &spec->h, errors)) {
     return false;
   }
-  if (has_duration && !ReadNumber(object["duration"], "time.duration",
-                                  &spec->duration, errors)) {
+  if (has_duration &&
+      !ReadNumber(
+          object["duration"], "time.duration", &spec->duration, errors)) {
     return false;
   }
   if (has_knots &&
@@ -187,8 +190,9 @@ bool ParseTime(const json& object, ProblemSpec* spec, ErrorSink* errors) {
     if (std::abs(intervals - rounded) > 1e-6 * std::max(1.0, intervals) ||
         rounded < 1.0) {
       return errors->Fail(
-          "time", "duration " + Show(spec->duration) +
-                      " is not a whole number of steps h = " + Show(spec->h));
+          "time",
+          "duration " + Show(spec->duration) +
+              " is not a whole number of steps h = " + Show(spec->h));
     }
     if (rounded > 1e7) {
       return errors->Fail("time", "more than 1e7 knots");
@@ -200,18 +204,26 @@ bool ParseTime(const json& object, ProblemSpec* spec, ErrorSink* errors) {
     spec->duration = spec->h * (spec->knots - 1);
   } else if (std::abs(spec->duration - spec->h * (spec->knots - 1)) >
              1e-9 * spec->duration) {
-    return errors->Fail(
-        "time", "inconsistent: duration " + Show(spec->duration) +
-                    " != h " + Show(spec->h) + " * (knots " +
-                    std::to_string(spec->knots) + " - 1)");
+    return errors->Fail("time",
+                        "inconsistent: duration " + Show(spec->duration) +
+                            " != h " + Show(spec->h) + " * (knots " +
+                            std::to_string(spec->knots) + " - 1)");
   }
   return true;
 }
 
 bool ParseDocument(const json& root, ProblemSpec* spec, ErrorSink* errors) {
-  if (!CheckKeys(root, "",
-                 {"name", "description", "model", "scheme", "time",
-                  "initial_state", "locked_coordinates", "cost", "homotopy"},
+  if (!CheckKeys(root,
+                 "",
+                 {"name",
+                  "description",
+                  "model",
+                  "scheme",
+                  "time",
+                  "initial_state",
+                  "locked_coordinates",
+                  "cost",
+                  "homotopy"},
                  errors)) {
     return false;
   }
@@ -219,8 +231,8 @@ bool ParseDocument(const json& root, ProblemSpec* spec, ErrorSink* errors) {
   if (!ReadString(root["name"], "name", &spec->name, errors)) return false;
   if (spec->name.empty()) return errors->Fail("name", "must not be empty");
   if (root.contains("description") &&
-      !ReadString(root["description"], "description", &spec->description,
-                  errors)) {
+      !ReadString(
+          root["description"], "description", &spec->description, errors)) {
     return false;
   }
 
@@ -237,9 +249,9 @@ bool ParseDocument(const json& root, ProblemSpec* spec, ErrorSink* errors) {
   }
   ModelDescription model;
   if (!FindModelDescription(spec->model, &model)) {
-    return errors->Fail("model.name", "'" + spec->model +
-                                          "' is not a known model (" +
-                                          KnownModelNames() + ")");
+    return errors->Fail("model.name",
+                        "'" + spec->model + "' is not a known model (" +
+                            KnownModelNames() + ")");
   }
   std::map<std::string, double> parameters = model.default_parameters;
   if (model_object.contains("parameters")) {
@@ -267,9 +279,10 @@ bool ParseDocument(const json& root, ProblemSpec* spec, ErrorSink* errors) {
     std::string scheme;
     if (!ReadString(root["scheme"], "scheme", &scheme, errors)) return false;
     if (!SchemeFromString(scheme, &spec->scheme)) {
-      return errors->Fail("scheme", "'" + scheme +
-                                        "' (expected backward_euler or "
-                                        "partial_trapezoid)");
+      return errors->Fail("scheme",
+                          "'" + scheme +
+                              "' (expected backward_euler or "
+                              "partial_trapezoid)");
     }
   }
   if (!root.contains("time")) return errors->Fail("time", "missing");
@@ -279,13 +292,15 @@ bool ParseDocument(const json& root, ProblemSpec* spec, ErrorSink* errors) {
     const json& state = root["initial_state"];
     if (!CheckKeys(state, "initial_state", {"q", "qd"}, errors)) return false;
     if (state.contains("q") &&
-        !ParseStateValues(state["q"], "initial_state.q", model,
-                          &spec->initial_q, errors)) {
+        !ParseStateValues(
+            state["q"], "initial_state.q", model, &spec->initial_q, errors)) {
       return false;
     }
-    if (state.contains("qd") &&
-        !ParseStateValues(state["qd"], "initial_state.qd", model,
-                          &spec->initial_qd, errors)) {
+    if (state.contains("qd") && !ParseStateValues(state["qd"],
+                                                  "initial_state.qd",
+                                                  model,
+                                                  &spec->initial_qd,
+                                                  errors)) {
       return false;
     }
   }
@@ -298,9 +313,9 @@ bool ParseDocument(const json& root, ProblemSpec* spec, ErrorSink* errors) {
       std::string name;
       if (!ReadString(entry, "locked_coordinates", &name, errors)) return false;
       if (IndexOf(model.coordinates, name) < 0) {
-        return errors->Fail("locked_coordinates",
-                            "'" + name + "' is not a coordinate of model " +
-                                model.name);
+        return errors->Fail(
+            "locked_coordinates",
+            "'" + name + "' is not a coordinate of model " + model.name);
       }
       if (spec->initial_q.count(name) == 0) {
         return errors->Fail("locked_coordinates",

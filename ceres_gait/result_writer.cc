@@ -24,8 +24,7 @@ json Row(const double* values, int size) {
 }
 
 json ViolationJson(const GroupViolation& violation) {
-  return {{"max", Number(violation.max_violation)},
-          {"knot", violation.knot}};
+  return {{"max", Number(violation.max_violation)}, {"knot", violation.knot}};
 }
 
 json StageJson(const HomotopyStage& stage) {
@@ -118,8 +117,12 @@ std::string ResultJson(const GaitProblem& problem,
     lambda.push_back(Row(trajectory.lambda(k), nc));
     energy.push_back(Number(energies[k]));
   }
-  root["trajectory"] = {{"t", t},     {"q", q},           {"qd", qd},
-                        {"tau", tau}, {"lambda", lambda}, {"energy", energy}};
+  root["trajectory"] = {{"t", t},
+                        {"q", q},
+                        {"qd", qd},
+                        {"tau", tau},
+                        {"lambda", lambda},
+                        {"energy", energy}};
   return root.dump(1) + "\n";
 }
 

@@ -57,7 +57,8 @@ bool Report(const GaitProblem& problem, const HomotopySummary& summary) {
     }
   }
   std::printf("first knot on the ground: t = %.2f; max flight error %.2e\n",
-              touchdown, max_flight_error);
+              touchdown,
+              max_flight_error);
   return summary.IsSolutionUsable() && max_flight_error < 1e-6 &&
          touchdown > 0.6 && touchdown < 0.8 + 1e-9;
 }

@@ -6,7 +6,9 @@
 namespace ceres_gait {
 namespace {
 
-bool Fail(const char* field, double value, const char* rule,
+bool Fail(const char* field,
+          double value,
+          const char* rule,
           std::string* error) {
   if (error != nullptr) {
     std::ostringstream message;
@@ -21,25 +23,31 @@ bool Fail(const char* field, double value, const char* rule,
 
 bool HomotopyOptions::IsValid(std::string* error) const {
   if (!(std::isfinite(initial_relaxation) && initial_relaxation > 0.0)) {
-    return Fail("initial_relaxation", initial_relaxation,
-                "0 < initial_relaxation", error);
+    return Fail("initial_relaxation",
+                initial_relaxation,
+                "0 < initial_relaxation",
+                error);
   }
   if (!(std::isfinite(final_relaxation) && final_relaxation > 0.0 &&
         final_relaxation <= initial_relaxation)) {
-    return Fail("final_relaxation", final_relaxation,
-                "0 < final_relaxation <= initial_relaxation", error);
+    return Fail("final_relaxation",
+                final_relaxation,
+                "0 < final_relaxation <= initial_relaxation",
+                error);
   }
   if (!(relaxation_reduction > 0.0 && relaxation_reduction < 1.0)) {
-    return Fail("relaxation_reduction", relaxation_reduction,
-                "0 < relaxation_reduction < 1", error);
+    return Fail("relaxation_reduction",
+                relaxation_reduction,
+                "0 < relaxation_reduction < 1",
+                error);
   }
   if (!(std::isfinite(initial_penalty) && initial_penalty > 0.0)) {
-    return Fail("initial_penalty", initial_penalty, "0 < initial_penalty",
-                error);
+    return Fail(
+        "initial_penalty", initial_penalty, "0 < initial_penalty", error);
   }
   if (!(std::isfinite(max_penalty) && max_penalty >= initial_penalty)) {
-    return Fail("max_penalty", max_penalty, "initial_penalty <= max_penalty",
-                error);
+    return Fail(
+        "max_penalty", max_penalty, "initial_penalty <= max_penalty", error);
   }
   if (!(penalty_growth >= 1.0 && std::isfinite(penalty_growth))) {
     return Fail("penalty_growth", penalty_growth, "1 <= penalty_growth", error);
@@ -48,20 +56,28 @@ bool HomotopyOptions::IsValid(std::string* error) const {
     return Fail("stall_ratio", stall_ratio, "0 < stall_ratio < 1", error);
   }
   if (max_polish_stages < 1) {
-    return Fail("max_polish_stages", max_polish_stages,
-                "1 <= max_polish_stages", error);
+    return Fail("max_polish_stages",
+                max_polish_stages,
+                "1 <= max_polish_stages",
+                error);
   }
   if (max_iterations_per_stage < 1) {
-    return Fail("max_iterations_per_stage", max_iterations_per_stage,
-                "1 <= max_iterations_per_stage", error);
+    return Fail("max_iterations_per_stage",
+                max_iterations_per_stage,
+                "1 <= max_iterations_per_stage",
+                error);
   }
   if (!(feasibility_tolerance > 0.0)) {
-    return Fail("feasibility_tolerance", feasibility_tolerance,
-                "0 < feasibility_tolerance", error);
+    return Fail("feasibility_tolerance",
+                feasibility_tolerance,
+                "0 < feasibility_tolerance",
+                error);
   }
   if (!(cost_change_tolerance > 0.0)) {
-    return Fail("cost_change_tolerance", cost_change_tolerance,
-                "0 < cost_change_tolerance", error);
+    return Fail("cost_change_tolerance",
+                cost_change_tolerance,
+                "0 < cost_change_tolerance",
+                error);
   }
   if (num_threads < 1) {
     return Fail("num_threads", num_threads, "1 <= num_threads", error);

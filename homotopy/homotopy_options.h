@@ -37,18 +37,20 @@ struct HomotopyOptions {
   // Upper limit of rho: larger values make Levenberg-Marquardt stall.
   double max_penalty = 1e6;
 
-  // ---- stages ----------------------------------------------------------------
-  // Stages at the final epsilon after the schedule has reached it, used to
-  // polish the multipliers and to confirm convergence (two consecutive
-  // feasible stages with a settled cost are required).
+  // ---- stages
+  // ---------------------------------------------------------------- Stages at
+  // the final epsilon after the schedule has reached it, used to polish the
+  // multipliers and to confirm convergence (two consecutive feasible stages
+  // with a settled cost are required).
   int max_polish_stages = 6;
   // Ceres iterations per stage. Intermediate stages ending at this limit are
   // normal.
   int max_iterations_per_stage = 1000;
 
-  // ---- the usable test ---------------------------------------------------------
-  // Largest dynamics defect, boundary defect and complementarity violation
-  // (normalised units) of a usable solution.
+  // ---- the usable test
+  // --------------------------------------------------------- Largest dynamics
+  // defect, boundary defect and complementarity violation (normalised units) of
+  // a usable solution.
   double feasibility_tolerance = 1e-6;
   // Largest relative change of the objective over the last stage of a usable
   // solution (absolute below 1e-12).

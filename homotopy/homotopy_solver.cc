@@ -13,8 +13,7 @@ namespace ceres_gait {
 namespace {
 
 double Seconds(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() -
-                                       start)
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
       .count();
 }
 
@@ -37,7 +36,8 @@ ceres::Solver::Options StageSolverOptions(const HomotopyOptions& options) {
 
 // The largest of the three violations that decide usability.
 double WorstViolation(const HomotopyStage& stage) {
-  return std::max({stage.dynamics.max_violation, stage.boundary.max_violation,
+  return std::max({stage.dynamics.max_violation,
+                   stage.boundary.max_violation,
                    stage.complementarity.max_violation});
 }
 
@@ -51,10 +51,10 @@ std::string FailedConstraint(const HomotopyStage& stage, double tolerance) {
     const char* what;
     const GroupViolation* violation;
   };
-  const Entry entries[] = {{"dynamics defect", &stage.dynamics},
-                           {"boundary defect", &stage.boundary},
-                           {"complementarity violation",
-                            &stage.complementarity}};
+  const Entry entries[] = {
+      {"dynamics defect", &stage.dynamics},
+      {"boundary defect", &stage.boundary},
+      {"complementarity violation", &stage.complementarity}};
   const Entry* worst = nullptr;
   for (const Entry& entry : entries) {
     if (entry.violation->max_violation > tolerance &&
@@ -65,8 +65,12 @@ std::string FailedConstraint(const HomotopyStage& stage, double tolerance) {
   }
   if (worst == nullptr) return "";
   char line[160];
-  std::snprintf(line, sizeof(line), "%s %.2e at knot %d > %.0e", worst->what,
-                worst->violation->max_violation, worst->violation->knot,
+  std::snprintf(line,
+                sizeof(line),
+                "%s %.2e at knot %d > %.0e",
+                worst->what,
+                worst->violation->max_violation,
+                worst->violation->knot,
                 tolerance);
   return line;
 }
@@ -96,23 +100,35 @@ const char* ToString(HomotopyTermination termination) {
 
 std::string HomotopyStage::Report() const {
   char line[256];
-  std::snprintf(line, sizeof(line),
+  std::snprintf(line,
+                sizeof(line),
                 "stage %2d  eps %8.1e  rho %8.1e  iters %5d %-15s  "
                 "objective %11.4e  dyn %8.1e  bnd %8.1e  compl %8.1e "
                 "(knot %d)  %7.3f s",
-                index, relaxation, penalty, ceres_iterations,
-                ceres_termination.c_str(), objective, dynamics.max_violation,
-                boundary.max_violation, complementarity.max_violation,
-                complementarity.knot, time_in_seconds);
+                index,
+                relaxation,
+                penalty,
+                ceres_iterations,
+                ceres_termination.c_str(),
+                objective,
+                dynamics.max_violation,
+                boundary.max_violation,
+                complementarity.max_violation,
+                complementarity.knot,
+                time_in_seconds);
   return line;
 }
 
 std::string HomotopySummary::BriefReport() const {
   char line[256];
-  std::snprintf(line, sizeof(line),
+  std::snprintf(line,
+                sizeof(line),
                 "Homotopy: %s, %zu stages, %d Ceres iterations, %.3f s, %s",
-                ToString(termination), stages.size(), total_ceres_iterations,
-                total_time_in_seconds, usable ? "usable" : "NOT usable");
+                ToString(termination),
+                stages.size(),
+                total_ceres_iterations,
+                total_time_in_seconds,
+                usable ? "usable" : "NOT usable");
   return line;
 }
 
@@ -214,8 +230,8 @@ void SolveHomotopy(const HomotopyOptions& options,
       }
       if (WorstViolation(stage) >
           options.stall_ratio * WorstViolation(*previous)) {
-        penalty = std::min(penalty * options.penalty_growth,
-                           options.max_penalty);
+        penalty =
+            std::min(penalty * options.penalty_growth, options.max_penalty);
         constraints->SetPenalty(penalty);
       }
     }
@@ -224,16 +240,13 @@ void SolveHomotopy(const HomotopyOptions& options,
 
   const HomotopyStage& last = summary->stages.back();
   const HomotopyStage* before_last =
-      summary->stages.size() >= 2
-          ? &summary->stages[summary->stages.size() - 2]
-          : nullptr;
-  const bool final_two =
-      before_last != nullptr &&
-      before_last->relaxation <= options.final_relaxation &&
-      last.relaxation <= options.final_relaxation;
+      summary->stages.size() >= 2 ? &summary->stages[summary->stages.size() - 2]
+                                  : nullptr;
+  const bool final_two = before_last != nullptr &&
+                         before_last->relaxation <= options.final_relaxation &&
+                         last.relaxation <= options.final_relaxation;
   summary->usable =
-      !failed && final_two &&
-      Feasible(last, options.feasibility_tolerance) &&
+      !failed && final_two && Feasible(last, options.feasibility_tolerance) &&
       Feasible(*before_last, options.feasibility_tolerance) &&
       summary->final_objective_change <= options.cost_change_tolerance &&
       constraints->MultipliersFinite();

@@ -49,8 +49,8 @@ struct HomotopyStage {
   // Worst violations after the stage (see GaitProblem and ConstraintSet).
   GroupViolation dynamics;
   GroupViolation boundary;
-  GroupViolation contact_residual;   // relaxed FB residual at this epsilon
-  GroupViolation complementarity;    // conditions (2), (3), (5): GaitProblem
+  GroupViolation contact_residual;  // relaxed FB residual at this epsilon
+  GroupViolation complementarity;   // conditions (2), (3), (5): GaitProblem
   double time_in_seconds = -1.0;
 
   // The one-line log of this stage.

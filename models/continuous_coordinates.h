@@ -36,7 +36,8 @@ struct ContinuousCoordinateOptions {
 template <typename Model>
 std::array<bool, Model::kNumCoordinates> DetectContinuousCoordinates(
     const Model& model,
-    const ContinuousCoordinateOptions& options = ContinuousCoordinateOptions()) {
+    const ContinuousCoordinateOptions& options =
+        ContinuousCoordinateOptions()) {
   constexpr int kN = Model::kNumCoordinates;
   constexpr int kC = Model::kNumContactForces;
   std::mt19937 rng(options.seed);

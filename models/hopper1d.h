@@ -31,14 +31,14 @@
 namespace ceres_gait {
 
 struct Hopper1DParameters {
-  double m_mb = 0.95;   // main-body mass (main body and upper leg) [m0]
-  double m3 = 0.05;     // foot (lower-leg) mass [m0]
-  double k_l = 10.0;    // leg spring stiffness [m0 g / l0]
-  double zeta_l = 0.2;  // leg spring damping ratio [-]
-  double r_foot = 0.05; // foot radius [l0]
-  double m_r = 2.4;     // reflected inertia of the leg motor [m0]
-  double l0 = 1.0;      // uncompressed leg length [l0]
-  double g = 1.0;       // gravity [g]
+  double m_mb = 0.95;    // main-body mass (main body and upper leg) [m0]
+  double m3 = 0.05;      // foot (lower-leg) mass [m0]
+  double k_l = 10.0;     // leg spring stiffness [m0 g / l0]
+  double zeta_l = 0.2;   // leg spring damping ratio [-]
+  double r_foot = 0.05;  // foot radius [l0]
+  double m_r = 2.4;      // reflected inertia of the leg motor [m0]
+  double l0 = 1.0;       // uncompressed leg length [l0]
+  double g = 1.0;        // gravity [g]
 
   // b_l = 2 zeta_l sqrt(k_l m3), the leg damping [m0 sqrt(g / l0)].
   double LegDamping() const { return 2.0 * zeta_l * std::sqrt(k_l * m3); }
@@ -49,9 +49,13 @@ struct Hopper1DParameters {
         {"m_mb", &P::m_mb, "main-body mass [m0]", ParameterDomain::kPositive},
         {"m3", &P::m3, "foot mass [m0]", ParameterDomain::kPositive},
         {"k_l", &P::k_l, "leg stiffness [m0 g/l0]", ParameterDomain::kPositive},
-        {"zeta_l", &P::zeta_l, "leg damping ratio [-]",
+        {"zeta_l",
+         &P::zeta_l,
+         "leg damping ratio [-]",
          ParameterDomain::kNonNegative},
-        {"r_foot", &P::r_foot, "foot radius [l0]",
+        {"r_foot",
+         &P::r_foot,
+         "foot radius [l0]",
          ParameterDomain::kNonNegative},
         {"m_r", &P::m_r, "leg-motor inertia [m0]", ParameterDomain::kPositive},
         {"l0", &P::l0, "rest leg length [l0]", ParameterDomain::kPositive},

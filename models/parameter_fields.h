@@ -22,9 +22,9 @@ enum class ParameterDomain {
 
 template <typename Params>
 struct ParameterField {
-  const char* name;          // key in problem files and result.json
-  double Params::*member;    // the field it names
-  const char* description;   // meaning and units
+  const char* name;         // key in problem files and result.json
+  double Params::*member;   // the field it names
+  const char* description;  // meaning and units
   ParameterDomain domain;
 };
 

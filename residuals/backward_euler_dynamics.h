@@ -49,8 +49,8 @@ class BackwardEulerDynamics {
     VecMap<T, kNumResiduals> residual(residual_ptr);
     residual.template head<kN>() = (q1 - q0) / h - qd1;
     residual.template tail<kN>() =
-        (qd1 - qd0) / h - ForwardDynamics<Model, T>(model_, q1, qd1, tau1,
-                                                    lambda1);
+        (qd1 - qd0) / h -
+        ForwardDynamics<Model, T>(model_, q1, qd1, tau1, lambda1);
     return true;
   }
 
@@ -63,8 +63,7 @@ class BackwardEulerDynamics {
                                            kN,
                                            Model::kNumInputs,
                                            Model::kNumContactForces,
-                                           1>(
-        new BackwardEulerDynamics(model));
+                                           1>(new BackwardEulerDynamics(model));
   }
 
  private:

@@ -62,8 +62,7 @@ class PartialTrapezoidalDynamics {
         ConstVecMap<T, Model::kNumContactForces>(lambda1_ptr);
     const T& h = *h_ptr;
     for (int i = 0; i < kN; ++i) {
-      const T velocity =
-          continuous_[i] ? T(0.5) * (qd1[i] + qd0[i]) : qd1[i];
+      const T velocity = continuous_[i] ? T(0.5) * (qd1[i] + qd0[i]) : qd1[i];
       residual_ptr[i] = (q1[i] - q0[i]) / h - velocity;
     }
     const Vec<T, kN> acceleration1 =

@@ -7,29 +7,36 @@
 #include "ceres_gait/scheme.h"
 #include "gflags/gflags.h"
 
-DEFINE_string(scheme, "",
+DEFINE_string(scheme,
+              "",
               "Discretisation: backward_euler or partial_trapezoid "
               "(default: the problem's).");
 DEFINE_double(h, 0.0, "Time step [sqrt(l0/g)] (default: the problem's).");
-DEFINE_double(duration, 0.0,
-              "Duration [sqrt(l0/g)] (default: the problem's).");
+DEFINE_double(duration, 0.0, "Duration [sqrt(l0/g)] (default: the problem's).");
 DEFINE_int32(knots, 0, "Number of knots N (default: the problem's).");
-DEFINE_string(output_dir, "",
+DEFINE_string(output_dir,
+              "",
               "Directory for result.json and trajectory.csv "
               "(default: out/<problem>).");
 DEFINE_bool(verbose, false, "Print the homotopy stage log on stderr.");
-DEFINE_double(initial_relaxation, 0.0,
+DEFINE_double(initial_relaxation,
+              0.0,
               "HomotopyOptions::initial_relaxation (default: the problem's).");
-DEFINE_double(final_relaxation, 0.0,
+DEFINE_double(final_relaxation,
+              0.0,
               "HomotopyOptions::final_relaxation (default: the problem's).");
-DEFINE_int32(max_iterations_per_stage, 0,
+DEFINE_int32(max_iterations_per_stage,
+             0,
              "HomotopyOptions::max_iterations_per_stage (default: the "
              "problem's).");
-DEFINE_int32(num_threads, 0,
+DEFINE_int32(num_threads,
+             0,
              "HomotopyOptions::num_threads (default: the problem's).");
-DEFINE_string(time_steps, "0.5,0.2,0.1,0.05,0.02",
+DEFINE_string(time_steps,
+              "0.5,0.2,0.1,0.05,0.02",
               "compare: comma-separated time steps.");
-DEFINE_string(schemes, "backward_euler,partial_trapezoid",
+DEFINE_string(schemes,
+              "backward_euler,partial_trapezoid",
               "compare: comma-separated schemes.");
 
 namespace ceres_gait {
@@ -37,13 +44,18 @@ namespace cli {
 namespace {
 
 const std::set<std::string>& KnownFlags() {
-  static const std::set<std::string> flags = {
-      "scheme",           "h",
-      "duration",         "knots",
-      "output_dir",       "verbose",
-      "initial_relaxation", "final_relaxation",
-      "max_iterations_per_stage", "num_threads",
-      "time_steps",       "schemes"};
+  static const std::set<std::string> flags = {"scheme",
+                                              "h",
+                                              "duration",
+                                              "knots",
+                                              "output_dir",
+                                              "verbose",
+                                              "initial_relaxation",
+                                              "final_relaxation",
+                                              "max_iterations_per_stage",
+                                              "num_threads",
+                                              "time_steps",
+                                              "schemes"};
   return flags;
 }
 

@@ -18,9 +18,9 @@ namespace ceres_gait {
 namespace cli {
 
 struct ParsedCommandLine {
-  std::string command;                 // solve, check, compare, help
+  std::string command;                  // solve, check, compare, help
   std::vector<std::string> positional;  // e.g. the PROBLEM
-  std::set<std::string> set_flags;     // names of the flags given
+  std::set<std::string> set_flags;      // names of the flags given
   bool help = false;
 };
 

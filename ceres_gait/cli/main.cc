@@ -79,7 +79,8 @@ int Solve(const ParsedCommandLine& command_line) {
     std::cerr << "ceres_gait: " << error << "\n";
     return kNotUsable;
   }
-  std::cout << summary.BriefReport() << "\n" << summary.message << "\n"
+  std::cout << summary.BriefReport() << "\n"
+            << summary.message << "\n"
             << "wrote " << output_dir << "/result.json, " << output_dir
             << "/trajectory.csv\n";
   return summary.IsSolutionUsable() ? kUsable : kNotUsable;
@@ -90,8 +91,8 @@ int Check(const ParsedCommandLine& command_line) {
   std::string error;
   if (!LoadSpec(command_line, &spec, &error)) return UsageError(error);
   std::cout << command_line.positional[0] << ": ok (problem " << spec.name
-            << ", model " << spec.model << ", " << ToString(spec.scheme)
-            << ", " << spec.knots << " knots, h = " << spec.h
+            << ", model " << spec.model << ", " << ToString(spec.scheme) << ", "
+            << spec.knots << " knots, h = " << spec.h
             << ", duration = " << spec.duration << ")\n";
   return kUsable;
 }

@@ -45,8 +45,8 @@ Solved SolvePassive(Scheme scheme, double h) {
 Hopper1DParameters PassiveParameters(const GaitProblem& problem) {
   Hopper1DParameters parameters;
   std::string error;
-  EXPECT_TRUE(ApplyParameterMap(problem.spec().model_parameters, &parameters,
-                                &error));
+  EXPECT_TRUE(
+      ApplyParameterMap(problem.spec().model_parameters, &parameters, &error));
   return parameters;
 }
 
@@ -60,8 +60,7 @@ class PassiveHopperAgainstOracle : public ::testing::TestWithParam<Case> {};
 TEST_P(PassiveHopperAgainstOracle, ReproducesTheExactDiscreteSolution) {
   const Case c = GetParam();
   Solved solved = SolvePassive(c.scheme, c.h);
-  ASSERT_TRUE(solved.summary.IsSolutionUsable())
-      << solved.summary.FullReport();
+  ASSERT_TRUE(solved.summary.IsSolutionUsable()) << solved.summary.FullReport();
   const GaitProblem& problem = *solved.problem;
   const Trajectory& trajectory = problem.trajectory();
 
@@ -72,7 +71,10 @@ TEST_P(PassiveHopperAgainstOracle, ReproducesTheExactDiscreteSolution) {
       c.scheme == Scheme::kBackwardEuler
           ? testing::OracleScheme::kBackwardEuler
           : testing::OracleScheme::kPartialTrapezoid,
-      c.h, trajectory.num_knots(), initial, &oracle));
+      c.h,
+      trajectory.num_knots(),
+      initial,
+      &oracle));
   ASSERT_EQ(static_cast<int>(oracle.size()), trajectory.num_knots());
   double max_height_error = 0.0, max_length_error = 0.0;
   for (int k = 0; k < trajectory.num_knots(); ++k) {
@@ -108,9 +110,11 @@ INSTANTIATE_TEST_SUITE_P(
 PassiveHopperAnalytic Analytic(const GaitProblem& problem) {
   PassiveHopperAnalytic analytic;
   std::string error;
-  EXPECT_TRUE(PassiveHopperAnalytic::Create(PassiveParameters(problem), 1.3,
+  EXPECT_TRUE(PassiveHopperAnalytic::Create(PassiveParameters(problem),
+                                            1.3,
                                             problem.spec().duration,
-                                            &analytic, &error))
+                                            &analytic,
+                                            &error))
       << error;
   return analytic;
 }
@@ -125,8 +129,8 @@ TEST(PassiveHopperEnergy, BackwardEulerLosesAboutTwentyPercentByTimeTwo) {
   EXPECT_GT(ratio, 0.75);
   EXPECT_LT(ratio, 0.85);
   const PassiveHopperAnalytic analytic = Analytic(*solved.problem);
-  EXPECT_NEAR(analytic.StateAt(2.0).energy / analytic.StateAt(0.0).energy,
-              0.99, 1e-9);
+  EXPECT_NEAR(
+      analytic.StateAt(2.0).energy / analytic.StateAt(0.0).energy, 0.99, 1e-9);
 }
 
 TEST(PassiveHopperEnergy, PartialTrapezoidStaysWithinTwoPercentAtHZeroOne) {

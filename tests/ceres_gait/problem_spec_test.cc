@@ -128,8 +128,8 @@ TEST(ProblemSpec, RoundTripThroughJson) {
   std::string error;
   ASSERT_TRUE(LoadProblem("hopper_passive", &spec, &error)) << error;
   ProblemSpec again;
-  ASSERT_TRUE(ParseProblemSpec(ProblemSpecToJson(spec), "round trip", &again,
-                               &error))
+  ASSERT_TRUE(
+      ParseProblemSpec(ProblemSpecToJson(spec), "round trip", &again, &error))
       << error;
   EXPECT_EQ(again.name, spec.name);
   EXPECT_EQ(again.scheme, spec.scheme);

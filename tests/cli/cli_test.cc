@@ -43,9 +43,10 @@ ToolRun RunTool(const std::string& arguments) {
 class CliTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    directory_ = fs::temp_directory_path() /
-                 ("ceres_gait_cli_test_" + std::to_string(getpid()) + "_" +
-                  ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    directory_ =
+        fs::temp_directory_path() /
+        ("ceres_gait_cli_test_" + std::to_string(getpid()) + "_" +
+         ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(directory_);
     fs::create_directories(directory_);
   }
@@ -65,7 +66,8 @@ class CliTest : public ::testing::Test {
     const ToolRun run = RunTool(arguments + " --output_dir=" + output_dir);
     EXPECT_EQ(run.exit_code, 2) << arguments << "\n" << run.output;
     EXPECT_NE(run.output.find(expected_in_message), std::string::npos)
-        << arguments << "\n" << run.output;
+        << arguments << "\n"
+        << run.output;
     EXPECT_EQ(std::count(run.output.begin(), run.output.end(), '\n'), 1)
         << "one line: " << run.output;
     EXPECT_FALSE(fs::exists(output_dir)) << arguments;
@@ -81,12 +83,22 @@ nlohmann::json ReadJson(const std::string& path) {
 
 TEST_F(CliTest, SolveWritesTheResultContract) {
   const std::string out = Path("passive");
-  const ToolRun run = RunTool("solve hopper_passive --h=0.5 --scheme=backward_euler "
-                          "--output_dir=" + out);
+  const ToolRun run = RunTool(
+      "solve hopper_passive --h=0.5 --scheme=backward_euler "
+      "--output_dir=" +
+      out);
   ASSERT_EQ(run.exit_code, 0) << run.output;
   const nlohmann::json result = ReadJson(out + "/result.json");
-  for (const char* key : {"problem", "model", "scheme", "knots", "h", "usable",
-                          "message", "metrics", "stages", "trajectory"}) {
+  for (const char* key : {"problem",
+                          "model",
+                          "scheme",
+                          "knots",
+                          "h",
+                          "usable",
+                          "message",
+                          "metrics",
+                          "stages",
+                          "trajectory"}) {
     EXPECT_TRUE(result.contains(key)) << key;
   }
   EXPECT_EQ(result["problem"]["name"], "hopper_passive");
@@ -103,10 +115,13 @@ TEST_F(CliTest, SolveWritesTheResultContract) {
   EXPECT_EQ(model["parameters"]["zeta_l"], 0.0);
   EXPECT_EQ(model["parameters"]["m_mb"], 0.95);
   const nlohmann::json& metrics = result["metrics"];
-  for (const char* key :
-       {"positive_work", "cost_of_transport", "max_dynamics_defect",
-        "max_boundary_defect", "max_complementarity_violation", "solve_time_s",
-        "ceres_iterations"}) {
+  for (const char* key : {"positive_work",
+                          "cost_of_transport",
+                          "max_dynamics_defect",
+                          "max_boundary_defect",
+                          "max_complementarity_violation",
+                          "solve_time_s",
+                          "ceres_iterations"}) {
     EXPECT_TRUE(metrics.contains(key)) << key;
   }
   EXPECT_TRUE(metrics["cost_of_transport"].is_null());
@@ -123,8 +138,9 @@ TEST_F(CliTest, SolveWritesTheResultContract) {
   std::ifstream csv(out + "/trajectory.csv");
   std::string header;
   std::getline(csv, header);
-  EXPECT_EQ(header,
-            "t,q:y,q:l,q:u_l,qd:y,qd:l,qd:u_l,tau:tau_l,lambda:lambda_y,energy");
+  EXPECT_EQ(
+      header,
+      "t,q:y,q:l,q:u_l,qd:y,qd:l,qd:u_l,tau:tau_l,lambda:lambda_y,energy");
   int rows = 0;
   for (std::string line; std::getline(csv, line);) ++rows;
   EXPECT_EQ(rows, 13);
@@ -134,7 +150,8 @@ TEST_F(CliTest, NotUsableExitsOneAndStillWritesTheMarkedResult) {
   const std::string out = Path("bad");
   const ToolRun run = RunTool(
       "solve hopper_passive --h=0.1 --final_relaxation=1e-2 "
-      "--max_iterations_per_stage=1 --output_dir=" + out);
+      "--max_iterations_per_stage=1 --output_dir=" +
+      out);
   EXPECT_EQ(run.exit_code, 1) << run.output;
   const nlohmann::json result = ReadJson(out + "/result.json");
   EXPECT_EQ(result["usable"], false);
@@ -171,16 +188,16 @@ TEST_F(CliTest, BadProblemFilesExitTwoNamingFileAndField) {
           "time": {"h": 0.1, "knots": 5}})");
   ExpectUsageError("solve " + negative_mass, "m3");
   ExpectUsageError("check " + negative_mass, "negative_mass.json");
-  const std::string unknown_field = WriteFile(
-      "unknown.json",
-      R"({"name": "x", "model": {"name": "hopper1d"},
+  const std::string unknown_field =
+      WriteFile("unknown.json",
+                R"({"name": "x", "model": {"name": "hopper1d"},
           "time": {"h": 0.1, "knots": 5}, "colour": "red"})");
   ExpectUsageError("check " + unknown_field, "colour");
 }
 
 TEST_F(CliTest, CheckAcceptsAValidFileAndHelpWorks) {
   const ToolRun check = RunTool(std::string("check ") + CERES_GAIT_SOURCE_DIR +
-                            "/problems/hopper_passive.json");
+                                "/problems/hopper_passive.json");
   EXPECT_EQ(check.exit_code, 0) << check.output;
   EXPECT_NE(check.output.find("61 knots"), std::string::npos) << check.output;
   const ToolRun help = RunTool("--help");
@@ -191,8 +208,10 @@ TEST_F(CliTest, CheckAcceptsAValidFileAndHelpWorks) {
 
 TEST_F(CliTest, CompareWritesTheComparison) {
   const std::string out = Path("comparison");
-  const ToolRun run = RunTool("compare hopper_passive --time_steps=0.5,0.2 "
-                          "--output_dir=" + out);
+  const ToolRun run = RunTool(
+      "compare hopper_passive --time_steps=0.5,0.2 "
+      "--output_dir=" +
+      out);
   ASSERT_EQ(run.exit_code, 0) << run.output;
   const nlohmann::json comparison = ReadJson(out + "/comparison.json");
   ASSERT_EQ(comparison["runs"].size(), 4u);

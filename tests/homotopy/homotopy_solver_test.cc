@@ -67,7 +67,8 @@ TEST(HomotopySolver, ScheduleReachesTheFinalRelaxation) {
                        1;
   ASSERT_GE(static_cast<int>(summary.stages.size()), schedule + 1);
   for (int s = 0; s < schedule; ++s) {
-    EXPECT_NEAR(summary.stages[s].relaxation, 1e-2 * std::pow(0.1, s),
+    EXPECT_NEAR(summary.stages[s].relaxation,
+                1e-2 * std::pow(0.1, s),
                 1e-12 * std::pow(0.1, s));
   }
   EXPECT_LE(summary.stages.back().relaxation, 1e-9);

@@ -109,8 +109,8 @@ struct ConfigurationDependentModel {
   Mat<T, 3, 3> MassMatrix(const Vec<T, 3>& q) const {
     using std::cos;
     Mat<T, 3, 3> mass;
-    mass << T(2.0), T(0.0), T(0.0),                      //
-        T(0.0), T(1.5) + T(0.5) * cos(q[0]), T(0.0),     //
+    mass << T(2.0), T(0.0), T(0.0),                   //
+        T(0.0), T(1.5) + T(0.5) * cos(q[0]), T(0.0),  //
         T(0.0), T(0.0), T(1.0);
     return mass;
   }
@@ -225,8 +225,8 @@ TEST(ForwardDynamicsTest, Hopper1DClosedForm) {
     //   (m_mb + m3) y'' - m3 l'' = F_0,  -m3 y'' + m3 l'' = F_1,
     //   m_r u'' = F_2
     // so m_mb y'' = F_0 + F_1, l'' = y'' + F_1 / m3.
-    const double spring = p.k_l * (p.l0 + q[2] - q[1]) +
-                          p.LegDamping() * (qd[2] - qd[1]);
+    const double spring =
+        p.k_l * (p.l0 + q[2] - q[1]) + p.LegDamping() * (qd[2] - qd[1]);
     const double f0 = -(p.m_mb + p.m3) * p.g + lambda[0];
     const double f1 = p.m3 * p.g + spring - lambda[0];
     const double f2 = tau[0] - spring;

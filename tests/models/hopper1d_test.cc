@@ -213,8 +213,8 @@ TEST(Hopper1DTest, NonConservativePowerIsDampingPlusInput) {
         model.GeneralizedForces(s.q, s.qd, tau) -
         Hopper1D(conservative).GeneralizedForces(s.q, s.qd, Vec1(0.0));
     const double rate = s.qd[2] - s.qd[1];
-    EXPECT_NEAR(remainder.dot(s.qd), -damping * rate * rate + tau[0] * s.qd[2],
-                kTol);
+    EXPECT_NEAR(
+        remainder.dot(s.qd), -damping * rate * rate + tau[0] * s.qd[2], kTol);
   }
 }
 
@@ -252,8 +252,8 @@ TEST(Hopper1DTest, JetEvaluationMatchesDouble) {
       EXPECT_DOUBLE_EQ(jacobian(0, i).a, jacobian_double(0, i));
     }
     EXPECT_NEAR(gaps[0].a, model.ContactGaps(s.q)[0], kTol);
-    EXPECT_NEAR(model.KineticEnergy(q, qd).a, model.KineticEnergy(s.q, s.qd),
-                kTol);
+    EXPECT_NEAR(
+        model.KineticEnergy(q, qd).a, model.KineticEnergy(s.q, s.qd), kTol);
     const Jet potential = model.PotentialEnergy(q);
     EXPECT_NEAR(potential.a, model.PotentialEnergy(s.q), kTol);
 

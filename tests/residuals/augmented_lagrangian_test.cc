@@ -8,8 +8,6 @@
 // blocks; and end-to-end augmented-Lagrangian loops with ceres::Solve on
 // min (x - 3)^2 subject to x = 1 (multiplier 4), x <= 1 (active, mu = 4),
 // x <= 5 (inactive, mu = 0) and x >= 5 (active, mu = 4).
-#include "residuals/augmented_lagrangian_cost_function.h"
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -22,6 +20,7 @@
 #include "ceres/autodiff_cost_function.h"
 #include "ceres/problem.h"
 #include "ceres/solver.h"
+#include "residuals/augmented_lagrangian_cost_function.h"
 
 namespace ceres_gait {
 namespace {
@@ -67,14 +66,14 @@ void Evaluate(const ceres::CostFunction& cost,
               double* jacobian) {
   const double* parameters[] = {&x};
   double* jacobians[] = {jacobian};
-  ASSERT_TRUE(cost.Evaluate(parameters, residual,
-                            jacobian == nullptr ? nullptr : jacobians));
+  ASSERT_TRUE(cost.Evaluate(
+      parameters, residual, jacobian == nullptr ? nullptr : jacobians));
 }
 
 TEST(AugmentedLagrangianTest, EqualityResidualAndJacobian) {
   double rho = 4.0;
-  AugmentedLagrangianCostFunction al(NewLinearConstraint(1.0),
-                                     ConstraintKind::kEquality, &rho);
+  AugmentedLagrangianCostFunction al(
+      NewLinearConstraint(1.0), ConstraintKind::kEquality, &rho);
   EXPECT_EQ(al.kind(), ConstraintKind::kEquality);
   EXPECT_EQ(al.num_residuals(), 1);
   ASSERT_EQ(al.parameter_block_sizes().size(), 1u);
@@ -104,8 +103,8 @@ TEST(AugmentedLagrangianTest, HalfSquaredResidualIsTheAugmentedLagrangian) {
   std::mt19937 rng(400);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   double rho = 1.0;
-  AugmentedLagrangianCostFunction al(NewLinearConstraint(1.0),
-                                     ConstraintKind::kEquality, &rho);
+  AugmentedLagrangianCostFunction al(
+      NewLinearConstraint(1.0), ConstraintKind::kEquality, &rho);
   for (int i = 0; i < 20; ++i) {
     rho = std::exp(3.0 * unit(rng));
     const double y = 5.0 * unit(rng);
@@ -125,8 +124,8 @@ TEST(AugmentedLagrangianTest, HalfSquaredResidualIsTheAugmentedLagrangian) {
 
 TEST(AugmentedLagrangianTest, EqualityUpdateIsYPlusRhoC) {
   double rho = 3.0;
-  AugmentedLagrangianCostFunction al(NewTwoRowConstraint(),
-                                     ConstraintKind::kEquality, &rho);
+  AugmentedLagrangianCostFunction al(
+      NewTwoRowConstraint(), ConstraintKind::kEquality, &rho);
   ASSERT_EQ(al.multipliers().size(), 2u);
   (*al.mutable_multipliers())[0] = 0.5;
   (*al.mutable_multipliers())[1] = -1.0;
@@ -146,8 +145,8 @@ TEST(AugmentedLagrangianTest, EqualityUpdateIsYPlusRhoC) {
 
 TEST(AugmentedLagrangianTest, NullJacobianBlocks) {
   double rho = 4.0;
-  AugmentedLagrangianCostFunction al(NewTwoRowConstraint(),
-                                     ConstraintKind::kEquality, &rho);
+  AugmentedLagrangianCostFunction al(
+      NewTwoRowConstraint(), ConstraintKind::kEquality, &rho);
   (*al.mutable_multipliers())[1] = 2.0;
   const double x = 0.2, z = -0.4;
   const double* parameters[] = {&x, &z};
@@ -164,8 +163,8 @@ TEST(AugmentedLagrangianTest, NullJacobianBlocks) {
 
 TEST(AugmentedLagrangianTest, InequalityInactiveIsZero) {
   double rho = 2.0;
-  AugmentedLagrangianCostFunction al(NewLinearConstraint(1.0),
-                                     ConstraintKind::kInequality, &rho);
+  AugmentedLagrangianCostFunction al(
+      NewLinearConstraint(1.0), ConstraintKind::kInequality, &rho);
   EXPECT_EQ(al.kind(), ConstraintKind::kInequality);
   (*al.mutable_multipliers())[0] = 1.0;
   // g = -0.8, g + mu / rho = -0.3 < 0: inactive.
@@ -191,8 +190,8 @@ TEST(AugmentedLagrangianTest, InequalityInactiveIsZero) {
 
 TEST(AugmentedLagrangianTest, InequalityUpdateClipsAtZero) {
   double rho = 1.0;
-  AugmentedLagrangianCostFunction al(NewLinearConstraint(1.0),
-                                     ConstraintKind::kInequality, &rho);
+  AugmentedLagrangianCostFunction al(
+      NewLinearConstraint(1.0), ConstraintKind::kInequality, &rho);
   (*al.mutable_multipliers())[0] = 0.5;
   double x = -1.0;  // g = -2: mu + rho g = -1.5 -> 0
   const double* parameters[] = {&x};
@@ -212,8 +211,8 @@ TEST(AugmentedLagrangianTest, InequalityUpdateClipsAtZero) {
 
 TEST(AugmentedLagrangianTest, EvaluateViolation) {
   double rho = 1.0;
-  AugmentedLagrangianCostFunction equality(NewLinearConstraint(1.0),
-                                           ConstraintKind::kEquality, &rho);
+  AugmentedLagrangianCostFunction equality(
+      NewLinearConstraint(1.0), ConstraintKind::kEquality, &rho);
   AugmentedLagrangianCostFunction inequality(
       NewLinearConstraint(1.0), ConstraintKind::kInequality, &rho);
   // Multipliers do not enter the violation.
@@ -266,7 +265,8 @@ LoopResult RunAugmentedLagrangian(double weight,
   ceres::Problem problem;
   problem.AddResidualBlock(
       new ceres::AutoDiffCostFunction<Objective, 1, 1>(new Objective(weight)),
-      nullptr, &x);
+      nullptr,
+      &x);
   auto* al = new AugmentedLagrangianCostFunction(constraint, kind, &penalty);
   problem.AddResidualBlock(al, nullptr, &x);  // owned by the problem
 
@@ -363,8 +363,11 @@ TEST(AugmentedLagrangianLoopTest, InactiveInequality) {
 // 2 (x - 3) - mu = 0 at x = 5, mu = 4 >= 0.
 TEST(AugmentedLagrangianLoopTest, ActiveLowerBound) {
   const LoopResult result =
-      RunAugmentedLagrangian(2.0, NewLinearConstraint(5.0, -1.0),
-                             ConstraintKind::kInequality, 100.0, 6);
+      RunAugmentedLagrangian(2.0,
+                             NewLinearConstraint(5.0, -1.0),
+                             ConstraintKind::kInequality,
+                             100.0,
+                             6);
   EXPECT_NEAR(result.x, 5.0, 1e-8);
   EXPECT_NEAR(result.multiplier, 4.0, kMultiplierTol);
 }

@@ -59,8 +59,14 @@ Vec6 Residual(const Functor& functor,
               double lambda,
               double h) {
   Vec6 residual;
-  EXPECT_TRUE(functor(k0.q.data(), k0.qd.data(), k1.q.data(), k1.qd.data(),
-                      &tau, &lambda, &h, residual.data()));
+  EXPECT_TRUE(functor(k0.q.data(),
+                      k0.qd.data(),
+                      k1.q.data(),
+                      k1.qd.data(),
+                      &tau,
+                      &lambda,
+                      &h,
+                      residual.data()));
   return residual;
 }
 
@@ -122,8 +128,11 @@ TEST(FreeFallTest, ExactParabolaIsAPartialTrapezoidalZero) {
     const Knot start = FreeFallStart(p);
     for (double h : {0.02, 0.1, 0.5}) {
       for (int k = 0; k < 10; ++k) {
-        const Vec6 r = Residual(dynamics, Parabola(start, p.g, k * h),
-                                Parabola(start, p.g, (k + 1) * h), 0.0, 0.0,
+        const Vec6 r = Residual(dynamics,
+                                Parabola(start, p.g, k * h),
+                                Parabola(start, p.g, (k + 1) * h),
+                                0.0,
+                                0.0,
                                 h);
         EXPECT_LT(r.cwiseAbs().maxCoeff(), 1e-11 * (1.0 + p.g))
             << "h " << h << " step " << k << ": " << r.transpose();
@@ -141,8 +150,12 @@ TEST(FreeFallTest, ExactParabolaHasBackwardEulerDefectGhOverTwo) {
   // order, so it halves with h (a consistent pair does not blow up like 1/h).
   double previous = 0.0;
   for (double h : {0.4, 0.2, 0.1, 0.05}) {
-    const Vec6 r = Residual(dynamics, Parabola(start, p.g, 0.3),
-                            Parabola(start, p.g, 0.3 + h), 0.0, 0.0, h);
+    const Vec6 r = Residual(dynamics,
+                            Parabola(start, p.g, 0.3),
+                            Parabola(start, p.g, 0.3 + h),
+                            0.0,
+                            0.0,
+                            h);
     EXPECT_NEAR(r[0], 0.5 * p.g * h, 1e-12 * p.g);
     EXPECT_NEAR(r[1], 0.0, kTol);
     EXPECT_NEAR(r[2], 0.0, kTol);
@@ -165,7 +178,7 @@ struct LinearHopper {
   Eigen::Matrix3d damping;    // D = df/dq'
   Vec3 contact;               // J^T
   Vec3 Offset(double tau) const { return offset_gravity + Vec3(0, 0, tau); }
-  Vec3 offset_gravity;        // f0(0)
+  Vec3 offset_gravity;  // f0(0)
 };
 
 LinearHopper Linearise(const Hopper1DParameters& p) {
@@ -197,9 +210,9 @@ Knot BackwardEulerStep(const LinearHopper& lin,
                        double lambda,
                        double h) {
   const Eigen::Matrix3d a = lin.mass - h * lin.damping - h * h * lin.stiffness;
-  const Vec3 b = lin.mass * k0.qd +
-                 h * (lin.Offset(tau) + lin.stiffness * k0.q +
-                      lin.contact * lambda);
+  const Vec3 b =
+      lin.mass * k0.qd +
+      h * (lin.Offset(tau) + lin.stiffness * k0.q + lin.contact * lambda);
   Knot k1;
   k1.qd = a.fullPivLu().solve(b);
   k1.q = k0.q + h * k1.qd;
@@ -217,8 +230,7 @@ Knot PartialTrapezoidalStep(const LinearHopper& lin,
                             double lambda,
                             double h) {
   const Eigen::Matrix3d inverse_mass = lin.mass.inverse();
-  const Vec3 constant =
-      inverse_mass * (lin.Offset(tau) + lin.contact * lambda);
+  const Vec3 constant = inverse_mass * (lin.Offset(tau) + lin.contact * lambda);
   Eigen::Matrix<double, 6, 6> a = Eigen::Matrix<double, 6, 6>::Zero();
   Vec6 b;
   for (int i = 0; i < 3; ++i) {
@@ -228,14 +240,14 @@ Knot PartialTrapezoidalStep(const LinearHopper& lin,
     b[i] = k0.q[i] + (h - w) * k0.qd[i];
   }
   a.block<3, 3>(3, 0) = -0.5 * h * inverse_mass * lin.stiffness;
-  a.block<3, 3>(3, 3) = Eigen::Matrix3d::Identity() -
-                        0.5 * h * inverse_mass * lin.damping;
-  b.tail<3>() = k0.qd +
-                0.5 * h *
-                    (inverse_mass * (lin.stiffness * k0.q +
-                                     lin.damping * k0.qd) +
-                     constant) +
-                0.5 * h * constant;
+  a.block<3, 3>(3, 3) =
+      Eigen::Matrix3d::Identity() - 0.5 * h * inverse_mass * lin.damping;
+  b.tail<3>() =
+      k0.qd +
+      0.5 * h *
+          (inverse_mass * (lin.stiffness * k0.q + lin.damping * k0.qd) +
+           constant) +
+      0.5 * h * constant;
   const Vec6 x = a.fullPivLu().solve(b);
   return {x.head<3>(), x.tail<3>()};
 }
@@ -400,13 +412,14 @@ TEST(ContactComplementarityTest, ZeroOnTheRelaxedComplementaritySet) {
   const Hopper1DParameters p;
   double relaxation = 1.0;
   for (double gap_scale : {0.02, 0.1, 0.5}) {
-    const ContactComplementarity<Hopper1D> residual(Hopper1D(p), &relaxation,
-                                                    gap_scale);
+    const ContactComplementarity<Hopper1D> residual(
+        Hopper1D(p), &relaxation, gap_scale);
     for (double epsilon : {1e-2, 1e-4, 1e-6, 1e-8}) {
       relaxation = epsilon;
       for (double gap : {1e-6, 1e-4, 1e-2, 0.1, 0.5}) {
         EXPECT_NEAR(Complementarity(residual, WithGap(p, gap), epsilon / gap),
-                    0.0, kTol)
+                    0.0,
+                    kTol)
             << "h0 " << gap_scale << " epsilon " << epsilon << " phi " << gap;
       }
     }
@@ -417,8 +430,8 @@ TEST(ContactComplementarityTest, MatchesFormula) {
   const Hopper1DParameters p = OtherParameters();
   const double gap_scale = 0.05;
   double relaxation = 1e-3;
-  const ContactComplementarity<Hopper1D> residual(Hopper1D(p), &relaxation,
-                                                  gap_scale);
+  const ContactComplementarity<Hopper1D> residual(
+      Hopper1D(p), &relaxation, gap_scale);
   std::mt19937 rng(300);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   for (int i = 0; i < 20; ++i) {
@@ -428,16 +441,16 @@ TEST(ContactComplementarityTest, MatchesFormula) {
     const double expected =
         a + lambda -
         std::sqrt(a * a + lambda * lambda + 2.0 * relaxation / gap_scale);
-    EXPECT_NEAR(Complementarity(residual, WithGap(p, gap), lambda), expected,
-                kTol);
+    EXPECT_NEAR(
+        Complementarity(residual, WithGap(p, gap), lambda), expected, kTol);
   }
 }
 
 TEST(ContactComplementarityTest, SignsOffTheZeroSet) {
   const Hopper1DParameters p;
   double relaxation = 1e-4;
-  const ContactComplementarity<Hopper1D> residual(Hopper1D(p), &relaxation,
-                                                  0.1);
+  const ContactComplementarity<Hopper1D> residual(
+      Hopper1D(p), &relaxation, 0.1);
   for (double gap : {-0.3, -1e-3, -1e-6}) {
     for (double lambda : {0.0, 1e-4, 1.0, 10.0}) {
       EXPECT_LT(Complementarity(residual, WithGap(p, gap), lambda), 0.0)
@@ -461,8 +474,8 @@ TEST(ContactComplementarityTest, SignsOffTheZeroSet) {
 TEST(ContactComplementarityTest, ReadsEpsilonThroughThePointer) {
   const Hopper1DParameters p;
   double relaxation = 1e-2;
-  const ContactComplementarity<Hopper1D> residual(Hopper1D(p), &relaxation,
-                                                  0.1);
+  const ContactComplementarity<Hopper1D> residual(
+      Hopper1D(p), &relaxation, 0.1);
   const Vec3 q = WithGap(p, 0.05);
   const double lambda = 1e-2 / 0.05;
   EXPECT_NEAR(Complementarity(residual, q, lambda), 0.0, kTol);
@@ -475,16 +488,18 @@ TEST(ContactComplementarityTest, VelocityScaledResidual) {
   const Hopper1DParameters p;
   double relaxation = 1e-12;
   for (double gap_scale : {0.02, 0.1}) {
-    const ContactComplementarity<Hopper1D> residual(Hopper1D(p), &relaxation,
-                                                    gap_scale);
+    const ContactComplementarity<Hopper1D> residual(
+        Hopper1D(p), &relaxation, gap_scale);
     // Penetration without force: FB(a, 0; ~0) = a - |a| = 2 phi / h0.
     EXPECT_NEAR(Complementarity(residual, WithGap(p, -0.01), 0.0),
-                -0.02 / gap_scale, 1e-9);
+                -0.02 / gap_scale,
+                1e-9);
     // Otherwise, for c -> 0, FB(a, b; 0) = min(a, b) - min^2 / (2 max) + ...:
     // the residual is the smaller of phi / h0 and lambda.
     EXPECT_NEAR(Complementarity(residual, WithGap(p, 0.5), 0.01), 0.01, 2e-5);
     EXPECT_NEAR(Complementarity(residual, WithGap(p, 1e-4), 10.0),
-                1e-4 / gap_scale, 2e-6);
+                1e-4 / gap_scale,
+                2e-6);
   }
 }
 
@@ -510,18 +525,21 @@ TEST(FischerBurmeisterTest, Limits) {
     for (double a : {1e-3, 0.5, 3.0}) {
       EXPECT_NEAR(FischerBurmeister(a, c / a, c), 0.0, kTol);
       // Both negative with a b = c: a + b - |a + b| = 2 (a + b).
-      EXPECT_NEAR(FischerBurmeister(-a, -c / a, c), -2.0 * (a + c / a),
+      EXPECT_NEAR(FischerBurmeister(-a, -c / a, c),
+                  -2.0 * (a + c / a),
                   kTol * (1.0 + a + c / a));
     }
   }
   // Symmetric, and tends to the smaller argument when the other grows.
   EXPECT_NEAR(FischerBurmeister(0.3, 1.7, 0.01),
-              FischerBurmeister(1.7, 0.3, 0.01), kTol);
+              FischerBurmeister(1.7, 0.3, 0.01),
+              kTol);
   EXPECT_NEAR(FischerBurmeister(1e6, 0.4, 1e-3), 0.4, 1e-6);
   EXPECT_NEAR(FischerBurmeister(0.4, 1e6, 1e-3), 0.4, 1e-6);
   // Continuous as c -> 0.
   EXPECT_NEAR(FischerBurmeister(0.2, 0.3, 1e-14),
-              FischerBurmeister(0.2, 0.3, 0.0), 1e-12);
+              FischerBurmeister(0.2, 0.3, 0.0),
+              1e-12);
 }
 
 TEST(FischerBurmeisterTest, SmoothAtTheCornerForPositiveC) {

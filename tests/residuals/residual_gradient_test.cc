@@ -79,8 +79,7 @@ constexpr double kRoundOff = 1e-10;
   }
   std::vector<double*> parameter_ptrs;
   for (size_t i = 0; i < blocks.size(); ++i) {
-    if (static_cast<int>(blocks[i].size()) !=
-        cost.parameter_block_sizes()[i]) {
+    if (static_cast<int>(blocks[i].size()) != cost.parameter_block_sizes()[i]) {
       return ::testing::AssertionFailure() << "wrong size of block " << i;
     }
     parameter_ptrs.push_back(blocks[i].data());
@@ -112,8 +111,8 @@ constexpr double kRoundOff = 1e-10;
     }
   }
   if (num_bad > 0) {
-    return ::testing::AssertionFailure()
-           << num_bad << " bad entries\n" << results.error_log;
+    return ::testing::AssertionFailure() << num_bad << " bad entries\n"
+                                         << results.error_log;
   }
   return ::testing::AssertionSuccess();
 }
@@ -149,8 +148,13 @@ Blocks DrawInterval(const Hopper1D& model, std::mt19937* rng) {
     qd1[i] = qd0[i] + h * unit(*rng);
     q1[i] = q0[i] + h * (qd1[i] + 0.5 * unit(*rng));
   }
-  return {{q0[0], q0[1], q0[2]}, qd0,  q1, qd1, {unit(*rng)},
-          {1.0 + unit(*rng)},    {h}};
+  return {{q0[0], q0[1], q0[2]},
+          qd0,
+          q1,
+          qd1,
+          {unit(*rng)},
+          {1.0 + unit(*rng)},
+          {h}};
 }
 
 // A configuration q = (y, l, u_l) with the given gap phi = y - l - r_foot.
@@ -230,10 +234,11 @@ TEST(ResidualGradientTest, BackwardEulerDynamics) {
     std::unique_ptr<ceres::CostFunction> cost(
         BackwardEulerDynamics<Hopper1D>::Create(model));
     for (int point = 0; point < kNumPoints; ++point) {
-      ExpectJacobiansCorrect(*cost, DrawInterval(model, &rng),
-                             RiddersOptions(1e-4),
-                             "zeta " + std::to_string(zeta) + " point " +
-                                 std::to_string(point));
+      ExpectJacobiansCorrect(
+          *cost,
+          DrawInterval(model, &rng),
+          RiddersOptions(1e-4),
+          "zeta " + std::to_string(zeta) + " point " + std::to_string(point));
     }
   }
 }
@@ -246,7 +251,8 @@ TEST(ResidualGradientTest, PartialTrapezoidalDynamics) {
   std::unique_ptr<ceres::CostFunction> cost(
       PartialTrapezoidalDynamics<Hopper1D>::Create(model, continuous));
   for (int point = 0; point < kNumPoints; ++point) {
-    ExpectJacobiansCorrect(*cost, DrawInterval(model, &rng),
+    ExpectJacobiansCorrect(*cost,
+                           DrawInterval(model, &rng),
                            RiddersOptions(1e-4),
                            "point " + std::to_string(point));
   }
@@ -257,7 +263,8 @@ TEST(ResidualGradientTest, PartialTrapezoidalDynamics) {
     std::unique_ptr<ceres::CostFunction> other(
         PartialTrapezoidalDynamics<Hopper1D>::Create(model, mask));
     for (int point = 0; point < 3; ++point) {
-      ExpectJacobiansCorrect(*other, DrawInterval(model, &rng),
+      ExpectJacobiansCorrect(*other,
+                             DrawInterval(model, &rng),
                              RiddersOptions(1e-4),
                              "mask point " + std::to_string(point));
     }
@@ -290,18 +297,21 @@ TEST(ResidualGradientTest, ContactComplementarityAtSeveralEpsilons) {
           *cost,
           {ConfigurationWithGap(model, gap_scale * scale * unit(rng), &rng),
            {scale * unit(rng)}},
-          options, tag + " corner " + std::to_string(point));
+          options,
+          tag + " corner " + std::to_string(point));
       // On the relaxed zero set phi lambda = epsilon.
       const double gap = gap_scale * scale * std::exp(unit(rng));
       ExpectJacobiansCorrect(
-          *cost, {ConfigurationWithGap(model, gap, &rng), {epsilon / gap}},
-          options, tag + " zero set " + std::to_string(point));
+          *cost,
+          {ConfigurationWithGap(model, gap, &rng), {epsilon / gap}},
+          options,
+          tag + " zero set " + std::to_string(point));
       // Random O(1)-ish points, on and off the ground.
       ExpectJacobiansCorrect(
           *cost,
-          {ConfigurationWithGap(model, 0.2 * unit(rng), &rng),
-           {unit(rng)}},
-          options, tag + " random " + std::to_string(point));
+          {ConfigurationWithGap(model, 0.2 * unit(rng), &rng), {unit(rng)}},
+          options,
+          tag + " random " + std::to_string(point));
     }
   }
 }
@@ -314,7 +324,8 @@ TEST(ResidualGradientTest, ContactComplementarityExactlyAtTheCorner) {
   const Vec<double, 3> nominal = model.NominalConfiguration();
   ExpectJacobiansCorrect(*cost,
                          {{nominal[0], nominal[1], nominal[2]}, {0.0}},
-                         RiddersOptions(1e-7), "phi = lambda = 0");
+                         RiddersOptions(1e-7),
+                         "phi = lambda = 0");
 }
 
 // ---------------------------------------------------------------------------
@@ -329,9 +340,11 @@ TEST(ResidualGradientTest, FixedValues) {
       FixedValues<3>::Create({{2, -0.5}}));
   for (int point = 0; point < kNumPoints; ++point) {
     const std::vector<double> x = {unit(rng), unit(rng), unit(rng)};
-    ExpectJacobiansCorrect(*cost, {x}, RiddersOptions(1e-2),
-                           "point " + std::to_string(point));
-    ExpectJacobiansCorrect(*single, {x}, RiddersOptions(1e-2),
+    ExpectJacobiansCorrect(
+        *cost, {x}, RiddersOptions(1e-2), "point " + std::to_string(point));
+    ExpectJacobiansCorrect(*single,
+                           {x},
+                           RiddersOptions(1e-2),
                            "single point " + std::to_string(point));
   }
 }
@@ -355,8 +368,8 @@ std::vector<ConstraintCase> ConstraintCases(const Hopper1D& model,
   };
   auto draw_contact = [model](std::mt19937* rng) {
     std::uniform_real_distribution<double> unit(-1.0, 1.0);
-    const std::vector<double> q = ConfigurationWithGap(model, 0.1 * unit(*rng),
-                                                       rng);
+    const std::vector<double> q =
+        ConfigurationWithGap(model, 0.1 * unit(*rng), rng);
     return Blocks{q, {0.5 * (1.0 + unit(*rng))}};
   };
   auto draw_state = [](std::mt19937* rng) {
@@ -366,22 +379,27 @@ std::vector<ConstraintCase> ConstraintCases(const Hopper1D& model,
   return {
       {"BackwardEulerDynamics",
        [model] { return BackwardEulerDynamics<Hopper1D>::Create(model); },
-       draw_interval, 1e-4},
+       draw_interval,
+       1e-4},
       {"PartialTrapezoidalDynamics",
        [model, continuous] {
-         return PartialTrapezoidalDynamics<Hopper1D>::Create(model,
-                                                             continuous);
+         return PartialTrapezoidalDynamics<Hopper1D>::Create(model, continuous);
        },
-       draw_interval, 1e-4},
+       draw_interval,
+       1e-4},
       {"ContactComplementarity",
        [model, relaxation] {
-         return ContactComplementarity<Hopper1D>::Create(model, relaxation,
-                                                         0.1);
+         return ContactComplementarity<Hopper1D>::Create(
+             model, relaxation, 0.1);
        },
-       draw_contact, 1e-4},
+       draw_contact,
+       1e-4},
       {"FixedValues",
-       [] { return FixedValues<3>::Create({{0, 1.3}, {1, -0.2}, {2, 0.4}}); },
-       draw_state, 1e-3},
+       [] {
+         return FixedValues<3>::Create({{0, 1.3}, {1, -0.2}, {2, 0.4}});
+       },
+       draw_state,
+       1e-3},
   };
 }
 
@@ -392,13 +410,15 @@ TEST(ResidualGradientTest, AugmentedLagrangianEquality) {
   double relaxation = 1e-3;
   double rho = 10.0;
   for (const ConstraintCase& c : ConstraintCases(model, &relaxation)) {
-    AugmentedLagrangianCostFunction al(c.create(), ConstraintKind::kEquality,
-                                       &rho);
+    AugmentedLagrangianCostFunction al(
+        c.create(), ConstraintKind::kEquality, &rho);
     for (int point = 0; point < kNumPoints; ++point) {
       for (double& y : *al.mutable_multipliers()) y = 5.0 * unit(rng);
       rho = point % 2 == 0 ? 10.0 : 0.5;
       const Blocks blocks = c.draw(&rng);
-      ExpectJacobiansCorrect(al, blocks, RiddersOptions(c.initial_step),
+      ExpectJacobiansCorrect(al,
+                             blocks,
+                             RiddersOptions(c.initial_step),
                              c.name + " point " + std::to_string(point));
       // The wrapper's Jacobian is sqrt(rho) times the constraint's, and its
       // residual sqrt(rho) (c + y / rho).
@@ -421,12 +441,14 @@ TEST(ResidualGradientTest, AugmentedLagrangianInequality) {
   double rho = 10.0;
   const double margin = 0.5;
   for (const ConstraintCase& c : ConstraintCases(model, &relaxation)) {
-    AugmentedLagrangianCostFunction al(c.create(),
-                                       ConstraintKind::kInequality, &rho);
+    AugmentedLagrangianCostFunction al(
+        c.create(), ConstraintKind::kInequality, &rho);
     for (int point = 0; point < kNumPoints; ++point) {
       const Blocks blocks = c.draw(&rng);
       PlaceAwayFromKink(blocks, rho, margin, &al);
-      ExpectJacobiansCorrect(al, blocks, RiddersOptions(c.initial_step),
+      ExpectJacobiansCorrect(al,
+                             blocks,
+                             RiddersOptions(c.initial_step),
                              c.name + " point " + std::to_string(point));
     }
   }
@@ -440,13 +462,14 @@ TEST(ResidualGradientTest, AugmentedLagrangianInequalityMixedRows) {
   double rho = 4.0;
   AugmentedLagrangianCostFunction al(
       FixedValues<3>::Create({{0, 2.0}, {1, -2.0}}),
-      ConstraintKind::kInequality, &rho);
+      ConstraintKind::kInequality,
+      &rho);
   for (int point = 0; point < kNumPoints; ++point) {
     // g_0 = x_0 - 2 < -1 (inactive), g_1 = x_1 + 2 > 1 (active).
     const Blocks blocks = {{0.5 * unit(rng), 0.5 * unit(rng), unit(rng)}};
     EXPECT_EQ(PlaceAwayFromKink(blocks, rho, 0.5, &al), 1);
-    ExpectJacobiansCorrect(al, blocks, RiddersOptions(1e-3),
-                           "point " + std::to_string(point));
+    ExpectJacobiansCorrect(
+        al, blocks, RiddersOptions(1e-3), "point " + std::to_string(point));
     const std::vector<double> residuals = Values(al, blocks);
     EXPECT_EQ(residuals[0], 0.0);
     EXPECT_GT(residuals[1], 0.0);
