@@ -83,16 +83,10 @@ bool RunPassiveComparison(const PassiveComparisonOptions& options,
     for (double h : options.time_steps) {
       ProblemSpec spec = base;
       spec.scheme = scheme;
-      spec.h = h;
-      const double intervals = base.duration / h;
-      if (!(h > 0.0) || std::abs(intervals - std::round(intervals)) > 1e-6) {
-        std::ostringstream message;
-        message << "compare: h = " << h << " does not divide the duration "
-                << base.duration;
-        *error = message.str();
+      if (!SetTimeStep(h, &spec, error)) {
+        *error = "compare: " + *error;
         return false;
       }
-      spec.knots = static_cast<int>(std::round(intervals)) + 1;
       specs.push_back(spec);
     }
   }

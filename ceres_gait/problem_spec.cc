@@ -342,6 +342,20 @@ bool ParseDocument(const json& root, ProblemSpec* spec, ErrorSink* errors) {
 
 }  // namespace
 
+bool SetTimeStep(double h, ProblemSpec* spec, std::string* error) {
+  const double intervals = spec->duration / h;
+  const double rounded = std::round(intervals);
+  if (!(h > 0.0) || !std::isfinite(intervals) || rounded < 1.0 ||
+      std::abs(intervals - rounded) > 1e-6 * std::max(1.0, intervals)) {
+    *error = "h = " + Show(h) + " does not divide the duration " +
+             Show(spec->duration) + " into whole steps";
+    return false;
+  }
+  spec->h = h;
+  spec->knots = static_cast<int>(rounded) + 1;
+  return true;
+}
+
 bool ParseProblemSpec(const std::string& text,
                       const std::string& source,
                       ProblemSpec* spec,

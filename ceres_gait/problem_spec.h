@@ -55,6 +55,11 @@ struct ProblemSpec {
   HomotopyOptions homotopy;
 };
 
+// Sets the time step and keeps the duration: knots = duration / h + 1.
+// Returns false with *error (and leaves *spec unchanged) when h is not > 0 or
+// does not divide the duration into whole steps.
+bool SetTimeStep(double h, ProblemSpec* spec, std::string* error);
+
 // Parses and validates a problem file's text. `source` names the file in
 // error messages ("problems/x.json: time.h = -1: must be > 0"). Returns false
 // with a one-line *error on any problem.

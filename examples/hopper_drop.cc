@@ -32,10 +32,9 @@ bool Build(double h, std::unique_ptr<GaitProblem>* problem) {
     std::fprintf(stderr, "%s\n", error.c_str());
     return false;
   }
-  spec.h = h;
   spec.duration = 2.0;
-  spec.knots = static_cast<int>(std::round(spec.duration / h)) + 1;
-  if (!ceres_gait::BuildGaitProblem(spec, nullptr, problem, &error)) {
+  if (!ceres_gait::SetTimeStep(h, &spec, &error) ||
+      !ceres_gait::BuildGaitProblem(spec, nullptr, problem, &error)) {
     std::fprintf(stderr, "%s\n", error.c_str());
     return false;
   }

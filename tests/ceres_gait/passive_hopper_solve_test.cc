@@ -33,8 +33,7 @@ Solved SolvePassive(Scheme scheme, double h) {
   std::string error;
   EXPECT_TRUE(LoadProblem("hopper_passive", &spec, &error)) << error;
   spec.scheme = scheme;
-  spec.h = h;
-  spec.knots = static_cast<int>(std::round(spec.duration / h)) + 1;
+  EXPECT_TRUE(SetTimeStep(h, &spec, &error)) << error;
   Solved solved;
   EXPECT_TRUE(BuildGaitProblem(spec, nullptr, &solved.problem, &error))
       << error;

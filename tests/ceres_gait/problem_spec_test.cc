@@ -65,6 +65,19 @@ TEST(ProblemSpec, TimeGridFromAnyTwo) {
   EXPECT_DOUBLE_EQ(spec.duration, 1.0);
 }
 
+TEST(ProblemSpec, SetTimeStepKeepsTheDuration) {
+  ProblemSpec spec;
+  std::string error;
+  ASSERT_TRUE(ParseProblemSpec(kMinimal, "m", &spec, &error)) << error;
+  ASSERT_TRUE(SetTimeStep(0.25, &spec, &error)) << error;
+  EXPECT_EQ(spec.knots, 5);
+  EXPECT_DOUBLE_EQ(spec.duration, 1.0);
+  EXPECT_FALSE(SetTimeStep(0.3, &spec, &error));
+  EXPECT_NE(error.find("does not divide"), std::string::npos) << error;
+  EXPECT_FALSE(SetTimeStep(-0.1, &spec, &error));
+  EXPECT_EQ(spec.h, 0.25);  // unchanged after a failure
+}
+
 TEST(ProblemSpec, BadInputNamesTheField) {
   EXPECT_NE(ErrorOf("{").find("JSON"), std::string::npos);
   EXPECT_NE(ErrorOf(R"({"model": {"name": "hopper1d"}})").find("name"),

@@ -17,8 +17,7 @@ std::unique_ptr<GaitProblem> PassiveProblem(double h) {
   ProblemSpec spec;
   std::string error;
   EXPECT_TRUE(LoadProblem("hopper_passive", &spec, &error)) << error;
-  spec.h = h;
-  spec.knots = static_cast<int>(std::round(spec.duration / h)) + 1;
+  EXPECT_TRUE(SetTimeStep(h, &spec, &error)) << error;
   std::unique_ptr<GaitProblem> problem;
   EXPECT_TRUE(BuildGaitProblem(spec, nullptr, &problem, &error)) << error;
   return problem;
