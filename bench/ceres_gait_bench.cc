@@ -278,9 +278,9 @@ std::string SecondsAndPercent(double seconds, double wall) {
   return text;
 }
 
-void PrintTable(const std::vector<Row>& rows,
-                int repetitions,
-                int num_threads) {
+// The table is printed row by row as the cases finish, so that an interrupted
+// run keeps the rows it has measured.
+void PrintHeader(int repetitions, int num_threads) {
   std::printf(
       "\n%s: wall time of SolveHomotopy over %d repetition(s), %d thread(s); "
       "time split of the median run [s (%% of its wall time)]\n\n",
@@ -302,7 +302,11 @@ void PrintTable(const std::vector<Row>& rows,
               "linear_solver",
               "preprocessor",
               "ms/iter");
-  for (const Row& row : rows) {
+  std::fflush(stdout);
+}
+
+void PrintRow(const Row& row) {
+  {
     const ceres_gait::HomotopySummary& s = row.median.summary;
     const std::string usable = row.usable()
                                    ? "yes"
@@ -329,6 +333,7 @@ void PrintTable(const std::vector<Row>& rows,
         SecondsAndPercent(s.preprocessor_time_in_seconds, row.median_s).c_str(),
         row.ms_per_iteration());
   }
+  std::fflush(stdout);
 }
 
 struct Fit {
@@ -475,14 +480,14 @@ int main(int argc, char** argv) {
   const std::vector<double> steps = TimeSteps(spec.duration);
   const std::vector<ceres_gait::Scheme> schemes = Schemes();
 
+  PrintHeader(FLAGS_repetitions, FLAGS_num_threads);
   std::vector<Row> rows;
   for (ceres_gait::Scheme scheme : schemes) {
     for (double h : steps) {
       rows.push_back(Measure(spec, scheme, h, FLAGS_repetitions));
+      PrintRow(rows.back());
     }
   }
-
-  PrintTable(rows, FLAGS_repetitions, FLAGS_num_threads);
   PrintFits(rows, schemes);
 
   if (!FLAGS_json.empty()) {
