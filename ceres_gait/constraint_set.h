@@ -41,8 +41,18 @@ class ConstraintSet {
   const double* penalty(ConstraintGroup group) const {
     return &penalties_[static_cast<int>(group)];
   }
-  void SetPenalty(double rho) { penalties_.fill(rho); }
-  double penalty_value() const { return penalties_[0]; }
+  // Sets rho of every group; the boundary group gets rho * boundary_scale.
+  void SetPenalty(double rho) {
+    penalties_.fill(rho);
+    penalties_[static_cast<int>(ConstraintGroup::kBoundary)] *= boundary_scale_;
+  }
+  // The boundary blocks are few while there is one dynamics block per
+  // interval: with equal penalties the N - 1 dynamics blocks outvote them as N
+  // grows, and the solver moves the initial state instead of the trajectory
+  // (measured: the passive hopper at N = 601 stalled with the initial height
+  // off by 0.88). The transcription sets this to the number of intervals, so
+  // that the boundary weighs as much as the whole trajectory's dynamics.
+  void set_boundary_scale(double scale) { boundary_scale_ = scale; }
 
   void Add(const Block& block) { blocks_.push_back(block); }
   const std::vector<Block>& blocks() const { return blocks_; }
@@ -60,6 +70,7 @@ class ConstraintSet {
  private:
   std::vector<Block> blocks_;
   std::array<double, kNumConstraintGroups> penalties_{1.0, 1.0, 1.0};
+  double boundary_scale_ = 1.0;
 };
 
 }  // namespace ceres_gait

@@ -183,6 +183,7 @@ bool BuildForModel(const ProblemSpec& spec,
 
   ceres::Problem* ceres_problem = problem->mutable_problem();
   ConstraintSet* constraints = problem->mutable_constraints();
+  constraints->set_boundary_scale(num_knots - 1);
   constraints->SetPenalty(spec.homotopy.initial_penalty);
   problem->SetRelaxation(spec.homotopy.initial_relaxation);
 

@@ -95,11 +95,15 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{Scheme::kBackwardEuler, 0.1},
                       Case{Scheme::kBackwardEuler, 0.05},
                       Case{Scheme::kBackwardEuler, 0.02},
+                      // 601 knots: once stalled with the initial state moved
+                      // (boundary penalty not scaled with N).
+                      Case{Scheme::kBackwardEuler, 0.01},
                       Case{Scheme::kPartialTrapezoid, 0.5},
                       Case{Scheme::kPartialTrapezoid, 0.2},
                       Case{Scheme::kPartialTrapezoid, 0.1},
                       Case{Scheme::kPartialTrapezoid, 0.05},
-                      Case{Scheme::kPartialTrapezoid, 0.02}),
+                      Case{Scheme::kPartialTrapezoid, 0.02},
+                      Case{Scheme::kPartialTrapezoid, 0.01}),
     [](const ::testing::TestParamInfo<Case>& info) {
       std::string name = ToString(info.param.scheme);
       name += "_h" + std::to_string(static_cast<int>(info.param.h * 1000));
