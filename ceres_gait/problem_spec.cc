@@ -101,6 +101,7 @@ const std::vector<HomotopyField>& HomotopyFields() {
       {"max_penalty", &H::max_penalty, nullptr},
       {"max_polish_stages", nullptr, &H::max_polish_stages},
       {"max_iterations_per_stage", nullptr, &H::max_iterations_per_stage},
+      {"stage_iterations_per_knot", &H::stage_iterations_per_knot, nullptr},
       {"feasibility_tolerance", &H::feasibility_tolerance, nullptr},
       {"cost_change_tolerance", &H::cost_change_tolerance, nullptr},
       {"num_threads", nullptr, &H::num_threads},

@@ -79,6 +79,13 @@ bool HomotopyOptions::IsValid(std::string* error) const {
                 "0 < cost_change_tolerance",
                 error);
   }
+  if (!(stage_iterations_per_knot >= 0.0 &&
+        std::isfinite(stage_iterations_per_knot))) {
+    return Fail("stage_iterations_per_knot",
+                stage_iterations_per_knot,
+                "0 <= stage_iterations_per_knot",
+                error);
+  }
   if (num_threads < 1) {
     return Fail("num_threads", num_threads, "1 <= num_threads", error);
   }

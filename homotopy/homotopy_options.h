@@ -43,9 +43,13 @@ struct HomotopyOptions {
   // multipliers and to confirm convergence (two consecutive feasible stages
   // with a settled cost are required).
   int max_polish_stages = 6;
-  // Ceres iterations per stage. Intermediate stages ending at this limit are
-  // normal.
+  // Ceres iterations per stage: max_iterations_per_stage
+  // + stage_iterations_per_knot * knots. The iterations a stage needs grow
+  // with the grid (the passive hopper at N = 3001 needed 1237 in one stage
+  // and converged with a cap of 10000, not with 1000). Intermediate stages
+  // ending at this limit are normal.
   int max_iterations_per_stage = 1000;
+  double stage_iterations_per_knot = 1.0;
 
   // ---- the usable test
   // --------------------------------------------------------- Largest dynamics

@@ -17,7 +17,8 @@ double Seconds(std::chrono::steady_clock::time_point start) {
       .count();
 }
 
-ceres::Solver::Options StageSolverOptions(const HomotopyOptions& options) {
+ceres::Solver::Options StageSolverOptions(const HomotopyOptions& options,
+                                          int num_knots) {
   ceres::Solver::Options solver;
   solver.minimizer_type = ceres::TRUST_REGION;
   solver.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
@@ -26,7 +27,9 @@ ceres::Solver::Options StageSolverOptions(const HomotopyOptions& options) {
   solver.function_tolerance = 1e-14;
   solver.gradient_tolerance = 1e-14;
   solver.parameter_tolerance = 1e-14;
-  solver.max_num_iterations = options.max_iterations_per_stage;
+  solver.max_num_iterations =
+      options.max_iterations_per_stage +
+      static_cast<int>(options.stage_iterations_per_knot * num_knots);
   solver.num_threads = options.num_threads;
   solver.minimizer_progress_to_stdout = options.verbosity > 1;
   solver.logging_type =
@@ -152,7 +155,8 @@ void SolveHomotopy(const HomotopyOptions& options,
     return;
   }
   ConstraintSet* constraints = problem->mutable_constraints();
-  const ceres::Solver::Options solver_options = StageSolverOptions(options);
+  const ceres::Solver::Options solver_options =
+      StageSolverOptions(options, problem->trajectory().num_knots());
 
   double relaxation = options.initial_relaxation;
   double penalty = options.initial_penalty;

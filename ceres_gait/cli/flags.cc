@@ -29,6 +29,10 @@ DEFINE_int32(max_iterations_per_stage,
              0,
              "HomotopyOptions::max_iterations_per_stage (default: the "
              "problem's).");
+DEFINE_double(stage_iterations_per_knot,
+              0.0,
+              "HomotopyOptions::stage_iterations_per_knot (default: the "
+              "problem's).");
 DEFINE_int32(num_threads,
              0,
              "HomotopyOptions::num_threads (default: the problem's).");
@@ -53,6 +57,7 @@ const std::set<std::string>& KnownFlags() {
                                               "initial_relaxation",
                                               "final_relaxation",
                                               "max_iterations_per_stage",
+                                              "stage_iterations_per_knot",
                                               "num_threads",
                                               "time_steps",
                                               "schemes"};
@@ -182,6 +187,9 @@ bool ApplyProblemFlags(const std::set<std::string>& set_flags,
   }
   if (given("max_iterations_per_stage")) {
     homotopy["max_iterations_per_stage"] = FLAGS_max_iterations_per_stage;
+  }
+  if (given("stage_iterations_per_knot")) {
+    homotopy["stage_iterations_per_knot"] = FLAGS_stage_iterations_per_knot;
   }
   if (given("num_threads")) homotopy["num_threads"] = FLAGS_num_threads;
   return true;

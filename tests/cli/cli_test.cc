@@ -150,7 +150,8 @@ TEST_F(CliTest, NotUsableExitsOneAndStillWritesTheMarkedResult) {
   const std::string out = Path("bad");
   const ToolRun run = RunTool(
       "solve hopper_passive --h=0.1 --final_relaxation=1e-2 "
-      "--max_iterations_per_stage=1 --output_dir=" +
+      "--max_iterations_per_stage=1 --stage_iterations_per_knot=0 "
+      "--output_dir=" +
       out);
   EXPECT_EQ(run.exit_code, 1) << run.output;
   const nlohmann::json result = ReadJson(out + "/result.json");

@@ -84,6 +84,7 @@ TEST(HomotopySolver, NotConvergedSaysWhichConstraintAndWhere) {
   // complementarity (or the dynamics) cannot be met.
   options.final_relaxation = 1e-2;
   options.max_iterations_per_stage = 1;
+  options.stage_iterations_per_knot = 0.0;
   options.max_polish_stages = 1;
   HomotopySummary summary;
   SolveHomotopy(options, problem.get(), &summary);
