@@ -19,16 +19,22 @@ set(CERES_GAIT_WARNINGS -Wall -Wextra -Wpedantic)
 
 # ---- built-in problem files, compiled into the library -----------------------
 set(CERES_GAIT_PROBLEM_FILES
+  ${PROJECT_SOURCE_DIR}/problems/hopper_hop.json
   ${PROJECT_SOURCE_DIR}/problems/hopper_passive.json
+  ${PROJECT_SOURCE_DIR}/problems/hopper_stand.json
 )
 set(CERES_GAIT_BUILTIN_SOURCE ${PROJECT_BINARY_DIR}/generated/builtin_problems_data.cc)
+# The list goes to the script with "|" separators (a ";" would split the
+# argument).
+string(REPLACE ";" "|" CERES_GAIT_PROBLEM_FILE_ARG "${CERES_GAIT_PROBLEM_FILES}")
 add_custom_command(
   OUTPUT ${CERES_GAIT_BUILTIN_SOURCE}
-  COMMAND ${CMAKE_COMMAND} "-DPROBLEM_FILES=${CERES_GAIT_PROBLEM_FILES}"
+  COMMAND ${CMAKE_COMMAND} "-DPROBLEM_FILES=${CERES_GAIT_PROBLEM_FILE_ARG}"
           -DOUTPUT=${CERES_GAIT_BUILTIN_SOURCE}
           -P ${PROJECT_SOURCE_DIR}/cmake/embed_problems.cmake
   DEPENDS ${CERES_GAIT_PROBLEM_FILES} ${PROJECT_SOURCE_DIR}/cmake/embed_problems.cmake
-  COMMENT "Embedding the built-in problem files")
+  COMMENT "Embedding the built-in problem files"
+  VERBATIM)
 
 # ---- the library ------------------------------------------------------------
 add_library(ceres_gait

@@ -15,6 +15,8 @@ const char* ToString(ConstraintGroup group) {
       return "contact";
     case ConstraintGroup::kBoundary:
       return "boundary";
+    case ConstraintGroup::kLimits:
+      return "limits";
   }
   return "unknown";
 }

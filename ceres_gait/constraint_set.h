@@ -16,9 +16,10 @@ namespace ceres_gait {
 enum class ConstraintGroup {
   kDynamics = 0,  // discretised equations of motion, one block per interval
   kContact = 1,   // relaxed complementarity, one block per knot
-  kBoundary = 2,  // initial / final state conditions
+  kBoundary = 2,  // initial / final state conditions, periodicity
+  kLimits = 3,    // inequality bounds (time step)
 };
-constexpr int kNumConstraintGroups = 3;
+constexpr int kNumConstraintGroups = 4;
 const char* ToString(ConstraintGroup group);
 
 // The worst violation within one group, and where it is.
@@ -69,7 +70,7 @@ class ConstraintSet {
 
  private:
   std::vector<Block> blocks_;
-  std::array<double, kNumConstraintGroups> penalties_{1.0, 1.0, 1.0};
+  std::array<double, kNumConstraintGroups> penalties_{1.0, 1.0, 1.0, 1.0};
   double boundary_scale_ = 1.0;
 };
 

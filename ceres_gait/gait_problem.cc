@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "ceres/manifold.h"
+#include "ceres_gait/metrics.h"
 #include "ceres_gait/model_parameters.h"
 #include "glog/logging.h"
 #include "models/continuous_coordinates.h"
@@ -13,6 +14,9 @@
 #include "residuals/contact_complementarity.h"
 #include "residuals/fixed_values.h"
 #include "residuals/partial_trapezoidal_dynamics.h"
+#include "residuals/periodic_state.h"
+#include "residuals/positive_work_cost.h"
+#include "residuals/time_step_bounds.h"
 
 namespace ceres_gait {
 
@@ -51,7 +55,19 @@ GroupViolation GaitProblem::ComplementarityViolation() const {
   return worst;
 }
 
-double GaitProblem::Objective() const { return 0.0; }
+double GaitProblem::Objective() const {
+  if (spec_.cost != "positive_work") return 0.0;
+  return PositiveWork(trajectory_, model_.motor_coordinates);
+}
+
+void GaitProblem::HoldTimeStep(bool hold) {
+  if (!spec_.free_time_step) return;
+  if (hold) {
+    problem_->SetParameterBlockConstant(trajectory_.h());
+  } else {
+    problem_->SetParameterBlockVariable(trajectory_.h());
+  }
+}
 
 std::vector<double> GaitProblem::Energies() const {
   std::vector<double> energies(trajectory_.num_knots());
@@ -75,9 +91,10 @@ void AddConstraint(ceres::CostFunction* constraint,
                    int knot,
                    std::vector<double*> parameters,
                    ceres::Problem* problem,
-                   ConstraintSet* constraints) {
+                   ConstraintSet* constraints,
+                   ConstraintKind kind = ConstraintKind::kEquality) {
   auto* cost = new AugmentedLagrangianCostFunction(
-      constraint, ConstraintKind::kEquality, constraints->penalty(group));
+      constraint, kind, constraints->penalty(group));
   problem->AddResidualBlock(cost, nullptr, parameters);
   constraints->Add({group, knot, cost, std::move(parameters)});
 }
@@ -205,7 +222,9 @@ bool BuildForModel(const ProblemSpec& spec,
     }
   }
   ceres_problem->AddParameterBlock(trajectory->h(), 1);
-  ceres_problem->SetParameterBlockConstant(trajectory->h());
+  if (!spec.free_time_step) {
+    ceres_problem->SetParameterBlockConstant(trajectory->h());
+  }
 
   // Dynamics, one block per interval.
   for (int k = 0; k + 1 < num_knots; ++k) {
@@ -252,6 +271,41 @@ bool BuildForModel(const ProblemSpec& spec,
                   {trajectory->qd(0)},
                   ceres_problem,
                   constraints);
+  }
+  if (spec.periodic) {
+    const int last = num_knots - 1;
+    AddConstraint(PeriodicState<Model>::Create(),
+                  ConstraintGroup::kBoundary,
+                  last,
+                  {trajectory->q(0),
+                   trajectory->qd(0),
+                   trajectory->q(last),
+                   trajectory->qd(last)},
+                  ceres_problem,
+                  constraints);
+  }
+  if (spec.free_time_step) {
+    AddConstraint(TimeStepBounds::Create(spec.h_min, spec.h_max, spec.h),
+                  ConstraintGroup::kLimits,
+                  0,
+                  {trajectory->h()},
+                  ceres_problem,
+                  constraints,
+                  ConstraintKind::kInequality);
+  }
+  // Cost: positive work per interval and input.
+  if (spec.cost == "positive_work") {
+    for (int k = 0; k + 1 < num_knots; ++k) {
+      for (int i = 0; i < Model::kNumInputs; ++i) {
+        ceres_problem->AddResidualBlock(
+            PositiveWorkCost<Model>::Create(
+                i, 1.0, problem->smoothing_pointer()),
+            nullptr,
+            trajectory->q(k),
+            trajectory->q(k + 1),
+            trajectory->tau(k + 1));
+      }
+    }
   }
   *out = std::move(problem);
   return true;

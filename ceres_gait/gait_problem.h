@@ -13,7 +13,12 @@
 //             (q_k, q'_k, q_{k+1}, q'_{k+1}, tau_{k+1}, lambda_{k+1}, h);
 //   contact   per knot: ContactComplementarity at the current relaxation,
 //             gap scale h0 = the spec's h, blocks (q_k, lambda_k);
-//   boundary  FixedValues on q_0 and q'_0 for the fixed initial state.
+//   boundary  FixedValues on q_0 and q'_0 for the fixed initial state;
+//             PeriodicState (q_0, q'_0, q_N-1, q'_N-1) for a periodic problem;
+//   limits    TimeStepBounds on a free h (inequalities).
+// Cost residual blocks (cost "positive_work", plain least-squares terms): one
+// PositiveWorkCost per interval and input, blocks (q_k, q_{k+1}, tau_{k+1}),
+// smoothed by the current smoothing value.
 // Locked coordinates are held exactly by a ceres::SubsetManifold on every q
 // and q' block.
 //
@@ -73,14 +78,21 @@ class GaitProblem {
   void SetRelaxation(double relaxation) { relaxation_ = relaxation; }
   double relaxation() const { return relaxation_; }
   const double* relaxation_pointer() const { return &relaxation_; }
+  // delta of the positive-work smoothing; read at every evaluation.
+  void SetSmoothing(double smoothing) { smoothing_ = smoothing; }
+  double smoothing() const { return smoothing_; }
+  const double* smoothing_pointer() const { return &smoothing_; }
+  // Holds the time step constant (true) or frees it, for a free-h problem.
+  void HoldTimeStep(bool hold);
+  bool free_time_step() const { return spec_.free_time_step; }
 
   // Worst violation of conditions (2), (3) and (5) over knots and contacts,
   // max(0, -phi_y, -lambda_y, phi_y lambda_y) in normalised units: zero
   // exactly when phi_y >= 0, lambda_y >= 0 and phi_y lambda_y = 0, and
   // epsilon at a converged relaxed solution.
   GroupViolation ComplementarityViolation() const;
-  // The objective (cost residuals only, without constraint terms): 0 for
-  // cost "none".
+  // The objective with exact (unsmoothed) formulas: the positive work W for
+  // cost "positive_work", 0 for cost "none".
   double Objective() const;
   // Total energy at every knot.
   std::vector<double> Energies() const;
@@ -101,6 +113,7 @@ class GaitProblem {
   Trajectory trajectory_;
   ConstraintSet constraints_;
   double relaxation_ = 0.0;
+  double smoothing_ = 1e-2;
   std::unique_ptr<ceres::Problem> problem_;
 };
 

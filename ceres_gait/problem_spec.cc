@@ -98,6 +98,8 @@ const std::vector<HomotopyField>& HomotopyFields() {
       {"initial_penalty", &H::initial_penalty, nullptr},
       {"penalty_growth", &H::penalty_growth, nullptr},
       {"stall_ratio", &H::stall_ratio, nullptr},
+      {"smoothing_floor", &H::smoothing_floor, nullptr},
+      {"max_backoffs", nullptr, &H::max_backoffs},
       {"max_penalty", &H::max_penalty, nullptr},
       {"max_polish_stages", nullptr, &H::max_polish_stages},
       {"max_iterations_per_stage", nullptr, &H::max_iterations_per_stage},
@@ -153,8 +155,33 @@ bool ParseStateValues(const json& object,
 
 // Resolves any two of (h, duration, knots) into all three.
 bool ParseTime(const json& object, ProblemSpec* spec, ErrorSink* errors) {
-  if (!CheckKeys(object, "time", {"h", "duration", "knots"}, errors)) {
+  if (!CheckKeys(object,
+                 "time",
+                 {"h", "duration", "knots", "free", "h_min", "h_max"},
+                 errors)) {
     return false;
+  }
+  if (object.contains("free")) {
+    if (!object["free"].is_boolean()) {
+      return errors->Fail("time.free", "must be true or false");
+    }
+    spec->free_time_step = object["free"].get<bool>();
+  }
+  if (spec->free_time_step) {
+    if (!object.contains("h_min") || !object.contains("h_max")) {
+      return errors->Fail("time", "a free time step needs h_min and h_max");
+    }
+    if (!ReadNumber(object["h_min"], "time.h_min", &spec->h_min, errors) ||
+        !ReadNumber(object["h_max"], "time.h_max", &spec->h_max, errors)) {
+      return false;
+    }
+    if (!(spec->h_min > 0.0 && spec->h_min < spec->h_max)) {
+      return errors->Fail(
+          "time.h_min",
+          Show(spec->h_min) + ": must be > 0 and < h_max " + Show(spec->h_max));
+    }
+  } else if (object.contains("h_min") || object.contains("h_max")) {
+    return errors->Fail("time", "h_min and h_max need \"free\": true");
   }
   const bool has_h = object.contains("h");
   const bool has_duration = object.contains("duration");
@@ -210,6 +237,12 @@ bool ParseTime(const json& object, ProblemSpec* spec, ErrorSink* errors) {
                             " != h " + Show(spec->h) + " * (knots " +
                             std::to_string(spec->knots) + " - 1)");
   }
+  if (spec->free_time_step &&
+      !(spec->h >= spec->h_min && spec->h <= spec->h_max)) {
+    return errors->Fail(
+        "time.h",
+        Show(spec->h) + ": the initial step must lie in [h_min, h_max]");
+  }
   return true;
 }
 
@@ -223,6 +256,7 @@ bool ParseDocument(const json& root, ProblemSpec* spec, ErrorSink* errors) {
                   "time",
                   "initial_state",
                   "locked_coordinates",
+                  "periodic",
                   "cost",
                   "homotopy"},
                  errors)) {
@@ -328,10 +362,17 @@ bool ParseDocument(const json& root, ProblemSpec* spec, ErrorSink* errors) {
       spec->locked_coordinates.push_back(name);
     }
   }
+  if (root.contains("periodic")) {
+    if (!root["periodic"].is_boolean()) {
+      return errors->Fail("periodic", "must be true or false");
+    }
+    spec->periodic = root["periodic"].get<bool>();
+  }
   if (root.contains("cost")) {
     if (!ReadString(root["cost"], "cost", &spec->cost, errors)) return false;
-    if (spec->cost != "none") {
-      return errors->Fail("cost", "'" + spec->cost + "' (expected none)");
+    if (spec->cost != "none" && spec->cost != "positive_work") {
+      return errors->Fail(
+          "cost", "'" + spec->cost + "' (expected none or positive_work)");
     }
   }
   if (root.contains("homotopy") &&
@@ -408,8 +449,15 @@ std::string ProblemSpecToJson(const ProblemSpec& spec) {
   }
   root["model"] = {{"name", spec.model}, {"parameters", parameters}};
   root["scheme"] = ToString(spec.scheme);
-  root["time"] = {
-      {"h", spec.h}, {"duration", spec.duration}, {"knots", spec.knots}};
+  root["time"] = {{"h", spec.h},
+                  {"duration", spec.duration},
+                  {"knots", spec.knots},
+                  {"free", spec.free_time_step}};
+  if (spec.free_time_step) {
+    root["time"]["h_min"] = spec.h_min;
+    root["time"]["h_max"] = spec.h_max;
+  }
+  root["periodic"] = spec.periodic;
   root["initial_state"] = {{"q", spec.initial_q}, {"qd", spec.initial_qd}};
   root["locked_coordinates"] = spec.locked_coordinates;
   root["cost"] = spec.cost;

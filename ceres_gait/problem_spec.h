@@ -11,12 +11,16 @@
 //               "parameters": {"zeta_l": 0.0}}, // overrides of the defaults
 //     "scheme": "partial_trapezoid",            // or "backward_euler"
 //     "time": {"h": 0.1, "duration": 6.0,       // any two of h, duration,
-//              "knots": 61},                    // knots; all three must agree
+//              "knots": 61,                     // knots; all three must agree
+//              "free": false,                   // h a decision variable in
+//              "h_min": 0.01, "h_max": 0.2},    // [h_min, h_max] (h: start)
 //     "initial_state": {"q": {"y": 1.3, "l": 1.0},   // fixed at knot 1
 //                       "qd": {"y": 0.0}},
 //     "locked_coordinates": ["u_l"],            // held at their initial value,
 //                                               // zero velocity, every knot
-//     "cost": "none",
+//     "periodic": true,                         // q, q' of the last knot
+//                                               // equal those of the first
+//     "cost": "positive_work",                  // or "none"
 //     "homotopy": {"final_relaxation": 1e-9, ...}    // HomotopyOptions fields
 //   }
 //
@@ -45,12 +49,19 @@ struct ProblemSpec {
   int knots = 0;
   double h = 0.0;
   double duration = 0.0;
+  // h is a decision variable in [h_min, h_max], starting from h.
+  bool free_time_step = false;
+  double h_min = 0.0;
+  double h_max = 0.0;
   // Fixed entries of q and q' at the first knot, by coordinate name.
   std::map<std::string, double> initial_q;
   std::map<std::string, double> initial_qd;
   // Coordinates held at their initial value with zero velocity at every knot.
   std::vector<std::string> locked_coordinates;
-  // The objective; "none" (a pure simulation) is the only one so far.
+  // q and q' of the last knot equal those of the first.
+  bool periodic = false;
+  // The objective: "none" (a pure simulation) or "positive_work" (the
+  // positive actuator work W, eqs. 14 and 18).
   std::string cost = "none";
   HomotopyOptions homotopy;
 };

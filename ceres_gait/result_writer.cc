@@ -36,6 +36,8 @@ json StageJson(const HomotopyStage& stage) {
           {"objective", Number(stage.objective)},
           {"dynamics_defect", ViolationJson(stage.dynamics)},
           {"boundary_defect", ViolationJson(stage.boundary)},
+          {"limit_violation", ViolationJson(stage.limits)},
+          {"backed_off", stage.backed_off},
           {"contact_residual", ViolationJson(stage.contact_residual)},
           {"complementarity_violation", ViolationJson(stage.complementarity)},
           {"time_s", stage.time_in_seconds}};
@@ -74,22 +76,27 @@ std::string ResultJson(const GaitProblem& problem,
   root["failed_constraint"] = summary.failed_constraint;
   root["termination"] = ToString(summary.termination);
 
-  const HomotopyStage* last =
-      summary.stages.empty() ? nullptr : &summary.stages.back();
+  // Violations of the returned point (HomotopySummary::final_point); null
+  // when nothing was solved.
+  const bool solved = !summary.stages.empty();
+  const HomotopyStage& point = summary.final_point;
+  const auto measured = [solved](double value) {
+    return solved ? Number(value) : json(nullptr);
+  };
   json metrics;
   metrics["positive_work"] =
       Number(PositiveWork(trajectory, model.motor_coordinates));
   metrics["cost_of_transport"] = nullptr;
-  metrics["max_dynamics_defect"] =
-      last ? Number(last->dynamics.max_violation) : json(nullptr);
-  metrics["max_boundary_defect"] =
-      last ? Number(last->boundary.max_violation) : json(nullptr);
+  metrics["max_dynamics_defect"] = measured(point.dynamics.max_violation);
+  metrics["max_boundary_defect"] = measured(point.boundary.max_violation);
+  metrics["max_limit_violation"] = measured(point.limits.max_violation);
   metrics["max_complementarity_violation"] =
-      last ? Number(last->complementarity.max_violation) : json(nullptr);
+      measured(point.complementarity.max_violation);
   metrics["solve_time_s"] = summary.total_time_in_seconds;
   metrics["ceres_iterations"] = summary.total_ceres_iterations;
   metrics["homotopy_stages"] = summary.stages.size();
-  metrics["final_relaxation"] = last ? json(last->relaxation) : json(nullptr);
+  metrics["backoffs"] = summary.num_backoffs;
+  metrics["final_relaxation"] = measured(point.relaxation);
   metrics["final_objective_change"] = Number(summary.final_objective_change);
   root["metrics"] = metrics;
 

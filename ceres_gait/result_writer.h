@@ -7,10 +7,12 @@
 //   model     name, parameters, coordinates, inputs, contact_forces (names of
 //             the lambda columns), continuous_coordinates
 //   scheme, knots, h, usable, message, failed_constraint
-//   metrics   positive_work, cost_of_transport (null where undefined),
-//             max_dynamics_defect, max_boundary_defect,
+//   metrics   positive_work (exact max(., 0), recomputed from the
+//             solution), cost_of_transport (null where undefined),
+//             max_dynamics_defect, max_boundary_defect, max_limit_violation,
 //             max_complementarity_violation, solve_time_s, ceres_iterations,
-//             homotopy_stages, final_relaxation, final_objective_change
+//             homotopy_stages, backoffs, final_relaxation,
+//             final_objective_change (all of the returned point)
 //   stages    one object per homotopy stage
 //   trajectory  arrays t, q, qd, tau, lambda, energy, one row per knot; the
 //             columns of q/qd, tau and lambda follow model.coordinates,

@@ -1,6 +1,7 @@
 # Writes OUTPUT, a C++ source that defines the built-in problem files (the
-# JSON files given in PROBLEM_FILES) as string constants, so that the
+# JSON files given in PROBLEM_FILES, separated by "|") as string constants, so that the
 # ceres_gait binary carries them. Run with cmake -P.
+string(REPLACE "|" ";" PROBLEM_FILES "${PROBLEM_FILES}")
 set(body "")
 foreach(file ${PROBLEM_FILES})
   get_filename_component(name "${file}" NAME_WE)

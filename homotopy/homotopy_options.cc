@@ -55,6 +55,13 @@ bool HomotopyOptions::IsValid(std::string* error) const {
   if (!(stall_ratio > 0.0 && stall_ratio < 1.0)) {
     return Fail("stall_ratio", stall_ratio, "0 < stall_ratio < 1", error);
   }
+  if (!(smoothing_floor > 0.0 && std::isfinite(smoothing_floor))) {
+    return Fail(
+        "smoothing_floor", smoothing_floor, "0 < smoothing_floor", error);
+  }
+  if (max_backoffs < 0) {
+    return Fail("max_backoffs", max_backoffs, "0 <= max_backoffs", error);
+  }
   if (max_polish_stages < 1) {
     return Fail("max_polish_stages",
                 max_polish_stages,

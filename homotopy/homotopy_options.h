@@ -26,6 +26,15 @@ struct HomotopyOptions {
   // means more, easier stages.
   double relaxation_reduction = 0.1;
 
+  // Smoothing delta of the positive-work cost: max(epsilon, smoothing_floor).
+  // Its bias is at most delta log 2 per cost term; lower the floor when W is
+  // tiny.
+  double smoothing_floor = 1e-6;
+  // A stage whose Ceres solve fails (or leaves a non-finite point) is retried
+  // from the previous stage's point with epsilon halfway (geometrically)
+  // between the two, at most this many times in a row.
+  int max_backoffs = 4;
+
   // ---- penalties and multipliers -------------------------------------------
   // rho of every constraint group at stage 0. Raise it when a problem with a
   // cost trades feasibility for cost in the first stages.

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <memory>
 #include <sstream>
 
 #include "ceres/solver.h"
@@ -41,6 +42,7 @@ ceres::Solver::Options StageSolverOptions(const HomotopyOptions& options,
 double WorstViolation(const HomotopyStage& stage) {
   return std::max({stage.dynamics.max_violation,
                    stage.boundary.max_violation,
+                   stage.limits.max_violation,
                    stage.complementarity.max_violation});
 }
 
@@ -57,6 +59,7 @@ std::string FailedConstraint(const HomotopyStage& stage, double tolerance) {
   const Entry entries[] = {
       {"dynamics defect", &stage.dynamics},
       {"boundary defect", &stage.boundary},
+      {"limit violation", &stage.limits},
       {"complementarity violation", &stage.complementarity}};
   const Entry* worst = nullptr;
   for (const Entry& entry : entries) {
@@ -142,6 +145,39 @@ std::string HomotopySummary::FullReport() const {
   return report.str();
 }
 
+namespace {
+
+// Everything a stage changes: the iterate, the multipliers, the penalty.
+struct Snapshot {
+  Trajectory trajectory;
+  std::vector<double> multipliers;
+  double penalty = 0.0;
+};
+
+Snapshot Save(const GaitProblem& problem, double penalty) {
+  return {problem.trajectory(), problem.constraints().Multipliers(), penalty};
+}
+
+void Restore(const Snapshot& snapshot, GaitProblem* problem) {
+  problem->mutable_trajectory()->CopyValuesFrom(snapshot.trajectory);
+  problem->mutable_constraints()->SetMultipliers(snapshot.multipliers);
+  problem->mutable_constraints()->SetPenalty(snapshot.penalty);
+}
+
+// Violations and objective of the current point.
+void Measure(const GaitProblem& problem, HomotopyStage* stage) {
+  stage->objective = problem.Objective();
+  const auto violations = problem.constraints().Violations();
+  stage->dynamics = violations[static_cast<int>(ConstraintGroup::kDynamics)];
+  stage->boundary = violations[static_cast<int>(ConstraintGroup::kBoundary)];
+  stage->limits = violations[static_cast<int>(ConstraintGroup::kLimits)];
+  stage->contact_residual =
+      violations[static_cast<int>(ConstraintGroup::kContact)];
+  stage->complementarity = problem.ComplementarityViolation();
+}
+
+}  // namespace
+
 void SolveHomotopy(const HomotopyOptions& options,
                    GaitProblem* problem,
                    HomotopySummary* summary) {
@@ -158,14 +194,28 @@ void SolveHomotopy(const HomotopyOptions& options,
   const ceres::Solver::Options solver_options =
       StageSolverOptions(options, problem->trajectory().num_knots());
 
-  double relaxation = options.initial_relaxation;
   double penalty = options.initial_penalty;
   constraints->SetPenalty(penalty);
+  // The relaxation of the last successful stage (a virtual one before stage
+  // 0), the point it left, and the relaxation to try next.
+  double previous_relaxation =
+      options.initial_relaxation / options.relaxation_reduction;
+  Snapshot previous_point = Save(*problem, penalty);
+  double relaxation = options.initial_relaxation;
+  int consecutive_backoffs = 0;
   int final_stages = 0;
   bool failed = false;
+  // The best usable point seen: feasible at the final relaxation in two
+  // consecutive stages with a settled objective.
+  std::unique_ptr<Snapshot> best_usable;
+  HomotopyStage best_usable_stage;
+  const HomotopyStage* last_good = nullptr;
+
   for (int index = 0;; ++index) {
     const auto stage_start = std::chrono::steady_clock::now();
     problem->SetRelaxation(relaxation);
+    problem->SetSmoothing(std::max(relaxation, options.smoothing_floor));
+    problem->HoldTimeStep(index == 0);
     ceres::Solver::Summary ceres_summary;
     ceres::Solve(solver_options, problem->mutable_problem(), &ceres_summary);
 
@@ -177,15 +227,7 @@ void SolveHomotopy(const HomotopyOptions& options,
                              ceres_summary.num_unsuccessful_steps;
     stage.ceres_termination =
         ceres::TerminationTypeToString(ceres_summary.termination_type);
-    stage.objective = problem->Objective();
-    const auto violations = constraints->Violations();
-    stage.dynamics = violations[static_cast<int>(ConstraintGroup::kDynamics)];
-    stage.boundary = violations[static_cast<int>(ConstraintGroup::kBoundary)];
-    stage.contact_residual =
-        violations[static_cast<int>(ConstraintGroup::kContact)];
-    stage.complementarity = problem->ComplementarityViolation();
-    stage.time_in_seconds = Seconds(stage_start);
-
+    Measure(*problem, &stage);
     summary->total_ceres_iterations += stage.ceres_iterations;
     summary->residual_evaluation_time_in_seconds +=
         ceres_summary.residual_evaluation_time_in_seconds;
@@ -195,28 +237,43 @@ void SolveHomotopy(const HomotopyOptions& options,
         ceres_summary.linear_solver_time_in_seconds;
     summary->preprocessor_time_in_seconds +=
         ceres_summary.preprocessor_time_in_seconds;
-    if (options.verbosity > 0) std::cerr << stage.Report() << std::endl;
 
-    const bool ceres_failed =
+    const bool stage_failed =
         ceres_summary.termination_type == ceres::FAILURE ||
-        !problem->trajectory().AllFinite();
-    const HomotopyStage* previous =
-        summary->stages.empty() ? nullptr : &summary->stages.back();
-    const bool at_final = relaxation <= options.final_relaxation;
+        !problem->trajectory().AllFinite() ||
+        !constraints->UpdateMultipliers() || !constraints->MultipliersFinite();
+    if (stage_failed) {
+      stage.backed_off = consecutive_backoffs < options.max_backoffs;
+      stage.time_in_seconds = Seconds(stage_start);
+      summary->stages.push_back(stage);
+      if (options.verbosity > 0) {
+        std::cerr << stage.Report() << (stage.backed_off ? "  back-off" : "")
+                  << std::endl;
+      }
+      Restore(previous_point, problem);
+      penalty = previous_point.penalty;
+      if (!stage.backed_off) {
+        failed = true;
+        summary->message = "stage " + std::to_string(index) + " failed " +
+                           std::to_string(consecutive_backoffs + 1) +
+                           " times in a row: " + ceres_summary.message;
+        break;
+      }
+      ++consecutive_backoffs;
+      ++summary->num_backoffs;
+      relaxation = std::sqrt(previous_relaxation * relaxation);
+      continue;
+    }
+    consecutive_backoffs = 0;
+    stage.time_in_seconds = Seconds(stage_start);
     summary->stages.push_back(stage);
-    if (ceres_failed) {
-      failed = true;
-      summary->message = "Ceres solve failed at stage " +
-                         std::to_string(index) + ": " + ceres_summary.message;
-      break;
-    }
-    if (!constraints->UpdateMultipliers()) {
-      failed = true;
-      summary->message = "a constraint could not be evaluated at stage " +
-                         std::to_string(index);
-      break;
-    }
-    if (!at_final) {
+    if (options.verbosity > 0) std::cerr << stage.Report() << std::endl;
+    const HomotopyStage* previous = last_good;
+    last_good = &summary->stages.back();
+    previous_relaxation = relaxation;
+    previous_point = Save(*problem, penalty);
+
+    if (relaxation > options.final_relaxation) {
       relaxation = std::max(relaxation * options.relaxation_reduction,
                             options.final_relaxation);
       continue;
@@ -227,11 +284,16 @@ void SolveHomotopy(const HomotopyOptions& options,
     if (previous_final) {
       summary->final_objective_change =
           RelativeChange(previous->objective, stage.objective);
-      if (Feasible(stage, options.feasibility_tolerance) &&
+      const bool usable =
+          Feasible(stage, options.feasibility_tolerance) &&
           Feasible(*previous, options.feasibility_tolerance) &&
-          summary->final_objective_change <= options.cost_change_tolerance) {
-        break;
+          summary->final_objective_change <= options.cost_change_tolerance;
+      if (usable && (best_usable == nullptr ||
+                     stage.objective <= best_usable_stage.objective)) {
+        best_usable = std::make_unique<Snapshot>(previous_point);
+        best_usable_stage = stage;
       }
+      if (usable) break;
       if (WorstViolation(stage) >
           options.stall_ratio * WorstViolation(*previous)) {
         penalty =
@@ -241,32 +303,33 @@ void SolveHomotopy(const HomotopyOptions& options,
     }
     if (final_stages >= options.max_polish_stages + 1) break;
   }
+  problem->HoldTimeStep(false);
 
-  const HomotopyStage& last = summary->stages.back();
-  const HomotopyStage* before_last =
-      summary->stages.size() >= 2 ? &summary->stages[summary->stages.size() - 2]
-                                  : nullptr;
-  const bool final_two = before_last != nullptr &&
-                         before_last->relaxation <= options.final_relaxation &&
-                         last.relaxation <= options.final_relaxation;
-  summary->usable =
-      !failed && final_two && Feasible(last, options.feasibility_tolerance) &&
-      Feasible(*before_last, options.feasibility_tolerance) &&
-      summary->final_objective_change <= options.cost_change_tolerance &&
-      constraints->MultipliersFinite();
+  // The returned point: the last one, unless an earlier usable point is
+  // better (or the last one is not usable).
+  summary->final_point = last_good != nullptr ? *last_good : HomotopyStage();
+  const bool last_is_best = best_usable != nullptr && last_good != nullptr &&
+                            last_good->index == best_usable_stage.index;
+  if (best_usable != nullptr && !last_is_best) {
+    Restore(*best_usable, problem);
+    summary->final_point = best_usable_stage;
+  }
+  if (last_good == nullptr) Measure(*problem, &summary->final_point);
+  summary->usable = best_usable != nullptr;
   summary->failed_constraint =
-      FailedConstraint(last, options.feasibility_tolerance);
-  if (failed) {
-    summary->termination = HomotopyTermination::kFailure;
-  } else if (summary->usable) {
+      FailedConstraint(summary->final_point, options.feasibility_tolerance);
+  if (summary->usable) {
     summary->termination = HomotopyTermination::kConverged;
-    summary->message = "Converged: feasible at the final relaxation.";
+    summary->message =
+        last_is_best ? "Converged: feasible at the final relaxation."
+                     : "Converged: returned the best usable point (stage " +
+                           std::to_string(best_usable_stage.index) + ").";
+  } else if (failed) {
+    summary->termination = HomotopyTermination::kFailure;
   } else {
     summary->termination = HomotopyTermination::kNotConverged;
     if (!summary->failed_constraint.empty()) {
       summary->message = "Not usable: " + summary->failed_constraint;
-    } else if (!constraints->MultipliersFinite()) {
-      summary->message = "Not usable: non-finite multipliers";
     } else {
       summary->message = "Not usable: the objective still changed by " +
                          std::to_string(summary->final_objective_change) +

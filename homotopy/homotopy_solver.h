@@ -11,6 +11,10 @@
 // capped) only when a final-epsilon stage reduced the violation by less than
 // 1 / stall_ratio. The loop stops when two consecutive final-epsilon stages
 // are feasible and the objective settled, or after max_polish_stages.
+// A free time step is held in stage 0 and released afterwards. A stage whose
+// solve fails is retried from the previous stage's point with a smaller
+// relaxation step (back-off). The driver keeps the best usable point it has
+// seen and never returns a worse one.
 //
 // Usage mirrors ceres::Solve:
 //   HomotopySummary summary;
@@ -49,9 +53,13 @@ struct HomotopyStage {
   // Worst violations after the stage (see GaitProblem and ConstraintSet).
   GroupViolation dynamics;
   GroupViolation boundary;
+  GroupViolation limits;            // inequality bounds (free h)
   GroupViolation contact_residual;  // relaxed FB residual at this epsilon
   GroupViolation complementarity;   // conditions (2), (3), (5): GaitProblem
   double time_in_seconds = -1.0;
+  // The stage failed and was retried from the previous point with a smaller
+  // relaxation step.
+  bool backed_off = false;
 
   // The one-line log of this stage.
   std::string Report() const;
@@ -65,6 +73,10 @@ struct HomotopySummary {
   // usable.
   std::string failed_constraint;
   std::vector<HomotopyStage> stages;
+  // The returned point's violations and objective (the last stage's, unless
+  // the driver went back to an earlier, better usable point).
+  HomotopyStage final_point;
+  int num_backoffs = 0;
   double total_time_in_seconds = -1.0;
   int total_ceres_iterations = 0;
   // Ceres's time split, summed over stages.

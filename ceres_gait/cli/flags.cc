@@ -14,6 +14,10 @@ DEFINE_string(scheme,
 DEFINE_double(h, 0.0, "Time step [sqrt(l0/g)] (default: the problem's).");
 DEFINE_double(duration, 0.0, "Duration [sqrt(l0/g)] (default: the problem's).");
 DEFINE_int32(knots, 0, "Number of knots N (default: the problem's).");
+DEFINE_double(apex_height,
+              0.0,
+              "Fixed initial (apex) height y(t0) [l0] (default: the "
+              "problem's).");
 DEFINE_string(output_dir,
               "",
               "Directory for result.json and trajectory.csv "
@@ -52,6 +56,7 @@ const std::set<std::string>& KnownFlags() {
                                               "h",
                                               "duration",
                                               "knots",
+                                              "apex_height",
                                               "output_dir",
                                               "verbose",
                                               "initial_relaxation",
@@ -176,6 +181,13 @@ bool ApplyProblemFlags(const std::set<std::string>& set_flags,
     if (given("duration")) time["duration"] = FLAGS_duration;
     if (given("knots")) time["knots"] = FLAGS_knots;
     (*problem)["time"] = time;
+  }
+  if (given("apex_height")) {
+    if (!(FLAGS_apex_height > 0.0 && std::isfinite(FLAGS_apex_height))) {
+      *error = "--apex_height=" + Show(FLAGS_apex_height) + ": must be > 0";
+      return false;
+    }
+    (*problem)["initial_state"]["q"]["y"] = FLAGS_apex_height;
   }
   nlohmann::json& homotopy = (*problem)["homotopy"];
   if (!homotopy.is_object()) homotopy = nlohmann::json::object();
