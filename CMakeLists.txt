@@ -57,7 +57,9 @@ add_library(ceres_gait
   ceres_gait/metrics.cc
   ceres_gait/atomic_file.cc
   ceres_gait/result_writer.cc
+  ceres_gait/result_reader.cc
   ceres_gait/passive_comparison.cc
+  ceres_gait/apex_sweep.cc
 )
 add_library(ceres_gait::ceres_gait ALIAS ceres_gait)
 target_compile_features(ceres_gait PUBLIC cxx_std_17)

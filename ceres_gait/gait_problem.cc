@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <utility>
 
 #include "ceres/manifold.h"
@@ -17,6 +18,7 @@
 #include "residuals/periodic_state.h"
 #include "residuals/positive_work_cost.h"
 #include "residuals/time_step_bounds.h"
+#include "residuals/trapezoidal_positive_work_cost.h"
 
 namespace ceres_gait {
 
@@ -57,7 +59,8 @@ GroupViolation GaitProblem::ComplementarityViolation() const {
 
 double GaitProblem::Objective() const {
   if (spec_.cost != "positive_work") return 0.0;
-  return PositiveWork(trajectory_, model_.motor_coordinates);
+  return PositiveWork(
+      trajectory_, model_.motor_coordinates, ResolvedWorkQuadrature(spec_));
 }
 
 void GaitProblem::HoldTimeStep(bool hold) {
@@ -84,6 +87,24 @@ std::vector<double> GaitProblem::ContactGaps(int knot) const {
 }
 
 namespace {
+
+// Moves every q, q', tau and lambda entry by amplitude * U(-1, 1), with U
+// from a std::mt19937 (whose sequence the C++ standard fixes) seeded by seed.
+void PerturbReproducibly(int seed, double amplitude, Trajectory* trajectory) {
+  std::mt19937 rng(static_cast<std::mt19937::result_type>(seed));
+  const auto perturb = [&](double* values, int size) {
+    for (int i = 0; i < size; ++i) {
+      const double unit = 2.0 * (rng() / 4294967295.0) - 1.0;
+      values[i] += amplitude * unit;
+    }
+  };
+  for (int k = 0; k < trajectory->num_knots(); ++k) {
+    perturb(trajectory->q(k), trajectory->num_coordinates());
+    perturb(trajectory->qd(k), trajectory->num_coordinates());
+    perturb(trajectory->tau(k), trajectory->num_inputs());
+    perturb(trajectory->lambda(k), trajectory->num_contact_forces());
+  }
+}
 
 // Adds one augmented-Lagrangian constraint block to the problem and the set.
 void AddConstraint(ceres::CostFunction* constraint,
@@ -189,7 +210,13 @@ bool BuildForModel(const ProblemSpec& spec,
       std::copy(qd0.data(), qd0.data() + kN, trajectory->qd(k));
     }
   }
-  *trajectory->h() = spec.h;
+  // A free step starts from the warm start's step, inside the bounds.
+  *trajectory->h() =
+      initial_guess == nullptr || !spec.free_time_step
+          ? spec.h
+          : std::clamp(initial_guess->h_value(), spec.h_min, spec.h_max);
+  if (spec.seed > 0)
+    PerturbReproducibly(spec.seed, spec.seed_perturbation, trajectory);
   for (int k = 0; k < num_knots; ++k) {
     for (int index : locked) {
       trajectory->q(k)[index] =
@@ -297,13 +324,24 @@ bool BuildForModel(const ProblemSpec& spec,
   if (spec.cost == "positive_work") {
     for (int k = 0; k + 1 < num_knots; ++k) {
       for (int i = 0; i < Model::kNumInputs; ++i) {
-        ceres_problem->AddResidualBlock(
-            PositiveWorkCost<Model>::Create(
-                i, 1.0, problem->smoothing_pointer()),
-            nullptr,
-            trajectory->q(k),
-            trajectory->q(k + 1),
-            trajectory->tau(k + 1));
+        if (ResolvedWorkQuadrature(spec) == WorkQuadrature::kDisplacement) {
+          ceres_problem->AddResidualBlock(
+              PositiveWorkCost<Model>::Create(
+                  i, 1.0, problem->smoothing_pointer()),
+              nullptr,
+              trajectory->q(k),
+              trajectory->q(k + 1),
+              trajectory->tau(k + 1));
+        } else {
+          ceres_problem->AddResidualBlock(
+              TrapezoidalPositiveWorkCost<Model>::Create(
+                  i, 1.0, problem->smoothing_pointer()),
+              nullptr,
+              trajectory->qd(k),
+              trajectory->qd(k + 1),
+              trajectory->tau(k + 1),
+              trajectory->h());
+        }
       }
     }
   }

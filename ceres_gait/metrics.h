@@ -3,18 +3,42 @@
 #ifndef CERES_GAIT_CERES_GAIT_METRICS_H_
 #define CERES_GAIT_CERES_GAIT_METRICS_H_
 
+#include <string>
 #include <vector>
 
 #include "ceres_gait/trajectory.h"
 
 namespace ceres_gait {
 
-// Positive actuator work, charged per interval with the work the discrete
-// motor does while its input is held:
-//   W = sum_{k=0}^{N-2} sum_i max(tau_{i,k+1} (u_{i,k+1} - u_{i,k}), 0),
-// where u_i is the motor coordinate motor_coordinates[i] of input i.
+// How the positive work of one interval is charged (the cost residuals use
+// the same rule, smoothed).
+enum class WorkQuadrature {
+  // max(tau_{k+1} (u_{k+1} - u_k), 0): the work of the discrete motor under
+  // backward Euler (eq. 14); residuals/positive_work_cost.h.
+  kDisplacement,
+  // h/2 (max(tau_{k+1} u'_k, 0) + max(tau_{k+1} u'_{k+1}, 0)): the
+  // trapezoidal rule on the positive power, for the partial trapezoidal
+  // scheme; residuals/trapezoidal_positive_work_cost.h says why.
+  kTrapezoidalPower,
+};
+const char* ToString(WorkQuadrature quadrature);
+bool WorkQuadratureFromString(const std::string& name,
+                              WorkQuadrature* quadrature);
+
+// Positive actuator work W = sum over intervals k -> k+1 and inputs i, with
+// the max(., 0) of `quadrature`; u_i is the motor coordinate
+// motor_coordinates[i] of input i.
 double PositiveWork(const Trajectory& trajectory,
-                    const std::vector<int>& motor_coordinates);
+                    const std::vector<int>& motor_coordinates,
+                    WorkQuadrature quadrature);
+
+// The same sum with max(., 0) replaced by the cost residuals' softplus_delta
+// (residuals/smooth_functions.h): what the optimiser minimised. The difference
+// to PositiveWork is the smoothing bias, at most 2 (N - 1) nu delta log 2.
+double SmoothedPositiveWork(const Trajectory& trajectory,
+                            const std::vector<int>& motor_coordinates,
+                            WorkQuadrature quadrature,
+                            double delta);
 
 }  // namespace ceres_gait
 

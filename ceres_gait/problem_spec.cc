@@ -258,6 +258,9 @@ bool ParseDocument(const json& root, ProblemSpec* spec, ErrorSink* errors) {
                   "locked_coordinates",
                   "periodic",
                   "cost",
+                  "work_quadrature",
+                  "seed",
+                  "seed_perturbation",
                   "homotopy"},
                  errors)) {
     return false;
@@ -375,6 +378,40 @@ bool ParseDocument(const json& root, ProblemSpec* spec, ErrorSink* errors) {
           "cost", "'" + spec->cost + "' (expected none or positive_work)");
     }
   }
+  if (root.contains("work_quadrature")) {
+    if (!ReadString(root["work_quadrature"],
+                    "work_quadrature",
+                    &spec->work_quadrature,
+                    errors)) {
+      return false;
+    }
+    WorkQuadrature quadrature;
+    if (spec->work_quadrature != "auto" &&
+        !WorkQuadratureFromString(spec->work_quadrature, &quadrature)) {
+      return errors->Fail("work_quadrature",
+                          "'" + spec->work_quadrature +
+                              "' (expected auto, displacement or "
+                              "trapezoidal_power)");
+    }
+  }
+  if (root.contains("seed")) {
+    if (!ReadInteger(root["seed"], "seed", &spec->seed, errors)) return false;
+    if (spec->seed < 0) {
+      return errors->Fail("seed",
+                          std::to_string(spec->seed) + ": must be >= 0");
+    }
+  }
+  if (root.contains("seed_perturbation")) {
+    if (!ReadNumber(root["seed_perturbation"],
+                    "seed_perturbation",
+                    &spec->seed_perturbation,
+                    errors)) {
+      return false;
+    }
+    if (!(spec->seed_perturbation >= 0.0)) {
+      return errors->Fail("seed_perturbation", "must be >= 0");
+    }
+  }
   if (root.contains("homotopy") &&
       !ParseHomotopy(root["homotopy"], &spec->homotopy, errors)) {
     return false;
@@ -383,6 +420,16 @@ bool ParseDocument(const json& root, ProblemSpec* spec, ErrorSink* errors) {
 }
 
 }  // namespace
+
+WorkQuadrature ResolvedWorkQuadrature(const ProblemSpec& spec) {
+  WorkQuadrature quadrature;
+  if (WorkQuadratureFromString(spec.work_quadrature, &quadrature)) {
+    return quadrature;
+  }
+  return spec.scheme == Scheme::kBackwardEuler
+             ? WorkQuadrature::kDisplacement
+             : WorkQuadrature::kTrapezoidalPower;
+}
 
 bool SetTimeStep(double h, ProblemSpec* spec, std::string* error) {
   const double intervals = spec->duration / h;
@@ -461,6 +508,9 @@ std::string ProblemSpecToJson(const ProblemSpec& spec) {
   root["initial_state"] = {{"q", spec.initial_q}, {"qd", spec.initial_qd}};
   root["locked_coordinates"] = spec.locked_coordinates;
   root["cost"] = spec.cost;
+  root["work_quadrature"] = spec.work_quadrature;
+  root["seed"] = spec.seed;
+  root["seed_perturbation"] = spec.seed_perturbation;
   json homotopy;
   for (const HomotopyField& field : HomotopyFields()) {
     if (field.real != nullptr) {

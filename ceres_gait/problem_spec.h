@@ -21,6 +21,10 @@
 //     "periodic": true,                         // q, q' of the last knot
 //                                               // equal those of the first
 //     "cost": "positive_work",                  // or "none"
+//     "work_quadrature": "auto",                // or displacement,
+//                                               // trapezoidal_power
+//     "seed": 0,                                // > 0: perturb the initial
+//     "seed_perturbation": 0.05,                // guess by this much
 //     "homotopy": {"final_relaxation": 1e-9, ...}    // HomotopyOptions fields
 //   }
 //
@@ -33,6 +37,7 @@
 #include <string>
 #include <vector>
 
+#include "ceres_gait/metrics.h"
 #include "ceres_gait/scheme.h"
 #include "homotopy/homotopy_options.h"
 
@@ -63,6 +68,17 @@ struct ProblemSpec {
   // The objective: "none" (a pure simulation) or "positive_work" (the
   // positive actuator work W, eqs. 14 and 18).
   std::string cost = "none";
+  // How positive work is charged per interval (ceres_gait/metrics.h):
+  // "displacement", "trapezoidal_power", or "auto" = displacement for
+  // backward Euler, trapezoidal_power for the partial trapezoidal scheme.
+  std::string work_quadrature = "auto";
+  // When > 0, the initial guess (default or warm start) is perturbed
+  // reproducibly: every q, q', tau and lambda entry moves by
+  // seed_perturbation * U(-1, 1) (normalised units), U drawn from a
+  // std::mt19937 seeded with `seed`. Different seeds reach different local
+  // minima; 0 leaves the guess as it is.
+  int seed = 0;
+  double seed_perturbation = 0.05;
   HomotopyOptions homotopy;
 };
 
@@ -70,6 +86,9 @@ struct ProblemSpec {
 // Returns false with *error (and leaves *spec unchanged) when h is not > 0 or
 // does not divide the duration into whole steps.
 bool SetTimeStep(double h, ProblemSpec* spec, std::string* error);
+
+// The work quadrature that `spec` uses ("auto" resolved by its scheme).
+WorkQuadrature ResolvedWorkQuadrature(const ProblemSpec& spec);
 
 // Parses and validates a problem file's text. `source` names the file in
 // error messages ("problems/x.json: time.h = -1: must be > 0"). Returns false

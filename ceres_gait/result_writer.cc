@@ -84,9 +84,26 @@ std::string ResultJson(const GaitProblem& problem,
     return solved ? Number(value) : json(nullptr);
   };
   json metrics;
+  const WorkQuadrature quadrature = ResolvedWorkQuadrature(spec);
   metrics["positive_work"] =
-      Number(PositiveWork(trajectory, model.motor_coordinates));
+      Number(PositiveWork(trajectory, model.motor_coordinates, quadrature));
+  metrics["work_quadrature"] = ToString(quadrature);
+  // The other rule, for comparison (equal when the power keeps its sign).
+  const WorkQuadrature other = quadrature == WorkQuadrature::kDisplacement
+                                   ? WorkQuadrature::kTrapezoidalPower
+                                   : WorkQuadrature::kDisplacement;
+  metrics[std::string("positive_work_") + ToString(other)] =
+      Number(PositiveWork(trajectory, model.motor_coordinates, other));
   metrics["cost_of_transport"] = nullptr;
+  if (spec.cost == "positive_work") {
+    // What the smoothed cost adds to the exact W at the final smoothing.
+    metrics["positive_work_smoothing_bias"] =
+        Number(SmoothedPositiveWork(trajectory,
+                                    model.motor_coordinates,
+                                    quadrature,
+                                    problem.smoothing()) -
+               PositiveWork(trajectory, model.motor_coordinates, quadrature));
+  }
   metrics["max_dynamics_defect"] = measured(point.dynamics.max_violation);
   metrics["max_boundary_defect"] = measured(point.boundary.max_violation);
   metrics["max_limit_violation"] = measured(point.limits.max_violation);

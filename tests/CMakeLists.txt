@@ -22,6 +22,7 @@ ceres_gait_add_test(continuous_coordinates_test models/continuous_coordinates_te
 ceres_gait_add_test(residual_gradient_test residuals/residual_gradient_test.cc)
 ceres_gait_add_test(dynamics_residual_test residuals/dynamics_residual_test.cc)
 ceres_gait_add_test(augmented_lagrangian_test residuals/augmented_lagrangian_test.cc)
+ceres_gait_add_test(cost_and_boundary_residual_test residuals/cost_and_boundary_residual_test.cc)
 # test oracles
 ceres_gait_add_test(discrete_passive_hopper_test oracles/discrete_passive_hopper_test.cc)
 # ceres_gait/
@@ -30,6 +31,8 @@ ceres_gait_add_test(problem_spec_test ceres_gait/problem_spec_test.cc)
 ceres_gait_add_test(passive_hopper_solve_test ceres_gait/passive_hopper_solve_test.cc)
 # homotopy/
 ceres_gait_add_test(homotopy_solver_test homotopy/homotopy_solver_test.cc)
+ceres_gait_add_test(homotopy_backoff_test homotopy/homotopy_backoff_test.cc)
+ceres_gait_add_test(active_hopper_solve_test ceres_gait/active_hopper_solve_test.cc)
 # cli: end-to-end runs of the ceres_gait binary
 ceres_gait_add_test(cli_test cli/cli_test.cc)
 add_dependencies(cli_test ceres_gait_cli)
@@ -40,4 +43,6 @@ find_program(CERES_GAIT_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(CERES_GAIT_PYTHON)
   add_test(NAME plot_passive_hopper_test
     COMMAND ${CERES_GAIT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/plot_passive_hopper_test.py)
+  add_test(NAME plot_active_hopper_test
+    COMMAND ${CERES_GAIT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/plot_active_hopper_test.py)
 endif()

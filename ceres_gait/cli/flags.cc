@@ -18,6 +18,16 @@ DEFINE_double(apex_height,
               0.0,
               "Fixed initial (apex) height y(t0) [l0] (default: the "
               "problem's).");
+DEFINE_int32(seed,
+             0,
+             "> 0: perturb the initial guess reproducibly with this seed.");
+DEFINE_string(initial_guess,
+              "",
+              "Warm start from RESULT_DIR/result.json (resampled to the "
+              "problem's knots).");
+DEFINE_string(apex_heights,
+              "1.1:1.5:0.05",
+              "sweep: apex heights FROM:TO:STEP.");
 DEFINE_string(output_dir,
               "",
               "Directory for result.json and trajectory.csv "
@@ -56,6 +66,9 @@ const std::set<std::string>& KnownFlags() {
                                               "h",
                                               "duration",
                                               "knots",
+                                              "seed",
+                                              "initial_guess",
+                                              "apex_heights",
                                               "apex_height",
                                               "output_dir",
                                               "verbose",
@@ -189,6 +202,13 @@ bool ApplyProblemFlags(const std::set<std::string>& set_flags,
     }
     (*problem)["initial_state"]["q"]["y"] = FLAGS_apex_height;
   }
+  if (given("seed")) {
+    if (FLAGS_seed < 0) {
+      *error = "--seed=" + std::to_string(FLAGS_seed) + ": must be >= 0";
+      return false;
+    }
+    (*problem)["seed"] = FLAGS_seed;
+  }
   nlohmann::json& homotopy = (*problem)["homotopy"];
   if (!homotopy.is_object()) homotopy = nlohmann::json::object();
   if (given("initial_relaxation")) {
@@ -216,6 +236,39 @@ std::string OutputDirectory(const std::set<std::string>& set_flags,
 }
 
 bool Verbose() { return FLAGS_verbose; }
+
+std::string InitialGuessPath() { return FLAGS_initial_guess; }
+
+bool SweepApexHeights(std::vector<double>* heights, std::string* error) {
+  std::vector<std::string> fields;
+  std::stringstream stream(FLAGS_apex_heights);
+  for (std::string item; std::getline(stream, item, ':');) {
+    fields.push_back(item);
+  }
+  double values[3];
+  bool ok = fields.size() == 3;
+  for (int i = 0; ok && i < 3; ++i) {
+    char* end = nullptr;
+    values[i] = std::strtod(fields[i].c_str(), &end);
+    ok = !fields[i].empty() && *end == '\0' && std::isfinite(values[i]);
+  }
+  if (!ok || !(values[0] > 0.0) || !(values[2] > 0.0) ||
+      values[1] < values[0]) {
+    *error = "--apex_heights=" + FLAGS_apex_heights +
+             ": expected FROM:TO:STEP with 0 < FROM <= TO and STEP > 0";
+    return false;
+  }
+  heights->clear();
+  const int count =
+      static_cast<int>(std::floor((values[1] - values[0]) / values[2] + 1e-9));
+  if (count > 1000) {
+    *error = "--apex_heights=" + FLAGS_apex_heights + ": more than 1000 points";
+    return false;
+  }
+  for (int i = 0; i <= count; ++i)
+    heights->push_back(values[0] + i * values[2]);
+  return true;
+}
 
 bool ComparisonTimeSteps(std::vector<double>* steps, std::string* error) {
   steps->clear();
@@ -264,6 +317,10 @@ std::string Usage() {
            "  ceres_gait compare hopper_passive [flags]\n"
            "                                      both schemes at several "
            "h against the analytic solution\n"
+           "  ceres_gait sweep hopper_hop [--apex_heights=1.1:1.5:0.05] "
+           "[--schemes=...]\n"
+           "                                      W vs apex height, each "
+           "point warm-started from its neighbour\n"
            "  ceres_gait --help\n\n"
            "PROBLEM is a built-in name ("
         << BuiltinProblemNames()

@@ -42,6 +42,10 @@ bool ApplyProblemFlags(const std::set<std::string>& set_flags,
 std::string OutputDirectory(const std::set<std::string>& set_flags,
                             const std::string& problem_name);
 bool Verbose();
+// --initial_guess (empty when not given).
+std::string InitialGuessPath();
+// --apex_heights of `sweep` as a list. False with *error.
+bool SweepApexHeights(std::vector<double>* heights, std::string* error);
 // --time_steps and --schemes of `compare`, as lists. False with *error.
 bool ComparisonTimeSteps(std::vector<double>* steps, std::string* error);
 bool ComparisonSchemes(std::vector<std::string>* schemes, std::string* error);

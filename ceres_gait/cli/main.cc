@@ -7,10 +7,12 @@
 #include <memory>
 #include <string>
 
+#include "ceres_gait/apex_sweep.h"
 #include "ceres_gait/builtin_problems.h"
 #include "ceres_gait/cli/flags.h"
 #include "ceres_gait/gait_problem.h"
 #include "ceres_gait/passive_comparison.h"
+#include "ceres_gait/result_reader.h"
 #include "ceres_gait/result_writer.h"
 #include "glog/logging.h"
 #include "homotopy/homotopy_solver.h"
@@ -65,8 +67,21 @@ int Solve(const ParsedCommandLine& command_line) {
   ProblemSpec spec;
   std::string error;
   if (!LoadSpec(command_line, &spec, &error)) return UsageError(error);
+  std::unique_ptr<Trajectory> initial_guess;
+  if (!InitialGuessPath().empty()) {
+    ModelDescription model;
+    FindModelDescription(spec.model, &model);
+    initial_guess = std::make_unique<Trajectory>();
+    if (!ReadInitialGuess(InitialGuessPath(),
+                          model,
+                          spec.knots,
+                          initial_guess.get(),
+                          &error)) {
+      return UsageError("--initial_guess: " + error);
+    }
+  }
   std::unique_ptr<GaitProblem> problem;
-  if (!BuildGaitProblem(spec, nullptr, &problem, &error)) {
+  if (!BuildGaitProblem(spec, initial_guess.get(), &problem, &error)) {
     return UsageError(error);
   }
   HomotopyOptions options = spec.homotopy;
@@ -138,6 +153,46 @@ int Compare(const ParsedCommandLine& command_line) {
   return kUsable;
 }
 
+int Sweep(const ParsedCommandLine& command_line) {
+  ApexSweepOptions options;
+  std::string error;
+  if (command_line.set_flags.count("scheme") ||
+      command_line.set_flags.count("apex_height")) {
+    return UsageError(
+        "sweep runs its own grid: use --apex_heights and --schemes, not "
+        "--apex_height or --scheme");
+  }
+  if (!LoadSpec(command_line, &options.problem, &error)) {
+    return UsageError(error);
+  }
+  if (options.problem.initial_q.count("y") == 0) {
+    return UsageError("sweep: " + options.problem.name +
+                      " has no apex height (initial_state.q.y) to sweep");
+  }
+  std::vector<std::string> schemes;
+  if (!SweepApexHeights(&options.apex_heights, &error) ||
+      !ComparisonSchemes(&schemes, &error)) {
+    return UsageError(error);
+  }
+  options.schemes.clear();
+  for (const std::string& name : schemes) {
+    Scheme scheme;
+    SchemeFromString(name, &scheme);
+    options.schemes.push_back(scheme);
+  }
+  options.output_dir =
+      OutputDirectory(command_line.set_flags, options.problem.name + "_sweep");
+  options.verbosity = Verbose() ? 1 : 0;
+  std::vector<ApexSweepPoint> points;
+  if (!RunApexSweep(options, &points, &error)) return UsageError(error);
+  std::cout << ApexSweepTable(points) << "wrote " << options.output_dir
+            << "/sweep.json and one result directory per point\n";
+  for (const ApexSweepPoint& point : points) {
+    if (!point.usable) return kNotUsable;
+  }
+  return kUsable;
+}
+
 int Main(int argc, char** argv) {
   ParsedCommandLine command_line;
   std::string error;
@@ -151,8 +206,9 @@ int Main(int argc, char** argv) {
   if (command_line.command == "solve") return Solve(command_line);
   if (command_line.command == "check") return Check(command_line);
   if (command_line.command == "compare") return Compare(command_line);
+  if (command_line.command == "sweep") return Sweep(command_line);
   return UsageError("unknown command '" + command_line.command +
-                    "' (expected solve, check or compare; see --help)");
+                    "' (expected solve, check, compare or sweep; see --help)");
 }
 
 }  // namespace

@@ -1,0 +1,56 @@
+// The hopper's apex-height sweep (paper Fig. 5): the positive work W of the
+// optimal hop against the apex height y(t0), per scheme.
+//
+// Per scheme the heights are solved in order, each warm-started from its
+// neighbour's solution (the previous height) and from the generic default
+// start; the usable result of lower W is kept (the two reach different local
+// minima: measured 0.138 from one and 0.125 from the other at y = 1.3). Writes
+// one result directory per point
+// (<scheme>_apex_height<y>/) and sweep.json; prints a progress line per point
+// on stderr.
+#ifndef CERES_GAIT_CERES_GAIT_APEX_SWEEP_H_
+#define CERES_GAIT_CERES_GAIT_APEX_SWEEP_H_
+
+#include <string>
+#include <vector>
+
+#include "ceres_gait/problem_spec.h"
+
+namespace ceres_gait {
+
+struct ApexSweepOptions {
+  // The problem (normally the built-in hopper_hop); its initial_state.q.y and
+  // scheme are replaced per point.
+  ProblemSpec problem;
+  std::vector<double> apex_heights;
+  std::vector<Scheme> schemes = {Scheme::kBackwardEuler,
+                                 Scheme::kPartialTrapezoid};
+  std::string output_dir = "out/hopper_hop_sweep";
+  int verbosity = 0;
+};
+
+struct ApexSweepPoint {
+  Scheme scheme = Scheme::kBackwardEuler;
+  double apex_height = 0.0;
+  int knots = 0;
+  bool usable = false;
+  std::string message;
+  double positive_work = 0.0;
+  double h = 0.0;
+  double stride_time = 0.0;   // (knots - 1) h
+  double solve_time_s = 0.0;  // all starts of this point
+  std::string directory;      // relative to output_dir
+  std::string warm_start;     // directory of the neighbour that won, or ""
+};
+
+// False with *error on bad input or I/O failure; points that are not usable
+// are reported in their entries.
+bool RunApexSweep(const ApexSweepOptions& options,
+                  std::vector<ApexSweepPoint>* points,
+                  std::string* error);
+
+std::string ApexSweepTable(const std::vector<ApexSweepPoint>& points);
+
+}  // namespace ceres_gait
+
+#endif  // CERES_GAIT_CERES_GAIT_APEX_SWEEP_H_
