@@ -60,6 +60,7 @@ add_library(ceres_gait
   ceres_gait/result_reader.cc
   ceres_gait/passive_comparison.cc
   ceres_gait/apex_sweep.cc
+  ceres_gait/multi_start.cc
 )
 add_library(ceres_gait::ceres_gait ALIAS ceres_gait)
 target_compile_features(ceres_gait PUBLIC cxx_std_17)

@@ -8,6 +8,7 @@
 
 #include "ceres_gait/atomic_file.h"
 #include "ceres_gait/gait_problem.h"
+#include "ceres_gait/multi_start.h"
 #include "ceres_gait/result_writer.h"
 #include "homotopy/homotopy_solver.h"
 #include "nlohmann/json.hpp"
@@ -15,28 +16,12 @@
 namespace ceres_gait {
 namespace {
 
-struct Attempt {
-  std::unique_ptr<GaitProblem> problem;
-  HomotopySummary summary;
-};
-
-bool Solve(const ProblemSpec& spec,
-           const Trajectory* start,
-           int verbosity,
-           Attempt* attempt,
-           std::string* error) {
-  if (!BuildGaitProblem(spec, start, &attempt->problem, error)) return false;
-  HomotopyOptions options = spec.homotopy;
-  options.verbosity = verbosity;
-  SolveHomotopy(options, attempt->problem.get(), &attempt->summary);
-  return true;
-}
-
-bool Better(const Attempt& candidate, const Attempt* incumbent) {
+// True when `candidate` is better than `incumbent` (null: no incumbent).
+bool Better(const MultiStartResult& candidate,
+            const MultiStartResult* incumbent) {
   if (incumbent == nullptr) return true;
   const bool usable = candidate.summary.IsSolutionUsable();
-  const bool incumbent_usable = incumbent->summary.IsSolutionUsable();
-  if (usable != incumbent_usable) return usable;
+  if (usable != incumbent->summary.IsSolutionUsable()) return usable;
   return candidate.problem->Objective() < incumbent->problem->Objective();
 }
 
@@ -68,17 +53,18 @@ bool RunApexSweep(const ApexSweepOptions& options,
       spec.scheme = scheme;
       spec.initial_q["y"] = apex_height;
       const auto point_start = std::chrono::steady_clock::now();
-      Attempt warm, cold;
-      const Attempt* best = nullptr;
+      MultiStartResult warm, cold;
+      const MultiStartResult* best = nullptr;
       std::string winner;
       if (neighbour != nullptr) {
-        if (!Solve(spec, neighbour.get(), options.verbosity, &warm, error)) {
+        if (!SolveFromStarts(
+                spec, neighbour.get(), options.verbosity, &warm, error)) {
           return false;
         }
         best = &warm;
         winner = neighbour_directory;
       }
-      if (!Solve(spec, nullptr, options.verbosity, &cold, error)) {
+      if (!SolveFromStarts(spec, nullptr, options.verbosity, &cold, error)) {
         return false;
       }
       if (Better(cold, best)) {

@@ -43,7 +43,7 @@ GaitProblem::GaitProblem(const ProblemSpec& spec,
 GroupViolation GaitProblem::ComplementarityViolation() const {
   GroupViolation worst;
   std::vector<double> gaps(num_contacts());
-  for (int k = 0; k < trajectory_.num_knots(); ++k) {
+  for (int k = spec_.periodic ? 1 : 0; k < trajectory_.num_knots(); ++k) {
     functions_.contact_gaps(trajectory_.q(k), gaps.data());
     for (int c = 0; c < num_contacts(); ++c) {
       const double force = trajectory_.lambda(k)[normal_force_index(c)];
@@ -242,8 +242,10 @@ bool BuildForModel(const ProblemSpec& spec,
                                    new ceres::SubsetManifold(kN, locked));
       }
     }
-    ceres_problem->AddParameterBlock(trajectory->lambda(k),
-                                     Model::kNumContactForces);
+    if (k > 0 || !spec.periodic) {
+      ceres_problem->AddParameterBlock(trajectory->lambda(k),
+                                       Model::kNumContactForces);
+    }
     if (k > 0) {
       ceres_problem->AddParameterBlock(trajectory->tau(k), Model::kNumInputs);
     }
@@ -272,8 +274,12 @@ bool BuildForModel(const ProblemSpec& spec,
                   ceres_problem,
                   constraints);
   }
-  // Contact complementarity, one block per knot.
-  for (int k = 0; k < num_knots; ++k) {
+  // Contact complementarity, one block per knot. In a periodic problem knot 0
+  // is knot N-1 (q_0 = q_N-1), whose block already holds it; lambda_0 then
+  // acts on no interval and is not a variable (a lone FB residual on it has a
+  // vanishing gradient for large lambda and left knot 0 "in contact" with
+  // phi lambda = 9e-4 on hopper_stand).
+  for (int k = spec.periodic ? 1 : 0; k < num_knots; ++k) {
     AddConstraint(ContactComplementarity<Model>::Create(
                       model, problem->relaxation_pointer(), spec.h),
                   ConstraintGroup::kContact,

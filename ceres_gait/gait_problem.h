@@ -3,9 +3,9 @@
 // Parameter blocks per knot k = 0 .. N-1: q_k [n], q'_k [n], tau_k [nu],
 // lambda_k [nc], and one time step h [1]. tau_k and lambda_k act on the
 // interval (t_{k-1}, t_k], so tau_0 acts on nothing and is not part of the
-// problem. Force blocks of different knots never share a residual, so the
-// lambda (and tau) blocks form an independent set that SPARSE_SCHUR can
-// eliminate.
+// problem; in a periodic problem lambda_0 is not either (knot 0 is knot N-1).
+// Force blocks of different knots never share a residual, so the lambda (and
+// tau) blocks form an independent set that SPARSE_SCHUR can eliminate.
 //
 // Residual blocks, all as augmented-Lagrangian constraints (ConstraintSet):
 //   dynamics  per interval k -> k+1: BackwardEulerDynamics or
@@ -100,6 +100,13 @@ class GaitProblem {
   std::vector<double> ContactGaps(int knot) const;
   int num_contacts() const {
     return static_cast<int>(functions_.normal_force_indices.size());
+  }
+  // The knot whose tau and lambda act on the interval ending at `knot`: the
+  // knot itself, except knot 0 of a periodic problem, whose interval is the
+  // last one (N-1). Knot 0 of other problems has none (returns -1).
+  int InputKnot(int knot) const {
+    if (knot > 0) return knot;
+    return spec_.periodic ? trajectory_.num_knots() - 1 : -1;
   }
   int normal_force_index(int contact) const {
     return functions_.normal_force_indices[contact];

@@ -259,6 +259,7 @@ bool ParseDocument(const json& root, ProblemSpec* spec, ErrorSink* errors) {
                   "periodic",
                   "cost",
                   "work_quadrature",
+                  "scheme_continuation",
                   "seed",
                   "seed_perturbation",
                   "homotopy"},
@@ -394,6 +395,12 @@ bool ParseDocument(const json& root, ProblemSpec* spec, ErrorSink* errors) {
                               "trapezoidal_power)");
     }
   }
+  if (root.contains("scheme_continuation")) {
+    if (!root["scheme_continuation"].is_boolean()) {
+      return errors->Fail("scheme_continuation", "must be true or false");
+    }
+    spec->scheme_continuation = root["scheme_continuation"].get<bool>();
+  }
   if (root.contains("seed")) {
     if (!ReadInteger(root["seed"], "seed", &spec->seed, errors)) return false;
     if (spec->seed < 0) {
@@ -509,6 +516,7 @@ std::string ProblemSpecToJson(const ProblemSpec& spec) {
   root["locked_coordinates"] = spec.locked_coordinates;
   root["cost"] = spec.cost;
   root["work_quadrature"] = spec.work_quadrature;
+  root["scheme_continuation"] = spec.scheme_continuation;
   root["seed"] = spec.seed;
   root["seed_perturbation"] = spec.seed_perturbation;
   json homotopy;

@@ -23,6 +23,7 @@
 //     "cost": "positive_work",                  // or "none"
 //     "work_quadrature": "auto",                // or displacement,
 //                                               // trapezoidal_power
+//     "scheme_continuation": true,              // PT also from the BE result
 //     "seed": 0,                                // > 0: perturb the initial
 //     "seed_perturbation": 0.05,                // guess by this much
 //     "homotopy": {"final_relaxation": 1e-9, ...}    // HomotopyOptions fields
@@ -78,6 +79,10 @@ struct ProblemSpec {
   // std::mt19937 seeded with `seed`. Different seeds reach different local
   // minima; 0 leaves the guess as it is.
   int seed = 0;
+  // For the partial trapezoidal scheme: also solve the backward-Euler
+  // problem and start from its solution, keeping the better usable result
+  // (ceres_gait/multi_start.h).
+  bool scheme_continuation = true;
   double seed_perturbation = 0.05;
   HomotopyOptions homotopy;
 };

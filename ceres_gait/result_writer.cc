@@ -46,7 +46,8 @@ json StageJson(const HomotopyStage& stage) {
 }  // namespace
 
 std::string ResultJson(const GaitProblem& problem,
-                       const HomotopySummary& summary) {
+                       const HomotopySummary& summary,
+                       const std::string& start) {
   const Trajectory& trajectory = problem.trajectory();
   const ModelDescription& model = problem.model();
   const ProblemSpec& spec = problem.spec();
@@ -75,6 +76,7 @@ std::string ResultJson(const GaitProblem& problem,
   root["message"] = summary.message;
   root["failed_constraint"] = summary.failed_constraint;
   root["termination"] = ToString(summary.termination);
+  root["start"] = start;
 
   // Violations of the returned point (HomotopySummary::final_point); null
   // when nothing was solved.
@@ -133,12 +135,13 @@ std::string ResultJson(const GaitProblem& problem,
     t.push_back(trajectory.time(k));
     q.push_back(Row(trajectory.q(k), n));
     qd.push_back(Row(trajectory.qd(k), n));
-    if (k == 0) {
+    const int input_knot = problem.InputKnot(k);
+    if (input_knot < 0) {
       tau.push_back(json(std::vector<std::nullptr_t>(nu, nullptr)));
     } else {
-      tau.push_back(Row(trajectory.tau(k), nu));
+      tau.push_back(Row(trajectory.tau(input_knot), nu));
     }
-    lambda.push_back(Row(trajectory.lambda(k), nc));
+    lambda.push_back(Row(trajectory.lambda(std::max(input_knot, k)), nc));
     energy.push_back(Number(energies[k]));
   }
   root["trajectory"] = {{"t", t},
@@ -172,15 +175,16 @@ std::string TrajectoryCsv(const GaitProblem& problem) {
     for (int i = 0; i < trajectory.num_coordinates(); ++i) {
       csv << "," << trajectory.qd(k)[i];
     }
+    const int input_knot = problem.InputKnot(k);
     for (int i = 0; i < trajectory.num_inputs(); ++i) {
-      if (k == 0) {
+      if (input_knot < 0) {
         csv << ",nan";
       } else {
-        csv << "," << trajectory.tau(k)[i];
+        csv << "," << trajectory.tau(input_knot)[i];
       }
     }
     for (int i = 0; i < trajectory.num_contact_forces(); ++i) {
-      csv << "," << trajectory.lambda(k)[i];
+      csv << "," << trajectory.lambda(std::max(input_knot, k))[i];
     }
     csv << "," << energies[k] << "\n";
   }
@@ -190,9 +194,10 @@ std::string TrajectoryCsv(const GaitProblem& problem) {
 bool WriteResult(const GaitProblem& problem,
                  const HomotopySummary& summary,
                  const std::string& output_dir,
-                 std::string* error) {
+                 std::string* error,
+                 const std::string& start) {
   // Render both files before touching the disk.
-  const std::string result = ResultJson(problem, summary);
+  const std::string result = ResultJson(problem, summary, start);
   const std::string csv = TrajectoryCsv(problem);
   return MakeDirectories(output_dir, error) &&
          WriteFileAtomically(output_dir + "/trajectory.csv", csv, error) &&

@@ -18,7 +18,8 @@
 //             columns of q/qd, tau and lambda follow model.coordinates,
 //             model.inputs and model.contact_forces. tau and lambda of row k
 //             act on (t_{k-1}, t_k]; row 0's tau acts on no interval and is
-//             null.
+//             null, except in a periodic problem, where row 0 repeats the
+//             last row's tau and lambda (its interval is the last one).
 #ifndef CERES_GAIT_CERES_GAIT_RESULT_WRITER_H_
 #define CERES_GAIT_CERES_GAIT_RESULT_WRITER_H_
 
@@ -31,7 +32,8 @@ namespace ceres_gait {
 
 // The text of result.json.
 std::string ResultJson(const GaitProblem& problem,
-                       const HomotopySummary& summary);
+                       const HomotopySummary& summary,
+                       const std::string& start = "");
 
 // The text of trajectory.csv: header t,q:<name>...,qd:<name>...,
 // tau:<name>...,lambda:<name>...,energy.
@@ -39,10 +41,12 @@ std::string TrajectoryCsv(const GaitProblem& problem);
 
 // Writes output_dir/result.json and output_dir/trajectory.csv, creating the
 // directory. False with *error.
+// `start` names the start that produced the result (result.json "start").
 bool WriteResult(const GaitProblem& problem,
                  const HomotopySummary& summary,
                  const std::string& output_dir,
-                 std::string* error);
+                 std::string* error,
+                 const std::string& start = "");
 
 }  // namespace ceres_gait
 

@@ -66,7 +66,7 @@ struct HomotopyOptions {
   // a usable solution.
   double feasibility_tolerance = 1e-6;
   // Largest relative change of the objective over the last stage of a usable
-  // solution (absolute below 1e-12).
+  // solution (objectives below 1e-6 count as 1e-6).
   double cost_change_tolerance = 1e-4;
 
   // ---- Ceres ----------------------------------------------------------------

@@ -81,9 +81,13 @@ std::string FailedConstraint(const HomotopyStage& stage, double tolerance) {
   return line;
 }
 
+// Change of the objective relative to its size, with objectives below
+// kObjectiveScale counting as kObjectiveScale (a standing hopper has W ~ 1e-9,
+// whose relative changes mean nothing).
+constexpr double kObjectiveScale = 1e-6;
 double RelativeChange(double previous, double current) {
-  const double change = std::abs(current - previous);
-  return change <= 1e-12 ? 0.0 : change / std::max(std::abs(previous), 1e-12);
+  return std::abs(current - previous) /
+         std::max(std::abs(previous), kObjectiveScale);
 }
 
 }  // namespace

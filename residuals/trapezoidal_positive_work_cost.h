@@ -18,7 +18,8 @@
 //   r = sqrt(2 w work+ + eta).
 //
 // Parameter blocks, in order: q'_k [kNumCoordinates], q'_{k+1}
-// [kNumCoordinates], tau_{k+1} [kNumInputs], h [1]. One residual.
+// [kNumCoordinates], tau_{k+1} [kNumInputs], h [1]. One residual. Evaluation
+// fails (returns false) for h <= 0.
 #ifndef CERES_GAIT_RESIDUALS_TRAPEZOIDAL_POSITIVE_WORK_COST_H_
 #define CERES_GAIT_RESIDUALS_TRAPEZOIDAL_POSITIVE_WORK_COST_H_
 
@@ -51,6 +52,9 @@ class TrapezoidalPositiveWorkCost {
                   const T* h,
                   T* residual) const {
     using std::sqrt;
+    // A non-positive step is no time grid (a trial step of the solver can
+    // leave the soft bounds on h): the work is undefined there.
+    if (!(h[0] > T(0.0))) return false;
     const T delta(*smoothing_);
     const T power0 = tau1[input_] * qd0[motor_];
     const T power1 = tau1[input_] * qd1[motor_];

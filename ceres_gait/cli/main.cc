@@ -11,6 +11,7 @@
 #include "ceres_gait/builtin_problems.h"
 #include "ceres_gait/cli/flags.h"
 #include "ceres_gait/gait_problem.h"
+#include "ceres_gait/multi_start.h"
 #include "ceres_gait/passive_comparison.h"
 #include "ceres_gait/result_reader.h"
 #include "ceres_gait/result_writer.h"
@@ -80,21 +81,21 @@ int Solve(const ParsedCommandLine& command_line) {
       return UsageError("--initial_guess: " + error);
     }
   }
-  std::unique_ptr<GaitProblem> problem;
-  if (!BuildGaitProblem(spec, initial_guess.get(), &problem, &error)) {
+  MultiStartResult solved;
+  if (!SolveFromStarts(
+          spec, initial_guess.get(), Verbose() ? 1 : 0, &solved, &error)) {
     return UsageError(error);
   }
-  HomotopyOptions options = spec.homotopy;
-  if (Verbose()) options.verbosity = std::max(options.verbosity, 1);
-  HomotopySummary summary;
-  SolveHomotopy(options, problem.get(), &summary);
+  const GaitProblem* problem = solved.problem.get();
+  const HomotopySummary& summary = solved.summary;
   const std::string output_dir =
       OutputDirectory(command_line.set_flags, spec.name);
-  if (!WriteResult(*problem, summary, output_dir, &error)) {
+  if (!WriteResult(*problem, summary, output_dir, &error, solved.start)) {
     std::cerr << "ceres_gait: " << error << "\n";
     return kNotUsable;
   }
-  std::cout << summary.BriefReport() << "\n"
+  std::cout << summary.BriefReport() << " (best start: " << solved.start
+            << "; all starts " << solved.total_time_in_seconds << " s)\n"
             << summary.message << "\n"
             << "wrote " << output_dir << "/result.json, " << output_dir
             << "/trajectory.csv\n";

@@ -20,7 +20,9 @@
 //     initial trajectory (the last good point) returned unchanged;
 //   - on the active hopper (a problem with a cost), with many polishing
 //     stages and a failure at the final relaxation: the returned objective
-//     is no worse than that of any stage that met the usable test.
+//     is no worse than that of any stage that met the usable test. (The
+//     driver stops at its first usable stage, so this mainly checks that
+//     the reported final point is the returned one and is that stage's.)
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -68,12 +70,13 @@ class FailingResidual : public ceres::SizedCostFunction<1, 1> {
   int num_failures_;
 };
 
-std::unique_ptr<GaitProblem> BuildProblem(const std::string& name,
-                                          double h) {
+std::unique_ptr<GaitProblem> BuildProblem(const std::string& name, double h) {
   ProblemSpec spec;
   std::string error;
   EXPECT_TRUE(LoadProblem(name, &spec, &error)) << error;
-  if (h > 0.0) EXPECT_TRUE(SetTimeStep(h, &spec, &error)) << error;
+  if (h > 0.0) {
+    EXPECT_TRUE(SetTimeStep(h, &spec, &error)) << error;
+  }
   std::unique_ptr<GaitProblem> problem;
   EXPECT_TRUE(BuildGaitProblem(spec, nullptr, &problem, &error)) << error;
   return problem;
@@ -233,8 +236,8 @@ TEST(HomotopyBackoff, GivesUpAfterMaxBackoffsPlusOneAttempts) {
 // The stages of `summary` that met the driver's usable test: two
 // consecutive successful stages at the final relaxation, both feasible, with
 // a settled objective.
-std::vector<const HomotopyStage*> UsableStages(
-    const HomotopySummary& summary, const HomotopyOptions& options) {
+std::vector<const HomotopyStage*> UsableStages(const HomotopySummary& summary,
+                                               const HomotopyOptions& options) {
   auto worst = [](const HomotopyStage& stage) {
     return std::max({stage.dynamics.max_violation,
                      stage.boundary.max_violation,
@@ -269,12 +272,12 @@ TEST(HomotopyBackoff, NeverReturnsAWorsePointThanTheBestUsableOne) {
   // A constant block of the test's own carries the failing residual; fail
   // the Solve of the first final-relaxation stage (one evaluation per
   // Solve), so that a back-off happens at the end of the schedule too.
-  const int schedule = static_cast<int>(std::ceil(
-                           std::log(options.final_relaxation /
-                                    options.initial_relaxation) /
-                               std::log(options.relaxation_reduction) -
-                           1e-9)) +
-                       1;
+  const int schedule =
+      static_cast<int>(std::ceil(
+          std::log(options.final_relaxation / options.initial_relaxation) /
+              std::log(options.relaxation_reduction) -
+          1e-9)) +
+      1;
   double constant_block = 0.0;
   std::atomic<int> calls(0);
   problem->mutable_problem()->AddParameterBlock(&constant_block, 1);

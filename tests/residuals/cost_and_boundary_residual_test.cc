@@ -125,9 +125,8 @@ Evaluation Evaluate(const ceres::CostFunction& cost, const Blocks& blocks) {
   for (auto& jacobian : evaluation.jacobians) {
     jacobian_ptrs.push_back(jacobian.data());
   }
-  evaluation.ok = cost.Evaluate(parameter_ptrs.data(),
-                                evaluation.residuals.data(),
-                                jacobian_ptrs.data());
+  evaluation.ok = cost.Evaluate(
+      parameter_ptrs.data(), evaluation.residuals.data(), jacobian_ptrs.data());
   return evaluation;
 }
 
@@ -176,8 +175,7 @@ TEST(SoftPlusTest, IsAnUpperBoundOfThePositivePart) {
 
 TEST(SoftPlusTest, GapAtZeroIsDeltaLogTwo) {
   for (double delta : {1.0, 0.3, 1e-2, 1e-6, 1e-12}) {
-    EXPECT_NEAR(
-        SoftPlus(0.0, delta), delta * std::log(2.0), 1e-15 * delta)
+    EXPECT_NEAR(SoftPlus(0.0, delta), delta * std::log(2.0), 1e-15 * delta)
         << delta;
   }
 }
@@ -242,8 +240,7 @@ TEST(SoftPlusTest, DerivativeIsContinuousAtZero) {
     // The derivative is sigma(x / delta) throughout.
     for (double ratio : {-20.0, -3.0, -0.5, 0.5, 3.0, 20.0}) {
       const Jet value = SoftPlus(Jet(ratio * delta, 0), Jet(delta));
-      EXPECT_NEAR(value.v[0], 1.0 / (1.0 + std::exp(-ratio)), 1e-15)
-          << ratio;
+      EXPECT_NEAR(value.v[0], 1.0 / (1.0 + std::exp(-ratio)), 1e-15) << ratio;
     }
   }
 }
@@ -272,8 +269,7 @@ TEST(PositiveWorkCostTest, HalfSquareIsWeightedSoftPlusOfTheWork) {
       std::unique_ptr<ceres::CostFunction> cost(
           PositiveWorkCost<Hopper1D>::Create(0, weight, &delta, eta));
       ASSERT_EQ(cost->num_residuals(), 1);
-      ASSERT_EQ(cost->parameter_block_sizes(),
-                (std::vector<int32_t>{3, 3, 1}));
+      ASSERT_EQ(cost->parameter_block_sizes(), (std::vector<int32_t>{3, 3, 1}));
       for (double d : {1e-1, 1e-2, 1e-4}) {
         delta = d;
         for (int point = 0; point < kNumPoints; ++point) {
@@ -305,8 +301,8 @@ TEST(PositiveWorkCostTest, HalfSquareIsWeightedSoftPlusOfTheWork) {
   const Evaluation evaluation = Evaluate(*cost, blocks);
   ASSERT_TRUE(evaluation.ok);
   const double r = evaluation.residuals[0];
-  EXPECT_NEAR(0.5 * r * r, 0.5 * std::log(1.0 + std::exp(1.0)) + 0.5e-10,
-              1e-14);
+  EXPECT_NEAR(
+      0.5 * r * r, 0.5 * std::log(1.0 + std::exp(1.0)) + 0.5e-10, 1e-14);
   EXPECT_NEAR(r, std::sqrt(std::log(1.0 + std::exp(1.0)) + 1e-10), 1e-14);
   // dr/du1 = w tau sigma(work / delta) / r, dr/du0 = -dr/du1,
   // dr/dtau = w (u1 - u0) sigma / r; y and l do not enter.
@@ -344,8 +340,7 @@ TEST(PositiveWorkCostTest, GradientAtRandomPoints) {
           point % 4 < 2 ? 0.5 * positive(rng) : -8.0 * delta * positive(rng);
       const Blocks blocks = WorkPoint(u0, u0 + work / tau, tau, &rng);
       // Steps well below delta / |tau| (softplus curves on the scale delta).
-      EXPECT_TRUE(
-          JacobiansCorrect(*cost, blocks, RiddersOptions(1e-3 * delta)))
+      EXPECT_TRUE(JacobiansCorrect(*cost, blocks, RiddersOptions(1e-3 * delta)))
           << "delta " << delta << " point " << point << " work " << work;
     }
   }
@@ -384,9 +379,8 @@ TEST(PositiveWorkCostTest, GradientNearZeroPower) {
           *cost, WorkPoint(u0, u0 + span * unit(rng), 0.0, &rng), options))
           << tag << " tau = 0";
       // Exactly zero work through u1 = u0.
-      EXPECT_TRUE(
-          JacobiansCorrect(*cost, WorkPoint(u0, u0, tau * unit(rng), &rng),
-                           options))
+      EXPECT_TRUE(JacobiansCorrect(
+          *cost, WorkPoint(u0, u0, tau * unit(rng), &rng), options))
           << tag << " u1 = u0";
     }
   }
@@ -408,12 +402,10 @@ TEST(PositiveWorkCostTest, JacobianFiniteAtZeroAndLargeNegativeWork) {
       ASSERT_TRUE(evaluation.ok);
       EXPECT_TRUE(AllFinite(evaluation)) << delta;
       const double r = evaluation.residuals[0];
-      EXPECT_NEAR(r, std::sqrt(2.0 * delta * std::log(2.0) + eta),
-                  1e-12 * r);
+      EXPECT_NEAR(r, std::sqrt(2.0 * delta * std::log(2.0) + eta), 1e-12 * r);
       const double tau = blocks[2][0];
       const double du = blocks[1][kMotor] - blocks[0][kMotor];
-      EXPECT_NEAR(evaluation.jacobians[1][kMotor], 0.5 * tau / r,
-                  1e-12 / r);
+      EXPECT_NEAR(evaluation.jacobians[1][kMotor], 0.5 * tau / r, 1e-12 / r);
       EXPECT_NEAR(evaluation.jacobians[2][0], 0.5 * du / r, 1e-12 / r);
     }
     // Large negative work (work / delta down to -1e6): softplus underflows
@@ -440,8 +432,7 @@ TEST(PeriodicStateTest, ZeroForEqualStatesDifferencesOtherwise) {
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   std::unique_ptr<ceres::CostFunction> cost(PeriodicState<Hopper1D>::Create());
   ASSERT_EQ(cost->num_residuals(), 6);
-  ASSERT_EQ(cost->parameter_block_sizes(),
-            (std::vector<int32_t>{3, 3, 3, 3}));
+  ASSERT_EQ(cost->parameter_block_sizes(), (std::vector<int32_t>{3, 3, 3, 3}));
   for (int point = 0; point < kNumPoints; ++point) {
     const std::vector<double> q = {1.3 + unit(rng), unit(rng), unit(rng)};
     const std::vector<double> qd = {unit(rng), unit(rng), unit(rng)};
@@ -562,9 +553,8 @@ TEST(TimeStepBoundsTest, ActiveOutsideTheBounds) {
   const double h = 0.03;  // g_0 = -1/3, g_0 + mu / rho = 1/6
   const Evaluation evaluation = Evaluate(al, {{h}});
   ASSERT_TRUE(evaluation.ok);
-  EXPECT_NEAR(evaluation.residuals[0],
-              sqrt_rho * ((kHMin - h) / kHScale + 0.5),
-              1e-12);
+  EXPECT_NEAR(
+      evaluation.residuals[0], sqrt_rho * ((kHMin - h) / kHScale + 0.5), 1e-12);
   EXPECT_EQ(evaluation.residuals[1], 0.0);
 }
 
