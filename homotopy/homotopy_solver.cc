@@ -213,7 +213,8 @@ void SolveHomotopy(const HomotopyOptions& options,
   // consecutive stages with a settled objective.
   std::unique_ptr<Snapshot> best_usable;
   HomotopyStage best_usable_stage;
-  const HomotopyStage* last_good = nullptr;
+  // Copies, not pointers into summary->stages (which reallocates).
+  std::unique_ptr<HomotopyStage> last_good;
 
   for (int index = 0;; ++index) {
     const auto stage_start = std::chrono::steady_clock::now();
@@ -227,8 +228,9 @@ void SolveHomotopy(const HomotopyOptions& options,
     stage.index = index;
     stage.relaxation = relaxation;
     stage.penalty = penalty;
-    stage.ceres_iterations = ceres_summary.num_successful_steps +
-                             ceres_summary.num_unsuccessful_steps;
+    // Both counts are -1 when Ceres failed before its first iteration.
+    stage.ceres_iterations = std::max(0, ceres_summary.num_successful_steps) +
+                             std::max(0, ceres_summary.num_unsuccessful_steps);
     stage.ceres_termination =
         ceres::TerminationTypeToString(ceres_summary.termination_type);
     Measure(*problem, &stage);
@@ -272,8 +274,8 @@ void SolveHomotopy(const HomotopyOptions& options,
     stage.time_in_seconds = Seconds(stage_start);
     summary->stages.push_back(stage);
     if (options.verbosity > 0) std::cerr << stage.Report() << std::endl;
-    const HomotopyStage* previous = last_good;
-    last_good = &summary->stages.back();
+    const std::unique_ptr<HomotopyStage> previous = std::move(last_good);
+    last_good = std::make_unique<HomotopyStage>(stage);
     previous_relaxation = relaxation;
     previous_point = Save(*problem, penalty);
 

@@ -25,16 +25,16 @@ T FischerBurmeister(const T& a, const T& b, const T& c) {
 //
 //   softplus_delta(x) = delta log(1 + exp(x / delta)),   delta > 0,
 //
-// evaluated in the overflow-free form max(x, 0) + delta log(1 + exp(-|x| /
+// evaluated in the overflow-free form max(x, 0) + delta log1p(exp(-|x| /
 // delta)) (both branches are the same analytic function, so the derivative is
 // continuous). softplus >= max(x, 0), with the largest gap delta log 2 at
 // x = 0; delta -> 0 recovers max(x, 0).
 template <typename T>
 T SoftPlus(const T& x, const T& delta) {
   using std::exp;
-  using std::log;
-  if (x > T(0.0)) return x + delta * log(T(1.0) + exp(-x / delta));
-  return delta * log(T(1.0) + exp(x / delta));
+  using std::log1p;
+  if (x > T(0.0)) return x + delta * log1p(exp(-x / delta));
+  return delta * log1p(exp(x / delta));
 }
 
 }  // namespace ceres_gait
