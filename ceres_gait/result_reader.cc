@@ -11,8 +11,9 @@ namespace {
 
 using nlohmann::json;
 
-// Reads trajectory[key] as rows x columns of finite numbers; a null in row 0
-// (tau acts on no interval there) reads as 0 when allow_null_first_row.
+// Reads trajectory[key] as rows x columns of finite numbers; with
+// allow_null_first_row, a null in row 0 (tau acts on no interval there) takes
+// the value of row 1, so that resampling does not blend in a made-up value.
 bool ReadMatrix(const json& trajectory,
                 const char* key,
                 int columns,
@@ -38,8 +39,11 @@ bool ReadMatrix(const json& trajectory,
     std::vector<double> row(columns);
     for (int i = 0; i < columns; ++i) {
       const json& value = values[k][i];
-      if (value.is_null() && k == 0 && allow_null_first_row) {
-        row[i] = 0.0;
+      if (value.is_null() && k == 0 && allow_null_first_row &&
+          values.size() > 1 && values[1].is_array() &&
+          static_cast<int>(values[1].size()) == columns &&
+          values[1][i].is_number()) {
+        row[i] = values[1][i].get<double>();
       } else if (!value.is_number() || !std::isfinite(value.get<double>())) {
         *error = source + ": " + row_field + "[" + std::to_string(i) +
                  "]: not a finite number";
@@ -149,7 +153,7 @@ bool ReadInitialGuess(const std::string& path,
     };
     copy(Sample(q, s), trajectory->q(k));
     copy(Sample(qd, s), trajectory->qd(k));
-    copy(Sample(tau, std::max(s, 1.0)), trajectory->tau(k));
+    copy(Sample(tau, s), trajectory->tau(k));
     copy(Sample(lambda, s), trajectory->lambda(k));
   }
   *trajectory->h() = h * ratio;

@@ -29,6 +29,7 @@ ceres_gait_add_test(discrete_passive_hopper_test oracles/discrete_passive_hopper
 ceres_gait_add_test(passive_hopper_analytic_test ceres_gait/passive_hopper_analytic_test.cc)
 ceres_gait_add_test(problem_spec_test ceres_gait/problem_spec_test.cc)
 ceres_gait_add_test(passive_hopper_solve_test ceres_gait/passive_hopper_solve_test.cc)
+ceres_gait_add_test(warm_start_test ceres_gait/warm_start_test.cc)
 # homotopy/
 ceres_gait_add_test(homotopy_solver_test homotopy/homotopy_solver_test.cc)
 ceres_gait_add_test(homotopy_backoff_test homotopy/homotopy_backoff_test.cc)

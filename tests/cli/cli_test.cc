@@ -225,5 +225,69 @@ TEST_F(CliTest, CompareWritesTheComparison) {
   EXPECT_NE(run.output.find("partial_trapezoid"), std::string::npos);
 }
 
+TEST_F(CliTest, SweepWarmStartsFromTheNeighbour) {
+  const std::string out = Path("sweep");
+  const ToolRun run = RunTool(
+      "sweep hopper_hop --apex_heights=1.25:1.3:0.05 "
+      "--schemes=backward_euler --output_dir=" +
+      out);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const nlohmann::json sweep = ReadJson(out + "/sweep.json");
+  EXPECT_EQ(sweep["parameter"], "apex_height");
+  ASSERT_EQ(sweep["points"].size(), 2u);
+  for (const auto& point : sweep["points"]) {
+    EXPECT_EQ(point["usable"], true);
+    EXPECT_GT(point["positive_work"].get<double>(), 0.0);
+    const nlohmann::json result = ReadJson(
+        out + "/" + point["directory"].get<std::string>() + "/result.json");
+    EXPECT_NEAR(result["trajectory"]["q"][0][0].get<double>(),
+                point["apex_height"].get<double>(),
+                1e-6);
+  }
+  // The progress line names each point.
+  EXPECT_NE(run.output.find("[2/2]"), std::string::npos) << run.output;
+  ExpectUsageError("sweep hopper_hop --apex_heights=1.3", "--apex_heights");
+  ExpectUsageError("sweep hopper_hop --apex_heights=1.5:1.1:0.1",
+                   "--apex_heights");
+  ExpectUsageError(
+      "sweep hopper_passive --apex_heights=1.2:1.3:0.1 "
+      "--scheme=backward_euler",
+      "--scheme");
+}
+
+TEST_F(CliTest, InitialGuessAndSeed) {
+  const std::string first = Path("first");
+  ASSERT_EQ(
+      RunTool("solve hopper_hop --scheme=backward_euler --output_dir=" + first)
+          .exit_code,
+      0);
+  const std::string second = Path("second");
+  const ToolRun warm = RunTool(
+      "solve hopper_hop --scheme=backward_euler --initial_guess=" + first +
+      " --output_dir=" + second);
+  EXPECT_EQ(warm.exit_code, 0) << warm.output;
+  EXPECT_EQ(ReadJson(second + "/result.json")["start"], "initial_guess");
+  const std::string seeded = Path("seeded");
+  const ToolRun seed = RunTool(
+      "solve hopper_hop --scheme=backward_euler --seed=2 --output_dir=" +
+      seeded);
+  EXPECT_EQ(seed.exit_code, 0) << seed.output;
+  EXPECT_EQ(ReadJson(seeded + "/result.json")["problem"]["seed"], 2);
+
+  // A warm start with a NaN (written as null) is an input error naming it.
+  std::ifstream in(first + "/result.json");
+  nlohmann::json result = nlohmann::json::parse(in);
+  result["trajectory"]["qd"][5][1] = nullptr;
+  const std::string bad = Path("bad_guess");
+  fs::create_directories(bad);
+  std::ofstream(bad + "/result.json") << result.dump();
+  ExpectUsageError("solve hopper_hop --initial_guess=" + bad,
+                   "trajectory.qd[5][1]");
+  ExpectUsageError("solve hopper_hop --initial_guess=" + Path("nowhere"),
+                   "--initial_guess");
+  ExpectUsageError("solve hopper_hop --seed=-3", "--seed");
+  ExpectUsageError("solve hopper_hop --apex_height=-1", "--apex_height");
+}
+
 }  // namespace
 }  // namespace ceres_gait
