@@ -61,6 +61,14 @@ DEFINE_string(schemes,
               "backward_euler,partial_trapezoid",
               "Comma-separated schemes: backward_euler, partial_trapezoid.");
 DEFINE_int32(repetitions, 3, "Solves per (scheme, h), >= 1.");
+DEFINE_string(problem,
+              "hopper_passive",
+              "Built-in problem to time (hopper_passive, hopper_hop, ...).");
+DEFINE_string(knots,
+              "",
+              "Comma-separated knot counts; when given, replaces "
+              "--time_steps: the duration is kept and h (and its bounds for "
+              "a free step) scale with 1/(N-1).");
 DEFINE_int32(num_threads,
              2,
              "HomotopyOptions::num_threads (Ceres threads), >= 1.");
@@ -70,12 +78,16 @@ DEFINE_string(json,
 
 namespace {
 
-constexpr char kProblem[] = "hopper_passive";
 constexpr int kUsageError = 2;
 
 const std::vector<std::string>& BenchFlags() {
-  static const std::vector<std::string> flags = {
-      "time_steps", "schemes", "repetitions", "num_threads", "json"};
+  static const std::vector<std::string> flags = {"time_steps",
+                                                 "schemes",
+                                                 "problem",
+                                                 "knots",
+                                                 "repetitions",
+                                                 "num_threads",
+                                                 "json"};
   return flags;
 }
 
@@ -85,7 +97,7 @@ const std::vector<std::string>& BenchFlags() {
 }
 
 void PrintHelp() {
-  std::cout << "ceres_gait_bench: solve time of " << kProblem
+  std::cout << "ceres_gait_bench: solve time of " << FLAGS_problem.c_str()
             << " vs the number of knots, per scheme.\n"
             << "Usage: ceres_gait_bench [flags]\n";
   for (const std::string& name : BenchFlags()) {
@@ -213,8 +225,8 @@ Run SolveOnce(const ceres_gait::ProblemSpec& spec) {
   std::unique_ptr<ceres_gait::GaitProblem> problem;
   std::string error;
   if (!ceres_gait::BuildGaitProblem(spec, nullptr, &problem, &error)) {
-    std::cerr << "ceres_gait_bench: cannot build " << kProblem << " ("
-              << ceres_gait::ToString(spec.scheme) << ", h = " << spec.h
+    std::cerr << "ceres_gait_bench: cannot build " << FLAGS_problem.c_str()
+              << " (" << ceres_gait::ToString(spec.scheme) << ", h = " << spec.h
               << "): " << error << "\n";
     std::exit(1);
   }
@@ -226,13 +238,21 @@ Run SolveOnce(const ceres_gait::ProblemSpec& spec) {
   return run;
 }
 
-Row Measure(ceres_gait::ProblemSpec spec,
-            ceres_gait::Scheme scheme,
-            double h,
-            int repetitions) {
-  spec.scheme = scheme;
-  spec.h = h;
-  spec.knots = static_cast<int>(std::lround(spec.duration / h)) + 1;
+// `spec` with `knots` knots over the same duration: h, h_min and h_max scale
+// with (N0 - 1) / (N - 1).
+ceres_gait::ProblemSpec WithKnots(ceres_gait::ProblemSpec spec, int knots) {
+  const double scale = (spec.knots - 1.0) / (knots - 1.0);
+  spec.knots = knots;
+  spec.h *= scale;
+  spec.h_min *= scale;
+  spec.h_max *= scale;
+  return spec;
+}
+
+// Solves `spec` (its scheme and grid already set) `repetitions` times.
+Row Measure(const ceres_gait::ProblemSpec& spec, int repetitions) {
+  const ceres_gait::Scheme scheme = spec.scheme;
+  const double h = spec.h;
   Row row;
   row.scheme = scheme;
   row.h = h;
@@ -284,7 +304,7 @@ void PrintHeader(int repetitions, int num_threads) {
   std::printf(
       "\n%s: wall time of SolveHomotopy over %d repetition(s), %d thread(s); "
       "time split of the median run [s (%% of its wall time)]\n\n",
-      kProblem,
+      FLAGS_problem.c_str(),
       repetitions,
       num_threads);
   std::printf("%-17s %6s %5s %6s %6s %6s %9s %9s %9s %16s %16s %16s %16s %8s\n",
@@ -424,7 +444,7 @@ bool WriteJson(const std::string& path,
   for (const Row& row : rows) {
     const ceres_gait::HomotopySummary& s = row.median.summary;
     records.push_back({
-        {"problem", kProblem},
+        {"problem", FLAGS_problem.c_str()},
         {"scheme", ceres_gait::ToString(row.scheme)},
         {"h", row.h},
         {"knots", row.knots},
@@ -471,20 +491,40 @@ int main(int argc, char** argv) {
 
   ceres_gait::ProblemSpec spec;
   std::string error;
-  if (!ceres_gait::LoadProblem(kProblem, &spec, &error)) {
+  if (!ceres_gait::LoadProblem(FLAGS_problem.c_str(), &spec, &error)) {
     std::cerr << "ceres_gait_bench: " << error << "\n";
     return 1;
   }
   spec.homotopy.num_threads = FLAGS_num_threads;
   spec.homotopy.verbosity = 0;
-  const std::vector<double> steps = TimeSteps(spec.duration);
+  std::vector<int> knot_counts;
+  for (const std::string& item : SplitCommas(FLAGS_knots)) {
+    char* end = nullptr;
+    const long knots = std::strtol(item.c_str(), &end, 10);
+    if (item.empty() || *end != '\0' || knots < 2 || knots > 1000000) {
+      UsageError("--knots=" + FLAGS_knots + ": '" + item +
+                 "' is not a knot count >= 2");
+    }
+    knot_counts.push_back(static_cast<int>(knots));
+  }
+  const std::vector<double> steps =
+      knot_counts.empty() ? TimeSteps(spec.duration) : std::vector<double>();
   const std::vector<ceres_gait::Scheme> schemes = Schemes();
 
   PrintHeader(FLAGS_repetitions, FLAGS_num_threads);
   std::vector<Row> rows;
   for (ceres_gait::Scheme scheme : schemes) {
+    ceres_gait::ProblemSpec scheme_spec = spec;
+    scheme_spec.scheme = scheme;
+    std::vector<ceres_gait::ProblemSpec> grid;
+    for (int knots : knot_counts) grid.push_back(WithKnots(scheme_spec, knots));
     for (double h : steps) {
-      rows.push_back(Measure(spec, scheme, h, FLAGS_repetitions));
+      ceres_gait::ProblemSpec step_spec = scheme_spec;
+      if (!ceres_gait::SetTimeStep(h, &step_spec, &error)) UsageError(error);
+      grid.push_back(step_spec);
+    }
+    for (const ceres_gait::ProblemSpec& point : grid) {
+      rows.push_back(Measure(point, FLAGS_repetitions));
       PrintRow(rows.back());
     }
   }

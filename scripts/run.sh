@@ -1,17 +1,43 @@
 #!/usr/bin/env bash
 # The main job: installs what is missing, builds, and runs the built-in
-# default study — the passive hopper with both schemes at h = 0.5 ... 0.02
-# against the analytic solution (paper Figs. 2-3) — then prints its table and
-# writes its figures into out/hopper_passive_comparison/.
+# default studies, printing their tables and writing their figures under out/:
+#   out/hopper_passive_comparison/  the passive hopper with both schemes at
+#       h = 0.5 ... 0.02 against the analytic solution (paper Figs. 2-3);
+#   out/hopper_active/  the optimal hop and stand of the active hopper with
+#       both schemes (Fig. 4);
+#   out/hopper_hop_sweep/  positive work against apex height (Fig. 5).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 cd "$root"
 bash scripts/setup.sh
 bash scripts/build.sh -DBUILD_TESTING=OFF
+python=/usr/bin/python3
 status=0
+
+echo "== Passive hopper: both schemes against the analytic solution"
 build/ceres_gait compare hopper_passive \
-  --output_dir=out/hopper_passive_comparison "$@" || status=$?
+  --output_dir=out/hopper_passive_comparison || status=$?
 if [ -f out/hopper_passive_comparison/comparison.json ]; then
-  /usr/bin/python3 scripts/plot_passive_hopper.py out/hopper_passive_comparison
+  "$python" scripts/plot_passive_hopper.py out/hopper_passive_comparison
+fi
+
+echo "== Active hopper: optimal hop and stand (N = 40)"
+active_dirs=()
+for problem in hopper_hop hopper_stand; do
+  for scheme in backward_euler partial_trapezoid; do
+    dir="out/hopper_active/${problem}_${scheme}"
+    build/ceres_gait solve "$problem" --scheme="$scheme" \
+      --output_dir="$dir" || status=$?
+    active_dirs+=("$dir")
+  done
+done
+"$python" scripts/plot_active_hopper.py trajectories \
+  out/hopper_active/fig4_active_hopper "${active_dirs[@]}"
+
+echo "== Active hopper: positive work against apex height"
+build/ceres_gait sweep hopper_hop --output_dir=out/hopper_hop_sweep \
+  || status=$?
+if [ -f out/hopper_hop_sweep/sweep.json ]; then
+  "$python" scripts/plot_active_hopper.py sweep out/hopper_hop_sweep
 fi
 exit "$status"
