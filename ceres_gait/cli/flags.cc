@@ -177,10 +177,24 @@ bool ApplyProblemFlags(const std::set<std::string>& set_flags,
     return false;
   }
   // Time grid: the flags given win; of the problem's settings, the duration
-  // is kept before h, and knots follow from the other two.
+  // is kept before h, and knots follow from the other two. A free step given
+  // as (knots, h) with only --knots changed keeps its duration too: h and its
+  // bounds scale with (N0 - 1) / (N - 1).
   if (given("h") || given("duration") || given("knots")) {
     nlohmann::json time = problem->contains("time") ? (*problem)["time"]
                                                     : nlohmann::json::object();
+    const bool free_step = time.value("free", false);
+    if (given("knots") && !given("h") && !given("duration") && free_step &&
+        time.contains("knots") && time["knots"].is_number_integer() &&
+        time["knots"].get<int>() >= 2) {
+      const double scale =
+          (time["knots"].get<int>() - 1.0) / (FLAGS_knots - 1.0);
+      for (const char* key : {"h", "h_min", "h_max"}) {
+        if (time.contains(key) && time[key].is_number()) {
+          time[key] = time[key].get<double>() * scale;
+        }
+      }
+    }
     const int num_given = given("h") + given("duration") + given("knots");
     if (num_given < 3) {
       if (!given("knots")) time.erase("knots");
@@ -289,15 +303,16 @@ bool ComparisonTimeSteps(std::vector<double>* steps, std::string* error) {
   return true;
 }
 
-bool ComparisonSchemes(std::vector<std::string>* schemes, std::string* error) {
-  *schemes = SplitCommas(FLAGS_schemes);
-  for (const std::string& name : *schemes) {
+bool SchemesFlag(std::vector<Scheme>* schemes, std::string* error) {
+  schemes->clear();
+  for (const std::string& name : SplitCommas(FLAGS_schemes)) {
     Scheme scheme;
     if (!SchemeFromString(name, &scheme)) {
       *error = "--schemes=" + FLAGS_schemes + ": '" + name +
                "' is not backward_euler or partial_trapezoid";
       return false;
     }
+    schemes->push_back(scheme);
   }
   if (schemes->empty()) {
     *error = "--schemes: give at least one scheme";

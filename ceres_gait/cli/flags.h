@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "ceres_gait/scheme.h"
 #include "nlohmann/json.hpp"
 
 namespace ceres_gait {
@@ -46,9 +47,10 @@ bool Verbose();
 std::string InitialGuessPath();
 // --apex_heights of `sweep` as a list. False with *error.
 bool SweepApexHeights(std::vector<double>* heights, std::string* error);
-// --time_steps and --schemes of `compare`, as lists. False with *error.
+// --time_steps of `compare`, as a list. False with *error.
 bool ComparisonTimeSteps(std::vector<double>* steps, std::string* error);
-bool ComparisonSchemes(std::vector<std::string>* schemes, std::string* error);
+// --schemes of `compare` and `sweep`, parsed. False with *error.
+bool SchemesFlag(std::vector<Scheme>* schemes, std::string* error);
 
 // The usage text of --help.
 std::string Usage();

@@ -126,16 +126,9 @@ int Compare(const ParsedCommandLine& command_line) {
   if (!LoadSpec(command_line, &options.problem, &error)) {
     return UsageError(error);
   }
-  std::vector<std::string> schemes;
   if (!ComparisonTimeSteps(&options.time_steps, &error) ||
-      !ComparisonSchemes(&schemes, &error)) {
+      !SchemesFlag(&options.schemes, &error)) {
     return UsageError(error);
-  }
-  options.schemes.clear();
-  for (const std::string& name : schemes) {
-    Scheme scheme;
-    SchemeFromString(name, &scheme);
-    options.schemes.push_back(scheme);
   }
   options.output_dir = OutputDirectory(command_line.set_flags,
                                        options.problem.name + "_comparison");
@@ -170,16 +163,9 @@ int Sweep(const ParsedCommandLine& command_line) {
     return UsageError("sweep: " + options.problem.name +
                       " has no apex height (initial_state.q.y) to sweep");
   }
-  std::vector<std::string> schemes;
   if (!SweepApexHeights(&options.apex_heights, &error) ||
-      !ComparisonSchemes(&schemes, &error)) {
+      !SchemesFlag(&options.schemes, &error)) {
     return UsageError(error);
-  }
-  options.schemes.clear();
-  for (const std::string& name : schemes) {
-    Scheme scheme;
-    SchemeFromString(name, &scheme);
-    options.schemes.push_back(scheme);
   }
   options.output_dir =
       OutputDirectory(command_line.set_flags, options.problem.name + "_sweep");

@@ -19,8 +19,6 @@
 // the tests set a small initial step where the residual curves on a small
 // scale (softplus curves on the scale delta in the work), and entries that
 // differ only by round-off below 1e-10 are accepted.
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -34,76 +32,19 @@
 #include "ceres/jet.h"
 #include "ceres/manifold.h"
 #include "ceres/numeric_diff_options.h"
+#include "gtest/gtest.h"
 #include "models/hopper1d.h"
 #include "residuals/augmented_lagrangian_cost_function.h"
 #include "residuals/periodic_state.h"
 #include "residuals/positive_work_cost.h"
 #include "residuals/smooth_functions.h"
 #include "residuals/time_step_bounds.h"
+#include "tests/gradient_check.h"
 
 namespace ceres_gait {
 namespace {
 
-constexpr double kPrecision = 1e-6;
-constexpr double kRoundOff = 1e-10;
 constexpr int kNumPoints = 8;
-
-using Blocks = std::vector<std::vector<double>>;
-
-ceres::NumericDiffOptions RiddersOptions(double initial_step) {
-  ceres::NumericDiffOptions options;
-  options.ridders_relative_initial_step_size = initial_step;
-  return options;
-}
-
-// GradientChecker::Probe, with entries accepted when their relative error is
-// below kPrecision or their absolute error below kRoundOff.
-::testing::AssertionResult JacobiansCorrect(
-    const ceres::CostFunction& cost,
-    Blocks blocks,
-    const ceres::NumericDiffOptions& options) {
-  if (blocks.size() != cost.parameter_block_sizes().size()) {
-    return ::testing::AssertionFailure() << "wrong number of blocks";
-  }
-  std::vector<double*> parameter_ptrs;
-  for (size_t i = 0; i < blocks.size(); ++i) {
-    if (static_cast<int>(blocks[i].size()) != cost.parameter_block_sizes()[i]) {
-      return ::testing::AssertionFailure() << "wrong size of block " << i;
-    }
-    parameter_ptrs.push_back(blocks[i].data());
-  }
-  std::vector<const ceres::Manifold*>* manifolds = nullptr;  // typed null
-  ceres::GradientChecker checker(&cost, manifolds, options);
-  ceres::GradientChecker::ProbeResults results;
-  if (checker.Probe(parameter_ptrs.data(), kPrecision, &results)) {
-    return ::testing::AssertionSuccess();
-  }
-  if (!results.return_value ||
-      results.local_jacobians.size() != blocks.size() ||
-      results.local_numeric_jacobians.size() != blocks.size()) {
-    return ::testing::AssertionFailure() << results.error_log;
-  }
-  int num_bad = 0;
-  for (size_t k = 0; k < blocks.size(); ++k) {
-    const ceres::Matrix& analytic = results.local_jacobians[k];
-    const ceres::Matrix& numeric = results.local_numeric_jacobians[k];
-    for (int i = 0; i < analytic.rows(); ++i) {
-      for (int j = 0; j < analytic.cols(); ++j) {
-        const double absolute = std::abs(analytic(i, j) - numeric(i, j));
-        const double magnitude =
-            std::max(std::abs(analytic(i, j)), std::abs(numeric(i, j)));
-        if (absolute > kRoundOff && absolute > kPrecision * magnitude) {
-          ++num_bad;
-        }
-      }
-    }
-  }
-  if (num_bad > 0) {
-    return ::testing::AssertionFailure() << num_bad << " bad entries\n"
-                                         << results.error_log;
-  }
-  return ::testing::AssertionSuccess();
-}
 
 // Residuals and (row-major, block after block) Jacobians of `cost`.
 struct Evaluation {
