@@ -84,7 +84,6 @@ class GaitProblem {
   const double* smoothing_pointer() const { return &smoothing_; }
   // Holds the time step constant (true) or frees it, for a free-h problem.
   void HoldTimeStep(bool hold);
-  bool free_time_step() const { return spec_.free_time_step; }
 
   // Worst violation of conditions (2), (3) and (5) over knots and contacts,
   // max(0, -phi_y, -lambda_y, phi_y lambda_y) in normalised units: zero

@@ -220,7 +220,9 @@ void SolveHomotopy(const HomotopyOptions& options,
     const auto stage_start = std::chrono::steady_clock::now();
     problem->SetRelaxation(relaxation);
     problem->SetSmoothing(std::max(relaxation, options.smoothing_floor));
-    problem->HoldTimeStep(index == 0);
+    // A free h is held until the first stage has succeeded (a retried first
+    // stage holds it too).
+    problem->HoldTimeStep(last_good == nullptr);
     ceres::Solver::Summary ceres_summary;
     ceres::Solve(solver_options, problem->mutable_problem(), &ceres_summary);
 
