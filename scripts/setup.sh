@@ -5,7 +5,7 @@
 set -euo pipefail
 
 packages=(
-  build-essential cmake pkg-config
+  build-essential cmake pkg-config git clang-format
   libceres-dev libeigen3-dev libsuitesparse-dev
   libgoogle-glog-dev libgflags-dev libgtest-dev
   nlohmann-json3-dev

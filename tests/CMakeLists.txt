@@ -38,6 +38,15 @@ ceres_gait_add_test(active_hopper_solve_test ceres_gait/active_hopper_solve_test
 ceres_gait_add_test(cli_test cli/cli_test.cc)
 add_dependencies(cli_test ceres_gait_cli)
 
+# The sources follow .clang-format (checked where clang-format and git exist).
+find_program(CERES_GAIT_CLANG_FORMAT clang-format)
+find_program(CERES_GAIT_GIT git)
+if(CERES_GAIT_CLANG_FORMAT AND CERES_GAIT_GIT AND EXISTS ${PROJECT_SOURCE_DIR}/.git)
+  add_test(NAME clang_format
+    COMMAND sh -c "'${CERES_GAIT_GIT}' ls-files '*.h' '*.cc' | xargs '${CERES_GAIT_CLANG_FORMAT}' --dry-run --Werror"
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endif()
+
 # scripts/: the plotting script on a synthetic comparison directory.
 # Debian's interpreter, which has python3-matplotlib (scripts/setup.sh).
 find_program(CERES_GAIT_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
