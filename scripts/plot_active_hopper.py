@@ -43,8 +43,6 @@ with a one-line message on stderr when the input is missing or malformed, 1
 when the figures cannot be written.
 """
 
-import argparse
-import json
 import math
 import os
 import sys
@@ -55,6 +53,19 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
 import numpy as np  # noqa: E402
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+if HERE not in sys.path:
+    sys.path.insert(0, HERE)
+_dont_write_bytecode = sys.dont_write_bytecode
+sys.dont_write_bytecode = True  # no __pycache__ next to the script
+try:
+    from result_files import (  # noqa: E402
+        ArgumentParser, InputError, check_trajectory_lengths, is_number,
+        load_json, load_result, require_trajectory_keys,
+        run_reporting_errors, trajectory_matrix, trajectory_vector)
+finally:
+    sys.dont_write_bytecode = _dont_write_bytecode
 
 PROG = "plot_active_hopper.py"
 FIG5_NAME = "fig5_work_vs_apex_height"
@@ -77,74 +88,8 @@ SWEEP_X_LABEL = "apex height y(t0) [l0]"
 SWEEP_Y_LABEL = "positive work W [m0 g l0]"
 
 
-class InputError(Exception):
-    """A missing or malformed input; reported as one line, exit status 2."""
-
-
-class ArgumentParser(argparse.ArgumentParser):
-    """Usage errors as one line on stderr (exit status 2), like input errors;
-    --help still prints the full usage."""
-
-    def error(self, message):
-        message = " ".join(str(message).split())
-        self.exit(2, f"{self.prog}: error: {message} (see --help)\n")
-
-
 # ---------------------------------------------------------------------------
-# Reading the inputs.
-
-
-def _is_number(value):
-    return (isinstance(value, (int, float)) and not isinstance(value, bool)
-            and math.isfinite(value))
-
-
-def _load_json(path, what):
-    if not os.path.isfile(path):
-        raise InputError(f"{what} not found: {path}")
-    try:
-        with open(path, "r", encoding="utf-8") as f:
-            return json.load(f)
-    except (OSError, UnicodeDecodeError) as e:
-        raise InputError(f"cannot read {what} {path}: {e}") from None
-    except json.JSONDecodeError as e:
-        raise InputError(f"malformed {what} {path}: {e}") from None
-    except ValueError as e:  # e.g. too deeply nested
-        raise InputError(f"malformed {what} {path}: {e}") from None
-
-
-def _float_or_nan(value):
-    """JSON numbers to float; null (non-finite values in result.json) to NaN."""
-    if value is None:
-        return math.nan
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ValueError(f"not a number: {value!r}")
-    return float(value)
-
-
-def _vector(values, what):
-    if not isinstance(values, list):
-        raise InputError(f"{what} is not an array")
-    try:
-        return np.array([_float_or_nan(v) for v in values], dtype=float)
-    except ValueError as e:
-        raise InputError(f"{what}: {e}") from None
-
-
-def _matrix(rows, columns, what):
-    """A list of rows (lists) to an (n, columns) float array."""
-    if not isinstance(rows, list):
-        raise InputError(f"{what} is not an array")
-    out = np.full((len(rows), columns), math.nan)
-    for k, row in enumerate(rows):
-        if not isinstance(row, list) or len(row) != columns:
-            raise InputError(f"{what}[{k}] is not an array of {columns} "
-                             f"values")
-        try:
-            out[k] = [_float_or_nan(v) for v in row]
-        except ValueError as e:
-            raise InputError(f"{what}[{k}]: {e}") from None
-    return out
+# Reading the inputs (the generic helpers are in result_files.py).
 
 
 def _names(value, default, what):
@@ -184,11 +129,7 @@ def positive_work(u, tau):
 def read_result(directory):
     if not os.path.isdir(directory):
         raise InputError(f"result directory not found: {directory}")
-    path = os.path.join(directory, "result.json")
-    root = _load_json(path, "result.json")
-    where = f"malformed result.json {path}"
-    if not isinstance(root, dict):
-        raise InputError(f"{where}: not an object")
+    root, where = load_result(directory)
     model = root.get("model", {})
     traj = root.get("trajectory")
     if not isinstance(model, dict):
@@ -228,21 +169,18 @@ def read_result(directory):
                          f"{input_name}")
     force_name = "lambda_y" if "lambda_y" in forces else forces[0]
 
-    for key in ("t", "q", "tau", "lambda"):
-        if key not in traj:
-            raise InputError(f"{where}: trajectory.{key} is missing")
-    t = _vector(traj["t"], f"{where}: trajectory.t")
+    require_trajectory_keys(traj, ("t", "q", "tau", "lambda"), where)
+    t = trajectory_vector(traj, "t", where)
     n = len(t)
     if n < 2:
         raise InputError(f"{where}: trajectory has fewer than 2 knots")
     if not np.all(np.isfinite(t)) or np.any(np.diff(t) <= 0):
         raise InputError(f"{where}: trajectory.t is not finite and "
                          f"increasing")
-    q = _matrix(traj["q"], len(coordinates), f"{where}: trajectory.q")
-    tau = _matrix(traj["tau"], len(inputs), f"{where}: trajectory.tau")
-    lam = _matrix(traj["lambda"], len(forces), f"{where}: trajectory.lambda")
-    if not (len(q) == len(tau) == len(lam) == n):
-        raise InputError(f"{where}: trajectory arrays differ in length")
+    q = trajectory_matrix(traj, "q", len(coordinates), where)
+    tau = trajectory_matrix(traj, "tau", len(inputs), where)
+    lam = trajectory_matrix(traj, "lambda", len(forces), where)
+    check_trajectory_lengths(n, (q, tau, lam), where)
 
     u = q[:, idx[motor]]
     tau_l = tau[:, inputs.index(input_name)]
@@ -251,7 +189,7 @@ def read_result(directory):
 
     metrics = root.get("metrics", {})
     work = metrics.get("positive_work") if isinstance(metrics, dict) else None
-    work_computed = not _is_number(work)
+    work_computed = not is_number(work)
     if work_computed:
         work = positive_work(u, tau_l)
     return {
@@ -260,7 +198,7 @@ def read_result(directory):
         "scheme": scheme,
         "usable": usable,
         "knots": n,
-        "h": float(root["h"]) if _is_number(root.get("h")) else
+        "h": float(root["h"]) if is_number(root.get("h")) else
              float(np.mean(np.diff(t))),
         "positive_work": float(work),
         "work_computed": work_computed,
@@ -281,7 +219,7 @@ def read_sweep(directory):
     if not os.path.isdir(directory):
         raise InputError(f"sweep directory not found: {directory}")
     path = os.path.join(directory, "sweep.json")
-    root = _load_json(path, "sweep.json")
+    root = load_json(path, "sweep.json")
     where = f"malformed sweep.json {path}"
     if not isinstance(root, dict):
         raise InputError(f"{where}: not an object")
@@ -305,7 +243,7 @@ def read_sweep(directory):
             raise InputError(f"{at} is not an object")
         if not isinstance(p.get("scheme"), str) or not p["scheme"]:
             raise InputError(f"{at}.scheme is not a string")
-        if not _is_number(p.get(parameter)):
+        if not is_number(p.get(parameter)):
             raise InputError(f"{at}.{parameter} is not a number")
         work = p.get("positive_work")
         if work is not None and not (isinstance(work, (int, float))
@@ -591,28 +529,17 @@ def main(argv=None):
                        help="directory holding sweep.json")
     args = parser.parse_args(argv)
 
-    try:
+    def make_figures():
         if args.command == "trajectories":
             base = output_base(args.out_base)
             results = [read_result(d) for d in args.result_dirs]
             parent = os.path.dirname(base)
             if parent:
                 os.makedirs(parent, exist_ok=True)
-            written = plot_fig4(results, base)
-        else:
-            written = plot_fig5(read_sweep(args.sweep_dir), args.sweep_dir)
-    except InputError as e:
-        message = " ".join(str(e).split())
-        print(f"{PROG}: error: {message}", file=sys.stderr)
-        return 2
-    except OSError as e:
-        message = " ".join(str(e).split())
-        print(f"{PROG}: error: cannot write figures: {message}",
-              file=sys.stderr)
-        return 1
-    for path in written:
-        print(path)
-    return 0
+            return plot_fig4(results, base)
+        return plot_fig5(read_sweep(args.sweep_dir), args.sweep_dir)
+
+    return run_reporting_errors(PROG, make_figures)
 
 
 if __name__ == "__main__":

@@ -31,7 +31,6 @@ with a one-line message on stderr when the input is missing or malformed.
 
 import argparse
 import csv
-import json
 import math
 import os
 import sys
@@ -41,6 +40,19 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+if HERE not in sys.path:
+    sys.path.insert(0, HERE)
+_dont_write_bytecode = sys.dont_write_bytecode
+sys.dont_write_bytecode = True  # no __pycache__ next to the script
+try:
+    from result_files import (  # noqa: E402
+        InputError, check_trajectory_lengths, is_number, load_json,
+        load_result, require_trajectory_keys, run_reporting_errors,
+        trajectory_matrix, trajectory_vector)
+finally:
+    sys.dont_write_bytecode = _dont_write_bytecode
 
 PROG = "plot_passive_hopper.py"
 FIG2_NAME = "fig2_passive_trajectories"
@@ -69,74 +81,21 @@ ANALYTIC_COLUMNS = ("t", "y", "foot_gap", "foot_velocity", "lambda_y",
 T_LABEL = r"$t\ [\sqrt{l_0/g}]$"
 
 
-class InputError(Exception):
-    """A missing or malformed input; reported as one line, exit status 2."""
-
-
 # ---------------------------------------------------------------------------
-# Reading the inputs.
-
-
-def _is_number(value):
-    return (isinstance(value, (int, float)) and not isinstance(value, bool)
-            and math.isfinite(value))
-
-
-def _load_json(path, what):
-    if not os.path.isfile(path):
-        raise InputError(f"{what} not found: {path}")
-    try:
-        with open(path, "r", encoding="utf-8") as f:
-            return json.load(f)
-    except (OSError, UnicodeDecodeError) as e:
-        raise InputError(f"cannot read {what} {path}: {e}") from None
-    except json.JSONDecodeError as e:
-        raise InputError(f"malformed {what} {path}: {e}") from None
-
-
-def _float_or_nan(value):
-    """JSON numbers to float; null (non-finite values in result.json) to NaN."""
-    if value is None:
-        return math.nan
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ValueError(f"not a number: {value!r}")
-    return float(value)
-
-
-def _vector(values, what):
-    if not isinstance(values, list):
-        raise InputError(f"{what} is not an array")
-    try:
-        return np.array([_float_or_nan(v) for v in values], dtype=float)
-    except ValueError as e:
-        raise InputError(f"{what}: {e}") from None
-
-
-def _matrix(rows, columns, what):
-    """A list of rows (lists) to an (n, columns) float array."""
-    if not isinstance(rows, list):
-        raise InputError(f"{what} is not an array")
-    out = np.full((len(rows), columns), math.nan)
-    for k, row in enumerate(rows):
-        if not isinstance(row, list) or len(row) != columns:
-            raise InputError(f"{what}[{k}] is not an array of {columns} "
-                             f"values")
-        try:
-            out[k] = [_float_or_nan(v) for v in row]
-        except ValueError as e:
-            raise InputError(f"{what}[{k}]: {e}") from None
-    return out
+# Reading the inputs (the generic helpers are in result_files.py).
 
 
 def read_comparison(directory):
     if not os.path.isdir(directory):
         raise InputError(f"comparison directory not found: {directory}")
     path = os.path.join(directory, "comparison.json")
-    root = _load_json(path, "comparison.json")
+    # value_errors=False: as before, a ValueError beyond JSON syntax (an
+    # over-long integer) is not reported as an input error.
+    root = load_json(path, "comparison.json", value_errors=False)
     if not isinstance(root, dict):
         raise InputError(f"malformed comparison.json {path}: not an object")
     duration = root.get("duration")
-    if duration is not None and not (_is_number(duration) and duration > 0):
+    if duration is not None and not (is_number(duration) and duration > 0):
         raise InputError(f"malformed comparison.json {path}: duration is not "
                          f"a positive number")
     analytic_csv = root.get("analytic_csv", "analytic.csv")
@@ -153,7 +112,7 @@ def read_comparison(directory):
             raise InputError(f"{where} is not an object")
         if not isinstance(run.get("scheme"), str) or not run["scheme"]:
             raise InputError(f"{where}.scheme is not a string")
-        if not (_is_number(run.get("h")) and run["h"] > 0):
+        if not (is_number(run.get("h")) and run["h"] > 0):
             raise InputError(f"{where}.h is not a positive number")
         if not isinstance(run.get("directory"), str) or not run["directory"]:
             raise InputError(f"{where}.directory is not a string")
@@ -218,11 +177,7 @@ def _energy_from_states(q, qd, idx, p):
 
 def read_run(directory, entry):
     run_dir = os.path.join(directory, entry["directory"])
-    path = os.path.join(run_dir, "result.json")
-    root = _load_json(path, "result.json")
-    where = f"malformed result.json {path}"
-    if not isinstance(root, dict):
-        raise InputError(f"{where}: not an object")
+    root, where = load_result(run_dir, value_errors=False)  # as before
     model = root.get("model", {})
     traj = root.get("trajectory")
     if not isinstance(model, dict) or not isinstance(traj, dict):
@@ -242,29 +197,23 @@ def read_run(directory, entry):
     given = model.get("parameters", {})
     if isinstance(given, dict):
         parameters.update({k: float(v) for k, v in given.items()
-                           if _is_number(v)})
+                           if is_number(v)})
 
-    for key in ("t", "q", "qd"):
-        if key not in traj:
-            raise InputError(f"{where}: trajectory.{key} is missing")
-    t = _vector(traj["t"], f"{where}: trajectory.t")
+    require_trajectory_keys(traj, ("t", "q", "qd"), where)
+    t = trajectory_vector(traj, "t", where)
     n = len(t)
-    q = _matrix(traj["q"], len(coordinates), f"{where}: trajectory.q")
-    qd = _matrix(traj["qd"], len(coordinates), f"{where}: trajectory.qd")
-    if len(q) != n or len(qd) != n:
-        raise InputError(f"{where}: trajectory arrays differ in length")
+    q = trajectory_matrix(traj, "q", len(coordinates), where)
+    qd = trajectory_matrix(traj, "qd", len(coordinates), where)
+    check_trajectory_lengths(n, (q, qd), where)
     if forces and traj.get("lambda") is not None:
-        lam = _matrix(traj["lambda"], len(forces),
-                      f"{where}: trajectory.lambda")
-        if len(lam) != n:
-            raise InputError(f"{where}: trajectory arrays differ in length")
+        lam = trajectory_matrix(traj, "lambda", len(forces), where)
+        check_trajectory_lengths(n, (lam,), where)
         lam = lam[:, lambda_index]
     else:
         lam = np.full(n, math.nan)
     if traj.get("energy") is not None:
-        energy = _vector(traj["energy"], f"{where}: trajectory.energy")
-        if len(energy) != n:
-            raise InputError(f"{where}: trajectory arrays differ in length")
+        energy = trajectory_vector(traj, "energy", where)
+        check_trajectory_lengths(n, (energy,), where)
     else:
         energy = _energy_from_states(q, qd, idx, parameters)
 
@@ -598,7 +547,7 @@ def main(argv=None):
     if not (math.isfinite(args.lambda_factor) and args.lambda_factor > 0):
         parser.error("--lambda-factor must be a positive number")
 
-    try:
+    def make_figures():
         comparison = read_comparison(args.directory)
         analytic = read_analytic(comparison["analytic_csv"])
         runs = [read_run(args.directory, entry)
@@ -613,18 +562,9 @@ def main(argv=None):
         written = plot_fig2(analytic, runs, duration, args.directory,
                             args.lambda_factor)
         written += plot_fig3(analytic, runs, duration, args.directory)
-    except InputError as e:
-        message = " ".join(str(e).split())
-        print(f"{PROG}: error: {message}", file=sys.stderr)
-        return 2
-    except OSError as e:
-        message = " ".join(str(e).split())
-        print(f"{PROG}: error: cannot write figures: {message}",
-              file=sys.stderr)
-        return 1
-    for path in written:
-        print(path)
-    return 0
+        return written
+
+    return run_reporting_errors(PROG, make_figures)
 
 
 if __name__ == "__main__":
