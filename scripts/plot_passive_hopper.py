@@ -89,9 +89,7 @@ def read_comparison(directory):
     if not os.path.isdir(directory):
         raise InputError(f"comparison directory not found: {directory}")
     path = os.path.join(directory, "comparison.json")
-    # value_errors=False: as before, a ValueError beyond JSON syntax (an
-    # over-long integer) is not reported as an input error.
-    root = load_json(path, "comparison.json", value_errors=False)
+    root = load_json(path, "comparison.json")
     if not isinstance(root, dict):
         raise InputError(f"malformed comparison.json {path}: not an object")
     duration = root.get("duration")
@@ -177,7 +175,7 @@ def _energy_from_states(q, qd, idx, p):
 
 def read_run(directory, entry):
     run_dir = os.path.join(directory, entry["directory"])
-    root, where = load_result(run_dir, value_errors=False)  # as before
+    root, where = load_result(run_dir)  # as before
     model = root.get("model", {})
     traj = root.get("trajectory")
     if not isinstance(model, dict) or not isinstance(traj, dict):

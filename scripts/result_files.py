@@ -102,12 +102,8 @@ def matrix(rows, columns, what):
 # Files.
 
 
-def load_json(path, what, value_errors=True):
-    """The parsed JSON file at path; `what` names it in the messages.
-
-    With value_errors=False, a ValueError other than a JSON syntax error
-    (e.g. an integer too long to convert) is not turned into an InputError
-    but propagates, as plot_passive_hopper.py has always let it."""
+def load_json(path, what):
+    """The parsed JSON file at path; `what` names it in the messages."""
     if not os.path.isfile(path):
         raise InputError(f"{what} not found: {path}")
     try:
@@ -118,16 +114,14 @@ def load_json(path, what, value_errors=True):
     except json.JSONDecodeError as e:
         raise InputError(f"malformed {what} {path}: {e}") from None
     except ValueError as e:  # e.g. an integer too long to convert
-        if not value_errors:
-            raise
         raise InputError(f"malformed {what} {path}: {e}") from None
 
 
-def load_result(directory, value_errors=True):
+def load_result(directory):
     """DIRECTORY/result.json as (root object, where): `where` starts the
     messages about its content, "malformed result.json PATH"."""
     path = os.path.join(directory, "result.json")
-    root = load_json(path, "result.json", value_errors=value_errors)
+    root = load_json(path, "result.json")
     where = f"malformed result.json {path}"
     if not isinstance(root, dict):
         raise InputError(f"{where}: not an object")
