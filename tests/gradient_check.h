@@ -39,10 +39,13 @@ inline ceres::NumericDiffOptions RiddersOptions(double initial_step) {
 // failures, residual mismatches) still fails.
 constexpr double kRoundOff = 1e-10;
 
+// `round_off` replaces kRoundOff where residuals are large (their finite
+// differences carry noise of about 1e-16 |r| / step).
 inline ::testing::AssertionResult JacobiansCorrect(
     const ceres::CostFunction& cost,
     Blocks blocks,
-    const ceres::NumericDiffOptions& options) {
+    const ceres::NumericDiffOptions& options,
+    double round_off = kRoundOff) {
   if (blocks.size() != cost.parameter_block_sizes().size()) {
     return ::testing::AssertionFailure() << "wrong number of blocks";
   }
@@ -73,7 +76,7 @@ inline ::testing::AssertionResult JacobiansCorrect(
         const double absolute = std::abs(analytic(i, j) - numeric(i, j));
         const double magnitude =
             std::max(std::abs(analytic(i, j)), std::abs(numeric(i, j)));
-        if (absolute > kRoundOff && absolute > kPrecision * magnitude) {
+        if (absolute > round_off && absolute > kPrecision * magnitude) {
           ++num_bad;
         }
       }
