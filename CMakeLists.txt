@@ -90,3 +90,27 @@ endif()
 if(BUILD_TESTING)
   add_subdirectory(tests)
 endif()
+
+# ---- install and export -----------------------------------------------------
+# Headers keep their folder under include/ceres_gait/, so that consumers write
+# the same #include "models/hopper1d.h" lines as the project itself.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS ceres_gait EXPORT ceres_gaitTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS ceres_gait_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+foreach(folder ceres_gait models residuals homotopy)
+  install(DIRECTORY ${folder}/ DESTINATION include/ceres_gait/${folder}
+    FILES_MATCHING PATTERN "*.h" PATTERN "cli" EXCLUDE)
+endforeach()
+install(EXPORT ceres_gaitTargets NAMESPACE ceres_gait::
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ceres_gait)
+configure_package_config_file(cmake/ceres_gaitConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/ceres_gaitConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ceres_gait)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/ceres_gaitConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/ceres_gaitConfig.cmake
+  ${PROJECT_BINARY_DIR}/ceres_gaitConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ceres_gait)

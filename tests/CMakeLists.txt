@@ -58,3 +58,8 @@ if(CERES_GAIT_PYTHON)
   add_test(NAME plot_active_hopper_test
     COMMAND ${CERES_GAIT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/plot_active_hopper_test.py)
 endif()
+
+# The installed package works for a consumer (find_package, link, run).
+add_test(NAME install_consumer
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/run_consumer_test.sh
+          ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
