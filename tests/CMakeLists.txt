@@ -22,6 +22,7 @@ ceres_gait_add_test(planar_biped_test models/planar_biped_test.cc)
 # residuals/
 ceres_gait_add_test(residual_gradient_test residuals/residual_gradient_test.cc)
 ceres_gait_add_test(biped_residual_gradient_test residuals/biped_residual_gradient_test.cc)
+ceres_gait_add_test(biped_constraint_residual_test residuals/biped_constraint_residual_test.cc)
 ceres_gait_add_test(dynamics_residual_test residuals/dynamics_residual_test.cc)
 ceres_gait_add_test(augmented_lagrangian_test residuals/augmented_lagrangian_test.cc)
 ceres_gait_add_test(cost_and_boundary_residual_test residuals/cost_and_boundary_residual_test.cc)
