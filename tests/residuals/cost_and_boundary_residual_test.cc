@@ -13,7 +13,7 @@
 // zero residual and zero Jacobian strictly inside the bounds with zero
 // multipliers, active outside, Jacobians checked away from the kink).
 //
-// The GradientChecker helper is that of residual_gradient_test.cc: Ceres
+// The GradientChecker wrapper is tests/gradient_check.h: Ceres
 // 2.1 differentiates with Ridders' method whose first step is
 // 2^5 max(ridders_relative_initial_step_size, sqrt(eps)) for |x| <= 1, so
 // the tests set a small initial step where the residual curves on a small
