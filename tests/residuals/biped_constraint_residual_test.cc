@@ -19,6 +19,7 @@
 #include "residuals/friction_cone.h"
 #include "residuals/mirrored_periodicity.h"
 #include "residuals/no_slip.h"
+#include "tests/biped_sampling.h"
 #include "tests/gradient_check.h"
 
 namespace ceres_gait {
@@ -27,10 +28,6 @@ namespace {
 constexpr int kN = PlanarBiped::kNumCoordinates;
 constexpr int kF = PlanarBiped::kNumContactForces;
 constexpr int kNumPoints = 4;
-// As in biped_residual_gradient_test.cc: Ridders' first relative step and
-// the absolute tolerance for structural zeros that come out as round-off.
-constexpr double kStep = 1e-5;
-constexpr double kBipedRoundOff = 1e-8;
 constexpr double kBandFloor = 3e-7;
 const double kQuarterPi = std::atan(1.0);
 
@@ -44,23 +41,9 @@ std::vector<double> Evaluate(const ceres::CostFunction& cost,
   return residuals;
 }
 
-class BipedConstraints : public ::testing::Test {
+class BipedConstraints : public BipedSampling {
  protected:
-  std::vector<double> RandomState(double scale) {
-    std::uniform_real_distribution<double> unit(-1.0, 1.0);
-    std::array<double, kN> u;
-    for (double& value : u) value = unit(rng_);
-    const Vec<double, kN> q = model_.SampleConfiguration(u);
-    std::vector<double> state(q.data(), q.data() + kN);
-    for (double& value : state) value += scale * unit(rng_);
-    return state;
-  }
-  std::vector<double> RandomVector(int size, double scale) {
-    std::uniform_real_distribution<double> unit(-1.0, 1.0);
-    std::vector<double> values(size);
-    for (double& value : values) value = scale * unit(rng_);
-    return values;
-  }
+  BipedConstraints() : BipedSampling(20141002) {}
   static std::unique_ptr<ceres::CostFunction> NewActuatorLimits() {
     using Limits = CoordinateLimits<kN>;
     return std::unique_ptr<ceres::CostFunction>(Limits::Create({
@@ -70,9 +53,6 @@ class BipedConstraints : public ::testing::Test {
         {PlanarBiped::LegMotorIndex(1), 0.0, 0.15},
     }));
   }
-
-  PlanarBiped model_;
-  std::mt19937 rng_{20141002};
 };
 
 // ---------------------------------------------------------------- gradients
@@ -90,13 +70,13 @@ TEST_F(BipedConstraints, GradientsOfAllFour) {
   for (int point = 0; point < kNumPoints; ++point) {
     EXPECT_TRUE(JacobiansCorrect(*friction,
                                  {RandomVector(kF, 1.0)},
-                                 RiddersOptions(kStep),
+                                 RiddersOptions(kBipedStep),
                                  kBipedRoundOff))
         << "friction cone, point " << point;
     EXPECT_TRUE(JacobiansCorrect(
         *no_slip,
         {RandomState(0.05), RandomVector(kN, 0.5), RandomVector(kF, 1.0)},
-        RiddersOptions(kStep),
+        RiddersOptions(kBipedStep),
         kBipedRoundOff))
         << "no slip, point " << point;
     EXPECT_TRUE(JacobiansCorrect(*mirrored,
@@ -105,11 +85,13 @@ TEST_F(BipedConstraints, GradientsOfAllFour) {
                                   RandomState(0.05),
                                   RandomVector(kN, 0.5),
                                   {0.03 + 0.01 * point}},
-                                 RiddersOptions(kStep),
+                                 RiddersOptions(kBipedStep),
                                  kBipedRoundOff))
         << "mirrored periodicity, point " << point;
-    EXPECT_TRUE(JacobiansCorrect(
-        *limits, {RandomState(0.05)}, RiddersOptions(kStep), kBipedRoundOff))
+    EXPECT_TRUE(JacobiansCorrect(*limits,
+                                 {RandomState(0.05)},
+                                 RiddersOptions(kBipedStep),
+                                 kBipedRoundOff))
         << "coordinate limits, point " << point;
   }
 }
@@ -277,7 +259,7 @@ TEST_F(BipedConstraints, MirroredPeriodicityWithoutTheAngleRow) {
                                 RandomState(0.05),
                                 RandomVector(kN, 0.5),
                                 {0.04}},
-                               RiddersOptions(kStep),
+                               RiddersOptions(kBipedStep),
                                kBipedRoundOff));
 }
 

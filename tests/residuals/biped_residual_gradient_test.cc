@@ -15,6 +15,7 @@
 #include "residuals/partial_trapezoidal_dynamics.h"
 #include "residuals/positive_work_cost.h"
 #include "residuals/trapezoidal_positive_work_cost.h"
+#include "tests/biped_sampling.h"
 #include "tests/gradient_check.h"
 
 namespace ceres_gait {
@@ -22,34 +23,9 @@ namespace {
 
 constexpr int kN = PlanarBiped::kNumCoordinates;
 constexpr int kNumPoints = 4;
-// Ridders' first step, relative: small enough for the 1 / h of the dynamics
-// at h = 0.03 and for the Fischer-Burmeister kink at epsilon = 1e-5.
-constexpr double kStep = 1e-5;
-// With residuals up to ~1e3 and that step, finite differences carry noise of
-// ~1e-9 on structural zeros (e.g. d phi'' / d l_L), far below every genuine
-// derivative (>= 1e-2).
-constexpr double kBipedRoundOff = 1e-8;
-
-class BipedResiduals : public ::testing::Test {
+class BipedResiduals : public BipedSampling {
  protected:
-  std::vector<double> RandomState(double scale) {
-    std::uniform_real_distribution<double> unit(-1.0, 1.0);
-    std::array<double, kN> u;
-    for (double& value : u) value = unit(rng_);
-    const Vec<double, kN> q = model_.SampleConfiguration(u);
-    std::vector<double> state(q.data(), q.data() + kN);
-    for (double& value : state) value += scale * unit(rng_);
-    return state;
-  }
-  std::vector<double> RandomVector(int size, double scale) {
-    std::uniform_real_distribution<double> unit(-1.0, 1.0);
-    std::vector<double> values(size);
-    for (double& value : values) value = scale * unit(rng_);
-    return values;
-  }
-
-  PlanarBiped model_;
-  std::mt19937 rng_{20141001};
+  BipedResiduals() : BipedSampling(20141001) {}
 };
 
 TEST_F(BipedResiduals, DynamicsOfBothSchemes) {
@@ -67,10 +43,10 @@ TEST_F(BipedResiduals, DynamicsOfBothSchemes) {
                            RandomVector(PlanarBiped::kNumContactForces, 1.0),
                            {0.03 + 0.01 * point}};
     EXPECT_TRUE(JacobiansCorrect(
-        *backward_euler, blocks, RiddersOptions(kStep), kBipedRoundOff))
+        *backward_euler, blocks, RiddersOptions(kBipedStep), kBipedRoundOff))
         << "backward Euler, point " << point;
     EXPECT_TRUE(JacobiansCorrect(
-        *partial_trapezoid, blocks, RiddersOptions(kStep), kBipedRoundOff))
+        *partial_trapezoid, blocks, RiddersOptions(kBipedStep), kBipedRoundOff))
         << "partial trapezoid, point " << point;
   }
 }
@@ -82,7 +58,8 @@ TEST_F(BipedResiduals, ContactOfBothFeet) {
     for (int point = 0; point < kNumPoints; ++point) {
       const Blocks blocks = {RandomState(0.05),
                              RandomVector(PlanarBiped::kNumContactForces, 1.0)};
-      EXPECT_TRUE(JacobiansCorrect(*contact, blocks, RiddersOptions(kStep)))
+      EXPECT_TRUE(
+          JacobiansCorrect(*contact, blocks, RiddersOptions(kBipedStep)))
           << "epsilon " << relaxation << ", point " << point;
     }
   }
