@@ -16,15 +16,6 @@
 namespace ceres_gait {
 namespace {
 
-// True when `candidate` is better than `incumbent` (null: no incumbent).
-bool Better(const MultiStartResult& candidate,
-            const MultiStartResult* incumbent) {
-  if (incumbent == nullptr) return true;
-  const bool usable = candidate.summary.IsSolutionUsable();
-  if (usable != incumbent->summary.IsSolutionUsable()) return usable;
-  return candidate.problem->Objective() < incumbent->problem->Objective();
-}
-
 std::string PointDirectory(Scheme scheme, double apex_height) {
   std::ostringstream name;
   name << ToString(scheme) << "_apex_height" << apex_height;
@@ -67,7 +58,7 @@ bool RunApexSweep(const ApexSweepOptions& options,
       if (!SolveFromStarts(spec, nullptr, options.verbosity, &cold, error)) {
         return false;
       }
-      if (Better(cold, best)) {
+      if (IsBetterResult(cold, best)) {
         best = &cold;
         winner = "";
       }

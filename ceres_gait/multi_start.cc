@@ -18,15 +18,15 @@ bool SolveOnce(const ProblemSpec& spec,
   return true;
 }
 
-// True when `candidate` is better than `incumbent`.
-bool Better(const MultiStartResult& candidate,
-            const MultiStartResult& incumbent) {
-  const bool usable = candidate.summary.IsSolutionUsable();
-  if (usable != incumbent.summary.IsSolutionUsable()) return usable;
-  return candidate.problem->Objective() < incumbent.problem->Objective();
-}
-
 }  // namespace
+
+bool IsBetterResult(const MultiStartResult& candidate,
+                    const MultiStartResult* incumbent) {
+  if (incumbent == nullptr) return true;
+  const bool usable = candidate.summary.IsSolutionUsable();
+  if (usable != incumbent->summary.IsSolutionUsable()) return usable;
+  return candidate.problem->Objective() < incumbent->problem->Objective();
+}
 
 bool SolveFromStarts(const ProblemSpec& spec,
                      const Trajectory* initial_guess,
@@ -56,7 +56,7 @@ bool SolveFromStarts(const ProblemSpec& spec,
       return false;
     }
     total += continued.total_time_in_seconds;
-    if (Better(continued, *result)) {
+    if (IsBetterResult(continued, result)) {
       *result = std::move(continued);
       result->start = "backward_euler_solution";
     }

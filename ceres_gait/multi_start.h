@@ -28,6 +28,11 @@ struct MultiStartResult {
   double total_time_in_seconds = 0.0;
 };
 
+// True when `candidate` beats `incumbent` (null: no incumbent): usable beats
+// not usable, then the lower objective.
+bool IsBetterResult(const MultiStartResult& candidate,
+                    const MultiStartResult* incumbent);
+
 // False with *error when the problem cannot be built (bad spec or guess);
 // otherwise *result holds the best start's problem and summary (usable beats
 // not usable, then the lower objective).
