@@ -22,6 +22,12 @@ bool Fail(const char* field,
 }  // namespace
 
 bool HomotopyOptions::IsValid(std::string* error) const {
+  if (sparse_linear_algebra != "suite_sparse" &&
+      sparse_linear_algebra != "eigen_sparse") {
+    *error = "sparse_linear_algebra = '" + sparse_linear_algebra +
+             "': expected suite_sparse or eigen_sparse";
+    return false;
+  }
   if (!(std::isfinite(initial_relaxation) && initial_relaxation > 0.0)) {
     return Fail("initial_relaxation",
                 initial_relaxation,

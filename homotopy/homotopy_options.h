@@ -72,6 +72,11 @@ struct HomotopyOptions {
   // ---- Ceres ----------------------------------------------------------------
   // Threads for Jacobian evaluation and the linear solver.
   int num_threads = 2;
+  // Sparse library of the SPARSE_NORMAL_CHOLESKY linear solver:
+  // "suite_sparse" (CHOLMOD) or "eigen_sparse" (Eigen's simplicial
+  // Cholesky, which factorised the biped's normal equations at N = 40 in half
+  // the time of CHOLMOD: bench/).
+  std::string sparse_linear_algebra = "suite_sparse";
   // Print one log line per stage (and Ceres's progress when > 1).
   int verbosity = 0;
 

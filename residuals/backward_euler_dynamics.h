@@ -17,9 +17,12 @@
 #ifndef CERES_GAIT_RESIDUALS_BACKWARD_EULER_DYNAMICS_H_
 #define CERES_GAIT_RESIDUALS_BACKWARD_EULER_DYNAMICS_H_
 
+#include <array>
+
 #include "ceres/autodiff_cost_function.h"
 #include "models/eigen_types.h"
 #include "models/forward_dynamics.h"
+#include "residuals/dynamics_cost_function.h"
 
 namespace ceres_gait {
 
@@ -54,7 +57,15 @@ class BackwardEulerDynamics {
     return true;
   }
 
+  // The cost function the transcription uses: these formulas with exact
+  // Jacobians assembled from the model's (residuals/dynamics_cost_function.h).
   static ceres::CostFunction* Create(const Model& model) {
+    return new DynamicsCostFunction<Model>(model, std::array<bool, kN>{}, 0.0);
+  }
+
+  // The same residual differentiated by one Jet over every block (slower; a
+  // reference for tests).
+  static ceres::CostFunction* CreateAutoDiff(const Model& model) {
     return new ceres::AutoDiffCostFunction<BackwardEulerDynamics,
                                            kNumResiduals,
                                            kN,

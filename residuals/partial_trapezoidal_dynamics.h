@@ -29,6 +29,7 @@
 #include "ceres/autodiff_cost_function.h"
 #include "models/eigen_types.h"
 #include "models/forward_dynamics.h"
+#include "residuals/dynamics_cost_function.h"
 
 namespace ceres_gait {
 
@@ -74,8 +75,17 @@ class PartialTrapezoidalDynamics {
     return true;
   }
 
+  // The cost function the transcription uses: these formulas with exact
+  // Jacobians assembled from the model's (residuals/dynamics_cost_function.h).
   static ceres::CostFunction* Create(const Model& model,
                                      const std::array<bool, kN>& continuous) {
+    return new DynamicsCostFunction<Model>(model, continuous, 0.5);
+  }
+
+  // The same residual differentiated by one Jet over every block (slower; a
+  // reference for tests).
+  static ceres::CostFunction* CreateAutoDiff(
+      const Model& model, const std::array<bool, kN>& continuous) {
     return new ceres::AutoDiffCostFunction<PartialTrapezoidalDynamics,
                                            kNumResiduals,
                                            kN,
