@@ -19,6 +19,7 @@ set(CERES_GAIT_WARNINGS -Wall -Wextra -Wpedantic)
 
 # ---- built-in problem files, compiled into the library -----------------------
 set(CERES_GAIT_PROBLEM_FILES
+  ${PROJECT_SOURCE_DIR}/problems/biped.json
   ${PROJECT_SOURCE_DIR}/problems/hopper_hop.json
   ${PROJECT_SOURCE_DIR}/problems/hopper_passive.json
   ${PROJECT_SOURCE_DIR}/problems/hopper_stand.json
@@ -51,6 +52,7 @@ add_library(ceres_gait
   ceres_gait/builtin_problems.cc
   ${CERES_GAIT_BUILTIN_SOURCE}
   ceres_gait/constraint_set.cc
+  ceres_gait/gait_analysis.cc
   ceres_gait/gait_problem.cc
   # ceres_gait/: analysis and output
   ceres_gait/passive_hopper_analytic.cc

@@ -17,6 +17,8 @@ const char* ToString(ConstraintGroup group) {
       return "boundary";
     case ConstraintGroup::kLimits:
       return "limits";
+    case ConstraintGroup::kFriction:
+      return "friction";
   }
   return "unknown";
 }

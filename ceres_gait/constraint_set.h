@@ -1,8 +1,8 @@
 // ConstraintSet: the constraint residual blocks of a transcribed problem,
-// grouped (dynamics, contact, boundary), each an augmented-Lagrangian cost
-// function with its knot and parameter blocks, so that the homotopy driver
-// can measure violations, update multipliers and set penalties between
-// ceres::Solve calls without knowing the model.
+// grouped (dynamics, contact, boundary, limits, friction), each an
+// augmented-Lagrangian cost function with its knot and parameter blocks, so
+// that the homotopy driver can measure violations, update multipliers and set
+// penalties between ceres::Solve calls without knowing the model.
 #ifndef CERES_GAIT_CERES_GAIT_CONSTRAINT_SET_H_
 #define CERES_GAIT_CERES_GAIT_CONSTRAINT_SET_H_
 
@@ -17,9 +17,10 @@ enum class ConstraintGroup {
   kDynamics = 0,  // discretised equations of motion, one block per interval
   kContact = 1,   // relaxed complementarity, one block per knot
   kBoundary = 2,  // initial / final state conditions, periodicity
-  kLimits = 3,    // inequality bounds (time step)
+  kLimits = 3,    // inequality bounds (time step, coordinate ranges)
+  kFriction = 4,  // friction cone and no-slip of loaded feet, per knot
 };
-constexpr int kNumConstraintGroups = 4;
+constexpr int kNumConstraintGroups = 5;
 const char* ToString(ConstraintGroup group);
 
 // The worst violation within one group, and where it is.
@@ -70,7 +71,7 @@ class ConstraintSet {
 
  private:
   std::vector<Block> blocks_;
-  std::array<double, kNumConstraintGroups> penalties_{1.0, 1.0, 1.0, 1.0};
+  std::array<double, kNumConstraintGroups> penalties_{1.0, 1.0, 1.0, 1.0, 1.0};
   double boundary_scale_ = 1.0;
 };
 

@@ -6,16 +6,24 @@
 #include <utility>
 
 #include "ceres/manifold.h"
+#include "ceres_gait/generic_guess.h"
 #include "ceres_gait/metrics.h"
 #include "ceres_gait/model_parameters.h"
 #include "glog/logging.h"
 #include "models/continuous_coordinates.h"
 #include "models/hopper1d.h"
+#include "models/model_traits.h"
+#include "models/planar_biped.h"
 #include "residuals/backward_euler_dynamics.h"
 #include "residuals/contact_complementarity.h"
+#include "residuals/coordinate_limits.h"
 #include "residuals/fixed_values.h"
+#include "residuals/friction_cone.h"
+#include "residuals/mirrored_periodicity.h"
+#include "residuals/no_slip.h"
 #include "residuals/partial_trapezoidal_dynamics.h"
 #include "residuals/periodic_state.h"
+#include "residuals/positive_power_cost.h"
 #include "residuals/positive_work_cost.h"
 #include "residuals/time_step_bounds.h"
 #include "residuals/trapezoidal_positive_work_cost.h"
@@ -43,7 +51,7 @@ GaitProblem::GaitProblem(const ProblemSpec& spec,
 GroupViolation GaitProblem::ComplementarityViolation() const {
   GroupViolation worst;
   std::vector<double> gaps(num_contacts());
-  for (int k = spec_.periodic ? 1 : 0; k < trajectory_.num_knots(); ++k) {
+  for (int k = cyclic() ? 1 : 0; k < trajectory_.num_knots(); ++k) {
     functions_.contact_gaps(trajectory_.q(k), gaps.data());
     for (int c = 0; c < num_contacts(); ++c) {
       const double force = trajectory_.lambda(k)[normal_force_index(c)];
@@ -58,9 +66,32 @@ GroupViolation GaitProblem::ComplementarityViolation() const {
 }
 
 double GaitProblem::Objective() const {
-  if (spec_.cost != "positive_work") return 0.0;
-  return PositiveWork(
+  if (spec_.cost == "none") return 0.0;
+  const double work = PositiveWork(
       trajectory_, model_.motor_coordinates, ResolvedWorkQuadrature(spec_));
+  if (spec_.cost == "positive_work") return work;
+  const double distance = Distance();
+  return distance > 0.0 ? work / distance : INFINITY;
+}
+
+double GaitProblem::Distance() const {
+  return trajectory_.q(trajectory_.num_knots() - 1)[0] - trajectory_.q(0)[0];
+}
+
+bool GaitProblem::InputsAt(int knot, double* tau, double* lambda) const {
+  const int nu = trajectory_.num_inputs();
+  const int nc = trajectory_.num_contact_forces();
+  if (knot > 0) {
+    std::copy(trajectory_.tau(knot), trajectory_.tau(knot) + nu, tau);
+    std::copy(trajectory_.lambda(knot), trajectory_.lambda(knot) + nc, lambda);
+    return true;
+  }
+  const int last = trajectory_.num_knots() - 1;
+  if (spec_.periodic) return InputsAt(last, tau, lambda);
+  if (!spec_.half_stride) return false;
+  functions_.mirror_inputs(trajectory_.tau(last), tau);
+  functions_.mirror_contact_forces(trajectory_.lambda(last), lambda);
+  return true;
 }
 
 void GaitProblem::HoldTimeStep(bool hold) {
@@ -151,6 +182,20 @@ bool BuildForModel(const ProblemSpec& spec,
   for (int c = 0; c < Model::kNumContacts; ++c) {
     functions.normal_force_indices.push_back(Model::NormalForceIndex(c));
   }
+  if constexpr (HasMirror<Model>::value) {
+    functions.mirror_inputs = [](const double* in, double* out) {
+      using Inputs = Vec<double, Model::kNumInputs>;
+      VecMap<double, Model::kNumInputs> mirrored(out);
+      mirrored = Model::MirrorInputs(
+          Inputs(ConstVecMap<double, Model::kNumInputs>(in)));
+    };
+    functions.mirror_contact_forces = [](const double* in, double* out) {
+      using Forces = Vec<double, Model::kNumContactForces>;
+      VecMap<double, Model::kNumContactForces> mirrored(out);
+      mirrored = Model::MirrorContactForces(
+          Forces(ConstVecMap<double, Model::kNumContactForces>(in)));
+    };
+  }
 
   auto problem = std::make_unique<GaitProblem>(
       spec,
@@ -200,21 +245,19 @@ bool BuildForModel(const ProblemSpec& spec,
       return false;
     }
     trajectory->CopyValuesFrom(*initial_guess);
-  } else {
-    Vec<double, kN> q0 = model.NominalConfiguration();
-    Vec<double, kN> qd0 = Vec<double, kN>::Zero();
-    for (const auto& [index, value] : fixed_q) q0[index] = value;
-    for (const auto& [index, value] : fixed_qd) qd0[index] = value;
-    for (int k = 0; k < num_knots; ++k) {
-      std::copy(q0.data(), q0.data() + kN, trajectory->q(k));
-      std::copy(qd0.data(), qd0.data() + kN, trajectory->qd(k));
-    }
   }
   // A free step starts from the warm start's step, inside the bounds.
   *trajectory->h() =
       initial_guess == nullptr || !spec.free_time_step
           ? spec.h
           : std::clamp(initial_guess->h_value(), spec.h_min, spec.h_max);
+  if (initial_guess == nullptr) {
+    Vec<double, kN> q0 = model.NominalConfiguration();
+    Vec<double, kN> qd0 = Vec<double, kN>::Zero();
+    for (const auto& [index, value] : fixed_q) q0[index] = value;
+    for (const auto& [index, value] : fixed_qd) qd0[index] = value;
+    FillGenericGuess<Model>(spec, q0, qd0, trajectory);
+  }
   if (spec.seed > 0)
     PerturbReproducibly(spec.seed, spec.seed_perturbation, trajectory);
   for (int k = 0; k < num_knots; ++k) {
@@ -242,7 +285,7 @@ bool BuildForModel(const ProblemSpec& spec,
                                    new ceres::SubsetManifold(kN, locked));
       }
     }
-    if (k > 0 || !spec.periodic) {
+    if (k > 0 || !problem->cyclic()) {
       ceres_problem->AddParameterBlock(trajectory->lambda(k),
                                        Model::kNumContactForces);
     }
@@ -274,12 +317,12 @@ bool BuildForModel(const ProblemSpec& spec,
                   ceres_problem,
                   constraints);
   }
-  // Contact complementarity, one block per knot. In a periodic problem knot 0
-  // is knot N-1 (q_0 = q_N-1), whose block already holds it; lambda_0 then
+  // Contact complementarity, one block per knot. In a cyclic problem knot 0
+  // is knot N-1 (or its mirror), whose block already holds it; lambda_0 then
   // acts on no interval and is not a variable (a lone FB residual on it has a
   // vanishing gradient for large lambda and left knot 0 "in contact" with
   // phi lambda = 9e-4 on hopper_stand).
-  for (int k = spec.periodic ? 1 : 0; k < num_knots; ++k) {
+  for (int k = problem->cyclic() ? 1 : 0; k < num_knots; ++k) {
     AddConstraint(ContactComplementarity<Model>::Create(
                       model, problem->relaxation_pointer(), spec.h),
                   ConstraintGroup::kContact,
@@ -287,6 +330,42 @@ bool BuildForModel(const ProblemSpec& spec,
                   {trajectory->q(k), trajectory->lambda(k)},
                   ceres_problem,
                   constraints);
+    if constexpr (HasFriction<Model>::value) {
+      AddConstraint(FrictionCone<Model>::Create(model.parameters().mu),
+                    ConstraintGroup::kFriction,
+                    k,
+                    {trajectory->lambda(k)},
+                    ceres_problem,
+                    constraints,
+                    ConstraintKind::kInequality);
+      AddConstraint(
+          NoSlip<Model>::Create(
+              model, problem->relaxation_pointer(), spec.no_slip_floor),
+          ConstraintGroup::kFriction,
+          k,
+          {trajectory->q(k), trajectory->qd(k), trajectory->lambda(k)},
+          ceres_problem,
+          constraints,
+          ConstraintKind::kInequality);
+    }
+  }
+  // Coordinate ranges at every knot.
+  if (!spec.coordinate_limits.empty()) {
+    std::vector<typename CoordinateLimits<kN>::Limit> limits;
+    for (const auto& [name, range] : spec.coordinate_limits) {
+      limits.push_back({IndexOf(description.coordinates, name),
+                        0.5 * (range.first + range.second),
+                        0.5 * (range.second - range.first)});
+    }
+    for (int k = 0; k < num_knots; ++k) {
+      AddConstraint(CoordinateLimits<kN>::Create(limits),
+                    ConstraintGroup::kLimits,
+                    k,
+                    {trajectory->q(k)},
+                    ceres_problem,
+                    constraints,
+                    ConstraintKind::kInequality);
+    }
   }
   // Fixed initial state.
   if (!fixed_q.empty()) {
@@ -317,6 +396,28 @@ bool BuildForModel(const ProblemSpec& spec,
                   ceres_problem,
                   constraints);
   }
+  if (spec.half_stride) {
+    if constexpr (HasMirror<Model>::value && HasLegs<Model>::value) {
+      const int last = num_knots - 1;
+      AddConstraint(MirroredPeriodicity<Model>::Create(spec.speed,
+                                                       num_knots,
+                                                       Model::AlphaIndex(0),
+                                                       Model::AlphaIndex(1)),
+                    ConstraintGroup::kBoundary,
+                    last,
+                    {trajectory->q(0),
+                     trajectory->qd(0),
+                     trajectory->q(last),
+                     trajectory->qd(last),
+                     trajectory->h()},
+                    ceres_problem,
+                    constraints);
+    } else {
+      *error = "half_stride: model " + description.name +
+               " has no left/right mirror";
+      return false;
+    }
+  }
   if (spec.free_time_step) {
     AddConstraint(TimeStepBounds::Create(spec.h_min, spec.h_max, spec.h),
                   ConstraintGroup::kLimits,
@@ -325,6 +426,26 @@ bool BuildForModel(const ProblemSpec& spec,
                   ceres_problem,
                   constraints,
                   ConstraintKind::kInequality);
+  }
+  // Cost of transport: positive power per interval and input.
+  if (spec.cost == "cost_of_transport") {
+    const bool end_point =
+        ResolvedWorkQuadrature(spec) == WorkQuadrature::kDisplacement;
+    const double weight = 1.0 / (spec.speed * (num_knots - 1));
+    for (int k = 0; k + 1 < num_knots; ++k) {
+      for (int i = 0; i < Model::kNumInputs; ++i) {
+        ceres_problem->AddResidualBlock(
+            PositivePowerCost<Model>::Create(i,
+                                             weight,
+                                             end_point ? 0.0 : 0.5,
+                                             end_point ? 1.0 : 0.5,
+                                             problem->smoothing_pointer()),
+            nullptr,
+            trajectory->qd(k),
+            trajectory->qd(k + 1),
+            trajectory->tau(k + 1));
+      }
+    }
   }
   // Cost: positive work per interval and input.
   if (spec.cost == "positive_work") {
@@ -372,6 +493,10 @@ bool BuildGaitProblem(const ProblemSpec& spec,
   }
   if (spec.model == Hopper1D::Name()) {
     return BuildForModel<Hopper1D>(
+        spec, description, initial_guess, problem, error);
+  }
+  if (spec.model == PlanarBiped::Name()) {
+    return BuildForModel<PlanarBiped>(
         spec, description, initial_guess, problem, error);
   }
   *error = "model.name: '" + spec.model + "' cannot be transcribed";

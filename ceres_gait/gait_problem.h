@@ -3,7 +3,8 @@
 // Parameter blocks per knot k = 0 .. N-1: q_k [n], q'_k [n], tau_k [nu],
 // lambda_k [nc], and one time step h [1]. tau_k and lambda_k act on the
 // interval (t_{k-1}, t_k], so tau_0 acts on nothing and is not part of the
-// problem; in a periodic problem lambda_0 is not either (knot 0 is knot N-1).
+// problem; in a periodic problem lambda_0 is not either (knot 0 is knot N-1),
+// nor in a half-stride problem (knot 0 is the mirror of knot N-1).
 // Force blocks of different knots never share a residual, so the lambda (and
 // tau) blocks form an independent set that SPARSE_SCHUR can eliminate.
 //
@@ -15,10 +16,17 @@
 //             gap scale h0 = the spec's h, blocks (q_k, lambda_k);
 //   boundary  FixedValues on q_0 and q'_0 for the fixed initial state;
 //             PeriodicState (q_0, q'_0, q_N-1, q'_N-1) for a periodic problem;
-//   limits    TimeStepBounds on a free h (inequalities).
+//             MirroredPeriodicity (q_0, q'_0, q_N-1, q'_N-1, h) for a half
+//             stride (mirror, average speed, equal hip angles at the end);
+//   limits    TimeStepBounds on a free h, CoordinateLimits on every q_k
+//             (inequalities);
+//   friction  per knot with contact, for feet with a tangential force:
+//             FrictionCone (lambda_k) and NoSlip (q_k, q'_k, lambda_k).
 // Cost residual blocks (cost "positive_work", plain least-squares terms): one
 // PositiveWorkCost per interval and input, blocks (q_k, q_{k+1}, tau_{k+1}),
-// smoothed by the current smoothing value.
+// smoothed by the current smoothing value; cost "cost_of_transport": one
+// PositivePowerCost per interval and input, blocks (q'_k, q'_{k+1},
+// tau_{k+1}), weight 1 / (v (N - 1)).
 // Locked coordinates are held exactly by a ceres::SubsetManifold on every q
 // and q' block.
 //
@@ -51,6 +59,9 @@ class GaitProblem {
     std::function<double(const double* q, const double* qd)> energy;
     // lambda index of the normal force of each contact.
     std::vector<int> normal_force_indices;
+    // Mirrors of tau and lambda (half-stride problems; empty otherwise).
+    std::function<void(const double* in, double* out)> mirror_inputs;
+    std::function<void(const double* in, double* out)> mirror_contact_forces;
   };
 
   GaitProblem(const ProblemSpec& spec,
@@ -91,7 +102,8 @@ class GaitProblem {
   // epsilon at a converged relaxed solution.
   GroupViolation ComplementarityViolation() const;
   // The objective with exact (unsmoothed) formulas: the positive work W for
-  // cost "positive_work", 0 for cost "none".
+  // cost "positive_work", W / Distance() for "cost_of_transport" (infinite
+  // when the distance is not > 0), 0 for cost "none".
   double Objective() const;
   // Total energy at every knot.
   std::vector<double> Energies() const;
@@ -100,13 +112,16 @@ class GaitProblem {
   int num_contacts() const {
     return static_cast<int>(functions_.normal_force_indices.size());
   }
-  // The knot whose tau and lambda act on the interval ending at `knot`: the
-  // knot itself, except knot 0 of a periodic problem, whose interval is the
-  // last one (N-1). Knot 0 of other problems has none (returns -1).
-  int InputKnot(int knot) const {
-    if (knot > 0) return knot;
-    return spec_.periodic ? trajectory_.num_knots() - 1 : -1;
-  }
+  // True when knot 0 is the last knot (periodic) or its mirror (half
+  // stride): then tau_0 and lambda_0 are not variables.
+  bool cyclic() const { return spec_.periodic || spec_.half_stride; }
+  // The tau and lambda acting on the interval that ends at `knot`: those of
+  // the knot itself; for knot 0 of a cyclic problem those of the last
+  // interval (mirrored for a half stride). False (outputs untouched) for
+  // knot 0 of other problems, which ends no interval.
+  bool InputsAt(int knot, double* tau, double* lambda) const;
+  // The x advanced over the grid, x_N-1 - x_0 (coordinate 0).
+  double Distance() const;
   int normal_force_index(int contact) const {
     return functions_.normal_force_indices[contact];
   }

@@ -4,6 +4,7 @@
 
 #include "ceres_gait/model_parameters.h"
 #include "models/hopper1d.h"
+#include "models/planar_biped.h"
 
 namespace ceres_gait {
 namespace {
@@ -40,7 +41,8 @@ ModelDescription Describe() {
 }
 
 const std::vector<ModelDescription>& Catalog() {
-  static const std::vector<ModelDescription> catalog = {Describe<Hopper1D>()};
+  static const std::vector<ModelDescription> catalog = {
+      Describe<Hopper1D>(), Describe<PlanarBiped>()};
   return catalog;
 }
 

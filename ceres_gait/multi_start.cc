@@ -1,6 +1,14 @@
 #include "ceres_gait/multi_start.h"
 
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
 #include <iostream>
+#include <mutex>
+#include <thread>
+
+#include "ceres_gait/gait_analysis.h"
 
 namespace ceres_gait {
 namespace {
@@ -18,23 +26,15 @@ bool SolveOnce(const ProblemSpec& spec,
   return true;
 }
 
-}  // namespace
-
-bool IsBetterResult(const MultiStartResult& candidate,
-                    const MultiStartResult* incumbent) {
-  if (incumbent == nullptr) return true;
-  const bool usable = candidate.summary.IsSolutionUsable();
-  if (usable != incumbent->summary.IsSolutionUsable()) return usable;
-  return candidate.problem->Objective() < incumbent->problem->Objective();
-}
-
-bool SolveFromStarts(const ProblemSpec& spec,
-                     const Trajectory* initial_guess,
-                     int verbosity,
-                     MultiStartResult* result,
-                     std::string* error) {
+// One start: directly, and for the partial trapezoidal scheme with
+// continuation also from the backward-Euler solution; the better of the two.
+bool SolveStart(const ProblemSpec& spec,
+                const Trajectory* initial_guess,
+                int verbosity,
+                MultiStartResult* result,
+                std::string* error) {
   if (!SolveOnce(spec, initial_guess, verbosity, result, error)) return false;
-  result->start = initial_guess != nullptr ? "initial_guess" : "default";
+  result->start = "direct";
   if (spec.scheme != Scheme::kPartialTrapezoid || !spec.scheme_continuation) {
     return true;
   }
@@ -62,6 +62,122 @@ bool SolveFromStarts(const ProblemSpec& spec,
     }
   }
   result->total_time_in_seconds = total;
+  return true;
+}
+
+}  // namespace
+
+bool IsBetterResult(const MultiStartResult& candidate,
+                    const MultiStartResult* incumbent) {
+  if (incumbent == nullptr) return true;
+  const bool usable = candidate.summary.IsSolutionUsable();
+  if (usable != incumbent->summary.IsSolutionUsable()) return usable;
+  return candidate.problem->Objective() < incumbent->problem->Objective();
+}
+
+ProblemSpec GenericStartSpec(const ProblemSpec& spec, int index) {
+  ProblemSpec start = spec;
+  std::vector<std::string> kinds = {spec.initial_guess};
+  if (spec.initial_guess != "hold") {
+    for (const char* kind : {"legs_crossing", "standing", "linear_swing"}) {
+      if (kind != spec.initial_guess) kinds.push_back(kind);
+    }
+  }
+  const int num_kinds = static_cast<int>(kinds.size());
+  start.initial_guess = kinds[index % num_kinds];
+  const double kStrideFactors[] = {1.0, 1.6, 0.65};
+  const int stride = (index / num_kinds) % 3;
+  if (spec.free_time_step) {
+    start.h =
+        std::clamp(spec.h * kStrideFactors[stride], spec.h_min, spec.h_max);
+    start.duration = start.h * (start.knots - 1);
+  }
+  const int round = index / (3 * num_kinds);
+  if (round > 0) start.seed = spec.seed + round;
+  return start;
+}
+
+std::string DescribeStart(const ProblemSpec& start) {
+  char text[128];
+  std::snprintf(text,
+                sizeof(text),
+                "%s, h %.4g (T %.3g), seed %d",
+                start.initial_guess.c_str(),
+                start.h,
+                start.h * (start.knots - 1),
+                start.seed);
+  return text;
+}
+
+bool SolveFromStarts(const ProblemSpec& spec,
+                     const Trajectory* initial_guess,
+                     int verbosity,
+                     MultiStartResult* result,
+                     std::string* error,
+                     int jobs) {
+  const auto begin = std::chrono::steady_clock::now();
+  const int num_starts = initial_guess != nullptr ? 1 : spec.restarts;
+  jobs = std::max(1, std::min(jobs, num_starts));
+  std::vector<MultiStartResult> results(num_starts);
+  std::vector<ProblemSpec> specs(num_starts);
+  std::vector<std::string> errors(num_starts);
+  std::vector<char> built(num_starts, 0);
+  for (int i = 0; i < num_starts; ++i) {
+    specs[i] = initial_guess != nullptr ? spec : GenericStartSpec(spec, i);
+    specs[i].homotopy.num_threads =
+        std::max(1, spec.homotopy.num_threads / jobs);
+  }
+  std::atomic<int> next{0};
+  std::mutex log_mutex;
+  const auto worker = [&]() {
+    for (int i = next++; i < num_starts; i = next++) {
+      built[i] = SolveStart(
+          specs[i], initial_guess, verbosity, &results[i], &errors[i]);
+      if (verbosity > 0 && built[i]) {
+        std::lock_guard<std::mutex> lock(log_mutex);
+        std::cerr << "start " << i << " (" << DescribeStart(specs[i])
+                  << "): " << results[i].summary.BriefReport() << ", objective "
+                  << results[i].problem->Objective() << "\n";
+      }
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int j = 1; j < jobs; ++j) threads.emplace_back(worker);
+  worker();
+  for (std::thread& thread : threads) thread.join();
+
+  int best = -1;
+  double total = 0.0;
+  result->starts.clear();
+  for (int i = 0; i < num_starts; ++i) {
+    if (!built[i]) {
+      *error = errors[i];
+      return false;
+    }
+    total += results[i].total_time_in_seconds;
+    StartRecord record;
+    record.description =
+        initial_guess != nullptr ? "initial_guess" : DescribeStart(specs[i]);
+    record.scheme_path = results[i].start;
+    record.usable = results[i].summary.IsSolutionUsable();
+    record.objective = results[i].problem->Objective();
+    record.time_in_seconds = results[i].total_time_in_seconds;
+    record.gait_label = AnalyseGait(*results[i].problem).label;
+    result->starts.push_back(record);
+    if (best < 0 || IsBetterResult(results[i], &results[best])) best = i;
+  }
+  std::vector<StartRecord> starts = std::move(result->starts);
+  const std::string path = results[best].start;
+  *result = std::move(results[best]);
+  result->starts = std::move(starts);
+  result->start = result->starts[best].description;
+  if (path == "backward_euler_solution") {
+    result->start += " (from the backward-Euler solution)";
+  }
+  result->total_time_in_seconds = total;
+  result->wall_time_in_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - begin)
+          .count();
   return true;
 }
 

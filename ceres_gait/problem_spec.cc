@@ -87,6 +87,7 @@ struct HomotopyField {
   const char* name;
   double HomotopyOptions::*real;
   int HomotopyOptions::*integer;
+  std::string HomotopyOptions::*text = nullptr;
 };
 
 const std::vector<HomotopyField>& HomotopyFields() {
@@ -108,6 +109,7 @@ const std::vector<HomotopyField>& HomotopyFields() {
       {"cost_change_tolerance", &H::cost_change_tolerance, nullptr},
       {"num_threads", nullptr, &H::num_threads},
       {"verbosity", nullptr, &H::verbosity},
+      {"sparse_linear_algebra", nullptr, nullptr, &H::sparse_linear_algebra},
   };
   return fields;
 }
@@ -122,12 +124,17 @@ bool ParseHomotopy(const json& object,
   for (const HomotopyField& field : HomotopyFields()) {
     if (!object.contains(field.name)) continue;
     const std::string path = std::string("homotopy.") + field.name;
-    const bool ok =
-        field.real != nullptr
-            ? ReadNumber(
-                  object[field.name], path, &(options->*field.real), errors)
-            : ReadInteger(
-                  object[field.name], path, &(options->*field.integer), errors);
+    bool ok = false;
+    if (field.real != nullptr) {
+      ok =
+          ReadNumber(object[field.name], path, &(options->*field.real), errors);
+    } else if (field.integer != nullptr) {
+      ok = ReadInteger(
+          object[field.name], path, &(options->*field.integer), errors);
+    } else {
+      ok =
+          ReadString(object[field.name], path, &(options->*field.text), errors);
+    }
     if (!ok) return false;
   }
   std::string why;
@@ -149,6 +156,120 @@ bool ParseStateValues(const json& object,
     double value = 0.0;
     if (!ReadNumber(item.value(), field, &value, errors)) return false;
     (*values)[item.key()] = value;
+  }
+  return true;
+}
+
+// half_stride, coordinate_limits, contact, initial_guess, restarts.
+bool ParseGaitFields(const json& root,
+                     const ModelDescription& model,
+                     ProblemSpec* spec,
+                     ErrorSink* errors) {
+  if (root.contains("half_stride")) {
+    const json& stride = root["half_stride"];
+    if (!CheckKeys(stride, "half_stride", {"speed"}, errors)) return false;
+    if (!stride.contains("speed")) {
+      return errors->Fail("half_stride.speed", "missing");
+    }
+    if (!ReadNumber(stride["speed"], "half_stride.speed", &spec->speed, errors))
+      return false;
+    if (!(spec->speed > 0.0)) {
+      return errors->Fail("half_stride.speed",
+                          Show(spec->speed) + ": must be > 0");
+    }
+    if (model.name != "planar_biped") {
+      return errors->Fail("half_stride",
+                          "model " + model.name + " has no left/right mirror");
+    }
+    if (spec->periodic) {
+      return errors->Fail("half_stride", "excludes \"periodic\": true");
+    }
+    spec->half_stride = true;
+  }
+  if (spec->cost == "cost_of_transport" && !spec->half_stride) {
+    return errors->Fail("cost",
+                        "cost_of_transport needs half_stride (a distance)");
+  }
+  if (root.contains("coordinate_limits")) {
+    const json& limits = root["coordinate_limits"];
+    if (!limits.is_object()) {
+      return errors->Fail("coordinate_limits", "must be an object");
+    }
+    for (const auto& item : limits.items()) {
+      const std::string field = "coordinate_limits." + item.key();
+      if (IndexOf(model.coordinates, item.key()) < 0) {
+        return errors->Fail(field, "not a coordinate of model " + model.name);
+      }
+      const json& range = item.value();
+      if (!range.is_array() || range.size() != 2) {
+        return errors->Fail(field, "must be [lower, upper]");
+      }
+      double lower = 0.0, upper = 0.0;
+      if (!ReadNumber(range[0], field + "[0]", &lower, errors) ||
+          !ReadNumber(range[1], field + "[1]", &upper, errors)) {
+        return false;
+      }
+      if (!(lower < upper)) {
+        return errors->Fail(
+            field, "lower " + Show(lower) + " must be < upper " + Show(upper));
+      }
+      spec->coordinate_limits[item.key()] = {lower, upper};
+    }
+  }
+  if (root.contains("contact")) {
+    const json& contact = root["contact"];
+    if (!CheckKeys(contact, "contact", {"no_slip_floor"}, errors)) return false;
+    if (contact.contains("no_slip_floor")) {
+      if (!ReadNumber(contact["no_slip_floor"],
+                      "contact.no_slip_floor",
+                      &spec->no_slip_floor,
+                      errors)) {
+        return false;
+      }
+      if (!(spec->no_slip_floor >= 0.0)) {
+        return errors->Fail("contact.no_slip_floor", "must be >= 0");
+      }
+    }
+  }
+  if (root.contains("initial_guess")) {
+    const json& guess = root["initial_guess"];
+    if (!CheckKeys(guess, "initial_guess", {"kind", "swing_amplitude"}, errors))
+      return false;
+    if (guess.contains("kind")) {
+      if (!ReadString(guess["kind"],
+                      "initial_guess.kind",
+                      &spec->initial_guess,
+                      errors))
+        return false;
+      const std::set<std::string> kinds = {
+          "hold", "standing", "legs_crossing", "linear_swing"};
+      if (kinds.count(spec->initial_guess) == 0) {
+        return errors->Fail("initial_guess.kind",
+                            "'" + spec->initial_guess +
+                                "' (expected hold, standing, legs_crossing "
+                                "or linear_swing)");
+      }
+      if (spec->initial_guess != "hold" && model.name != "planar_biped") {
+        return errors->Fail("initial_guess.kind",
+                            "'" + spec->initial_guess +
+                                "' needs a model with legs (planar_biped)");
+      }
+    }
+    if (guess.contains("swing_amplitude") &&
+        !ReadNumber(guess["swing_amplitude"],
+                    "initial_guess.swing_amplitude",
+                    &spec->swing_amplitude,
+                    errors)) {
+      return false;
+    }
+  }
+  if (root.contains("restarts")) {
+    if (!ReadInteger(root["restarts"], "restarts", &spec->restarts, errors))
+      return false;
+    if (spec->restarts < 1) {
+      return errors->Fail("restarts",
+                          std::to_string(spec->restarts) + ": must be >= 1");
+    }
   }
   return true;
 }
@@ -258,6 +379,11 @@ bool ParseDocument(const json& root, ProblemSpec* spec, ErrorSink* errors) {
                   "locked_coordinates",
                   "periodic",
                   "cost",
+                  "half_stride",
+                  "coordinate_limits",
+                  "contact",
+                  "initial_guess",
+                  "restarts",
                   "work_quadrature",
                   "scheme_continuation",
                   "seed",
@@ -374,11 +500,15 @@ bool ParseDocument(const json& root, ProblemSpec* spec, ErrorSink* errors) {
   }
   if (root.contains("cost")) {
     if (!ReadString(root["cost"], "cost", &spec->cost, errors)) return false;
-    if (spec->cost != "none" && spec->cost != "positive_work") {
-      return errors->Fail(
-          "cost", "'" + spec->cost + "' (expected none or positive_work)");
+    if (spec->cost != "none" && spec->cost != "positive_work" &&
+        spec->cost != "cost_of_transport") {
+      return errors->Fail("cost",
+                          "'" + spec->cost +
+                              "' (expected none, positive_work or "
+                              "cost_of_transport)");
     }
   }
+  if (!ParseGaitFields(root, model, spec, errors)) return false;
   if (root.contains("work_quadrature")) {
     if (!ReadString(root["work_quadrature"],
                     "work_quadrature",
@@ -514,6 +644,16 @@ std::string ProblemSpecToJson(const ProblemSpec& spec) {
   root["periodic"] = spec.periodic;
   root["initial_state"] = {{"q", spec.initial_q}, {"qd", spec.initial_qd}};
   root["locked_coordinates"] = spec.locked_coordinates;
+  if (spec.half_stride) root["half_stride"] = {{"speed", spec.speed}};
+  json limits = json::object();
+  for (const auto& [name, range] : spec.coordinate_limits) {
+    limits[name] = {range.first, range.second};
+  }
+  root["coordinate_limits"] = limits;
+  root["contact"] = {{"no_slip_floor", spec.no_slip_floor}};
+  root["initial_guess"] = {{"kind", spec.initial_guess},
+                           {"swing_amplitude", spec.swing_amplitude}};
+  root["restarts"] = spec.restarts;
   root["cost"] = spec.cost;
   root["work_quadrature"] = spec.work_quadrature;
   root["scheme_continuation"] = spec.scheme_continuation;
@@ -523,8 +663,10 @@ std::string ProblemSpecToJson(const ProblemSpec& spec) {
   for (const HomotopyField& field : HomotopyFields()) {
     if (field.real != nullptr) {
       homotopy[field.name] = spec.homotopy.*field.real;
-    } else {
+    } else if (field.integer != nullptr) {
       homotopy[field.name] = spec.homotopy.*field.integer;
+    } else {
+      homotopy[field.name] = spec.homotopy.*field.text;
     }
   }
   root["homotopy"] = homotopy;

@@ -20,7 +20,15 @@
 //                                               // zero velocity, every knot
 //     "periodic": true,                         // q, q' of the last knot
 //                                               // equal those of the first
-//     "cost": "positive_work",                  // or "none"
+//     "half_stride": {"speed": 0.3},            // mirrored half-stride gait
+//                                               // at average speed v
+//     "coordinate_limits": {"u_l": [-0.15, 0.15]},   // lower, upper
+//     "contact": {"no_slip_floor": 3e-7},       // feet with friction
+//     "initial_guess": {"kind": "legs_crossing",     // generic first guess
+//                       "swing_amplitude": 0.3},
+//     "restarts": 1,                            // generic starts tried
+//     "cost": "positive_work",                  // none, positive_work or
+//                                               // cost_of_transport
 //     "work_quadrature": "auto",                // or displacement,
 //                                               // trapezoidal_power
 //     "scheme_continuation": true,              // PT also from the BE result
@@ -66,8 +74,34 @@ struct ProblemSpec {
   std::vector<std::string> locked_coordinates;
   // q and q' of the last knot equal those of the first.
   bool periodic = false;
-  // The objective: "none" (a pure simulation) or "positive_work" (the
-  // positive actuator work W, eqs. 14 and 18).
+  // Half-stride gait boundary (DESIGN.md section 5.4, models with Mirror):
+  // the last knot is the left/right mirror of the first with x advanced by
+  // speed * (t_end - t_0), and the hip angles are equal at the end. Excludes
+  // `periodic`.
+  bool half_stride = false;
+  double speed = 0.0;  // average forward speed v [sqrt(l0 g)], > 0
+  // Box limits lower <= q_i <= upper at every knot, by coordinate name, as
+  // augmented-Lagrangian inequalities (the biped's actuator ranges).
+  std::map<std::string, std::pair<double, double>> coordinate_limits;
+  // Feet with a tangential force (the biped's): the no-slip band is
+  // max(epsilon, no_slip_floor) (residuals/no_slip.h). Lower it for a
+  // tighter feasibility tolerance.
+  double no_slip_floor = 3e-7;
+  // The generic initial guess (ceres_gait/generic_guess.h): "hold" (the
+  // initial state, or the model's nominal posture, at every knot),
+  // "standing" (the nominal posture moving at the gait speed),
+  // "legs_crossing" (legs swinging past each other, alpha_L = -alpha_R =
+  // -swing_amplitude sin(pi t / T)) or "linear_swing" (alpha_L = -alpha_R
+  // from +swing_amplitude to -swing_amplitude). None encodes contact.
+  std::string initial_guess = "hold";
+  double swing_amplitude = 0.3;  // [rad]
+  // Starts tried by `solve` when no initial guess is given: start i varies
+  // the guess kind, the stride time and the seed (ceres_gait/multi_start.h);
+  // the usable result of lowest objective is kept.
+  int restarts = 1;
+  // The objective: "none" (a pure simulation), "positive_work" (the
+  // positive actuator work W, eqs. 14 and 18) or "cost_of_transport"
+  // (W / (x_N - x_1), eq. 15; needs half_stride).
   std::string cost = "none";
   // How positive work is charged per interval (ceres_gait/metrics.h):
   // "displacement", "trapezoidal_power", or "auto" = displacement for

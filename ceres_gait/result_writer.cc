@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "ceres_gait/atomic_file.h"
+#include "ceres_gait/gait_analysis.h"
 #include "ceres_gait/metrics.h"
 #include "nlohmann/json.hpp"
 
@@ -37,17 +38,44 @@ json StageJson(const HomotopyStage& stage) {
           {"dynamics_defect", ViolationJson(stage.dynamics)},
           {"boundary_defect", ViolationJson(stage.boundary)},
           {"limit_violation", ViolationJson(stage.limits)},
+          {"friction_violation", ViolationJson(stage.friction)},
           {"backed_off", stage.backed_off},
           {"contact_residual", ViolationJson(stage.contact_residual)},
           {"complementarity_violation", ViolationJson(stage.complementarity)},
           {"time_s", stage.time_in_seconds}};
 }
 
+json GaitJson(const GaitAnalysis& gait) {
+  json stances = json::array();
+  for (const Stance& stance : gait.stances) {
+    stances.push_back({{"contact", stance.contact},
+                       {"start_time", stance.start_time},
+                       {"duration", stance.duration},
+                       {"peak_force", Number(stance.peak_force)},
+                       {"humps", stance.humps}});
+  }
+  json schedule = json::array();
+  for (const std::vector<bool>& row : gait.in_contact) {
+    std::string line;
+    for (bool on : row) line += on ? '#' : '.';
+    schedule.push_back(line);
+  }
+  return {{"label", gait.label},
+          {"stride_time", gait.stride_time},
+          {"double_support_fraction", gait.double_support_fraction},
+          {"flight_fraction", gait.flight_fraction},
+          {"duty_factors", gait.duty_factors},
+          {"max_humps", gait.max_humps},
+          {"stances", stances},
+          {"contact_schedule", schedule}};
+}
+
 }  // namespace
 
 std::string ResultJson(const GaitProblem& problem,
                        const HomotopySummary& summary,
-                       const std::string& start) {
+                       const std::string& start,
+                       const std::vector<StartRecord>& starts) {
   const Trajectory& trajectory = problem.trajectory();
   const ModelDescription& model = problem.model();
   const ProblemSpec& spec = problem.spec();
@@ -77,6 +105,16 @@ std::string ResultJson(const GaitProblem& problem,
   root["failed_constraint"] = summary.failed_constraint;
   root["termination"] = ToString(summary.termination);
   root["start"] = start;
+  json start_list = json::array();
+  for (const StartRecord& record : starts) {
+    start_list.push_back({{"description", record.description},
+                          {"scheme_path", record.scheme_path},
+                          {"usable", record.usable},
+                          {"objective", Number(record.objective)},
+                          {"time_s", record.time_in_seconds},
+                          {"gait", record.gait_label}});
+  }
+  root["starts"] = start_list;
 
   // Violations of the returned point (HomotopySummary::final_point); null
   // when nothing was solved.
@@ -97,6 +135,19 @@ std::string ResultJson(const GaitProblem& problem,
   metrics[std::string("positive_work_") + ToString(other)] =
       Number(PositiveWork(trajectory, model.motor_coordinates, other));
   metrics["cost_of_transport"] = nullptr;
+  if (spec.half_stride) {
+    // W / (x_N - x_1), eq. 15, recomputed from the solution.
+    const double distance = problem.Distance();
+    metrics["distance"] = Number(distance);
+    metrics["stride_time"] = Number(
+        trajectory.time(trajectory.num_knots() - 1) - trajectory.time(0));
+    metrics["speed"] = spec.speed;
+    if (distance > 0.0) {
+      metrics["cost_of_transport"] =
+          Number(PositiveWork(trajectory, model.motor_coordinates, quadrature) /
+                 distance);
+    }
+  }
   if (spec.cost == "positive_work") {
     // What the smoothed cost adds to the exact W at the final smoothing.
     metrics["positive_work_smoothing_bias"] =
@@ -109,6 +160,7 @@ std::string ResultJson(const GaitProblem& problem,
   metrics["max_dynamics_defect"] = measured(point.dynamics.max_violation);
   metrics["max_boundary_defect"] = measured(point.boundary.max_violation);
   metrics["max_limit_violation"] = measured(point.limits.max_violation);
+  metrics["max_friction_violation"] = measured(point.friction.max_violation);
   metrics["max_complementarity_violation"] =
       measured(point.complementarity.max_violation);
   metrics["solve_time_s"] = summary.total_time_in_seconds;
@@ -118,6 +170,7 @@ std::string ResultJson(const GaitProblem& problem,
   metrics["final_relaxation"] = measured(point.relaxation);
   metrics["final_objective_change"] = Number(summary.final_objective_change);
   root["metrics"] = metrics;
+  root["gait"] = GaitJson(AnalyseGait(problem));
 
   json stages = json::array();
   for (const HomotopyStage& stage : summary.stages) {
@@ -135,13 +188,15 @@ std::string ResultJson(const GaitProblem& problem,
     t.push_back(trajectory.time(k));
     q.push_back(Row(trajectory.q(k), n));
     qd.push_back(Row(trajectory.qd(k), n));
-    const int input_knot = problem.InputKnot(k);
-    if (input_knot < 0) {
-      tau.push_back(json(std::vector<std::nullptr_t>(nu, nullptr)));
+    std::vector<double> tau_k(nu), lambda_k(nc);
+    if (problem.InputsAt(k, tau_k.data(), lambda_k.data())) {
+      tau.push_back(Row(tau_k.data(), nu));
     } else {
-      tau.push_back(Row(trajectory.tau(input_knot), nu));
+      tau.push_back(json(std::vector<std::nullptr_t>(nu, nullptr)));
+      std::copy(
+          trajectory.lambda(k), trajectory.lambda(k) + nc, lambda_k.begin());
     }
-    lambda.push_back(Row(trajectory.lambda(std::max(input_knot, k)), nc));
+    lambda.push_back(Row(lambda_k.data(), nc));
     energy.push_back(Number(energies[k]));
   }
   root["trajectory"] = {{"t", t},
@@ -175,17 +230,19 @@ std::string TrajectoryCsv(const GaitProblem& problem) {
     for (int i = 0; i < trajectory.num_coordinates(); ++i) {
       csv << "," << trajectory.qd(k)[i];
     }
-    const int input_knot = problem.InputKnot(k);
-    for (int i = 0; i < trajectory.num_inputs(); ++i) {
-      if (input_knot < 0) {
-        csv << ",nan";
+    std::vector<double> tau(trajectory.num_inputs());
+    std::vector<double> lambda(
+        trajectory.lambda(k),
+        trajectory.lambda(k) + trajectory.num_contact_forces());
+    const bool has_inputs = problem.InputsAt(k, tau.data(), lambda.data());
+    for (double value : tau) {
+      if (has_inputs) {
+        csv << "," << value;
       } else {
-        csv << "," << trajectory.tau(input_knot)[i];
+        csv << ",nan";
       }
     }
-    for (int i = 0; i < trajectory.num_contact_forces(); ++i) {
-      csv << "," << trajectory.lambda(std::max(input_knot, k))[i];
-    }
+    for (double value : lambda) csv << "," << value;
     csv << "," << energies[k] << "\n";
   }
   return csv.str();
@@ -195,9 +252,10 @@ bool WriteResult(const GaitProblem& problem,
                  const HomotopySummary& summary,
                  const std::string& output_dir,
                  std::string* error,
-                 const std::string& start) {
+                 const std::string& start,
+                 const std::vector<StartRecord>& starts) {
   // Render both files before touching the disk.
-  const std::string result = ResultJson(problem, summary, start);
+  const std::string result = ResultJson(problem, summary, start, starts);
   const std::string csv = TrajectoryCsv(problem);
   return MakeDirectories(output_dir, error) &&
          WriteFileAtomically(output_dir + "/trajectory.csv", csv, error) &&

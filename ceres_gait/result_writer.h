@@ -9,10 +9,18 @@
 //   scheme, knots, h, usable, message, failed_constraint
 //   metrics   positive_work (exact max(., 0), recomputed from the
 //             solution), cost_of_transport (null where undefined),
+//             distance, stride_time, speed (half-stride problems),
 //             max_dynamics_defect, max_boundary_defect, max_limit_violation,
 //             max_complementarity_violation, solve_time_s, ceres_iterations,
 //             homotopy_stages, backoffs, final_relaxation,
 //             final_objective_change (all of the returned point)
+//   gait      the gait analysis (ceres_gait/gait_analysis.h): label,
+//             stride_time (full stride), double_support_fraction,
+//             flight_fraction, duty_factors, max_humps, stances (contact,
+//             start_time, duration, peak_force, humps) and contact_schedule
+//             (one string per contact, '#' in contact on an interval)
+//   start     the start that won; starts: every start tried (description,
+//             scheme_path, usable, objective, time_s, gait)
 //   stages    one object per homotopy stage
 //   trajectory  arrays t, q, qd, tau, lambda, energy, one row per knot; the
 //             columns of q/qd, tau and lambda follow model.coordinates,
@@ -24,8 +32,10 @@
 #define CERES_GAIT_CERES_GAIT_RESULT_WRITER_H_
 
 #include <string>
+#include <vector>
 
 #include "ceres_gait/gait_problem.h"
+#include "ceres_gait/multi_start.h"
 #include "homotopy/homotopy_solver.h"
 
 namespace ceres_gait {
@@ -33,7 +43,8 @@ namespace ceres_gait {
 // The text of result.json.
 std::string ResultJson(const GaitProblem& problem,
                        const HomotopySummary& summary,
-                       const std::string& start = "");
+                       const std::string& start = "",
+                       const std::vector<StartRecord>& starts = {});
 
 // The text of trajectory.csv: header t,q:<name>...,qd:<name>...,
 // tau:<name>...,lambda:<name>...,energy.
@@ -46,7 +57,8 @@ bool WriteResult(const GaitProblem& problem,
                  const HomotopySummary& summary,
                  const std::string& output_dir,
                  std::string* error,
-                 const std::string& start = "");
+                 const std::string& start = "",
+                 const std::vector<StartRecord>& starts = {});
 
 }  // namespace ceres_gait
 

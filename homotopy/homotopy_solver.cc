@@ -24,7 +24,9 @@ ceres::Solver::Options StageSolverOptions(const HomotopyOptions& options,
   solver.minimizer_type = ceres::TRUST_REGION;
   solver.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
   solver.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
-  solver.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
+  solver.sparse_linear_algebra_library_type =
+      options.sparse_linear_algebra == "eigen_sparse" ? ceres::EIGEN_SPARSE
+                                                      : ceres::SUITE_SPARSE;
   solver.function_tolerance = 1e-14;
   solver.gradient_tolerance = 1e-14;
   solver.parameter_tolerance = 1e-14;
@@ -38,11 +40,12 @@ ceres::Solver::Options StageSolverOptions(const HomotopyOptions& options,
   return solver;
 }
 
-// The largest of the three violations that decide usability.
+// The largest of the violations that decide usability.
 double WorstViolation(const HomotopyStage& stage) {
   return std::max({stage.dynamics.max_violation,
                    stage.boundary.max_violation,
                    stage.limits.max_violation,
+                   stage.friction.max_violation,
                    stage.complementarity.max_violation});
 }
 
@@ -60,6 +63,7 @@ std::string FailedConstraint(const HomotopyStage& stage, double tolerance) {
       {"dynamics defect", &stage.dynamics},
       {"boundary defect", &stage.boundary},
       {"limit violation", &stage.limits},
+      {"friction violation", &stage.friction},
       {"complementarity violation", &stage.complementarity}};
   const Entry* worst = nullptr;
   for (const Entry& entry : entries) {
@@ -110,22 +114,25 @@ const char* ToString(HomotopyTermination termination) {
 
 std::string HomotopyStage::Report() const {
   char line[256];
-  std::snprintf(line,
-                sizeof(line),
-                "stage %2d  eps %8.1e  rho %8.1e  iters %5d %-15s  "
-                "objective %11.4e  dyn %8.1e  bnd %8.1e  compl %8.1e "
-                "(knot %d)  %7.3f s",
-                index,
-                relaxation,
-                penalty,
-                ceres_iterations,
-                ceres_termination.c_str(),
-                objective,
-                dynamics.max_violation,
-                boundary.max_violation,
-                complementarity.max_violation,
-                complementarity.knot,
-                time_in_seconds);
+  std::snprintf(
+      line,
+      sizeof(line),
+      "stage %2d  eps %8.1e  rho %8.1e  iters %5d %-15s  "
+      "objective %11.4e  dyn %8.1e  bnd %8.1e  lim %8.1e  fric %8.1e  "
+      "compl %8.1e (knot %d)  %7.3f s",
+      index,
+      relaxation,
+      penalty,
+      ceres_iterations,
+      ceres_termination.c_str(),
+      objective,
+      dynamics.max_violation,
+      boundary.max_violation,
+      limits.max_violation,
+      friction.max_violation,
+      complementarity.max_violation,
+      complementarity.knot,
+      time_in_seconds);
   return line;
 }
 
@@ -175,6 +182,7 @@ void Measure(const GaitProblem& problem, HomotopyStage* stage) {
   stage->dynamics = violations[static_cast<int>(ConstraintGroup::kDynamics)];
   stage->boundary = violations[static_cast<int>(ConstraintGroup::kBoundary)];
   stage->limits = violations[static_cast<int>(ConstraintGroup::kLimits)];
+  stage->friction = violations[static_cast<int>(ConstraintGroup::kFriction)];
   stage->contact_residual =
       violations[static_cast<int>(ConstraintGroup::kContact)];
   stage->complementarity = problem.ComplementarityViolation();

@@ -53,7 +53,8 @@ struct HomotopyStage {
   // Worst violations after the stage (see GaitProblem and ConstraintSet).
   GroupViolation dynamics;
   GroupViolation boundary;
-  GroupViolation limits;            // inequality bounds (free h)
+  GroupViolation limits;            // inequality bounds (h, coordinates)
+  GroupViolation friction;          // friction cone and no-slip band
   GroupViolation contact_residual;  // relaxed FB residual at this epsilon
   GroupViolation complementarity;   // conditions (2), (3), (5): GaitProblem
   double time_in_seconds = -1.0;

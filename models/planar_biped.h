@@ -243,6 +243,23 @@ class PlanarBiped {
     return mirrored;
   }
 
+  // The mirror of the inputs (tau_alphaL, tau_lL, tau_alphaR, tau_lR) and of
+  // the contact forces (lambda_xL, lambda_yL, lambda_xR, lambda_yR): the
+  // left and right pairs swapped.
+  template <typename T>
+  static Vec<T, kNumInputs> MirrorInputs(const Vec<T, kNumInputs>& tau) {
+    Vec<T, kNumInputs> mirrored;
+    mirrored << tau[2], tau[3], tau[0], tau[1];
+    return mirrored;
+  }
+  template <typename T>
+  static Vec<T, kNumContactForces> MirrorContactForces(
+      const Vec<T, kNumContactForces>& lambda) {
+    Vec<T, kNumContactForces> mirrored;
+    mirrored << lambda[2], lambda[3], lambda[0], lambda[1];
+    return mirrored;
+  }
+
   template <typename T>
   Mat<T, kNumCoordinates, kNumCoordinates> MassMatrix(
       const Vec<T, kNumCoordinates>& q) const {

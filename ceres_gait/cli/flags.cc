@@ -50,6 +50,25 @@ DEFINE_double(stage_iterations_per_knot,
 DEFINE_int32(num_threads,
              0,
              "HomotopyOptions::num_threads (default: the problem's).");
+DEFINE_double(speed,
+              0.0,
+              "Average forward speed v of a half-stride gait [sqrt(l0 g)] "
+              "(default: the problem's).");
+DEFINE_int32(restarts,
+             0,
+             "Generic starts to try; the usable result of lowest objective "
+             "is kept (default: the problem's).");
+DEFINE_int32(jobs,
+             1,
+             "Starts solved in parallel (each with num_threads / jobs "
+             "threads).");
+DEFINE_bool(limits,
+            true,
+            "Keep the problem's coordinate limits (--nolimits drops them).");
+DEFINE_string(guess,
+              "",
+              "Generic initial guess: hold, standing, legs_crossing or "
+              "linear_swing (default: the problem's).");
 DEFINE_string(time_steps,
               "0.5,0.2,0.1,0.05,0.02",
               "compare: comma-separated time steps.");
@@ -78,11 +97,18 @@ const std::set<std::string>& KnownFlags() {
                                               "stage_iterations_per_knot",
                                               "num_threads",
                                               "time_steps",
-                                              "schemes"};
+                                              "schemes",
+                                              "speed",
+                                              "restarts",
+                                              "jobs",
+                                              "limits",
+                                              "guess"};
   return flags;
 }
 
-bool IsBoolFlag(const std::string& name) { return name == "verbose"; }
+bool IsBoolFlag(const std::string& name) {
+  return name == "verbose" || name == "limits";
+}
 
 std::vector<std::string> SplitCommas(const std::string& text) {
   std::vector<std::string> items;
@@ -223,6 +249,27 @@ bool ApplyProblemFlags(const std::set<std::string>& set_flags,
     }
     (*problem)["seed"] = FLAGS_seed;
   }
+  if (given("speed")) {
+    if (!(FLAGS_speed > 0.0 && std::isfinite(FLAGS_speed))) {
+      *error = "--speed=" + Show(FLAGS_speed) + ": must be > 0";
+      return false;
+    }
+    if (!problem->contains("half_stride")) {
+      *error = "--speed: the problem is not a half-stride gait";
+      return false;
+    }
+    (*problem)["half_stride"]["speed"] = FLAGS_speed;
+  }
+  if (given("restarts")) {
+    if (FLAGS_restarts < 1) {
+      *error =
+          "--restarts=" + std::to_string(FLAGS_restarts) + ": must be >= 1";
+      return false;
+    }
+    (*problem)["restarts"] = FLAGS_restarts;
+  }
+  if (given("limits") && !FLAGS_limits) problem->erase("coordinate_limits");
+  if (given("guess")) (*problem)["initial_guess"]["kind"] = FLAGS_guess;
   nlohmann::json& homotopy = (*problem)["homotopy"];
   if (!homotopy.is_object()) homotopy = nlohmann::json::object();
   if (given("initial_relaxation")) {
@@ -250,6 +297,15 @@ std::string OutputDirectory(const std::set<std::string>& set_flags,
 }
 
 bool Verbose() { return FLAGS_verbose; }
+
+bool JobsFlag(int* jobs, std::string* error) {
+  if (FLAGS_jobs < 1 || FLAGS_jobs > 64) {
+    *error = "--jobs=" + std::to_string(FLAGS_jobs) + ": must be in [1, 64]";
+    return false;
+  }
+  *jobs = FLAGS_jobs;
+  return true;
+}
 
 std::string InitialGuessPath() { return FLAGS_initial_guess; }
 

@@ -43,6 +43,8 @@ bool ApplyProblemFlags(const std::set<std::string>& set_flags,
 std::string OutputDirectory(const std::set<std::string>& set_flags,
                             const std::string& problem_name);
 bool Verbose();
+// --jobs, checked. False with *error.
+bool JobsFlag(int* jobs, std::string* error);
 // --initial_guess (empty when not given).
 std::string InitialGuessPath();
 // --apex_heights of `sweep` as a list. False with *error.

@@ -10,6 +10,7 @@
 #include "ceres_gait/apex_sweep.h"
 #include "ceres_gait/builtin_problems.h"
 #include "ceres_gait/cli/flags.h"
+#include "ceres_gait/gait_analysis.h"
 #include "ceres_gait/gait_problem.h"
 #include "ceres_gait/multi_start.h"
 #include "ceres_gait/passive_comparison.h"
@@ -81,23 +82,39 @@ int Solve(const ParsedCommandLine& command_line) {
       return UsageError("--initial_guess: " + error);
     }
   }
+  int jobs = 1;
+  if (!JobsFlag(&jobs, &error)) return UsageError(error);
   MultiStartResult solved;
-  if (!SolveFromStarts(
-          spec, initial_guess.get(), Verbose() ? 1 : 0, &solved, &error)) {
+  if (!SolveFromStarts(spec,
+                       initial_guess.get(),
+                       Verbose() ? 1 : 0,
+                       &solved,
+                       &error,
+                       jobs)) {
     return UsageError(error);
   }
   const GaitProblem* problem = solved.problem.get();
   const HomotopySummary& summary = solved.summary;
   const std::string output_dir =
       OutputDirectory(command_line.set_flags, spec.name);
-  if (!WriteResult(*problem, summary, output_dir, &error, solved.start)) {
+  if (!WriteResult(
+          *problem, summary, output_dir, &error, solved.start, solved.starts)) {
     std::cerr << "ceres_gait: " << error << "\n";
     return kNotUsable;
   }
-  std::cout << summary.BriefReport() << " (best start: " << solved.start
-            << "; all starts " << solved.total_time_in_seconds << " s)\n"
-            << summary.message << "\n"
-            << "wrote " << output_dir << "/result.json, " << output_dir
+  std::cout << summary.BriefReport() << " (best start: " << solved.start << "; "
+            << solved.starts.size() << " start(s), "
+            << solved.wall_time_in_seconds << " s wall)\n"
+            << summary.message << "\n";
+  if (spec.half_stride) {
+    const GaitAnalysis gait = AnalyseGait(*problem);
+    std::cout << "gait: " << gait.label << ", cost of transport "
+              << problem->Objective() << ", stride time " << gait.stride_time
+              << ", double support " << gait.double_support_fraction
+              << ", flight " << gait.flight_fraction << ", humps "
+              << gait.max_humps << "\n";
+  }
+  std::cout << "wrote " << output_dir << "/result.json, " << output_dir
             << "/trajectory.csv\n";
   return summary.IsSolutionUsable() ? kUsable : kNotUsable;
 }

@@ -71,7 +71,7 @@ TEST_F(WarmStartTest, ReadsBackTheSameTrajectory) {
       EXPECT_NEAR(guess.qd(k)[i], solved.qd(k)[i], 1e-12);
     }
     // Row 0 of a periodic result repeats the last interval's inputs.
-    const int input_knot = problem_->InputKnot(k);
+    const int input_knot = k == 0 ? 39 : k;
     EXPECT_NEAR(guess.lambda(k)[0], solved.lambda(input_knot)[0], 1e-12);
     EXPECT_NEAR(guess.tau(k)[0], solved.tau(input_knot)[0], 1e-12);
   }
