@@ -24,13 +24,16 @@ int CountHumps(const std::vector<double>& forces, double relative_prominence) {
     while (j + 1 < n && f[j + 1] == f[i]) ++j;
     if (j + 1 >= n || !(f[j + 1] < f[i])) continue;
     // Topographic prominence: the higher of the lowest points on each side
-    // before the force rises above this peak again (or the stance ends).
+    // before the force rises above this peak again (or the stance ends). Of
+    // two equal peaks the later one is the higher (the search to the right
+    // stops at an equal peak, the search to the left does not), so that an
+    // exactly symmetric double hump counts twice only if its valley is deep.
     double left_min = f[i];
     for (int a = i - 1; a >= 0 && f[a] <= f[i]; --a) {
       left_min = std::min(left_min, f[a]);
     }
     double right_min = f[i];
-    for (int b = j + 1; b < n && f[b] <= f[i]; ++b) {
+    for (int b = j + 1; b < n && f[b] < f[i]; ++b) {
       right_min = std::min(right_min, f[b]);
     }
     const double prominence = f[i] - std::max(left_min, right_min);

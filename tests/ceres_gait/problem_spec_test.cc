@@ -3,6 +3,7 @@
 // file and the field; a spec survives a round trip through its JSON.
 #include "ceres_gait/problem_spec.h"
 
+#include <cmath>
 #include <string>
 
 #include "ceres_gait/builtin_problems.h"
@@ -134,6 +135,79 @@ TEST(ProblemSpec, BadInputNamesTheField) {
                         "homotopy": {"final_relaxation": "small"}})")
                 .find("homotopy.final_relaxation"),
             std::string::npos);
+}
+
+// The gait fields: each wrong value names its field.
+TEST(ProblemSpec, BadGaitInputNamesTheField) {
+  const std::string biped = R"("name": "a", "model": {"name": "planar_biped"},
+                               "time": {"h": 0.03, "knots": 40})";
+  const auto error_of = [&biped](const std::string& fields) {
+    return ErrorOf("{" + biped + ", " + fields + "}");
+  };
+  EXPECT_NE(
+      error_of(R"("half_stride": {"speed": -0.3})").find("half_stride.speed"),
+      std::string::npos);
+  EXPECT_NE(error_of(R"("half_stride": {})").find("half_stride.speed"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"("half_stride": {"speed": 0.3}, "periodic": true)")
+                .find("half_stride"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"("cost": "cost_of_transport")").find("cost"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"("coordinate_limits": {"u_lL": [0.15, -0.15]})")
+                .find("coordinate_limits.u_lL"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"("coordinate_limits": {"wing": [0, 1]})")
+                .find("coordinate_limits.wing"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"("coordinate_limits": {"u_lL": 0.15})")
+                .find("coordinate_limits.u_lL"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"("contact": {"no_slip_floor": -1})")
+                .find("contact.no_slip_floor"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"("initial_guess": {"kind": "walking"})")
+                .find("initial_guess.kind"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"("restarts": 0)").find("restarts"), std::string::npos);
+  EXPECT_NE(error_of(R"("homotopy": {"sparse_linear_algebra": "dense"})")
+                .find("sparse_linear_algebra"),
+            std::string::npos);
+  // A model without a mirror has no half stride and no leg swing.
+  EXPECT_NE(ErrorOf(R"({"name": "a", "model": {"name": "hopper1d"},
+                        "time": {"h": 0.1, "knots": 4},
+                        "half_stride": {"speed": 1}})")
+                .find("half_stride"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(R"({"name": "a", "model": {"name": "hopper1d"},
+                        "time": {"h": 0.1, "knots": 4},
+                        "initial_guess": {"kind": "legs_crossing"}})")
+                .find("initial_guess.kind"),
+            std::string::npos);
+}
+
+TEST(ProblemSpec, BipedRoundTripKeepsTheGaitFields) {
+  ProblemSpec spec;
+  std::string error;
+  ASSERT_TRUE(LoadProblem("biped", &spec, &error)) << error;
+  EXPECT_TRUE(spec.half_stride);
+  EXPECT_EQ(spec.cost, "cost_of_transport");
+  ASSERT_EQ(spec.coordinate_limits.size(), 4u);
+  EXPECT_NEAR(
+      spec.coordinate_limits.at("u_alphaL").second, std::atan(1.0), 1e-15);
+  ProblemSpec again;
+  ASSERT_TRUE(
+      ParseProblemSpec(ProblemSpecToJson(spec), "round trip", &again, &error))
+      << error;
+  EXPECT_EQ(again.half_stride, spec.half_stride);
+  EXPECT_EQ(again.speed, spec.speed);
+  EXPECT_EQ(again.coordinate_limits, spec.coordinate_limits);
+  EXPECT_EQ(again.no_slip_floor, spec.no_slip_floor);
+  EXPECT_EQ(again.initial_guess, spec.initial_guess);
+  EXPECT_EQ(again.swing_amplitude, spec.swing_amplitude);
+  EXPECT_EQ(again.restarts, spec.restarts);
+  EXPECT_EQ(again.homotopy.sparse_linear_algebra,
+            spec.homotopy.sparse_linear_algebra);
 }
 
 TEST(ProblemSpec, RoundTripThroughJson) {

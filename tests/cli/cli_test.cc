@@ -178,6 +178,15 @@ TEST_F(CliTest, BadFlagsExitTwoAndWriteNothing) {
   ExpectUsageError("solve no_such_problem", "no_such_problem");
   ExpectUsageError("solve", "PROBLEM");
   ExpectUsageError("frobnicate hopper_passive", "frobnicate");
+  // The gait flags.
+  ExpectUsageError("solve biped --speed=-0.3", "--speed");
+  ExpectUsageError("solve biped --speed=0", "--speed");
+  ExpectUsageError("solve hopper_hop --speed=0.5", "--speed");
+  ExpectUsageError("solve biped --restarts=0", "--restarts");
+  ExpectUsageError("solve biped --jobs=0", "--jobs");
+  ExpectUsageError("solve biped --guess=walking", "initial_guess.kind");
+  ExpectUsageError("solve hopper_hop --guess=legs_crossing",
+                   "initial_guess.kind");
 }
 
 TEST_F(CliTest, BadProblemFilesExitTwoNamingFileAndField) {

@@ -3,6 +3,7 @@
 // the contact complementarity of both feet and both work costs, at random
 // states near the nominal stance, so that every residual is checked for
 // every model.
+#include <cmath>
 #include <memory>
 #include <random>
 #include <vector>
@@ -13,6 +14,7 @@
 #include "residuals/backward_euler_dynamics.h"
 #include "residuals/contact_complementarity.h"
 #include "residuals/partial_trapezoidal_dynamics.h"
+#include "residuals/positive_power_cost.h"
 #include "residuals/positive_work_cost.h"
 #include "residuals/trapezoidal_positive_work_cost.h"
 #include "tests/biped_sampling.h"
@@ -85,6 +87,61 @@ TEST_F(BipedResiduals, WorkCostsOfEveryMotor) {
           {RandomVector(kN, 0.5), RandomVector(kN, 0.5), tau, {0.04}},
           RiddersOptions(1e-4)))
           << "trapezoidal power, input " << input;
+    }
+  }
+}
+
+// The cost-of-transport residual: its Jacobians, and its value against the
+// trapezoidal work divided by the distance v (N - 1) h, computed here from
+// the formula of residuals/positive_power_cost.h.
+TEST_F(BipedResiduals, CostOfTransportOfEveryMotor) {
+  double smoothing = 1e-2;
+  const double speed = 0.6, h = 0.04, eta = 1e-10;
+  const int num_knots = 40;
+  const double weight = 1.0 / (speed * (num_knots - 1));
+  for (int input = 0; input < PlanarBiped::kNumInputs; ++input) {
+    std::unique_ptr<ceres::CostFunction> trapezoid(
+        PositivePowerCost<PlanarBiped>::Create(
+            input, weight, 0.5, 0.5, &smoothing, eta));
+    std::unique_ptr<ceres::CostFunction> end_point(
+        PositivePowerCost<PlanarBiped>::Create(
+            input, weight, 0.0, 1.0, &smoothing, eta));
+    std::unique_ptr<ceres::CostFunction> trapezoidal_work(
+        TrapezoidalPositiveWorkCost<PlanarBiped>::Create(
+            input, 1.0, &smoothing, eta));
+    for (int point = 0; point < kNumPoints; ++point) {
+      const std::vector<double> qd0 = RandomVector(kN, 0.5);
+      const std::vector<double> qd1 = RandomVector(kN, 0.5);
+      const std::vector<double> tau =
+          RandomVector(PlanarBiped::kNumInputs, 1.0);
+      EXPECT_TRUE(
+          JacobiansCorrect(*trapezoid, {qd0, qd1, tau}, RiddersOptions(1e-4)))
+          << "input " << input;
+      EXPECT_TRUE(
+          JacobiansCorrect(*end_point, {qd0, qd1, tau}, RiddersOptions(1e-4)))
+          << "input " << input;
+      const double* cot_blocks[] = {qd0.data(), qd1.data(), tau.data()};
+      const std::vector<double> step = {h};
+      const double* work_blocks[] = {
+          qd0.data(), qd1.data(), tau.data(), step.data()};
+      double cot = 0.0, work = 0.0;
+      ASSERT_TRUE(trapezoid->Evaluate(cot_blocks, &cot, nullptr));
+      ASSERT_TRUE(trapezoidal_work->Evaluate(work_blocks, &work, nullptr));
+      // 1/2 r^2 - eta/2 is the charged cost of each.
+      const double charged_cot = 0.5 * cot * cot - 0.5 * eta;
+      const double charged_work = 0.5 * work * work - 0.5 * eta;
+      EXPECT_NEAR(charged_cot,
+                  charged_work / (speed * (num_knots - 1) * h),
+                  1e-12 * (1.0 + charged_cot));
+      // The end-point rule charges softplus(tau u'_{k+1}) only.
+      const int motor = PlanarBiped::MotorCoordinates()[input];
+      const double power = tau[input] * qd1[motor];
+      const double softplus =
+          std::max(power, 0.0) +
+          smoothing * std::log1p(std::exp(-std::abs(power) / smoothing));
+      double end = 0.0;
+      ASSERT_TRUE(end_point->Evaluate(cot_blocks, &end, nullptr));
+      EXPECT_NEAR(0.5 * end * end - 0.5 * eta, weight * softplus, 1e-13);
     }
   }
 }
