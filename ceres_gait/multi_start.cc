@@ -33,9 +33,11 @@ bool SolveStart(const ProblemSpec& spec,
                 int verbosity,
                 MultiStartResult* result,
                 std::string* error) {
-  if (!SolveOnce(spec, initial_guess, verbosity, result, error)) return false;
-  result->start = "direct";
-  if (spec.scheme != Scheme::kPartialTrapezoid || !spec.scheme_continuation) {
+  const bool continuation =
+      spec.scheme == Scheme::kPartialTrapezoid && spec.scheme_continuation;
+  if (!continuation) {
+    if (!SolveOnce(spec, initial_guess, verbosity, result, error)) return false;
+    result->start = "direct";
     return true;
   }
   ProblemSpec backward_euler = spec;
@@ -45,7 +47,14 @@ bool SolveStart(const ProblemSpec& spec,
   if (!SolveOnce(backward_euler, initial_guess, verbosity, &first, error)) {
     return false;
   }
-  double total = result->total_time_in_seconds + first.total_time_in_seconds;
+  double total = first.total_time_in_seconds;
+  const bool direct =
+      !spec.continuation_only || !first.summary.IsSolutionUsable();
+  if (direct) {
+    if (!SolveOnce(spec, initial_guess, verbosity, result, error)) return false;
+    result->start = "direct";
+    total += result->total_time_in_seconds;
+  }
   if (first.summary.IsSolutionUsable()) {
     if (verbosity > 0) {
       std::cerr << "partial trapezoid from the backward-Euler solution\n";
@@ -56,7 +65,7 @@ bool SolveStart(const ProblemSpec& spec,
       return false;
     }
     total += continued.total_time_in_seconds;
-    if (IsBetterResult(continued, result)) {
+    if (!direct || IsBetterResult(continued, result)) {
       *result = std::move(continued);
       result->start = "backward_euler_solution";
     }
@@ -79,7 +88,7 @@ ProblemSpec GenericStartSpec(const ProblemSpec& spec, int index) {
   ProblemSpec start = spec;
   std::vector<std::string> kinds = {spec.initial_guess};
   if (spec.initial_guess != "hold") {
-    for (const char* kind : {"legs_crossing", "standing", "linear_swing"}) {
+    for (const char* kind : {"legs_crossing", "linear_swing", "standing"}) {
       if (kind != spec.initial_guess) kinds.push_back(kind);
     }
   }

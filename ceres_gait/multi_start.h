@@ -5,12 +5,13 @@
 //   - with an initial guess: that guess only;
 //   - otherwise ProblemSpec::restarts generic starts (GenericStartSpec): start
 //     i cycles through the guess kinds (for legged models legs_crossing,
-//     standing, linear_swing, beginning with the spec's kind), then through
+//     linear_swing, standing, beginning with the spec's kind), then through
 //     stride times (the spec's h times 1, 1.6, 0.65, within [h_min, h_max]),
 //     then through perturbation seeds. None encodes a contact schedule;
 //   - for the partial trapezoidal scheme when ProblemSpec::scheme_continuation
 //     is set, each start is also solved with backward Euler first and the
-//     partial trapezoidal problem started from that solution. Measured on
+//     partial trapezoidal problem started from that solution (with
+//     ProblemSpec::continuation_only, only from it). Measured on
 //     hopper_stand (N = 40): from the default start the partial trapezoidal
 //     scheme settled on a hop with W = 0.058; from the backward-Euler
 //     solution it stands still with W ~ 1e-9.

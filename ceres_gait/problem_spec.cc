@@ -526,10 +526,17 @@ bool ParseDocument(const json& root, ProblemSpec* spec, ErrorSink* errors) {
     }
   }
   if (root.contains("scheme_continuation")) {
-    if (!root["scheme_continuation"].is_boolean()) {
-      return errors->Fail("scheme_continuation", "must be true or false");
+    const json& continuation = root["scheme_continuation"];
+    if (continuation.is_string() && continuation.get<std::string>() == "only") {
+      spec->scheme_continuation = true;
+      spec->continuation_only = true;
+    } else if (continuation.is_boolean()) {
+      spec->scheme_continuation = continuation.get<bool>();
+      spec->continuation_only = false;
+    } else {
+      return errors->Fail("scheme_continuation",
+                          "must be true, false or \"only\"");
     }
-    spec->scheme_continuation = root["scheme_continuation"].get<bool>();
   }
   if (root.contains("seed")) {
     if (!ReadInteger(root["seed"], "seed", &spec->seed, errors)) return false;
@@ -656,7 +663,8 @@ std::string ProblemSpecToJson(const ProblemSpec& spec) {
   root["restarts"] = spec.restarts;
   root["cost"] = spec.cost;
   root["work_quadrature"] = spec.work_quadrature;
-  root["scheme_continuation"] = spec.scheme_continuation;
+  root["scheme_continuation"] =
+      spec.continuation_only ? json("only") : json(spec.scheme_continuation);
   root["seed"] = spec.seed;
   root["seed_perturbation"] = spec.seed_perturbation;
   json homotopy;

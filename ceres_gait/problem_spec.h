@@ -32,6 +32,8 @@
 //     "work_quadrature": "auto",                // or displacement,
 //                                               // trapezoidal_power
 //     "scheme_continuation": true,              // PT also from the BE result
+//                                               // ("only": not from the
+//                                               // generic start)
 //     "seed": 0,                                // > 0: perturb the initial
 //     "seed_perturbation": 0.05,                // guess by this much
 //     "homotopy": {"final_relaxation": 1e-9, ...}    // HomotopyOptions fields
@@ -117,6 +119,13 @@ struct ProblemSpec {
   // problem and start from its solution, keeping the better usable result
   // (ceres_gait/multi_start.h).
   bool scheme_continuation = true;
+  // With scheme_continuation: solve the partial trapezoidal scheme only from
+  // the backward-Euler solution, not also from the generic start (which
+  // falls back to it when the backward-Euler solve is not usable). Measured
+  // on the biped at v = 0.3 (N = 40): from the generic starts the partial
+  // trapezoidal scheme settled at COT 0.54 and 0.74 after 25 stages, where
+  // backward Euler found 0.039.
+  bool continuation_only = false;
   double seed_perturbation = 0.05;
   HomotopyOptions homotopy;
 };
