@@ -59,9 +59,17 @@ bool SolveStart(const ProblemSpec& spec,
     if (verbosity > 0) {
       std::cerr << "partial trapezoid from the backward-Euler solution\n";
     }
+    ProblemSpec continuation = spec;
+    continuation.homotopy.initial_relaxation =
+        std::clamp(spec.continuation_relaxation,
+                   spec.homotopy.final_relaxation,
+                   spec.homotopy.initial_relaxation);
     MultiStartResult continued;
-    if (!SolveOnce(
-            spec, &first.problem->trajectory(), verbosity, &continued, error)) {
+    if (!SolveOnce(continuation,
+                   &first.problem->trajectory(),
+                   verbosity,
+                   &continued,
+                   error)) {
       return false;
     }
     total += continued.total_time_in_seconds;

@@ -386,6 +386,7 @@ bool ParseDocument(const json& root, ProblemSpec* spec, ErrorSink* errors) {
                   "restarts",
                   "work_quadrature",
                   "scheme_continuation",
+                  "continuation_relaxation",
                   "seed",
                   "seed_perturbation",
                   "homotopy"},
@@ -538,6 +539,17 @@ bool ParseDocument(const json& root, ProblemSpec* spec, ErrorSink* errors) {
                           "must be true, false or \"only\"");
     }
   }
+  if (root.contains("continuation_relaxation")) {
+    if (!ReadNumber(root["continuation_relaxation"],
+                    "continuation_relaxation",
+                    &spec->continuation_relaxation,
+                    errors)) {
+      return false;
+    }
+    if (!(spec->continuation_relaxation > 0.0)) {
+      return errors->Fail("continuation_relaxation", "must be > 0");
+    }
+  }
   if (root.contains("seed")) {
     if (!ReadInteger(root["seed"], "seed", &spec->seed, errors)) return false;
     if (spec->seed < 0) {
@@ -665,6 +677,7 @@ std::string ProblemSpecToJson(const ProblemSpec& spec) {
   root["work_quadrature"] = spec.work_quadrature;
   root["scheme_continuation"] =
       spec.continuation_only ? json("only") : json(spec.scheme_continuation);
+  root["continuation_relaxation"] = spec.continuation_relaxation;
   root["seed"] = spec.seed;
   root["seed_perturbation"] = spec.seed_perturbation;
   json homotopy;

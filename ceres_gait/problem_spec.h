@@ -34,6 +34,7 @@
 //     "scheme_continuation": true,              // PT also from the BE result
 //                                               // ("only": not from the
 //                                               // generic start)
+//     "continuation_relaxation": 1e-8,          // its first epsilon
 //     "seed": 0,                                // > 0: perturb the initial
 //     "seed_perturbation": 0.05,                // guess by this much
 //     "homotopy": {"final_relaxation": 1e-9, ...}    // HomotopyOptions fields
@@ -126,6 +127,12 @@ struct ProblemSpec {
   // trapezoidal scheme settled at COT 0.54 and 0.74 after 25 stages, where
   // backward Euler found 0.039.
   bool continuation_only = false;
+  // The first relaxation of the partial trapezoidal solve that starts from
+  // the backward-Euler solution (the generic starts use
+  // homotopy.initial_relaxation). A converged warm start restarted at 1e-2
+  // left its basin: on the biped at v = 0.3 the continued solve went from
+  // COT 0.039 to 0.40-0.46 in its first stage; from 1e-8 it settled at 0.030.
+  double continuation_relaxation = 1e-8;
   double seed_perturbation = 0.05;
   HomotopyOptions homotopy;
 };

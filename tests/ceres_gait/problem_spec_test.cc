@@ -170,6 +170,12 @@ TEST(ProblemSpec, BadGaitInputNamesTheField) {
                 .find("initial_guess.kind"),
             std::string::npos);
   EXPECT_NE(error_of(R"("restarts": 0)").find("restarts"), std::string::npos);
+  EXPECT_NE(error_of(R"("scheme_continuation": "sometimes")")
+                .find("scheme_continuation"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"("continuation_relaxation": 0)")
+                .find("continuation_relaxation"),
+            std::string::npos);
   EXPECT_NE(error_of(R"("homotopy": {"sparse_linear_algebra": "dense"})")
                 .find("sparse_linear_algebra"),
             std::string::npos);
@@ -206,6 +212,11 @@ TEST(ProblemSpec, BipedRoundTripKeepsTheGaitFields) {
   EXPECT_EQ(again.initial_guess, spec.initial_guess);
   EXPECT_EQ(again.swing_amplitude, spec.swing_amplitude);
   EXPECT_EQ(again.restarts, spec.restarts);
+  EXPECT_TRUE(spec.scheme_continuation);
+  EXPECT_TRUE(spec.continuation_only);
+  EXPECT_EQ(again.scheme_continuation, spec.scheme_continuation);
+  EXPECT_EQ(again.continuation_only, spec.continuation_only);
+  EXPECT_EQ(again.continuation_relaxation, spec.continuation_relaxation);
   EXPECT_EQ(again.homotopy.sparse_linear_algebra,
             spec.homotopy.sparse_linear_algebra);
 }
