@@ -60,10 +60,12 @@ bool SolveStart(const ProblemSpec& spec,
       std::cerr << "partial trapezoid from the backward-Euler solution\n";
     }
     ProblemSpec continuation = spec;
-    continuation.homotopy.initial_relaxation =
-        std::clamp(spec.continuation_relaxation,
-                   spec.homotopy.final_relaxation,
-                   spec.homotopy.initial_relaxation);
+    if (spec.continuation_relaxation > 0.0) {
+      continuation.homotopy.initial_relaxation =
+          std::clamp(spec.continuation_relaxation,
+                     spec.homotopy.final_relaxation,
+                     spec.homotopy.initial_relaxation);
+    }
     MultiStartResult continued;
     if (!SolveOnce(continuation,
                    &first.problem->trajectory(),

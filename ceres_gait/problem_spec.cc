@@ -546,8 +546,8 @@ bool ParseDocument(const json& root, ProblemSpec* spec, ErrorSink* errors) {
                     errors)) {
       return false;
     }
-    if (!(spec->continuation_relaxation > 0.0)) {
-      return errors->Fail("continuation_relaxation", "must be > 0");
+    if (!(spec->continuation_relaxation >= 0.0)) {
+      return errors->Fail("continuation_relaxation", "must be >= 0");
     }
   }
   if (root.contains("seed")) {

@@ -34,7 +34,8 @@
 //     "scheme_continuation": true,              // PT also from the BE result
 //                                               // ("only": not from the
 //                                               // generic start)
-//     "continuation_relaxation": 1e-8,          // its first epsilon
+//     "continuation_relaxation": 1e-8,          // its first epsilon (0:
+//                                               // homotopy's initial one)
 //     "seed": 0,                                // > 0: perturb the initial
 //     "seed_perturbation": 0.05,                // guess by this much
 //     "homotopy": {"final_relaxation": 1e-9, ...}    // HomotopyOptions fields
@@ -128,11 +129,13 @@ struct ProblemSpec {
   // backward Euler found 0.039.
   bool continuation_only = false;
   // The first relaxation of the partial trapezoidal solve that starts from
-  // the backward-Euler solution (the generic starts use
-  // homotopy.initial_relaxation). A converged warm start restarted at 1e-2
-  // left its basin: on the biped at v = 0.3 the continued solve went from
-  // COT 0.039 to 0.40-0.46 in its first stage; from 1e-8 it settled at 0.030.
-  double continuation_relaxation = 1e-8;
+  // the backward-Euler solution; 0: homotopy.initial_relaxation, as the
+  // generic starts. Restarting at 1e-2 explores again: on hopper_hop it
+  // found the optimum with the actuator at rest in early stance (0.2 % of W
+  // before maximum compression; from 1e-8: 12 %). On the biped it left the
+  // walk's basin (v = 0.3: COT 0.039 -> 0.40-0.46 in the first stage; from
+  // 1e-8 it settled at 0.030), so biped.json sets 1e-8.
+  double continuation_relaxation = 0.0;
   double seed_perturbation = 0.05;
   HomotopyOptions homotopy;
 };

@@ -173,7 +173,7 @@ TEST(ProblemSpec, BadGaitInputNamesTheField) {
   EXPECT_NE(error_of(R"("scheme_continuation": "sometimes")")
                 .find("scheme_continuation"),
             std::string::npos);
-  EXPECT_NE(error_of(R"("continuation_relaxation": 0)")
+  EXPECT_NE(error_of(R"("continuation_relaxation": -1)")
                 .find("continuation_relaxation"),
             std::string::npos);
   EXPECT_NE(error_of(R"("homotopy": {"sparse_linear_algebra": "dense"})")
