@@ -39,8 +39,9 @@ struct HomotopyOptions {
   // rho of every constraint group at stage 0. Raise it when a problem with a
   // cost trades feasibility for cost in the first stages.
   double initial_penalty = 1e3;
-  // rho is multiplied by penalty_growth at a final-epsilon stage whose
-  // violation fell by less than the factor 1 / stall_ratio.
+  // rho is multiplied by penalty_growth at a final-epsilon stage that is not
+  // feasible and whose violation fell by less than the factor 1 /
+  // stall_ratio.
   double penalty_growth = 10.0;
   double stall_ratio = 0.25;
   // Upper limit of rho: larger values make Levenberg-Marquardt stall.

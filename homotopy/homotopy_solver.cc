@@ -310,8 +310,12 @@ void SolveHomotopy(const HomotopyOptions& options,
         best_usable_stage = stage;
       }
       if (usable) break;
-      if (WorstViolation(stage) >
-          options.stall_ratio * WorstViolation(*previous)) {
+      // Raise rho only for feasibility: a feasible point whose objective
+      // still drifts needs iterations, not a stiffer penalty (at rho = 1e6
+      // the biped's cost crept by 1e-4 per 1000 iterations).
+      if (!Feasible(stage, options.feasibility_tolerance) &&
+          WorstViolation(stage) >
+              options.stall_ratio * WorstViolation(*previous)) {
         penalty =
             std::min(penalty * options.penalty_growth, options.max_penalty);
         constraints->SetPenalty(penalty);
