@@ -12,25 +12,23 @@ or
   /usr/bin/python3 tests/scripts/plot_active_hopper_test.py
 """
 
-import importlib.util
 import json
 import math
 import os
 import shutil
-import struct
-import subprocess
 import sys
 import tempfile
 import unittest
 import xml.etree.ElementTree as ET
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+if HERE not in sys.path:
+    sys.path.insert(0, HERE)
+import plot_test_support  # noqa: E402
+from plot_test_support import png_size  # noqa: E402
 SCRIPT = os.path.normpath(
     os.path.join(HERE, "..", "..", "scripts", "plot_active_hopper.py"))
-PYTHON = "/usr/bin/python3" if os.path.exists("/usr/bin/python3") \
-    else sys.executable
 
-PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 FIG5 = "fig5_work_vs_apex_height"
 KNOTS = 40
 PARAMETERS = {"m_mb": 0.95, "m3": 0.05, "k_l": 10.0, "zeta_l": 0.2,
@@ -109,38 +107,18 @@ def write_sweep(directory):
                    "points": points}, f)
 
 
+
+
+
+
+
+
 def run_script(*args):
-    env = dict(os.environ)
-    env.pop("MPLBACKEND", None)
-    with tempfile.TemporaryDirectory(prefix="mplconfig-") as config:
-        env["MPLCONFIGDIR"] = config
-        return subprocess.run([PYTHON, SCRIPT] + list(args),
-                              capture_output=True, text=True, timeout=300,
-                              env=env)
-
-
-def png_size(path):
-    with open(path, "rb") as f:
-        head = f.read(33)
-    if len(head) < 33 or head[:8] != PNG_SIGNATURE:
-        raise AssertionError(f"{path} is not a PNG")
-    length, chunk = struct.unpack(">I4s", head[8:16])
-    if chunk != b"IHDR" or length != 13:
-        raise AssertionError(f"{path} does not start with an IHDR chunk")
-    return struct.unpack(">II", head[16:24])
+    return plot_test_support.run_script(SCRIPT, *args)
 
 
 def load_module():
-    spec = importlib.util.spec_from_file_location("plot_active_hopper",
-                                                  SCRIPT)
-    module = importlib.util.module_from_spec(spec)
-    dont_write_bytecode = sys.dont_write_bytecode
-    sys.dont_write_bytecode = True  # no __pycache__ next to the script
-    try:
-        spec.loader.exec_module(module)
-    finally:
-        sys.dont_write_bytecode = dont_write_bytecode
-    return module
+    return plot_test_support.load_module("plot_active_hopper", SCRIPT)
 
 
 class PlotActiveHopperTest(unittest.TestCase):

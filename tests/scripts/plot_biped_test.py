@@ -10,24 +10,22 @@ Run with
   /usr/bin/python3 -m unittest tests/scripts/plot_biped_test.py
 """
 
-import importlib.util
 import json
 import math
 import os
 import shutil
-import struct
-import subprocess
 import sys
 import tempfile
 import unittest
 import xml.etree.ElementTree as ET
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+if HERE not in sys.path:
+    sys.path.insert(0, HERE)
+import plot_test_support  # noqa: E402
+from plot_test_support import png_size  # noqa: E402
 SCRIPT = os.path.normpath(
     os.path.join(HERE, "..", "..", "scripts", "plot_biped.py"))
-PYTHON = "/usr/bin/python3" if os.path.exists("/usr/bin/python3") \
-    else sys.executable
-PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 COORDINATES = ["x", "y", "phi", "alpha_L", "l_L", "alpha_R", "l_R",
                "u_alphaL", "u_lL", "u_alphaR", "u_lR"]
 FORCES = ["lambda_xL", "lambda_yL", "lambda_xR", "lambda_yR"]
@@ -63,34 +61,18 @@ def write_result(directory, speed, label):
         json.dump(root, f)
 
 
+
+
+
+
+
+
 def run_script(*args):
-    env = dict(os.environ)
-    env.pop("MPLBACKEND", None)
-    with tempfile.TemporaryDirectory(prefix="mplconfig-") as config:
-        env["MPLCONFIGDIR"] = config
-        return subprocess.run([PYTHON, SCRIPT] + list(args),
-                              capture_output=True, text=True, timeout=300,
-                              env=env)
-
-
-def png_size(path):
-    with open(path, "rb") as f:
-        head = f.read(24)
-    if head[:8] != PNG_SIGNATURE:
-        raise AssertionError(f"{path} is not a PNG")
-    return struct.unpack(">II", head[16:24])
+    return plot_test_support.run_script(SCRIPT, *args)
 
 
 def load_module():
-    spec = importlib.util.spec_from_file_location("plot_biped", SCRIPT)
-    module = importlib.util.module_from_spec(spec)
-    dont_write_bytecode = sys.dont_write_bytecode
-    sys.dont_write_bytecode = True
-    try:
-        spec.loader.exec_module(module)
-    finally:
-        sys.dont_write_bytecode = dont_write_bytecode
-    return module
+    return plot_test_support.load_module("plot_biped", SCRIPT)
 
 
 class PlotBipedTest(unittest.TestCase):

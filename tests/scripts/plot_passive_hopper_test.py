@@ -12,27 +12,25 @@ or
   /usr/bin/python3 tests/scripts/plot_passive_hopper_test.py
 """
 
-import importlib.util
 import json
 import math
 import os
 import shutil
-import struct
-import subprocess
 import sys
 import tempfile
 import unittest
 import xml.etree.ElementTree as ET
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+if HERE not in sys.path:
+    sys.path.insert(0, HERE)
+import plot_test_support  # noqa: E402
+from plot_test_support import png_size  # noqa: E402
 SCRIPT = os.path.normpath(
     os.path.join(HERE, "..", "..", "scripts", "plot_passive_hopper.py"))
-PYTHON = "/usr/bin/python3" if os.path.exists("/usr/bin/python3") \
-    else sys.executable
 
 FIGURES = ("fig2_passive_trajectories.png", "fig2_passive_trajectories.svg",
            "fig3_passive_energy.png", "fig3_passive_energy.svg")
-PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 
 # Synthetic hopper (normalised units, Hopper1D defaults).
 M_MB, M3, K, R_FOOT, L0, G = 0.95, 0.05, 10.0, 0.05, 1.0, 1.0
@@ -159,25 +157,16 @@ def build_comparison(directory):
                    "analytic_csv": "analytic.csv", "runs": runs}, f)
 
 
+
+
+
+
 def run_script(*args):
-    env = dict(os.environ)
-    env.pop("MPLBACKEND", None)
-    with tempfile.TemporaryDirectory(prefix="mplconfig-") as config:
-        env["MPLCONFIGDIR"] = config
-        return subprocess.run([PYTHON, SCRIPT] + list(args),
-                              capture_output=True, text=True, timeout=300,
-                              env=env)
+    return plot_test_support.run_script(SCRIPT, *args)
 
 
-def png_size(path):
-    with open(path, "rb") as f:
-        head = f.read(33)
-    if len(head) < 33 or head[:8] != PNG_SIGNATURE:
-        raise AssertionError(f"{path} is not a PNG")
-    length, chunk = struct.unpack(">I4s", head[8:16])
-    if chunk != b"IHDR" or length != 13:
-        raise AssertionError(f"{path} does not start with an IHDR chunk")
-    return struct.unpack(">II", head[16:24])
+def load_module():
+    return plot_test_support.load_module("plot_passive_hopper", SCRIPT)
 
 
 class PlotPassiveHopperTest(unittest.TestCase):
@@ -271,15 +260,7 @@ class PlotPassiveHopperTest(unittest.TestCase):
                 self._assert_one_line_error(run_script(d))
 
     def test_reference_h_selection(self):
-        spec = importlib.util.spec_from_file_location("plot_passive_hopper",
-                                                      SCRIPT)
-        module = importlib.util.module_from_spec(spec)
-        dont_write_bytecode = sys.dont_write_bytecode
-        sys.dont_write_bytecode = True  # no __pycache__ next to the script
-        try:
-            spec.loader.exec_module(module)
-        finally:
-            sys.dont_write_bytecode = dont_write_bytecode
+        module = load_module()
         self.assertEqual(module.pick_reference_h([0.2, 0.1, 0.05]), 0.1)
         self.assertEqual(module.pick_reference_h([0.2, 0.1000000000001]),
                          0.1000000000001)
