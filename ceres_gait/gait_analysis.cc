@@ -137,8 +137,11 @@ GaitAnalysis AnalyseGait(const std::vector<std::vector<double>>& normal_forces,
   } else if (none == 0 && all == num_intervals) {
     analysis.label = "standing";
   } else if (none > 0) {
-    const bool apart = num_contacts > 1 && all < 0.5 * any_contact;
-    analysis.label = apart ? "running" : "hopping";
+    if (num_contacts == 1 || all >= 0.5 * any_contact) {
+      analysis.label = "hopping";
+    } else {
+      analysis.label = all == 0 ? "running" : "other";
+    }
   } else if (analysis.max_humps >= 2 || analysis.double_support_fraction >
                                             options.elastic_double_support) {
     analysis.label = "walking";

@@ -20,18 +20,21 @@
 //               topographic prominence is at least hump_prominence (default
 //               0.1) times the stance's peak force;
 //   label       standing        every foot in contact all the time;
-//               running         a flight phase and the feet touching down
-//                               apart (double support below half the time
-//                               that any foot is in contact);
-//               hopping         a flight phase otherwise (feet together, or a
-//                               single-contact model);
+//               running         a flight phase and no double support;
+//               hopping         a flight phase with the feet together
+//                               (double support at least half the time
+//                               that any foot is in contact), or a
+//                               single-contact model with flight;
 //               walking         no flight, and either two or more humps or
 //                               double support over more than
 //                               elastic_double_support (default 0.1) of the
 //                               stride;
 //               elastic_walking no flight, single-hump stances and double
 //                               support of at most elastic_double_support;
-//               other           nothing in contact, or no stance found.
+//               other           nothing in contact, no stance found, or
+//                               flight with some double support (a skip or
+//                               gallop: the feet land apart but their
+//                               stances overlap).
 // The number of humps that decides walking vs elastic walking is the largest
 // over the stances.
 #ifndef CERES_GAIT_CERES_GAIT_GAIT_ANALYSIS_H_

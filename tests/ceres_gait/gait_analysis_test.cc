@@ -121,6 +121,14 @@ TEST(AnalyseGait, HoppingStandingAndNothing) {
   // Always loaded: standing.
   std::vector<std::vector<double>> stand(1, std::vector<double>(20, 1.0));
   EXPECT_EQ(AnalyseGait(stand, 0.1, false, true).label, "standing");
+  // Flight, and the feet landing apart with overlapping stances (a skip):
+  // other.
+  EXPECT_EQ(AnalyseGait(HalfStride(StanceForce(8, 1), 0, StanceForce(8, 1), 5),
+                        0.05,
+                        true,
+                        true)
+                .label,
+            "other");
   // Never loaded (forces of a relaxed swing, below the threshold): other.
   std::vector<std::vector<double>> air(2, std::vector<double>(20, 1e-9));
   EXPECT_EQ(AnalyseGait(air, 0.1, true, true).label, "other");
