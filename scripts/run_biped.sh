@@ -3,7 +3,8 @@
 # biped` at v = 0.3, 0.65 and 1.0 with both schemes (N = 40), each from
 # RESTARTS generic starts (default 3) solved two at a time, then the table of
 # gaits (scripts/gait_table.py) and, per scheme, Figs. 6 and 7 under
-# out/biped/<scheme>/. About 5-15 minutes per speed and scheme on 2 cores.
+# out/biped/<scheme>/. About 25 minutes on 2 cores with 3 starts (2.5 minutes
+# per speed with backward Euler, 5.5-7 with the partial trapezoidal scheme).
 #   scripts/run_biped.sh [RESTARTS] [SPEEDS...]
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
