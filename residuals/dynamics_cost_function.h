@@ -54,7 +54,12 @@ class DynamicsCostFunction
   DynamicsCostFunction(const Model& model,
                        const std::array<bool, kN>& trapezoidal,
                        double start_weight)
-      : model_(model), trapezoidal_(trapezoidal), start_weight_(start_weight) {}
+      : model_(model), start_weight_(start_weight) {
+    for (int i = 0; i < kN; ++i) {
+      end_share_[i] = trapezoidal[i] ? 0.5 : 1.0;
+      start_share_[i] = trapezoidal[i] ? 0.5 : 0.0;
+    }
+  }
 
   bool Evaluate(double const* const* parameters,
                 double* residuals,
@@ -77,11 +82,8 @@ class DynamicsCostFunction
       EvaluateForwardDynamics(
           model_, q0, qd0, tau, lambda, with_jacobian, &start);
     }
-    Vec<double, kN> share1, share0;  // d v / d q'_{k+1}, d v / d q'_k
-    for (int i = 0; i < kN; ++i) {
-      share1[i] = trapezoidal_[i] ? 0.5 : 1.0;
-      share0[i] = trapezoidal_[i] ? 0.5 : 0.0;
-    }
+    const Vec<double, kN>& share1 = end_share_;
+    const Vec<double, kN>& share0 = start_share_;
     VecMap<double, 2 * kN> r(residuals);
     r.template head<kN>() =
         (q1 - q0) / h - share1.cwiseProduct(qd1) - share0.cwiseProduct(qd0);
@@ -140,8 +142,10 @@ class DynamicsCostFunction
 
  private:
   Model model_;
-  std::array<bool, kN> trapezoidal_;
   double start_weight_;
+  // d v / d q'_{k+1} and d v / d q'_k per coordinate.
+  Vec<double, kN> end_share_;
+  Vec<double, kN> start_share_;
 };
 
 }  // namespace ceres_gait

@@ -12,7 +12,8 @@
 //   dF/dlambda  = M^-1 J^T
 //
 // so the model functions are differentiated by Jets of only n directions
-// (over q) and n + nu directions (over q' and tau), and every solve uses the
+// (over q; their values give M, J and b, so nothing is evaluated twice) and
+// n + nu directions (over q' and tau), and every solve uses the
 // double-valued Cholesky factor of M. The model contract is that of
 // models/forward_dynamics.h (MassMatrix, GeneralizedForces, ContactJacobian,
 // templated on the scalar).
@@ -51,28 +52,46 @@ void EvaluateForwardDynamics(
   constexpr int kN = Model::kNumCoordinates;
   constexpr int kNu = Model::kNumInputs;
   constexpr int kNc = Model::kNumContactForces;
-  const Mat<double, kNc, kN> contact_jacobian = model.ContactJacobian(q);
-  const Vec<double, kN> forces = model.GeneralizedForces(q, qd, tau) +
-                                 contact_jacobian.transpose() * lambda;
-  const Eigen::LLT<Mat<double, kN, kN>> mass(model.MassMatrix(q));
-  out->acceleration = mass.solve(forces);
-  if (!with_jacobian) return;
+  if (!with_jacobian) {
+    const Mat<double, kNc, kN> contact_jacobian = model.ContactJacobian(q);
+    const Vec<double, kN> forces = model.GeneralizedForces(q, qd, tau) +
+                                   contact_jacobian.transpose() * lambda;
+    out->acceleration = model.MassMatrix(q).llt().solve(forces);
+    return;
+  }
 
-  // Over q: d(f + J^T lambda - M F)/dq with F held.
+  // Over q: M, J and b = f + J^T lambda as Jets, whose values serve for F as
+  // well; then d(b - M F)/dq with F held.
+  using JetQ = ceres::Jet<double, kN>;
+  Vec<JetQ, kN> q_jet;
+  for (int i = 0; i < kN; ++i) q_jet[i] = JetQ(q[i], i);
+  const Mat<JetQ, kN, kN> mass_jet = model.MassMatrix(q_jet);
+  const Mat<JetQ, kNc, kN> contact_jet = model.ContactJacobian(q_jet);
+  const Vec<JetQ, kN> forces_jet =
+      model.GeneralizedForces(q_jet,
+                              Vec<JetQ, kN>(qd.template cast<JetQ>()),
+                              Vec<JetQ, kNu>(tau.template cast<JetQ>())) +
+      contact_jet.transpose() * Vec<JetQ, kNc>(lambda.template cast<JetQ>());
+  Mat<double, kN, kN> mass_value;
+  Mat<double, kNc, kN> contact_jacobian;
+  Vec<double, kN> forces;
+  for (int r = 0; r < kN; ++r) {
+    forces[r] = forces_jet[r].a;
+    for (int c = 0; c < kN; ++c) mass_value(r, c) = mass_jet(r, c).a;
+  }
+  for (int r = 0; r < kNc; ++r) {
+    for (int c = 0; c < kN; ++c) contact_jacobian(r, c) = contact_jet(r, c).a;
+  }
+  const Eigen::LLT<Mat<double, kN, kN>> mass(mass_value);
+  out->acceleration = mass.solve(forces);
   {
-    using J = ceres::Jet<double, kN>;
-    Vec<J, kN> q_jet;
-    for (int i = 0; i < kN; ++i) q_jet[i] = J(q[i], i);
-    const Vec<J, kN> residual =
-        model.GeneralizedForces(q_jet,
-                                Vec<J, kN>(qd.template cast<J>()),
-                                Vec<J, kNu>(tau.template cast<J>())) +
-        model.ContactJacobian(q_jet).transpose() *
-            Vec<J, kNc>(lambda.template cast<J>()) -
-        model.MassMatrix(q_jet) *
-            Vec<J, kN>(out->acceleration.template cast<J>());
     Mat<double, kN, kN> d_residual;
-    for (int r = 0; r < kN; ++r) d_residual.row(r) = residual[r].v.transpose();
+    for (int r = 0; r < kN; ++r) {
+      Vec<double, kN> row = forces_jet[r].v;
+      for (int c = 0; c < kN; ++c)
+        row -= mass_jet(r, c).v * out->acceleration[c];
+      d_residual.row(r) = row.transpose();
+    }
     out->d_q = mass.solve(d_residual);
   }
   // Over q' and tau: df/d(q', tau).
