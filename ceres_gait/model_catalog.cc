@@ -4,6 +4,7 @@
 
 #include "ceres_gait/model_parameters.h"
 #include "models/hopper1d.h"
+#include "models/model_traits.h"
 #include "models/planar_biped.h"
 
 namespace ceres_gait {
@@ -31,6 +32,8 @@ ModelDescription Describe() {
   for (int index : Model::MotorCoordinates()) {
     model.motor_coordinates.push_back(index);
   }
+  model.has_mirror = HasMirror<Model>::value;
+  model.has_legs = HasLegs<Model>::value;
   const typename Model::Parameters defaults;
   model.default_parameters = ParametersToMap(defaults);
   for (const auto& field : Model::Parameters::Fields()) {

@@ -17,6 +17,10 @@ struct ModelDescription {
   std::vector<std::string> contact_forces;
   // Index of the motor coordinate driven by each input (for actuator work).
   std::vector<int> motor_coordinates;
+  // The model has a left/right mirror (half-stride gaits) and swinging legs
+  // (leg-swing initial guesses): models/model_traits.h.
+  bool has_mirror = false;
+  bool has_legs = false;
   // Parameter name -> default value, and name -> description.
   std::map<std::string, double> default_parameters;
   std::map<std::string, std::string> parameter_descriptions;

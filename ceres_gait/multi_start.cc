@@ -167,7 +167,7 @@ bool SolveFromStarts(const ProblemSpec& spec,
 
   int best = -1;
   double total = 0.0;
-  result->starts.clear();
+  std::vector<StartRecord> starts;
   for (int i = 0; i < num_starts; ++i) {
     if (!built[i]) {
       *error = errors[i];
@@ -182,15 +182,14 @@ bool SolveFromStarts(const ProblemSpec& spec,
     record.objective = results[i].problem->Objective();
     record.time_in_seconds = results[i].total_time_in_seconds;
     record.gait_label = AnalyseGait(*results[i].problem).label;
-    result->starts.push_back(record);
+    starts.push_back(record);
     if (best < 0 || IsBetterResult(results[i], &results[best])) best = i;
   }
-  std::vector<StartRecord> starts = std::move(result->starts);
-  const std::string path = results[best].start;
   *result = std::move(results[best]);
+  const bool continued = result->start == "backward_euler_solution";
+  result->start = starts[best].description;
   result->starts = std::move(starts);
-  result->start = result->starts[best].description;
-  if (path == "backward_euler_solution") {
+  if (continued) {
     result->start += " (from the backward-Euler solution)";
   }
   result->total_time_in_seconds = total;

@@ -177,9 +177,10 @@ bool ParseGaitFields(const json& root,
       return errors->Fail("half_stride.speed",
                           Show(spec->speed) + ": must be > 0");
     }
-    if (model.name != "planar_biped") {
-      return errors->Fail("half_stride",
-                          "model " + model.name + " has no left/right mirror");
+    if (!model.has_mirror || !model.has_legs) {
+      return errors->Fail(
+          "half_stride",
+          "model " + model.name + " has no left/right mirror of its legs");
     }
     if (spec->periodic) {
       return errors->Fail("half_stride", "excludes \"periodic\": true");
@@ -249,10 +250,10 @@ bool ParseGaitFields(const json& root,
                                 "' (expected hold, standing, legs_crossing "
                                 "or linear_swing)");
       }
-      if (spec->initial_guess != "hold" && model.name != "planar_biped") {
-        return errors->Fail("initial_guess.kind",
-                            "'" + spec->initial_guess +
-                                "' needs a model with legs (planar_biped)");
+      if (spec->initial_guess != "hold" && !model.has_legs) {
+        return errors->Fail(
+            "initial_guess.kind",
+            "'" + spec->initial_guess + "' needs a model with legs");
       }
     }
     if (guess.contains("swing_amplitude") &&
