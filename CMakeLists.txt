@@ -62,6 +62,9 @@ add_library(ceres_gait
   ceres_gait/result_reader.cc
   ceres_gait/passive_comparison.cc
   ceres_gait/apex_sweep.cc
+  ceres_gait/gait_transitions.cc
+  ceres_gait/speed_sweep.cc
+  ceres_gait/speed_sweep_file.cc
   ceres_gait/multi_start.cc
 )
 add_library(ceres_gait::ceres_gait ALIAS ceres_gait)
@@ -78,7 +81,10 @@ target_link_libraries(ceres_gait
 add_executable(ceres_gait_cli
   ceres_gait/cli/main.cc
   ceres_gait/cli/flags.cc
+  ceres_gait/cli/plot_command.cc
 )
+target_compile_definitions(ceres_gait_cli PRIVATE
+  CERES_GAIT_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
 set_target_properties(ceres_gait_cli PROPERTIES OUTPUT_NAME ceres_gait)
 target_compile_options(ceres_gait_cli PRIVATE ${CERES_GAIT_WARNINGS})
 target_link_libraries(ceres_gait_cli PRIVATE ceres_gait::ceres_gait gflags nlohmann_json::nlohmann_json)

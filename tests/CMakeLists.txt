@@ -40,6 +40,8 @@ ceres_gait_add_test(homotopy_backoff_test homotopy/homotopy_backoff_test.cc)
 ceres_gait_add_test(active_hopper_solve_test ceres_gait/active_hopper_solve_test.cc)
 ceres_gait_add_test(gait_analysis_test ceres_gait/gait_analysis_test.cc)
 ceres_gait_add_test(biped_gait_problem_test ceres_gait/biped_gait_problem_test.cc)
+ceres_gait_add_test(gait_transitions_test ceres_gait/gait_transitions_test.cc)
+ceres_gait_add_test(speed_sweep_test ceres_gait/speed_sweep_test.cc)
 # cli: end-to-end runs of the ceres_gait binary
 ceres_gait_add_test(cli_test cli/cli_test.cc)
 add_dependencies(cli_test ceres_gait_cli)
@@ -63,6 +65,8 @@ if(CERES_GAIT_PYTHON)
     COMMAND ${CERES_GAIT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/plot_active_hopper_test.py)
   add_test(NAME plot_biped_test
     COMMAND ${CERES_GAIT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/plot_biped_test.py)
+  add_test(NAME plot_sweep_test
+    COMMAND ${CERES_GAIT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/plot_sweep_test.py)
 endif()
 
 # The installed package works for a consumer (find_package, link, run).

@@ -28,6 +28,21 @@ DEFINE_string(initial_guess,
 DEFINE_string(apex_heights,
               "1.1:1.5:0.05",
               "sweep: apex heights FROM:TO:STEP.");
+DEFINE_string(speeds,
+              "0.1:1.3:0.05",
+              "sweep of a half-stride gait: speeds FROM:TO:STEP.");
+DEFINE_string(directions,
+              "up,down",
+              "sweep of a half-stride gait: the continuation chains, up, "
+              "down or up,down.");
+DEFINE_string(shard,
+              "1/1",
+              "sweep: solve part I of N of the speed grid (contiguous "
+              "blocks); join the parts with --merge.");
+DEFINE_bool(merge,
+            false,
+            "sweep --merge PART...: join sweep files (or directories holding "
+            "them) into OUTPUT_DIR/sweep.json.");
 DEFINE_string(output_dir,
               "",
               "Directory for result.json and trajectory.csv "
@@ -102,12 +117,16 @@ const std::set<std::string>& KnownFlags() {
                                               "restarts",
                                               "jobs",
                                               "limits",
-                                              "guess"};
+                                              "guess",
+                                              "speeds",
+                                              "directions",
+                                              "shard",
+                                              "merge"};
   return flags;
 }
 
 bool IsBoolFlag(const std::string& name) {
-  return name == "verbose" || name == "limits";
+  return name == "verbose" || name == "limits" || name == "merge";
 }
 
 std::vector<std::string> SplitCommas(const std::string& text) {
@@ -309,36 +328,98 @@ bool JobsFlag(int* jobs, std::string* error) {
 
 std::string InitialGuessPath() { return FLAGS_initial_guess; }
 
-bool SweepApexHeights(std::vector<double>* heights, std::string* error) {
+namespace {
+
+// FROM:TO:STEP with 0 < FROM <= TO and STEP > 0, as a list (at most 1000).
+bool ParseRange(const std::string& flag,
+                const std::string& text,
+                std::vector<double>* values,
+                std::string* error) {
   std::vector<std::string> fields;
-  std::stringstream stream(FLAGS_apex_heights);
+  std::stringstream stream(text);
   for (std::string item; std::getline(stream, item, ':');) {
     fields.push_back(item);
   }
-  double values[3];
+  double bounds[3];
   bool ok = fields.size() == 3;
   for (int i = 0; ok && i < 3; ++i) {
     char* end = nullptr;
-    values[i] = std::strtod(fields[i].c_str(), &end);
-    ok = !fields[i].empty() && *end == '\0' && std::isfinite(values[i]);
+    bounds[i] = std::strtod(fields[i].c_str(), &end);
+    ok = !fields[i].empty() && *end == '\0' && std::isfinite(bounds[i]);
   }
-  if (!ok || !(values[0] > 0.0) || !(values[2] > 0.0) ||
-      values[1] < values[0]) {
-    *error = "--apex_heights=" + FLAGS_apex_heights +
+  if (!ok || !(bounds[0] > 0.0) || !(bounds[2] > 0.0) ||
+      bounds[1] < bounds[0]) {
+    *error = "--" + flag + "=" + text +
              ": expected FROM:TO:STEP with 0 < FROM <= TO and STEP > 0";
     return false;
   }
-  heights->clear();
-  const int count =
-      static_cast<int>(std::floor((values[1] - values[0]) / values[2] + 1e-9));
+  const double count = std::floor((bounds[1] - bounds[0]) / bounds[2] + 1e-9);
   if (count > 1000) {
-    *error = "--apex_heights=" + FLAGS_apex_heights + ": more than 1000 points";
+    *error = "--" + flag + "=" + text + ": more than 1000 points";
     return false;
   }
-  for (int i = 0; i <= count; ++i)
-    heights->push_back(values[0] + i * values[2]);
+  values->clear();
+  for (int i = 0; i <= static_cast<int>(count); ++i) {
+    // Rounded to 1e-9 so that 0.1 + 3 * 0.05 names the directory v0.25.
+    values->push_back(std::round((bounds[0] + i * bounds[2]) * 1e9) / 1e9);
+  }
   return true;
 }
+
+}  // namespace
+
+bool SweepApexHeights(std::vector<double>* heights, std::string* error) {
+  return ParseRange("apex_heights", FLAGS_apex_heights, heights, error);
+}
+
+bool SweepSpeeds(std::vector<double>* speeds, std::string* error) {
+  return ParseRange("speeds", FLAGS_speeds, speeds, error);
+}
+
+bool DirectionsFlag(bool* upward, bool* downward, std::string* error) {
+  *upward = *downward = false;
+  for (const std::string& item : SplitCommas(FLAGS_directions)) {
+    if (item == "up") {
+      *upward = true;
+    } else if (item == "down") {
+      *downward = true;
+    } else {
+      *error = "--directions=" + FLAGS_directions + ": '" + item +
+               "' is not up or down";
+      return false;
+    }
+  }
+  if (!*upward && !*downward) {
+    *error = "--directions: give up, down or up,down";
+    return false;
+  }
+  return true;
+}
+
+bool ShardFlag(int* index, int* count, std::string* error) {
+  const size_t slash = FLAGS_shard.find('/');
+  char* end_index = nullptr;
+  char* end_count = nullptr;
+  bool ok =
+      slash != std::string::npos && slash > 0 && slash + 1 < FLAGS_shard.size();
+  if (ok) {
+    const std::string first = FLAGS_shard.substr(0, slash);
+    const std::string second = FLAGS_shard.substr(slash + 1);
+    *index = static_cast<int>(std::strtol(first.c_str(), &end_index, 10));
+    *count = static_cast<int>(std::strtol(second.c_str(), &end_count, 10));
+    ok = *end_index == '\0' && *end_count == '\0' && *count >= 1 &&
+         *index >= 1 && *index <= *count;
+  }
+  if (!ok) {
+    *error = "--shard=" + FLAGS_shard + ": expected I/N with 1 <= I <= N";
+    return false;
+  }
+  return true;
+}
+
+bool Merge() { return FLAGS_merge; }
+
+int RestartsFlag() { return FLAGS_restarts; }
 
 bool ComparisonTimeSteps(std::vector<double>* steps, std::string* error) {
   steps->clear();
@@ -392,6 +473,16 @@ std::string Usage() {
            "[--schemes=...]\n"
            "                                      W vs apex height, each "
            "point warm-started from its neighbour\n"
+           "  ceres_gait sweep biped [--speeds=0.1:1.3:0.05] [--schemes=...] "
+           "[--directions=up,down]\n"
+           "        [--restarts=K] [--jobs=J] [--shard=I/N]\n"
+           "                                      the optimal gait and COT vs "
+           "speed, continued up and down\n"
+           "  ceres_gait sweep --merge PART... --output_dir=DIR\n"
+           "                                      join the parts of a sharded "
+           "sweep\n"
+           "  ceres_gait plot DIR                 the figures of a result, "
+           "sweep or comparison directory\n"
            "  ceres_gait --help\n\n"
            "PROBLEM is a built-in name ("
         << BuiltinProblemNames()

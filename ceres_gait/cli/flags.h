@@ -49,6 +49,16 @@ bool JobsFlag(int* jobs, std::string* error);
 std::string InitialGuessPath();
 // --apex_heights of `sweep` as a list. False with *error.
 bool SweepApexHeights(std::vector<double>* heights, std::string* error);
+// --speeds of `sweep` (half-stride problems) as a list. False with *error.
+bool SweepSpeeds(std::vector<double>* speeds, std::string* error);
+// --directions of `sweep`. False with *error.
+bool DirectionsFlag(bool* upward, bool* downward, std::string* error);
+// --shard=I/N of `sweep` (1-based). False with *error.
+bool ShardFlag(int* index, int* count, std::string* error);
+// --merge of `sweep`.
+bool Merge();
+// The value of --restarts (meaningful when it was given).
+int RestartsFlag();
 // --time_steps of `compare`, as a list. False with *error.
 bool ComparisonTimeSteps(std::vector<double>* steps, std::string* error);
 // --schemes of `compare` and `sweep`, parsed. False with *error.

@@ -1,5 +1,6 @@
-// The ceres_gait command: solve a problem, check a problem file, or run the
-// passive-hopper comparison. See `ceres_gait --help`.
+// The ceres_gait command: solve a problem, check a problem file, run the
+// passive-hopper comparison or a sweep, or plot a result directory. See
+// `ceres_gait --help`.
 //
 // Exit codes: 0 usable, 1 solved but not usable (the result is still written
 // and marked usable: false), 2 usage or input error (nothing written).
@@ -10,12 +11,14 @@
 #include "ceres_gait/apex_sweep.h"
 #include "ceres_gait/builtin_problems.h"
 #include "ceres_gait/cli/flags.h"
+#include "ceres_gait/cli/plot_command.h"
 #include "ceres_gait/gait_analysis.h"
 #include "ceres_gait/gait_problem.h"
 #include "ceres_gait/multi_start.h"
 #include "ceres_gait/passive_comparison.h"
 #include "ceres_gait/result_reader.h"
 #include "ceres_gait/result_writer.h"
+#include "ceres_gait/speed_sweep.h"
 #include "glog/logging.h"
 #include "homotopy/homotopy_solver.h"
 #include "nlohmann/json.hpp"
@@ -164,17 +167,77 @@ int Compare(const ParsedCommandLine& command_line) {
   return kUsable;
 }
 
+// `sweep --merge PART... [--output_dir=DIR]`.
+int MergeSweeps(const ParsedCommandLine& command_line) {
+  if (command_line.positional.empty()) {
+    return UsageError(
+        "sweep --merge: give the parts (sweep files or directories)");
+  }
+  const std::string output_dir =
+      OutputDirectory(command_line.set_flags, "biped_sweep");
+  SpeedSweepResult result;
+  std::string error;
+  if (!MergeSpeedSweeps(command_line.positional, output_dir, &result, &error)) {
+    return UsageError(error);
+  }
+  std::cout << SpeedSweepTable(result) << "wrote " << output_dir
+            << "/sweep.json\n";
+  for (const SpeedSweepPoint& point : result.points) {
+    if (!point.usable) return kNotUsable;
+  }
+  return kUsable;
+}
+
+// `sweep` of a half-stride gait over speed.
+int SpeedSweepCommand(const ParsedCommandLine& command_line,
+                      ProblemSpec problem) {
+  SpeedSweepOptions options;
+  std::string error;
+  options.problem = std::move(problem);
+  if (!SweepSpeeds(&options.speeds, &error) ||
+      !SchemesFlag(&options.schemes, &error) ||
+      !DirectionsFlag(&options.upward, &options.downward, &error) ||
+      !ShardFlag(&options.shard_index, &options.shard_count, &error) ||
+      !JobsFlag(&options.jobs, &error)) {
+    return UsageError(error);
+  }
+  if (command_line.set_flags.count("restarts")) {
+    options.restarts = RestartsFlag();
+  }
+  options.output_dir =
+      OutputDirectory(command_line.set_flags, options.problem.name + "_sweep");
+  options.verbosity = Verbose() ? 1 : 0;
+  SpeedSweepResult result;
+  if (!RunSpeedSweep(options, &result, &error)) return UsageError(error);
+  std::cout << SpeedSweepTable(result) << "wall time " << result.wall_time_s
+            << " s; wrote " << options.output_dir
+            << (options.shard_count > 1 ? "/sweep_shard*.json" : "/sweep.json")
+            << " and one result directory per candidate under "
+            << options.output_dir << "/<scheme>/v<speed>/\n";
+  for (const SpeedSweepPoint& point : result.points) {
+    if (!point.usable) return kNotUsable;
+  }
+  return kUsable;
+}
+
 int Sweep(const ParsedCommandLine& command_line) {
+  if (Merge()) return MergeSweeps(command_line);
   ApexSweepOptions options;
   std::string error;
+  if (command_line.set_flags.count("speed")) {
+    return UsageError("sweep runs its own grid: use --speeds, not --speed");
+  }
   if (command_line.set_flags.count("scheme") ||
       command_line.set_flags.count("apex_height")) {
     return UsageError(
-        "sweep runs its own grid: use --apex_heights and --schemes, not "
-        "--apex_height or --scheme");
+        "sweep runs its own grid: use --schemes (and --apex_heights or "
+        "--speeds), not --scheme or --apex_height");
   }
   if (!LoadSpec(command_line, &options.problem, &error)) {
     return UsageError(error);
+  }
+  if (options.problem.half_stride) {
+    return SpeedSweepCommand(command_line, options.problem);
   }
   if (options.problem.initial_q.count("y") == 0) {
     return UsageError("sweep: " + options.problem.name +
@@ -197,6 +260,25 @@ int Sweep(const ParsedCommandLine& command_line) {
   return kUsable;
 }
 
+// `plot DIR`: the figures of a result, sweep or comparison directory.
+int Plot(const ParsedCommandLine& command_line) {
+  if (command_line.positional.size() != 1) {
+    return UsageError("plot takes exactly one DIR (got " +
+                      std::to_string(command_line.positional.size()) + ")");
+  }
+  std::vector<std::string> command;
+  std::string error;
+  if (!PlotCommandFor(command_line.positional[0], &command, &error)) {
+    return UsageError(error);
+  }
+  const int status = RunCommand(command);
+  if (status == 127) {
+    return UsageError("plot: cannot run " + command[0] +
+                      " (run scripts/setup.sh, or set CERES_GAIT_PYTHON)");
+  }
+  return status;
+}
+
 int Main(int argc, char** argv) {
   ParsedCommandLine command_line;
   std::string error;
@@ -211,8 +293,10 @@ int Main(int argc, char** argv) {
   if (command_line.command == "check") return Check(command_line);
   if (command_line.command == "compare") return Compare(command_line);
   if (command_line.command == "sweep") return Sweep(command_line);
-  return UsageError("unknown command '" + command_line.command +
-                    "' (expected solve, check, compare or sweep; see --help)");
+  if (command_line.command == "plot") return Plot(command_line);
+  return UsageError(
+      "unknown command '" + command_line.command +
+      "' (expected solve, check, compare, sweep or plot; see --help)");
 }
 
 }  // namespace

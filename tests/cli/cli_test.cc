@@ -264,6 +264,22 @@ TEST_F(CliTest, SweepWarmStartsFromTheNeighbour) {
       "--scheme");
 }
 
+TEST_F(CliTest, SpeedSweepAndPlotFlagErrors) {
+  ExpectUsageError("sweep biped --speeds=1.0:0.5:0.1", "--speeds");
+  ExpectUsageError("sweep biped --speeds=0.3", "--speeds");
+  ExpectUsageError("sweep biped --speeds=0:1:0.1", "--speeds");
+  ExpectUsageError("sweep biped --directions=sideways", "--directions");
+  ExpectUsageError("sweep biped --shard=3/2", "--shard");
+  ExpectUsageError("sweep biped --shard=1", "--shard");
+  ExpectUsageError("sweep biped --speed=0.3", "--speeds");
+  ExpectUsageError("sweep biped --schemes=rk4", "--schemes");
+  ExpectUsageError("sweep biped --jobs=0", "--jobs");
+  ExpectUsageError("sweep --merge", "parts");
+  ExpectUsageError("sweep --merge " + Path("no_such_part"), "no_such_part");
+  ExpectUsageError("plot " + Path("no_such_dir"), "no_such_dir");
+  ExpectUsageError("plot", "DIR");
+}
+
 TEST_F(CliTest, InitialGuessAndSeed) {
   const std::string first = Path("first");
   ASSERT_EQ(

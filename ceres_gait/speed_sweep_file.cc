@@ -1,0 +1,274 @@
+#include "ceres_gait/speed_sweep_file.h"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "nlohmann/json.hpp"
+
+namespace ceres_gait {
+namespace {
+
+using nlohmann::json;
+
+// An undefined cost of transport (no distance covered) is null in the file.
+json NumberOrNull(double value) {
+  return std::isfinite(value) ? json(value) : json(nullptr);
+}
+
+json CandidateJson(const SweepCandidate& candidate) {
+  return {{"start", candidate.start},
+          {"directory", candidate.directory},
+          {"usable", candidate.usable},
+          {"cost_of_transport", NumberOrNull(candidate.cost_of_transport)},
+          {"label", candidate.label},
+          {"solve_time_s", candidate.solve_time_s},
+          {"reused", candidate.reused}};
+}
+
+json PointJson(const SpeedSweepPoint& point) {
+  json candidates = json::array();
+  for (const SweepCandidate& candidate : point.candidates) {
+    candidates.push_back(CandidateJson(candidate));
+  }
+  return {{"scheme", ToString(point.scheme)},
+          {"speed", point.speed},
+          {"knots", point.knots},
+          {"usable", point.usable},
+          {"message", point.message},
+          {"cost_of_transport", NumberOrNull(point.cost_of_transport)},
+          {"positive_work", point.positive_work},
+          {"stride_time", point.stride_time},
+          {"stride_length", point.stride_length},
+          {"gait",
+           {{"label", point.label},
+            {"double_support_fraction", point.double_support_fraction},
+            {"flight_fraction", point.flight_fraction},
+            {"double_support_time",
+             point.double_support_fraction * point.stride_time},
+            {"flight_time", point.flight_fraction * point.stride_time},
+            {"humps", point.humps}}},
+          {"solve_time_s", point.solve_time_s},
+          {"start", point.start},
+          {"directory", point.directory},
+          {"candidates", candidates}};
+}
+
+json TransitionJson(const GaitTransition& transition) {
+  return {{"from", transition.from},
+          {"to", transition.to},
+          {"speed_below", transition.speed_below},
+          {"speed_above", transition.speed_above},
+          {"speed", transition.speed},
+          {"flight_fraction_below", transition.flight_fraction_below},
+          {"flight_fraction_above", transition.flight_fraction_above},
+          {"abrupt_flight", transition.abrupt_flight}};
+}
+
+// Typed access with the path of the field in the error.
+class Reader {
+ public:
+  Reader(std::string source, std::string* error)
+      : source_(std::move(source)), error_(error) {}
+
+  bool Get(const json& object,
+           const char* key,
+           const std::string& where,
+           double* value) {
+    if (!Has(object, key, where) || !object[key].is_number()) {
+      return Fail(where + key, "must be a number");
+    }
+    *value = object[key].get<double>();
+    return true;
+  }
+  // A number, or null for an undefined value (HUGE_VAL).
+  bool GetOrNull(const json& object,
+                 const char* key,
+                 const std::string& where,
+                 double* value) {
+    if (Has(object, key, where) && object[key].is_null()) {
+      *value = HUGE_VAL;
+      return true;
+    }
+    return Get(object, key, where, value);
+  }
+  bool Get(const json& object,
+           const char* key,
+           const std::string& where,
+           int* value) {
+    if (!Has(object, key, where) || !object[key].is_number_integer()) {
+      return Fail(where + key, "must be an integer");
+    }
+    *value = object[key].get<int>();
+    return true;
+  }
+  bool Get(const json& object,
+           const char* key,
+           const std::string& where,
+           bool* value) {
+    if (!Has(object, key, where) || !object[key].is_boolean()) {
+      return Fail(where + key, "must be true or false");
+    }
+    *value = object[key].get<bool>();
+    return true;
+  }
+  bool Get(const json& object,
+           const char* key,
+           const std::string& where,
+           std::string* value) {
+    if (!Has(object, key, where) || !object[key].is_string()) {
+      return Fail(where + key, "must be a string");
+    }
+    *value = object[key].get<std::string>();
+    return true;
+  }
+  bool Fail(const std::string& field, const std::string& what) {
+    if (error_->empty()) *error_ = source_ + ": " + field + ": " + what;
+    return false;
+  }
+
+ private:
+  bool Has(const json& object, const char* key, const std::string& where) {
+    return object.is_object() && object.contains(key)
+               ? true
+               : Fail(where + key, "missing");
+  }
+
+  std::string source_;
+  std::string* error_;
+};
+
+bool ReadCandidate(const json& value,
+                   const std::string& where,
+                   Reader* reader,
+                   SweepCandidate* candidate) {
+  return reader->Get(value, "start", where, &candidate->start) &&
+         reader->Get(value, "directory", where, &candidate->directory) &&
+         reader->Get(value, "usable", where, &candidate->usable) &&
+         reader->GetOrNull(value,
+                           "cost_of_transport",
+                           where,
+                           &candidate->cost_of_transport) &&
+         reader->Get(value, "label", where, &candidate->label) &&
+         reader->Get(value, "solve_time_s", where, &candidate->solve_time_s) &&
+         reader->Get(value, "reused", where, &candidate->reused);
+}
+
+bool ReadPoint(const json& value,
+               const std::string& where,
+               Reader* reader,
+               SpeedSweepPoint* point) {
+  std::string scheme;
+  if (!reader->Get(value, "scheme", where, &scheme)) return false;
+  if (!SchemeFromString(scheme, &point->scheme)) {
+    return reader->Fail(where + "scheme", "unknown scheme '" + scheme + "'");
+  }
+  const std::string gait_where = where + "gait.";
+  const json gait = value.value("gait", json());
+  if (!(reader->Get(value, "speed", where, &point->speed) &&
+        reader->Get(value, "knots", where, &point->knots) &&
+        reader->Get(value, "usable", where, &point->usable) &&
+        reader->Get(value, "message", where, &point->message) &&
+        reader->GetOrNull(
+            value, "cost_of_transport", where, &point->cost_of_transport) &&
+        reader->Get(value, "positive_work", where, &point->positive_work) &&
+        reader->Get(value, "stride_time", where, &point->stride_time) &&
+        reader->Get(value, "stride_length", where, &point->stride_length) &&
+        reader->Get(gait, "label", gait_where, &point->label) &&
+        reader->Get(gait,
+                    "double_support_fraction",
+                    gait_where,
+                    &point->double_support_fraction) &&
+        reader->Get(
+            gait, "flight_fraction", gait_where, &point->flight_fraction) &&
+        reader->Get(gait, "humps", gait_where, &point->humps) &&
+        reader->Get(value, "solve_time_s", where, &point->solve_time_s) &&
+        reader->Get(value, "start", where, &point->start) &&
+        reader->Get(value, "directory", where, &point->directory))) {
+    return false;
+  }
+  const json candidates = value.value("candidates", json());
+  if (!candidates.is_array()) {
+    return reader->Fail(where + "candidates", "must be a list");
+  }
+  point->candidates.clear();
+  for (size_t i = 0; i < candidates.size(); ++i) {
+    SweepCandidate candidate;
+    if (!ReadCandidate(candidates[i],
+                       where + "candidates[" + std::to_string(i) + "].",
+                       reader,
+                       &candidate)) {
+      return false;
+    }
+    point->candidates.push_back(candidate);
+  }
+  return true;
+}
+
+}  // namespace
+
+std::string SpeedSweepJson(const SpeedSweepResult& result) {
+  json points = json::array();
+  for (const SpeedSweepPoint& point : result.points) {
+    points.push_back(PointJson(point));
+  }
+  json transitions = json::object();
+  for (const auto& [scheme, list] : result.transitions) {
+    json entries = json::array();
+    for (const GaitTransition& transition : list) {
+      entries.push_back(TransitionJson(transition));
+    }
+    transitions[ToString(scheme)] = entries;
+  }
+  const json sweep = {{"problem", result.problem},
+                      {"parameter", "speed"},
+                      {"wall_time_s", result.wall_time_s},
+                      {"points", points},
+                      {"transitions", transitions}};
+  return sweep.dump(1) + "\n";
+}
+
+bool ReadSpeedSweepFile(const std::string& path,
+                        SpeedSweepResult* result,
+                        std::string* error) {
+  error->clear();
+  std::ifstream file(path);
+  if (!file) {
+    *error = path + ": cannot open";
+    return false;
+  }
+  std::stringstream text;
+  text << file.rdbuf();
+  json sweep;
+  try {
+    sweep = json::parse(text.str());
+  } catch (const json::parse_error& parse_error) {
+    *error = path + ": JSON: " + parse_error.what();
+    return false;
+  }
+  Reader reader(path, error);
+  std::string parameter;
+  *result = SpeedSweepResult();
+  if (!reader.Get(sweep, "problem", "", &result->problem) ||
+      !reader.Get(sweep, "parameter", "", &parameter) ||
+      !reader.Get(sweep, "wall_time_s", "", &result->wall_time_s)) {
+    return false;
+  }
+  if (parameter != "speed") {
+    return reader.Fail("parameter", "'" + parameter + "' is not a speed sweep");
+  }
+  const json points = sweep.value("points", json());
+  if (!points.is_array()) return reader.Fail("points", "must be a list");
+  for (size_t i = 0; i < points.size(); ++i) {
+    SpeedSweepPoint point;
+    if (!ReadPoint(
+            points[i], "points[" + std::to_string(i) + "].", &reader, &point)) {
+      return false;
+    }
+    result->points.push_back(point);
+  }
+  FindSweepTransitions(result);
+  return true;
+}
+
+}  // namespace ceres_gait

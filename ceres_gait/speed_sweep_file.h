@@ -1,0 +1,39 @@
+// sweep.json of a speed sweep (ceres_gait/speed_sweep.h): writing it, and
+// reading it back for `ceres_gait sweep --merge` and the plotting script.
+//
+// Keys:
+//   problem      the problem's name
+//   parameter    "speed"
+//   wall_time_s  of the run that wrote the file (merged: the sum)
+//   points       one object per scheme and speed: scheme, speed, knots,
+//                usable, message, cost_of_transport, positive_work,
+//                stride_time and stride_length (full stride), gait {label,
+//                double_support_fraction, flight_fraction,
+//                double_support_time, flight_time, humps}, solve_time_s (all
+//                candidates), start (the winner), directory (the winner's
+//                result directory, relative to the file), candidates [{start,
+//                directory, usable, cost_of_transport, label, solve_time_s,
+//                reused}]
+//   transitions  per scheme, a list of {from, to, speed_below, speed_above,
+//                speed, flight_fraction_below, flight_fraction_above,
+//                abrupt_flight} (ceres_gait/gait_transitions.h)
+#ifndef CERES_GAIT_CERES_GAIT_SPEED_SWEEP_FILE_H_
+#define CERES_GAIT_CERES_GAIT_SPEED_SWEEP_FILE_H_
+
+#include <string>
+
+#include "ceres_gait/speed_sweep.h"
+
+namespace ceres_gait {
+
+std::string SpeedSweepJson(const SpeedSweepResult& result);
+
+// Reads a sweep file written by SpeedSweepJson. False with a one-line
+// *error naming the file and the field.
+bool ReadSpeedSweepFile(const std::string& path,
+                        SpeedSweepResult* result,
+                        std::string* error);
+
+}  // namespace ceres_gait
+
+#endif  // CERES_GAIT_CERES_GAIT_SPEED_SWEEP_FILE_H_

@@ -1,0 +1,252 @@
+// The biped speed sweep (ceres_gait/speed_sweep.h) end to end on a small
+// grid (N = 12, v = 0.4 and 0.5, both schemes): the candidates each point
+// must have, the winner is the best usable candidate, every result
+// directory was solved at its point's speed and scheme, sweep.json reads
+// back to the same points, a rerun reuses every candidate, shards and
+// --merge join to the same points. Also the sweep file's and the options'
+// errors.
+#include "ceres_gait/speed_sweep.h"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <string>
+
+#include "ceres_gait/builtin_problems.h"
+#include "ceres_gait/speed_sweep_file.h"
+#include "gtest/gtest.h"
+#include "nlohmann/json.hpp"
+
+namespace ceres_gait {
+namespace {
+
+namespace fs = std::filesystem;
+
+nlohmann::json ReadJson(const fs::path& path) {
+  std::ifstream file(path);
+  return nlohmann::json::parse(file);
+}
+
+SpeedSweepOptions SmallSweep(const fs::path& directory) {
+  SpeedSweepOptions options;
+  std::string error;
+  EXPECT_TRUE(LoadProblem("biped", &options.problem, &error)) << error;
+  ProblemSpec& spec = options.problem;
+  const double scale = (spec.knots - 1.0) / 11.0;  // what --knots=12 does
+  spec.knots = 12;
+  spec.h *= scale;
+  spec.h_min *= scale;
+  spec.h_max *= scale;
+  spec.duration = spec.h * 11;
+  options.speeds = {0.5, 0.4};  // unsorted on purpose
+  options.restarts = 0;         // generic starts where the chains begin
+  options.relaxed_warm_start = false;
+  options.partial_trapezoid_starts = 1;
+  options.jobs = 2;
+  options.progress = false;
+  options.output_dir = directory.string();
+  return options;
+}
+
+std::set<std::string> Starts(const SpeedSweepPoint& point) {
+  std::set<std::string> starts;
+  for (const SweepCandidate& candidate : point.candidates) {
+    starts.insert(candidate.start);
+  }
+  return starts;
+}
+
+void ExpectCandidatesAndBest(const fs::path& directory,
+                             const SpeedSweepResult& result) {
+  const std::vector<SpeedSweepPoint>& points = result.points;
+  ASSERT_EQ(points.size(), 4u);
+  // By scheme, then ascending speed.
+  EXPECT_EQ(points[0].scheme, Scheme::kBackwardEuler);
+  EXPECT_DOUBLE_EQ(points[0].speed, 0.4);
+  EXPECT_DOUBLE_EQ(points[1].speed, 0.5);
+  EXPECT_EQ(points[2].scheme, Scheme::kPartialTrapezoid);
+  // The upward chain begins at 0.4 and continues to 0.5, the downward one
+  // the other way round; both begin from a generic start.
+  EXPECT_EQ(Starts(points[0]), (std::set<std::string>{"generic", "down"}));
+  EXPECT_EQ(Starts(points[1]), (std::set<std::string>{"generic", "up"}));
+  for (size_t i = 0; i < 2; ++i) {
+    // The partial trapezoidal point starts from the best backward-Euler one.
+    EXPECT_EQ(Starts(points[2 + i]),
+              (std::set<std::string>{"from_" + points[i].start}));
+  }
+  for (const SpeedSweepPoint& point : points) {
+    EXPECT_TRUE(point.usable) << ToString(point.scheme) << " " << point.speed
+                              << ": " << point.message;
+    EXPECT_GT(point.cost_of_transport, 0.0);
+    EXPECT_LT(point.cost_of_transport, 1.0);
+    EXPECT_NEAR(point.stride_length, point.speed * point.stride_time, 1e-5);
+    for (const SweepCandidate& candidate : point.candidates) {
+      if (candidate.usable) {
+        EXPECT_LE(point.cost_of_transport, candidate.cost_of_transport);
+      }
+      // Every candidate was solved at the point's speed and scheme.
+      const nlohmann::json written =
+          ReadJson(directory / "sweep" / candidate.directory / "result.json");
+      EXPECT_EQ(written["scheme"], ToString(point.scheme));
+      EXPECT_DOUBLE_EQ(written["problem"]["half_stride"]["speed"].get<double>(),
+                       point.speed);
+      EXPECT_FALSE(candidate.reused);
+    }
+  }
+}
+
+void ExpectSweepFileReadsBack(const fs::path& directory,
+                              const SpeedSweepResult& result) {
+  SpeedSweepResult read;
+  std::string error;
+  ASSERT_TRUE(ReadSpeedSweepFile(
+      (directory / "sweep" / "sweep.json").string(), &read, &error))
+      << error;
+  ASSERT_EQ(read.points.size(), result.points.size());
+  for (size_t i = 0; i < read.points.size(); ++i) {
+    EXPECT_EQ(read.points[i].scheme, result.points[i].scheme);
+    EXPECT_EQ(read.points[i].speed, result.points[i].speed);
+    EXPECT_EQ(read.points[i].cost_of_transport,
+              result.points[i].cost_of_transport);
+    EXPECT_EQ(read.points[i].label, result.points[i].label);
+    EXPECT_EQ(read.points[i].directory, result.points[i].directory);
+    EXPECT_EQ(read.points[i].candidates.size(),
+              result.points[i].candidates.size());
+  }
+  EXPECT_EQ(read.transitions.size(), result.transitions.size());
+}
+
+void ExpectRerunReuses(const fs::path& directory,
+                       const SpeedSweepResult& result) {
+  SpeedSweepResult again;
+  std::string error;
+  ASSERT_TRUE(RunSpeedSweep(SmallSweep(directory / "sweep"), &again, &error))
+      << error;
+  ASSERT_EQ(again.points.size(), result.points.size());
+  for (size_t i = 0; i < again.points.size(); ++i) {
+    EXPECT_EQ(again.points[i].cost_of_transport,
+              result.points[i].cost_of_transport);
+    for (const SweepCandidate& candidate : again.points[i].candidates) {
+      EXPECT_TRUE(candidate.reused) << candidate.directory;
+    }
+  }
+}
+
+void ExpectShardsMerge(const fs::path& directory,
+                       const SpeedSweepResult& result) {
+  // Both shards run in the sweep's directory, so that they reuse its
+  // generic starts; each writes its own part file.
+  std::string error;
+  for (int shard = 1; shard <= 2; ++shard) {
+    SpeedSweepOptions options = SmallSweep(directory / "sweep");
+    options.shard_index = shard;
+    options.shard_count = 2;
+    SpeedSweepResult part;
+    ASSERT_TRUE(RunSpeedSweep(options, &part, &error)) << error;
+    // One speed per shard, both schemes.
+    ASSERT_EQ(part.points.size(), 2u);
+    EXPECT_DOUBLE_EQ(part.points[0].speed, shard == 1 ? 0.4 : 0.5);
+  }
+  EXPECT_TRUE(fs::exists(directory / "sweep" / "sweep_shard1of2.json"));
+  EXPECT_TRUE(fs::exists(directory / "sweep" / "sweep_shard2of2.json"));
+  const fs::path merged_dir = directory / "merged";
+  SpeedSweepResult merged;
+  ASSERT_TRUE(MergeSpeedSweeps(
+      {(directory / "sweep").string()}, merged_dir.string(), &merged, &error))
+      << error;
+  ASSERT_EQ(merged.points.size(), result.points.size());
+  for (size_t i = 0; i < merged.points.size(); ++i) {
+    // The full sweep's points are at least as good as a shard's.
+    EXPECT_EQ(merged.points[i].cost_of_transport,
+              result.points[i].cost_of_transport);
+    // Directories are relative to the merged sweep file.
+    EXPECT_TRUE(
+        fs::exists(merged_dir / merged.points[i].directory / "result.json"))
+        << merged.points[i].directory;
+  }
+  EXPECT_TRUE(fs::exists(merged_dir / "sweep.json"));
+}
+
+// One test (one process, one solve of the small sweep) for all the checks.
+TEST(SpeedSweep, SmallSweepEndToEnd) {
+  const fs::path directory =
+      fs::temp_directory_path() /
+      ("ceres_gait_speed_sweep_" + std::to_string(::getpid()));
+  fs::remove_all(directory);
+  SpeedSweepResult result;
+  std::string error;
+  ASSERT_TRUE(RunSpeedSweep(SmallSweep(directory / "sweep"), &result, &error))
+      << error;
+  {
+    SCOPED_TRACE("candidates and winners");
+    ExpectCandidatesAndBest(directory, result);
+  }
+  {
+    SCOPED_TRACE("sweep.json");
+    ExpectSweepFileReadsBack(directory, result);
+  }
+  {
+    SCOPED_TRACE("rerun");
+    ExpectRerunReuses(directory, result);
+  }
+  {
+    SCOPED_TRACE("shards and merge");
+    ExpectShardsMerge(directory, result);
+  }
+  fs::remove_all(directory);
+}
+
+TEST(SpeedSweepOptionsTest, BadOptionsAreOneLineErrorsNamingTheSetting) {
+  SpeedSweepOptions options;
+  std::string error;
+  ASSERT_TRUE(LoadProblem("hopper_hop", &options.problem, &error)) << error;
+  options.speeds = {0.3};
+  options.output_dir =
+      (fs::temp_directory_path() / "ceres_gait_must_not_exist").string();
+  SpeedSweepResult result;
+  EXPECT_FALSE(RunSpeedSweep(options, &result, &error));
+  EXPECT_NE(error.find("half_stride"), std::string::npos) << error;
+  ASSERT_TRUE(LoadProblem("biped", &options.problem, &error)) << error;
+  options.shard_index = 3;
+  options.shard_count = 2;
+  EXPECT_FALSE(RunSpeedSweep(options, &result, &error));
+  EXPECT_NE(error.find("--shard"), std::string::npos) << error;
+  options.shard_index = options.shard_count = 1;
+  options.speeds = {0.3, -0.1};
+  EXPECT_FALSE(RunSpeedSweep(options, &result, &error));
+  EXPECT_NE(error.find("speed"), std::string::npos) << error;
+  EXPECT_FALSE(fs::exists(options.output_dir));
+}
+
+TEST(SpeedSweepFileTest, MalformedFilesNameTheField) {
+  const fs::path path =
+      fs::temp_directory_path() /
+      ("ceres_gait_bad_sweep_" + std::to_string(::getpid()) + ".json");
+  const auto expect_error = [&](const std::string& text,
+                                const std::string& field) {
+    std::ofstream(path) << text;
+    SpeedSweepResult result;
+    std::string error;
+    EXPECT_FALSE(ReadSpeedSweepFile(path.string(), &result, &error)) << text;
+    EXPECT_NE(error.find(field), std::string::npos) << error;
+    EXPECT_EQ(error.find('\n'), std::string::npos) << error;
+  };
+  expect_error("{", "JSON");
+  expect_error(R"({"problem": "biped", "parameter": "apex_height",
+                   "wall_time_s": 1, "points": []})",
+               "parameter");
+  expect_error(R"({"problem": "biped", "parameter": "speed",
+                   "wall_time_s": 1, "points": [{"scheme": "rk4"}]})",
+               "points[0].scheme");
+  expect_error(R"({"problem": "biped", "parameter": "speed",
+                   "wall_time_s": 1,
+                   "points": [{"scheme": "backward_euler"}]})",
+               "points[0].speed");
+  fs::remove(path);
+}
+
+}  // namespace
+}  // namespace ceres_gait
