@@ -2,6 +2,7 @@
 """Plot planar-biped gaits as the paper's Figs. 6 and 7 (section III-C).
 
   plot_biped.py gait OUT_DIR RESULT_DIR [RESULT_DIR ...]
+  plot_biped.py animate OUT_FILE.gif RESULT_DIR
 
 Each RESULT_DIR holds the result.json of one `ceres_gait solve biped`
 (typically three speeds):
@@ -23,6 +24,11 @@ above 1e-3 (the contact threshold of ceres_gait/gait_analysis.h). Fig. 7
 (OUT_DIR/fig7_vertical_forces.png/.svg): one panel per result, the vertical
 contact forces lambda_yL and lambda_yR of the full stride against time, each
 row k drawn as a step over the interval (t_{k-1}, t_k] it acts on.
+
+Animation (animate OUT_FILE.gif RESULT_DIR): the full stride as a looping
+GIF, one frame per knot, the stick figure drawn as in Fig. 6 over the ground
+and the path of the hip; it plays one normalised time unit sqrt(l0/g) per
+second (1 / h frames per second, at most 50).
 
 Exit status: 0 on success (the written paths are printed, one per line), 2
 with a one-line message on stderr when the input is missing or malformed, 1
@@ -138,28 +144,39 @@ def title(gait):
             f"({gait['scheme']}, N = {gait['knots']}{usable})")
 
 
+def draw_posture(axis, gait, k):
+    """The stick figure at knot k: hip dot, legs, round feet; a leg is thick
+    while its foot carries a normal force. Returns the artists drawn."""
+    q = gait["q"]
+    artists = []
+    hip = (q["x"][k], q["y"][k])
+    for leg, (side, colour) in enumerate(zip(("L", "R"), LEG_COLOURS)):
+        theta = q["phi"][k] + q["alpha_" + side][k]
+        length = q["l_" + side][k]
+        foot = (hip[0] + length * math.sin(theta),
+                hip[1] - length * math.cos(theta))
+        # The force acting on the interval ending at knot k (knot 0: the
+        # first interval).
+        interval = max(k - 1, 0)
+        loaded = gait["vertical"][leg][interval] > CONTACT_THRESHOLD
+        artists += axis.plot([hip[0], foot[0]], [hip[1], foot[1]],
+                             color=colour, linewidth=2.5 if loaded else 1.0,
+                             alpha=0.9 if loaded else 0.6)
+        circle = plt.Circle(foot, gait["r_foot"], fill=False, color=colour,
+                            linewidth=0.8)
+        axis.add_patch(circle)
+        artists.append(circle)
+    artists += axis.plot(*hip, "o", color="k", markersize=4)
+    return artists
+
+
 def draw_stick_figures(axis, gait, frames=12):
     q = gait["q"]
     n = len(gait["t"])
     knots = np.unique(np.linspace(0, n - 1, frames).round().astype(int))
     axis.axhline(0.0, color="0.3", linewidth=1.0)
     for k in knots:
-        hip = (q["x"][k], q["y"][k])
-        for leg, (side, colour) in enumerate(zip(("L", "R"), LEG_COLOURS)):
-            theta = q["phi"][k] + q["alpha_" + side][k]
-            length = q["l_" + side][k]
-            foot = (hip[0] + length * math.sin(theta),
-                    hip[1] - length * math.cos(theta))
-            # The force acting on the interval ending at knot k (knot 0: the
-            # first interval).
-            interval = max(k - 1, 0)
-            loaded = gait["vertical"][leg][interval] > CONTACT_THRESHOLD
-            axis.plot([hip[0], foot[0]], [hip[1], foot[1]], color=colour,
-                      linewidth=2.5 if loaded else 1.0,
-                      alpha=0.9 if loaded else 0.6)
-            axis.add_patch(plt.Circle(foot, gait["r_foot"], fill=False,
-                                      color=colour, linewidth=0.8))
-        axis.plot(*hip, "o", color="k", markersize=4)
+        draw_posture(axis, gait, k)
     axis.set_aspect("equal")
     axis.set_ylim(-0.1, max(1.6, float(np.nanmax(q["y"])) + 0.2))
     axis.set_xlabel("x [l0]")
@@ -207,6 +224,48 @@ def plot_gaits(out_dir, directories):
     return written
 
 
+def animate_gait(path, directory):
+    """Writes the full stride of the result in `directory` as a looping GIF
+    at `path`; returns [path]."""
+    from matplotlib.animation import FuncAnimation, PillowWriter
+
+    gait = read_gait(directory)
+    q = gait["q"]
+    t = gait["t"]
+    n = len(t)
+    figure, axis = plt.subplots(figsize=(6.4, 3.2))
+    reach = 1.3
+    axis.set_xlim(float(np.nanmin(q["x"])) - reach,
+                  float(np.nanmax(q["x"])) + reach)
+    axis.set_ylim(-0.1, max(1.6, float(np.nanmax(q["y"])) + 0.2))
+    axis.set_aspect("equal")
+    axis.axhline(0.0, color="0.3", linewidth=1.0)
+    axis.plot(q["x"], q["y"], color="0.7", linewidth=0.8)
+    axis.set_xlabel("x [l0]")
+    axis.set_title(title(gait), fontsize=9)
+    clock = axis.text(0.02, 0.92, "", transform=axis.transAxes, fontsize=8)
+    drawn = []
+
+    def frame(k):
+        for artist in drawn:
+            artist.remove()
+        drawn.clear()
+        drawn.extend(draw_posture(axis, gait, k))
+        clock.set_text(f"t = {t[k] - t[0]:.2f}")
+        return drawn + [clock]
+
+    step = float(np.median(np.diff(t))) if n > 1 else 1.0
+    fps = max(1, min(50, int(round(1.0 / max(step, 1e-3)))))
+    animation = FuncAnimation(figure, frame, frames=range(n - 1),
+                              blit=False)
+    directory_name = os.path.dirname(path)
+    if directory_name:
+        os.makedirs(directory_name, exist_ok=True)
+    animation.save(path, writer=PillowWriter(fps=fps), dpi=80)
+    plt.close(figure)
+    return [path]
+
+
 def main(argv):
     parser = ArgumentParser(
         prog="plot_biped.py",
@@ -216,7 +275,14 @@ def main(argv):
     gait = commands.add_parser("gait", help="Figs. 6 and 7")
     gait.add_argument("out_dir")
     gait.add_argument("result_dirs", nargs="+")
+    animate = commands.add_parser("animate", help="a looping GIF of a gait")
+    animate.add_argument("out_file")
+    animate.add_argument("result_dir")
     args = parser.parse_args(argv)
+    if args.command == "animate":
+        return run_reporting_errors(
+            "plot_biped.py", lambda: animate_gait(args.out_file,
+                                                  args.result_dir))
     return run_reporting_errors(
         "plot_biped.py", lambda: plot_gaits(args.out_dir, args.result_dirs))
 

@@ -1,0 +1,207 @@
+#!/usr/bin/env python3
+"""Plot a biped speed sweep (`ceres_gait sweep biped`) as the paper's
+Figs. 6-9, with an animation of each gait shown.
+
+  plot_sweep.py SWEEP_DIR [--out_dir=DIR]
+
+Reads SWEEP_DIR/sweep.json (ceres_gait/speed_sweep_file.h): per point scheme,
+speed, usable, cost_of_transport, stride_time, gait.label,
+gait.double_support_time, gait.flight_time and directory (the winning
+result directory, relative to SWEEP_DIR). Writes under DIR (default
+SWEEP_DIR):
+
+  fig8_cost_of_transport.png/.svg   COT against speed, one panel per scheme,
+      each point coloured by its gait label, points that are not usable
+      drawn hollow;
+  fig9_support_and_flight.png/.svg  double-support time and flight time of
+      the full stride against speed, per scheme;
+  <scheme>/fig6_stick_figures.png/.svg, <scheme>/fig7_vertical_forces...
+      Figs. 6 and 7 (scripts/plot_biped.py) at three speeds: the middle
+      usable speed of each gait label in the order the labels first appear
+      with speed, then, if fewer than three labels, the lowest, highest and
+      middle usable speeds;
+  <scheme>/animation_v<speed>_<label>.gif  the full stride of each of those
+      speeds, for the last scheme of the sweep (plot_biped.py animate).
+
+Exit status: 0 on success (the written paths are printed, one per line), 2
+with a one-line message on stderr when the input is missing or malformed, 1
+when the figures cannot be written.
+"""
+
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+if HERE not in sys.path:
+    sys.path.insert(0, HERE)
+_dont_write_bytecode = sys.dont_write_bytecode
+sys.dont_write_bytecode = True
+try:
+    import plot_biped  # noqa: E402
+    from result_files import (  # noqa: E402
+        ArgumentParser, InputError, is_number, load_json,
+        run_reporting_errors)
+finally:
+    sys.dont_write_bytecode = _dont_write_bytecode
+
+GAIT_COLOURS = {
+    "walking": "tab:blue",
+    "elastic_walking": "tab:green",
+    "running": "tab:red",
+    "hopping": "tab:purple",
+    "standing": "tab:gray",
+    "other": "tab:orange",
+}
+SCHEME_NAMES = {"backward_euler": "backward Euler",
+                "partial_trapezoid": "partial trapezoidal"}
+
+
+def read_sweep(sweep_dir):
+    """The points of sweep.json grouped by scheme (in file order), each
+    sorted by speed: {scheme: [point dict]}."""
+    path = os.path.join(sweep_dir, "sweep.json")
+    root = load_json(path, "sweep file")
+    if not isinstance(root, dict) or root.get("parameter") != "speed":
+        raise InputError(f"{path}: not a speed sweep (parameter != speed)")
+    points = root.get("points")
+    if not isinstance(points, list) or not points:
+        raise InputError(f"{path}: points is missing or empty")
+    schemes = {}
+    for i, point in enumerate(points):
+        where = f"{path}: points[{i}]"
+        if not isinstance(point, dict):
+            raise InputError(f"{where}: not an object")
+        gait = point.get("gait")
+        if not isinstance(gait, dict):
+            raise InputError(f"{where}.gait is missing")
+        for key in ("speed", "stride_time"):
+            if not is_number(point.get(key)):
+                raise InputError(f"{where}.{key} must be a number")
+        for key in ("double_support_time", "flight_time"):
+            if not is_number(gait.get(key)):
+                raise InputError(f"{where}.gait.{key} must be a number")
+        for key in ("scheme", "directory"):
+            if not isinstance(point.get(key), str):
+                raise InputError(f"{where}.{key} must be a string")
+        cot = point.get("cost_of_transport")
+        schemes.setdefault(point["scheme"], []).append({
+            "speed": float(point["speed"]),
+            "usable": point.get("usable") is True,
+            "cot": float(cot) if is_number(cot) else float("nan"),
+            "label": str(gait.get("label", "other")),
+            "double_support_time": float(gait["double_support_time"]),
+            "flight_time": float(gait["flight_time"]),
+            "directory": os.path.join(sweep_dir, point["directory"]),
+        })
+    for entries in schemes.values():
+        entries.sort(key=lambda p: p["speed"])
+    return schemes
+
+
+def colour(label):
+    return GAIT_COLOURS.get(label, "tab:orange")
+
+
+def plot_cost_of_transport(out_dir, schemes):
+    figure, axes = plt.subplots(1, len(schemes), sharey=True, squeeze=False,
+                                figsize=(5.0 * len(schemes), 3.6))
+    for axis, (scheme, points) in zip(axes[0], schemes.items()):
+        speeds = [p["speed"] for p in points]
+        axis.plot(speeds, [p["cot"] for p in points], color="0.6",
+                  linewidth=0.8, zorder=1)
+        seen = set()
+        for p in points:
+            first = p["label"] not in seen
+            seen.add(p["label"])
+            axis.scatter(p["speed"], p["cot"], s=28, zorder=2,
+                         color=colour(p["label"]) if p["usable"] else "none",
+                         edgecolors=colour(p["label"]),
+                         label=p["label"] if first else None)
+        axis.set_xlabel("speed [sqrt(l0 g)]")
+        axis.set_title(SCHEME_NAMES.get(scheme, scheme), fontsize=10)
+        axis.legend(fontsize=8)
+        axis.grid(alpha=0.3)
+    axes[0][0].set_ylabel("cost of transport")
+    figure.tight_layout()
+    return plot_biped.save(figure, out_dir, "fig8_cost_of_transport")
+
+
+def plot_support_and_flight(out_dir, schemes):
+    figure, axes = plt.subplots(1, len(schemes), sharey=True, squeeze=False,
+                                figsize=(5.0 * len(schemes), 3.6))
+    for axis, (scheme, points) in zip(axes[0], schemes.items()):
+        usable = [p for p in points if p["usable"]]
+        speeds = [p["speed"] for p in usable]
+        axis.plot(speeds, [p["double_support_time"] for p in usable], "o-",
+                  color="tab:blue", label="double support")
+        axis.plot(speeds, [p["flight_time"] for p in usable], "s-",
+                  color="tab:red", label="flight")
+        axis.set_xlabel("speed [sqrt(l0 g)]")
+        axis.set_title(SCHEME_NAMES.get(scheme, scheme), fontsize=10)
+        axis.legend(fontsize=8)
+        axis.grid(alpha=0.3)
+    axes[0][0].set_ylabel("time per stride [sqrt(l0/g)]")
+    figure.tight_layout()
+    return plot_biped.save(figure, out_dir, "fig9_support_and_flight")
+
+
+def representative_points(points, count=3):
+    """Up to `count` usable points: the middle one of each gait label, in
+    the order the labels first appear with speed, then the lowest, highest
+    and middle usable speeds not chosen yet; sorted by speed."""
+    usable = [p for p in points if p["usable"]]
+    chosen = []
+    labels = []
+    for p in usable:
+        if p["label"] not in labels:
+            labels.append(p["label"])
+    for label in labels:
+        same = [p for p in usable if p["label"] == label]
+        chosen.append(same[len(same) // 2])
+    chosen = chosen[:count]
+    for p in (usable[:1] + usable[-1:] + usable[len(usable) // 2:][:1]):
+        if len(chosen) < count and p not in chosen:
+            chosen.append(p)
+    return sorted(chosen, key=lambda p: p["speed"])
+
+
+def plot_sweep(sweep_dir, out_dir):
+    out_dir = out_dir or sweep_dir
+    schemes = read_sweep(sweep_dir)
+    written = plot_cost_of_transport(out_dir, schemes)
+    written += plot_support_and_flight(out_dir, schemes)
+    last = list(schemes)[-1]
+    for scheme, points in schemes.items():
+        shown = representative_points(points)
+        if not shown:
+            continue
+        scheme_dir = os.path.join(out_dir, scheme)
+        written += plot_biped.plot_gaits(scheme_dir,
+                                         [p["directory"] for p in shown])
+        if scheme != last:
+            continue
+        for p in shown:
+            name = f"animation_v{p['speed']:g}_{p['label']}.gif"
+            written += plot_biped.animate_gait(
+                os.path.join(scheme_dir, name), p["directory"])
+    return written
+
+
+def main(argv):
+    parser = ArgumentParser(
+        prog="plot_sweep.py",
+        description="Figs. 6-9 and gait animations of a biped speed sweep.")
+    parser.add_argument("sweep_dir")
+    parser.add_argument("--out_dir", default=None)
+    args = parser.parse_args(argv)
+    return run_reporting_errors(
+        "plot_sweep.py", lambda: plot_sweep(args.sweep_dir, args.out_dir))
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
