@@ -131,6 +131,24 @@ GaitAnalysis AnalyseGait(const std::vector<std::vector<double>>& normal_forces,
   for (const Stance& stance : analysis.stances) {
     analysis.max_humps = std::max(analysis.max_humps, stance.humps);
   }
+  std::vector<const Stance*> by_start;
+  for (const Stance& stance : analysis.stances) by_start.push_back(&stance);
+  std::stable_sort(
+      by_start.begin(), by_start.end(), [](const Stance* a, const Stance* b) {
+        return a->start_time < b->start_time;
+      });
+  for (const Stance* stance : by_start) {
+    analysis.footfall_order.push_back(stance->contact);
+  }
+  const int num_footfalls = static_cast<int>(analysis.footfall_order.size());
+  for (int i = 0; num_contacts > 1 && num_footfalls > 1 && i < num_footfalls;
+       ++i) {
+    const int next = (i + 1) % num_footfalls;
+    if (!cyclic && next == 0) break;
+    if (analysis.footfall_order[i] == analysis.footfall_order[next]) {
+      analysis.alternating = false;
+    }
+  }
 
   if (analysis.stances.empty() || any_contact == 0) {
     analysis.label = "other";
@@ -139,6 +157,8 @@ GaitAnalysis AnalyseGait(const std::vector<std::vector<double>>& normal_forces,
   } else if (none > 0) {
     if (num_contacts == 1 || all >= 0.5 * any_contact) {
       analysis.label = "hopping";
+    } else if (!analysis.alternating) {
+      analysis.label = "skipping";
     } else {
       analysis.label = all == 0 ? "running" : "other";
     }

@@ -20,11 +20,16 @@
 //               topographic prominence is at least hump_prominence (default
 //               0.1) times the stance's peak force;
 //   label       standing        every foot in contact all the time;
-//               running         a flight phase and no double support;
+//               running         a flight phase, no double support, and
+//                               the feet alternate (footfall order L R L
+//                               R ...);
 //               hopping         a flight phase with the feet together
 //                               (double support at least half the time
 //                               that any foot is in contact), or a
 //                               single-contact model with flight;
+//               skipping        a flight phase, and some foot lands twice
+//                               in a row (footfall order L R R L: a step
+//                               and a hop on the same foot, as in a skip);
 //               walking         no flight, and either two or more humps or
 //                               double support over more than
 //                               elastic_double_support (default 0.1) of the
@@ -32,9 +37,11 @@
 //               elastic_walking no flight, single-hump stances and double
 //                               support of at most elastic_double_support;
 //               other           nothing in contact, no stance found, or
-//                               flight with some double support (a skip or
-//                               gallop: the feet land apart but their
-//                               stances overlap).
+//                               flight with some double support and
+//                               alternating feet.
+// footfall_order: the contacts in the order their stances begin over the
+// (cyclic) stride; the feet alternate when no contact appears twice in a row
+// (cyclically).
 // The number of humps that decides walking vs elastic walking is the largest
 // over the stances.
 #ifndef CERES_GAIT_CERES_GAIT_GAIT_ANALYSIS_H_
@@ -73,6 +80,9 @@ struct GaitAnalysis {
   // Per contact: the share of the stride it is in contact.
   std::vector<double> duty_factors;
   std::vector<Stance> stances;
+  // The contact of each stance, in the order the stances begin.
+  std::vector<int> footfall_order;
+  bool alternating = true;
   int max_humps = 0;
   std::string label = "other";
 };

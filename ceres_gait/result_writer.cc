@@ -66,6 +66,8 @@ json GaitJson(const GaitAnalysis& gait) {
           {"flight_fraction", gait.flight_fraction},
           {"duty_factors", gait.duty_factors},
           {"max_humps", gait.max_humps},
+          {"footfall_order", gait.footfall_order},
+          {"alternating", gait.alternating},
           {"stances", stances},
           {"contact_schedule", schedule}};
 }
@@ -206,6 +208,10 @@ std::string ResultJson(const GaitProblem& problem,
                         {"lambda", lambda},
                         {"energy", energy}};
   return root.dump(1) + "\n";
+}
+
+std::string GaitAnalysisJson(const GaitAnalysis& gait) {
+  return GaitJson(gait).dump();
 }
 
 std::string TrajectoryCsv(const GaitProblem& problem) {

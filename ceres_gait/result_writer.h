@@ -16,7 +16,9 @@
 //             final_objective_change (all of the returned point)
 //   gait      the gait analysis (ceres_gait/gait_analysis.h): label,
 //             stride_time (full stride), double_support_fraction,
-//             flight_fraction, duty_factors, max_humps, stances (contact,
+//             flight_fraction, duty_factors, max_humps, footfall_order
+//             (the contact of each stance in the order they begin),
+//             alternating, stances (contact,
 //             start_time, duration, peak_force, humps) and contact_schedule
 //             (one string per contact, '#' in contact on an interval)
 //   start     the start that won; starts: every start tried (description,
@@ -34,6 +36,7 @@
 #include <string>
 #include <vector>
 
+#include "ceres_gait/gait_analysis.h"
 #include "ceres_gait/gait_problem.h"
 #include "ceres_gait/multi_start.h"
 #include "homotopy/homotopy_solver.h"
@@ -45,6 +48,9 @@ std::string ResultJson(const GaitProblem& problem,
                        const HomotopySummary& summary,
                        const std::string& start = "",
                        const std::vector<StartRecord>& starts = {});
+
+// The JSON text of result.json's "gait" object.
+std::string GaitAnalysisJson(const GaitAnalysis& gait);
 
 // The text of trajectory.csv: header t,q:<name>...,qd:<name>...,
 // tau:<name>...,lambda:<name>...,energy.

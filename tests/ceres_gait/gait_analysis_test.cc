@@ -101,6 +101,8 @@ TEST(AnalyseGait, RunningHasFlightAndAlternatingFeet) {
   EXPECT_NEAR(gait.flight_fraction, 28.0 / 40.0, 1e-12);
   EXPECT_NEAR(gait.double_support_fraction, 0.0, 1e-12);
   EXPECT_EQ(gait.label, "running");
+  EXPECT_EQ(gait.footfall_order, (std::vector<int>{0, 1}));
+  EXPECT_TRUE(gait.alternating);
   for (double duty : gait.duty_factors) EXPECT_NEAR(duty, 6.0 / 40.0, 1e-12);
   ASSERT_EQ(gait.stances.size(), 2u);
   EXPECT_NEAR(gait.stances[1].start_time, 1.0, 1e-12);
@@ -121,14 +123,24 @@ TEST(AnalyseGait, HoppingStandingAndNothing) {
   // Always loaded: standing.
   std::vector<std::vector<double>> stand(1, std::vector<double>(20, 1.0));
   EXPECT_EQ(AnalyseGait(stand, 0.1, false, true).label, "standing");
-  // Flight, and the feet landing apart with overlapping stances (a skip):
-  // other.
-  EXPECT_EQ(AnalyseGait(HalfStride(StanceForce(8, 1), 0, StanceForce(8, 1), 5),
-                        0.05,
-                        true,
-                        true)
-                .label,
-            "other");
+  // Flight, and the feet landing apart with overlapping stances, one step
+  // and the mirrored one per stride (L 0..7, R 5..12, R 20..27, L 25..32):
+  // the right foot lands twice in a row, a skip.
+  const GaitAnalysis skip = AnalyseGait(
+      HalfStride(StanceForce(8, 1), 0, StanceForce(8, 1), 5), 0.05, true, true);
+  EXPECT_EQ(skip.footfall_order, (std::vector<int>{0, 1, 1, 0}));
+  EXPECT_FALSE(skip.alternating);
+  EXPECT_EQ(skip.label, "skipping");
+  // Alternating feet with both double support and flight (L 0..11, R
+  // 10..21, flight 22..39 of a full, not mirrored, stride): other.
+  std::vector<std::vector<double>> overlap(2, std::vector<double>(40, 0.0));
+  for (int i = 0; i < 12; ++i) {
+    overlap[0][i] = StanceForce(12, 1)[i];
+    overlap[1][10 + i] = StanceForce(12, 1)[i];
+  }
+  const GaitAnalysis mixed = AnalyseGait(overlap, 0.05, false, true);
+  EXPECT_TRUE(mixed.alternating);
+  EXPECT_EQ(mixed.label, "other");
   // Never loaded (forces of a relaxed swing, below the threshold): other.
   std::vector<std::vector<double>> air(2, std::vector<double>(20, 1e-9));
   EXPECT_EQ(AnalyseGait(air, 0.1, true, true).label, "other");
