@@ -14,6 +14,8 @@
 #include <thread>
 
 #include "ceres_gait/atomic_file.h"
+#include "ceres_gait/gait_analysis.h"
+#include "ceres_gait/gait_problem.h"
 #include "ceres_gait/model_catalog.h"
 #include "ceres_gait/multi_start.h"
 #include "ceres_gait/result_reader.h"
@@ -120,6 +122,32 @@ bool ReadOutcome(const std::string& result_dir,
       !ReadInitialGuess(
           result_dir, model, spec.knots, &outcome->trajectory, reason)) {
     return false;
+  }
+  // The gait as the current analysis sees it (a result written before a
+  // change of ceres_gait/gait_analysis.h is brought up to date).
+  std::unique_ptr<GaitProblem> problem;
+  if (!BuildGaitProblem(spec, &outcome->trajectory, &problem, reason)) {
+    return false;
+  }
+  const GaitAnalysis gait = AnalyseGait(*problem);
+  SpeedSweepPoint& point = outcome->details;
+  point.label = gait.label;
+  point.stride_time = gait.stride_time;
+  point.double_support_fraction = gait.double_support_fraction;
+  point.flight_fraction = gait.flight_fraction;
+  point.humps = gait.max_humps;
+  const nlohmann::json current = nlohmann::json::parse(GaitAnalysisJson(gait));
+  if (result["gait"] != current) {
+    result["gait"] = current;
+    // The label of a single start is this gait's.
+    if (result.contains("starts") && result["starts"].is_array() &&
+        result["starts"].size() == 1 && result["starts"][0].is_object()) {
+      result["starts"][0]["gait"] = gait.label;
+    }
+    if (!WriteFileAtomically(
+            result_dir + "/result.json", result.dump(1) + "\n", reason)) {
+      return false;
+    }
   }
   SweepCandidate& candidate = outcome->candidate;
   candidate.usable = outcome->details.usable;

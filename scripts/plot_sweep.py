@@ -53,6 +53,7 @@ GAIT_COLOURS = {
     "walking": "tab:blue",
     "elastic_walking": "tab:green",
     "running": "tab:red",
+    "skipping": "tab:brown",
     "hopping": "tab:purple",
     "standing": "tab:gray",
     "other": "tab:orange",

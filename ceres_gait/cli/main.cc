@@ -203,6 +203,10 @@ int SpeedSweepCommand(const ParsedCommandLine& command_line,
   }
   if (command_line.set_flags.count("restarts")) {
     options.restarts = RestartsFlag();
+    if (options.restarts < 0) {
+      return UsageError("--restarts=" + std::to_string(options.restarts) +
+                        ": must be >= 0");
+    }
   }
   options.output_dir =
       OutputDirectory(command_line.set_flags, options.problem.name + "_sweep");
@@ -233,11 +237,22 @@ int Sweep(const ParsedCommandLine& command_line) {
         "sweep runs its own grid: use --schemes (and --apex_heights or "
         "--speeds), not --scheme or --apex_height");
   }
-  if (!LoadSpec(command_line, &options.problem, &error)) {
+  // --restarts of a sweep is the number of generic starts per speed, where
+  // 0 is allowed (ceres_gait/speed_sweep.h); it is not the problem's.
+  ParsedCommandLine problem_flags = command_line;
+  problem_flags.set_flags.erase("restarts");
+  if (!LoadSpec(problem_flags, &options.problem, &error)) {
     return UsageError(error);
   }
   if (options.problem.half_stride) {
     return SpeedSweepCommand(command_line, options.problem);
+  }
+  if (command_line.set_flags.count("restarts")) {
+    if (RestartsFlag() < 1) {
+      return UsageError("--restarts=" + std::to_string(RestartsFlag()) +
+                        ": must be >= 1");
+    }
+    options.problem.restarts = RestartsFlag();
   }
   if (options.problem.initial_q.count("y") == 0) {
     return UsageError("sweep: " + options.problem.name +

@@ -274,6 +274,8 @@ TEST_F(CliTest, SpeedSweepAndPlotFlagErrors) {
   ExpectUsageError("sweep biped --speed=0.3", "--speeds");
   ExpectUsageError("sweep biped --schemes=rk4", "--schemes");
   ExpectUsageError("sweep biped --jobs=0", "--jobs");
+  ExpectUsageError("sweep biped --restarts=-1", "--restarts");
+  ExpectUsageError("sweep hopper_hop --restarts=0", "--restarts");
   ExpectUsageError("sweep --merge", "parts");
   ExpectUsageError("sweep --merge " + Path("no_such_part"), "no_such_part");
   ExpectUsageError("plot " + Path("no_such_dir"), "no_such_dir");
