@@ -108,47 +108,42 @@ def colour(label):
     return GAIT_COLOURS.get(label, "tab:orange")
 
 
-def plot_cost_of_transport(out_dir, schemes):
+def per_scheme_figure(out_dir, schemes, base, ylabel, draw):
+    """One panel per scheme against speed, draw(axis, points) filling each;
+    saved as out_dir/base.png/.svg."""
     figure, axes = plt.subplots(1, len(schemes), sharey=True, squeeze=False,
                                 figsize=(5.0 * len(schemes), 3.6))
     for axis, (scheme, points) in zip(axes[0], schemes.items()):
-        speeds = [p["speed"] for p in points]
-        axis.plot(speeds, [p["cot"] for p in points], color="0.6",
-                  linewidth=0.8, zorder=1)
-        seen = set()
-        for p in points:
-            first = p["label"] not in seen
-            seen.add(p["label"])
-            axis.scatter(p["speed"], p["cot"], s=28, zorder=2,
-                         color=colour(p["label"]) if p["usable"] else "none",
-                         edgecolors=colour(p["label"]),
-                         label=p["label"] if first else None)
+        draw(axis, points)
         axis.set_xlabel("speed [sqrt(l0 g)]")
         axis.set_title(SCHEME_NAMES.get(scheme, scheme), fontsize=10)
         axis.legend(fontsize=8)
         axis.grid(alpha=0.3)
-    axes[0][0].set_ylabel("cost of transport")
+    axes[0][0].set_ylabel(ylabel)
     figure.tight_layout()
-    return plot_biped.save(figure, out_dir, "fig8_cost_of_transport")
+    return plot_biped.save(figure, out_dir, base)
 
 
-def plot_support_and_flight(out_dir, schemes):
-    figure, axes = plt.subplots(1, len(schemes), sharey=True, squeeze=False,
-                                figsize=(5.0 * len(schemes), 3.6))
-    for axis, (scheme, points) in zip(axes[0], schemes.items()):
-        usable = [p for p in points if p["usable"]]
-        speeds = [p["speed"] for p in usable]
-        axis.plot(speeds, [p["double_support_time"] for p in usable], "o-",
-                  color="tab:blue", label="double support")
-        axis.plot(speeds, [p["flight_time"] for p in usable], "s-",
-                  color="tab:red", label="flight")
-        axis.set_xlabel("speed [sqrt(l0 g)]")
-        axis.set_title(SCHEME_NAMES.get(scheme, scheme), fontsize=10)
-        axis.legend(fontsize=8)
-        axis.grid(alpha=0.3)
-    axes[0][0].set_ylabel("time per stride [sqrt(l0/g)]")
-    figure.tight_layout()
-    return plot_biped.save(figure, out_dir, "fig9_support_and_flight")
+def draw_cost_of_transport(axis, points):
+    axis.plot([p["speed"] for p in points], [p["cot"] for p in points],
+              color="0.6", linewidth=0.8, zorder=1)
+    seen = set()
+    for p in points:
+        first = p["label"] not in seen
+        seen.add(p["label"])
+        axis.scatter(p["speed"], p["cot"], s=28, zorder=2,
+                     color=colour(p["label"]) if p["usable"] else "none",
+                     edgecolors=colour(p["label"]),
+                     label=p["label"] if first else None)
+
+
+def draw_support_and_flight(axis, points):
+    usable = [p for p in points if p["usable"]]
+    speeds = [p["speed"] for p in usable]
+    axis.plot(speeds, [p["double_support_time"] for p in usable], "o-",
+              color="tab:blue", label="double support")
+    axis.plot(speeds, [p["flight_time"] for p in usable], "s-",
+              color="tab:red", label="flight")
 
 
 def representative_points(points, count=3):
@@ -174,8 +169,11 @@ def representative_points(points, count=3):
 def plot_sweep(sweep_dir, out_dir):
     out_dir = out_dir or sweep_dir
     schemes = read_sweep(sweep_dir)
-    written = plot_cost_of_transport(out_dir, schemes)
-    written += plot_support_and_flight(out_dir, schemes)
+    written = per_scheme_figure(out_dir, schemes, "fig8_cost_of_transport",
+                                "cost of transport", draw_cost_of_transport)
+    written += per_scheme_figure(out_dir, schemes, "fig9_support_and_flight",
+                                 "time per stride [sqrt(l0/g)]",
+                                 draw_support_and_flight)
     last = list(schemes)[-1]
     for scheme, points in schemes.items():
         shown = representative_points(points)

@@ -15,6 +15,7 @@
 #include "gtest/gtest.h"
 #include "homotopy/homotopy_solver.h"
 #include "models/planar_biped.h"
+#include "tests/small_biped_problem.h"
 
 namespace ceres_gait {
 namespace {
@@ -166,13 +167,7 @@ TEST(BipedGaitProblem, KnotZeroInputsMirrorTheLastInterval) {
 // backward Euler): usable, so every defect is within the tolerance; the body
 // advances v T; a second solve of the same spec gives the same numbers.
 TEST(BipedGaitProblem, SmallGridSolvesToAUsableGaitReproducibly) {
-  ProblemSpec spec = BipedSpec();
-  const double scale = (spec.knots - 1.0) / 11.0;  // what --knots=12 does
-  spec.knots = 12;
-  spec.h *= scale;
-  spec.h_min *= scale;
-  spec.h_max *= scale;
-  spec.duration = spec.h * 11;
+  ProblemSpec spec = SmallBipedSpec(12);
   spec.speed = 0.5;
   spec.scheme = Scheme::kBackwardEuler;
   MultiStartResult first, second;

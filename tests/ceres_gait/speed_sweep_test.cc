@@ -19,6 +19,7 @@
 #include "ceres_gait/speed_sweep_file.h"
 #include "gtest/gtest.h"
 #include "nlohmann/json.hpp"
+#include "tests/small_biped_problem.h"
 
 namespace ceres_gait {
 namespace {
@@ -32,15 +33,7 @@ nlohmann::json ReadJson(const fs::path& path) {
 
 SpeedSweepOptions SmallSweep(const fs::path& directory) {
   SpeedSweepOptions options;
-  std::string error;
-  EXPECT_TRUE(LoadProblem("biped", &options.problem, &error)) << error;
-  ProblemSpec& spec = options.problem;
-  const double scale = (spec.knots - 1.0) / 11.0;  // what --knots=12 does
-  spec.knots = 12;
-  spec.h *= scale;
-  spec.h_min *= scale;
-  spec.h_max *= scale;
-  spec.duration = spec.h * 11;
+  options.problem = SmallBipedSpec(12);
   options.speeds = {0.5, 0.4};  // unsorted on purpose
   options.restarts = 0;         // generic starts where the chains begin
   options.relaxed_warm_start = false;
