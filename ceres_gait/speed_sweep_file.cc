@@ -65,20 +65,33 @@ json TransitionJson(const GaitTransition& transition) {
           {"abrupt_flight", transition.abrupt_flight}};
 }
 
+// The JSON type check and the error text of each field type.
+bool IsA(const json& value, const double*) { return value.is_number(); }
+bool IsA(const json& value, const int*) { return value.is_number_integer(); }
+bool IsA(const json& value, const bool*) { return value.is_boolean(); }
+bool IsA(const json& value, const std::string*) { return value.is_string(); }
+const char* Expected(const double*) { return "must be a number"; }
+const char* Expected(const int*) { return "must be an integer"; }
+const char* Expected(const bool*) { return "must be true or false"; }
+const char* Expected(const std::string*) { return "must be a string"; }
+
 // Typed access with the path of the field in the error.
 class Reader {
  public:
   Reader(std::string source, std::string* error)
       : source_(std::move(source)), error_(error) {}
 
+  // object[key] as a T (double, int, bool or std::string); false with the
+  // field's path in the error when it is missing or of another type.
+  template <typename T>
   bool Get(const json& object,
            const char* key,
            const std::string& where,
-           double* value) {
-    if (!Has(object, key, where) || !object[key].is_number()) {
-      return Fail(where + key, "must be a number");
+           T* value) {
+    if (!Has(object, key, where) || !IsA(object[key], value)) {
+      return Fail(where + key, Expected(value));
     }
-    *value = object[key].get<double>();
+    *value = object[key].get<T>();
     return true;
   }
   // A number, or null for an undefined value (HUGE_VAL).
@@ -91,36 +104,6 @@ class Reader {
       return true;
     }
     return Get(object, key, where, value);
-  }
-  bool Get(const json& object,
-           const char* key,
-           const std::string& where,
-           int* value) {
-    if (!Has(object, key, where) || !object[key].is_number_integer()) {
-      return Fail(where + key, "must be an integer");
-    }
-    *value = object[key].get<int>();
-    return true;
-  }
-  bool Get(const json& object,
-           const char* key,
-           const std::string& where,
-           bool* value) {
-    if (!Has(object, key, where) || !object[key].is_boolean()) {
-      return Fail(where + key, "must be true or false");
-    }
-    *value = object[key].get<bool>();
-    return true;
-  }
-  bool Get(const json& object,
-           const char* key,
-           const std::string& where,
-           std::string* value) {
-    if (!Has(object, key, where) || !object[key].is_string()) {
-      return Fail(where + key, "must be a string");
-    }
-    *value = object[key].get<std::string>();
-    return true;
   }
   bool Fail(const std::string& field, const std::string& what) {
     if (error_->empty()) *error_ = source_ + ": " + field + ": " + what;
