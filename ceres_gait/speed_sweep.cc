@@ -201,6 +201,9 @@ class SpeedSweep {
                  const std::string& start,
                  std::string* error);
   bool Chain(bool upward, std::string* error);
+  // One neighbour pass (see SpeedSweepOptions::neighbour_passes); false
+  // with *error. *solved: how many candidates it added.
+  bool NeighbourPass(int* solved, std::string* error);
   // The best candidate of `scheme` at speed index i (null: none).
   const Outcome* Best(Scheme scheme, size_t i) const;
   void Progress(const Outcome& outcome, const std::string& start);
@@ -211,7 +214,11 @@ class SpeedSweep {
   // Per scheme, per speed index, the candidates by start name.
   std::map<Scheme, std::vector<std::map<std::string, Outcome>>> outcomes_;
   mutable std::mutex mutex_;
-  int done_ = 0;
+  // Per chain (0 up, 1 down), per speed index: the start (at the previous
+  // speed of the chain) its warm starts began from.
+  std::vector<std::string> chain_source_[2];
+  int done_ = 0;    // candidates finished
+  int solved_ = 0;  // of those, solved in this run (not reused)
   int expected_ = 0;
 };
 
@@ -294,9 +301,12 @@ const Outcome* SpeedSweep::Best(Scheme scheme, size_t i) const {
 
 void SpeedSweep::Progress(const Outcome& outcome, const std::string& start) {
   ++done_;
+  if (!outcome.candidate.reused) ++solved_;
   if (!options_.progress) return;
+  // The rate of the solves so far (reused candidates cost nothing).
   const double elapsed = SecondsSince(begin_);
-  const double remaining = elapsed / done_ * std::max(0, expected_ - done_);
+  const double remaining =
+      solved_ == 0 ? 0.0 : elapsed / solved_ * std::max(0, expected_ - done_);
   const SpeedSweepPoint& point = outcome.details;
   std::fprintf(stderr,
                "[%d/%d] %-17s v %.3f %-12s %-15s COT %8.4f %-10s %6.1f s%s  "
@@ -343,6 +353,7 @@ bool SpeedSweep::Chain(bool upward, std::string* error) {
         return false;
       }
       guess = best->trajectory;
+      chain_source_[upward ? 0 : 1][i] = best->candidate.start;
     }
     if (!Candidate(WarmSpec(scheme, speeds_[i], options_.warm_start_relaxation),
                    &guess,
@@ -363,11 +374,63 @@ bool SpeedSweep::Chain(bool upward, std::string* error) {
   return true;
 }
 
+bool SpeedSweep::NeighbourPass(int* solved, std::string* error) {
+  const Scheme scheme = Scheme::kBackwardEuler;
+  const size_t n = speeds_.size();
+  // The bests at the start of the pass (later solves of the pass do not
+  // feed it: every task of the pass is independent).
+  std::vector<std::string> best_start(n);
+  std::vector<Trajectory> best_trajectory(n);
+  std::vector<char> usable(n, 0);
+  for (size_t i = 0; i < n; ++i) {
+    const Outcome* best = Best(scheme, i);
+    if (best == nullptr) continue;
+    std::lock_guard<std::mutex> lock(mutex_);
+    best_start[i] = best->candidate.start;
+    best_trajectory[i] = best->trajectory;
+    usable[i] = best->candidate.usable;
+  }
+  std::vector<std::function<bool(std::string*)>> tasks;
+  for (size_t i = 0; i < n; ++i) {
+    for (int side : {-1, 1}) {
+      if ((side < 0 && i == 0) || (side > 0 && i + 1 == n)) continue;
+      const size_t j = i + side;
+      if (!usable[j]) continue;
+      // The chain that comes from that side already started from it.
+      const int chain = side < 0 ? 0 : 1;
+      const bool chain_ran = side < 0 ? options_.upward : options_.downward;
+      if (chain_ran && chain_source_[chain][i] == best_start[j]) continue;
+      const std::string start =
+          (side < 0 ? "lower_" : "upper_") + best_start[j];
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (outcomes_.at(scheme)[i].count(start)) continue;
+      }
+      ++*solved;
+      tasks.push_back([this, i, j, start, &best_trajectory](std::string* e) {
+        return Candidate(WarmSpec(Scheme::kBackwardEuler,
+                                  speeds_[i],
+                                  options_.warm_start_relaxation),
+                         &best_trajectory[j],
+                         start,
+                         e);
+      });
+    }
+  }
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    expected_ += *solved;
+  }
+  return RunInParallel(options_.jobs, tasks, error);
+}
+
 bool SpeedSweep::Run(SpeedSweepResult* result, std::string* error) {
   const size_t n = speeds_.size();
   for (Scheme scheme : {Scheme::kBackwardEuler, Scheme::kPartialTrapezoid}) {
     outcomes_[scheme].resize(n);
   }
+  chain_source_[0].assign(n, "");
+  chain_source_[1].assign(n, "");
   const bool want_partial_trapezoid = std::count(options_.schemes.begin(),
                                                  options_.schemes.end(),
                                                  Scheme::kPartialTrapezoid) > 0;
@@ -406,6 +469,11 @@ bool SpeedSweep::Run(SpeedSweepResult* result, std::string* error) {
     tasks.push_back([this](std::string* e) { return Chain(false, e); });
   }
   if (!RunInParallel(options_.jobs, tasks, error)) return false;
+  for (int pass = 0; pass < options_.neighbour_passes; ++pass) {
+    int solved = 0;
+    if (!NeighbourPass(&solved, error)) return false;
+    if (solved == 0) break;
+  }
 
   if (want_partial_trapezoid) {
     // From the best partial_trapezoid_starts backward-Euler candidates of

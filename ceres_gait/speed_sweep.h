@@ -13,13 +13,19 @@
 //               (ceres_gait/multi_start.h): `restarts` of them at every
 //               speed, or with restarts = 0 only where a chain begins (the
 //               lowest speed for up, the highest for down).
+//   lower_<s>, upper_<s>  neighbour passes: warm starts from the best
+//               solution (start <s>) at the next lower or higher speed,
+//               when no chain started from it (neighbour_passes).
 // The two chains are independent (each continues from its own best
 // solution at the previous speed, counting the generic result there), so
 // that an upward-only and a downward-only sweep are parts of the full one,
-// and the two run in parallel with jobs >= 2. Backward Euler is solved
-// first; the partial trapezoidal scheme is then solved at each speed from
-// the best partial_trapezoid_starts backward-Euler candidates of that speed
-// (starts "from_<start>"), beginning at the problem's
+// and the two run in parallel with jobs >= 2. The neighbour passes then
+// spread the best gait found anywhere to the speeds next to it: without
+// them the full sweep was not the lower envelope of its parts (v = 1.1:
+// COT 0.184 in the full sweep, 0.167 from the upward chain alone). Backward
+// Euler is solved first; the partial trapezoidal scheme is then solved at each
+// speed from the best partial_trapezoid_starts backward-Euler candidates of
+// that speed (starts "from_<start>"), beginning at the problem's
 // continuation_relaxation (DESIGN.md section 7). Each point keeps the usable
 // candidate of lowest cost of transport.
 //
@@ -76,6 +82,12 @@ struct SpeedSweepOptions {
   int warm_start_iterations_per_stage = 300;
   // Also the warm starts "up_relaxed" and "down_relaxed".
   bool relaxed_warm_start = true;
+  // Passes after the chains that warm-start every speed (from
+  // warm_start_relaxation) from the best solution at each neighbouring
+  // speed, whichever chain or start found it, when no chain started from
+  // that solution yet: starts "lower_<start>" and "upper_<start>". A pass
+  // that adds nothing ends them.
+  int neighbour_passes = 2;
   // Backward-Euler candidates each partial trapezoidal point starts from.
   int partial_trapezoid_starts = 2;
   // Solves run at a time (threads); each solve gets

@@ -62,9 +62,21 @@ void ExpectCandidatesAndBest(const fs::path& directory,
   EXPECT_DOUBLE_EQ(points[1].speed, 0.5);
   EXPECT_EQ(points[2].scheme, Scheme::kPartialTrapezoid);
   // The upward chain begins at 0.4 and continues to 0.5, the downward one
-  // the other way round; both begin from a generic start.
-  EXPECT_EQ(Starts(points[0]), (std::set<std::string>{"generic", "down"}));
-  EXPECT_EQ(Starts(points[1]), (std::set<std::string>{"generic", "up"}));
+  // the other way round; both begin from a generic start. A neighbour pass
+  // may add a start from the other speed's best solution (lower_<start> at
+  // 0.5, upper_<start> at 0.4) when that was not the chain's own.
+  const auto expect_starts = [](const SpeedSweepPoint& point,
+                                std::set<std::string> chain,
+                                const std::string& pass_prefix) {
+    for (const std::string& start : Starts(point)) {
+      if (chain.erase(start) == 0) {
+        EXPECT_EQ(start.rfind(pass_prefix, 0), 0u) << start;
+      }
+    }
+    EXPECT_TRUE(chain.empty()) << "missing: " << *chain.begin();
+  };
+  expect_starts(points[0], {"generic", "down"}, "upper_");
+  expect_starts(points[1], {"generic", "up"}, "lower_");
   for (size_t i = 0; i < 2; ++i) {
     // The partial trapezoidal point starts from the best backward-Euler one.
     EXPECT_EQ(Starts(points[2 + i]),
