@@ -41,19 +41,15 @@ struct Outcome {
 };
 
 // Usable beats not usable, then the lower cost of transport.
-bool IsBetter(const Outcome& candidate, const Outcome* incumbent) {
-  if (incumbent == nullptr) return true;
-  if (candidate.candidate.usable != incumbent->candidate.usable) {
-    return candidate.candidate.usable;
-  }
-  return candidate.candidate.cost_of_transport <
-         incumbent->candidate.cost_of_transport;
-}
-
 bool IsBetterPoint(const SpeedSweepPoint& candidate,
                    const SpeedSweepPoint& incumbent) {
   if (candidate.usable != incumbent.usable) return candidate.usable;
   return candidate.cost_of_transport < incumbent.cost_of_transport;
+}
+
+bool IsBetter(const Outcome& candidate, const Outcome* incumbent) {
+  return incumbent == nullptr ||
+         IsBetterPoint(candidate.details, incumbent->details);
 }
 
 std::string SpeedDirectory(Scheme scheme, double speed) {
@@ -87,7 +83,6 @@ bool ReadOutcome(const std::string& result_dir,
       return false;
     }
     const nlohmann::json& metrics = result.at("metrics");
-    const nlohmann::json& gait = result.at("gait");
     SpeedSweepPoint& point = outcome->details;
     point.scheme = spec.scheme;
     point.speed = spec.speed;
@@ -99,12 +94,6 @@ bool ReadOutcome(const std::string& result_dir,
                                   : HUGE_VAL;
     point.positive_work = metrics.at("positive_work").get<double>();
     point.stride_length = 2.0 * metrics.at("distance").get<double>();
-    point.stride_time = gait.at("stride_time").get<double>();
-    point.label = gait.at("label").get<std::string>();
-    point.double_support_fraction =
-        gait.at("double_support_fraction").get<double>();
-    point.flight_fraction = gait.at("flight_fraction").get<double>();
-    point.humps = gait.at("max_humps").get<int>();
     point.solve_time_s = metrics.at("solve_time_s").get<double>();
     if (result.contains("starts") && result["starts"].is_array()) {
       double total = 0.0;
@@ -123,8 +112,9 @@ bool ReadOutcome(const std::string& result_dir,
           result_dir, model, spec.knots, &outcome->trajectory, reason)) {
     return false;
   }
-  // The gait as the current analysis sees it (a result written before a
-  // change of ceres_gait/gait_analysis.h is brought up to date).
+  // The gait fields come from the current analysis of the trajectory, not
+  // from the file (a result written before a change of
+  // ceres_gait/gait_analysis.h is brought up to date).
   std::unique_ptr<GaitProblem> problem;
   if (!BuildGaitProblem(spec, &outcome->trajectory, &problem, reason)) {
     return false;

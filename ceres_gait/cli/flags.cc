@@ -407,8 +407,8 @@ bool ShardFlag(int* index, int* count, std::string* error) {
     const std::string second = FLAGS_shard.substr(slash + 1);
     *index = static_cast<int>(std::strtol(first.c_str(), &end_index, 10));
     *count = static_cast<int>(std::strtol(second.c_str(), &end_count, 10));
-    ok = *end_index == '\0' && *end_count == '\0' && *count >= 1 &&
-         *index >= 1 && *index <= *count;
+    // The range 1 <= I <= N is RunSpeedSweep's to check.
+    ok = *end_index == '\0' && *end_count == '\0';
   }
   if (!ok) {
     *error = "--shard=" + FLAGS_shard + ": expected I/N with 1 <= I <= N";

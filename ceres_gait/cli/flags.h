@@ -53,7 +53,8 @@ bool SweepApexHeights(std::vector<double>* heights, std::string* error);
 bool SweepSpeeds(std::vector<double>* speeds, std::string* error);
 // --directions of `sweep`. False with *error.
 bool DirectionsFlag(bool* upward, bool* downward, std::string* error);
-// --shard=I/N of `sweep` (1-based). False with *error.
+// --shard=I/N of `sweep` (1-based), parsed; RunSpeedSweep checks the range.
+// False with *error.
 bool ShardFlag(int* index, int* count, std::string* error);
 // --merge of `sweep`.
 bool Merge();

@@ -31,6 +31,15 @@ constexpr int kUsable = 0;
 constexpr int kNotUsable = 1;
 constexpr int kUsageError = 2;
 
+// kUsable when every entry (a sweep point, a comparison run) is usable.
+template <typename Entries>
+int UsableExitCode(const Entries& entries) {
+  for (const auto& entry : entries) {
+    if (!entry.usable) return kNotUsable;
+  }
+  return kUsable;
+}
+
 int UsageError(const std::string& message) {
   std::cerr << "ceres_gait: " << message << "\n";
   return kUsageError;
@@ -161,10 +170,7 @@ int Compare(const ParsedCommandLine& command_line) {
             << "wrote " << options.output_dir << "/comparison.json, "
             << options.output_dir << "/analytic.csv and one result "
             << "directory per run\n";
-  for (const PassiveComparisonRun& run : runs) {
-    if (!run.usable) return kNotUsable;
-  }
-  return kUsable;
+  return UsableExitCode(runs);
 }
 
 // `sweep --merge PART... [--output_dir=DIR]`.
@@ -182,10 +188,7 @@ int MergeSweeps(const ParsedCommandLine& command_line) {
   }
   std::cout << SpeedSweepTable(result) << "wrote " << output_dir
             << "/sweep.json\n";
-  for (const SpeedSweepPoint& point : result.points) {
-    if (!point.usable) return kNotUsable;
-  }
-  return kUsable;
+  return UsableExitCode(result.points);
 }
 
 // `sweep` of a half-stride gait over speed.
@@ -218,10 +221,7 @@ int SpeedSweepCommand(const ParsedCommandLine& command_line,
             << (options.shard_count > 1 ? "/sweep_shard*.json" : "/sweep.json")
             << " and one result directory per candidate under "
             << options.output_dir << "/<scheme>/v<speed>/\n";
-  for (const SpeedSweepPoint& point : result.points) {
-    if (!point.usable) return kNotUsable;
-  }
-  return kUsable;
+  return UsableExitCode(result.points);
 }
 
 int Sweep(const ParsedCommandLine& command_line) {
@@ -237,8 +237,9 @@ int Sweep(const ParsedCommandLine& command_line) {
         "sweep runs its own grid: use --schemes (and --apex_heights or "
         "--speeds), not --scheme or --apex_height");
   }
-  // --restarts of a sweep is the number of generic starts per speed, where
-  // 0 is allowed (ceres_gait/speed_sweep.h); it is not the problem's.
+  // --restarts of a speed sweep is the number of generic starts per speed,
+  // where 0 is allowed (ceres_gait/speed_sweep.h), not the problem's; for an
+  // apex sweep it is the problem's, so the spec is loaded again with it.
   ParsedCommandLine problem_flags = command_line;
   problem_flags.set_flags.erase("restarts");
   if (!LoadSpec(problem_flags, &options.problem, &error)) {
@@ -247,12 +248,9 @@ int Sweep(const ParsedCommandLine& command_line) {
   if (options.problem.half_stride) {
     return SpeedSweepCommand(command_line, options.problem);
   }
-  if (command_line.set_flags.count("restarts")) {
-    if (RestartsFlag() < 1) {
-      return UsageError("--restarts=" + std::to_string(RestartsFlag()) +
-                        ": must be >= 1");
-    }
-    options.problem.restarts = RestartsFlag();
+  if (command_line.set_flags.count("restarts") &&
+      !LoadSpec(command_line, &options.problem, &error)) {
+    return UsageError(error);
   }
   if (options.problem.initial_q.count("y") == 0) {
     return UsageError("sweep: " + options.problem.name +
@@ -269,10 +267,7 @@ int Sweep(const ParsedCommandLine& command_line) {
   if (!RunApexSweep(options, &points, &error)) return UsageError(error);
   std::cout << ApexSweepTable(points) << "wrote " << options.output_dir
             << "/sweep.json and one result directory per point\n";
-  for (const ApexSweepPoint& point : points) {
-    if (!point.usable) return kNotUsable;
-  }
-  return kUsable;
+  return UsableExitCode(points);
 }
 
 // `plot DIR`: the figures of a result, sweep or comparison directory.
