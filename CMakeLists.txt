@@ -52,6 +52,7 @@ add_library(ceres_gait
   ceres_gait/builtin_problems.cc
   ${CERES_GAIT_BUILTIN_SOURCE}
   ceres_gait/constraint_set.cc
+  ceres_gait/loss_functions.cc
   ceres_gait/gait_analysis.cc
   ceres_gait/gait_problem.cc
   # ceres_gait/: analysis and output

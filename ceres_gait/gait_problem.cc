@@ -2,31 +2,29 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <random>
 #include <utility>
 
 #include "ceres/manifold.h"
 #include "ceres_gait/generic_guess.h"
+#include "ceres_gait/loss_functions.h"
 #include "ceres_gait/metrics.h"
 #include "ceres_gait/model_parameters.h"
+#include "ceres_gait/residual_factories.h"
 #include "glog/logging.h"
 #include "models/continuous_coordinates.h"
 #include "models/hopper1d.h"
 #include "models/model_traits.h"
 #include "models/planar_biped.h"
-#include "residuals/backward_euler_dynamics.h"
 #include "residuals/contact_complementarity.h"
 #include "residuals/coordinate_limits.h"
 #include "residuals/fixed_values.h"
 #include "residuals/friction_cone.h"
 #include "residuals/mirrored_periodicity.h"
 #include "residuals/no_slip.h"
-#include "residuals/partial_trapezoidal_dynamics.h"
 #include "residuals/periodic_state.h"
-#include "residuals/positive_power_cost.h"
-#include "residuals/positive_work_cost.h"
 #include "residuals/time_step_bounds.h"
-#include "residuals/trapezoidal_positive_work_cost.h"
 
 namespace ceres_gait {
 
@@ -137,17 +135,57 @@ void PerturbReproducibly(int seed, double amplitude, Trajectory* trajectory) {
   }
 }
 
-// Adds one augmented-Lagrangian constraint block to the problem and the set.
+// The loss-function group of a constraint group.
+ResidualGroup LossGroupOf(ConstraintGroup group) {
+  switch (group) {
+    case ConstraintGroup::kDynamics:
+      return ResidualGroup::kDynamics;
+    case ConstraintGroup::kContact:
+      return ResidualGroup::kContact;
+    case ConstraintGroup::kBoundary:
+      return ResidualGroup::kBoundary;
+    case ConstraintGroup::kLimits:
+      return ResidualGroup::kLimits;
+    case ConstraintGroup::kFriction:
+      return ResidualGroup::kFriction;
+  }
+  return ResidualGroup::kDynamics;
+}
+
+// One ceres::LossFunction per residual group of a spec, created on first use
+// and then shared by the group's blocks (the ceres::Problem owns it once a
+// block uses it); nullptr for a trivial loss.
+class GroupLossFunctions {
+ public:
+  explicit GroupLossFunctions(const GroupLosses& losses) : losses_(losses) {}
+  ceres::LossFunction* For(ResidualGroup group) {
+    auto found = created_.find(group);
+    if (found == created_.end()) {
+      found =
+          created_.emplace(group, CreateLossFunction(LossOf(losses_, group)))
+              .first;
+    }
+    return found->second;
+  }
+
+ private:
+  GroupLosses losses_;
+  std::map<ResidualGroup, ceres::LossFunction*> created_;
+};
+
+// Adds one augmented-Lagrangian constraint block to the problem and the set,
+// under its group's loss.
 void AddConstraint(ceres::CostFunction* constraint,
                    ConstraintGroup group,
                    int knot,
                    std::vector<double*> parameters,
+                   GroupLossFunctions* losses,
                    ceres::Problem* problem,
                    ConstraintSet* constraints,
                    ConstraintKind kind = ConstraintKind::kEquality) {
   auto* cost = new AugmentedLagrangianCostFunction(
       constraint, kind, constraints->penalty(group));
-  problem->AddResidualBlock(cost, nullptr, parameters);
+  problem->AddResidualBlock(cost, losses->For(LossGroupOf(group)), parameters);
   constraints->Add({group, knot, cost, std::move(parameters)});
 }
 
@@ -205,6 +243,18 @@ bool BuildForModel(const ProblemSpec& spec,
       spec.knots);
   Trajectory* trajectory = problem->mutable_trajectory();
   const int num_knots = spec.knots;
+
+  for (size_t i = 0; i < spec.tracking.size(); ++i) {
+    const CoordinateMeasurementSpec& measurement = spec.tracking[i];
+    if (measurement.knot < 0 || measurement.knot >= num_knots ||
+        IndexOf(description.coordinates, measurement.coordinate) < 0) {
+      *error = "tracking[" + std::to_string(i) +
+               "]: " + measurement.coordinate + " at knot " +
+               std::to_string(measurement.knot) + " is not on the grid of " +
+               std::to_string(num_knots) + " knots";
+      return false;
+    }
+  }
 
   // Indices of the fixed initial entries and of the locked coordinates.
   std::vector<int> locked;
@@ -270,6 +320,7 @@ bool BuildForModel(const ProblemSpec& spec,
 
   ceres::Problem* ceres_problem = problem->mutable_problem();
   ConstraintSet* constraints = problem->mutable_constraints();
+  GroupLossFunctions losses(spec.losses);
   constraints->set_boundary_scale(num_knots - 1);
   constraints->SetPenalty(spec.homotopy.initial_penalty);
   problem->SetRelaxation(spec.homotopy.initial_relaxation);
@@ -300,11 +351,7 @@ bool BuildForModel(const ProblemSpec& spec,
 
   // Dynamics, one block per interval.
   for (int k = 0; k + 1 < num_knots; ++k) {
-    ceres::CostFunction* dynamics =
-        spec.scheme == Scheme::kBackwardEuler
-            ? BackwardEulerDynamics<Model>::Create(model)
-            : PartialTrapezoidalDynamics<Model>::Create(model, continuous);
-    AddConstraint(dynamics,
+    AddConstraint(CreateDynamicsResidual(model, spec.scheme, continuous),
                   ConstraintGroup::kDynamics,
                   k + 1,
                   {trajectory->q(k),
@@ -314,6 +361,7 @@ bool BuildForModel(const ProblemSpec& spec,
                    trajectory->tau(k + 1),
                    trajectory->lambda(k + 1),
                    trajectory->h()},
+                  &losses,
                   ceres_problem,
                   constraints);
   }
@@ -328,6 +376,7 @@ bool BuildForModel(const ProblemSpec& spec,
                   ConstraintGroup::kContact,
                   k,
                   {trajectory->q(k), trajectory->lambda(k)},
+                  &losses,
                   ceres_problem,
                   constraints);
     if constexpr (HasFriction<Model>::value) {
@@ -335,6 +384,7 @@ bool BuildForModel(const ProblemSpec& spec,
                     ConstraintGroup::kFriction,
                     k,
                     {trajectory->lambda(k)},
+                    &losses,
                     ceres_problem,
                     constraints,
                     ConstraintKind::kInequality);
@@ -344,6 +394,7 @@ bool BuildForModel(const ProblemSpec& spec,
           ConstraintGroup::kFriction,
           k,
           {trajectory->q(k), trajectory->qd(k), trajectory->lambda(k)},
+          &losses,
           ceres_problem,
           constraints,
           ConstraintKind::kInequality);
@@ -362,6 +413,7 @@ bool BuildForModel(const ProblemSpec& spec,
                     ConstraintGroup::kLimits,
                     k,
                     {trajectory->q(k)},
+                    &losses,
                     ceres_problem,
                     constraints,
                     ConstraintKind::kInequality);
@@ -373,6 +425,7 @@ bool BuildForModel(const ProblemSpec& spec,
                   ConstraintGroup::kBoundary,
                   0,
                   {trajectory->q(0)},
+                  &losses,
                   ceres_problem,
                   constraints);
   }
@@ -381,6 +434,7 @@ bool BuildForModel(const ProblemSpec& spec,
                   ConstraintGroup::kBoundary,
                   0,
                   {trajectory->qd(0)},
+                  &losses,
                   ceres_problem,
                   constraints);
   }
@@ -393,6 +447,7 @@ bool BuildForModel(const ProblemSpec& spec,
                    trajectory->qd(0),
                    trajectory->q(last),
                    trajectory->qd(last)},
+                  &losses,
                   ceres_problem,
                   constraints);
   }
@@ -410,6 +465,7 @@ bool BuildForModel(const ProblemSpec& spec,
                      trajectory->q(last),
                      trajectory->qd(last),
                      trajectory->h()},
+                    &losses,
                     ceres_problem,
                     constraints);
     } else {
@@ -423,47 +479,43 @@ bool BuildForModel(const ProblemSpec& spec,
                   ConstraintGroup::kLimits,
                   0,
                   {trajectory->h()},
+                  &losses,
                   ceres_problem,
                   constraints,
                   ConstraintKind::kInequality);
   }
-  // Cost of transport: positive power per interval and input.
-  if (spec.cost == "cost_of_transport") {
-    const bool end_point =
-        ResolvedWorkQuadrature(spec) == WorkQuadrature::kDisplacement;
-    const double weight = 1.0 / (spec.speed * (num_knots - 1));
+  // Cost: positive work (or its cost-of-transport share) per interval and
+  // input, under the cost group's loss.
+  if (spec.cost != "none") {
+    const WorkQuadrature quadrature = ResolvedWorkQuadrature(spec);
+    const bool displacement = quadrature == WorkQuadrature::kDisplacement;
     for (int k = 0; k + 1 < num_knots; ++k) {
       for (int i = 0; i < Model::kNumInputs; ++i) {
-        ceres_problem->AddResidualBlock(
-            PositivePowerCost<Model>::Create(i,
-                                             weight,
-                                             end_point ? 0.0 : 0.5,
-                                             end_point ? 1.0 : 0.5,
-                                             problem->smoothing_pointer()),
-            nullptr,
-            trajectory->qd(k),
-            trajectory->qd(k + 1),
-            trajectory->tau(k + 1));
-      }
-    }
-  }
-  // Cost: positive work per interval and input.
-  if (spec.cost == "positive_work") {
-    for (int k = 0; k + 1 < num_knots; ++k) {
-      for (int i = 0; i < Model::kNumInputs; ++i) {
-        if (ResolvedWorkQuadrature(spec) == WorkQuadrature::kDisplacement) {
+        ceres::LossFunction* loss = losses.For(ResidualGroup::kCost);
+        if (spec.cost == "cost_of_transport") {
+          ceres_problem->AddResidualBlock(CreateCostOfTransportResidual<Model>(
+                                              quadrature,
+                                              i,
+                                              spec.speed,
+                                              num_knots,
+                                              problem->smoothing_pointer()),
+                                          loss,
+                                          trajectory->qd(k),
+                                          trajectory->qd(k + 1),
+                                          trajectory->tau(k + 1));
+        } else if (displacement) {
           ceres_problem->AddResidualBlock(
-              PositiveWorkCost<Model>::Create(
-                  i, 1.0, problem->smoothing_pointer()),
-              nullptr,
+              CreatePositiveWorkResidual<Model>(
+                  quadrature, i, 1.0, problem->smoothing_pointer()),
+              loss,
               trajectory->q(k),
               trajectory->q(k + 1),
               trajectory->tau(k + 1));
         } else {
           ceres_problem->AddResidualBlock(
-              TrapezoidalPositiveWorkCost<Model>::Create(
-                  i, 1.0, problem->smoothing_pointer()),
-              nullptr,
+              CreatePositiveWorkResidual<Model>(
+                  quadrature, i, 1.0, problem->smoothing_pointer()),
+              loss,
               trajectory->qd(k),
               trajectory->qd(k + 1),
               trajectory->tau(k + 1),
@@ -471,6 +523,16 @@ bool BuildForModel(const ProblemSpec& spec,
         }
       }
     }
+  }
+  // Tracking: one measurement residual per entry, under the tracking loss.
+  for (const CoordinateMeasurementSpec& measurement : spec.tracking) {
+    ceres_problem->AddResidualBlock(
+        CreateCoordinateMeasurementResidual<Model>(
+            IndexOf(description.coordinates, measurement.coordinate),
+            measurement.value,
+            measurement.sigma),
+        losses.For(ResidualGroup::kTracking),
+        trajectory->q(measurement.knot));
   }
   *out = std::move(problem);
   return true;

@@ -275,6 +275,100 @@ bool ParseGaitFields(const json& root,
   return true;
 }
 
+// "tracking": a list of coordinate measurements at knots.
+bool ParseTracking(const json& list,
+                   const ModelDescription& model,
+                   ProblemSpec* spec,
+                   ErrorSink* errors) {
+  if (!list.is_array()) {
+    return errors->Fail("tracking", "must be a list of measurements");
+  }
+  for (size_t i = 0; i < list.size(); ++i) {
+    const std::string path = "tracking[" + std::to_string(i) + "]";
+    const json& entry = list[i];
+    if (!CheckKeys(
+            entry, path, {"coordinate", "knot", "value", "sigma"}, errors)) {
+      return false;
+    }
+    CoordinateMeasurementSpec measurement;
+    for (const char* key : {"coordinate", "knot", "value"}) {
+      if (!entry.contains(key)) {
+        return errors->Fail(path + "." + key, "missing");
+      }
+    }
+    if (!ReadString(entry["coordinate"],
+                    path + ".coordinate",
+                    &measurement.coordinate,
+                    errors) ||
+        !ReadInteger(
+            entry["knot"], path + ".knot", &measurement.knot, errors) ||
+        !ReadNumber(
+            entry["value"], path + ".value", &measurement.value, errors)) {
+      return false;
+    }
+    if (IndexOf(model.coordinates, measurement.coordinate) < 0) {
+      return errors->Fail(path + ".coordinate",
+                          "'" + measurement.coordinate +
+                              "' is not a coordinate of model " + model.name);
+    }
+    if (measurement.knot < 0 || measurement.knot >= spec->knots) {
+      return errors->Fail(path + ".knot",
+                          std::to_string(measurement.knot) +
+                              ": must lie in [0, " +
+                              std::to_string(spec->knots - 1) + "]");
+    }
+    if (!std::isfinite(measurement.value)) {
+      return errors->Fail(path + ".value", "must be finite");
+    }
+    if (entry.contains("sigma")) {
+      if (!ReadNumber(
+              entry["sigma"], path + ".sigma", &measurement.sigma, errors)) {
+        return false;
+      }
+      if (!(measurement.sigma > 0.0) || !std::isfinite(measurement.sigma)) {
+        return errors->Fail(path + ".sigma",
+                            Show(measurement.sigma) + ": must be > 0");
+      }
+    }
+    spec->tracking.push_back(measurement);
+  }
+  return true;
+}
+
+// "losses": {GROUP: {"name": NAME, "scale": S}, ...}.
+bool ParseLosses(const json& object, ProblemSpec* spec, ErrorSink* errors) {
+  if (!object.is_object()) return errors->Fail("losses", "must be an object");
+  for (const auto& item : object.items()) {
+    const std::string path = "losses." + item.key();
+    ResidualGroup group;
+    if (!ResidualGroupFromString(item.key(), &group)) {
+      return errors->Fail(path,
+                          "not a residual group (expected one of: " +
+                              KnownResidualGroupNames() + ")");
+    }
+    if (!CheckKeys(item.value(), path, {"name", "scale"}, errors)) {
+      return false;
+    }
+    LossSpec loss;
+    if (!item.value().contains("name")) {
+      return errors->Fail(path + ".name", "missing");
+    }
+    if (!ReadString(item.value()["name"], path + ".name", &loss.name, errors)) {
+      return false;
+    }
+    if (item.value().contains("scale") &&
+        !ReadNumber(
+            item.value()["scale"], path + ".scale", &loss.scale, errors)) {
+      return false;
+    }
+    std::string why;
+    if (!loss.IsValid(&why)) return errors->Fail(path, why);
+    // Trivial is the default: not stored, so that specs compare equal.
+    if (!loss.IsTrivial()) spec->losses[group] = loss;
+  }
+  return true;
+}
+
 // Resolves any two of (h, duration, knots) into all three.
 bool ParseTime(const json& object, ProblemSpec* spec, ErrorSink* errors) {
   if (!CheckKeys(object,
@@ -390,7 +484,9 @@ bool ParseDocument(const json& root, ProblemSpec* spec, ErrorSink* errors) {
                   "continuation_relaxation",
                   "seed",
                   "seed_perturbation",
-                  "homotopy"},
+                  "homotopy",
+                  "tracking",
+                  "losses"},
                  errors)) {
     return false;
   }
@@ -573,6 +669,13 @@ bool ParseDocument(const json& root, ProblemSpec* spec, ErrorSink* errors) {
       !ParseHomotopy(root["homotopy"], &spec->homotopy, errors)) {
     return false;
   }
+  if (root.contains("tracking") &&
+      !ParseTracking(root["tracking"], model, spec, errors)) {
+    return false;
+  }
+  if (root.contains("losses") && !ParseLosses(root["losses"], spec, errors)) {
+    return false;
+  }
   return true;
 }
 
@@ -692,6 +795,27 @@ std::string ProblemSpecToJson(const ProblemSpec& spec) {
     }
   }
   root["homotopy"] = homotopy;
+  json tracking = json::array();
+  for (const CoordinateMeasurementSpec& measurement : spec.tracking) {
+    tracking.push_back({{"coordinate", measurement.coordinate},
+                        {"knot", measurement.knot},
+                        {"value", measurement.value},
+                        {"sigma", measurement.sigma}});
+  }
+  root["tracking"] = tracking;
+  // Every group, so that a result says which loss each one was under.
+  json losses = json::object();
+  for (ResidualGroup group : {ResidualGroup::kDynamics,
+                              ResidualGroup::kContact,
+                              ResidualGroup::kFriction,
+                              ResidualGroup::kBoundary,
+                              ResidualGroup::kLimits,
+                              ResidualGroup::kCost,
+                              ResidualGroup::kTracking}) {
+    const LossSpec loss = LossOf(spec.losses, group);
+    losses[ToString(group)] = {{"name", loss.name}, {"scale", loss.scale}};
+  }
+  root["losses"] = losses;
   return root.dump(2);
 }
 

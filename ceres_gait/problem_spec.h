@@ -38,8 +38,12 @@
 //                                               // homotopy's initial one)
 //     "seed": 0,                                // > 0: perturb the initial
 //     "seed_perturbation": 0.05,                // guess by this much
-//     "homotopy": {"final_relaxation": 1e-9, ...}    // HomotopyOptions fields
-//   }
+//     "homotopy": {"final_relaxation": 1e-9, ...},   // HomotopyOptions fields
+//     "tracking": [{"coordinate": "y", "knot": 4,    // measurements of q
+//                   "value": 1.2, "sigma": 0.01}],
+//     "losses": {"tracking": {"name": "cauchy",      // loss per residual
+//                             "scale": 2.0}}         // group (see
+//   }                                                // loss_functions.h)
 //
 // Built-in problems are such files, shipped under problems/ and compiled into
 // the binary (ceres_gait/builtin_problems.h).
@@ -50,11 +54,21 @@
 #include <string>
 #include <vector>
 
+#include "ceres_gait/loss_functions.h"
 #include "ceres_gait/metrics.h"
 #include "ceres_gait/scheme.h"
 #include "homotopy/homotopy_options.h"
 
 namespace ceres_gait {
+
+// A measurement z +- sigma of one coordinate at one knot: a tracking
+// residual (residuals/coordinate_measurement.h) in the cost.
+struct CoordinateMeasurementSpec {
+  std::string coordinate;
+  int knot = 0;
+  double value = 0.0;
+  double sigma = 1.0;  // > 0, in the coordinate's units
+};
 
 struct ProblemSpec {
   std::string name;
@@ -138,6 +152,12 @@ struct ProblemSpec {
   double continuation_relaxation = 0.0;
   double seed_perturbation = 0.05;
   HomotopyOptions homotopy;
+  // Measurements tracked by the solution (least-squares terms added to the
+  // cost, in units of sigma).
+  std::vector<CoordinateMeasurementSpec> tracking;
+  // The loss function of each residual group; groups not listed are
+  // trivial (plain least squares). ceres_gait/loss_functions.h.
+  GroupLosses losses;
 };
 
 // Sets the time step and keeps the duration: knots = duration / h + 1.

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "ceres_gait/builtin_problems.h"
+#include "ceres_gait/loss_functions.h"
 #include "ceres_gait/scheme.h"
 #include "gflags/gflags.h"
 
@@ -84,6 +85,13 @@ DEFINE_string(guess,
               "",
               "Generic initial guess: hold, standing, legs_crossing or "
               "linear_swing (default: the problem's).");
+DEFINE_string(
+    loss,
+    "",
+    "Loss per residual group, GROUP:NAME:SCALE[,GROUP:NAME:SCALE...]; "
+    "groups dynamics, contact, friction, boundary, limits, cost, "
+    "tracking; names trivial, huber, soft_l1, cauchy, arctan, tukey "
+    "(default: the problem's losses, else trivial).");
 DEFINE_string(time_steps,
               "0.5,0.2,0.1,0.05,0.02",
               "compare: comma-separated time steps.");
@@ -121,7 +129,8 @@ const std::set<std::string>& KnownFlags() {
                                               "speeds",
                                               "directions",
                                               "shard",
-                                              "merge"};
+                                              "merge",
+                                              "loss"};
   return flags;
 }
 
@@ -288,6 +297,28 @@ bool ApplyProblemFlags(const std::set<std::string>& set_flags,
     (*problem)["restarts"] = FLAGS_restarts;
   }
   if (given("limits") && !FLAGS_limits) problem->erase("coordinate_limits");
+  if (given("loss")) {
+    std::stringstream list(FLAGS_loss);
+    std::string item;
+    nlohmann::json& losses = (*problem)["losses"];
+    if (!losses.is_object()) losses = nlohmann::json::object();
+    bool any = false;
+    while (std::getline(list, item, ',')) {
+      ResidualGroup group;
+      LossSpec loss;
+      std::string why;
+      if (!ParseGroupLoss(item, &group, &loss, &why)) {
+        *error = "--loss=" + FLAGS_loss + ": " + why;
+        return false;
+      }
+      losses[ToString(group)] = {{"name", loss.name}, {"scale", loss.scale}};
+      any = true;
+    }
+    if (!any) {
+      *error = "--loss=: expected GROUP:NAME:SCALE";
+      return false;
+    }
+  }
   if (given("guess")) (*problem)["initial_guess"]["kind"] = FLAGS_guess;
   nlohmann::json& homotopy = (*problem)["homotopy"];
   if (!homotopy.is_object()) homotopy = nlohmann::json::object();

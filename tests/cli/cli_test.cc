@@ -189,6 +189,40 @@ TEST_F(CliTest, BadFlagsExitTwoAndWriteNothing) {
                    "initial_guess.kind");
 }
 
+// --loss reaches Ceres and result.json: on the tracking problem with one
+// outlier (tests/data/flight_tracking.json, whose least-squares start lies
+// 0.12 above the true 2.0) the Cauchy loss fits the clean data, and an
+// explicit trivial loss gives the default solution back.
+TEST_F(CliTest, LossFlagReachesTheSolverAndTheResult) {
+  const std::string problem =
+      std::string(CERES_GAIT_SOURCE_DIR) + "/tests/data/flight_tracking.json";
+  const auto start_height = [&](const std::string& flags,
+                                const std::string& name) {
+    const std::string out = Path(name);
+    const ToolRun run =
+        RunTool("solve " + problem + " " + flags + " --output_dir=" + out);
+    EXPECT_EQ(run.exit_code, 0) << run.output;
+    const nlohmann::json result = ReadJson(out + "/result.json");
+    return std::make_pair(
+        result["trajectory"]["q"][0][0].get<double>(),
+        result["problem"]["losses"]["tracking"]["name"].get<std::string>());
+  };
+  const auto plain = start_height("", "plain");
+  const auto robust = start_height("--loss=tracking:cauchy:2", "cauchy");
+  const auto trivial =
+      start_height("--loss=tracking:trivial:1,contact:trivial", "trivial");
+  EXPECT_EQ(plain.second, "trivial");
+  EXPECT_EQ(robust.second, "cauchy");
+  EXPECT_GT(plain.first - 2.0, 0.05);
+  EXPECT_NEAR(robust.first, 2.0, 2e-3);
+  EXPECT_EQ(trivial.first, plain.first);
+
+  ExpectUsageError("solve " + problem + " --loss=tracking:l7:1", "--loss");
+  ExpectUsageError("solve " + problem + " --loss=gravity:huber:1", "gravity");
+  ExpectUsageError("solve " + problem + " --loss=tracking:huber:-2", "scale");
+  ExpectUsageError("solve " + problem + " --loss=tracking", "GROUP:NAME");
+}
+
 TEST_F(CliTest, BadProblemFilesExitTwoNamingFileAndField) {
   const std::string malformed = WriteFile("malformed.json", "{\"name\": ");
   ExpectUsageError("solve " + malformed, "malformed.json");
