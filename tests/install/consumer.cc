@@ -1,8 +1,9 @@
 // A consumer of the installed package, through the umbrella header only:
 // solves the built-in passive hopper with the gait optimiser, then builds a
-// ceres::Problem of its own from the public residual API (the hopper dropped
-// from rest, inputs held at zero) and solves that too. Exits 0 only when
-// both solutions are usable and the drop lands with the foot on the ground.
+// ceres::Problem of its own from the public residual API (the hopper, its
+// motor held, dropped from rest) and solves that too. Exits 0 only when both
+// solutions are usable and the drop lands on the ground without sinking into
+// it: the foot's lowest gap is 0 to 1e-6.
 #include <cmath>
 #include <iostream>
 #include <memory>
@@ -50,8 +51,10 @@ bool SolveOwnProblem() {
   problem.SetParameterBlockConstant(trajectory.q(0));
   problem.SetParameterBlockConstant(trajectory.qd(0));
   problem.SetParameterBlockConstant(trajectory.h());
+  // The motor held at u_l = 0; its torque is free and holds it.
   for (int k = 1; k < num_knots; ++k) {
-    problem.SetParameterBlockConstant(trajectory.tau(k));
+    problem.SetManifold(trajectory.q(k), new ceres::SubsetManifold(3, {2}));
+    problem.SetManifold(trajectory.qd(k), new ceres::SubsetManifold(3, {2}));
   }
   ceres::Solver::Options solver;
   solver.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
@@ -71,7 +74,7 @@ bool SolveOwnProblem() {
     return lowest;
   }();
   std::cout << "lowest foot gap " << lowest_gap << "\n";
-  return std::abs(lowest_gap) < 1e-3;
+  return std::abs(lowest_gap) < 1e-6;
 }
 
 }  // namespace
