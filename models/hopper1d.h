@@ -155,6 +155,14 @@ class Hopper1D {
     return jacobian;
   }
 
+  // J'(q, q') q' = 0: the contact Jacobian is constant.
+  template <typename T>
+  Vec<T, kNumContactForces> ContactAccelerationBias(
+      const Vec<T, kNumCoordinates>& /*q*/,
+      const Vec<T, kNumCoordinates>& /*qd*/) const {
+    return Vec<T, kNumContactForces>::Zero();
+  }
+
   template <typename T>
   T KineticEnergy(const Vec<T, kNumCoordinates>& q,
                   const Vec<T, kNumCoordinates>& qd) const {

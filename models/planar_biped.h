@@ -371,6 +371,34 @@ class PlanarBiped {
     return jacobian;
   }
 
+  // J'(q, q') q', the part of the contact-point acceleration J q'' + J' q'
+  // that does not depend on q'' (for contact-constrained dynamics). With
+  // theta = phi + alpha_i and the foot point of the Jacobian rows above:
+  //   row x_i: 2 l_i' theta' cos theta - l_i theta'^2 sin theta
+  //   row y_i: 2 l_i' theta' sin theta + l_i theta'^2 cos theta
+  template <typename T>
+  Vec<T, kNumContactForces> ContactAccelerationBias(
+      const Vec<T, kNumCoordinates>& q,
+      const Vec<T, kNumCoordinates>& qd) const {
+    using std::cos;
+    using std::sin;
+    Vec<T, kNumContactForces> bias;
+    for (int leg = 0; leg < 2; ++leg) {
+      const int a = AlphaIndex(leg);
+      const int l = LengthIndex(leg);
+      const T theta = q[kPhi] + q[a];
+      const T theta_rate = qd[kPhi] + qd[a];
+      const T sin_theta = sin(theta);
+      const T cos_theta = cos(theta);
+      bias[TangentialForceIndex(leg)] =
+          T(2.0) * qd[l] * theta_rate * cos_theta -
+          q[l] * theta_rate * theta_rate * sin_theta;
+      bias[NormalForceIndex(leg)] = T(2.0) * qd[l] * theta_rate * sin_theta +
+                                    q[l] * theta_rate * theta_rate * cos_theta;
+    }
+    return bias;
+  }
+
   template <typename T>
   T KineticEnergy(const Vec<T, kNumCoordinates>& q,
                   const Vec<T, kNumCoordinates>& qd) const {
