@@ -67,6 +67,9 @@ add_library(ceres_gait
   ceres_gait/speed_sweep.cc
   ceres_gait/speed_sweep_file.cc
   ceres_gait/multi_start.cc
+  # shooting/: the multiple-shooting reference
+  shooting/multiple_shooting.cc
+  shooting/refine.cc
 )
 add_library(ceres_gait::ceres_gait ALIAS ceres_gait)
 target_compile_features(ceres_gait PUBLIC cxx_std_17)
@@ -109,7 +112,7 @@ install(TARGETS ceres_gait EXPORT ceres_gaitTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS ceres_gait_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-foreach(folder ceres_gait models residuals homotopy)
+foreach(folder ceres_gait models residuals homotopy shooting)
   install(DIRECTORY ${folder}/ DESTINATION include/ceres_gait/${folder}
     FILES_MATCHING PATTERN "*.h" PATTERN "cli" EXCLUDE)
 endforeach()

@@ -47,6 +47,7 @@ ceres_gait_add_test(tracking_loss_test ceres_gait/tracking_loss_test.cc)
 ceres_gait_add_test(user_model_test ceres_gait/user_model_test.cc)
 # shooting/
 ceres_gait_add_test(hybrid_simulation_test shooting/hybrid_simulation_test.cc)
+ceres_gait_add_test(multiple_shooting_test shooting/multiple_shooting_test.cc)
 # examples/: the parts of the examples that have an independent oracle
 ceres_gait_add_test(stiffness_dynamics_test examples/stiffness_dynamics_test.cc)
 # cli: end-to-end runs of the ceres_gait binary

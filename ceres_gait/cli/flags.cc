@@ -85,6 +85,8 @@ DEFINE_string(guess,
               "",
               "Generic initial guess: hold, standing, legs_crossing or "
               "linear_swing (default: the problem's).");
+DEFINE_int32(intervals, 8, "refine: shooting intervals per contact phase.");
+DEFINE_int32(substeps, 8, "refine: RK4 steps per shooting interval.");
 DEFINE_string(
     loss,
     "",
@@ -130,7 +132,9 @@ const std::set<std::string>& KnownFlags() {
                                               "directions",
                                               "shard",
                                               "merge",
-                                              "loss"};
+                                              "loss",
+                                              "intervals",
+                                              "substeps"};
   return flags;
 }
 
@@ -452,6 +456,21 @@ bool Merge() { return FLAGS_merge; }
 
 int RestartsFlag() { return FLAGS_restarts; }
 
+bool ShootingFlags(int* intervals, int* substeps, std::string* error) {
+  if (FLAGS_intervals < 1) {
+    *error =
+        "--intervals=" + std::to_string(FLAGS_intervals) + ": must be >= 1";
+    return false;
+  }
+  if (FLAGS_substeps < 1) {
+    *error = "--substeps=" + std::to_string(FLAGS_substeps) + ": must be >= 1";
+    return false;
+  }
+  *intervals = FLAGS_intervals;
+  *substeps = FLAGS_substeps;
+  return true;
+}
+
 bool ComparisonTimeSteps(std::vector<double>* steps, std::string* error) {
   steps->clear();
   for (const std::string& item : SplitCommas(FLAGS_time_steps)) {
@@ -514,6 +533,11 @@ std::string Usage() {
            "sweep\n"
            "  ceres_gait plot DIR                 the figures of a result, "
            "sweep or comparison directory\n"
+           "  ceres_gait refine RESULT_DIR [--intervals=8] [--substeps=8]\n"
+           "                                      multiple shooting with the "
+           "result's contact sequence;\n"
+           "                                      prints its energetic "
+           "error\n"
            "  ceres_gait --help\n\n"
            "PROBLEM is a built-in name ("
         << BuiltinProblemNames()

@@ -60,6 +60,8 @@ bool ShardFlag(int* index, int* count, std::string* error);
 bool Merge();
 // The value of --restarts (meaningful when it was given).
 int RestartsFlag();
+// --intervals and --substeps of `refine`, checked. False with *error.
+bool ShootingFlags(int* intervals, int* substeps, std::string* error);
 // --time_steps of `compare`, as a list. False with *error.
 bool ComparisonTimeSteps(std::vector<double>* steps, std::string* error);
 // --schemes of `compare` and `sweep`, parsed. False with *error.

@@ -4,6 +4,7 @@
 //
 // Exit codes: 0 usable, 1 solved but not usable (the result is still written
 // and marked usable: false), 2 usage or input error (nothing written).
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -22,6 +23,7 @@
 #include "glog/logging.h"
 #include "homotopy/homotopy_solver.h"
 #include "nlohmann/json.hpp"
+#include "shooting/refine.h"
 
 namespace ceres_gait {
 namespace cli {
@@ -289,6 +291,45 @@ int Plot(const ParsedCommandLine& command_line) {
   return status;
 }
 
+int Refine(const ParsedCommandLine& command_line) {
+  if (command_line.positional.size() != 1) {
+    return UsageError("refine takes exactly one RESULT_DIR (got " +
+                      std::to_string(command_line.positional.size()) + ")");
+  }
+  ShootingOptions options;
+  std::string error;
+  if (!ShootingFlags(&options.intervals_per_phase, &options.substeps, &error)) {
+    return UsageError(error);
+  }
+  options.verbosity = Verbose() ? 1 : 0;
+  const std::string& source = command_line.positional[0];
+  Refinement refinement;
+  if (!RefineCollocationResult(source, options, nullptr, &refinement, &error)) {
+    return UsageError("refine: " + error);
+  }
+  const std::string output_dir =
+      command_line.set_flags.count("output_dir")
+          ? OutputDirectory(command_line.set_flags, "")
+          : (std::filesystem::path(refinement.collocation_path).parent_path() /
+             "shooting")
+                .string();
+  if (!WriteRefinement(refinement, options, output_dir, &error)) {
+    std::cerr << "ceres_gait: " << error << "\n";
+    return kNotUsable;
+  }
+  const ShootingSolution& s = refinement.shooting;
+  const char* what = refinement.spec.cost == "cost_of_transport" ? "COT" : "W";
+  std::cout << "contact sequence: "
+            << DescribeContactSequence(refinement.spec, s.phases) << "\n"
+            << s.message << " (" << s.time_s << " s)\n"
+            << what << " collocation (" << ToString(refinement.spec.scheme)
+            << ") " << refinement.collocation_objective << ", " << what
+            << " shooting " << s.objective << ": energetic error "
+            << 100.0 * refinement.energetic_error << " %\n"
+            << "wrote " << output_dir << "/result.json\n";
+  return s.usable ? kUsable : kNotUsable;
+}
+
 int Main(int argc, char** argv) {
   ParsedCommandLine command_line;
   std::string error;
@@ -304,9 +345,10 @@ int Main(int argc, char** argv) {
   if (command_line.command == "compare") return Compare(command_line);
   if (command_line.command == "sweep") return Sweep(command_line);
   if (command_line.command == "plot") return Plot(command_line);
+  if (command_line.command == "refine") return Refine(command_line);
   return UsageError(
       "unknown command '" + command_line.command +
-      "' (expected solve, check, compare, sweep or plot; see --help)");
+      "' (expected solve, check, compare, sweep, plot or refine; see --help)");
 }
 
 }  // namespace

@@ -223,6 +223,33 @@ TEST_F(CliTest, LossFlagReachesTheSolverAndTheResult) {
   ExpectUsageError("solve " + problem + " --loss=tracking", "GROUP:NAME");
 }
 
+// `refine` solves the multiple-shooting reference of a collocation result
+// and writes a shooting result.json beside it.
+TEST_F(CliTest, RefineWritesTheShootingResult) {
+  const std::string hop = Path("hop");
+  ASSERT_EQ(RunTool("solve hopper_hop --output_dir=" + hop).exit_code, 0);
+  const ToolRun run = RunTool("refine " + hop + " --intervals=4 --substeps=4");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("energetic error"), std::string::npos);
+  const nlohmann::json result = ReadJson(hop + "/shooting/result.json");
+  EXPECT_EQ(result["method"], "multiple_shooting");
+  EXPECT_EQ(result["usable"], true);
+  EXPECT_EQ(result["phases"].size(), 3u);
+  EXPECT_EQ(result["shooting"]["intervals_per_phase"], 4);
+  const double error = result["collocation"]["energetic_error"].get<double>();
+  EXPECT_GE(error, 0.0);
+  EXPECT_LT(error, 0.1);  // the partial trapezoidal W is within 10 %
+  EXPECT_EQ(result["trajectory"]["q"].size(), 13u);  // 3 x 4 nodes + end
+
+  ExpectUsageError("refine", "RESULT_DIR");
+  ExpectUsageError("refine " + Path("nothing_here"), "cannot be read");
+  ExpectUsageError("refine " + hop + "/shooting", "already");
+  ExpectUsageError("refine " + hop + " --intervals=0", "--intervals");
+  ExpectUsageError("refine " + hop + " --substeps=0", "--substeps");
+  const std::string not_result = WriteFile("x.json", "{\"name\": 1}");
+  ExpectUsageError("refine " + not_result, "not a collocation result");
+}
+
 TEST_F(CliTest, BadProblemFilesExitTwoNamingFileAndField) {
   const std::string malformed = WriteFile("malformed.json", "{\"name\": ");
   ExpectUsageError("solve " + malformed, "malformed.json");

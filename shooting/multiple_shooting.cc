@@ -1,0 +1,696 @@
+#include "shooting/multiple_shooting.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <sstream>
+
+#include "ceres/ceres.h"
+#include "ceres_gait/constraint_set.h"
+#include "ceres_gait/model_catalog.h"
+#include "ceres_gait/model_parameters.h"
+#include "models/hopper1d.h"
+#include "models/model_traits.h"
+#include "models/planar_biped.h"
+#include "residuals/augmented_lagrangian_cost_function.h"
+#include "residuals/coordinate_limits.h"
+#include "residuals/fixed_values.h"
+#include "shooting/contact_dynamics.h"
+#include "shooting/runge_kutta.h"
+#include "shooting/shooting_residuals.h"
+
+namespace ceres_gait {
+
+bool ShootingOptions::IsValid(std::string* error) const {
+  const auto fail = [error](const std::string& what) {
+    *error = "shooting options: " + what;
+    return false;
+  };
+  if (intervals_per_phase < 1) return fail("intervals_per_phase must be >= 1");
+  if (substeps < 1) return fail("substeps must be >= 1");
+  if (!(contact_threshold > 0.0)) return fail("contact_threshold must be > 0");
+  if (!(final_smoothing > 0.0 && initial_smoothing >= final_smoothing)) {
+    return fail("need initial_smoothing >= final_smoothing > 0");
+  }
+  if (!(initial_penalty > 0.0 && max_penalty >= initial_penalty)) {
+    return fail("need max_penalty >= initial_penalty > 0");
+  }
+  if (!(tolerance > 0.0)) return fail("tolerance must be > 0");
+  if (max_outer_iterations < 1 || max_iterations_per_solve < 1) {
+    return fail("iteration limits must be >= 1");
+  }
+  if (num_threads < 1) return fail("num_threads must be >= 1");
+  if (!(min_phase_duration > 0.0))
+    return fail("min_phase_duration must be > 0");
+  return true;
+}
+
+namespace {
+
+template <typename Model>
+unsigned MirrorClosedSet(unsigned closed) {
+  if constexpr (HasMirror<Model>::value) {
+    Vec<double, Model::kNumContactForces> indicator =
+        Vec<double, Model::kNumContactForces>::Zero();
+    for (int c = 0; c < Model::kNumContacts; ++c) {
+      if (closed >> c & 1u) indicator[Model::NormalForceIndex(c)] = 1.0;
+    }
+    const Vec<double, Model::kNumContactForces> mirrored =
+        Model::MirrorContactForces(indicator);
+    unsigned out = 0;
+    for (int c = 0; c < Model::kNumContacts; ++c) {
+      if (std::abs(mirrored[Model::NormalForceIndex(c)]) > 0.5) out |= 1u << c;
+    }
+    return out;
+  } else {
+    return closed;
+  }
+}
+
+template <typename Model>
+bool SequenceForModel(const ProblemSpec& spec,
+                      const Trajectory& collocation,
+                      const ShootingOptions& options,
+                      std::vector<ShootingPhase>* phases,
+                      std::string* error) {
+  const int n = collocation.num_knots();
+  if (n < 2) {
+    *error = "the collocation trajectory has no interval";
+    return false;
+  }
+  phases->clear();
+  for (int k = 1; k < n; ++k) {
+    unsigned closed = 0;
+    for (int c = 0; c < Model::kNumContacts; ++c) {
+      if (collocation.lambda(k)[Model::NormalForceIndex(c)] >
+          options.contact_threshold) {
+        closed |= 1u << c;
+      }
+    }
+    if (phases->empty() || phases->back().closed != closed) {
+      phases->push_back({closed, 0.0});
+    }
+    phases->back().duration += collocation.h_value();
+  }
+  // A cyclic sequence may start inside a phase (the first and the last run
+  // then have the same contacts and join continuously), but not at an event.
+  if (spec.periodic && phases->front().closed != phases->back().closed) {
+    *error =
+        "contact sequence: the periodic motion starts and ends in different "
+        "contact states (an event at the boundary), which shooting does not "
+        "support";
+    return false;
+  }
+  if (spec.half_stride &&
+      phases->front().closed != MirrorClosedSet<Model>(phases->back().closed)) {
+    *error =
+        "contact sequence: the half stride starts and ends in different "
+        "contact states (an event at the boundary), which shooting does not "
+        "support";
+    return false;
+  }
+  return true;
+}
+
+// Linear interpolation of the collocation trajectory at time t.
+void Interpolate(const Trajectory& trajectory,
+                 double t,
+                 std::vector<double>* q,
+                 std::vector<double>* qd) {
+  const int n = trajectory.num_knots();
+  const int nq = trajectory.num_coordinates();
+  const double h = trajectory.h_value();
+  const double position = std::clamp(t / h, 0.0, n - 1.0);
+  const int k = std::min(static_cast<int>(position), n - 2);
+  const double a = position - k;
+  q->resize(nq);
+  qd->resize(nq);
+  for (int i = 0; i < nq; ++i) {
+    (*q)[i] = (1 - a) * trajectory.q(k)[i] + a * trajectory.q(k + 1)[i];
+    (*qd)[i] = (1 - a) * trajectory.qd(k)[i] + a * trajectory.qd(k + 1)[i];
+  }
+}
+
+// The exact positive work of one interval: RK4 with max(P, 0) as the rate.
+template <typename Model>
+double ExactIntervalWork(const Model& model,
+                         const Vec<double, 2 * Model::kNumCoordinates>& s,
+                         const Vec<double, Model::kNumInputs>& tau_start,
+                         const Vec<double, Model::kNumInputs>& tau_end,
+                         double length,
+                         unsigned closed,
+                         int substeps) {
+  constexpr int kN = Model::kNumCoordinates;
+  using Augmented = Vec<double, 2 * kN + 1>;
+  const std::array<int, Model::kNumInputs> motors = Model::MotorCoordinates();
+  const auto rate = [&](const double& t, const Augmented& x) {
+    const Vec<double, Model::kNumInputs> tau =
+        tau_start + (t / length) * (tau_end - tau_start);
+    const Vec<double, kN> q = x.template head<kN>();
+    const Vec<double, kN> qd = x.template segment<kN>(kN);
+    Augmented dx;
+    dx.template head<kN>() = qd;
+    dx.template segment<kN>(kN) =
+        ConstrainedDynamics(model, q, qd, tau, closed).acceleration;
+    double power = 0.0;
+    for (int i = 0; i < Model::kNumInputs; ++i) {
+      power += std::max(tau[i] * qd[motors[i]], 0.0);
+    }
+    dx[2 * kN] = power;
+    return dx;
+  };
+  Augmented x;
+  x << s, 0.0;
+  const double h = length / substeps;
+  for (int i = 0; i < substeps; ++i) {
+    x = RungeKutta4Step<double, 2 * kN + 1>(rate, i * h, x, h);
+  }
+  return x[2 * kN];
+}
+
+void AddShootingConstraint(ceres::CostFunction* constraint,
+                           ConstraintGroup group,
+                           int node,
+                           std::vector<double*> blocks,
+                           ceres::Problem* problem,
+                           ConstraintSet* constraints,
+                           ConstraintKind kind = ConstraintKind::kEquality) {
+  auto* cost = new AugmentedLagrangianCostFunction(
+      constraint, kind, constraints->penalty(group));
+  problem->AddResidualBlock(cost, nullptr, blocks);
+  constraints->Add({group, node, cost, std::move(blocks)});
+}
+
+template <typename Model>
+bool SolveForModel(const ProblemSpec& spec,
+                   const ModelDescription& description,
+                   const Trajectory& collocation,
+                   const std::vector<ShootingPhase>& phases,
+                   const ShootingOptions& options,
+                   ShootingSolution* solution,
+                   std::string* error) {
+  constexpr int kN = Model::kNumCoordinates;
+  constexpr int kNu = Model::kNumInputs;
+  const auto start_time = std::chrono::steady_clock::now();
+  typename Model::Parameters parameters;
+  if (!ApplyParameterMap(spec.model_parameters, &parameters, error) ||
+      !parameters.IsValid(error)) {
+    *error = "model.parameters: " + *error;
+    return false;
+  }
+  const Model model(parameters);
+  const int num_phases = static_cast<int>(phases.size());
+  const int m = options.intervals_per_phase;
+  const bool cyclic = spec.periodic || spec.half_stride;
+  const int num_intervals = num_phases * m;
+  const int num_nodes = num_intervals + (cyclic ? 0 : 1);
+
+  // Parameter memory.
+  std::vector<std::vector<double>> nodes(num_nodes,
+                                         std::vector<double>(2 * kN));
+  // Torque nodes: M + 1 per phase; interval (p, j) runs from torque
+  // p (M + 1) + j to the next.
+  std::vector<std::vector<double>> torques(num_phases * (m + 1),
+                                           std::vector<double>(kNu));
+  const auto torque = [&](int p, int j) {
+    return torques[p * (m + 1) + j].data();
+  };
+  std::vector<double> durations(num_phases);
+  double total_duration = 0.0;
+  for (int p = 0; p < num_phases; ++p) {
+    durations[p] = std::max(phases[p].duration, options.min_phase_duration);
+    total_duration += durations[p];
+  }
+  // Initial guess: the collocation trajectory at the node times.
+  {
+    double phase_start = 0.0;
+    std::vector<double> q, qd;
+    for (int p = 0; p < num_phases; ++p) {
+      for (int j = 0; j <= m; ++j) {
+        const double t = phase_start + durations[p] * j / m;
+        if (j < m) {
+          const int index = p * m + j;
+          Interpolate(collocation, t, &q, &qd);
+          std::copy(q.begin(), q.end(), nodes[index].begin());
+          std::copy(qd.begin(), qd.end(), nodes[index].begin() + kN);
+        }
+        // The collocation torque of the interval that holds t (inside the
+        // phase: a little after its start, a little before its end).
+        const double inside = t + (j == m ? -0.25 : 0.25) * durations[p] / m;
+        const int knot = std::clamp(
+            static_cast<int>(std::ceil(inside / collocation.h_value())),
+            1,
+            collocation.num_knots() - 1);
+        std::copy(
+            collocation.tau(knot), collocation.tau(knot) + kNu, torque(p, j));
+      }
+      phase_start += durations[p];
+    }
+    if (!cyclic) {
+      Interpolate(collocation, phase_start, &q, &qd);
+      std::copy(q.begin(), q.end(), nodes.back().begin());
+      std::copy(qd.begin(), qd.end(), nodes.back().begin() + kN);
+    }
+  }
+
+  double smoothing = options.initial_smoothing;
+  ceres::Problem problem;
+  ConstraintSet constraints;
+  constraints.set_boundary_scale(1.0);
+  constraints.SetPenalty(options.initial_penalty);
+
+  // Locked coordinates: held on every node.
+  std::vector<int> locked;
+  for (const std::string& name : spec.locked_coordinates) {
+    const int i = IndexOf(description.coordinates, name);
+    locked.push_back(i);
+    locked.push_back(kN + i);
+  }
+  std::sort(locked.begin(), locked.end());
+  for (int node = 0; node < num_nodes; ++node) {
+    problem.AddParameterBlock(nodes[node].data(), 2 * kN);
+    if (!locked.empty()) {
+      for (int i : locked) {
+        nodes[node][i] =
+            i < kN ? spec.initial_q.at(description.coordinates[i]) : 0.0;
+      }
+      problem.SetManifold(nodes[node].data(),
+                          new ceres::SubsetManifold(2 * kN, locked));
+    }
+  }
+  for (int p = 0; p < num_phases; ++p) {
+    problem.AddParameterBlock(&durations[p], 1);
+    problem.SetParameterLowerBound(
+        &durations[p], 0, options.min_phase_duration);
+  }
+  problem.AddParameterBlock(&total_duration, 1);
+
+  // Intervals.
+  for (int p = 0; p < num_phases; ++p) {
+    for (int j = 0; j < m; ++j) {
+      const int index = p * m + j;
+      ShootingIntervalSpec interval;
+      interval.closed = phases[p].closed;
+      interval.fraction = 1.0 / m;
+      interval.substeps = options.substeps;
+      int next = index + 1;
+      if (j + 1 < m) {
+        interval.end = IntervalEnd::kContinue;
+      } else if (p + 1 < num_phases) {
+        interval.end = IntervalEnd::kTransition;
+        interval.next_closed = phases[p + 1].closed;
+      } else if (spec.periodic) {
+        interval.end = IntervalEnd::kPeriodic;
+        next = 0;
+      } else if (spec.half_stride) {
+        if constexpr (HasLegs<Model>::value) {
+          interval.end = IntervalEnd::kMirrored;
+          interval.speed = spec.speed;
+          interval.left_angle = Model::AlphaIndex(0);
+          interval.right_angle = Model::AlphaIndex(1);
+          next = 0;
+        }
+      } else {
+        interval.end = IntervalEnd::kContinue;
+      }
+      AddShootingConstraint(
+          ShootingInterval<Model>::Create(model, interval, &smoothing),
+          ConstraintGroup::kDynamics,
+          index,
+          {nodes[index].data(),
+           torque(p, j),
+           torque(p, j + 1),
+           &durations[p],
+           nodes[next].data(),
+           &total_duration},
+          &problem,
+          &constraints);
+      double mu = 0.0;
+      if constexpr (HasFriction<Model>::value) mu = parameters.mu;
+      AddShootingConstraint(
+          ShootingNodeConstraints<Model>::Create(model, phases[p].closed, mu),
+          ConstraintGroup::kContact,
+          index,
+          {nodes[index].data(), torque(p, j)},
+          &problem,
+          &constraints,
+          ConstraintKind::kInequality);
+      if (spec.cost != "none") {
+        problem.AddResidualBlock(
+            ShootingWorkCost<Model>::Create(
+                model,
+                interval,
+                &smoothing,
+                spec.cost == "cost_of_transport" ? spec.speed : 0.0),
+            nullptr,
+            {nodes[index].data(),
+             torque(p, j),
+             torque(p, j + 1),
+             &durations[p],
+             &total_duration});
+      }
+    }
+  }
+  {
+    std::vector<double*> blocks = {&total_duration};
+    for (double& duration : durations) blocks.push_back(&duration);
+    AddShootingConstraint(new TotalDuration(num_phases),
+                          ConstraintGroup::kBoundary,
+                          0,
+                          blocks,
+                          &problem,
+                          &constraints);
+  }
+  // A sequence that starts in stance starts on the ground, at rest there.
+  if (phases.front().closed != 0) {
+    AddShootingConstraint(
+        ClosedContactState<Model>::Create(model, phases.front().closed),
+        ConstraintGroup::kBoundary,
+        0,
+        {nodes[0].data()},
+        &problem,
+        &constraints);
+  }
+  // Fixed initial values.
+  std::vector<std::pair<int, double>> fixed;
+  for (const auto& [name, value] : spec.initial_q) {
+    const int i = IndexOf(description.coordinates, name);
+    if (std::find(locked.begin(), locked.end(), i) == locked.end()) {
+      fixed.emplace_back(i, value);
+    }
+  }
+  for (const auto& [name, value] : spec.initial_qd) {
+    const int i = IndexOf(description.coordinates, name);
+    if (std::find(locked.begin(), locked.end(), kN + i) == locked.end()) {
+      fixed.emplace_back(kN + i, value);
+    }
+  }
+  if (!fixed.empty()) {
+    AddShootingConstraint(FixedValues<2 * kN>::Create(fixed),
+                          ConstraintGroup::kBoundary,
+                          0,
+                          {nodes[0].data()},
+                          &problem,
+                          &constraints);
+  }
+  // Coordinate limits at every node.
+  if (!spec.coordinate_limits.empty()) {
+    std::vector<typename CoordinateLimits<2 * kN>::Limit> limits;
+    for (const auto& [name, range] : spec.coordinate_limits) {
+      limits.push_back({IndexOf(description.coordinates, name),
+                        0.5 * (range.first + range.second),
+                        0.5 * (range.second - range.first)});
+    }
+    for (int node = 0; node < num_nodes; ++node) {
+      AddShootingConstraint(CoordinateLimits<2 * kN>::Create(limits),
+                            ConstraintGroup::kLimits,
+                            node,
+                            {nodes[node].data()},
+                            &problem,
+                            &constraints,
+                            ConstraintKind::kInequality);
+    }
+  }
+
+  // The augmented-Lagrangian loop.
+  ceres::Solver::Options solver;
+  solver.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+  solver.max_num_iterations = options.max_iterations_per_solve;
+  solver.num_threads = options.num_threads;
+  solver.minimizer_progress_to_stdout = options.verbosity >= 2;
+  solver.function_tolerance = 1e-12;
+  solver.gradient_tolerance = 1e-12;
+  solver.parameter_tolerance = 1e-12;
+  double penalty = options.initial_penalty;
+  double previous_violation = INFINITY;
+  double previous_objective = INFINITY;
+  // The exact positive work (max, not softplus) of the current point.
+  const auto exact_work = [&]() {
+    double work = 0.0;
+    for (int p = 0; p < num_phases; ++p) {
+      for (int j = 0; j < m; ++j) {
+        const int index = p * m + j;
+        work += ExactIntervalWork(
+            model,
+            Vec<double, 2 * kN>(
+                ConstVecMap<double, 2 * kN>(nodes[index].data())),
+            Vec<double, kNu>(ConstVecMap<double, kNu>(torque(p, j))),
+            Vec<double, kNu>(ConstVecMap<double, kNu>(torque(p, j + 1))),
+            durations[p] / m,
+            phases[p].closed,
+            4 * options.substeps);
+      }
+    }
+    return work;
+  };
+  const auto objective = [&]() {
+    const double work = exact_work();
+    return spec.cost == "cost_of_transport"
+               ? work / (spec.speed * total_duration)
+               : work;
+  };
+  const auto worst = [&](std::string* where) {
+    double value = 0.0;
+    const auto violations = constraints.Violations();
+    for (int g = 0; g < kNumConstraintGroups; ++g) {
+      if (violations[g].max_violation > value || where->empty()) {
+        if (violations[g].max_violation >= value) {
+          value = violations[g].max_violation;
+          *where = std::string(ToString(static_cast<ConstraintGroup>(g))) +
+                   " at node " + std::to_string(violations[g].knot) + ", row " +
+                   std::to_string(violations[g].row);
+        }
+      }
+    }
+    return value;
+  };
+  if (options.verbosity >= 1) {
+    std::fprintf(stderr,
+                 "sequence: %s\n",
+                 DescribeContactSequence(spec, phases).c_str());
+    const auto violations = constraints.Violations();
+    for (int g = 0; g < kNumConstraintGroups; ++g) {
+      std::fprintf(stderr,
+                   "  initial %s violation: %.3e at node %d, row %d\n",
+                   ToString(static_cast<ConstraintGroup>(g)),
+                   violations[g].max_violation,
+                   violations[g].knot,
+                   violations[g].row);
+    }
+  }
+  bool converged = false;
+  solution->ceres_iterations = 0;
+  int outer = 0;
+  for (; outer < options.max_outer_iterations; ++outer) {
+    ceres::Solver::Summary summary;
+    ceres::Solve(solver, &problem, &summary);
+    solution->ceres_iterations += static_cast<int>(summary.iterations.size());
+    std::string where;
+    const double violation = worst(&where);
+    const double value = objective();
+    if (options.verbosity >= 1) {
+      std::fprintf(stderr,
+                   "outer %d: max violation %.3e (%s), objective %.6f, "
+                   "penalty %.1e, smoothing %.1e, %d Ceres iterations: %s\n",
+                   outer,
+                   violation,
+                   where.c_str(),
+                   value,
+                   penalty,
+                   smoothing,
+                   static_cast<int>(summary.iterations.size()),
+                   summary.message.c_str());
+    }
+    const bool settled =
+        std::abs(value - previous_objective) <=
+        options.objective_tolerance * std::max(std::abs(value), 1e-12);
+    if (violation <= options.tolerance &&
+        smoothing <= options.final_smoothing && settled) {
+      converged = true;
+      ++outer;
+      break;
+    }
+    previous_objective = value;
+    constraints.UpdateMultipliers();
+    if (violation > options.tolerance &&
+        violation > 0.25 * previous_violation) {
+      penalty = std::min(10.0 * penalty, options.max_penalty);
+      constraints.SetPenalty(penalty);
+    }
+    previous_violation = violation;
+    // Sharpen the work rate only near feasibility: with an infeasible point
+    // a sharp max(.) lets the solve trade violation for work.
+    if (violation < options.smoothing_violation) {
+      smoothing = std::max(0.1 * smoothing, options.final_smoothing);
+    }
+  }
+  solution->outer_iterations = outer;
+
+  // The solution.
+  solution->phases = phases;
+  for (int p = 0; p < num_phases; ++p)
+    solution->phases[p].duration = durations[p];
+  solution->total_duration = total_duration;
+  solution->t.clear();
+  solution->q.clear();
+  solution->qd.clear();
+  solution->tau.clear();
+  solution->lambda.clear();
+  solution->tau_end.clear();
+  solution->closed.clear();
+  double t = 0.0;
+  const auto add_sample = [&](const std::vector<double>& s,
+                              const std::vector<double>& tau,
+                              const std::vector<double>& tau_end,
+                              unsigned closed) {
+    const Vec<double, kN> q = ConstVecMap<double, kN>(s.data());
+    const Vec<double, kN> qd = ConstVecMap<double, kN>(s.data() + kN);
+    const Vec<double, kNu> torque = ConstVecMap<double, kNu>(tau.data());
+    const auto lambda =
+        ConstrainedDynamics(model, q, qd, torque, closed).lambda;
+    solution->t.push_back(t);
+    solution->q.emplace_back(q.data(), q.data() + kN);
+    solution->qd.emplace_back(qd.data(), qd.data() + kN);
+    solution->tau.push_back(tau);
+    solution->tau_end.push_back(tau_end);
+    solution->lambda.emplace_back(lambda.data(), lambda.data() + lambda.size());
+    solution->closed.push_back(closed);
+  };
+  for (int p = 0; p < num_phases; ++p) {
+    for (int j = 0; j < m; ++j) {
+      const int index = p * m + j;
+      add_sample(nodes[index],
+                 torques[p * (m + 1) + j],
+                 torques[p * (m + 1) + j + 1],
+                 phases[p].closed);
+      t += durations[p] / m;
+    }
+  }
+  // The end: node 0 again for a cyclic problem (its mirror for a half
+  // stride, advanced by the distance), else the last node.
+  {
+    std::vector<double> end = nodes[cyclic ? 0 : num_nodes - 1];
+    if constexpr (HasMirror<Model>::value) {
+      if (spec.half_stride) {
+        const Vec<double, kN> q =
+            Model::Mirror(Vec<double, kN>(ConstVecMap<double, kN>(end.data())));
+        const Vec<double, kN> qd = Model::Mirror(
+            Vec<double, kN>(ConstVecMap<double, kN>(end.data() + kN)));
+        for (int i = 0; i < kN; ++i) {
+          end[i] = q[i];
+          end[kN + i] = qd[i];
+        }
+        end[0] += spec.speed * total_duration;
+      }
+    }
+    add_sample(end, torques.back(), torques.back(), phases.back().closed);
+  }
+  solution->positive_work = exact_work();
+  solution->distance = solution->q.back()[0] - solution->q.front()[0];
+  solution->cost_of_transport =
+      solution->distance > 0.0 ? solution->positive_work / solution->distance
+                               : INFINITY;
+  solution->objective = spec.cost == "cost_of_transport"
+                            ? solution->cost_of_transport
+                            : solution->positive_work;
+  std::string where;
+  solution->max_violation = worst(&where);
+  solution->worst_constraint = where;
+  solution->usable = converged;
+  std::ostringstream message;
+  if (converged) {
+    message << "Converged: max violation " << solution->max_violation
+            << " after " << outer << " outer iterations.";
+  } else {
+    message << "Not converged after " << outer
+            << " outer iterations: max violation " << solution->max_violation
+            << " (" << where << "), smoothing " << smoothing << ".";
+  }
+  solution->message = message.str();
+  solution->time_s = std::chrono::duration<double>(
+                         std::chrono::steady_clock::now() - start_time)
+                         .count();
+  return true;
+}
+
+}  // namespace
+
+bool ContactSequenceOf(const ProblemSpec& spec,
+                       const Trajectory& collocation,
+                       const ShootingOptions& options,
+                       std::vector<ShootingPhase>* phases,
+                       std::string* error) {
+  if (spec.model == Hopper1D::Name()) {
+    return SequenceForModel<Hopper1D>(
+        spec, collocation, options, phases, error);
+  }
+  if (spec.model == PlanarBiped::Name()) {
+    return SequenceForModel<PlanarBiped>(
+        spec, collocation, options, phases, error);
+  }
+  *error = "model.name: '" + spec.model + "' has no shooting reference";
+  return false;
+}
+
+bool SolveMultipleShooting(const ProblemSpec& spec,
+                           const Trajectory& collocation,
+                           const std::vector<ShootingPhase>& phases,
+                           const ShootingOptions& options,
+                           ShootingSolution* solution,
+                           std::string* error) {
+  if (!options.IsValid(error)) return false;
+  if (phases.empty()) {
+    *error = "contact sequence: no phase";
+    return false;
+  }
+  ModelDescription description;
+  if (!FindModelDescription(spec.model, &description)) {
+    *error = "model.name: '" + spec.model + "' is not a known model";
+    return false;
+  }
+  if (static_cast<int>(description.coordinates.size()) !=
+          collocation.num_coordinates() ||
+      !collocation.AllFinite()) {
+    *error = "initial guess: not a finite trajectory of model " + spec.model;
+    return false;
+  }
+  for (const ShootingPhase& phase : phases) {
+    if (!(phase.duration > 0.0) || !std::isfinite(phase.duration)) {
+      *error = "contact sequence: every phase needs a duration > 0";
+      return false;
+    }
+  }
+  if (spec.model == Hopper1D::Name()) {
+    return SolveForModel<Hopper1D>(
+        spec, description, collocation, phases, options, solution, error);
+  }
+  if (spec.model == PlanarBiped::Name()) {
+    return SolveForModel<PlanarBiped>(
+        spec, description, collocation, phases, options, solution, error);
+  }
+  *error = "model.name: '" + spec.model + "' has no shooting reference";
+  return false;
+}
+
+std::string DescribeContactSequence(const ProblemSpec& spec,
+                                    const std::vector<ShootingPhase>& phases) {
+  const bool biped = spec.model == PlanarBiped::Name();
+  std::ostringstream out;
+  for (size_t p = 0; p < phases.size(); ++p) {
+    if (p > 0) out << " | ";
+    const unsigned closed = phases[p].closed;
+    if (closed == 0) {
+      out << "flight";
+    } else if (!biped) {
+      out << "stance";
+    } else {
+      out << ((closed & 1u) ? "L" : "") << ((closed & 2u) ? "R" : "");
+    }
+    out << " " << phases[p].duration;
+  }
+  return out.str();
+}
+
+}  // namespace ceres_gait

@@ -1,0 +1,137 @@
+// Multiple shooting with a prescribed contact sequence: the accurate
+// reference for a collocation result (the role MUSCOD plays in the paper).
+//
+// The contact sequence is an input: phases, each with a constant set of
+// closed contacts, taken from a collocation result (ContactSequenceOf) or
+// given explicitly. Each phase has a free duration and `intervals_per_phase`
+// shooting intervals, integrated by fixed-step RK4 on the contact-
+// constrained dynamics (shooting/shooting_residuals.h); torques are linear
+// over each interval and continuous within a phase. The problem's own
+// conditions apply: its fixed initial values, locked coordinates, coordinate
+// limits, its periodic or mirrored half-stride boundary with the average speed,
+// and its cost (positive work W or cost of transport W / (v D)). Phase
+// boundaries carry the event conditions (gap 0 at a touchdown, normal force 0
+// at a lift-off) and the plastic impact map. Nodes must satisfy the unilateral
+// conditions of their phase (open feet above ground, closed feet pushing,
+// inside the friction cone).
+//
+// Every condition is an augmented-Lagrangian constraint
+// (residuals/augmented_lagrangian_cost_function.h). The outer loop updates
+// the multipliers, raises the penalty when the violation does not fall by 4x,
+// and lowers the softplus smoothing delta of the work rate to its floor,
+// until the violation is below `tolerance` at the final delta and the
+// objective has settled. The penalty is raised only while the violation is
+// above the tolerance.
+#ifndef CERES_GAIT_SHOOTING_MULTIPLE_SHOOTING_H_
+#define CERES_GAIT_SHOOTING_MULTIPLE_SHOOTING_H_
+
+#include <string>
+#include <vector>
+
+#include "ceres_gait/problem_spec.h"
+#include "ceres_gait/trajectory.h"
+
+namespace ceres_gait {
+
+struct ShootingOptions {
+  // Shooting intervals per phase. More intervals: more accurate torques
+  // (piecewise constant) and easier convergence, larger problems.
+  int intervals_per_phase = 8;
+  // RK4 steps per interval. The integration error falls as substeps^-4.
+  int substeps = 8;
+  // A collocation interval is in contact for a foot whose normal force
+  // exceeds this [m0 g] (ContactSequenceOf).
+  double contact_threshold = 1e-3;
+  // Softplus width delta of the positive power: from initial to final.
+  double initial_smoothing = 1e-2;
+  double final_smoothing = 1e-6;
+  // delta is lowered (x 0.1 per outer iteration) only while the violation is
+  // below this.
+  double smoothing_violation = 1e-5;
+  // Augmented-Lagrangian penalty: initial value and cap.
+  double initial_penalty = 1e4;
+  double max_penalty = 1e10;
+  // Largest constraint violation of a converged solution.
+  double tolerance = 1e-8;
+  // Relative change of the objective over the last outer iteration of a
+  // converged solution. The optimality phase creeps (measured on hopper_hop:
+  // W falls by ~1e-6 relative per outer iteration near the optimum), far
+  // below the 1e-3 at which the reference is compared.
+  double objective_tolerance = 1e-5;
+  int max_outer_iterations = 40;
+  int max_iterations_per_solve = 1000;
+  int num_threads = 2;
+  // 0: quiet; 1: the sequence, the initial violations and one line per
+  // outer iteration on stderr; 2: also Ceres's iteration log on stdout.
+  int verbosity = 0;
+  // Lower bound of every phase duration [sqrt(l0/g)].
+  double min_phase_duration = 1e-3;
+
+  bool IsValid(std::string* error) const;
+};
+
+struct ShootingPhase {
+  unsigned closed = 0;    // bit c: contact c closed
+  double duration = 0.0;  // guess on input, solution on output
+};
+
+struct ShootingSolution {
+  std::vector<ShootingPhase> phases;
+  // Per node, in time order, plus the end of the last interval: time, state,
+  // the torque at the node (the last row: the last phase's end torque), the
+  // contact forces of the constrained dynamics and the closed set.
+  std::vector<double> t;
+  std::vector<std::vector<double>> q, qd, tau, lambda;
+  // The torque at the end of the interval that starts at each node (torques
+  // are linear over an interval and may jump at a phase boundary).
+  std::vector<std::vector<double>> tau_end;
+  std::vector<unsigned> closed;
+  // The exact positive work W = sum of integral max(tau u', 0) dt,
+  // re-integrated with 4x the substeps, and W / distance.
+  double positive_work = 0.0;
+  double cost_of_transport = 0.0;
+  double distance = 0.0;
+  double total_duration = 0.0;
+  // The objective in the problem's terms (W, or the cost of transport).
+  double objective = 0.0;
+  bool usable = false;
+  std::string message;
+  // The worst constraint violation of the solution, and where.
+  double max_violation = 0.0;
+  std::string worst_constraint;
+  int outer_iterations = 0;
+  int ceres_iterations = 0;
+  double time_s = 0.0;
+};
+
+// The contact sequence of a collocation trajectory of `spec`: interval
+// (t_k-1, t_k] is in contact for contact c when lambda_k's normal force
+// exceeds options.contact_threshold; runs of equal sets are phases, with the
+// run's duration. False with *error when the trajectory has no interval or
+// the sequence does not close (a cyclic problem must end where it starts,
+// after the mirror for a half stride).
+bool ContactSequenceOf(const ProblemSpec& spec,
+                       const Trajectory& collocation,
+                       const ShootingOptions& options,
+                       std::vector<ShootingPhase>* phases,
+                       std::string* error);
+
+// Solves the shooting problem of `spec` with the contact sequence `phases`,
+// from the initial guess `collocation` (interpolated at the nodes). Returns
+// false with *error on invalid input; a solve that does not converge returns
+// true with solution->usable false and a message naming the constraint.
+bool SolveMultipleShooting(const ProblemSpec& spec,
+                           const Trajectory& collocation,
+                           const std::vector<ShootingPhase>& phases,
+                           const ShootingOptions& options,
+                           ShootingSolution* solution,
+                           std::string* error);
+
+// "flight 0.71 | stance 0.52 | flight 0.71" style description of a sequence,
+// with the contact names of the model ("L", "R" for the biped).
+std::string DescribeContactSequence(const ProblemSpec& spec,
+                                    const std::vector<ShootingPhase>& phases);
+
+}  // namespace ceres_gait
+
+#endif  // CERES_GAIT_SHOOTING_MULTIPLE_SHOOTING_H_

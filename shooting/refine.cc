@@ -1,0 +1,206 @@
+#include "shooting/refine.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "ceres_gait/atomic_file.h"
+#include "ceres_gait/model_catalog.h"
+#include "ceres_gait/model_parameters.h"
+#include "ceres_gait/result_reader.h"
+#include "models/hopper1d.h"
+#include "models/planar_biped.h"
+#include "nlohmann/json.hpp"
+
+namespace ceres_gait {
+namespace {
+
+using nlohmann::json;
+
+std::string ResultFile(const std::string& path) {
+  return path.size() > 5 && path.substr(path.size() - 5) == ".json"
+             ? path
+             : path + "/result.json";
+}
+
+json NumberOrNull(double value) {
+  return std::isfinite(value) ? json(value) : json(nullptr);
+}
+
+// Total energy per sample, with the model of the spec.
+std::vector<double> Energies(const ProblemSpec& spec,
+                             const ShootingSolution& solution) {
+  std::vector<double> energies;
+  std::string error;
+  const auto compute = [&](const auto& model) {
+    constexpr int kN = std::decay_t<decltype(model)>::kNumCoordinates;
+    for (size_t i = 0; i < solution.t.size(); ++i) {
+      const Vec<double, kN> q = ConstVecMap<double, kN>(solution.q[i].data());
+      const Vec<double, kN> qd = ConstVecMap<double, kN>(solution.qd[i].data());
+      energies.push_back(model.KineticEnergy(q, qd) + model.PotentialEnergy(q));
+    }
+  };
+  if (spec.model == Hopper1D::Name()) {
+    Hopper1DParameters p;
+    ApplyParameterMap(spec.model_parameters, &p, &error);
+    compute(Hopper1D(p));
+  } else if (spec.model == PlanarBiped::Name()) {
+    PlanarBipedParameters p;
+    ApplyParameterMap(spec.model_parameters, &p, &error);
+    compute(PlanarBiped(p));
+  }
+  return energies;
+}
+
+}  // namespace
+
+bool RefineCollocationResult(const std::string& result_path,
+                             const ShootingOptions& options,
+                             const std::vector<ShootingPhase>* sequence,
+                             Refinement* refinement,
+                             std::string* error) {
+  const std::string file = ResultFile(result_path);
+  std::ifstream stream(file);
+  if (!stream) {
+    *error = file + ": cannot be read";
+    return false;
+  }
+  json result;
+  try {
+    result = json::parse(stream);
+  } catch (const json::parse_error& parse_error) {
+    *error = file + ": JSON: " + parse_error.what();
+    return false;
+  }
+  if (!result.is_object() || !result.contains("problem") ||
+      !result.contains("knots") || !result["knots"].is_number_integer()) {
+    *error = file + ": not a collocation result (problem, knots missing)";
+    return false;
+  }
+  if (result.value("method", "") == "multiple_shooting") {
+    *error = file + ": already a multiple-shooting result";
+    return false;
+  }
+  refinement->collocation_path = file;
+  if (!ParseProblemSpec(result["problem"].dump(),
+                        file + " problem",
+                        &refinement->spec,
+                        error)) {
+    return false;
+  }
+  const ProblemSpec& spec = refinement->spec;
+  ModelDescription model;
+  FindModelDescription(spec.model, &model);
+  Trajectory collocation;
+  if (!ReadInitialGuess(
+          file, model, result["knots"].get<int>(), &collocation, error)) {
+    return false;
+  }
+  const json& metrics = result.value("metrics", json::object());
+  const char* objective_key =
+      spec.cost == "cost_of_transport" ? "cost_of_transport" : "positive_work";
+  if (!metrics.contains(objective_key) || !metrics[objective_key].is_number()) {
+    *error = file + ": metrics." + objective_key + ": missing";
+    return false;
+  }
+  refinement->collocation_objective = metrics[objective_key].get<double>();
+  if (sequence != nullptr) {
+    refinement->sequence = *sequence;
+  } else if (!ContactSequenceOf(
+                 spec, collocation, options, &refinement->sequence, error)) {
+    *error = file + ": " + *error;
+    return false;
+  }
+  if (!SolveMultipleShooting(spec,
+                             collocation,
+                             refinement->sequence,
+                             options,
+                             &refinement->shooting,
+                             error)) {
+    return false;
+  }
+  const double reference = refinement->shooting.objective;
+  refinement->energetic_error =
+      std::abs(refinement->collocation_objective - reference) /
+      std::abs(reference);
+  return true;
+}
+
+std::string RefinementJson(const Refinement& refinement,
+                           const ShootingOptions& options) {
+  const ProblemSpec& spec = refinement.spec;
+  const ShootingSolution& s = refinement.shooting;
+  ModelDescription model;
+  FindModelDescription(spec.model, &model);
+  json root;
+  root["method"] = "multiple_shooting";
+  root["problem"] = json::parse(ProblemSpecToJson(spec));
+  root["model"] = {{"name", spec.model},
+                   {"coordinates", model.coordinates},
+                   {"inputs", model.inputs},
+                   {"contact_forces", model.contact_forces}};
+  root["scheme"] = "multiple_shooting";
+  root["knots"] = s.t.size();
+  root["usable"] = s.usable;
+  root["message"] = s.message;
+  root["failed_constraint"] =
+      s.usable ? json(nullptr) : json(s.worst_constraint);
+  json metrics;
+  metrics["positive_work"] = s.positive_work;
+  metrics["cost_of_transport"] =
+      spec.half_stride ? NumberOrNull(s.cost_of_transport) : json(nullptr);
+  metrics["distance"] = s.distance;
+  metrics["stride_time"] = s.total_duration;
+  metrics["objective"] = NumberOrNull(s.objective);
+  metrics["max_violation"] = s.max_violation;
+  metrics["solve_time_s"] = s.time_s;
+  metrics["ceres_iterations"] = s.ceres_iterations;
+  root["metrics"] = metrics;
+  json phases = json::array();
+  for (const ShootingPhase& phase : s.phases) {
+    json contacts = json::array();
+    for (int c = 0; c < static_cast<int>(model.contact_forces.size()); ++c) {
+      if (phase.closed >> c & 1u) {
+        contacts.push_back(
+            spec.model == PlanarBiped::Name() ? (c == 0 ? "L" : "R") : "foot");
+      }
+    }
+    phases.push_back({{"contacts", contacts}, {"duration", phase.duration}});
+  }
+  root["phases"] = phases;
+  root["collocation"] = {
+      {"path", refinement.collocation_path},
+      {"scheme", ToString(spec.scheme)},
+      {"objective", refinement.collocation_objective},
+      {"energetic_error", NumberOrNull(refinement.energetic_error)}};
+  root["shooting"] = {{"intervals_per_phase", options.intervals_per_phase},
+                      {"substeps", options.substeps},
+                      {"outer_iterations", s.outer_iterations},
+                      {"ceres_iterations", s.ceres_iterations}};
+  const std::vector<double> energies = Energies(spec, s);
+  root["trajectory"] = {{"t", s.t},
+                        {"q", s.q},
+                        {"qd", s.qd},
+                        {"tau", s.tau},
+                        {"tau_end", s.tau_end},
+                        {"lambda", s.lambda},
+                        {"energy", energies}};
+  return root.dump(1) + "\n";
+}
+
+bool WriteRefinement(const Refinement& refinement,
+                     const ShootingOptions& options,
+                     const std::string& output_dir,
+                     std::string* error) {
+  std::error_code code;
+  std::filesystem::create_directories(output_dir, code);
+  if (code) {
+    *error = output_dir + ": " + code.message();
+    return false;
+  }
+  return WriteFileAtomically(
+      output_dir + "/result.json", RefinementJson(refinement, options), error);
+}
+
+}  // namespace ceres_gait

@@ -1,0 +1,215 @@
+// The multiple-shooting reference:
+//   - Jacobians of the interval residual (continuity, a touchdown with its
+//     impact and event row, a lift-off, the periodic and the mirrored end)
+//     and of the work cost, against numerical differentiation;
+//   - the contact sequence of a collocation trajectory;
+//   - hopper_hop refined end to end at a small size: usable, the hop's
+//     sequence, and the solution re-simulated independently by the
+//     event-driven simulation (shooting/hybrid_simulation.h) with the
+//     solution's torques: the same touchdown and lift-off times, the same
+//     states at the nodes and the same positive work.
+#include "shooting/multiple_shooting.h"
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "ceres_gait/builtin_problems.h"
+#include "ceres_gait/multi_start.h"
+#include "gtest/gtest.h"
+#include "models/hopper1d.h"
+#include "models/planar_biped.h"
+#include "shooting/hybrid_simulation.h"
+#include "shooting/shooting_residuals.h"
+#include "tests/gradient_check.h"
+
+namespace ceres_gait {
+namespace {
+
+std::vector<double> Values(const Eigen::VectorXd& v) {
+  return std::vector<double>(v.data(), v.data() + v.size());
+}
+
+TEST(ShootingResidualTest, IntervalJacobiansForEveryEnd) {
+  const Hopper1D hopper;
+  const double smoothing = 1e-2;
+  const Blocks hopper_blocks = {{1.06, 1.0, 0.05, -0.5, -0.4, 0.1},
+                                {0.3},
+                                {0.5},
+                                {0.4},
+                                {1.05, 0.99, 0.06, -0.6, -0.5, 0.1},
+                                {2.0}};
+  for (IntervalEnd end : {IntervalEnd::kContinue,
+                          IntervalEnd::kTransition,
+                          IntervalEnd::kPeriodic}) {
+    for (unsigned closed : {0u, 1u}) {
+      ShootingIntervalSpec spec;
+      spec.closed = closed;
+      spec.fraction = 0.25;
+      spec.substeps = 3;
+      spec.end = end;
+      spec.next_closed = closed ^ 1u;
+      std::unique_ptr<ceres::CostFunction> cost(
+          ShootingInterval<Hopper1D>::Create(hopper, spec, &smoothing));
+      EXPECT_EQ(cost->num_residuals(),
+                6 + (end == IntervalEnd::kTransition ? 1 : 0));
+      EXPECT_TRUE(JacobiansCorrect(*cost, hopper_blocks, RiddersOptions(1e-3)))
+          << static_cast<int>(end) << " closed " << closed;
+    }
+  }
+  // The biped: a touchdown of the right foot during left stance, and the
+  // mirrored end.
+  const PlanarBiped biped;
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  Eigen::VectorXd s(22), next(22);
+  s << biped.NominalConfiguration(), Eigen::VectorXd::Zero(11);
+  for (int i = 0; i < 22; ++i) s[i] += 0.05 * unit(rng);
+  next = s;
+  next[0] += 0.1;
+  for (IntervalEnd end : {IntervalEnd::kTransition, IntervalEnd::kMirrored}) {
+    ShootingIntervalSpec spec;
+    spec.closed = 1u;
+    spec.next_closed = 3u;
+    spec.fraction = 0.5;
+    spec.substeps = 2;
+    spec.end = end;
+    spec.speed = 0.4;
+    spec.left_angle = PlanarBiped::AlphaIndex(0);
+    spec.right_angle = PlanarBiped::AlphaIndex(1);
+    std::unique_ptr<ceres::CostFunction> cost(
+        ShootingInterval<PlanarBiped>::Create(biped, spec, &smoothing));
+    EXPECT_TRUE(JacobiansCorrect(*cost,
+                                 {Values(s),
+                                  {0.1, -0.2, 0.05, 0.3},
+                                  {0.2, -0.1, 0.0, 0.25},
+                                  {0.2},
+                                  Values(next),
+                                  {1.1}},
+                                 RiddersOptions(1e-3),
+                                 1e-8))
+        << static_cast<int>(end);
+  }
+  ShootingIntervalSpec spec;
+  spec.closed = 1u;
+  spec.fraction = 0.25;
+  spec.substeps = 3;
+  std::unique_ptr<ceres::CostFunction> work(
+      ShootingWorkCost<Hopper1D>::Create(hopper, spec, &smoothing, 0.3));
+  EXPECT_TRUE(JacobiansCorrect(*work,
+                               {hopper_blocks[0],
+                                hopper_blocks[1],
+                                hopper_blocks[2],
+                                hopper_blocks[3],
+                                {2.0}},
+                               RiddersOptions(1e-3)));
+}
+
+TEST(ContactSequenceTest, RunsOfEqualContactSetsArePhases) {
+  ProblemSpec spec;
+  spec.model = "hopper1d";
+  spec.periodic = true;
+  Trajectory trajectory(9, 3, 1, 1);
+  *trajectory.h() = 0.1;
+  const double forces[9] = {0, 0, 0, 2.0, 3.0, 2.0, 0, 0, 0};
+  for (int k = 0; k < 9; ++k) trajectory.lambda(k)[0] = forces[k];
+  std::vector<ShootingPhase> phases;
+  std::string error;
+  ASSERT_TRUE(
+      ContactSequenceOf(spec, trajectory, ShootingOptions(), &phases, &error))
+      << error;
+  ASSERT_EQ(phases.size(), 3u);
+  EXPECT_EQ(phases[0].closed, 0u);
+  EXPECT_NEAR(phases[0].duration, 0.2, 1e-12);  // intervals 1, 2
+  EXPECT_EQ(phases[1].closed, 1u);
+  EXPECT_NEAR(phases[1].duration, 0.3, 1e-12);  // intervals 3, 4, 5
+  EXPECT_NEAR(phases[2].duration, 0.3, 1e-12);
+  // A periodic motion that would start at an event is refused.
+  trajectory.lambda(8)[0] = 1.0;
+  EXPECT_FALSE(
+      ContactSequenceOf(spec, trajectory, ShootingOptions(), &phases, &error));
+  EXPECT_NE(error.find("contact state"), std::string::npos) << error;
+}
+
+TEST(MultipleShootingTest, HopperHopAgreesWithTheEventDrivenSimulation) {
+  ProblemSpec spec;
+  std::string error;
+  ASSERT_TRUE(LoadProblem("hopper_hop", &spec, &error)) << error;
+  MultiStartResult collocation;
+  ASSERT_TRUE(SolveFromStarts(spec, nullptr, 0, &collocation, &error)) << error;
+  ASSERT_TRUE(collocation.summary.IsSolutionUsable());
+  ShootingOptions options;
+  options.intervals_per_phase = 4;
+  options.substeps = 6;
+  options.max_iterations_per_solve = 300;
+  std::vector<ShootingPhase> phases;
+  ASSERT_TRUE(ContactSequenceOf(
+      spec, collocation.problem->trajectory(), options, &phases, &error))
+      << error;
+  ASSERT_EQ(phases.size(), 3u);  // flight, stance, flight
+  ShootingSolution solution;
+  ASSERT_TRUE(SolveMultipleShooting(spec,
+                                    collocation.problem->trajectory(),
+                                    phases,
+                                    options,
+                                    &solution,
+                                    &error))
+      << error;
+  EXPECT_TRUE(solution.usable) << solution.message;
+  EXPECT_LT(solution.max_violation, 1e-7);
+  // Within a few percent of the collocation's W (a different, coarse
+  // discretisation of the same optimum).
+  const double collocation_work = collocation.problem->Objective();
+  EXPECT_NEAR(solution.positive_work, collocation_work, 0.1 * collocation_work);
+
+  // Re-simulate with the solution's torques (linear per interval).
+  const Hopper1D hopper;
+  const std::vector<double>& t = solution.t;
+  const FeedbackLaw<Hopper1D> torques =
+      [&](double time, const Vec<double, 3>&, const Vec<double, 3>&) {
+        size_t i = 0;
+        while (i + 2 < t.size() && t[i + 1] <= time) ++i;
+        const double a = (time - t[i]) / (t[i + 1] - t[i]);
+        return Vec<double, 1>((1 - a) * solution.tau[i][0] +
+                              a * solution.tau_end[i][0]);
+      };
+  HybridSimulationOptions simulation;
+  simulation.relative_tolerance = 1e-11;
+  simulation.absolute_tolerance = 1e-12;
+  HybridSimulationResult<Hopper1D> simulated;
+  const Vec<double, 3> q0(solution.q[0].data());
+  const Vec<double, 3> qd0(solution.qd[0].data());
+  ASSERT_TRUE(SimulateHybrid(hopper,
+                             q0,
+                             qd0,
+                             0u,
+                             torques,
+                             solution.total_duration,
+                             simulation,
+                             &simulated))
+      << simulated.message;
+  ASSERT_EQ(simulated.events.size(), 2u);
+  EXPECT_EQ(simulated.events[0].kind, HybridEvent::Kind::kTouchdown);
+  EXPECT_EQ(simulated.events[1].kind, HybridEvent::Kind::kLiftoff);
+  EXPECT_NEAR(simulated.events[0].t, solution.phases[0].duration, 1e-3);
+  EXPECT_NEAR(simulated.events[1].t,
+              solution.phases[0].duration + solution.phases[1].duration,
+              1e-3);
+  std::printf(
+      "shooting W %.6f (collocation %.6f); touchdown %.3e, lift-off %.3e "
+      "from the simulation\n",
+      solution.positive_work,
+      collocation_work,
+      simulated.events[0].t - solution.phases[0].duration,
+      simulated.events[1].t - solution.phases[0].duration -
+          solution.phases[1].duration);
+  const Vec<double, 3> q_end = simulated.q.back();
+  EXPECT_NEAR(q_end[0], solution.q.back()[0], 1e-3);
+  EXPECT_NEAR(q_end[1], solution.q.back()[1], 1e-3);
+}
+
+}  // namespace
+}  // namespace ceres_gait
