@@ -12,6 +12,8 @@
 //                   ceres_gait/builtin_problems.h, ceres_gait/gait_problem.h
 //                   (the transcription), homotopy/homotopy_solver.h (the
 //                   relaxation loop), ceres_gait/multi_start.h
+//   Reference       shooting/hybrid_simulation.h (event-driven simulation),
+//                   shooting/multiple_shooting.h, shooting/refine.h
 //   Results         ceres_gait/gait_analysis.h, ceres_gait/metrics.h,
 //                   ceres_gait/result_writer.h, ceres_gait/result_reader.h
 #ifndef CERES_GAIT_CERES_GAIT_CERES_GAIT_H_
@@ -34,5 +36,8 @@
 #include "models/hopper1d.h"
 #include "models/planar_biped.h"
 #include "residuals/augmented_lagrangian_cost_function.h"
+#include "shooting/hybrid_simulation.h"
+#include "shooting/multiple_shooting.h"
+#include "shooting/refine.h"
 
 #endif  // CERES_GAIT_CERES_GAIT_CERES_GAIT_H_
