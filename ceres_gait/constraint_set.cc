@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "glog/logging.h"
 
@@ -21,6 +22,19 @@ const char* ToString(ConstraintGroup group) {
       return "friction";
   }
   return "unknown";
+}
+
+void ConstraintSet::AddConstraint(ceres::CostFunction* constraint,
+                                  ConstraintGroup group,
+                                  int knot,
+                                  std::vector<double*> parameters,
+                                  ceres::Problem* problem,
+                                  ConstraintKind kind,
+                                  ceres::LossFunction* loss) {
+  auto* cost =
+      new AugmentedLagrangianCostFunction(constraint, kind, penalty(group));
+  problem->AddResidualBlock(cost, loss, parameters);
+  Add({group, knot, cost, std::move(parameters)});
 }
 
 std::array<GroupViolation, kNumConstraintGroups> ConstraintSet::Violations()

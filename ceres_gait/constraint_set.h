@@ -9,6 +9,8 @@
 #include <array>
 #include <vector>
 
+#include "ceres/loss_function.h"
+#include "ceres/problem.h"
 #include "residuals/augmented_lagrangian_cost_function.h"
 
 namespace ceres_gait {
@@ -57,6 +59,17 @@ class ConstraintSet {
   void set_boundary_scale(double scale) { boundary_scale_ = scale; }
 
   void Add(const Block& block) { blocks_.push_back(block); }
+  // Wraps `constraint` (ownership passes to `problem`) as an
+  // augmented-Lagrangian block of `group` read at this set's penalty, adds
+  // it to `problem` under `loss` (nullptr: plain least squares; owned as the
+  // problem's options say) and records it here.
+  void AddConstraint(ceres::CostFunction* constraint,
+                     ConstraintGroup group,
+                     int knot,
+                     std::vector<double*> parameters,
+                     ceres::Problem* problem,
+                     ConstraintKind kind = ConstraintKind::kEquality,
+                     ceres::LossFunction* loss = nullptr);
   const std::vector<Block>& blocks() const { return blocks_; }
 
   // Worst violation per group at the current parameter values.

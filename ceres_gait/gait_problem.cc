@@ -183,10 +183,13 @@ void AddConstraint(ceres::CostFunction* constraint,
                    ceres::Problem* problem,
                    ConstraintSet* constraints,
                    ConstraintKind kind = ConstraintKind::kEquality) {
-  auto* cost = new AugmentedLagrangianCostFunction(
-      constraint, kind, constraints->penalty(group));
-  problem->AddResidualBlock(cost, losses->For(LossGroupOf(group)), parameters);
-  constraints->Add({group, knot, cost, std::move(parameters)});
+  constraints->AddConstraint(constraint,
+                             group,
+                             knot,
+                             std::move(parameters),
+                             problem,
+                             kind,
+                             losses->For(LossGroupOf(group)));
 }
 
 template <typename Model>
@@ -354,13 +357,7 @@ bool BuildForModel(const ProblemSpec& spec,
     AddConstraint(CreateDynamicsResidual(model, spec.scheme, continuous),
                   ConstraintGroup::kDynamics,
                   k + 1,
-                  {trajectory->q(k),
-                   trajectory->qd(k),
-                   trajectory->q(k + 1),
-                   trajectory->qd(k + 1),
-                   trajectory->tau(k + 1),
-                   trajectory->lambda(k + 1),
-                   trajectory->h()},
+                  trajectory->IntervalBlocks(k),
                   &losses,
                   ceres_problem,
                   constraints);

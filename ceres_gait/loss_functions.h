@@ -28,6 +28,7 @@
 #ifndef CERES_GAIT_CERES_GAIT_LOSS_FUNCTIONS_H_
 #define CERES_GAIT_CERES_GAIT_LOSS_FUNCTIONS_H_
 
+#include <array>
 #include <map>
 #include <string>
 
@@ -44,6 +45,16 @@ enum class ResidualGroup {
   kLimits,
   kCost,
   kTracking,
+};
+// Every group, in the order above.
+inline constexpr std::array<ResidualGroup, 7> kResidualGroups = {
+    ResidualGroup::kDynamics,
+    ResidualGroup::kContact,
+    ResidualGroup::kFriction,
+    ResidualGroup::kBoundary,
+    ResidualGroup::kLimits,
+    ResidualGroup::kCost,
+    ResidualGroup::kTracking,
 };
 const char* ToString(ResidualGroup group);
 bool ResidualGroupFromString(const std::string& name, ResidualGroup* group);

@@ -805,13 +805,7 @@ std::string ProblemSpecToJson(const ProblemSpec& spec) {
   root["tracking"] = tracking;
   // Every group, so that a result says which loss each one was under.
   json losses = json::object();
-  for (ResidualGroup group : {ResidualGroup::kDynamics,
-                              ResidualGroup::kContact,
-                              ResidualGroup::kFriction,
-                              ResidualGroup::kBoundary,
-                              ResidualGroup::kLimits,
-                              ResidualGroup::kCost,
-                              ResidualGroup::kTracking}) {
+  for (ResidualGroup group : kResidualGroups) {
     const LossSpec loss = LossOf(spec.losses, group);
     losses[ToString(group)] = {{"name", loss.name}, {"scale", loss.scale}};
   }

@@ -44,6 +44,12 @@ class Trajectory {
   // shape; the memory addresses of this trajectory stay valid.
   void CopyValuesFrom(const Trajectory& other);
   bool SameShape(const Trajectory& other) const;
+  // The parameter blocks of the dynamics of interval k -> k+1, in the order
+  // of the dynamics residuals: q_k, q'_k, q_{k+1}, q'_{k+1}, tau_{k+1},
+  // lambda_{k+1}, h.
+  std::vector<double*> IntervalBlocks(int k) {
+    return {q(k), qd(k), q(k + 1), qd(k + 1), tau(k + 1), lambda(k + 1), h()};
+  }
   // True when every value is finite.
   bool AllFinite() const;
 

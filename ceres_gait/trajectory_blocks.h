@@ -102,13 +102,7 @@ void AddTrajectoryBlocks(const Model& model,
     blocks->dynamics.push_back(problem->AddResidualBlock(
         CreateDynamicsResidual(model, options.scheme, continuous),
         options.dynamics_loss,
-        {trajectory->q(k),
-         trajectory->qd(k),
-         trajectory->q(k + 1),
-         trajectory->qd(k + 1),
-         trajectory->tau(k + 1),
-         trajectory->lambda(k + 1),
-         trajectory->h()}));
+        trajectory->IntervalBlocks(k)));
   }
   for (int k = options.first_contact_knot; k < num_knots; ++k) {
     blocks->contact.push_back(problem->AddResidualBlock(

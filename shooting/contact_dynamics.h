@@ -82,6 +82,32 @@ Vec<T, Model::kNumContactForces> ContactBias(
   }
 }
 
+// The rows J_C of the contact Jacobian for the force rows `rows`, and
+// M^-1 J_C^T, with `factor` the Cholesky factor of M(q).
+template <typename Model, typename T>
+struct ClosedContactJacobian {
+  Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic> jacobian;
+  Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic> inverse_mass_jt;
+};
+
+template <typename Model, typename T>
+ClosedContactJacobian<Model, T> ClosedJacobian(
+    const Model& model,
+    const Vec<T, Model::kNumCoordinates>& q,
+    const Eigen::LLT<Mat<T, Model::kNumCoordinates, Model::kNumCoordinates>>&
+        factor,
+    const std::vector<int>& rows) {
+  using Dynamic = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>;
+  const auto jacobian_all = model.ContactJacobian(q);
+  ClosedContactJacobian<Model, T> closed;
+  closed.jacobian.resize(static_cast<int>(rows.size()), Model::kNumCoordinates);
+  for (size_t i = 0; i < rows.size(); ++i) {
+    closed.jacobian.row(i) = jacobian_all.row(rows[i]);
+  }
+  closed.inverse_mass_jt = factor.solve(Dynamic(closed.jacobian.transpose()));
+  return closed;
+}
+
 template <typename Model, typename T>
 struct ContactDynamicsResult {
   Vec<T, Model::kNumCoordinates> acceleration;
@@ -109,16 +135,12 @@ ContactDynamicsResult<Model, T> ConstrainedDynamics(
     result.acceleration = factor.solve(forces);
     return result;
   }
-  const auto jacobian_all = model.ContactJacobian(q);
   const auto bias_all = ContactBias(model, q, qd);
   const int m = static_cast<int>(rows.size());
-  Dynamic jacobian(m, kN);
   DynamicVec bias(m);
-  for (int i = 0; i < m; ++i) {
-    jacobian.row(i) = jacobian_all.row(rows[i]);
-    bias[i] = bias_all[rows[i]];
-  }
-  const Dynamic inverse_mass_jt = factor.solve(Dynamic(jacobian.transpose()));
+  for (int i = 0; i < m; ++i) bias[i] = bias_all[rows[i]];
+  const auto [jacobian, inverse_mass_jt] =
+      ClosedJacobian(model, q, factor, rows);
   const Dynamic delassus = jacobian * inverse_mass_jt;
   const Vec<T, kN> free_acceleration = factor.solve(forces);
   const DynamicVec lambda =
@@ -137,18 +159,15 @@ ImpactMap(const Model& model,
           const Vec<T, Model::kNumCoordinates>& qd_before,
           unsigned closed) {
   constexpr int kN = Model::kNumCoordinates;
-  using Dynamic = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>;
   using DynamicVec = Eigen::Matrix<T, Eigen::Dynamic, 1>;
   Vec<T, Model::kNumContactForces> impulse =
       Vec<T, Model::kNumContactForces>::Zero();
   const std::vector<int> rows = ClosedForceRows<Model>(closed);
   if (rows.empty()) return {qd_before, impulse};
   const Eigen::LLT<Mat<T, kN, kN>> factor(model.MassMatrix(q));
-  const auto jacobian_all = model.ContactJacobian(q);
   const int m = static_cast<int>(rows.size());
-  Dynamic jacobian(m, kN);
-  for (int i = 0; i < m; ++i) jacobian.row(i) = jacobian_all.row(rows[i]);
-  const Dynamic inverse_mass_jt = factor.solve(Dynamic(jacobian.transpose()));
+  const auto [jacobian, inverse_mass_jt] =
+      ClosedJacobian(model, q, factor, rows);
   const DynamicVec lambda = (jacobian * inverse_mass_jt)
                                 .llt()
                                 .solve(DynamicVec(-(jacobian * qd_before)));

@@ -133,7 +133,8 @@ void Interpolate(const Trajectory& trajectory,
   }
 }
 
-// The exact positive work of one interval: RK4 with max(P, 0) as the rate.
+// The exact positive work of one interval: the interval's integration with
+// max(P, 0) as the power.
 template <typename Model>
 double ExactIntervalWork(const Model& model,
                          const Vec<double, 2 * Model::kNumCoordinates>& s,
@@ -142,45 +143,19 @@ double ExactIntervalWork(const Model& model,
                          double length,
                          unsigned closed,
                          int substeps) {
-  constexpr int kN = Model::kNumCoordinates;
-  using Augmented = Vec<double, 2 * kN + 1>;
-  const std::array<int, Model::kNumInputs> motors = Model::MotorCoordinates();
-  const auto rate = [&](const double& t, const Augmented& x) {
-    const Vec<double, Model::kNumInputs> tau =
-        tau_start + (t / length) * (tau_end - tau_start);
-    const Vec<double, kN> q = x.template head<kN>();
-    const Vec<double, kN> qd = x.template segment<kN>(kN);
-    Augmented dx;
-    dx.template head<kN>() = qd;
-    dx.template segment<kN>(kN) =
-        ConstrainedDynamics(model, q, qd, tau, closed).acceleration;
-    double power = 0.0;
-    for (int i = 0; i < Model::kNumInputs; ++i) {
-      power += std::max(tau[i] * qd[motors[i]], 0.0);
-    }
-    dx[2 * kN] = power;
-    return dx;
-  };
-  Augmented x;
-  x << s, 0.0;
-  const double h = length / substeps;
-  for (int i = 0; i < substeps; ++i) {
-    x = RungeKutta4Step<double, 2 * kN + 1>(rate, i * h, x, h);
-  }
-  return x[2 * kN];
-}
-
-void AddShootingConstraint(ceres::CostFunction* constraint,
-                           ConstraintGroup group,
-                           int node,
-                           std::vector<double*> blocks,
-                           ceres::Problem* problem,
-                           ConstraintSet* constraints,
-                           ConstraintKind kind = ConstraintKind::kEquality) {
-  auto* cost = new AugmentedLagrangianCostFunction(
-      constraint, kind, constraints->penalty(group));
-  problem->AddResidualBlock(cost, nullptr, blocks);
-  constraints->Add({group, node, cost, std::move(blocks)});
+  ShootingIntervalSpec spec;
+  spec.closed = closed;
+  spec.fraction = 1.0;
+  spec.substeps = substeps;
+  return IntegrateShootingInterval(
+      model,
+      spec,
+      0.0,
+      s.data(),
+      tau_start,
+      tau_end,
+      length,
+      /*exact_power=*/true)[2 * Model::kNumCoordinates];
 }
 
 template <typename Model>
@@ -315,7 +290,7 @@ bool SolveForModel(const ProblemSpec& spec,
       } else {
         interval.end = IntervalEnd::kContinue;
       }
-      AddShootingConstraint(
+      constraints.AddConstraint(
           ShootingInterval<Model>::Create(model, interval, &smoothing),
           ConstraintGroup::kDynamics,
           index,
@@ -325,17 +300,15 @@ bool SolveForModel(const ProblemSpec& spec,
            &durations[p],
            nodes[next].data(),
            &total_duration},
-          &problem,
-          &constraints);
+          &problem);
       double mu = 0.0;
       if constexpr (HasFriction<Model>::value) mu = parameters.mu;
-      AddShootingConstraint(
+      constraints.AddConstraint(
           ShootingNodeConstraints<Model>::Create(model, phases[p].closed, mu),
           ConstraintGroup::kContact,
           index,
           {nodes[index].data(), torque(p, j)},
           &problem,
-          &constraints,
           ConstraintKind::kInequality);
       if (spec.cost != "none") {
         problem.AddResidualBlock(
@@ -356,22 +329,20 @@ bool SolveForModel(const ProblemSpec& spec,
   {
     std::vector<double*> blocks = {&total_duration};
     for (double& duration : durations) blocks.push_back(&duration);
-    AddShootingConstraint(new TotalDuration(num_phases),
-                          ConstraintGroup::kBoundary,
-                          0,
-                          blocks,
-                          &problem,
-                          &constraints);
+    constraints.AddConstraint(new TotalDuration(num_phases),
+                              ConstraintGroup::kBoundary,
+                              0,
+                              blocks,
+                              &problem);
   }
   // A sequence that starts in stance starts on the ground, at rest there.
   if (phases.front().closed != 0) {
-    AddShootingConstraint(
+    constraints.AddConstraint(
         ClosedContactState<Model>::Create(model, phases.front().closed),
         ConstraintGroup::kBoundary,
         0,
         {nodes[0].data()},
-        &problem,
-        &constraints);
+        &problem);
   }
   // Fixed initial values.
   std::vector<std::pair<int, double>> fixed;
@@ -388,12 +359,11 @@ bool SolveForModel(const ProblemSpec& spec,
     }
   }
   if (!fixed.empty()) {
-    AddShootingConstraint(FixedValues<2 * kN>::Create(fixed),
-                          ConstraintGroup::kBoundary,
-                          0,
-                          {nodes[0].data()},
-                          &problem,
-                          &constraints);
+    constraints.AddConstraint(FixedValues<2 * kN>::Create(fixed),
+                              ConstraintGroup::kBoundary,
+                              0,
+                              {nodes[0].data()},
+                              &problem);
   }
   // Coordinate limits at every node.
   if (!spec.coordinate_limits.empty()) {
@@ -404,13 +374,12 @@ bool SolveForModel(const ProblemSpec& spec,
                         0.5 * (range.second - range.first)});
     }
     for (int node = 0; node < num_nodes; ++node) {
-      AddShootingConstraint(CoordinateLimits<2 * kN>::Create(limits),
-                            ConstraintGroup::kLimits,
-                            node,
-                            {nodes[node].data()},
-                            &problem,
-                            &constraints,
-                            ConstraintKind::kInequality);
+      constraints.AddConstraint(CoordinateLimits<2 * kN>::Create(limits),
+                                ConstraintGroup::kLimits,
+                                node,
+                                {nodes[node].data()},
+                                &problem,
+                                ConstraintKind::kInequality);
     }
   }
 
@@ -451,20 +420,19 @@ bool SolveForModel(const ProblemSpec& spec,
                ? work / (spec.speed * total_duration)
                : work;
   };
+  // The largest violation over the groups, and where it is.
   const auto worst = [&](std::string* where) {
-    double value = 0.0;
     const auto violations = constraints.Violations();
-    for (int g = 0; g < kNumConstraintGroups; ++g) {
-      if (violations[g].max_violation > value || where->empty()) {
-        if (violations[g].max_violation >= value) {
-          value = violations[g].max_violation;
-          *where = std::string(ToString(static_cast<ConstraintGroup>(g))) +
-                   " at node " + std::to_string(violations[g].knot) + ", row " +
-                   std::to_string(violations[g].row);
-        }
+    int group = 0;
+    for (int g = 1; g < kNumConstraintGroups; ++g) {
+      if (violations[g].max_violation > violations[group].max_violation) {
+        group = g;
       }
     }
-    return value;
+    *where = std::string(ToString(static_cast<ConstraintGroup>(group))) +
+             " at node " + std::to_string(violations[group].knot) + ", row " +
+             std::to_string(violations[group].row);
+    return violations[group].max_violation;
   };
   if (options.verbosity >= 1) {
     std::fprintf(stderr,

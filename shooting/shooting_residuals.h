@@ -1,8 +1,10 @@
 // The residuals of the multiple-shooting reference (shooting/
 // multiple_shooting.h). A phase p has a constant set C_p of closed contacts,
 // a free duration T_p and M_p shooting intervals of length T_p / M_p; each
-// interval j has a node state s = (q, q') [2n], a torque tau held constant
-// over it [nu] and its work w [1]. D [1] is the total duration sum_p T_p.
+// interval j has a node state s = (q, q') [2n] and the torques tau_j,
+// tau_j+1 [nu] at its ends, between which the torque is linear (each phase
+// has M_p + 1 torque nodes, so torques may jump at events). D [1] is the
+// total duration sum_p T_p.
 //
 // ShootingInterval: one interval's flow map and what its end must match.
 // The augmented state (q, q', W) is integrated by `substeps` RK4 steps
@@ -68,8 +70,10 @@ struct ShootingIntervalSpec {
   int right_angle = -1;
 };
 
-// The flow of one interval: (q, q') after the interval and the smoothed
-// positive work W over it, by `substeps` RK4 steps of the augmented state.
+// The flow of one interval: (q, q') after the interval and the positive work
+// W over it, by `substeps` RK4 steps of the augmented state. The power is
+// softplus_delta(tau u') (the cost), or max(tau u', 0) with `exact_power`
+// (the reported work; delta is then unused).
 template <typename Model, typename T>
 Vec<T, 2 * Model::kNumCoordinates + 1> IntegrateShootingInterval(
     const Model& model,
@@ -78,7 +82,9 @@ Vec<T, 2 * Model::kNumCoordinates + 1> IntegrateShootingInterval(
     const T* s,
     const Vec<T, Model::kNumInputs>& tau_start,
     const Vec<T, Model::kNumInputs>& tau_end,
-    const T& duration) {
+    const T& duration,
+    bool exact_power = false) {
+  using std::max;
   constexpr int kN = Model::kNumCoordinates;
   using Augmented = Vec<T, 2 * kN + 1>;
   const std::array<int, Model::kNumInputs> motors = Model::MotorCoordinates();
@@ -94,7 +100,9 @@ Vec<T, 2 * Model::kNumCoordinates + 1> IntegrateShootingInterval(
         ConstrainedDynamics(model, q, qd, tau, spec.closed).acceleration;
     T power(0.0);
     for (int i = 0; i < Model::kNumInputs; ++i) {
-      power += SoftPlus(T(tau[i] * qd[motors[i]]), delta);
+      const T motor_power = tau[i] * qd[motors[i]];
+      power +=
+          exact_power ? max(motor_power, T(0.0)) : SoftPlus(motor_power, delta);
     }
     dx[2 * kN] = power;
     return dx;

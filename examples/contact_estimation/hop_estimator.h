@@ -122,17 +122,12 @@ inline void EstimateHop(const ceres_gait::Hopper1DParameters& parameters,
   ceres::LossFunction* measurement_loss =
       ceres_gait::CreateLossFunction(options.measurement_loss);
   for (int k = 0; k + 1 < n; ++k) {
+    std::vector<double*> blocks = x.IntervalBlocks(k);
+    blocks.push_back(&estimate->stiffness);
     problem.AddResidualBlock(
         StiffnessDynamics::Create(model, options.scheme, continuous),
         dynamics_loss,
-        {x.q(k),
-         x.qd(k),
-         x.q(k + 1),
-         x.qd(k + 1),
-         x.tau(k + 1),
-         x.lambda(k + 1),
-         x.h(),
-         &estimate->stiffness});
+        blocks);
   }
   for (int k = 0; k < n; ++k) {
     problem.AddResidualBlock(
