@@ -318,8 +318,10 @@ class ClosedContactState {
   bool operator()(const T* s, T* r) const {
     const Vec<T, kN> q = ConstVecMap<T, kN>(s);
     const Vec<T, kN> qd = ConstVecMap<T, kN>(s + kN);
-    const auto gaps = model_.ContactGaps(q);
-    const auto velocity = model_.ContactJacobian(q) * qd;
+    const Vec<T, Model::kNumContacts> gaps = model_.ContactGaps(q);
+    // Evaluated here: an auto product would refer to the temporary Jacobian.
+    const Vec<T, Model::kNumContactForces> velocity =
+        model_.ContactJacobian(q) * qd;
     int row = 0;
     for (int c = 0; c < Model::kNumContacts; ++c) {
       if (closed_ >> c & 1u) r[row++] = gaps[c];
