@@ -6,3 +6,23 @@ add_executable(ceres_gait_bench ceres_gait_bench.cc)
 target_compile_options(ceres_gait_bench PRIVATE ${CERES_GAIT_WARNINGS})
 target_link_libraries(ceres_gait_bench
   PRIVATE ceres_gait::ceres_gait gflags nlohmann_json::nlohmann_json)
+
+# ceres_gait_ipopt_peer: the same NLP solved with IPOPT (ipopt_gait_solver.h),
+# for comparisons; built when pkg-config finds IPOPT (Debian:
+# coinor-libipopt-dev, MUMPS). The bench then defines CERES_GAIT_HAVE_IPOPT.
+find_package(PkgConfig)
+if(PKG_CONFIG_FOUND)
+  pkg_check_modules(IPOPT IMPORTED_TARGET ipopt)
+endif()
+if(IPOPT_FOUND)
+  add_library(ceres_gait_ipopt_peer STATIC ipopt_gait_solver.cc)
+  target_compile_options(ceres_gait_ipopt_peer PRIVATE ${CERES_GAIT_WARNINGS})
+  target_link_libraries(ceres_gait_ipopt_peer
+    PUBLIC ceres_gait::ceres_gait PkgConfig::IPOPT)
+  target_compile_definitions(ceres_gait_bench PRIVATE CERES_GAIT_HAVE_IPOPT)
+  target_link_libraries(ceres_gait_bench PRIVATE ceres_gait_ipopt_peer)
+  message(STATUS "IPOPT ${IPOPT_VERSION} found: building the IPOPT peer")
+else()
+  message(STATUS "IPOPT not found (pkg-config ipopt): the bench is built "
+                 "without the IPOPT peer")
+endif()

@@ -9,6 +9,7 @@ packages=(
   libceres-dev libeigen3-dev libsuitesparse-dev
   libgoogle-glog-dev libgflags-dev libgtest-dev
   nlohmann-json3-dev
+  coinor-libipopt-dev  # optional: the IPOPT peer of bench/ (MUMPS)
   python3 python3-matplotlib python3-numpy python3-pil
 )
 

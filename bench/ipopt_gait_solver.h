@@ -1,0 +1,156 @@
+// SolveWithIpopt: an IPOPT peer of the homotopy solver, for benchmark
+// comparisons. It solves the same transcription as SolveHomotopy (the same
+// model functions, knots, scheme, initial guess, cost and boundary
+// conditions, read off the built GaitProblem and its ceres::Problem) as a
+// constrained NLP with IPOPT's interior-point method instead of the
+// augmented-Lagrangian / Levenberg-Marquardt loop:
+//
+//   min_x  f(x) = sum over cost residual blocks b of 1/2 rho_b(|r_b(x)|^2)
+//   s.t.   c(x) = 0      every equality block of the ConstraintSet
+//          g(x) <= 0     every inequality block
+//          phi_i(q_k) / h0 >= 0,  lambda_y,i,k >= 0,
+//          (phi_i(q_k) / h0) lambda_y,i,k <= epsilon / h0
+//                        every contact i at every knot k with a contact block
+//          x_L <= x <= x_U
+//
+// x: the ambient coordinates of every non-constant parameter block; the
+// coordinates a ceres::SubsetManifold holds (locked coordinates) and a held
+// time step are fixed variables (x_L = x_U). The cost residual blocks are the
+// residual blocks of the ceres::Problem that are not in the ConstraintSet
+// (rho_b is the block's loss, identity when none). The contact conditions are
+// the Scholtes relaxation of phi lambda = 0 (the Ceres side uses the smoothed
+// Fischer-Burmeister equality FB(phi / h0, lambda; epsilon / h0) = 0 with the
+// same h0, the spec's time step); both have phi lambda <= epsilon at a
+// solution. First derivatives are exact (the residuals' own autodiff
+// Jacobians in ambient coordinates). The Hessian of the Lagrangian is
+// IPOPT's limited-memory quasi-Newton approximation, or, with
+// IpoptPeerOptions::exact_hessian, central differences of those exact
+// Jacobians block by block (not exact to round-off: see the option).
+//
+// epsilon follows the homotopy schedule of problem->spec().homotopy:
+// epsilon_0 = initial_relaxation, epsilon_{s+1} = max(reduction epsilon_s,
+// final_relaxation), one IPOPT solve per stage, each warm-started from the
+// previous stage's primal and dual point; the contact and cost residuals
+// read epsilon and the smoothing max(epsilon, smoothing_floor) from the
+// problem, which are set per stage as SolveHomotopy does. As in
+// SolveHomotopy, a free time step is held in stage 0.
+//
+// Usage:
+//   IpoptPeerSummary summary;
+//   SolveWithIpopt(IpoptPeerOptions(), problem.get(), &summary);
+//   if (summary.usable) ... problem->trajectory() holds the solution.
+#ifndef CERES_GAIT_BENCH_IPOPT_GAIT_SOLVER_H_
+#define CERES_GAIT_BENCH_IPOPT_GAIT_SOLVER_H_
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "ceres_gait/gait_problem.h"
+
+namespace ceres_gait {
+
+struct IpoptPeerOptions {
+  // IPOPT max_iter of every epsilon stage.
+  int max_iterations_per_stage = 3000;
+  // IPOPT tol (scaled NLP error) and constr_viol_tol (unscaled constraint
+  // violation, the units of the Ceres-side violation measures).
+  double tolerance = 1e-8;
+  double constraint_violation_tolerance = 1e-8;
+  // false: hessian_approximation limited-memory. true: the Hessian of the
+  // Lagrangian by central differences of the exact Jacobians, per residual
+  // block over its own variables (2 n_b Jacobian evaluations of a block with
+  // n_b variables per Hessian), relative error ~1e-10 at step
+  // hessian_step * max(1, |x_j|).
+  bool exact_hessian = false;
+  double hessian_step = 1e-5;
+  // IPOPT print_level (0: silent).
+  int print_level = 0;
+  // IPOPT mu_strategy: "monotone" or "adaptive".
+  std::string mu_strategy = "monotone";
+  // IPOPT limited_memory_max_history (with exact_hessian = false).
+  int limited_memory_max_history = 6;
+  // Warm start of stages s > 0: warm_start_bound_push,
+  // warm_start_mult_bound_push (and the same for the slack variants), and
+  // mu_init of the warm-started stages.
+  double warm_start_bound_push = 1e-9;
+  double warm_start_mult_bound_push = 1e-9;
+  double warm_start_mu_init = 1e-6;
+  // The smoothing delta of the positive-work cost per stage. 0: as
+  // SolveHomotopy, delta = max(epsilon, smoothing_floor). > 0: delta is held
+  // at max(smoothing_hold, smoothing_floor) while epsilon falls, then falls
+  // by relaxation_reduction per extra stage at the final epsilon down to the
+  // same final max(final_relaxation, smoothing_floor): the same final NLP by
+  // another path. Why: with delta following epsilon, IPOPT stalled from
+  // epsilon = 1e-4 on (hopper_hop, N = 40: the softplus curvature 1 / delta
+  // at every interval with zero power).
+  double smoothing_hold = 0.0;
+  // Hold a free time step in stage 0 (as SolveHomotopy does).
+  bool hold_time_step_in_first_stage = true;
+  // Further IPOPT options by name ("print_timing_statistics" -> "yes",
+  // "bound_relax_factor" -> "0"), set after the ones above; the value is
+  // parsed as the option's registered type. An unknown name or a bad value
+  // ends the solve with a message.
+  std::map<std::string, std::string> ipopt_options;
+};
+
+// What one epsilon stage did.
+struct IpoptPeerStage {
+  double relaxation = 0;
+  double smoothing = 0;  // delta of the positive-work cost
+  std::string status;    // IPOPT's ApplicationReturnStatus
+  int iterations = 0;
+  double objective = 0;      // problem->Objective() after the stage
+  double max_violation = 0;  // Ceres-side measures after the stage
+  double time_s = 0;
+};
+
+struct IpoptPeerSummary {
+  // The same feasibility test as the Ceres side (dynamics, boundary, limits,
+  // friction and complementarity violations <= the spec's
+  // homotopy.feasibility_tolerance) and IPOPT converged at the final stage
+  // (Solve_Succeeded or Solved_To_Acceptable_Level).
+  bool usable = false;
+  // IPOPT's final status, and the failed constraint if not usable.
+  std::string message;
+  int stages = 0;
+  // IPOPT iterations summed over stages.
+  int iterations = 0;
+  // Evaluations of the constraints c, g (with f) and of their Jacobian (with
+  // grad f), summed over stages; Hessian evaluations with exact_hessian.
+  int function_evaluations = 0, jacobian_evaluations = 0;
+  int hessian_evaluations = 0;
+  // problem->Objective() (exact, unsmoothed) at the returned point.
+  double objective = 0;
+  // Worst of the dynamics, boundary, limits, friction and complementarity
+  // violations, Ceres-side measures.
+  double max_violation = 0;
+  // "complementarity violation 3.1e-04 at knot 17 > 1e-06"; empty when
+  // feasible.
+  std::string failed_constraint;
+  // Wall time of the whole solve [s], and the part spent in the callbacks
+  // (residual and Jacobian evaluations).
+  double time_s = 0;
+  double evaluation_time_s = 0;
+  // The NLP's size.
+  int num_variables = 0, num_fixed_variables = 0, num_constraints = 0;
+  int num_jacobian_nonzeros = 0;
+  std::vector<IpoptPeerStage> stage_reports;
+
+  // The stage table, one line per stage, and the verdict.
+  std::string FullReport() const;
+};
+
+// Solves `problem` (built by BuildGaitProblem, its trajectory holding the
+// initial guess) with IPOPT over the same epsilon schedule as
+// problem->spec().homotopy, and leaves the solution in problem's trajectory.
+// The problem's relaxation and smoothing are left at the last stage's values.
+// Errors (a structure IPOPT cannot take, a failed or non-finite evaluation,
+// an IPOPT failure) are reported in summary->message.
+void SolveWithIpopt(const IpoptPeerOptions& options,
+                    GaitProblem* problem,
+                    IpoptPeerSummary* summary);
+
+}  // namespace ceres_gait
+
+#endif  // CERES_GAIT_BENCH_IPOPT_GAIT_SOLVER_H_
