@@ -50,6 +50,11 @@ ceres_gait_add_test(hybrid_simulation_test shooting/hybrid_simulation_test.cc)
 ceres_gait_add_test(multiple_shooting_test shooting/multiple_shooting_test.cc)
 # examples/: the parts of the examples that have an independent oracle
 ceres_gait_add_test(stiffness_dynamics_test examples/stiffness_dynamics_test.cc)
+# bench/: the IPOPT peer, when bench/ built it (IPOPT found)
+if(TARGET ceres_gait_ipopt_peer)
+  ceres_gait_add_test(ipopt_gait_solver_test bench/ipopt_gait_solver_test.cc)
+  target_link_libraries(ipopt_gait_solver_test PRIVATE ceres_gait_ipopt_peer)
+endif()
 # cli: end-to-end runs of the ceres_gait binary
 ceres_gait_add_test(cli_test cli/cli_test.cc)
 add_dependencies(cli_test ceres_gait_cli)
