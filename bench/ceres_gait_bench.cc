@@ -1,37 +1,54 @@
-// ceres_gait_bench: how the solve time of a contact-implicit simulation grows
-// with the number of knots.
+// ceres_gait_bench: how long a contact-implicit solve takes, how that grows
+// with the number of knots, and how it compares with IPOPT on the same NLP.
 //
-// What it measures. The built-in problem "hopper_passive" (the passive 1D
-// hopper dropped from y = 1.3, duration T = 6) is transcribed and solved with
-// SolveHomotopy for every (scheme, h) of the grid, by default both schemes
-// (backward_euler, partial_trapezoid) and h in {0.1, 0.05, 0.02, 0.01, 0.005,
-// 0.002}, i.e. N = round(T/h) + 1 = 61 ... 3001 knots. Each case is run
-// --repetitions times; the problem is rebuilt before every run so that every
-// run starts from the same (default) initial guess. Only SolveHomotopy is
-// timed (wall clock, std::chrono::steady_clock); building the problem is not.
+// What it measures. A built-in problem (--problem) is transcribed for every
+// (speed, scheme, N) of the grid and solved by every solver of --solvers:
+//   ceres  SolveHomotopy, the project's solver (homotopy over the contact
+//          relaxation, augmented-Lagrangian constraints, Ceres LM stages);
+//   ipopt  SolveWithIpopt (bench/ipopt_gait_solver.h): the same NLP (same
+//          model functions, knots, scheme, initial guess, cost, boundary
+//          conditions, epsilon schedule) with the constraints exact and the
+//          complementarity relaxed as phi lambda <= epsilon; built only when
+//          Debian's coinor-libipopt-dev is found.
+// Default grids (--knots and --time_steps empty): hopper_passive at h in
+// {0.1, 0.05, 0.02, 0.01, 0.005, 0.002} (N = T/h + 1 = 61 ... 3001);
+// hopper_hop at N in {40, 100, 400, 1000, 4000, 10000}; biped at N in {40,
+// 100, 200, 400, 1000, 2000} and the speeds of --speeds (default: the
+// problem's). With --knots the duration is kept and h (and its bounds for a
+// free step) scale with 1/(N-1). Each case is run --repetitions times, the
+// problem rebuilt before every run so that every run starts from the same
+// (generic default) initial guess; only the solve is timed (wall clock,
+// std::chrono::steady_clock), not building the problem.
 //
-// Output (stdout): one row per (scheme, h) with
-//   usable      whether every repetition ended with a usable solution
-//               (HomotopySummary::IsSolutionUsable), else "k/n" usable;
-//   stages, iterations   homotopy stages and Ceres iterations of the median
-//               run;
-//   median, min, max     wall time of the whole solve [s] over repetitions
-//               (for an even count, the median is the lower middle run);
+// Output (stdout): one row per (solver, speed, scheme, N) with
+//   usable      whether every repetition ended with a usable solution, else
+//               "k/n";
+//   stages, iters, jac      homotopy stages, solver iterations and Jacobian
+//               evaluations of the median run;
+//   median, min, max        wall time [s] over the repetitions (for an even
+//               count, the median is the lower middle run);
+//   cost        the exact objective (W, or the COT) of the median run;
+//   viol        its worst violation (dynamics, boundary, limits, friction,
+//               complementarity; a usable point has <= 1e-6);
 //   residual, Jacobian, linear solver, preprocessor   Ceres's time split of
-//               the median run, summed over stages, in s and in % of its wall
-//               time (the rest is minimizer and homotopy bookkeeping);
-//   ms/iter     the median run's wall time per Ceres iteration.
-// After the table, per scheme, the exponent p of time ~ N^p and of
-// time-per-iteration ~ N^p, fitted by least squares on log time vs log N over
-// the rows of that scheme (with the coefficient of determination R^2).
-// Progress lines go to stderr. With --json=FILE the rows are also written as
-// a JSON list of records (see WriteJson below).
+//               the median run summed over stages, in s and in % of its
+//               wall time (the rest is minimizer and homotopy bookkeeping);
+//   ms/iter     the median run's wall time per iteration.
+// Then, per (solver, speed, scheme), the exponent p of time ~ N^p and of
+// time-per-iteration ~ N^p (least squares on log time vs log N, with R^2)
+// and the growth of time per knot from the smallest to the largest N; and
+// where both solvers ran, the time ratio IPOPT / Ceres and the cost
+// difference. Progress lines go to stderr. With --json=FILE the rows are
+// also written as a JSON list of records (see WriteJson below).
 //
 // How to run it: a Release build, on an otherwise idle machine (the threads of
 // --num_threads should have cores of their own):
-//   build/bench/ceres_gait_bench [--repetitions=5]
-//   build/bench/ceres_gait_bench --schemes=partial_trapezoid
-//       --time_steps=0.1,0.01 --json=bench.json     (one line)
+//   build/bench/ceres_gait_bench --problem=hopper_hop --knots=40,100,400
+//   build/bench/ceres_gait_bench --problem=biped --speeds=0.3 --knots=40
+//       --solvers=ceres,ipopt --repetitions=3 --json=bench.json  (one line)
+// The Ceres settings under test (--linear_solver, --sparse_linear_algebra,
+// --trust_region_strategy, --max_iterations_per_stage, ...) override the
+// problem's HomotopyOptions, for A/B comparisons in one run.
 // Bad or unknown flags: a one-line error on stderr and exit code 2.
 #include <algorithm>
 #include <chrono>
@@ -40,6 +57,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -52,26 +70,76 @@
 #include "gflags/gflags.h"
 #include "homotopy/homotopy_solver.h"
 #include "nlohmann/json.hpp"
+#ifdef CERES_GAIT_HAVE_IPOPT
+#include "bench/ipopt_gait_solver.h"
+#endif
 
+DEFINE_string(problem,
+              "hopper_passive",
+              "Built-in problem to time (hopper_passive, hopper_hop, biped, "
+              "...).");
+DEFINE_string(knots,
+              "",
+              "Comma-separated knot counts (default: the problem's grid, see "
+              "the header); the duration is kept and h (and its bounds for a "
+              "free step) scale with 1/(N-1).");
 DEFINE_string(time_steps,
-              "0.1,0.05,0.02,0.01,0.005,0.002",
-              "Comma-separated time steps h; each must divide the duration "
-              "T = 6 (knots = T/h + 1).");
+              "",
+              "Comma-separated time steps h instead of --knots; each must "
+              "divide the duration (knots = T/h + 1).");
+DEFINE_string(speeds,
+              "",
+              "Comma-separated average speeds of a half-stride gait (default: "
+              "the problem's).");
 DEFINE_string(schemes,
               "backward_euler,partial_trapezoid",
               "Comma-separated schemes: backward_euler, partial_trapezoid.");
-DEFINE_int32(repetitions, 3, "Solves per (scheme, h), >= 1.");
-DEFINE_string(problem,
-              "hopper_passive",
-              "Built-in problem to time (hopper_passive, hopper_hop, ...).");
-DEFINE_string(knots,
-              "",
-              "Comma-separated knot counts; when given, replaces "
-              "--time_steps: the duration is kept and h (and its bounds for "
-              "a free step) scale with 1/(N-1).");
+DEFINE_string(solvers,
+              "ceres",
+              "Comma-separated solvers: ceres, ipopt (when built with it).");
+DEFINE_int32(repetitions, 3, "Solves per case, >= 1.");
 DEFINE_int32(num_threads,
              2,
              "HomotopyOptions::num_threads (Ceres threads), >= 1.");
+DEFINE_string(linear_solver,
+              "",
+              "HomotopyOptions::linear_solver: sparse_normal_cholesky or "
+              "sparse_schur (default: the problem's).");
+DEFINE_string(sparse_linear_algebra,
+              "",
+              "HomotopyOptions::sparse_linear_algebra: suite_sparse or "
+              "eigen_sparse (default: the problem's).");
+DEFINE_string(trust_region_strategy,
+              "",
+              "HomotopyOptions::trust_region_strategy: levenberg_marquardt or "
+              "dogleg (default: the problem's).");
+DEFINE_int32(max_iterations_per_stage,
+             -1,
+             "HomotopyOptions::max_iterations_per_stage (default: the "
+             "problem's).");
+DEFINE_double(stage_iterations_per_knot,
+              -1.0,
+              "HomotopyOptions::stage_iterations_per_knot (default: the "
+              "problem's).");
+DEFINE_double(relaxation_reduction,
+              -1.0,
+              "HomotopyOptions::relaxation_reduction (default: the "
+              "problem's).");
+DEFINE_double(stage_function_tolerance,
+              -1.0,
+              "HomotopyOptions::stage_function_tolerance (default: the "
+              "problem's).");
+DEFINE_int32(mesh_continuation_knots,
+             -1,
+             "HomotopyOptions::mesh_continuation_knots (0: off; default: the "
+             "problem's).");
+DEFINE_double(mesh_initial_relaxation,
+              -1.0,
+              "HomotopyOptions::mesh_initial_relaxation (default: the "
+              "problem's).");
+DEFINE_double(initial_penalty,
+              -1.0,
+              "HomotopyOptions::initial_penalty (default: the problem's).");
 DEFINE_string(json,
               "",
               "Optional: also write the rows to this file as a JSON list.");
@@ -81,12 +149,24 @@ namespace {
 constexpr int kUsageError = 2;
 
 const std::vector<std::string>& BenchFlags() {
-  static const std::vector<std::string> flags = {"time_steps",
-                                                 "schemes",
-                                                 "problem",
+  static const std::vector<std::string> flags = {"problem",
                                                  "knots",
+                                                 "time_steps",
+                                                 "speeds",
+                                                 "schemes",
+                                                 "solvers",
                                                  "repetitions",
                                                  "num_threads",
+                                                 "linear_solver",
+                                                 "sparse_linear_algebra",
+                                                 "trust_region_strategy",
+                                                 "max_iterations_per_stage",
+                                                 "stage_iterations_per_knot",
+                                                 "relaxation_reduction",
+                                                 "initial_penalty",
+                                                 "stage_function_tolerance",
+                                                 "mesh_continuation_knots",
+                                                 "mesh_initial_relaxation",
                                                  "json"};
   return flags;
 }
@@ -97,8 +177,8 @@ const std::vector<std::string>& BenchFlags() {
 }
 
 void PrintHelp() {
-  std::cout << "ceres_gait_bench: solve time of " << FLAGS_problem.c_str()
-            << " vs the number of knots, per scheme.\n"
+  std::cout << "ceres_gait_bench: solve time vs the number of knots, per "
+               "solver, speed and scheme.\n"
             << "Usage: ceres_gait_bench [flags]\n";
   for (const std::string& name : BenchFlags()) {
     gflags::CommandLineFlagInfo info;
@@ -162,25 +242,54 @@ std::string Show(double value) {
   return out.str();
 }
 
-std::vector<double> TimeSteps(double duration) {
-  std::vector<double> steps;
-  for (const std::string& item : SplitCommas(FLAGS_time_steps)) {
+// The positive numbers of a comma-separated flag value.
+std::vector<double> PositiveNumbers(const std::string& flag,
+                                    const std::string& text) {
+  std::vector<double> values;
+  for (const std::string& item : SplitCommas(text)) {
     char* end = nullptr;
-    const double h = std::strtod(item.c_str(), &end);
-    if (item.empty() || *end != '\0' || !(h > 0.0) || !std::isfinite(h)) {
-      UsageError("--time_steps=" + FLAGS_time_steps + ": '" + item +
-                 "' is not a time step > 0");
+    const double value = std::strtod(item.c_str(), &end);
+    if (item.empty() || *end != '\0' || !(value > 0.0) ||
+        !std::isfinite(value)) {
+      UsageError("--" + flag + "=" + text + ": '" + item +
+                 "' is not a number > 0");
     }
-    const double intervals = duration / h;
-    const double rounded = std::round(intervals);
+    values.push_back(value);
+  }
+  return values;
+}
+
+std::vector<double> TimeSteps(double duration) {
+  std::vector<double> steps = PositiveNumbers("time_steps", FLAGS_time_steps);
+  for (double h : steps) {
+    const double rounded = std::round(duration / h);
     if (rounded < 1.0 || std::abs(duration - h * rounded) > 1e-9 * duration) {
-      UsageError("--time_steps: h = " + item + " does not divide the " +
+      UsageError("--time_steps: h = " + Show(h) + " does not divide the " +
                  "duration T = " + Show(duration));
     }
-    steps.push_back(h);
   }
-  if (steps.empty()) UsageError("--time_steps: no time steps given");
   return steps;
+}
+
+std::vector<int> KnotCounts(const std::string& text) {
+  std::vector<int> counts;
+  for (const std::string& item : SplitCommas(text)) {
+    char* end = nullptr;
+    const long knots = std::strtol(item.c_str(), &end, 10);
+    if (item.empty() || *end != '\0' || knots < 2 || knots > 1000000) {
+      UsageError("--knots=" + text + ": '" + item +
+                 "' is not a knot count >= 2");
+    }
+    counts.push_back(static_cast<int>(knots));
+  }
+  return counts;
+}
+
+// The grid of the issue that this benchmark answers, per built-in problem.
+std::string DefaultKnots(const std::string& problem) {
+  if (problem == "hopper_hop") return "40,100,400,1000,4000,10000";
+  if (problem == "biped") return "40,100,200,400,1000,2000";
+  return "";
 }
 
 std::vector<ceres_gait::Scheme> Schemes() {
@@ -197,13 +306,99 @@ std::vector<ceres_gait::Scheme> Schemes() {
   return schemes;
 }
 
+bool HaveIpopt() {
+#ifdef CERES_GAIT_HAVE_IPOPT
+  return true;
+#else
+  return false;
+#endif
+}
+
+std::vector<std::string> Solvers() {
+  std::vector<std::string> solvers;
+  for (const std::string& item : SplitCommas(FLAGS_solvers)) {
+    if (item != "ceres" && item != "ipopt") {
+      UsageError("--solvers=" + FLAGS_solvers + ": '" + item +
+                 "' is not ceres or ipopt");
+    }
+    if (item == "ipopt" && !HaveIpopt()) {
+      UsageError("--solvers: this build has no IPOPT (install "
+                 "coinor-libipopt-dev and reconfigure)");
+    }
+    solvers.push_back(item);
+  }
+  if (solvers.empty()) UsageError("--solvers: no solvers given");
+  return solvers;
+}
+
+// The flags that override the problem's HomotopyOptions.
+void ApplySolverFlags(ceres_gait::HomotopyOptions* options) {
+  options->num_threads = FLAGS_num_threads;
+  options->verbosity = 0;
+  if (!FLAGS_linear_solver.empty()) {
+    options->linear_solver = FLAGS_linear_solver;
+  }
+  if (!FLAGS_sparse_linear_algebra.empty()) {
+    options->sparse_linear_algebra = FLAGS_sparse_linear_algebra;
+  }
+  if (!FLAGS_trust_region_strategy.empty()) {
+    options->trust_region_strategy = FLAGS_trust_region_strategy;
+  }
+  if (FLAGS_max_iterations_per_stage >= 0) {
+    options->max_iterations_per_stage = FLAGS_max_iterations_per_stage;
+  }
+  if (FLAGS_stage_iterations_per_knot >= 0.0) {
+    options->stage_iterations_per_knot = FLAGS_stage_iterations_per_knot;
+  }
+  if (FLAGS_relaxation_reduction >= 0.0) {
+    options->relaxation_reduction = FLAGS_relaxation_reduction;
+  }
+  if (FLAGS_stage_function_tolerance >= 0.0) {
+    options->stage_function_tolerance = FLAGS_stage_function_tolerance;
+  }
+  if (FLAGS_mesh_continuation_knots >= 0) {
+    options->mesh_continuation_knots = FLAGS_mesh_continuation_knots;
+  }
+  if (FLAGS_mesh_initial_relaxation >= 0.0) {
+    options->mesh_initial_relaxation = FLAGS_mesh_initial_relaxation;
+  }
+  if (FLAGS_initial_penalty >= 0.0) {
+    options->initial_penalty = FLAGS_initial_penalty;
+  }
+  std::string error;
+  if (!options->IsValid(&error)) UsageError(error);
+}
+
+// What one solve reports, whichever solver ran it. The time split is Ceres's
+// and NaN for IPOPT.
+struct Figures {
+  bool usable = false;
+  double cost = NAN;
+  double max_violation = NAN;
+  int stages = 0;
+  int iterations = 0;
+  int jacobian_evaluations = 0;
+  double residual_s = NAN;
+  double jacobian_s = NAN;
+  double linear_solver_s = NAN;
+  double preprocessor_s = NAN;
+  std::string message;
+};
+
 struct Run {
   double wall_s = 0.0;
-  ceres_gait::HomotopySummary summary;
+  Figures figures;
+};
+
+struct Case {
+  std::string solver;
+  ceres_gait::ProblemSpec spec;
 };
 
 struct Row {
+  std::string solver;
   ceres_gait::Scheme scheme;
+  double speed = 0.0;  // 0 for a problem without a gait speed
   double h = 0.0;
   int knots = 0;
   int num_usable = 0;
@@ -211,30 +406,82 @@ struct Row {
   double median_s = 0.0;
   double min_s = 0.0;
   double max_s = 0.0;
-  Run median;  // the median run
+  Figures median;  // the median run's
 
   bool usable() const { return num_usable == repetitions; }
   double ms_per_iteration() const {
-    const int iterations = median.summary.total_ceres_iterations;
-    return iterations > 0 ? 1e3 * median_s / iterations : NAN;
+    return median.iterations > 0 ? 1e3 * median_s / median.iterations : NAN;
+  }
+  bool SameCaseAs(const Row& other) const {
+    return scheme == other.scheme && speed == other.speed &&
+           knots == other.knots;
   }
 };
 
-// Builds and solves `spec` once; exits with 1 if the problem cannot be built.
-Run SolveOnce(const ceres_gait::ProblemSpec& spec) {
+double WorstViolation(const ceres_gait::HomotopyStage& point) {
+  return std::max({point.dynamics.max_violation,
+                   point.boundary.max_violation,
+                   point.limits.max_violation,
+                   point.friction.max_violation,
+                   point.complementarity.max_violation});
+}
+
+Figures CeresFigures(const ceres_gait::HomotopySummary& summary) {
+  Figures figures;
+  figures.usable = summary.IsSolutionUsable();
+  figures.cost = summary.final_point.objective;
+  figures.max_violation = WorstViolation(summary.final_point);
+  figures.stages = static_cast<int>(summary.stages.size());
+  figures.iterations = summary.total_ceres_iterations;
+  figures.jacobian_evaluations = summary.total_jacobian_evaluations;
+  figures.residual_s = summary.residual_evaluation_time_in_seconds;
+  figures.jacobian_s = summary.jacobian_evaluation_time_in_seconds;
+  figures.linear_solver_s = summary.linear_solver_time_in_seconds;
+  figures.preprocessor_s = summary.preprocessor_time_in_seconds;
+  figures.message = summary.BriefReport();
+  if (!summary.failed_constraint.empty()) {
+    figures.message += ": " + summary.failed_constraint;
+  }
+  return figures;
+}
+
+// Builds and solves the case once; exits with 1 if the problem cannot be
+// built.
+Run SolveOnce(const Case& c) {
   std::unique_ptr<ceres_gait::GaitProblem> problem;
   std::string error;
-  if (!ceres_gait::BuildGaitProblem(spec, nullptr, &problem, &error)) {
+  if (!ceres_gait::BuildGaitProblem(c.spec, nullptr, &problem, &error)) {
     std::cerr << "ceres_gait_bench: cannot build " << FLAGS_problem.c_str()
-              << " (" << ceres_gait::ToString(spec.scheme) << ", h = " << spec.h
-              << "): " << error << "\n";
+              << " (" << ceres_gait::ToString(c.spec.scheme)
+              << ", N = " << c.spec.knots << "): " << error << "\n";
     std::exit(1);
   }
   Run run;
   const auto start = std::chrono::steady_clock::now();
-  ceres_gait::SolveHomotopy(spec.homotopy, problem.get(), &run.summary);
-  const auto stop = std::chrono::steady_clock::now();
-  run.wall_s = std::chrono::duration<double>(stop - start).count();
+  if (c.solver == "ceres") {
+    ceres_gait::HomotopySummary summary;
+    ceres_gait::SolveHomotopy(c.spec.homotopy, problem.get(), &summary);
+    run.wall_s = std::chrono::duration<double>(
+                     std::chrono::steady_clock::now() - start)
+                     .count();
+    run.figures = CeresFigures(summary);
+    return run;
+  }
+#ifdef CERES_GAIT_HAVE_IPOPT
+  ceres_gait::IpoptPeerOptions options;
+  ceres_gait::IpoptPeerSummary summary;
+  ceres_gait::SolveWithIpopt(options, problem.get(), &summary);
+  run.wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+          .count();
+  run.figures.usable = summary.usable;
+  run.figures.cost = summary.objective;
+  run.figures.max_violation = summary.max_violation;
+  run.figures.stages = summary.stages;
+  run.figures.iterations = summary.iterations;
+  run.figures.jacobian_evaluations = summary.jacobian_evaluations;
+  run.figures.message = summary.message;
+#endif
   return run;
 }
 
@@ -249,32 +496,31 @@ ceres_gait::ProblemSpec WithKnots(ceres_gait::ProblemSpec spec, int knots) {
   return spec;
 }
 
-// Solves `spec` (its scheme and grid already set) `repetitions` times.
-Row Measure(const ceres_gait::ProblemSpec& spec, int repetitions) {
-  const ceres_gait::Scheme scheme = spec.scheme;
-  const double h = spec.h;
+// Solves the case `repetitions` times.
+Row Measure(const Case& c, int repetitions) {
   Row row;
-  row.scheme = scheme;
-  row.h = h;
-  row.knots = spec.knots;
+  row.solver = c.solver;
+  row.scheme = c.spec.scheme;
+  row.speed = c.spec.half_stride ? c.spec.speed : 0.0;
+  row.h = c.spec.h;
+  row.knots = c.spec.knots;
   row.repetitions = repetitions;
   std::vector<Run> runs;
   for (int r = 0; r < repetitions; ++r) {
-    runs.push_back(SolveOnce(spec));
+    runs.push_back(SolveOnce(c));
     const Run& run = runs.back();
-    if (run.summary.IsSolutionUsable()) ++row.num_usable;
+    if (run.figures.usable) ++row.num_usable;
     std::fprintf(stderr,
-                 "  %-17s h=%-6g N=%-5d run %d/%d: %8.3f s, %s%s\n",
-                 ceres_gait::ToString(scheme),
-                 h,
-                 spec.knots,
+                 "  %-5s %-17s v=%-5g N=%-5d run %d/%d: %8.3f s, %s%s\n",
+                 c.solver.c_str(),
+                 ceres_gait::ToString(row.scheme),
+                 row.speed,
+                 row.knots,
                  r + 1,
                  repetitions,
                  run.wall_s,
-                 run.summary.IsSolutionUsable() ? "usable" : "NOT usable: ",
-                 run.summary.IsSolutionUsable()
-                     ? ""
-                     : run.summary.BriefReport().c_str());
+                 run.figures.usable ? "usable" : "NOT usable: ",
+                 run.figures.usable ? "" : run.figures.message.c_str());
   }
   std::vector<int> order(runs.size());
   for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
@@ -283,12 +529,14 @@ Row Measure(const ceres_gait::ProblemSpec& spec, int repetitions) {
   });
   row.min_s = runs[order.front()].wall_s;
   row.max_s = runs[order.back()].wall_s;
-  row.median = runs[order[(order.size() - 1) / 2]];
-  row.median_s = row.median.wall_s;
+  const Run& median = runs[order[(order.size() - 1) / 2]];
+  row.median = median.figures;
+  row.median_s = median.wall_s;
   return row;
 }
 
 std::string SecondsAndPercent(double seconds, double wall) {
+  if (!std::isfinite(seconds)) return "-";
   char text[64];
   std::snprintf(text,
                 sizeof(text),
@@ -302,57 +550,64 @@ std::string SecondsAndPercent(double seconds, double wall) {
 // run keeps the rows it has measured.
 void PrintHeader(int repetitions, int num_threads) {
   std::printf(
-      "\n%s: wall time of SolveHomotopy over %d repetition(s), %d thread(s); "
-      "time split of the median run [s (%% of its wall time)]\n\n",
+      "\n%s: wall time of the solve over %d repetition(s), %d Ceres "
+      "thread(s); time split of the median run [s (%% of its wall time)]\n\n",
       FLAGS_problem.c_str(),
       repetitions,
       num_threads);
-  std::printf("%-17s %6s %5s %6s %6s %6s %9s %9s %9s %16s %16s %16s %16s %8s\n",
-              "scheme",
-              "h",
-              "knots",
-              "usable",
-              "stages",
-              "iters",
-              "median_s",
-              "min_s",
-              "max_s",
-              "residual",
-              "jacobian",
-              "linear_solver",
-              "preprocessor",
-              "ms/iter");
+  std::printf(
+      "%-6s %-17s %5s %9s %5s %6s %6s %6s %6s %9s %9s %9s %11s %8s %16s %16s "
+      "%16s %16s %8s\n",
+      "solver",
+      "scheme",
+      "speed",
+      "h",
+      "knots",
+      "usable",
+      "stages",
+      "iters",
+      "jac",
+      "median_s",
+      "min_s",
+      "max_s",
+      "cost",
+      "viol",
+      "residual",
+      "jacobian",
+      "linear_solver",
+      "preprocessor",
+      "ms/iter");
   std::fflush(stdout);
 }
 
 void PrintRow(const Row& row) {
-  {
-    const ceres_gait::HomotopySummary& s = row.median.summary;
-    const std::string usable = row.usable()
-                                   ? "yes"
-                                   : std::to_string(row.num_usable) + "/" +
-                                         std::to_string(row.repetitions);
-    std::printf(
-        "%-17s %6g %5d %6s %6d %6d %9.3f %9.3f %9.3f %16s %16s %16s %16s "
-        "%8.3f\n",
-        ceres_gait::ToString(row.scheme),
-        row.h,
-        row.knots,
-        usable.c_str(),
-        static_cast<int>(s.stages.size()),
-        s.total_ceres_iterations,
-        row.median_s,
-        row.min_s,
-        row.max_s,
-        SecondsAndPercent(s.residual_evaluation_time_in_seconds, row.median_s)
-            .c_str(),
-        SecondsAndPercent(s.jacobian_evaluation_time_in_seconds, row.median_s)
-            .c_str(),
-        SecondsAndPercent(s.linear_solver_time_in_seconds, row.median_s)
-            .c_str(),
-        SecondsAndPercent(s.preprocessor_time_in_seconds, row.median_s).c_str(),
-        row.ms_per_iteration());
-  }
+  const Figures& f = row.median;
+  const std::string usable = row.usable()
+                                 ? "yes"
+                                 : std::to_string(row.num_usable) + "/" +
+                                       std::to_string(row.repetitions);
+  std::printf(
+      "%-6s %-17s %5g %9.3g %5d %6s %6d %6d %6d %9.3f %9.3f %9.3f %11.5g "
+      "%8.1e %16s %16s %16s %16s %8.3f\n",
+      row.solver.c_str(),
+      ceres_gait::ToString(row.scheme),
+      row.speed,
+      row.h,
+      row.knots,
+      usable.c_str(),
+      f.stages,
+      f.iterations,
+      f.jacobian_evaluations,
+      row.median_s,
+      row.min_s,
+      row.max_s,
+      f.cost,
+      f.max_violation,
+      SecondsAndPercent(f.residual_s, row.median_s).c_str(),
+      SecondsAndPercent(f.jacobian_s, row.median_s).c_str(),
+      SecondsAndPercent(f.linear_solver_s, row.median_s).c_str(),
+      SecondsAndPercent(f.preprocessor_s, row.median_s).c_str(),
+      row.ms_per_iteration());
   std::fflush(stdout);
 }
 
@@ -401,30 +656,51 @@ std::string ShowFit(const Fit& fit) {
   return text;
 }
 
-void PrintFits(const std::vector<Row>& rows,
-               const std::vector<ceres_gait::Scheme>& schemes) {
+// Per (solver, speed, scheme): the power laws, and how much the time per knot
+// grew from the smallest to the largest N.
+void PrintFits(const std::vector<Row>& rows) {
   std::printf(
       "\nScaling with the number of knots N (least squares on log "
-      "time vs log N):\n");
-  std::vector<ceres_gait::Scheme> done;
-  for (ceres_gait::Scheme scheme : schemes) {
-    if (std::find(done.begin(), done.end(), scheme) != done.end()) continue;
-    done.push_back(scheme);
+      "time vs log N; growth = (time/N at the largest N) / (time/N at the "
+      "smallest)):\n");
+  std::vector<const Row*> seen;
+  for (const Row& first : rows) {
+    const bool done =
+        std::any_of(seen.begin(), seen.end(), [&first](const Row* other) {
+          return other->solver == first.solver &&
+                 other->scheme == first.scheme && other->speed == first.speed;
+        });
+    if (done) continue;
+    seen.push_back(&first);
     std::vector<double> knots, time, time_per_iteration;
+    const Row* smallest = nullptr;
+    const Row* largest = nullptr;
     int num_unusable = 0;
     for (const Row& row : rows) {
-      if (row.scheme != scheme) continue;
+      if (row.solver != first.solver || row.scheme != first.scheme ||
+          row.speed != first.speed) {
+        continue;
+      }
       knots.push_back(row.knots);
       time.push_back(row.median_s);
       time_per_iteration.push_back(row.ms_per_iteration());
       if (!row.usable()) ++num_unusable;
+      if (smallest == nullptr || row.knots < smallest->knots) smallest = &row;
+      if (largest == nullptr || row.knots > largest->knots) largest = &row;
     }
+    const double growth = (largest->median_s / largest->knots) /
+                          (smallest->median_s / smallest->knots);
     std::printf(
-        "  %-17s time ~ N^p: %s;  time/iteration ~ N^p: %s  [%zu "
-        "rows%s]\n",
-        ceres_gait::ToString(scheme),
+        "  %-5s %-17s v=%-5g time ~ N^%s; time/iteration ~ N^%s; "
+        "time/N grew %.2fx from N = %d to %d  [%zu rows%s]\n",
+        first.solver.c_str(),
+        ceres_gait::ToString(first.scheme),
+        first.speed,
         ShowFit(FitPowerLaw(knots, time)).c_str(),
         ShowFit(FitPowerLaw(knots, time_per_iteration)).c_str(),
+        growth,
+        smallest->knots,
+        largest->knots,
         knots.size(),
         num_unusable > 0 ? (", " + std::to_string(num_unusable) +
                             " of them not usable in every run")
@@ -433,32 +709,81 @@ void PrintFits(const std::vector<Row>& rows,
   }
 }
 
-// The rows as a JSON list of records: {problem, scheme, h, knots, solver,
-// time_s (median), time_min_s, time_max_s, usable (every repetition), stages,
-// iterations, residual_s, jacobian_s, linear_solver_s, preprocessor_s}; the
-// counts and the time split are those of the median run.
+// Where both solvers ran the same case: IPOPT's time over Ceres's, and the
+// cost difference relative to IPOPT's.
+void PrintComparison(const std::vector<Row>& rows) {
+  bool printed_header = false;
+  for (const Row& ceres : rows) {
+    if (ceres.solver != "ceres") continue;
+    for (const Row& ipopt : rows) {
+      if (ipopt.solver != "ipopt" || !ipopt.SameCaseAs(ceres)) continue;
+      if (!printed_header) {
+        std::printf(
+            "\nCeres against IPOPT on the same NLP (time ratio > 1: Ceres "
+            "faster; cost difference (ceres - ipopt) / ipopt):\n");
+        std::printf("  %-17s %5s %6s %8s %8s %12s %10s %7s %7s\n",
+                    "scheme",
+                    "speed",
+                    "knots",
+                    "ceres_s",
+                    "ipopt_s",
+                    "ipopt/ceres",
+                    "cost_diff",
+                    "ceres",
+                    "ipopt");
+        printed_header = true;
+      }
+      std::printf("  %-17s %5g %6d %8.3f %8.3f %12.2f %+9.2f%% %7s %7s\n",
+                  ceres_gait::ToString(ceres.scheme),
+                  ceres.speed,
+                  ceres.knots,
+                  ceres.median_s,
+                  ipopt.median_s,
+                  ipopt.median_s / ceres.median_s,
+                  100.0 * (ceres.median.cost - ipopt.median.cost) /
+                      std::abs(ipopt.median.cost),
+                  ceres.usable() ? "usable" : "NOT",
+                  ipopt.usable() ? "usable" : "NOT");
+    }
+  }
+}
+
+nlohmann::json Number(double value) {
+  return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json();
+}
+
+// The rows as a JSON list of records: {problem, speed, scheme, knots, h,
+// solver, time_s (median), time_min_s, time_max_s, usable (every
+// repetition), cost, max_violation, stages, iterations,
+// jacobian_evaluations, residual_s, jacobian_s, linear_solver_s,
+// preprocessor_s}; the figures are those of the median run, the time split
+// null for IPOPT.
 bool WriteJson(const std::string& path,
                const std::vector<Row>& rows,
                std::string* error) {
   nlohmann::json records = nlohmann::json::array();
   for (const Row& row : rows) {
-    const ceres_gait::HomotopySummary& s = row.median.summary;
+    const Figures& f = row.median;
     records.push_back({
         {"problem", FLAGS_problem.c_str()},
+        {"speed", row.speed},
         {"scheme", ceres_gait::ToString(row.scheme)},
-        {"h", row.h},
         {"knots", row.knots},
-        {"solver", "ceres"},
+        {"h", row.h},
+        {"solver", row.solver},
         {"time_s", row.median_s},
         {"time_min_s", row.min_s},
         {"time_max_s", row.max_s},
         {"usable", row.usable()},
-        {"stages", static_cast<int>(s.stages.size())},
-        {"iterations", s.total_ceres_iterations},
-        {"residual_s", s.residual_evaluation_time_in_seconds},
-        {"jacobian_s", s.jacobian_evaluation_time_in_seconds},
-        {"linear_solver_s", s.linear_solver_time_in_seconds},
-        {"preprocessor_s", s.preprocessor_time_in_seconds},
+        {"cost", Number(f.cost)},
+        {"max_violation", Number(f.max_violation)},
+        {"stages", f.stages},
+        {"iterations", f.iterations},
+        {"jacobian_evaluations", f.jacobian_evaluations},
+        {"residual_s", Number(f.residual_s)},
+        {"jacobian_s", Number(f.jacobian_s)},
+        {"linear_solver_s", Number(f.linear_solver_s)},
+        {"preprocessor_s", Number(f.preprocessor_s)},
     });
   }
   std::ofstream out(path);
@@ -488,6 +813,11 @@ int main(int argc, char** argv) {
     UsageError("--num_threads=" + std::to_string(FLAGS_num_threads) +
                ": must be >= 1");
   }
+  if (!FLAGS_knots.empty() && !FLAGS_time_steps.empty()) {
+    UsageError("--knots and --time_steps: give one of them");
+  }
+  const std::vector<std::string> solvers = Solvers();
+  const std::vector<ceres_gait::Scheme> schemes = Schemes();
 
   ceres_gait::ProblemSpec spec;
   std::string error;
@@ -495,40 +825,54 @@ int main(int argc, char** argv) {
     std::cerr << "ceres_gait_bench: " << error << "\n";
     return 1;
   }
-  spec.homotopy.num_threads = FLAGS_num_threads;
-  spec.homotopy.verbosity = 0;
-  std::vector<int> knot_counts;
-  for (const std::string& item : SplitCommas(FLAGS_knots)) {
-    char* end = nullptr;
-    const long knots = std::strtol(item.c_str(), &end, 10);
-    if (item.empty() || *end != '\0' || knots < 2 || knots > 1000000) {
-      UsageError("--knots=" + FLAGS_knots + ": '" + item +
-                 "' is not a knot count >= 2");
+  ApplySolverFlags(&spec.homotopy);
+
+  std::vector<double> speeds = {spec.speed};
+  if (!FLAGS_speeds.empty()) {
+    if (!spec.half_stride) {
+      UsageError("--speeds: " + FLAGS_problem + " is not a half-stride gait");
     }
-    knot_counts.push_back(static_cast<int>(knots));
+    speeds = PositiveNumbers("speeds", FLAGS_speeds);
   }
-  const std::vector<double> steps =
-      knot_counts.empty() ? TimeSteps(spec.duration) : std::vector<double>();
-  const std::vector<ceres_gait::Scheme> schemes = Schemes();
+  std::vector<int> knot_counts;
+  std::vector<double> steps;
+  if (!FLAGS_time_steps.empty()) {
+    steps = TimeSteps(spec.duration);
+  } else if (!FLAGS_knots.empty()) {
+    knot_counts = KnotCounts(FLAGS_knots);
+  } else if (!DefaultKnots(FLAGS_problem).empty()) {
+    knot_counts = KnotCounts(DefaultKnots(FLAGS_problem));
+  } else {
+    FLAGS_time_steps = "0.1,0.05,0.02,0.01,0.005,0.002";
+    steps = TimeSteps(spec.duration);
+  }
 
   PrintHeader(FLAGS_repetitions, FLAGS_num_threads);
   std::vector<Row> rows;
-  for (ceres_gait::Scheme scheme : schemes) {
-    ceres_gait::ProblemSpec scheme_spec = spec;
-    scheme_spec.scheme = scheme;
-    std::vector<ceres_gait::ProblemSpec> grid;
-    for (int knots : knot_counts) grid.push_back(WithKnots(scheme_spec, knots));
-    for (double h : steps) {
-      ceres_gait::ProblemSpec step_spec = scheme_spec;
-      if (!ceres_gait::SetTimeStep(h, &step_spec, &error)) UsageError(error);
-      grid.push_back(step_spec);
-    }
-    for (const ceres_gait::ProblemSpec& point : grid) {
-      rows.push_back(Measure(point, FLAGS_repetitions));
-      PrintRow(rows.back());
+  for (double speed : speeds) {
+    for (ceres_gait::Scheme scheme : schemes) {
+      ceres_gait::ProblemSpec scheme_spec = spec;
+      scheme_spec.speed = speed;
+      scheme_spec.scheme = scheme;
+      std::vector<ceres_gait::ProblemSpec> grid;
+      for (int knots : knot_counts) {
+        grid.push_back(WithKnots(scheme_spec, knots));
+      }
+      for (double h : steps) {
+        ceres_gait::ProblemSpec step_spec = scheme_spec;
+        if (!ceres_gait::SetTimeStep(h, &step_spec, &error)) UsageError(error);
+        grid.push_back(step_spec);
+      }
+      for (const ceres_gait::ProblemSpec& point : grid) {
+        for (const std::string& solver : solvers) {
+          rows.push_back(Measure({solver, point}, FLAGS_repetitions));
+          PrintRow(rows.back());
+        }
+      }
     }
   }
-  PrintFits(rows, schemes);
+  PrintFits(rows);
+  PrintComparison(rows);
 
   if (!FLAGS_json.empty()) {
     if (!WriteJson(FLAGS_json, rows, &error)) {

@@ -105,11 +105,17 @@ const std::vector<HomotopyField>& HomotopyFields() {
       {"max_polish_stages", nullptr, &H::max_polish_stages},
       {"max_iterations_per_stage", nullptr, &H::max_iterations_per_stage},
       {"stage_iterations_per_knot", &H::stage_iterations_per_knot, nullptr},
+      {"stage_function_tolerance", &H::stage_function_tolerance, nullptr},
+      {"mesh_continuation_knots", nullptr, &H::mesh_continuation_knots},
+      {"mesh_coarsening", &H::mesh_coarsening, nullptr},
+      {"mesh_initial_relaxation", &H::mesh_initial_relaxation, nullptr},
       {"feasibility_tolerance", &H::feasibility_tolerance, nullptr},
       {"cost_change_tolerance", &H::cost_change_tolerance, nullptr},
       {"num_threads", nullptr, &H::num_threads},
       {"verbosity", nullptr, &H::verbosity},
       {"sparse_linear_algebra", nullptr, nullptr, &H::sparse_linear_algebra},
+      {"linear_solver", nullptr, nullptr, &H::linear_solver},
+      {"trust_region_strategy", nullptr, nullptr, &H::trust_region_strategy},
   };
   return fields;
 }

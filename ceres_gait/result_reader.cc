@@ -57,21 +57,6 @@ bool ReadMatrix(const json& trajectory,
   return true;
 }
 
-// Linear interpolation of rows (knots 0..M-1) at fractional knot s.
-std::vector<double> Sample(const std::vector<std::vector<double>>& rows,
-                           double s) {
-  const int last = static_cast<int>(rows.size()) - 1;
-  const int k =
-      std::min(static_cast<int>(std::floor(s)), std::max(last - 1, 0));
-  if (last == 0) return rows[0];
-  const double a = s - k;
-  std::vector<double> value(rows[k].size());
-  for (size_t i = 0; i < value.size(); ++i) {
-    value[i] = (1.0 - a) * rows[k][i] + a * rows[k + 1][i];
-  }
-  return value;
-}
-
 }  // namespace
 
 bool ReadInitialGuess(const std::string& path,
@@ -141,22 +126,22 @@ bool ReadInitialGuess(const std::string& path,
              "number (>= 2) of rows";
     return false;
   }
-  *trajectory = Trajectory(num_knots,
-                           n,
-                           static_cast<int>(model.inputs.size()),
-                           static_cast<int>(model.contact_forces.size()));
-  const double ratio = (knots - 1.0) / (num_knots - 1.0);
-  for (int k = 0; k < num_knots; ++k) {
-    const double s = k * ratio;
-    const auto copy = [](const std::vector<double>& from, double* to) {
-      std::copy(from.begin(), from.end(), to);
-    };
-    copy(Sample(q, s), trajectory->q(k));
-    copy(Sample(qd, s), trajectory->qd(k));
-    copy(Sample(tau, s), trajectory->tau(k));
-    copy(Sample(lambda, s), trajectory->lambda(k));
+  Trajectory stored(static_cast<int>(knots),
+                    n,
+                    static_cast<int>(model.inputs.size()),
+                    static_cast<int>(model.contact_forces.size()));
+  const auto copy = [](const std::vector<double>& from, double* to) {
+    std::copy(from.begin(), from.end(), to);
+  };
+  for (size_t k = 0; k < knots; ++k) {
+    const int knot = static_cast<int>(k);
+    copy(q[k], stored.q(knot));
+    copy(qd[k], stored.qd(knot));
+    copy(tau[k], stored.tau(knot));
+    copy(lambda[k], stored.lambda(knot));
   }
-  *trajectory->h() = h * ratio;
+  *stored.h() = h;
+  *trajectory = stored.Resampled(num_knots);
   return true;
 }
 

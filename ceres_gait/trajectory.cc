@@ -36,6 +36,47 @@ void Trajectory::CopyValuesFrom(const Trajectory& other) {
   h_ = other.h_;
 }
 
+namespace {
+
+// Linear interpolation of `size` values per knot of `values` (knots
+// 0 .. num_knots-1) at the fractional knot s, into `out`.
+void SampleRows(const std::vector<double>& values,
+                int num_knots,
+                int size,
+                double s,
+                double* out) {
+  if (size == 0) return;
+  const int k = std::min(static_cast<int>(std::floor(s)),
+                         std::max(num_knots - 2, 0));
+  if (num_knots == 1) {
+    std::copy(values.begin(), values.begin() + size, out);
+    return;
+  }
+  const double a = s - k;
+  for (int i = 0; i < size; ++i) {
+    out[i] = (1.0 - a) * values[k * size + i] + a * values[(k + 1) * size + i];
+  }
+}
+
+}  // namespace
+
+Trajectory Trajectory::Resampled(int num_knots) const {
+  CHECK_GE(num_knots, 2);
+  CHECK_GE(num_knots_, 1);
+  Trajectory result(
+      num_knots, num_coordinates_, num_inputs_, num_contact_forces_);
+  const double ratio = (num_knots_ - 1.0) / (num_knots - 1.0);
+  for (int k = 0; k < num_knots; ++k) {
+    const double s = k * ratio;
+    SampleRows(q_, num_knots_, num_coordinates_, s, result.q(k));
+    SampleRows(qd_, num_knots_, num_coordinates_, s, result.qd(k));
+    SampleRows(tau_, num_knots_, num_inputs_, s, result.tau(k));
+    SampleRows(lambda_, num_knots_, num_contact_forces_, s, result.lambda(k));
+  }
+  result.h_ = h_ * ratio;
+  return result;
+}
+
 bool Trajectory::AllFinite() const {
   const auto finite = [](double x) { return std::isfinite(x); };
   return std::all_of(q_.begin(), q_.end(), finite) &&

@@ -50,6 +50,11 @@ class Trajectory {
   std::vector<double*> IntervalBlocks(int k) {
     return {q(k), qd(k), q(k + 1), qd(k + 1), tau(k + 1), lambda(k + 1), h()};
   }
+  // This trajectory on `num_knots` >= 2 knots over the same duration:
+  // every q, q', tau and lambda interpolated linearly in normalised time
+  // t / t_end, and h scaled by (N - 1) / (num_knots - 1). Used for warm
+  // starts from another grid and for mesh continuation.
+  Trajectory Resampled(int num_knots) const;
   // True when every value is finite.
   bool AllFinite() const;
 

@@ -28,6 +28,18 @@ bool HomotopyOptions::IsValid(std::string* error) const {
              "': expected suite_sparse or eigen_sparse";
     return false;
   }
+  if (linear_solver != "sparse_normal_cholesky" &&
+      linear_solver != "sparse_schur") {
+    *error = "linear_solver = '" + linear_solver +
+             "': expected sparse_normal_cholesky or sparse_schur";
+    return false;
+  }
+  if (trust_region_strategy != "levenberg_marquardt" &&
+      trust_region_strategy != "dogleg") {
+    *error = "trust_region_strategy = '" + trust_region_strategy +
+             "': expected levenberg_marquardt or dogleg";
+    return false;
+  }
   if (!(std::isfinite(initial_relaxation) && initial_relaxation > 0.0)) {
     return Fail("initial_relaxation",
                 initial_relaxation,
@@ -97,6 +109,31 @@ bool HomotopyOptions::IsValid(std::string* error) const {
     return Fail("stage_iterations_per_knot",
                 stage_iterations_per_knot,
                 "0 <= stage_iterations_per_knot",
+                error);
+  }
+  if (!(stage_function_tolerance > 0.0 && stage_function_tolerance < 1.0)) {
+    return Fail("stage_function_tolerance",
+                stage_function_tolerance,
+                "0 < stage_function_tolerance < 1",
+                error);
+  }
+  if (mesh_continuation_knots < 0) {
+    return Fail("mesh_continuation_knots",
+                mesh_continuation_knots,
+                "0 <= mesh_continuation_knots",
+                error);
+  }
+  if (!(mesh_coarsening > 0.0 && mesh_coarsening < 1.0)) {
+    return Fail("mesh_coarsening",
+                mesh_coarsening,
+                "0 < mesh_coarsening < 1",
+                error);
+  }
+  if (!(mesh_initial_relaxation > 0.0 &&
+        std::isfinite(mesh_initial_relaxation))) {
+    return Fail("mesh_initial_relaxation",
+                mesh_initial_relaxation,
+                "0 < mesh_initial_relaxation",
                 error);
   }
   if (num_threads < 1) {

@@ -61,6 +61,25 @@ struct HomotopyOptions {
   int max_iterations_per_stage = 1000;
   double stage_iterations_per_knot = 1.0;
 
+  // Ceres's function_tolerance of every stage: a stage ends when an
+  // iteration lowers the cost by less than this fraction of it. (Gradient and
+  // parameter tolerances are 1e-14.)
+  double stage_function_tolerance = 1e-14;
+
+  // ---- mesh continuation ------------------------------------------------
+  // A problem with more knots than mesh_continuation_knots is first solved
+  // on a coarser grid over the same duration (its knots times
+  // mesh_coarsening, or mesh_continuation_knots when that would be less
+  // than twice as many; coarser levels recurse), and the finer grid starts from that solution resampled,
+  // its relaxation schedule beginning at mesh_initial_relaxation (clamped to
+  // [final_relaxation, initial_relaxation]). When a coarse level is not
+  // usable, the finer grid is solved from its own initial guess with the
+  // whole schedule. 0 turns mesh continuation off. Problems with tracking
+  // measurements (which name knots) are never coarsened.
+  int mesh_continuation_knots = 0;
+  double mesh_coarsening = 0.25;
+  double mesh_initial_relaxation = 1e-9;
+
   // ---- the usable test
   // --------------------------------------------------------- Largest dynamics
   // defect, boundary defect and complementarity violation (normalised units) of
@@ -78,6 +97,13 @@ struct HomotopyOptions {
   // Cholesky, which factorised the biped's normal equations at N = 40 in half
   // the time of CHOLMOD: bench/).
   std::string sparse_linear_algebra = "suite_sparse";
+  // Linear solver of the trust-region step: "sparse_normal_cholesky" (J^T J
+  // factorised whole) or "sparse_schur" (the per-knot contact-force blocks
+  // lambda_k eliminated first, then the reduced camera-style system;
+  // DESIGN.md section 7 has the measured comparison).
+  std::string linear_solver = "sparse_normal_cholesky";
+  // Trust-region strategy of every stage: "levenberg_marquardt" or "dogleg".
+  std::string trust_region_strategy = "levenberg_marquardt";
   // Print one log line per stage (and Ceres's progress when > 1).
   int verbosity = 0;
 

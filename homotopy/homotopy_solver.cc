@@ -7,7 +7,9 @@
 #include <iostream>
 #include <memory>
 #include <sstream>
+#include <unordered_set>
 
+#include "ceres/ordered_groups.h"
 #include "ceres/solver.h"
 
 namespace ceres_gait {
@@ -22,12 +24,16 @@ ceres::Solver::Options StageSolverOptions(const HomotopyOptions& options,
                                           int num_knots) {
   ceres::Solver::Options solver;
   solver.minimizer_type = ceres::TRUST_REGION;
-  solver.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-  solver.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+  solver.trust_region_strategy_type =
+      options.trust_region_strategy == "dogleg" ? ceres::DOGLEG
+                                                : ceres::LEVENBERG_MARQUARDT;
+  solver.linear_solver_type = options.linear_solver == "sparse_schur"
+                                  ? ceres::SPARSE_SCHUR
+                                  : ceres::SPARSE_NORMAL_CHOLESKY;
   solver.sparse_linear_algebra_library_type =
       options.sparse_linear_algebra == "eigen_sparse" ? ceres::EIGEN_SPARSE
                                                       : ceres::SUITE_SPARSE;
-  solver.function_tolerance = 1e-14;
+  solver.function_tolerance = options.stage_function_tolerance;
   solver.gradient_tolerance = 1e-14;
   solver.parameter_tolerance = 1e-14;
   solver.max_num_iterations =
@@ -38,6 +44,30 @@ ceres::Solver::Options StageSolverOptions(const HomotopyOptions& options,
   solver.logging_type =
       options.verbosity > 1 ? ceres::PER_MINIMIZER_ITERATION : ceres::SILENT;
   return solver;
+}
+
+// The elimination ordering of SPARSE_SCHUR: the contact-force blocks lambda_k
+// first (no residual holds two of them, so they form an independent set),
+// every other variable block second. Ceres drops constant blocks from a user
+// ordering, so it is rebuilt before every Solve (a held h changes the set).
+std::shared_ptr<ceres::ParameterBlockOrdering> ForceEliminationOrdering(
+    GaitProblem* problem) {
+  ceres::Problem* ceres_problem = problem->mutable_problem();
+  auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
+  std::vector<double*> blocks;
+  ceres_problem->GetParameterBlocks(&blocks);
+  std::unordered_set<const double*> forces;
+  Trajectory* trajectory = problem->mutable_trajectory();
+  if (trajectory->num_contact_forces() > 0) {
+    for (int k = 0; k < trajectory->num_knots(); ++k) {
+      forces.insert(trajectory->lambda(k));
+    }
+  }
+  for (double* block : blocks) {
+    if (ceres_problem->IsParameterBlockConstant(block)) continue;
+    ordering->AddElementToGroup(block, forces.count(block) > 0 ? 0 : 1);
+  }
+  return ordering;
 }
 
 // The largest of the violations that decide usability.
@@ -146,7 +176,11 @@ std::string HomotopySummary::BriefReport() const {
                 total_ceres_iterations,
                 total_time_in_seconds,
                 usable ? "usable" : "NOT usable");
-  return line;
+  if (coarse_knots.empty()) return line;
+  std::string mesh = " (after mesh continuation on";
+  for (int knots : coarse_knots) mesh += " " + std::to_string(knots);
+  mesh += " knots, " + std::to_string(num_coarse_stages) + " stages)";
+  return line + mesh;
 }
 
 std::string HomotopySummary::FullReport() const {
@@ -188,20 +222,12 @@ void Measure(const GaitProblem& problem, HomotopyStage* stage) {
   stage->complementarity = problem.ComplementarityViolation();
 }
 
-}  // namespace
 
-void SolveHomotopy(const HomotopyOptions& options,
-                   GaitProblem* problem,
-                   HomotopySummary* summary) {
+// The homotopy on the problem's own grid, from its current point.
+void SolveOnGrid(const HomotopyOptions& options,
+                 GaitProblem* problem,
+                 HomotopySummary* summary) {
   const auto start = std::chrono::steady_clock::now();
-  *summary = HomotopySummary();
-  std::string error;
-  if (!options.IsValid(&error)) {
-    summary->termination = HomotopyTermination::kInvalidOptions;
-    summary->message = error;
-    summary->total_time_in_seconds = Seconds(start);
-    return;
-  }
   ConstraintSet* constraints = problem->mutable_constraints();
   const ceres::Solver::Options solver_options =
       StageSolverOptions(options, problem->trajectory().num_knots());
@@ -231,8 +257,12 @@ void SolveHomotopy(const HomotopyOptions& options,
     // A free h is held until the first stage has succeeded (a retried first
     // stage holds it too).
     problem->HoldTimeStep(last_good == nullptr);
+    ceres::Solver::Options stage_options = solver_options;
+    if (stage_options.linear_solver_type == ceres::SPARSE_SCHUR) {
+      stage_options.linear_solver_ordering = ForceEliminationOrdering(problem);
+    }
     ceres::Solver::Summary ceres_summary;
-    ceres::Solve(solver_options, problem->mutable_problem(), &ceres_summary);
+    ceres::Solve(stage_options, problem->mutable_problem(), &ceres_summary);
 
     HomotopyStage stage;
     stage.index = index;
@@ -245,6 +275,10 @@ void SolveHomotopy(const HomotopyOptions& options,
         ceres::TerminationTypeToString(ceres_summary.termination_type);
     Measure(*problem, &stage);
     summary->total_ceres_iterations += stage.ceres_iterations;
+    summary->total_residual_evaluations +=
+        std::max(0, ceres_summary.num_residual_evaluations);
+    summary->total_jacobian_evaluations +=
+        std::max(0, ceres_summary.num_jacobian_evaluations);
     summary->residual_evaluation_time_in_seconds +=
         ceres_summary.residual_evaluation_time_in_seconds;
     summary->jacobian_evaluation_time_in_seconds +=
@@ -355,6 +389,111 @@ void SolveHomotopy(const HomotopyOptions& options,
                          std::to_string(summary->final_objective_change) +
                          " over the last stage";
     }
+  }
+  summary->total_time_in_seconds = Seconds(start);
+}
+
+// The knots of the next coarser grid of mesh continuation, or 0 when
+// `problem` is not coarsened.
+int CoarserKnots(const HomotopyOptions& options, const GaitProblem& problem) {
+  const int knots = problem.trajectory().num_knots();
+  if (options.mesh_continuation_knots <= 0 ||
+      knots <= options.mesh_continuation_knots ||
+      !problem.spec().tracking.empty()) {
+    return 0;
+  }
+  // A level less than twice the coarsest would only add a level of almost
+  // the same size: go to the coarsest directly.
+  const int coarser =
+      static_cast<int>(std::lround((knots - 1) * options.mesh_coarsening)) + 1;
+  return coarser < 2 * options.mesh_continuation_knots
+             ? options.mesh_continuation_knots
+             : coarser;
+}
+
+// Mesh continuation: solves the problem on a grid of `coarse_knots` knots
+// over the same duration (h and its bounds scaled), starting from the
+// problem's point resampled; when that is usable, its solution resampled
+// becomes the problem's point and true is returned. *coarse holds what the
+// coarse solve did either way.
+bool SolveOnCoarserGrid(const HomotopyOptions& options,
+                        int coarse_knots,
+                        GaitProblem* problem,
+                        HomotopySummary* coarse) {
+  const int knots = problem->trajectory().num_knots();
+  ProblemSpec spec = problem->spec();
+  const double scale = (knots - 1.0) / (coarse_knots - 1.0);
+  spec.knots = coarse_knots;
+  spec.h *= scale;
+  spec.h_min *= scale;
+  spec.h_max *= scale;
+  const Trajectory guess = problem->trajectory().Resampled(coarse_knots);
+  std::unique_ptr<GaitProblem> coarse_problem;
+  std::string error;
+  if (!BuildGaitProblem(spec, &guess, &coarse_problem, &error)) {
+    coarse->message = "mesh continuation: cannot build the grid of " +
+                      std::to_string(coarse_knots) + " knots: " + error;
+    return false;
+  }
+  SolveHomotopy(options, coarse_problem.get(), coarse);
+  if (!coarse->IsSolutionUsable()) return false;
+  problem->mutable_trajectory()->CopyValuesFrom(
+      coarse_problem->trajectory().Resampled(knots));
+  return true;
+}
+
+}  // namespace
+
+void SolveHomotopy(const HomotopyOptions& options,
+                   GaitProblem* problem,
+                   HomotopySummary* summary) {
+  const auto start = std::chrono::steady_clock::now();
+  *summary = HomotopySummary();
+  std::string error;
+  if (!options.IsValid(&error)) {
+    summary->termination = HomotopyTermination::kInvalidOptions;
+    summary->message = error;
+    summary->total_time_in_seconds = Seconds(start);
+    return;
+  }
+  HomotopyOptions grid_options = options;
+  HomotopySummary coarse;
+  const int coarse_knots = CoarserKnots(options, *problem);
+  if (coarse_knots > 0) {
+    const Trajectory initial_guess = problem->trajectory();
+    if (SolveOnCoarserGrid(options, coarse_knots, problem, &coarse)) {
+      grid_options.initial_relaxation =
+          std::min(std::max(options.mesh_initial_relaxation,
+                            options.final_relaxation),
+                   options.initial_relaxation);
+    } else {
+      problem->mutable_trajectory()->CopyValuesFrom(initial_guess);
+    }
+    if (options.verbosity > 0) {
+      std::cerr << "mesh continuation: " << coarse_knots << " knots "
+                << (coarse.IsSolutionUsable() ? "usable" : "NOT usable")
+                << ", now " << problem->trajectory().num_knots() << " knots"
+                << std::endl;
+    }
+  }
+  SolveOnGrid(grid_options, problem, summary);
+  if (coarse_knots > 0) {
+    summary->coarse_knots = coarse.coarse_knots;
+    summary->coarse_knots.push_back(coarse_knots);
+    summary->num_coarse_stages =
+        coarse.num_coarse_stages + static_cast<int>(coarse.stages.size());
+    summary->total_ceres_iterations += coarse.total_ceres_iterations;
+    summary->total_residual_evaluations += coarse.total_residual_evaluations;
+    summary->total_jacobian_evaluations += coarse.total_jacobian_evaluations;
+    summary->residual_evaluation_time_in_seconds +=
+        coarse.residual_evaluation_time_in_seconds;
+    summary->jacobian_evaluation_time_in_seconds +=
+        coarse.jacobian_evaluation_time_in_seconds;
+    summary->linear_solver_time_in_seconds +=
+        coarse.linear_solver_time_in_seconds;
+    summary->preprocessor_time_in_seconds +=
+        coarse.preprocessor_time_in_seconds;
+    summary->num_backoffs += coarse.num_backoffs;
   }
   summary->total_time_in_seconds = Seconds(start);
 }

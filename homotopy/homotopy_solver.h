@@ -78,8 +78,16 @@ struct HomotopySummary {
   // the driver went back to an earlier, better usable point).
   HomotopyStage final_point;
   int num_backoffs = 0;
+  // Mesh continuation: the knots of every grid solved before this one,
+  // coarsest first (empty without continuation), and how many homotopy
+  // stages they took. Iterations, evaluations and times below include them.
+  std::vector<int> coarse_knots;
+  int num_coarse_stages = 0;
   double total_time_in_seconds = -1.0;
   int total_ceres_iterations = 0;
+  // Cost and Jacobian evaluations of all Ceres solves.
+  int total_residual_evaluations = 0;
+  int total_jacobian_evaluations = 0;
   // Ceres's time split, summed over stages.
   double residual_evaluation_time_in_seconds = 0.0;
   double jacobian_evaluation_time_in_seconds = 0.0;
@@ -96,6 +104,9 @@ struct HomotopySummary {
   std::string FullReport() const;
 };
 
+// With HomotopyOptions::mesh_continuation_knots > 0 and a larger grid, the
+// problem is first solved on coarser grids (built from problem->spec()) and
+// the result resampled as the starting point (see HomotopyOptions).
 void SolveHomotopy(const HomotopyOptions& options,
                    GaitProblem* problem,
                    HomotopySummary* summary);

@@ -37,6 +37,7 @@ ceres_gait_add_test(warm_start_test ceres_gait/warm_start_test.cc)
 # homotopy/
 ceres_gait_add_test(homotopy_solver_test homotopy/homotopy_solver_test.cc)
 ceres_gait_add_test(homotopy_backoff_test homotopy/homotopy_backoff_test.cc)
+ceres_gait_add_test(mesh_continuation_test homotopy/mesh_continuation_test.cc)
 ceres_gait_add_test(active_hopper_solve_test ceres_gait/active_hopper_solve_test.cc)
 ceres_gait_add_test(gait_analysis_test ceres_gait/gait_analysis_test.cc)
 ceres_gait_add_test(biped_gait_problem_test ceres_gait/biped_gait_problem_test.cc)
