@@ -35,6 +35,18 @@
 // problem, which are set per stage as SolveHomotopy does. As in
 // SolveHomotopy, a free time step is held in stage 0.
 //
+// Measured (IPOPT 3.11.9, MUMPS, default options, a loaded 2-core machine):
+// the passive hopper converges at every stage (158 iterations, 0.7 s; its
+// trajectory equals the homotopy's to 2e-7). With a positive-work cost the
+// stages from epsilon = 1e-3 or 1e-4 on end in Restoration_Failed or at
+// max_iter, so the result is not usable although its Ceres-side violations
+// are ~5e-8: hopper_hop N = 40: 70 s, W = 0.1394 (homotopy: 0.1474, 0.6 s);
+// N = 100: 163 s, W = 0.1425; N = 400: 406 s, W = 0.1457; biped N = 40:
+// 486 s, COT 0.292 (homotopy from the same start: 0.749, 143 s). The cause
+// is the cost smoothing: with delta held at 1e-2 every hopper_hop stage
+// converges (193 iterations with exact_hessian), and lowering delta from
+// that converged point fails again at 1e-3 or 1e-4 (smoothing_hold).
+//
 // Usage:
 //   IpoptPeerSummary summary;
 //   SolveWithIpopt(IpoptPeerOptions(), problem.get(), &summary);
@@ -60,13 +72,18 @@ struct IpoptPeerOptions {
   // false: hessian_approximation limited-memory. true: the Hessian of the
   // Lagrangian by central differences of the exact Jacobians, per residual
   // block over its own variables (2 n_b Jacobian evaluations of a block with
-  // n_b variables per Hessian), relative error ~1e-10 at step
-  // hessian_step * max(1, |x_j|).
+  // n_b variables per Hessian), step hessian_step * max(1, |x_j|). Not exact
+  // to round-off: IPOPT's derivative_test second-order found no entry off by
+  // more than 1e-5 (relative) at the hopper_hop start, but the error grows
+  // like step^2 / delta^2 with the cost smoothing delta. Measured: fewer
+  // iterations on the passive hopper (124 vs 158), no help on hopper_hop.
   bool exact_hessian = false;
   double hessian_step = 1e-5;
   // IPOPT print_level (0: silent).
   int print_level = 0;
-  // IPOPT mu_strategy: "monotone" or "adaptive".
+  // IPOPT mu_strategy: "monotone" or "adaptive". Measured: adaptive saved
+  // 7 % of the iterations on the passive hopper and doubled the time on
+  // hopper_hop (N = 40, neither usable), so monotone.
   std::string mu_strategy = "monotone";
   // IPOPT limited_memory_max_history (with exact_hessian = false).
   int limited_memory_max_history = 6;
