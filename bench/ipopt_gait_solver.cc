@@ -15,9 +15,12 @@
 //                  s_i = phi_i(q) / h0 in [0, inf),
 //                  s_i lambda_y,i in (-inf, epsilon / h0],
 //                with lambda_y,i >= 0 as the variable's lower bound.
-//   objective    f = sum_b 1/2 rho_b(|r_b|^2), grad f = sum_b rho_b' J_b^T r_b
-//                (rho_b(s) = s without a loss) over the residual blocks that
-//                are not in the ConstraintSet.
+//                Then, with cost_formulation "slack", one row per work term
+//                j (SlackWork): p_j - work_j in [0, inf).
+//   objective    f = sum_j w_j p_j (slack) + sum_b 1/2 rho_b(|r_b|^2),
+//                grad f = w_j + sum_b rho_b' J_b^T r_b (rho_b(s) = s without
+//                a loss) over the residual blocks that are not in the
+//                ConstraintSet and, with "slack", not a matched work block.
 // Every Jacobian is the CostFunction's own, in ambient coordinates (not
 // ceres::Problem::Evaluate's tangent-space one). The Jacobian of g is dense
 // per (block, parameter block) pair, its structure built once. Callbacks
@@ -50,6 +53,8 @@
 #include "ceres/problem.h"
 #include "ceres_gait/constraint_set.h"
 #include "ceres_gait/model_parameters.h"
+#include "ceres_gait/problem_spec.h"
+#include "ceres_gait/trajectory.h"
 #include "models/eigen_types.h"
 #include "models/hopper1d.h"
 #include "models/planar_biped.h"
@@ -135,11 +140,175 @@ bool CreateContactRows(const ProblemSpec& spec,
   return false;
 }
 
+// The work of one slack row, for input i with motor coordinate u_i:
+//   kDisplacement  tau_{k+1,i} (u_{k+1,i} - u_{k,i})   blocks a = q_k, b = q_k+1
+//   kStartPower    tau_{k+1,i} u'_{k,i}                blocks a = q'_k, b = q'_k+1
+//   kEndPower      tau_{k+1,i} u'_{k+1,i}              same
+// times `scale`, and times h with the time-step block.
+enum class WorkKind { kDisplacement, kStartPower, kEndPower };
+
+// The row p - work >= 0 of one work term. Parameter blocks: a [n], b [n],
+// tau_{k+1} [nu], (h [1],) p [1].
+template <typename Model>
+class SlackWork {
+ public:
+  SlackWork(WorkKind kind, int input, double scale)
+      : kind_(kind),
+        input_(input),
+        motor_(Model::MotorCoordinates()[input]),
+        scale_(scale) {}
+
+  template <typename T>
+  T Work(const T* a, const T* b, const T* tau) const {
+    const T& torque = tau[input_];
+    switch (kind_) {
+      case WorkKind::kDisplacement:
+        return T(scale_) * torque * (b[motor_] - a[motor_]);
+      case WorkKind::kStartPower:
+        return T(scale_) * torque * a[motor_];
+      case WorkKind::kEndPower:
+        break;
+    }
+    return T(scale_) * torque * b[motor_];
+  }
+
+  template <typename T>
+  bool operator()(
+      const T* a, const T* b, const T* tau, const T* p, T* row) const {
+    row[0] = p[0] - Work(a, b, tau);
+    return true;
+  }
+
+  template <typename T>
+  bool operator()(const T* a,
+                  const T* b,
+                  const T* tau,
+                  const T* h,
+                  const T* p,
+                  T* row) const {
+    row[0] = p[0] - h[0] * Work(a, b, tau);
+    return true;
+  }
+
+  static ceres::CostFunction* Create(WorkKind kind,
+                                     int input,
+                                     double scale,
+                                     bool with_time_step) {
+    constexpr int n = Model::kNumCoordinates;
+    constexpr int nu = Model::kNumInputs;
+    if (with_time_step) {
+      return new ceres::AutoDiffCostFunction<SlackWork, 1, n, n, nu, 1, 1>(
+          new SlackWork(kind, input, scale));
+    }
+    return new ceres::AutoDiffCostFunction<SlackWork, 1, n, n, nu, 1>(
+        new SlackWork(kind, input, scale));
+  }
+
+ private:
+  WorkKind kind_;
+  int input_;
+  int motor_;
+  double scale_;
+};
+
+// One work term of the slack formulation: its row (parameter blocks without
+// the slack) and its weight in the objective.
+struct WorkTerm {
+  std::unique_ptr<ceres::CostFunction> row;
+  std::vector<double*> parameters;
+  double weight = 0.0;
+};
+
+// The work terms of problem's cost, and the parameter blocks of the Ceres
+// cost block of every (interval, input), as BuildGaitProblem adds them
+// (ceres_gait/gait_problem.cc, residual_factories.h): cost positive_work
+// with the displacement quadrature: PositiveWorkCost (q_k, q_k+1, tau_k+1),
+// w = 1; with the trapezoidal power: TrapezoidalPositiveWorkCost (q'_k,
+// q'_k+1, tau_k+1, h) = h/2 (max(P_k, 0) + max(P_k+1, 0)), w = 1;
+// cost_of_transport: PositivePowerCost (q'_k, q'_k+1, tau_k+1), w = 1 / (v
+// (N - 1)) times the shares (0, 1) (displacement) or (1/2, 1/2).
+template <typename Model>
+void CreateWorkTermsForModel(GaitProblem* problem,
+                             std::vector<WorkTerm>* terms,
+                             std::vector<std::vector<double*>>* ceres_blocks) {
+  const ProblemSpec& spec = problem->spec();
+  if (spec.cost == "none") return;
+  Trajectory* trajectory = problem->mutable_trajectory();
+  const int num_knots = trajectory->num_knots();
+  const bool displacement =
+      ResolvedWorkQuadrature(spec) == WorkQuadrature::kDisplacement;
+  const auto add = [terms](WorkKind kind,
+                           int input,
+                           double scale,
+                           bool with_time_step,
+                           const std::vector<double*>& parameters,
+                           double weight) {
+    WorkTerm term;
+    term.row.reset(
+        SlackWork<Model>::Create(kind, input, scale, with_time_step));
+    term.parameters = parameters;
+    term.weight = weight;
+    terms->push_back(std::move(term));
+  };
+  for (int k = 0; k + 1 < num_knots; ++k) {
+    for (int i = 0; i < Model::kNumInputs; ++i) {
+      if (spec.cost == "cost_of_transport") {
+        const double weight = 1.0 / (spec.speed * (num_knots - 1));
+        const std::vector<double*> blocks = {
+            trajectory->qd(k), trajectory->qd(k + 1), trajectory->tau(k + 1)};
+        ceres_blocks->push_back(blocks);
+        if (displacement) {
+          add(WorkKind::kEndPower, i, 1.0, false, blocks, weight);
+        } else {
+          add(WorkKind::kStartPower, i, 1.0, false, blocks, 0.5 * weight);
+          add(WorkKind::kEndPower, i, 1.0, false, blocks, 0.5 * weight);
+        }
+      } else if (displacement) {
+        const std::vector<double*> blocks = {
+            trajectory->q(k), trajectory->q(k + 1), trajectory->tau(k + 1)};
+        ceres_blocks->push_back(blocks);
+        add(WorkKind::kDisplacement, i, 1.0, false, blocks, 1.0);
+      } else {
+        const std::vector<double*> blocks = {trajectory->qd(k),
+                                             trajectory->qd(k + 1),
+                                             trajectory->tau(k + 1),
+                                             trajectory->h()};
+        ceres_blocks->push_back(blocks);
+        add(WorkKind::kStartPower, i, 0.5, true, blocks, 1.0);
+        add(WorkKind::kEndPower, i, 0.5, true, blocks, 1.0);
+      }
+    }
+  }
+}
+
+bool CreateWorkTerms(GaitProblem* problem,
+                     std::vector<WorkTerm>* terms,
+                     std::vector<std::vector<double*>>* ceres_blocks,
+                     std::string* error) {
+  const ProblemSpec& spec = problem->spec();
+  if (spec.cost != "none" && spec.cost != "positive_work" &&
+      spec.cost != "cost_of_transport") {
+    *error = "cost '" + spec.cost + "' has no slack formulation";
+    return false;
+  }
+  if (spec.model == Hopper1D::Name()) {
+    CreateWorkTermsForModel<Hopper1D>(problem, terms, ceres_blocks);
+    return true;
+  }
+  if (spec.model == PlanarBiped::Name()) {
+    CreateWorkTermsForModel<PlanarBiped>(problem, terms, ceres_blocks);
+    return true;
+  }
+  *error = "model '" + spec.model + "' has no work rows in the IPOPT peer";
+  return false;
+}
+
 enum class RowKind {
   kEquality,        // c = 0
   kInequality,      // g <= 0
   kScaledGap,       // phi / h0 >= 0
-  kGapForceProduct  // (phi / h0) lambda <= epsilon / h0
+  kGapForceProduct,  // (phi / h0) lambda <= epsilon / h0
+  kSlackExcess       // p - work >= 0
 };
 
 // One residual block of the NLP: a cost term or a block of constraint rows.
@@ -189,6 +358,7 @@ class GaitNlp final : public Ipopt::TNLP {
   }
   int num_constraints() const { return static_cast<int>(row_kinds_.size()); }
   int num_jacobian_nonzeros() const { return num_jacobian_nonzeros_; }
+  int num_work_slacks() const { return static_cast<int>(slacks_.size()); }
   int function_evaluations() const { return function_evaluations_; }
   int jacobian_evaluations() const { return jacobian_evaluations_; }
   int hessian_evaluations() const { return hessian_evaluations_; }
@@ -283,6 +453,13 @@ class GaitNlp final : public Ipopt::TNLP {
                     const double* weights,
                     std::vector<double>* gradient);
   double* VariablePointer(int variable) const;
+  // cost_formulation "slack": checks the work terms against the replaced
+  // Ceres cost blocks (`replaced`, on `replaced_parameters`) at the current
+  // point and starts the slacks at max(work, 0) + slack_margin.
+  bool CheckAndStartSlacks(
+      const std::vector<const ceres::CostFunction*>& replaced,
+      std::vector<std::vector<double*>>* replaced_parameters,
+      std::string* error);
 
   IpoptPeerOptions options_;
   GaitProblem* problem_;
@@ -296,6 +473,12 @@ class GaitNlp final : public Ipopt::TNLP {
   int time_step_variable_ = -1;
   std::vector<Term> constraints_;
   std::vector<Term> costs_;
+  // cost_formulation "slack": the work terms' rows (owned), the slack
+  // variables' memory (one per term, a variable block each; never resized
+  // after Build took pointers) and the linear objective sum w_j x[p_j].
+  std::vector<WorkTerm> work_terms_;
+  std::vector<double> slacks_;
+  std::vector<std::pair<int, double>> linear_costs_;
   std::vector<RowKind> row_kinds_;
   int num_jacobian_nonzeros_ = 0;
   int num_hessian_nonzeros_ = 0;
@@ -368,6 +551,39 @@ bool GaitNlp::Build(std::string* error) {
     if (found != offset_of.end()) time_step_variable_ = found->second;
   }
 
+  // The slack variables, after the parameter blocks: p_j >= 0.
+  const bool slack = options_.cost_formulation == "slack";
+  if (!slack && options_.cost_formulation != "smoothed") {
+    *error = "cost_formulation '" + options_.cost_formulation +
+             "' (expected slack or smoothed)";
+    return false;
+  }
+  // The Ceres work blocks the slack rows replace, by parameter blocks (a
+  // multiset: the inputs of one interval share them).
+  std::map<std::vector<double*>, int> work_blocks;
+  int num_work_blocks = 0;
+  if (slack) {
+    std::vector<std::vector<double*>> ceres_blocks;
+    if (!CreateWorkTerms(problem_, &work_terms_, &ceres_blocks, error)) {
+      return false;
+    }
+    for (const std::vector<double*>& blocks : ceres_blocks) {
+      ++work_blocks[blocks];
+    }
+    num_work_blocks = static_cast<int>(ceres_blocks.size());
+    slacks_.assign(work_terms_.size(), 0.0);
+    for (double& value : slacks_) {
+      const int offset = static_cast<int>(x_.size());
+      x_.push_back(value);
+      block_of_variable_.push_back(static_cast<int>(blocks_.size()));
+      held_.push_back(false);
+      lower_.push_back(0.0);
+      upper_.push_back(kInfinity);
+      offset_of[&value] = offset;
+      blocks_.push_back({&value, 1, offset});
+    }
+  }
+
   const auto make_term = [&offset_of](const ceres::CostFunction* function,
                                       std::vector<double*> parameters) {
     Term term;
@@ -433,10 +649,22 @@ bool GaitNlp::Build(std::string* error) {
     add_rows(
         make_term(&block.cost->constraint(), block.parameters), kind, kind);
   }
+  // The work rows p_j - work_j >= 0 and the objective sum w_j p_j.
+  for (size_t j = 0; j < work_terms_.size(); ++j) {
+    std::vector<double*> parameters = work_terms_[j].parameters;
+    parameters.push_back(&slacks_[j]);
+    add_rows(make_term(work_terms_[j].row.get(), std::move(parameters)),
+             RowKind::kSlackExcess,
+             RowKind::kSlackExcess);
+    linear_costs_.emplace_back(offset_of.at(&slacks_[j]),
+                               work_terms_[j].weight);
+  }
 
   // Cost terms: the residual blocks that are not constraints.
   std::vector<ceres::ResidualBlockId> residual_blocks;
   ceres_problem->GetResidualBlocks(&residual_blocks);
+  std::vector<const ceres::CostFunction*> replaced;  // matched work blocks
+  std::vector<std::vector<double*>> replaced_parameters;
   for (ceres::ResidualBlockId id : residual_blocks) {
     const ceres::CostFunction* function =
         ceres_problem->GetCostFunctionForResidualBlock(id);
@@ -453,9 +681,32 @@ bool GaitNlp::Build(std::string* error) {
     }
     std::vector<double*> parameters;
     ceres_problem->GetParameterBlocksForResidualBlock(id, &parameters);
+    const auto work_block = work_blocks.find(parameters);
+    if (work_block != work_blocks.end() && work_block->second > 0) {
+      if (loss != nullptr) {
+        *error =
+            "the cost group has a loss function; cost_formulation slack "
+            "cannot take it (use smoothed)";
+        return false;
+      }
+      --work_block->second;
+      replaced.push_back(function);
+      replaced_parameters.push_back(std::move(parameters));
+      continue;
+    }
     Term term = make_term(function, std::move(parameters));
     term.loss = loss;
     costs_.push_back(std::move(term));
+  }
+
+  if (static_cast<int>(replaced.size()) != num_work_blocks) {
+    *error = "found " + std::to_string(replaced.size()) + " of the " +
+             std::to_string(num_work_blocks) +
+             " positive-work cost blocks in the ceres::Problem";
+    return false;
+  }
+  if (slack && !CheckAndStartSlacks(replaced, &replaced_parameters, error)) {
+    return false;
   }
 
   // The Hessian's structure: the dense lower triangle of every term over its
@@ -479,6 +730,61 @@ bool GaitNlp::Build(std::string* error) {
   z_lower_.assign(x_.size(), 0.0);
   z_upper_.assign(x_.size(), 0.0);
   multipliers_.assign(row_kinds_.size(), 0.0);
+  return true;
+}
+
+// At the current point: work_j from the rows with p_j = 0; the check
+// sum_b 1/2 |r_b|^2 of the replaced Ceres blocks (delta = 1e-9, each block's
+// bias <= delta log 2 + eta / 2 per softplus) = sum_j w_j max(work_j, 0);
+// then p_j = max(work_j, 0) + slack_margin.
+bool GaitNlp::CheckAndStartSlacks(
+    const std::vector<const ceres::CostFunction*>& replaced,
+    std::vector<std::vector<double*>>* replaced_parameters,
+    std::string* error) {
+  std::fill(slacks_.begin(), slacks_.end(), 0.0);
+  double slack_cost = 0.0;
+  std::vector<double> works(slacks_.size());
+  for (size_t j = 0; j < work_terms_.size(); ++j) {
+    std::vector<double*> parameters = work_terms_[j].parameters;
+    parameters.push_back(&slacks_[j]);
+    double row = 0.0;
+    if (!work_terms_[j].row->Evaluate(parameters.data(), &row, nullptr) ||
+        !std::isfinite(row)) {
+      *error = "a work row is not finite at the initial guess";
+      return false;
+    }
+    works[j] = -row;
+    slack_cost += work_terms_[j].weight * std::max(works[j], 0.0);
+  }
+  const double saved_smoothing = problem_->smoothing();
+  problem_->SetSmoothing(1e-9);
+  double ceres_cost = 0.0;
+  bool ok = true;
+  for (size_t b = 0; b < replaced.size(); ++b) {
+    double r = 0.0;
+    ok = ok && replaced[b]->Evaluate(
+                   (*replaced_parameters)[b].data(), &r, nullptr) &&
+         std::isfinite(r);
+    ceres_cost += 0.5 * r * r;
+  }
+  problem_->SetSmoothing(saved_smoothing);
+  const double tolerance =
+      1e-6 * (1.0 + std::abs(slack_cost)) + 2e-9 * work_terms_.size();
+  if (!ok || !(std::abs(ceres_cost - slack_cost) <= tolerance)) {
+    char line[200];
+    std::snprintf(line,
+                  sizeof(line),
+                  "the slack work terms (%.9g) do not match the Ceres cost "
+                  "blocks (%.9g) at the initial guess",
+                  slack_cost,
+                  ceres_cost);
+    *error = line;
+    return false;
+  }
+  for (size_t j = 0; j < slacks_.size(); ++j) {
+    slacks_[j] = std::max(works[j], 0.0) + options_.slack_margin;
+    x_[linear_costs_[j].first] = slacks_[j];
+  }
   return true;
 }
 
@@ -593,6 +899,10 @@ bool GaitNlp::get_bounds_info(Ipopt::Index n,
         g_l[row] = -kInfinity;
         g_u[row] = relaxation_ / gap_scale_;
         break;
+      case RowKind::kSlackExcess:
+        g_l[row] = 0.0;
+        g_u[row] = kInfinity;
+        break;
     }
   }
   (void)n;
@@ -642,6 +952,9 @@ bool GaitNlp::eval_f(Ipopt::Index /*n*/,
       f += 0.5 * squared_norm;
     }
   }
+  for (const auto& [variable, weight] : linear_costs_) {
+    f += weight * x[variable];
+  }
   obj_value = f;
   evaluation_time_ += Seconds(start);
   return ok && std::isfinite(f);
@@ -664,6 +977,9 @@ bool GaitNlp::eval_grad_f(Ipopt::Index n,
     for (size_t j = 0; j < term.variables.size(); ++j) {
       grad_f[term.variables[j]] += gradient[j];
     }
+  }
+  for (const auto& [variable, weight] : linear_costs_) {
+    grad_f[variable] += weight;
   }
   evaluation_time_ += Seconds(start);
   return ok;
@@ -1067,6 +1383,8 @@ void Solve(const IpoptPeerOptions& options,
   summary->num_fixed_variables = nlp->num_held();
   summary->num_constraints = nlp->num_constraints();
   summary->num_jacobian_nonzeros = nlp->num_jacobian_nonzeros();
+  summary->num_work_slacks = nlp->num_work_slacks();
+  const bool slack = options.cost_formulation == "slack";
 
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   SetOptions(options, Ipopt::GetRawPtr(app->Options()));
@@ -1083,7 +1401,7 @@ void Solve(const IpoptPeerOptions& options,
   }
 
   const std::vector<std::pair<double, double>> schedule =
-      StageSchedule(homotopy, options.smoothing_hold);
+      StageSchedule(homotopy, slack ? 0.0 : options.smoothing_hold);
   for (size_t index = 0; index < schedule.size(); ++index) {
     const auto stage_start = std::chrono::steady_clock::now();
     const double relaxation = schedule[index].first;
@@ -1100,7 +1418,7 @@ void Solve(const IpoptPeerOptions& options,
 
     IpoptPeerStage stage;
     stage.relaxation = relaxation;
-    stage.smoothing = schedule[index].second;
+    stage.smoothing = slack ? 0.0 : schedule[index].second;
     stage.status = StatusName(status);
     if (Ipopt::IsValid(app->Statistics())) {
       stage.iterations = app->Statistics()->IterationCount();
@@ -1114,12 +1432,20 @@ void Solve(const IpoptPeerOptions& options,
     summary->stage_reports.push_back(stage);
     summary->stages = static_cast<int>(index) + 1;
     char line[128];
-    std::snprintf(line,
-                  sizeof(line),
-                  "IPOPT %s at epsilon %.1e, smoothing %.1e",
-                  stage.status.c_str(),
-                  relaxation,
-                  stage.smoothing);
+    if (slack) {
+      std::snprintf(line,
+                    sizeof(line),
+                    "IPOPT %s at epsilon %.1e (slack work cost)",
+                    stage.status.c_str(),
+                    relaxation);
+    } else {
+      std::snprintf(line,
+                    sizeof(line),
+                    "IPOPT %s at epsilon %.1e, smoothing %.1e",
+                    stage.status.c_str(),
+                    relaxation,
+                    stage.smoothing);
+    }
     summary->message = line;
     if (!nlp->finalized()) {
       summary->message += " (no solution returned; stopped)";

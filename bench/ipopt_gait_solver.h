@@ -5,8 +5,10 @@
 // constrained NLP with IPOPT's interior-point method instead of the
 // augmented-Lagrangian / Levenberg-Marquardt loop:
 //
-//   min_x  f(x) = sum over cost residual blocks b of 1/2 rho_b(|r_b(x)|^2)
-//   s.t.   c(x) = 0      every equality block of the ConstraintSet
+//   min_x  f(x) = sum over work terms j of w_j p_j
+//                 + sum over other cost residual blocks b of 1/2 rho_b(|r_b|^2)
+//   s.t.   p_j - work_j(x) >= 0,  p_j >= 0   every work term j
+//          c(x) = 0      every equality block of the ConstraintSet
 //          g(x) <= 0     every inequality block
 //          phi_i(q_k) / h0 >= 0,  lambda_y,i,k >= 0,
 //          (phi_i(q_k) / h0) lambda_y,i,k <= epsilon / h0
@@ -15,9 +17,25 @@
 //
 // x: the ambient coordinates of every non-constant parameter block; the
 // coordinates a ceres::SubsetManifold holds (locked coordinates) and a held
-// time step are fixed variables (x_L = x_U). The cost residual blocks are the
-// residual blocks of the ceres::Problem that are not in the ConstraintSet
-// (rho_b is the block's loss, identity when none). The contact conditions are
+// time step are fixed variables (x_L = x_U); p: one slack per work term.
+// The work terms are those of the spec's cost blocks
+// (IpoptPeerOptions::cost_formulation "slack", the default): for every
+// interval k and input i, cost positive_work with the displacement work
+// (backward Euler): work = tau_{k+1,i} (u_{k+1,i} - u_{k,i}), w = 1; with the
+// trapezoidal positive power (partial trapezoid): two terms,
+// work = h/2 tau_{k+1,i} u'_{k,i} and h/2 tau_{k+1,i} u'_{k+1,i}, w = 1 each;
+// cost_of_transport: work = tau_{k+1,i} u'_{k+1,i}, w = 1 / (v (N - 1))
+// (backward Euler), or the powers at both knots with w = 1 / (2 v (N - 1))
+// each (partial trapezoid). At a solution p_j = max(work_j, 0) wherever
+// w_j > 0, so f is the exact W or COT: no smoothing. The Ceres cost blocks
+// these replace (PositiveWorkCost, TrapezoidalPositiveWorkCost,
+// PositivePowerCost, r = sqrt(2 w softplus_delta(.) + eta)) are matched by
+// their parameter blocks and dropped; Build checks that they equal
+// sum w_j max(work_j, 0) at the start (delta set to 1e-9 for the check).
+// With cost_formulation "smoothed" those Ceres blocks are the cost as they
+// are. The other cost residual blocks (tracking) are the residual blocks of
+// the ceres::Problem that are not in the ConstraintSet (rho_b is the block's
+// loss, identity when none). The contact conditions are
 // the Scholtes relaxation of phi lambda = 0 (the Ceres side uses the smoothed
 // Fischer-Burmeister equality FB(phi / h0, lambda; epsilon / h0) = 0 with the
 // same h0, the spec's time step); both have phi lambda <= epsilon at a
@@ -37,7 +55,8 @@
 //
 // Measured (IPOPT 3.11.9, MUMPS, default options, a loaded 2-core machine):
 // the passive hopper converges at every stage (158 iterations, 0.7 s; its
-// trajectory equals the homotopy's to 2e-7). With a positive-work cost the
+// trajectory equals the homotopy's to 2e-7). With cost_formulation
+// "smoothed" and a positive-work cost the
 // stages from epsilon = 1e-3 or 1e-4 on end in Restoration_Failed or at
 // max_iter, so the result is not usable although its Ceres-side violations
 // are ~5e-8: hopper_hop N = 40: 70 s, W = 0.1394 (homotopy: 0.1474, 0.6 s);
@@ -46,6 +65,14 @@
 // is the cost smoothing: with delta held at 1e-2 every hopper_hop stage
 // converges (193 iterations with exact_hessian), and lowering delta from
 // that converged point fails again at 1e-3 or 1e-4 (smoothing_hold).
+// With cost_formulation "slack" (the default) every final stage converges:
+// hopper_hop N = 40 partial trapezoid: 8 stages, 353 iterations, 4.3 s,
+// W = 0.13933 (homotopy 0.14743: another local optimum, -5.5 %); backward
+// Euler: 199 iterations, 2.2 s, W = 0.466867 (homotopy 0.466870, the same
+// trajectory to 4e-5); N = 100 partial trapezoid: usable, W = 0.14190
+// (homotopy 0.14947), but stages epsilon = 1e-3 .. 1e-6 end at max_iter
+// (12514 iterations, 335 s); biped N = 40 backward Euler: 10 stages, 1063
+// iterations, 68 s, COT 0.3405. Violations 1e-8 .. 7e-8.
 //
 // Usage:
 //   IpoptPeerSummary summary;
@@ -63,6 +90,14 @@
 namespace ceres_gait {
 
 struct IpoptPeerOptions {
+  // The positive-work cost. "slack": one slack p >= 0 per work term with the
+  // row p - work >= 0 and the linear objective sum w p (exact, no
+  // smoothing; smoothing_hold does not apply). "smoothed": the Ceres cost
+  // blocks r = sqrt(2 w softplus_delta(work) + eta) as 1/2 r^2, delta per
+  // stage as below.
+  std::string cost_formulation = "slack";
+  // "slack": each slack starts at max(work, 0) + slack_margin.
+  double slack_margin = 1e-3;
   // IPOPT max_iter of every epsilon stage.
   int max_iterations_per_stage = 3000;
   // IPOPT tol (scaled NLP error) and constr_viol_tol (unscaled constraint
@@ -114,7 +149,7 @@ struct IpoptPeerOptions {
 // What one epsilon stage did.
 struct IpoptPeerStage {
   double relaxation = 0;
-  double smoothing = 0;  // delta of the positive-work cost
+  double smoothing = 0;  // delta of the positive-work cost; 0: slack
   std::string status;    // IPOPT's ApplicationReturnStatus
   int iterations = 0;
   double objective = 0;      // problem->Objective() after the stage
@@ -152,6 +187,8 @@ struct IpoptPeerSummary {
   // The NLP's size.
   int num_variables = 0, num_fixed_variables = 0, num_constraints = 0;
   int num_jacobian_nonzeros = 0;
+  // Slack variables (and rows) of the work terms; 0 with "smoothed".
+  int num_work_slacks = 0;
   std::vector<IpoptPeerStage> stage_reports;
 
   // The stage table, one line per stage, and the verdict.
