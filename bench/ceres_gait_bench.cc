@@ -322,8 +322,9 @@ std::vector<std::string> Solvers() {
                  "' is not ceres or ipopt");
     }
     if (item == "ipopt" && !HaveIpopt()) {
-      UsageError("--solvers: this build has no IPOPT (install "
-                 "coinor-libipopt-dev and reconfigure)");
+      UsageError(
+          "--solvers: this build has no IPOPT (install "
+          "coinor-libipopt-dev and reconfigure)");
     }
     solvers.push_back(item);
   }
@@ -461,9 +462,9 @@ Run SolveOnce(const Case& c) {
   if (c.solver == "ceres") {
     ceres_gait::HomotopySummary summary;
     ceres_gait::SolveHomotopy(c.spec.homotopy, problem.get(), &summary);
-    run.wall_s = std::chrono::duration<double>(
-                     std::chrono::steady_clock::now() - start)
-                     .count();
+    run.wall_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+            .count();
     run.figures = CeresFigures(summary);
     return run;
   }

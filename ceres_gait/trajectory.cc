@@ -46,8 +46,8 @@ void SampleRows(const std::vector<double>& values,
                 double s,
                 double* out) {
   if (size == 0) return;
-  const int k = std::min(static_cast<int>(std::floor(s)),
-                         std::max(num_knots - 2, 0));
+  const int k =
+      std::min(static_cast<int>(std::floor(s)), std::max(num_knots - 2, 0));
   if (num_knots == 1) {
     std::copy(values.begin(), values.begin() + size, out);
     return;

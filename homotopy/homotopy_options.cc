@@ -124,10 +124,8 @@ bool HomotopyOptions::IsValid(std::string* error) const {
                 error);
   }
   if (!(mesh_coarsening > 0.0 && mesh_coarsening < 1.0)) {
-    return Fail("mesh_coarsening",
-                mesh_coarsening,
-                "0 < mesh_coarsening < 1",
-                error);
+    return Fail(
+        "mesh_coarsening", mesh_coarsening, "0 < mesh_coarsening < 1", error);
   }
   if (!(mesh_initial_relaxation > 0.0 &&
         std::isfinite(mesh_initial_relaxation))) {

@@ -63,19 +63,24 @@ struct HomotopyOptions {
 
   // Ceres's function_tolerance of every stage: a stage ends when an
   // iteration lowers the cost by less than this fraction of it. (Gradient and
-  // parameter tolerances are 1e-14.)
-  double stage_function_tolerance = 1e-14;
+  // parameter tolerances are 1e-14.) Stages need not converge: the usable
+  // test judges feasibility and the settled objective across stages. 1e-8
+  // against the former 1e-14 (bench/, hopper_hop N = 40 / 100): 37 % / 55 %
+  // fewer iterations with backward Euler, 16 % / 11 % with the partial
+  // trapezoid, W the same to five digits; DESIGN.md section 7.19.
+  double stage_function_tolerance = 1e-8;
 
   // ---- mesh continuation ------------------------------------------------
   // A problem with more knots than mesh_continuation_knots is first solved
   // on a coarser grid over the same duration (its knots times
   // mesh_coarsening, or mesh_continuation_knots when that would be less
-  // than twice as many; coarser levels recurse), and the finer grid starts from that solution resampled,
-  // its relaxation schedule beginning at mesh_initial_relaxation (clamped to
-  // [final_relaxation, initial_relaxation]). When a coarse level is not
-  // usable, the finer grid is solved from its own initial guess with the
-  // whole schedule. 0 turns mesh continuation off. Problems with tracking
-  // measurements (which name knots) are never coarsened.
+  // than twice as many; coarser levels recurse), and the finer grid starts from
+  // that solution resampled, its relaxation schedule beginning at
+  // mesh_initial_relaxation (clamped to [final_relaxation,
+  // initial_relaxation]). When a coarse level is not usable, the finer grid is
+  // solved from its own initial guess with the whole schedule. 0 turns mesh
+  // continuation off. Problems with tracking measurements (which name knots)
+  // are never coarsened.
   int mesh_continuation_knots = 0;
   double mesh_coarsening = 0.25;
   double mesh_initial_relaxation = 1e-9;

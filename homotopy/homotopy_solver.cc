@@ -24,9 +24,9 @@ ceres::Solver::Options StageSolverOptions(const HomotopyOptions& options,
                                           int num_knots) {
   ceres::Solver::Options solver;
   solver.minimizer_type = ceres::TRUST_REGION;
-  solver.trust_region_strategy_type =
-      options.trust_region_strategy == "dogleg" ? ceres::DOGLEG
-                                                : ceres::LEVENBERG_MARQUARDT;
+  solver.trust_region_strategy_type = options.trust_region_strategy == "dogleg"
+                                          ? ceres::DOGLEG
+                                          : ceres::LEVENBERG_MARQUARDT;
   solver.linear_solver_type = options.linear_solver == "sparse_schur"
                                   ? ceres::SPARSE_SCHUR
                                   : ceres::SPARSE_NORMAL_CHOLESKY;
@@ -221,7 +221,6 @@ void Measure(const GaitProblem& problem, HomotopyStage* stage) {
       violations[static_cast<int>(ConstraintGroup::kContact)];
   stage->complementarity = problem.ComplementarityViolation();
 }
-
 
 // The homotopy on the problem's own grid, from its current point.
 void SolveOnGrid(const HomotopyOptions& options,
@@ -462,10 +461,9 @@ void SolveHomotopy(const HomotopyOptions& options,
   if (coarse_knots > 0) {
     const Trajectory initial_guess = problem->trajectory();
     if (SolveOnCoarserGrid(options, coarse_knots, problem, &coarse)) {
-      grid_options.initial_relaxation =
-          std::min(std::max(options.mesh_initial_relaxation,
-                            options.final_relaxation),
-                   options.initial_relaxation);
+      grid_options.initial_relaxation = std::min(
+          std::max(options.mesh_initial_relaxation, options.final_relaxation),
+          options.initial_relaxation);
     } else {
       problem->mutable_trajectory()->CopyValuesFrom(initial_guess);
     }

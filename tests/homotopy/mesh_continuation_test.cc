@@ -54,8 +54,7 @@ std::unique_ptr<GaitProblem> PassiveHopper(int knots) {
   ProblemSpec spec;
   std::string error;
   EXPECT_TRUE(LoadProblem("hopper_passive", &spec, &error)) << error;
-  EXPECT_TRUE(SetTimeStep(spec.duration / (knots - 1), &spec, &error))
-      << error;
+  EXPECT_TRUE(SetTimeStep(spec.duration / (knots - 1), &spec, &error)) << error;
   std::unique_ptr<GaitProblem> problem;
   EXPECT_TRUE(BuildGaitProblem(spec, nullptr, &problem, &error)) << error;
   return problem;
@@ -84,9 +83,9 @@ TEST(MeshContinuation, PassiveHopperReachesTheDirectSolution) {
   // The fine grid's schedule began at mesh_initial_relaxation (1e-9; the
   // passive hopper's final relaxation is lower, 1e-11).
   ASSERT_FALSE(summary.stages.empty());
-  EXPECT_EQ(summary.stages.front().relaxation,
-            std::max(options.mesh_initial_relaxation,
-                     options.final_relaxation));
+  EXPECT_EQ(
+      summary.stages.front().relaxation,
+      std::max(options.mesh_initial_relaxation, options.final_relaxation));
 
   double worst = 0.0;
   for (int k = 0; k < knots; ++k) {
