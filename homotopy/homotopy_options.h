@@ -107,8 +107,14 @@ struct HomotopyOptions {
   // lambda_k eliminated first, then the reduced camera-style system;
   // DESIGN.md section 7 has the measured comparison).
   std::string linear_solver = "sparse_normal_cholesky";
-  // Trust-region strategy of every stage: "levenberg_marquardt" or "dogleg".
-  std::string trust_region_strategy = "levenberg_marquardt";
+  // Trust-region strategy of every stage: "dogleg" (Powell's dogleg) or
+  // "levenberg_marquardt". Measured with bench/ (hopper_hop, N = 40): the
+  // partial trapezoid reached W = 0.1395 with dogleg and 0.1488 with
+  // Levenberg-Marquardt, whose optimality phase creeps and passes the settled
+  // test early; IPOPT on the same NLP converged to 0.1393. Backward Euler:
+  // the same W (0.46687) in 481 instead of 776 iterations. DESIGN.md section
+  // 7.19.
+  std::string trust_region_strategy = "dogleg";
   // Print one log line per stage (and Ceres's progress when > 1).
   int verbosity = 0;
 

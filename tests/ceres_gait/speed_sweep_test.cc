@@ -164,9 +164,21 @@ void ExpectShardsMerge(const fs::path& directory,
       << error;
   ASSERT_EQ(merged.points.size(), result.points.size());
   for (size_t i = 0; i < merged.points.size(); ++i) {
-    // The full sweep's points are at least as good as a shard's.
-    EXPECT_EQ(merged.points[i].cost_of_transport,
-              result.points[i].cost_of_transport);
+    // A backward-Euler point of the full sweep is at least as good as a
+    // shard's: the shard's candidates (the generic starts, reused from the
+    // sweep's directory) are a subset of the full sweep's, which adds the
+    // warm start from the neighbouring speed. A partial trapezoidal point is
+    // started from its own speed's backward-Euler solution, which differs
+    // between the two, so its candidates are not nested (with the dogleg
+    // trust region the shard's was measured 0.4 % lower); it only has to be
+    // usable.
+    EXPECT_EQ(merged.points[i].scheme, result.points[i].scheme);
+    EXPECT_DOUBLE_EQ(merged.points[i].speed, result.points[i].speed);
+    if (result.points[i].scheme == Scheme::kBackwardEuler) {
+      EXPECT_LE(result.points[i].cost_of_transport,
+                merged.points[i].cost_of_transport);
+    }
+    EXPECT_TRUE(merged.points[i].usable);
     // Directories are relative to the merged sweep file.
     EXPECT_TRUE(
         fs::exists(merged_dir / merged.points[i].directory / "result.json"))
