@@ -141,9 +141,9 @@ bool CreateContactRows(const ProblemSpec& spec,
 }
 
 // The work of one slack row, for input i with motor coordinate u_i:
-//   kDisplacement  tau_{k+1,i} (u_{k+1,i} - u_{k,i})   blocks a = q_k, b = q_k+1
-//   kStartPower    tau_{k+1,i} u'_{k,i}                blocks a = q'_k, b = q'_k+1
-//   kEndPower      tau_{k+1,i} u'_{k+1,i}              same
+//   kDisplacement  tau_{k+1,i} (u_{k+1,i} - u_{k,i})  (a = q_k, b = q_k+1)
+//   kStartPower    tau_{k+1,i} u'_{k,i}               (a = q'_k, b = q'_k+1)
+//   kEndPower      tau_{k+1,i} u'_{k+1,i}             (the same blocks)
 // times `scale`, and times h with the time-step block.
 enum class WorkKind { kDisplacement, kStartPower, kEndPower };
 
@@ -304,9 +304,9 @@ bool CreateWorkTerms(GaitProblem* problem,
 }
 
 enum class RowKind {
-  kEquality,        // c = 0
-  kInequality,      // g <= 0
-  kScaledGap,       // phi / h0 >= 0
+  kEquality,         // c = 0
+  kInequality,       // g <= 0
+  kScaledGap,        // phi / h0 >= 0
   kGapForceProduct,  // (phi / h0) lambda <= epsilon / h0
   kSlackExcess       // p - work >= 0
 };
@@ -762,8 +762,8 @@ bool GaitNlp::CheckAndStartSlacks(
   bool ok = true;
   for (size_t b = 0; b < replaced.size(); ++b) {
     double r = 0.0;
-    ok = ok && replaced[b]->Evaluate(
-                   (*replaced_parameters)[b].data(), &r, nullptr) &&
+    ok = ok &&
+         replaced[b]->Evaluate((*replaced_parameters)[b].data(), &r, nullptr) &&
          std::isfinite(r);
     ceres_cost += 0.5 * r * r;
   }
