@@ -1,7 +1,8 @@
 # bench: timing programs (not tests; run them by hand on an idle machine).
 
-# ceres_gait_bench: solve time of the passive hopper vs the number of knots,
-# both schemes. Run: build/bench/ceres_gait_bench [--repetitions=5]
+# ceres_gait_bench: solve time vs the number of knots per problem, speed,
+# scheme and solver (header of ceres_gait_bench.cc). Run:
+#   build/bench/ceres_gait_bench --problem=hopper_hop --knots=40,100
 add_executable(ceres_gait_bench ceres_gait_bench.cc)
 target_compile_options(ceres_gait_bench PRIVATE ${CERES_GAIT_WARNINGS})
 target_link_libraries(ceres_gait_bench
