@@ -419,19 +419,11 @@ struct Row {
   }
 };
 
-double WorstViolation(const ceres_gait::HomotopyStage& point) {
-  return std::max({point.dynamics.max_violation,
-                   point.boundary.max_violation,
-                   point.limits.max_violation,
-                   point.friction.max_violation,
-                   point.complementarity.max_violation});
-}
-
 Figures CeresFigures(const ceres_gait::HomotopySummary& summary) {
   Figures figures;
   figures.usable = summary.IsSolutionUsable();
   figures.cost = summary.final_point.objective;
-  figures.max_violation = WorstViolation(summary.final_point);
+  figures.max_violation = summary.final_point.WorstViolation();
   figures.stages = static_cast<int>(summary.stages.size());
   figures.iterations = summary.total_ceres_iterations;
   figures.jacobian_evaluations = summary.total_jacobian_evaluations;
@@ -484,17 +476,6 @@ Run SolveOnce(const Case& c) {
   run.figures.message = summary.message;
 #endif
   return run;
-}
-
-// `spec` with `knots` knots over the same duration: h, h_min and h_max scale
-// with (N0 - 1) / (N - 1).
-ceres_gait::ProblemSpec WithKnots(ceres_gait::ProblemSpec spec, int knots) {
-  const double scale = (spec.knots - 1.0) / (knots - 1.0);
-  spec.knots = knots;
-  spec.h *= scale;
-  spec.h_min *= scale;
-  spec.h_max *= scale;
-  return spec;
 }
 
 // Solves the case `repetitions` times.
@@ -857,7 +838,9 @@ int main(int argc, char** argv) {
       scheme_spec.scheme = scheme;
       std::vector<ceres_gait::ProblemSpec> grid;
       for (int knots : knot_counts) {
-        grid.push_back(WithKnots(scheme_spec, knots));
+        ceres_gait::ProblemSpec knot_spec = scheme_spec;
+        ceres_gait::SetKnots(knots, &knot_spec);
+        grid.push_back(knot_spec);
       }
       for (double h : steps) {
         ceres_gait::ProblemSpec step_spec = scheme_spec;

@@ -711,6 +711,15 @@ bool SetTimeStep(double h, ProblemSpec* spec, std::string* error) {
   return true;
 }
 
+void SetKnots(int knots, ProblemSpec* spec) {
+  const double scale = (spec->knots - 1.0) / (knots - 1.0);
+  spec->knots = knots;
+  spec->h *= scale;
+  spec->h_min *= scale;
+  spec->h_max *= scale;
+  spec->duration = spec->h * (knots - 1);
+}
+
 bool ParseProblemSpec(const std::string& text,
                       const std::string& source,
                       ProblemSpec* spec,

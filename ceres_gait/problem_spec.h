@@ -165,6 +165,10 @@ struct ProblemSpec {
 // does not divide the duration into whole steps.
 bool SetTimeStep(double h, ProblemSpec* spec, std::string* error);
 
+// Sets the number of knots (>= 2) and keeps the duration: h, and the bounds
+// h_min and h_max of a free step, scale by (N - 1) / (knots - 1).
+void SetKnots(int knots, ProblemSpec* spec);
+
 // The work quadrature that `spec` uses ("auto" resolved by its scheme).
 WorkQuadrature ResolvedWorkQuadrature(const ProblemSpec& spec);
 

@@ -70,17 +70,8 @@ std::shared_ptr<ceres::ParameterBlockOrdering> ForceEliminationOrdering(
   return ordering;
 }
 
-// The largest of the violations that decide usability.
-double WorstViolation(const HomotopyStage& stage) {
-  return std::max({stage.dynamics.max_violation,
-                   stage.boundary.max_violation,
-                   stage.limits.max_violation,
-                   stage.friction.max_violation,
-                   stage.complementarity.max_violation});
-}
-
 bool Feasible(const HomotopyStage& stage, double tolerance) {
-  return WorstViolation(stage) <= tolerance;
+  return stage.WorstViolation() <= tolerance;
 }
 
 // "dynamics defect 2.1e-03 at knot 17 > 1e-06" for the worst failing group.
@@ -140,6 +131,14 @@ const char* ToString(HomotopyTermination termination) {
       return "FAILURE";
   }
   return "UNKNOWN";
+}
+
+double HomotopyStage::WorstViolation() const {
+  return std::max({dynamics.max_violation,
+                   boundary.max_violation,
+                   limits.max_violation,
+                   friction.max_violation,
+                   complementarity.max_violation});
 }
 
 std::string HomotopyStage::Report() const {
@@ -347,8 +346,8 @@ void SolveOnGrid(const HomotopyOptions& options,
       // still drifts needs iterations, not a stiffer penalty (at rho = 1e6
       // the biped's cost crept by 1e-4 per 1000 iterations).
       if (!Feasible(stage, options.feasibility_tolerance) &&
-          WorstViolation(stage) >
-              options.stall_ratio * WorstViolation(*previous)) {
+          stage.WorstViolation() >
+              options.stall_ratio * previous->WorstViolation()) {
         penalty =
             std::min(penalty * options.penalty_growth, options.max_penalty);
         constraints->SetPenalty(penalty);
@@ -413,19 +412,15 @@ int CoarserKnots(const HomotopyOptions& options, const GaitProblem& problem) {
 // Mesh continuation: solves the problem on a grid of `coarse_knots` knots
 // over the same duration (h and its bounds scaled), starting from the
 // problem's point resampled; when that is usable, its solution resampled
-// becomes the problem's point and true is returned. *coarse holds what the
-// coarse solve did either way.
+// becomes the problem's point and true is returned (otherwise the point is
+// left as it was). *coarse holds what the coarse solve did either way.
 bool SolveOnCoarserGrid(const HomotopyOptions& options,
                         int coarse_knots,
                         GaitProblem* problem,
                         HomotopySummary* coarse) {
   const int knots = problem->trajectory().num_knots();
   ProblemSpec spec = problem->spec();
-  const double scale = (knots - 1.0) / (coarse_knots - 1.0);
-  spec.knots = coarse_knots;
-  spec.h *= scale;
-  spec.h_min *= scale;
-  spec.h_max *= scale;
+  SetKnots(coarse_knots, &spec);
   const Trajectory guess = problem->trajectory().Resampled(coarse_knots);
   std::unique_ptr<GaitProblem> coarse_problem;
   std::string error;
@@ -459,13 +454,11 @@ void SolveHomotopy(const HomotopyOptions& options,
   HomotopySummary coarse;
   const int coarse_knots = CoarserKnots(options, *problem);
   if (coarse_knots > 0) {
-    const Trajectory initial_guess = problem->trajectory();
+    // On failure the problem's point is untouched: its own initial guess.
     if (SolveOnCoarserGrid(options, coarse_knots, problem, &coarse)) {
       grid_options.initial_relaxation = std::min(
           std::max(options.mesh_initial_relaxation, options.final_relaxation),
           options.initial_relaxation);
-    } else {
-      problem->mutable_trajectory()->CopyValuesFrom(initial_guess);
     }
     if (options.verbosity > 0) {
       std::cerr << "mesh continuation: " << coarse_knots << " knots "

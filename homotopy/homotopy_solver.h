@@ -62,6 +62,9 @@ struct HomotopyStage {
   // relaxation step.
   bool backed_off = false;
 
+  // The largest of the violations that decide usability: dynamics,
+  // boundary, limits, friction and complementarity.
+  double WorstViolation() const;
   // The one-line log of this stage.
   std::string Report() const;
 };

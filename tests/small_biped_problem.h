@@ -16,12 +16,7 @@ inline ProblemSpec SmallBipedSpec(int knots) {
   ProblemSpec spec;
   std::string error;
   EXPECT_TRUE(LoadProblem("biped", &spec, &error)) << error;
-  const double scale = (spec.knots - 1.0) / (knots - 1.0);
-  spec.knots = knots;
-  spec.h *= scale;
-  spec.h_min *= scale;
-  spec.h_max *= scale;
-  spec.duration = spec.h * (knots - 1);
+  SetKnots(knots, &spec);
   return spec;
 }
 

@@ -55,15 +55,8 @@ inline bool MakeTrueHop(int knots,
                         std::string* error) {
   ceres_gait::ProblemSpec spec;
   if (!ceres_gait::LoadProblem("hopper_hop", &spec, error)) return false;
-  if (knots != spec.knots) {
-    // Keep the stride's time range: h and its bounds scale with the grid.
-    const double scale = (spec.knots - 1.0) / (knots - 1.0);
-    spec.h *= scale;
-    spec.h_min *= scale;
-    spec.h_max *= scale;
-    spec.knots = knots;
-    spec.duration = spec.h * (knots - 1);
-  }
+  // Keep the stride's time range: h and its bounds scale with the grid.
+  if (knots != spec.knots) ceres_gait::SetKnots(knots, &spec);
   ceres_gait::MultiStartResult solved;
   if (!ceres_gait::SolveFromStarts(spec, nullptr, 0, &solved, error)) {
     return false;
