@@ -117,6 +117,9 @@ DEFINE_int32(max_iterations_per_stage,
              -1,
              "HomotopyOptions::max_iterations_per_stage (default: the "
              "problem's).");
+DEFINE_int32(max_polish_stages,
+             -1,
+             "HomotopyOptions::max_polish_stages (default: the problem's).");
 DEFINE_double(stage_iterations_per_knot,
               -1.0,
               "HomotopyOptions::stage_iterations_per_knot (default: the "
@@ -161,6 +164,7 @@ const std::vector<std::string>& BenchFlags() {
                                                  "sparse_linear_algebra",
                                                  "trust_region_strategy",
                                                  "max_iterations_per_stage",
+                                                 "max_polish_stages",
                                                  "stage_iterations_per_knot",
                                                  "relaxation_reduction",
                                                  "initial_penalty",
@@ -347,6 +351,9 @@ void ApplySolverFlags(ceres_gait::HomotopyOptions* options) {
   }
   if (FLAGS_max_iterations_per_stage >= 0) {
     options->max_iterations_per_stage = FLAGS_max_iterations_per_stage;
+  }
+  if (FLAGS_max_polish_stages >= 0) {
+    options->max_polish_stages = FLAGS_max_polish_stages;
   }
   if (FLAGS_stage_iterations_per_knot >= 0.0) {
     options->stage_iterations_per_knot = FLAGS_stage_iterations_per_knot;

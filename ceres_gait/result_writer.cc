@@ -35,6 +35,7 @@ json StageJson(const HomotopyStage& stage) {
           {"ceres_iterations", stage.ceres_iterations},
           {"ceres_termination", stage.ceres_termination},
           {"objective", Number(stage.objective)},
+          {"gradient_max_norm", Number(stage.gradient_max_norm)},
           {"dynamics_defect", ViolationJson(stage.dynamics)},
           {"boundary_defect", ViolationJson(stage.boundary)},
           {"limit_violation", ViolationJson(stage.limits)},

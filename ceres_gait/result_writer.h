@@ -23,7 +23,10 @@
 //             (one string per contact, '#' in contact on an interval)
 //   start     the start that won; starts: every start tried (description,
 //             scheme_path, usable, objective, time_s, gait)
-//   stages    one object per homotopy stage
+//   stages    one object per homotopy stage (index, relaxation, penalty,
+//             ceres_iterations, ceres_termination, objective,
+//             gradient_max_norm of the stage's last iterate, the violations,
+//             backed_off, time_s)
 //   trajectory  arrays t, q, qd, tau, lambda, energy, one row per knot; the
 //             columns of q/qd, tau and lambda follow model.coordinates,
 //             model.inputs and model.contact_forces. tau and lambda of row k

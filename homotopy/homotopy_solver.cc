@@ -143,25 +143,26 @@ double HomotopyStage::WorstViolation() const {
 
 std::string HomotopyStage::Report() const {
   char line[256];
-  std::snprintf(
-      line,
-      sizeof(line),
-      "stage %2d  eps %8.1e  rho %8.1e  iters %5d %-15s  "
-      "objective %11.4e  dyn %8.1e  bnd %8.1e  lim %8.1e  fric %8.1e  "
-      "compl %8.1e (knot %d)  %7.3f s",
-      index,
-      relaxation,
-      penalty,
-      ceres_iterations,
-      ceres_termination.c_str(),
-      objective,
-      dynamics.max_violation,
-      boundary.max_violation,
-      limits.max_violation,
-      friction.max_violation,
-      complementarity.max_violation,
-      complementarity.knot,
-      time_in_seconds);
+  std::snprintf(line,
+                sizeof(line),
+                "stage %2d  eps %8.1e  rho %8.1e  iters %5d %-15s  "
+                "objective %11.4e  grad %8.1e  dyn %8.1e  bnd %8.1e  lim %8.1e "
+                " fric %8.1e  "
+                "compl %8.1e (knot %d)  %7.3f s",
+                index,
+                relaxation,
+                penalty,
+                ceres_iterations,
+                ceres_termination.c_str(),
+                objective,
+                gradient_max_norm,
+                dynamics.max_violation,
+                boundary.max_violation,
+                limits.max_violation,
+                friction.max_violation,
+                complementarity.max_violation,
+                complementarity.knot,
+                time_in_seconds);
   return line;
 }
 
@@ -271,6 +272,10 @@ void SolveOnGrid(const HomotopyOptions& options,
                              std::max(0, ceres_summary.num_unsuccessful_steps);
     stage.ceres_termination =
         ceres::TerminationTypeToString(ceres_summary.termination_type);
+    if (!ceres_summary.iterations.empty()) {
+      stage.gradient_max_norm =
+          ceres_summary.iterations.back().gradient_max_norm;
+    }
     Measure(*problem, &stage);
     summary->total_ceres_iterations += stage.ceres_iterations;
     summary->total_residual_evaluations +=

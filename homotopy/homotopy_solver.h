@@ -50,6 +50,10 @@ struct HomotopyStage {
   int ceres_iterations = -1;
   std::string ceres_termination;
   double objective = -1.0;
+  // Ceres's max norm of the (projected) gradient of the stage's
+  // augmented-Lagrangian objective at its last iterate: how far the stage's
+  // inner solve is from stationary. -1 when Ceres ran no iteration.
+  double gradient_max_norm = -1.0;
   // Worst violations after the stage (see GaitProblem and ConstraintSet).
   GroupViolation dynamics;
   GroupViolation boundary;
