@@ -8,13 +8,24 @@
 // one result directory per point
 // (<scheme>_apex_height<y>/) and sweep.json; prints a progress line per point
 // on stderr.
+//
+// With `shooting_reference`, each height is then refined by the
+// multiple-shooting reference (shooting/refine.h) from its partial-trapezoid
+// result (the backward-Euler one when that is the only usable scheme), written
+// to shooting_apex_height<y>/. sweep.json gains "reference" (one entry per
+// height: apex_height, positive_work, usable, message, time_s, directory,
+// refined) and every collocation point its "energetic_error"
+// |W_collocation - W_shooting| / W_shooting (null without a usable
+// reference).
 #ifndef CERES_GAIT_CERES_GAIT_APEX_SWEEP_H_
 #define CERES_GAIT_CERES_GAIT_APEX_SWEEP_H_
 
+#include <cmath>
 #include <string>
 #include <vector>
 
 #include "ceres_gait/problem_spec.h"
+#include "shooting/multiple_shooting.h"
 
 namespace ceres_gait {
 
@@ -27,6 +38,21 @@ struct ApexSweepOptions {
                                  Scheme::kPartialTrapezoid};
   std::string output_dir = "out/hopper_hop_sweep";
   int verbosity = 0;
+  // Refine every height with the multiple-shooting reference (off: it costs
+  // about 40 s per height on hopper_hop).
+  bool shooting_reference = false;
+  ShootingOptions shooting;
+};
+
+// The shooting reference of one apex height.
+struct ApexSweepReference {
+  double apex_height = 0.0;
+  bool usable = false;
+  std::string message;
+  double positive_work = 0.0;
+  double time_s = 0.0;
+  std::string directory;  // relative to output_dir
+  std::string refined;    // the collocation directory it started from
 };
 
 struct ApexSweepPoint {
@@ -41,15 +67,24 @@ struct ApexSweepPoint {
   double solve_time_s = 0.0;  // all starts of this point
   std::string directory;      // relative to output_dir
   std::string warm_start;     // directory of the neighbour that won, or ""
+  // |W - W_shooting| / W_shooting; NaN without a usable reference.
+  double energetic_error = NAN;
 };
 
 // False with *error on bad input or I/O failure; points that are not usable
 // are reported in their entries.
+// `references` may be null; it receives the shooting reference per height
+// when options.shooting_reference is set.
 bool RunApexSweep(const ApexSweepOptions& options,
                   std::vector<ApexSweepPoint>* points,
-                  std::string* error);
+                  std::string* error,
+                  std::vector<ApexSweepReference>* references = nullptr);
 
-std::string ApexSweepTable(const std::vector<ApexSweepPoint>& points);
+// The collocation rows, then the shooting rows (scheme "multiple_shooting")
+// when `references` is non-empty.
+std::string ApexSweepTable(
+    const std::vector<ApexSweepPoint>& points,
+    const std::vector<ApexSweepReference>& references = {});
 
 }  // namespace ceres_gait
 

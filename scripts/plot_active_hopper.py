@@ -263,7 +263,23 @@ def read_sweep(directory):
             "usable": usable,
             "knots": knots,
         })
-    return {"problem": problem, "parameter": parameter, "points": out}
+    reference = []
+    entries = root.get("reference", [])
+    if not isinstance(entries, list):
+        raise InputError(f"{where}: reference is not an array")
+    for i, r in enumerate(entries):
+        at = f"{where}: reference[{i}]"
+        if not isinstance(r, dict) or not is_number(r.get(parameter)):
+            raise InputError(f"{at} has no number {parameter}")
+        work = r.get("positive_work")
+        if work is not None and not is_number(work):
+            raise InputError(f"{at}.positive_work is not a number or null")
+        if not isinstance(r.get("usable"), bool):
+            raise InputError(f"{at}.usable is not a boolean")
+        if r["usable"] and work is not None:
+            reference.append((float(r[parameter]), float(work)))
+    return {"problem": problem, "parameter": parameter, "points": out,
+            "reference": sorted(reference)}
 
 
 # ---------------------------------------------------------------------------
@@ -472,6 +488,14 @@ def plot_fig5(sweep, directory):
             handles.append(Line2D([], [], ls="none", marker=marker, ms=7.5,
                                   mfc="none", mec=colour, mew=1.5))
             labels.append(f"{name} (not usable)")
+    if sweep["reference"]:
+        # The multiple-shooting reference (usable heights only).
+        ax.plot([x for x, _ in sweep["reference"]],
+                [w for _, w in sweep["reference"]],
+                color="black", marker="s", ms=5.5, lw=1.6, ls="--", zorder=5)
+        handles.append(Line2D([], [], color="black", marker="s", ms=5.5,
+                              lw=1.6, ls="--"))
+        labels.append("multiple shooting (reference)")
     ax.axhline(0.0, color="0.6", lw=0.6, zorder=1)
     if sweep["parameter"] == "apex_height":
         ax.set_xlabel(SWEEP_X_LABEL)

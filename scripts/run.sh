@@ -10,7 +10,8 @@
 #       h = 0.5 ... 0.02 against the analytic solution (paper Figs. 2-3);
 #   out/hopper_active/  the optimal hop and stand of the active hopper with
 #       both schemes (Fig. 4);
-#   out/hopper_hop_sweep/  positive work against apex height (Fig. 5).
+#   out/hopper_hop_sweep/  positive work against apex height, both schemes
+#       and the multiple-shooting reference per height (Fig. 5).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 cd "$root"
@@ -46,9 +47,9 @@ done
 "$python" scripts/plot_active_hopper.py trajectories \
   out/hopper_active/fig4_active_hopper "${active_dirs[@]}"
 
-echo "== Active hopper: positive work against apex height"
-build/ceres_gait sweep hopper_hop --output_dir=out/hopper_hop_sweep \
-  || status=$?
+echo "== Active hopper: positive work against apex height, with the reference"
+build/ceres_gait sweep hopper_hop --reference=shooting \
+  --output_dir=out/hopper_hop_sweep || status=$?
 if [ -f out/hopper_hop_sweep/sweep.json ]; then
   "$python" scripts/plot_active_hopper.py sweep out/hopper_hop_sweep
 fi

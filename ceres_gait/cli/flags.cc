@@ -87,6 +87,11 @@ DEFINE_string(guess,
               "linear_swing (default: the problem's).");
 DEFINE_int32(intervals, 8, "refine: shooting intervals per contact phase.");
 DEFINE_int32(substeps, 8, "refine: RK4 steps per shooting interval.");
+DEFINE_string(reference,
+              "none",
+              "sweep of an apex height: 'shooting' refines every height with "
+              "the multiple-shooting reference (Fig. 5's reference column; "
+              "--intervals, --substeps apply), 'none' does not.");
 DEFINE_string(
     loss,
     "",
@@ -133,6 +138,7 @@ const std::set<std::string>& KnownFlags() {
                                               "shard",
                                               "merge",
                                               "loss",
+                                              "reference",
                                               "intervals",
                                               "substeps"};
   return flags;
@@ -471,6 +477,15 @@ bool ShootingFlags(int* intervals, int* substeps, std::string* error) {
   return true;
 }
 
+bool ShootingReferenceFlag(bool* shooting_reference, std::string* error) {
+  if (FLAGS_reference != "none" && FLAGS_reference != "shooting") {
+    *error = "--reference=" + FLAGS_reference + ": expected none or shooting";
+    return false;
+  }
+  *shooting_reference = FLAGS_reference == "shooting";
+  return true;
+}
+
 bool ComparisonTimeSteps(std::vector<double>* steps, std::string* error) {
   steps->clear();
   for (const std::string& item : SplitCommas(FLAGS_time_steps)) {
@@ -521,8 +536,10 @@ std::string Usage() {
            "h against the analytic solution\n"
            "  ceres_gait sweep hopper_hop [--apex_heights=1.1:1.5:0.05] "
            "[--schemes=...]\n"
+           "        [--reference=shooting] [--intervals=8] [--substeps=8]\n"
            "                                      W vs apex height, each "
-           "point warm-started from its neighbour\n"
+           "point warm-started from its neighbour (and refined by multiple "
+           "shooting)\n"
            "  ceres_gait sweep biped [--speeds=0.1:1.3:0.05] [--schemes=...] "
            "[--directions=up,down]\n"
            "        [--restarts=K] [--jobs=J] [--shard=I/N]\n"

@@ -248,6 +248,11 @@ int Sweep(const ParsedCommandLine& command_line) {
     return UsageError(error);
   }
   if (options.problem.half_stride) {
+    if (command_line.set_flags.count("reference")) {
+      return UsageError(
+          "--reference: the shooting reference is built into apex sweeps "
+          "only; refine a speed sweep's results with `refine`");
+    }
     return SpeedSweepCommand(command_line, options.problem);
   }
   if (command_line.set_flags.count("restarts") &&
@@ -259,15 +264,23 @@ int Sweep(const ParsedCommandLine& command_line) {
                       " has no apex height (initial_state.q.y) to sweep");
   }
   if (!SweepApexHeights(&options.apex_heights, &error) ||
-      !SchemesFlag(&options.schemes, &error)) {
+      !SchemesFlag(&options.schemes, &error) ||
+      !ShootingReferenceFlag(&options.shooting_reference, &error) ||
+      !ShootingFlags(&options.shooting.intervals_per_phase,
+                     &options.shooting.substeps,
+                     &error)) {
     return UsageError(error);
   }
   options.output_dir =
       OutputDirectory(command_line.set_flags, options.problem.name + "_sweep");
   options.verbosity = Verbose() ? 1 : 0;
   std::vector<ApexSweepPoint> points;
-  if (!RunApexSweep(options, &points, &error)) return UsageError(error);
-  std::cout << ApexSweepTable(points) << "wrote " << options.output_dir
+  std::vector<ApexSweepReference> references;
+  if (!RunApexSweep(options, &points, &error, &references)) {
+    return UsageError(error);
+  }
+  std::cout << ApexSweepTable(points, references) << "wrote "
+            << options.output_dir
             << "/sweep.json and one result directory per point\n";
   return UsableExitCode(points);
 }

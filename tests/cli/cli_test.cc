@@ -3,6 +3,7 @@
 // with a one-line message naming the field and write nothing.
 #include <sys/wait.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -323,6 +324,46 @@ TEST_F(CliTest, SweepWarmStartsFromTheNeighbour) {
       "sweep hopper_passive --apex_heights=1.2:1.3:0.1 "
       "--scheme=backward_euler",
       "--scheme");
+}
+
+// The apex sweep's shooting column (Fig. 5's reference). A coarse shooting
+// grid keeps it short; the claims checked do not depend on its accuracy:
+// every height has a usable reference that starts from that height's result,
+// backward Euler over-predicts the work (its numerical damping must be paid
+// by the actuator; measured 200 % and more at N = 40), and the reported
+// energetic error is |W - W_shooting| / W_shooting of the two reported W.
+TEST_F(CliTest, SweepWithTheShootingReference) {
+  const std::string out = Path("sweep_reference");
+  const ToolRun run = RunTool(
+      "sweep hopper_hop --apex_heights=1.25:1.3:0.05 "
+      "--schemes=backward_euler --reference=shooting --intervals=4 "
+      "--substeps=4 --output_dir=" +
+      out);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const nlohmann::json sweep = ReadJson(out + "/sweep.json");
+  ASSERT_EQ(sweep["points"].size(), 2u);
+  ASSERT_EQ(sweep["reference"].size(), 2u);
+  for (size_t i = 0; i < 2; ++i) {
+    const nlohmann::json& point = sweep["points"][i];
+    const nlohmann::json& reference = sweep["reference"][i];
+    EXPECT_EQ(reference["apex_height"], point["apex_height"]);
+    ASSERT_EQ(reference["usable"], true) << reference["message"];
+    EXPECT_EQ(reference["refined"], point["directory"]);
+    const double shooting = reference["positive_work"].get<double>();
+    const double collocation = point["positive_work"].get<double>();
+    EXPECT_GT(shooting, 0.0);
+    EXPECT_GT(collocation, 1.5 * shooting);
+    EXPECT_NEAR(point["energetic_error"].get<double>(),
+                std::abs(collocation - shooting) / shooting,
+                1e-12);
+    const nlohmann::json result = ReadJson(
+        out + "/" + reference["directory"].get<std::string>() + "/result.json");
+    EXPECT_EQ(result["method"], "multiple_shooting");
+  }
+  EXPECT_NE(run.output.find("multiple_shooting"), std::string::npos)
+      << run.output;
+  ExpectUsageError("sweep hopper_hop --reference=exact", "--reference");
+  ExpectUsageError("sweep biped --reference=shooting", "--reference");
 }
 
 TEST_F(CliTest, SpeedSweepAndPlotFlagErrors) {

@@ -101,10 +101,17 @@ def write_sweep(directory):
                 "stride_time": 2.5, "solve_time_s": 0.4, "directory": name,
                 "warm_start": previous, "message": "synthetic"})
             previous = name
+    # The multiple-shooting reference, one height not usable.
+    reference = [{"apex_height": apex, "usable": apex != 1.4,
+                  "positive_work": 0.8 * (apex - 1.05) if apex != 1.4
+                  else None, "time_s": 30.0, "message": "synthetic",
+                  "directory": f"shooting_apex_height{apex:g}",
+                  "refined": f"partial_trapezoid_apex_height{apex:g}"}
+                 for apex in (1.1, 1.2, 1.3, 1.4)]
     with open(os.path.join(directory, "sweep.json"), "w",
               encoding="utf-8") as f:
         json.dump({"problem": "hopper_hop", "parameter": "apex_height",
-                   "points": points}, f)
+                   "points": points, "reference": reference}, f)
 
 
 
@@ -182,7 +189,8 @@ class PlotActiveHopperTest(unittest.TestCase):
         svg = self._check_figures(self.sweep,
                                   os.path.join(self.sweep_dir, FIG5))
         for text in ("apex height y(t0) [l0]", "positive work W [m0 g l0]",
-                     "Backward Euler", "Partial trapezoidal", "not usable"):
+                     "Backward Euler", "Partial trapezoidal", "not usable",
+                     "multiple shooting (reference)"):
             self.assertIn(text, svg)
 
     def test_help(self):
@@ -292,6 +300,15 @@ class PlotActiveHopperTest(unittest.TestCase):
                 dict(point, positive_work="0.3")]}),
             "usable not bool": json.dumps({"points": [
                 dict(point, usable="yes")]}),
+            "reference not a list": json.dumps({"points": [point],
+                                                "reference": {}}),
+            "reference without height": json.dumps({
+                "points": [point],
+                "reference": [{"usable": True, "positive_work": 0.1}]}),
+            "reference string work": json.dumps({
+                "points": [point], "reference": [
+                    {"apex_height": 1.2, "usable": True,
+                     "positive_work": "0.1"}]}),
         }
         for name, text in cases.items():
             with self.subTest(case=name), tempfile.TemporaryDirectory() as d:
