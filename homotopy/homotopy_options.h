@@ -79,8 +79,13 @@ struct HomotopyOptions {
   // mesh_initial_relaxation (clamped to [final_relaxation,
   // initial_relaxation]). When a coarse level is not usable, the finer grid is
   // solved from its own initial guess with the whole schedule. 0 turns mesh
-  // continuation off. Problems with tracking measurements (which name knots)
-  // are never coarsened.
+  // continuation off (the default: on the passive hopper a coarse grid is
+  // another simulation, and the fine grid did not recover at N = 1201 and
+  // 3001). hopper_hop.json sets 100 and biped.json 40: hopper_hop with the
+  // partial trapezoid went from not usable (629 s) to usable in 48 s at
+  // N = 4000, the biped at N = 100 from COT 0.45-0.57 to 0.03-0.18
+  // (DESIGN.md section 7.19). Problems with tracking measurements (which name
+  // knots) are never coarsened.
   int mesh_continuation_knots = 0;
   double mesh_coarsening = 0.25;
   double mesh_initial_relaxation = 1e-9;
