@@ -82,12 +82,40 @@ Vec<T, Model::kNumContactForces> ContactBias(
   }
 }
 
+// Matrices with at most one row or column per contact force row: fixed
+// maximum sizes, so that no evaluation allocates (under automatic
+// differentiation most of an interval's cost was heap traffic).
+template <typename Model, typename T>
+using ClosedRowsMatrix = Eigen::Matrix<T,
+                                       Eigen::Dynamic,
+                                       Model::kNumCoordinates,
+                                       Eigen::RowMajor,
+                                       Model::kNumContactForces,
+                                       Model::kNumCoordinates>;
+template <typename Model, typename T>
+using ClosedColumnsMatrix = Eigen::Matrix<T,
+                                          Model::kNumCoordinates,
+                                          Eigen::Dynamic,
+                                          Eigen::ColMajor,
+                                          Model::kNumCoordinates,
+                                          Model::kNumContactForces>;
+template <typename Model, typename T>
+using ClosedSquareMatrix = Eigen::Matrix<T,
+                                         Eigen::Dynamic,
+                                         Eigen::Dynamic,
+                                         Eigen::ColMajor,
+                                         Model::kNumContactForces,
+                                         Model::kNumContactForces>;
+template <typename Model, typename T>
+using ClosedVector = Eigen::
+    Matrix<T, Eigen::Dynamic, 1, Eigen::ColMajor, Model::kNumContactForces, 1>;
+
 // The rows J_C of the contact Jacobian for the force rows `rows`, and
 // M^-1 J_C^T, with `factor` the Cholesky factor of M(q).
 template <typename Model, typename T>
 struct ClosedContactJacobian {
-  Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic> jacobian;
-  Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic> inverse_mass_jt;
+  ClosedRowsMatrix<Model, T> jacobian;
+  ClosedColumnsMatrix<Model, T> inverse_mass_jt;
 };
 
 template <typename Model, typename T>
@@ -97,14 +125,14 @@ ClosedContactJacobian<Model, T> ClosedJacobian(
     const Eigen::LLT<Mat<T, Model::kNumCoordinates, Model::kNumCoordinates>>&
         factor,
     const std::vector<int>& rows) {
-  using Dynamic = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>;
   const auto jacobian_all = model.ContactJacobian(q);
   ClosedContactJacobian<Model, T> closed;
   closed.jacobian.resize(static_cast<int>(rows.size()), Model::kNumCoordinates);
   for (size_t i = 0; i < rows.size(); ++i) {
     closed.jacobian.row(i) = jacobian_all.row(rows[i]);
   }
-  closed.inverse_mass_jt = factor.solve(Dynamic(closed.jacobian.transpose()));
+  closed.inverse_mass_jt =
+      factor.solve(ClosedColumnsMatrix<Model, T>(closed.jacobian.transpose()));
   return closed;
 }
 
@@ -123,8 +151,7 @@ ContactDynamicsResult<Model, T> ConstrainedDynamics(
     const Vec<T, Model::kNumInputs>& tau,
     unsigned closed) {
   constexpr int kN = Model::kNumCoordinates;
-  using Dynamic = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>;
-  using DynamicVec = Eigen::Matrix<T, Eigen::Dynamic, 1>;
+  using DynamicVec = ClosedVector<Model, T>;
   ContactDynamicsResult<Model, T> result;
   result.lambda.setZero();
   const Mat<T, kN, kN> mass = model.MassMatrix(q);
@@ -141,7 +168,7 @@ ContactDynamicsResult<Model, T> ConstrainedDynamics(
   for (int i = 0; i < m; ++i) bias[i] = bias_all[rows[i]];
   const auto [jacobian, inverse_mass_jt] =
       ClosedJacobian(model, q, factor, rows);
-  const Dynamic delassus = jacobian * inverse_mass_jt;
+  const ClosedSquareMatrix<Model, T> delassus = jacobian * inverse_mass_jt;
   const Vec<T, kN> free_acceleration = factor.solve(forces);
   const DynamicVec lambda =
       delassus.llt().solve(DynamicVec(-(jacobian * free_acceleration) - bias));
@@ -159,7 +186,7 @@ ImpactMap(const Model& model,
           const Vec<T, Model::kNumCoordinates>& qd_before,
           unsigned closed) {
   constexpr int kN = Model::kNumCoordinates;
-  using DynamicVec = Eigen::Matrix<T, Eigen::Dynamic, 1>;
+  using DynamicVec = ClosedVector<Model, T>;
   Vec<T, Model::kNumContactForces> impulse =
       Vec<T, Model::kNumContactForces>::Zero();
   const std::vector<int> rows = ClosedForceRows<Model>(closed);
@@ -168,9 +195,9 @@ ImpactMap(const Model& model,
   const int m = static_cast<int>(rows.size());
   const auto [jacobian, inverse_mass_jt] =
       ClosedJacobian(model, q, factor, rows);
-  const DynamicVec lambda = (jacobian * inverse_mass_jt)
-                                .llt()
-                                .solve(DynamicVec(-(jacobian * qd_before)));
+  const ClosedSquareMatrix<Model, T> delassus = jacobian * inverse_mass_jt;
+  const DynamicVec lambda =
+      delassus.llt().solve(DynamicVec(-(jacobian * qd_before)));
   for (int i = 0; i < m; ++i) impulse[rows[i]] = lambda[i];
   return {Vec<T, kN>(qd_before + inverse_mass_jt * lambda), impulse};
 }

@@ -114,6 +114,63 @@ bool SequenceForModel(const ProblemSpec& spec,
   return true;
 }
 
+// The contacts closed at node 0 of a cyclic sequence that never land in the
+// cycle: closed in every phase (for a half stride: they and their mirrors).
+template <typename Model>
+unsigned StanceWithoutTouchdown(const ProblemSpec& spec,
+                                const std::vector<ShootingPhase>& phases) {
+  unsigned always = phases.front().closed;
+  for (const ShootingPhase& phase : phases) {
+    always &= phase.closed;
+    if (spec.half_stride) always &= MirrorClosedSet<Model>(phase.closed);
+  }
+  return always;
+}
+
+// Moves a node of a phase with the contacts `closed` onto their constraint
+// manifold: the gaps of closed feet to 0 (minimum-norm Gauss-Newton steps in
+// the metric of M) and then their contact-point velocity to 0 (the plastic
+// impact map, the M-orthogonal projection). The interpolated collocation
+// state is close to, but not on, that manifold (backward Euler holds the
+// gap at the knots, so the continuous-time normal velocity of a stance foot
+// is off by O(h)).
+template <typename Model>
+void ProjectOntoContacts(const Model& model,
+                         unsigned closed,
+                         std::vector<double>* node) {
+  constexpr int kN = Model::kNumCoordinates;
+  if (closed == 0) return;
+  Vec<double, kN> q = ConstVecMap<double, kN>(node->data());
+  std::vector<int> normal_rows;
+  std::vector<int> contacts;
+  for (int c = 0; c < Model::kNumContacts; ++c) {
+    if (closed >> c & 1u) {
+      normal_rows.push_back(Model::NormalForceIndex(c));
+      contacts.push_back(c);
+    }
+  }
+  const int m = static_cast<int>(contacts.size());
+  for (int iteration = 0; iteration < 5; ++iteration) {
+    const Vec<double, Model::kNumContacts> gaps = model.ContactGaps(q);
+    Eigen::VectorXd gap(m);
+    for (int i = 0; i < m; ++i) gap[i] = gaps[contacts[i]];
+    if (gap.cwiseAbs().maxCoeff() < 1e-13) break;
+    const Eigen::LLT<Mat<double, kN, kN>> factor(model.MassMatrix(q));
+    const auto closed_jacobian = ClosedJacobian(model, q, factor, normal_rows);
+    const Eigen::MatrixXd delassus =
+        closed_jacobian.jacobian * closed_jacobian.inverse_mass_jt;
+    q -= closed_jacobian.inverse_mass_jt * delassus.llt().solve(gap);
+  }
+  const Vec<double, kN> qd =
+      ImpactMap(model,
+                q,
+                Vec<double, kN>(ConstVecMap<double, kN>(node->data() + kN)),
+                closed)
+          .first;
+  std::copy(q.data(), q.data() + kN, node->begin());
+  std::copy(qd.data(), qd.data() + kN, node->begin() + kN);
+}
+
 // Linear interpolation of the collocation trajectory at time t.
 void Interpolate(const Trajectory& trajectory,
                  double t,
@@ -210,6 +267,9 @@ bool SolveForModel(const ProblemSpec& spec,
           Interpolate(collocation, t, &q, &qd);
           std::copy(q.begin(), q.end(), nodes[index].begin());
           std::copy(qd.begin(), qd.end(), nodes[index].begin() + kN);
+          if (options.project_initial_guess) {
+            ProjectOntoContacts(model, phases[p].closed, &nodes[index]);
+          }
         }
         // The collocation torque of the interval that holds t (inside the
         // phase: a little after its start, a little before its end).
@@ -244,15 +304,26 @@ bool SolveForModel(const ProblemSpec& spec,
     locked.push_back(kN + i);
   }
   std::sort(locked.begin(), locked.end());
+  // A half stride fixes the average speed, not where the stride is: every
+  // condition is invariant under a translation in x (coordinate 0 of a
+  // legged model), so x at node 0 is held at its initial value (a gauge).
+  bool pin_x = false;
+  if constexpr (HasLegs<Model>::value) {
+    pin_x = options.pin_translation && spec.half_stride &&
+            !spec.initial_q.count(description.coordinates[0]) &&
+            std::find(locked.begin(), locked.end(), 0) == locked.end();
+  }
   for (int node = 0; node < num_nodes; ++node) {
     problem.AddParameterBlock(nodes[node].data(), 2 * kN);
-    if (!locked.empty()) {
-      for (int i : locked) {
-        nodes[node][i] =
-            i < kN ? spec.initial_q.at(description.coordinates[i]) : 0.0;
-      }
+    for (int i : locked) {
+      nodes[node][i] =
+          i < kN ? spec.initial_q.at(description.coordinates[i]) : 0.0;
+    }
+    std::vector<int> held = locked;
+    if (node == 0 && pin_x) held.insert(held.begin(), 0);
+    if (!held.empty()) {
       problem.SetManifold(nodes[node].data(),
-                          new ceres::SubsetManifold(2 * kN, locked));
+                          new ceres::SubsetManifold(2 * kN, held));
     }
   }
   for (int p = 0; p < num_phases; ++p) {
@@ -290,8 +361,10 @@ bool SolveForModel(const ProblemSpec& spec,
       } else {
         interval.end = IntervalEnd::kContinue;
       }
+      // The constraint and the work cost share one integration.
+      const auto flow = std::make_shared<ShootingFlow<Model>>(model, interval);
       constraints.AddConstraint(
-          ShootingInterval<Model>::Create(model, interval, &smoothing),
+          ShootingInterval<Model>::Create(model, interval, &smoothing, flow),
           ConstraintGroup::kDynamics,
           index,
           {nodes[index].data(),
@@ -316,7 +389,8 @@ bool SolveForModel(const ProblemSpec& spec,
                 model,
                 interval,
                 &smoothing,
-                spec.cost == "cost_of_transport" ? spec.speed : 0.0),
+                spec.cost == "cost_of_transport" ? spec.speed : 0.0,
+                flow),
             nullptr,
             {nodes[index].data(),
              torque(p, j),
@@ -336,13 +410,22 @@ bool SolveForModel(const ProblemSpec& spec,
                               &problem);
   }
   // A sequence that starts in stance starts on the ground, at rest there.
-  if (phases.front().closed != 0) {
-    constraints.AddConstraint(
-        ClosedContactState<Model>::Create(model, phases.front().closed),
-        ConstraintGroup::kBoundary,
-        0,
-        {nodes[0].data()},
-        &problem);
+  // On a cyclic problem that follows from the boundary for every foot that
+  // lands somewhere in the cycle (its touchdown row and impact put it on the
+  // ground at rest, the constrained dynamics keep it there, and the
+  // periodic or mirrored end carries that to node 0): the rows are then
+  // redundant, and inconsistent with the end rows by the integration error.
+  {
+    const unsigned pinned = cyclic ? StanceWithoutTouchdown<Model>(spec, phases)
+                                   : phases.front().closed;
+    if (pinned != 0) {
+      constraints.AddConstraint(
+          ClosedContactState<Model>::Create(model, pinned),
+          ConstraintGroup::kBoundary,
+          0,
+          {nodes[0].data()},
+          &problem);
+    }
   }
   // Fixed initial values.
   std::vector<std::pair<int, double>> fixed;
@@ -622,6 +705,16 @@ bool SolveMultipleShooting(const ProblemSpec& spec,
           collocation.num_coordinates() ||
       !collocation.AllFinite()) {
     *error = "initial guess: not a finite trajectory of model " + spec.model;
+    return false;
+  }
+  if ((spec.periodic || spec.half_stride) &&
+      !(spec.model == PlanarBiped::Name() && spec.half_stride
+            ? phases.front().closed ==
+                  MirrorClosedSet<PlanarBiped>(phases.back().closed)
+            : phases.front().closed == phases.back().closed)) {
+    *error =
+        "contact sequence: a cyclic motion must start in the contact state "
+        "it ends in (after the mirror for a half stride)";
     return false;
   }
   for (const ShootingPhase& phase : phases) {

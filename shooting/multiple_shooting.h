@@ -66,6 +66,12 @@ struct ShootingOptions {
   int verbosity = 0;
   // Lower bound of every phase duration [sqrt(l0/g)].
   double min_phase_duration = 1e-3;
+  // Move the interpolated collocation state of every node onto the contact
+  // constraints of its phase (closed feet on the ground, at rest) before
+  // the solve.
+  bool project_initial_guess = true;
+  // Hold x at node 0 of a half stride (the translation gauge).
+  bool pin_translation = true;
 
   bool IsValid(std::string* error) const;
 };

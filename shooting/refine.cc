@@ -1,6 +1,7 @@
 #include "shooting/refine.h"
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -107,6 +108,28 @@ bool RefineCollocationResult(const std::string& result_path,
   refinement->collocation_objective = metrics[objective_key].get<double>();
   if (sequence != nullptr) {
     refinement->sequence = *sequence;
+    const double stride = (collocation.num_knots() - 1) * collocation.h_value();
+    double given = 0.0, proportions = 0.0;
+    int missing = 0;
+    for (const ShootingPhase& phase : *sequence) {
+      if (phase.duration > 0.0) given += phase.duration;
+      if (phase.duration < 0.0) proportions -= phase.duration;
+      if (phase.duration == 0.0) ++missing;
+    }
+    for (ShootingPhase& phase : refinement->sequence) {
+      if (proportions > 0.0) {
+        phase.duration = std::abs(phase.duration) * stride / proportions;
+      } else if (phase.duration == 0.0) {
+        phase.duration = (stride - given) / missing;
+      }
+      if (!(phase.duration > 0.0)) {
+        *error = file +
+                 ": the prescribed sequence leaves no time for a phase "
+                 "(stride time " +
+                 std::to_string(stride) + ")";
+        return false;
+      }
+    }
   } else if (!ContactSequenceOf(
                  spec, collocation, options, &refinement->sequence, error)) {
     *error = file + ": " + *error;
@@ -124,6 +147,104 @@ bool RefineCollocationResult(const std::string& result_path,
   refinement->energetic_error =
       std::abs(refinement->collocation_objective - reference) /
       std::abs(reference);
+  return true;
+}
+
+bool ReadRefinementProblem(const std::string& result_path,
+                           ProblemSpec* spec,
+                           std::string* error) {
+  const std::string file = ResultFile(result_path);
+  std::ifstream stream(file);
+  json result;
+  try {
+    result = json::parse(stream);
+  } catch (const json::exception& parse_error) {
+    *error = file + ": " + parse_error.what();
+    return false;
+  }
+  if (!result.is_object() || !result.contains("problem")) {
+    *error = file + ": not a collocation result (problem missing)";
+    return false;
+  }
+  return ParseProblemSpec(
+      result["problem"].dump(), file + " problem", spec, error);
+}
+
+bool ParseContactSequence(const ProblemSpec& spec,
+                          const std::string& text,
+                          const ShootingOptions& options,
+                          std::vector<ShootingPhase>* phases,
+                          std::string* error) {
+  phases->clear();
+  if (!text.empty() && text[0] == '@') {
+    Refinement other;
+    const std::string file = ResultFile(text.substr(1));
+    std::ifstream stream(file);
+    json result;
+    try {
+      result = json::parse(stream);
+    } catch (const json::exception& parse_error) {
+      *error = file + ": " + parse_error.what();
+      return false;
+    }
+    ProblemSpec other_spec;
+    if (!result.contains("problem") || !result.contains("knots") ||
+        !ParseProblemSpec(
+            result["problem"].dump(), file + " problem", &other_spec, error)) {
+      if (error->empty()) *error = file + ": not a collocation result";
+      return false;
+    }
+    if (other_spec.model != spec.model) {
+      *error = file + ": another model (" + other_spec.model + ")";
+      return false;
+    }
+    ModelDescription model;
+    FindModelDescription(other_spec.model, &model);
+    Trajectory trajectory;
+    if (!ReadInitialGuess(
+            file, model, result["knots"].get<int>(), &trajectory, error) ||
+        !ContactSequenceOf(other_spec, trajectory, options, phases, error)) {
+      *error = file + ": " + *error;
+      return false;
+    }
+    // Proportions, scaled to the refined result's stride time.
+    for (ShootingPhase& phase : *phases) phase.duration = -phase.duration;
+    return true;
+  }
+  const bool biped = spec.model == PlanarBiped::Name();
+  std::stringstream items(text);
+  std::string item;
+  while (std::getline(items, item, ',')) {
+    const size_t colon = item.find(':');
+    const std::string name = item.substr(0, colon);
+    ShootingPhase phase;
+    if (name == "flight") {
+      phase.closed = 0;
+    } else if (!biped && name == "stance") {
+      phase.closed = 1;
+    } else if (biped && (name == "L" || name == "R" || name == "LR")) {
+      phase.closed = (name.find('L') != std::string::npos ? 1u : 0u) |
+                     (name.find('R') != std::string::npos ? 2u : 0u);
+    } else {
+      *error = "sequence '" + text + "': unknown phase '" + name +
+               (biped ? "' (flight, L, R, LR)" : "' (flight, stance)");
+      return false;
+    }
+    if (colon != std::string::npos) {
+      char* end = nullptr;
+      phase.duration = std::strtod(item.c_str() + colon + 1, &end);
+      if (*end != '\0' || !(phase.duration > 0.0)) {
+        *error = "sequence '" + text + "': '" + item +
+                 "' needs a duration > 0 after the colon";
+        return false;
+      }
+    }
+    phases->push_back(phase);
+  }
+  if (phases->empty()) {
+    *error = "sequence '" + text + "': no phase";
+    return false;
+  }
   return true;
 }
 

@@ -42,15 +42,35 @@ struct Refinement {
 };
 
 // Reads RESULT_DIR/result.json (or the .json file itself), takes its
-// contact sequence (or `sequence` when non-null) and solves the shooting
-// problem. False with a one-line *error for an unreadable result or an
-// unsupported sequence; a shooting solve that does not converge returns true
-// with refinement->shooting.usable false.
+// contact sequence (or `sequence` when non-null, with durations completed
+// or scaled to the result's stride time as ParseContactSequence describes)
+// and solves the shooting problem. False with a one-line *error for an
+// unreadable result or an unsupported sequence; a shooting solve that does not
+// converge returns true with refinement->shooting.usable false.
 bool RefineCollocationResult(const std::string& result_path,
                              const ShootingOptions& options,
                              const std::vector<ShootingPhase>* sequence,
                              Refinement* refinement,
                              std::string* error);
+
+// The problem of a collocation result (RESULT_DIR or its result.json).
+bool ReadRefinementProblem(const std::string& result_path,
+                           ProblemSpec* spec,
+                           std::string* error);
+
+// A contact sequence from text: phases separated by commas, each a set of
+// closed contacts ("flight", "L", "R", "LR" for the biped; "flight",
+// "stance" for the hopper) with an optional ":duration". Phases without a
+// duration are given 0, which RefineCollocationResult replaces by an equal
+// share of the stride time the others leave. "@RESULT_DIR" (or
+// "@result.json") takes the contact sequence of another collocation result;
+// its durations are scaled to the refined result's stride time there (they
+// are kept negative here, as proportions).
+bool ParseContactSequence(const ProblemSpec& spec,
+                          const std::string& text,
+                          const ShootingOptions& options,
+                          std::vector<ShootingPhase>* phases,
+                          std::string* error);
 
 // The text of the shooting result.json.
 std::string RefinementJson(const Refinement& refinement,

@@ -45,10 +45,16 @@
 #ifndef CERES_GAIT_SHOOTING_SHOOTING_RESIDUALS_H_
 #define CERES_GAIT_SHOOTING_SHOOTING_RESIDUALS_H_
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <memory>
+#include <mutex>
 #include <vector>
 
 #include "ceres/autodiff_cost_function.h"
+#include "ceres/cost_function.h"
+#include "ceres/jet.h"
 #include "models/eigen_types.h"
 #include "models/model_traits.h"
 #include "residuals/smooth_functions.h"
@@ -117,116 +123,308 @@ Vec<T, 2 * Model::kNumCoordinates + 1> IntegrateShootingInterval(
   return x;
 }
 
+// The flow of one interval with its derivatives with respect to the
+// parameters it depends on, p = (s [2n], tau_start [nu], tau_end [nu],
+// T_p [1]). Shared by an interval's constraint and its work cost: the last
+// evaluation is kept, keyed by p and delta, so that the two blocks integrate
+// the interval once per Jacobian evaluation. Thread-safe (Ceres may evaluate
+// the two blocks on different threads: the second waits and reuses).
 template <typename Model>
-class ShootingInterval {
+class ShootingFlow {
+ public:
+  static constexpr int kN = Model::kNumCoordinates;
+  static constexpr int kNu = Model::kNumInputs;
+  static constexpr int kStates = 2 * kN + 1;            // (q, q', W)
+  static constexpr int kInputs = 2 * kN + 2 * kNu + 1;  // p
+  using Jacobian = Eigen::Matrix<double, kStates, kInputs, Eigen::RowMajor>;
+
+  ShootingFlow(const Model& model, const ShootingIntervalSpec& spec)
+      : model_(model), spec_(spec) {}
+
+  const ShootingIntervalSpec& spec() const { return spec_; }
+  const Model& model() const { return model_; }
+
+  // x = (q_e, q'_e, W) at p; with `jacobian`, also dx/dp.
+  void Evaluate(const double* s,
+                const double* tau_start,
+                const double* tau_end,
+                double duration,
+                double delta,
+                Vec<double, kStates>* x,
+                Jacobian* jacobian) {
+    std::array<double, kInputs + 1> key;
+    std::copy(s, s + 2 * kN, key.begin());
+    std::copy(tau_start, tau_start + kNu, key.begin() + 2 * kN);
+    std::copy(tau_end, tau_end + kNu, key.begin() + 2 * kN + kNu);
+    key[kInputs - 1] = duration;
+    key[kInputs] = delta;
+    if (jacobian == nullptr) {
+      *x = Integrate<double>(s, tau_start, tau_end, duration, delta);
+      return;
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!(cached_ && key == key_)) {
+      using J = ceres::Jet<double, kInputs>;
+      std::array<J, kInputs> p;
+      for (int i = 0; i < kInputs; ++i) p[i] = J(key[i], i);
+      const Vec<J, kStates> flow = Integrate<J>(p.data(),
+                                                p.data() + 2 * kN,
+                                                p.data() + 2 * kN + kNu,
+                                                p[kInputs - 1],
+                                                J(delta));
+      for (int i = 0; i < kStates; ++i) {
+        value_[i] = flow[i].a;
+        jacobian_.row(i) = flow[i].v.transpose();
+      }
+      key_ = key;
+      cached_ = true;
+    }
+    *x = value_;
+    *jacobian = jacobian_;
+  }
+
+ private:
+  template <typename T>
+  Vec<T, kStates> Integrate(const T* s,
+                            const T* tau_start,
+                            const T* tau_end,
+                            const T& duration,
+                            const T& delta) const {
+    return IntegrateShootingInterval(
+        model_,
+        spec_,
+        delta,
+        s,
+        Vec<T, kNu>(ConstVecMap<T, kNu>(tau_start)),
+        Vec<T, kNu>(ConstVecMap<T, kNu>(tau_end)),
+        duration);
+  }
+
+  Model model_;
+  ShootingIntervalSpec spec_;
+  std::mutex mutex_;
+  bool cached_ = false;
+  std::array<double, kInputs + 1> key_;
+  Vec<double, kStates> value_;
+  Jacobian jacobian_;
+};
+
+// The residuals of an interval's end (see the file comment) from the flow
+// x = (q_e, q'_e, W), the end torque, the next (or first) node and D.
+template <typename Model, typename T>
+void ShootingEndResiduals(const Model& model,
+                          const ShootingIntervalSpec& spec,
+                          const Vec<T, 2 * Model::kNumCoordinates + 1>& x,
+                          const Vec<T, Model::kNumInputs>& tau,
+                          const T* s_next,
+                          const T* total_duration,
+                          T* r) {
+  constexpr int kN = Model::kNumCoordinates;
+  constexpr int kC = Model::kNumContacts;
+  Vec<T, kN> q_end = x.template head<kN>();
+  Vec<T, kN> qd_end = x.template segment<kN>(kN);
+  int row = 2 * kN;
+  switch (spec.end) {
+    case IntervalEnd::kContinue:
+      for (int i = 0; i < kN; ++i) {
+        r[i] = s_next[i] - q_end[i];
+        r[kN + i] = s_next[kN + i] - qd_end[i];
+      }
+      break;
+    case IntervalEnd::kTransition: {
+      const unsigned closing = spec.next_closed & ~spec.closed;
+      const unsigned opening = spec.closed & ~spec.next_closed;
+      const Vec<T, kC> gaps = model.ContactGaps(q_end);
+      Vec<T, Model::kNumContactForces> lambda;
+      if (opening != 0) {
+        lambda =
+            ConstrainedDynamics(model, q_end, qd_end, tau, spec.closed).lambda;
+      }
+      for (int c = 0; c < kC; ++c) {
+        if (closing >> c & 1u) r[row++] = gaps[c];
+        if (opening >> c & 1u) r[row++] = lambda[Model::NormalForceIndex(c)];
+      }
+      if (closing != 0) {
+        qd_end = ImpactMap(model, q_end, qd_end, spec.next_closed).first;
+      }
+      for (int i = 0; i < kN; ++i) {
+        r[i] = s_next[i] - q_end[i];
+        r[kN + i] = s_next[kN + i] - qd_end[i];
+      }
+      break;
+    }
+    case IntervalEnd::kPeriodic:
+      for (int i = 0; i < kN; ++i) {
+        r[i] = q_end[i] - s_next[i];
+        r[kN + i] = qd_end[i] - s_next[kN + i];
+      }
+      break;
+    case IntervalEnd::kMirrored:
+      if constexpr (HasMirror<Model>::value) {
+        const Vec<T, kN> q_mirror =
+            Model::Mirror(Vec<T, kN>(ConstVecMap<T, kN>(s_next)));
+        const Vec<T, kN> qd_mirror =
+            Model::Mirror(Vec<T, kN>(ConstVecMap<T, kN>(s_next + kN)));
+        r[0] = q_end[0] - s_next[0] - T(spec.speed) * total_duration[0];
+        for (int i = 1; i < kN; ++i) r[i] = q_end[i] - q_mirror[i];
+        for (int i = 0; i < kN; ++i) r[kN + i] = qd_end[i] - qd_mirror[i];
+        r[row++] = q_end[spec.left_angle] - q_end[spec.right_angle];
+      }
+      break;
+  }
+}
+
+// One interval's constraint rows. The flow is differentiated with Jets over
+// the 2n + 2 nu + 1 parameters it depends on (not over all blocks: a Jet
+// over the next node and D as well made the interval 3x slower); the end
+// rows are then differentiated once more over (x, tau_end) and, apart, over
+// (s_next, D), on which they depend directly.
+template <typename Model>
+class ShootingInterval final : public ceres::CostFunction {
  public:
   static constexpr int kN = Model::kNumCoordinates;
   static constexpr int kNu = Model::kNumInputs;
   static constexpr int kC = Model::kNumContacts;
+  using Flow = ShootingFlow<Model>;
 
   // `smoothing` points at delta > 0, read at every evaluation.
-  ShootingInterval(const Model& model,
-                   const ShootingIntervalSpec& spec,
-                   const double* smoothing)
-      : model_(model), spec_(spec), smoothing_(smoothing) {}
+  ShootingInterval(std::shared_ptr<Flow> flow, const double* smoothing)
+      : flow_(std::move(flow)), smoothing_(smoothing) {
+    set_num_residuals(Rows(flow_->spec()));
+    for (int size : {2 * kN, kNu, kNu, 1, 2 * kN, 1}) {
+      mutable_parameter_block_sizes()->push_back(size);
+    }
+  }
 
-  int num_residuals() const {
+  static int Rows(const ShootingIntervalSpec& spec) {
     int rows = 2 * kN;
-    if (spec_.end == IntervalEnd::kTransition) {
+    if (spec.end == IntervalEnd::kTransition) {
       for (int c = 0; c < kC; ++c) {
-        rows += ((spec_.closed ^ spec_.next_closed) >> c) & 1u;
+        rows += ((spec.closed ^ spec.next_closed) >> c) & 1u;
       }
     }
-    if (spec_.end == IntervalEnd::kMirrored) rows += 1;
+    if (spec.end == IntervalEnd::kMirrored) rows += 1;
     return rows;
   }
 
-  template <typename T>
-  bool operator()(const T* s,
-                  const T* tau_start_ptr,
-                  const T* tau_end_ptr,
-                  const T* duration,
-                  const T* s_next,
-                  const T* total_duration,
-                  T* r) const {
-    const Vec<T, kNu> tau_start = ConstVecMap<T, kNu>(tau_start_ptr);
-    const Vec<T, kNu> tau = ConstVecMap<T, kNu>(tau_end_ptr);
-    const Vec<T, 2 * kN + 1> x = IntegrateShootingInterval(
-        model_, spec_, T(*smoothing_), s, tau_start, tau, duration[0]);
-    Vec<T, kN> q_end = x.template head<kN>();
-    Vec<T, kN> qd_end = x.template segment<kN>(kN);
-    int row = 2 * kN;
-    switch (spec_.end) {
-      case IntervalEnd::kContinue:
-        for (int i = 0; i < kN; ++i) {
-          r[i] = s_next[i] - q_end[i];
-          r[kN + i] = s_next[kN + i] - qd_end[i];
-        }
-        break;
-      case IntervalEnd::kTransition: {
-        const unsigned closing = spec_.next_closed & ~spec_.closed;
-        const unsigned opening = spec_.closed & ~spec_.next_closed;
-        const Vec<T, kC> gaps = model_.ContactGaps(q_end);
-        Vec<T, Model::kNumContactForces> lambda;
-        if (opening != 0) {
-          lambda = ConstrainedDynamics(model_, q_end, qd_end, tau, spec_.closed)
-                       .lambda;
-        }
-        for (int c = 0; c < kC; ++c) {
-          if (closing >> c & 1u) r[row++] = gaps[c];
-          if (opening >> c & 1u) r[row++] = lambda[Model::NormalForceIndex(c)];
-        }
-        if (closing != 0) {
-          qd_end = ImpactMap(model_, q_end, qd_end, spec_.next_closed).first;
-        }
-        for (int i = 0; i < kN; ++i) {
-          r[i] = s_next[i] - q_end[i];
-          r[kN + i] = s_next[kN + i] - qd_end[i];
-        }
-        break;
-      }
-      case IntervalEnd::kPeriodic:
-        for (int i = 0; i < kN; ++i) {
-          r[i] = q_end[i] - s_next[i];
-          r[kN + i] = qd_end[i] - s_next[kN + i];
-        }
-        break;
-      case IntervalEnd::kMirrored:
-        if constexpr (HasMirror<Model>::value) {
-          const Vec<T, kN> q_mirror =
-              Model::Mirror(Vec<T, kN>(ConstVecMap<T, kN>(s_next)));
-          const Vec<T, kN> qd_mirror =
-              Model::Mirror(Vec<T, kN>(ConstVecMap<T, kN>(s_next + kN)));
-          r[0] = q_end[0] - s_next[0] - T(spec_.speed) * total_duration[0];
-          for (int i = 1; i < kN; ++i) r[i] = q_end[i] - q_mirror[i];
-          for (int i = 0; i < kN; ++i) r[kN + i] = qd_end[i] - qd_mirror[i];
-          r[row++] = q_end[spec_.left_angle] - q_end[spec_.right_angle];
-        } else {
-          return false;
-        }
-        break;
+  bool Evaluate(double const* const* parameters,
+                double* residuals,
+                double** jacobians) const override {
+    constexpr int kStates = Flow::kStates;
+    const int rows = num_residuals();
+    const bool any_jacobian =
+        jacobians != nullptr &&
+        std::any_of(jacobians, jacobians + 6, [](double* j) { return j; });
+    Vec<double, kStates> x;
+    typename Flow::Jacobian flow_jacobian;
+    flow_->Evaluate(parameters[0],
+                    parameters[1],
+                    parameters[2],
+                    parameters[3][0],
+                    *smoothing_,
+                    &x,
+                    any_jacobian ? &flow_jacobian : nullptr);
+    const Vec<double, kNu> tau = ConstVecMap<double, kNu>(parameters[2]);
+    if (!any_jacobian) {
+      ShootingEndResiduals(flow_->model(),
+                           flow_->spec(),
+                           x,
+                           tau,
+                           parameters[4],
+                           parameters[5],
+                           residuals);
+      return IsFinite(residuals, rows);
     }
-    return true;
+    // d r / d (x, tau_end), with s_next and D held.
+    {
+      using J = ceres::Jet<double, kStates + kNu>;
+      Vec<J, kStates> xj;
+      for (int i = 0; i < kStates; ++i) xj[i] = J(x[i], i);
+      Vec<J, kNu> tauj;
+      for (int i = 0; i < kNu; ++i) tauj[i] = J(tau[i], kStates + i);
+      std::array<J, 2 * kN + 1> held;
+      for (int i = 0; i < 2 * kN; ++i) held[i] = J(parameters[4][i]);
+      held[2 * kN] = J(parameters[5][0]);
+      std::vector<J> r(rows);
+      ShootingEndResiduals(flow_->model(),
+                           flow_->spec(),
+                           xj,
+                           tauj,
+                           held.data(),
+                           held.data() + 2 * kN,
+                           r.data());
+      Eigen::Matrix<double, Eigen::Dynamic, kStates + kNu, Eigen::RowMajor> end(
+          rows, kStates + kNu);
+      for (int i = 0; i < rows; ++i) {
+        residuals[i] = r[i].a;
+        end.row(i) = r[i].v.transpose();
+      }
+      // Chain rule into the blocks s, tau_start, tau_end, T.
+      const Eigen::
+          Matrix<double, Eigen::Dynamic, Flow::kInputs, Eigen::RowMajor>
+              through = end.template leftCols<kStates>() * flow_jacobian;
+      int column = 0;
+      for (int block = 0; block < 4; ++block) {
+        const int size = parameter_block_sizes()[block];
+        if (jacobians[block] != nullptr) {
+          Eigen::Map<Eigen::Matrix<double,
+                                   Eigen::Dynamic,
+                                   Eigen::Dynamic,
+                                   Eigen::RowMajor>>
+              out(jacobians[block], rows, size);
+          out = through.middleCols(column, size);
+          if (block == 2) out += end.template rightCols<kNu>();
+        }
+        column += size;
+      }
+    }
+    // d r / d (s_next, D), with x and tau_end held.
+    if (jacobians[4] != nullptr || jacobians[5] != nullptr) {
+      using J = ceres::Jet<double, 2 * kN + 1>;
+      Vec<J, kStates> xj;
+      for (int i = 0; i < kStates; ++i) xj[i] = J(x[i]);
+      Vec<J, kNu> tauj;
+      for (int i = 0; i < kNu; ++i) tauj[i] = J(tau[i]);
+      std::array<J, 2 * kN + 1> free;
+      for (int i = 0; i < 2 * kN; ++i) free[i] = J(parameters[4][i], i);
+      free[2 * kN] = J(parameters[5][0], 2 * kN);
+      std::vector<J> r(rows);
+      ShootingEndResiduals(flow_->model(),
+                           flow_->spec(),
+                           xj,
+                           tauj,
+                           free.data(),
+                           free.data() + 2 * kN,
+                           r.data());
+      for (int i = 0; i < rows; ++i) {
+        if (jacobians[4] != nullptr) {
+          for (int k = 0; k < 2 * kN; ++k) {
+            jacobians[4][i * 2 * kN + k] = r[i].v[k];
+          }
+        }
+        if (jacobians[5] != nullptr) jacobians[5][i] = r[i].v[2 * kN];
+      }
+    }
+    return IsFinite(residuals, rows);
   }
 
   static ceres::CostFunction* Create(const Model& model,
                                      const ShootingIntervalSpec& spec,
-                                     const double* smoothing) {
-    auto* functor = new ShootingInterval(model, spec, smoothing);
-    const int rows = functor->num_residuals();
-    return new ceres::AutoDiffCostFunction<ShootingInterval,
-                                           ceres::DYNAMIC,
-                                           2 * kN,
-                                           kNu,
-                                           kNu,
-                                           1,
-                                           2 * kN,
-                                           1>(functor, rows);
+                                     const double* smoothing,
+                                     std::shared_ptr<Flow> flow = nullptr) {
+    if (flow == nullptr) flow = std::make_shared<Flow>(model, spec);
+    return new ShootingInterval(std::move(flow), smoothing);
   }
 
  private:
-  Model model_;
-  ShootingIntervalSpec spec_;
+  static bool IsFinite(const double* values, int n) {
+    for (int i = 0; i < n; ++i) {
+      if (!std::isfinite(values[i])) return false;
+    }
+    return true;
+  }
+
+  std::shared_ptr<Flow> flow_;
   const double* smoothing_;
 };
 
@@ -345,62 +543,78 @@ class ClosedContactState {
 };
 
 template <typename Model>
-class ShootingWorkCost {
+class ShootingWorkCost final : public ceres::CostFunction {
  public:
   static constexpr int kN = Model::kNumCoordinates;
+  static constexpr int kNu = Model::kNumInputs;
+  using Flow = ShootingFlow<Model>;
 
   // speed > 0: cost of transport W / (v D); speed 0: the work W itself.
-  ShootingWorkCost(const Model& model,
-                   const ShootingIntervalSpec& spec,
+  ShootingWorkCost(std::shared_ptr<Flow> flow,
                    const double* smoothing,
                    double speed,
                    double regularization = 1e-10)
-      : model_(model),
-        spec_(spec),
+      : flow_(std::move(flow)),
         smoothing_(smoothing),
         speed_(speed),
-        regularization_(regularization) {}
+        regularization_(regularization) {
+    set_num_residuals(1);
+    for (int size : {2 * kN, kNu, kNu, 1, 1}) {
+      mutable_parameter_block_sizes()->push_back(size);
+    }
+  }
 
-  template <typename T>
-  bool operator()(const T* s,
-                  const T* tau_start,
-                  const T* tau_end,
-                  const T* duration,
-                  const T* total_duration,
-                  T* r) const {
-    using std::sqrt;
-    using Inputs = Vec<T, Model::kNumInputs>;
-    const T work = IntegrateShootingInterval(
-        model_,
-        spec_,
-        T(*smoothing_),
-        s,
-        Inputs(ConstVecMap<T, Model::kNumInputs>(tau_start)),
-        Inputs(ConstVecMap<T, Model::kNumInputs>(tau_end)),
-        duration[0])[2 * kN];
-    const T value =
-        speed_ > 0.0 ? work / (T(speed_) * total_duration[0]) : work;
-    r[0] = sqrt(T(2.0) * value + T(regularization_));
+  bool Evaluate(double const* const* parameters,
+                double* residuals,
+                double** jacobians) const override {
+    const bool any_jacobian =
+        jacobians != nullptr &&
+        std::any_of(jacobians, jacobians + 5, [](double* j) { return j; });
+    Vec<double, Flow::kStates> x;
+    typename Flow::Jacobian flow_jacobian;
+    flow_->Evaluate(parameters[0],
+                    parameters[1],
+                    parameters[2],
+                    parameters[3][0],
+                    *smoothing_,
+                    &x,
+                    any_jacobian ? &flow_jacobian : nullptr);
+    const double work = x[2 * kN];
+    const double total = parameters[4][0];
+    const double scale = speed_ > 0.0 ? 1.0 / (speed_ * total) : 1.0;
+    const double r = std::sqrt(2.0 * work * scale + regularization_);
+    residuals[0] = r;
+    if (!std::isfinite(r)) return false;
+    if (!any_jacobian) return true;
+    // dr/dW and dr/dD of r = sqrt(2 W scale + eta).
+    const double d_work = scale / r;
+    int column = 0;
+    for (int block = 0; block < 4; ++block) {
+      const int size = parameter_block_sizes()[block];
+      if (jacobians[block] != nullptr) {
+        for (int k = 0; k < size; ++k) {
+          jacobians[block][k] = d_work * flow_jacobian(2 * kN, column + k);
+        }
+      }
+      column += size;
+    }
+    if (jacobians[4] != nullptr) {
+      jacobians[4][0] = speed_ > 0.0 ? -work * scale / total / r : 0.0;
+    }
     return true;
   }
 
   static ceres::CostFunction* Create(const Model& model,
                                      const ShootingIntervalSpec& spec,
                                      const double* smoothing,
-                                     double speed) {
-    return new ceres::AutoDiffCostFunction<ShootingWorkCost,
-                                           1,
-                                           2 * kN,
-                                           Model::kNumInputs,
-                                           Model::kNumInputs,
-                                           1,
-                                           1>(
-        new ShootingWorkCost(model, spec, smoothing, speed));
+                                     double speed,
+                                     std::shared_ptr<Flow> flow = nullptr) {
+    if (flow == nullptr) flow = std::make_shared<Flow>(model, spec);
+    return new ShootingWorkCost(std::move(flow), smoothing, speed);
   }
 
  private:
-  Model model_;
-  ShootingIntervalSpec spec_;
+  std::shared_ptr<Flow> flow_;
   const double* smoothing_;
   double speed_;
   double regularization_;

@@ -23,6 +23,7 @@
 #include "models/hopper1d.h"
 #include "models/planar_biped.h"
 #include "shooting/hybrid_simulation.h"
+#include "shooting/refine.h"
 #include "shooting/shooting_residuals.h"
 #include "tests/gradient_check.h"
 
@@ -93,6 +94,33 @@ TEST(ShootingResidualTest, IntervalJacobiansForEveryEnd) {
                                  1e-8))
         << static_cast<int>(end);
   }
+  // A lift-off of the left foot from double support, and the cost of
+  // transport of a biped interval.
+  {
+    ShootingIntervalSpec spec;
+    spec.closed = 3u;
+    spec.next_closed = 2u;
+    spec.fraction = 0.5;
+    spec.substeps = 2;
+    spec.end = IntervalEnd::kTransition;
+    std::unique_ptr<ceres::CostFunction> cost(
+        ShootingInterval<PlanarBiped>::Create(biped, spec, &smoothing));
+    EXPECT_EQ(cost->num_residuals(), 23);
+    const Blocks blocks = {Values(s),
+                           {0.1, -0.2, 0.05, 0.3},
+                           {0.2, -0.1, 0.0, 0.25},
+                           {0.2},
+                           Values(next),
+                           {1.1}};
+    EXPECT_TRUE(JacobiansCorrect(*cost, blocks, RiddersOptions(1e-3), 1e-8));
+    std::unique_ptr<ceres::CostFunction> work(
+        ShootingWorkCost<PlanarBiped>::Create(biped, spec, &smoothing, 0.4));
+    EXPECT_TRUE(JacobiansCorrect(
+        *work,
+        {blocks[0], blocks[1], blocks[2], blocks[3], blocks[5]},
+        RiddersOptions(1e-3),
+        1e-8));
+  }
   ShootingIntervalSpec spec;
   spec.closed = 1u;
   spec.fraction = 0.25;
@@ -131,6 +159,47 @@ TEST(ContactSequenceTest, RunsOfEqualContactSetsArePhases) {
   trajectory.lambda(8)[0] = 1.0;
   EXPECT_FALSE(
       ContactSequenceOf(spec, trajectory, ShootingOptions(), &phases, &error));
+  EXPECT_NE(error.find("contact state"), std::string::npos) << error;
+}
+
+TEST(ContactSequenceTest, ParsedFromText) {
+  ProblemSpec biped;
+  biped.model = "planar_biped";
+  std::vector<ShootingPhase> phases;
+  std::string error;
+  ASSERT_TRUE(ParseContactSequence(
+      biped, "L:0.5,LR,R", ShootingOptions(), &phases, &error))
+      << error;
+  ASSERT_EQ(phases.size(), 3u);
+  EXPECT_EQ(phases[0].closed, 1u);
+  EXPECT_EQ(phases[0].duration, 0.5);
+  EXPECT_EQ(phases[1].closed, 3u);
+  EXPECT_EQ(phases[1].duration, 0.0);  // a share of the rest, later
+  EXPECT_EQ(phases[2].closed, 2u);
+  ASSERT_TRUE(ParseContactSequence(
+      biped, "flight,L,flight", ShootingOptions(), &phases, &error));
+  EXPECT_EQ(phases[1].closed, 1u);
+  EXPECT_FALSE(ParseContactSequence(
+      biped, "L,stance", ShootingOptions(), &phases, &error));
+  EXPECT_NE(error.find("stance"), std::string::npos) << error;
+  EXPECT_FALSE(
+      ParseContactSequence(biped, "L:-1", ShootingOptions(), &phases, &error));
+  ProblemSpec hopper;
+  hopper.model = "hopper1d";
+  hopper.periodic = true;
+  ASSERT_TRUE(ParseContactSequence(
+      hopper, "flight,stance:0.3,flight", ShootingOptions(), &phases, &error));
+  EXPECT_EQ(phases[1].closed, 1u);
+  // A prescribed cyclic sequence must start in the state it ends in.
+  Trajectory trajectory(9, 3, 1, 1);
+  *trajectory.h() = 0.1;
+  ShootingSolution solution;
+  EXPECT_FALSE(SolveMultipleShooting(hopper,
+                                     trajectory,
+                                     {{0u, 0.4}, {1u, 0.4}},
+                                     ShootingOptions(),
+                                     &solution,
+                                     &error));
   EXPECT_NE(error.find("contact state"), std::string::npos) << error;
 }
 
