@@ -87,6 +87,13 @@ DEFINE_string(guess,
               "linear_swing (default: the problem's).");
 DEFINE_int32(intervals, 8, "refine: shooting intervals per contact phase.");
 DEFINE_int32(substeps, 8, "refine: RK4 steps per shooting interval.");
+DEFINE_string(sequence,
+              "",
+              "refine: a prescribed contact sequence instead of the result's, "
+              "PHASE[:DURATION],... with PHASE flight, L, R, LR (biped) or "
+              "stance (hopper); phases without a duration share the rest of "
+              "the stride time. @RESULT_DIR takes another result's sequence, "
+              "scaled to this stride time.");
 DEFINE_string(reference,
               "none",
               "sweep of an apex height: 'shooting' refines every height with "
@@ -140,7 +147,8 @@ const std::set<std::string>& KnownFlags() {
                                               "loss",
                                               "reference",
                                               "intervals",
-                                              "substeps"};
+                                              "substeps",
+                                              "sequence"};
   return flags;
 }
 
@@ -462,6 +470,8 @@ bool Merge() { return FLAGS_merge; }
 
 int RestartsFlag() { return FLAGS_restarts; }
 
+std::string SequenceFlag() { return FLAGS_sequence; }
+
 bool ShootingFlags(int* intervals, int* substeps, std::string* error) {
   if (FLAGS_intervals < 1) {
     *error =
@@ -551,6 +561,7 @@ std::string Usage() {
            "  ceres_gait plot DIR                 the figures of a result, "
            "sweep or comparison directory\n"
            "  ceres_gait refine RESULT_DIR [--intervals=8] [--substeps=8]\n"
+           "        [--sequence=PHASE[:DURATION],...|@RESULT_DIR]\n"
            "                                      multiple shooting with the "
            "result's contact sequence;\n"
            "                                      prints its energetic "

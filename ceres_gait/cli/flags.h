@@ -62,6 +62,8 @@ bool Merge();
 int RestartsFlag();
 // --intervals and --substeps of `refine`, checked. False with *error.
 bool ShootingFlags(int* intervals, int* substeps, std::string* error);
+// --sequence (refine), empty when not given.
+std::string SequenceFlag();
 // --reference of an apex sweep: true for "shooting", false for "none".
 bool ShootingReferenceFlag(bool* shooting_reference, std::string* error);
 // --time_steps of `compare`, as a list. False with *error.

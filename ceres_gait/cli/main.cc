@@ -317,7 +317,21 @@ int Refine(const ParsedCommandLine& command_line) {
   options.verbosity = Verbose() ? 1 : 0;
   const std::string& source = command_line.positional[0];
   Refinement refinement;
-  if (!RefineCollocationResult(source, options, nullptr, &refinement, &error)) {
+  std::vector<ShootingPhase> sequence;
+  if (!SequenceFlag().empty()) {
+    // The problem is needed to name the contacts: read it from the result.
+    Refinement probe;
+    if (!ReadRefinementProblem(source, &probe.spec, &error) ||
+        !ParseContactSequence(
+            probe.spec, SequenceFlag(), options, &sequence, &error)) {
+      return UsageError("refine: --sequence: " + error);
+    }
+  }
+  if (!RefineCollocationResult(source,
+                               options,
+                               sequence.empty() ? nullptr : &sequence,
+                               &refinement,
+                               &error)) {
     return UsageError("refine: " + error);
   }
   const std::string output_dir =
