@@ -282,7 +282,9 @@ int Sweep(const ParsedCommandLine& command_line) {
   std::cout << ApexSweepTable(points, references) << "wrote "
             << options.output_dir
             << "/sweep.json and one result directory per point\n";
-  return UsableExitCode(points);
+  // A reference that did not converge makes the sweep not usable too.
+  const int status = UsableExitCode(points);
+  return status == kUsable ? UsableExitCode(references) : status;
 }
 
 // `plot DIR`: the figures of a result, sweep or comparison directory.
