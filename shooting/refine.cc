@@ -25,6 +25,23 @@ std::string ResultFile(const std::string& path) {
              : path + "/result.json";
 }
 
+// Reads and parses the JSON file `file`; false with a one-line *error naming
+// the file when it cannot be read or is not JSON.
+bool ReadJsonFile(const std::string& file, json* result, std::string* error) {
+  std::ifstream stream(file);
+  if (!stream) {
+    *error = file + ": cannot be read";
+    return false;
+  }
+  try {
+    *result = json::parse(stream);
+  } catch (const json::parse_error& parse_error) {
+    *error = file + ": JSON: " + parse_error.what();
+    return false;
+  }
+  return true;
+}
+
 json NumberOrNull(double value) {
   return std::isfinite(value) ? json(value) : json(nullptr);
 }
@@ -62,18 +79,8 @@ bool RefineCollocationResult(const std::string& result_path,
                              Refinement* refinement,
                              std::string* error) {
   const std::string file = ResultFile(result_path);
-  std::ifstream stream(file);
-  if (!stream) {
-    *error = file + ": cannot be read";
-    return false;
-  }
   json result;
-  try {
-    result = json::parse(stream);
-  } catch (const json::parse_error& parse_error) {
-    *error = file + ": JSON: " + parse_error.what();
-    return false;
-  }
+  if (!ReadJsonFile(file, &result, error)) return false;
   if (!result.is_object() || !result.contains("problem") ||
       !result.contains("knots") || !result["knots"].is_number_integer()) {
     *error = file + ": not a collocation result (problem, knots missing)";
@@ -154,14 +161,8 @@ bool ReadRefinementProblem(const std::string& result_path,
                            ProblemSpec* spec,
                            std::string* error) {
   const std::string file = ResultFile(result_path);
-  std::ifstream stream(file);
   json result;
-  try {
-    result = json::parse(stream);
-  } catch (const json::exception& parse_error) {
-    *error = file + ": " + parse_error.what();
-    return false;
-  }
+  if (!ReadJsonFile(file, &result, error)) return false;
   if (!result.is_object() || !result.contains("problem")) {
     *error = file + ": not a collocation result (problem missing)";
     return false;
@@ -177,16 +178,9 @@ bool ParseContactSequence(const ProblemSpec& spec,
                           std::string* error) {
   phases->clear();
   if (!text.empty() && text[0] == '@') {
-    Refinement other;
     const std::string file = ResultFile(text.substr(1));
-    std::ifstream stream(file);
     json result;
-    try {
-      result = json::parse(stream);
-    } catch (const json::exception& parse_error) {
-      *error = file + ": " + parse_error.what();
-      return false;
-    }
+    if (!ReadJsonFile(file, &result, error)) return false;
     ProblemSpec other_spec;
     if (!result.contains("problem") || !result.contains("knots") ||
         !ParseProblemSpec(
