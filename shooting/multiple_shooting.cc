@@ -383,6 +383,18 @@ bool SolveForModel(const ProblemSpec& spec,
           {nodes[index].data(), torque(p, j)},
           &problem,
           ConstraintKind::kInequality);
+      if (ShootingImpactImpulse<Model>::Rows(interval) > 0) {
+        constraints.AddConstraint(ShootingImpactImpulse<Model>::Create(
+                                      model, interval, &smoothing, flow),
+                                  ConstraintGroup::kContact,
+                                  index,
+                                  {nodes[index].data(),
+                                   torque(p, j),
+                                   torque(p, j + 1),
+                                   &durations[p]},
+                                  &problem,
+                                  ConstraintKind::kInequality);
+      }
       if (spec.cost != "none") {
         problem.AddResidualBlock(
             ShootingWorkCost<Model>::Create(

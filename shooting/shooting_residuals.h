@@ -36,6 +36,14 @@
 // contact-point velocity (J q')_rows = 0 for each closed contact c (the first
 // node of a sequence that starts in stance). Blocks: s [2n].
 //
+// ShootingImpactImpulse: inequalities g <= 0 at a touchdown, one per foot
+// that is closed before and after it: g = -Lambda_y,c, the normal impulse of
+// the plastic impact (eqs. 9-10) at the interval's end e (before the impact)
+// on a foot that was already down. A negative impulse would pull that foot
+// onto the ground; the event-driven simulation releases it instead, so the
+// prescribed sequence would not be what the dynamics does. Blocks: s [2n],
+// tau_j [nu], tau_j+1 [nu], T_p [1] (the interval's flow, shared).
+//
 // TotalDuration: D - sum_p T_p = 0. Blocks: D [1], T_0 [1] ... T_P-1 [1].
 //
 // ShootingWorkCost: the same integration's work W of one interval as the
@@ -144,6 +152,30 @@ class ShootingFlow {
   const ShootingIntervalSpec& spec() const { return spec_; }
   const Model& model() const { return model_; }
 
+  // The flow at the first four parameter blocks (s, tau_start, tau_end,
+  // T_p) of a residual with `num_blocks` blocks, with dx/dp when any of its
+  // Jacobians is requested; returns whether one is.
+  bool EvaluateAtBlocks(double const* const* parameters,
+                        int num_blocks,
+                        double** jacobians,
+                        double delta,
+                        Vec<double, kStates>* x,
+                        Jacobian* jacobian) {
+    const bool any_jacobian =
+        jacobians != nullptr &&
+        std::any_of(jacobians, jacobians + num_blocks, [](double* j) {
+          return j != nullptr;
+        });
+    Evaluate(parameters[0],
+             parameters[1],
+             parameters[2],
+             parameters[3][0],
+             delta,
+             x,
+             any_jacobian ? jacobian : nullptr);
+    return any_jacobian;
+  }
+
   // x = (q_e, q'_e, W) at p; with `jacobian`, also dx/dp.
   void Evaluate(const double* s,
                 const double* tau_start,
@@ -209,6 +241,12 @@ class ShootingFlow {
   Jacobian jacobian_;
 };
 
+// Whether the n values are all finite (a residual block's return value).
+inline bool AllFinite(const double* values, int n) {
+  return std::all_of(
+      values, values + n, [](double value) { return std::isfinite(value); });
+}
+
 // The residuals of an interval's end (see the file comment) from the flow
 // x = (q_e, q'_e, W), the end torque, the next (or first) node and D.
 template <typename Model, typename T>
@@ -235,7 +273,8 @@ void ShootingEndResiduals(const Model& model,
       const unsigned closing = spec.next_closed & ~spec.closed;
       const unsigned opening = spec.closed & ~spec.next_closed;
       const Vec<T, kC> gaps = model.ContactGaps(q_end);
-      Vec<T, Model::kNumContactForces> lambda;
+      Vec<T, Model::kNumContactForces> lambda =
+          Vec<T, Model::kNumContactForces>::Zero();
       if (opening != 0) {
         lambda =
             ConstrainedDynamics(model, q_end, qd_end, tau, spec.closed).lambda;
@@ -312,18 +351,10 @@ class ShootingInterval final : public ceres::CostFunction {
                 double** jacobians) const override {
     constexpr int kStates = Flow::kStates;
     const int rows = num_residuals();
-    const bool any_jacobian =
-        jacobians != nullptr &&
-        std::any_of(jacobians, jacobians + 6, [](double* j) { return j; });
-    Vec<double, kStates> x;
+    Vec<double, Flow::kStates> x;
     typename Flow::Jacobian flow_jacobian;
-    flow_->Evaluate(parameters[0],
-                    parameters[1],
-                    parameters[2],
-                    parameters[3][0],
-                    *smoothing_,
-                    &x,
-                    any_jacobian ? &flow_jacobian : nullptr);
+    const bool any_jacobian = flow_->EvaluateAtBlocks(
+        parameters, 6, jacobians, *smoothing_, &x, &flow_jacobian);
     const Vec<double, kNu> tau = ConstVecMap<double, kNu>(parameters[2]);
     if (!any_jacobian) {
       ShootingEndResiduals(flow_->model(),
@@ -333,7 +364,7 @@ class ShootingInterval final : public ceres::CostFunction {
                            parameters[4],
                            parameters[5],
                            residuals);
-      return IsFinite(residuals, rows);
+      return AllFinite(residuals, rows);
     }
     // d r / d (x, tau_end), with s_next and D held.
     {
@@ -405,7 +436,7 @@ class ShootingInterval final : public ceres::CostFunction {
         if (jacobians[5] != nullptr) jacobians[5][i] = r[i].v[2 * kN];
       }
     }
-    return IsFinite(residuals, rows);
+    return AllFinite(residuals, rows);
   }
 
   static ceres::CostFunction* Create(const Model& model,
@@ -417,13 +448,6 @@ class ShootingInterval final : public ceres::CostFunction {
   }
 
  private:
-  static bool IsFinite(const double* values, int n) {
-    for (int i = 0; i < n; ++i) {
-      if (!std::isfinite(values[i])) return false;
-    }
-    return true;
-  }
-
   std::shared_ptr<Flow> flow_;
   const double* smoothing_;
 };
@@ -567,18 +591,10 @@ class ShootingWorkCost final : public ceres::CostFunction {
   bool Evaluate(double const* const* parameters,
                 double* residuals,
                 double** jacobians) const override {
-    const bool any_jacobian =
-        jacobians != nullptr &&
-        std::any_of(jacobians, jacobians + 5, [](double* j) { return j; });
     Vec<double, Flow::kStates> x;
     typename Flow::Jacobian flow_jacobian;
-    flow_->Evaluate(parameters[0],
-                    parameters[1],
-                    parameters[2],
-                    parameters[3][0],
-                    *smoothing_,
-                    &x,
-                    any_jacobian ? &flow_jacobian : nullptr);
+    const bool any_jacobian = flow_->EvaluateAtBlocks(
+        parameters, 5, jacobians, *smoothing_, &x, &flow_jacobian);
     const double work = x[2 * kN];
     const double total = parameters[4][0];
     const double scale = speed_ > 0.0 ? 1.0 / (speed_ * total) : 1.0;
@@ -618,6 +634,107 @@ class ShootingWorkCost final : public ceres::CostFunction {
   const double* smoothing_;
   double speed_;
   double regularization_;
+};
+
+template <typename Model>
+class ShootingImpactImpulse final : public ceres::CostFunction {
+ public:
+  static constexpr int kN = Model::kNumCoordinates;
+  static constexpr int kNu = Model::kNumInputs;
+  static constexpr int kC = Model::kNumContacts;
+  using Flow = ShootingFlow<Model>;
+
+  // `smoothing` points at delta > 0 (the flow's work rate uses it).
+  ShootingImpactImpulse(std::shared_ptr<Flow> flow, const double* smoothing)
+      : flow_(std::move(flow)), smoothing_(smoothing) {
+    set_num_residuals(Rows(flow_->spec()));
+    for (int size : {2 * kN, kNu, kNu, 1}) {
+      mutable_parameter_block_sizes()->push_back(size);
+    }
+  }
+
+  // The feet that stay closed through a touchdown (none: no rows).
+  static unsigned StayingClosed(const ShootingIntervalSpec& spec) {
+    if (spec.end != IntervalEnd::kTransition) return 0u;
+    if ((spec.next_closed & ~spec.closed) == 0u) return 0u;
+    return spec.closed & spec.next_closed;
+  }
+  static int Rows(const ShootingIntervalSpec& spec) {
+    int rows = 0;
+    for (int c = 0; c < kC; ++c) rows += StayingClosed(spec) >> c & 1u;
+    return rows;
+  }
+
+  bool Evaluate(double const* const* parameters,
+                double* residuals,
+                double** jacobians) const override {
+    Vec<double, Flow::kStates> x;
+    typename Flow::Jacobian flow_jacobian;
+    const bool any_jacobian = flow_->EvaluateAtBlocks(
+        parameters, 4, jacobians, *smoothing_, &x, &flow_jacobian);
+    const int rows = num_residuals();
+    if (!any_jacobian) {
+      Impulses<double>(x.template head<2 * kN>(), residuals);
+      return AllFinite(residuals, rows);
+    }
+    // d g / d (q_e, q'_e), then the chain rule through the flow.
+    using J = ceres::Jet<double, 2 * kN>;
+    Vec<J, 2 * kN> end;
+    for (int i = 0; i < 2 * kN; ++i) end[i] = J(x[i], i);
+    std::array<J, kC> g;
+    Impulses<J>(end, g.data());
+    Eigen::Matrix<double, Eigen::Dynamic, 2 * kN, Eigen::RowMajor> dg(rows,
+                                                                      2 * kN);
+    for (int i = 0; i < rows; ++i) {
+      residuals[i] = g[i].a;
+      dg.row(i) = g[i].v.transpose();
+    }
+    const Eigen::Matrix<double, Eigen::Dynamic, Flow::kInputs, Eigen::RowMajor>
+        through = dg * flow_jacobian.template topRows<2 * kN>();
+    int column = 0;
+    for (int block = 0; block < 4; ++block) {
+      const int size = parameter_block_sizes()[block];
+      if (jacobians[block] != nullptr) {
+        Eigen::Map<Eigen::Matrix<double,
+                                 Eigen::Dynamic,
+                                 Eigen::Dynamic,
+                                 Eigen::RowMajor>>(
+            jacobians[block], rows, size) = through.middleCols(column, size);
+      }
+      column += size;
+    }
+    return AllFinite(residuals, rows);
+  }
+
+  static ceres::CostFunction* Create(const Model& model,
+                                     const ShootingIntervalSpec& spec,
+                                     const double* smoothing,
+                                     std::shared_ptr<Flow> flow = nullptr) {
+    if (flow == nullptr) flow = std::make_shared<Flow>(model, spec);
+    return new ShootingImpactImpulse(std::move(flow), smoothing);
+  }
+
+ private:
+  // g_c = -Lambda_y,c for the feet that stay closed, in contact order.
+  template <typename T>
+  void Impulses(const Vec<T, 2 * kN>& end, T* g) const {
+    const ShootingIntervalSpec& spec = flow_->spec();
+    const Vec<T, Model::kNumContactForces> impulse =
+        ImpactMap(flow_->model(),
+                  Vec<T, kN>(end.template head<kN>()),
+                  Vec<T, kN>(end.template tail<kN>()),
+                  spec.next_closed)
+            .second;
+    int row = 0;
+    for (int c = 0; c < kC; ++c) {
+      if (StayingClosed(spec) >> c & 1u) {
+        g[row++] = -impulse[Model::NormalForceIndex(c)];
+      }
+    }
+  }
+
+  std::shared_ptr<Flow> flow_;
+  const double* smoothing_;
 };
 
 // TotalDuration: r = D - sum_p T_p. Blocks: D [1], T_0 [1], ..., T_P-1 [1].

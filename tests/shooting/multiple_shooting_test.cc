@@ -1,7 +1,9 @@
 // The multiple-shooting reference:
 //   - Jacobians of the interval residual (continuity, a touchdown with its
 //     impact and event row, a lift-off, the periodic and the mirrored end)
-//     and of the work cost, against numerical differentiation;
+//     and of the work cost, against numerical differentiation; the
+//     impulse condition of a touchdown beside a foot already down, against
+//     the impact map at the integrated end;
 //   - the contact sequence of a collocation trajectory;
 //   - hopper_hop refined end to end at a small size: usable, the hop's
 //     sequence, and the solution re-simulated independently by the
@@ -15,6 +17,7 @@
 #include <memory>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "ceres_gait/builtin_problems.h"
@@ -93,6 +96,49 @@ TEST(ShootingResidualTest, IntervalJacobiansForEveryEnd) {
                                  RiddersOptions(1e-3),
                                  1e-8))
         << static_cast<int>(end);
+  }
+  // The impulse condition of that touchdown: one row, the left foot's
+  // normal impulse, negated, of the impact at the flow's end; none for a
+  // touchdown from flight or a lift-off.
+  {
+    ShootingIntervalSpec spec;
+    spec.closed = 1u;
+    spec.next_closed = 3u;
+    spec.fraction = 0.5;
+    spec.substeps = 2;
+    spec.end = IntervalEnd::kTransition;
+    std::unique_ptr<ceres::CostFunction> impulse(
+        ShootingImpactImpulse<PlanarBiped>::Create(biped, spec, &smoothing));
+    ASSERT_EQ(impulse->num_residuals(), 1);
+    const Blocks blocks = {
+        Values(s), {0.1, -0.2, 0.05, 0.3}, {0.2, -0.1, 0.0, 0.25}, {0.2}};
+    EXPECT_TRUE(JacobiansCorrect(*impulse, blocks, RiddersOptions(1e-3), 1e-8));
+    const Eigen::VectorXd tau_start = Eigen::Vector4d(0.1, -0.2, 0.05, 0.3);
+    const Eigen::VectorXd tau_end = Eigen::Vector4d(0.2, -0.1, 0.0, 0.25);
+    const auto end = IntegrateShootingInterval(biped,
+                                               spec,
+                                               smoothing,
+                                               s.data(),
+                                               Vec<double, 4>(tau_start),
+                                               Vec<double, 4>(tau_end),
+                                               0.2);
+    const auto [qd_after, lambda] =
+        ImpactMap(biped,
+                  Vec<double, 11>(end.head<11>()),
+                  Vec<double, 11>(end.segment<11>(11)),
+                  3u);
+    const double* parameters[] = {
+        blocks[0].data(), blocks[1].data(), blocks[2].data(), blocks[3].data()};
+    double g = 0.0;
+    ASSERT_TRUE(impulse->Evaluate(parameters, &g, nullptr));
+    EXPECT_NEAR(g, -lambda[PlanarBiped::NormalForceIndex(0)], 1e-12);
+    for (const auto& [closed, next_closed] :
+         std::vector<std::pair<unsigned, unsigned>>{{0u, 1u}, {3u, 2u}}) {
+      spec.closed = closed;
+      spec.next_closed = next_closed;
+      EXPECT_EQ(ShootingImpactImpulse<PlanarBiped>::Rows(spec), 0)
+          << closed << " -> " << next_closed;
+    }
   }
   // A lift-off of the left foot from double support, and the cost of
   // transport of a biped interval.
