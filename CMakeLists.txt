@@ -66,6 +66,7 @@ add_library(ceres_gait
   ceres_gait/gait_transitions.cc
   ceres_gait/speed_sweep.cc
   ceres_gait/speed_sweep_file.cc
+  ceres_gait/speed_sweep_reference.cc
   ceres_gait/multi_start.cc
   # shooting/: the multiple-shooting reference
   shooting/multiple_shooting.cc

@@ -542,6 +542,107 @@ std::string SweepFileName(const SpeedSweepOptions& options) {
          std::to_string(options.shard_count) + ".json";
 }
 
+// The energetic error of the `scheme` point at `speed` with `gait`, as
+// text ("-" without one).
+std::string ErrorText(const SpeedSweepResult& result,
+                      Scheme scheme,
+                      double speed,
+                      const std::string& gait) {
+  for (const SpeedSweepPoint& point : result.points) {
+    if (point.scheme == scheme && std::abs(point.speed - speed) < 1e-9 &&
+        point.label == gait && std::isfinite(point.energetic_error)) {
+      char text[32];
+      std::snprintf(
+          text, sizeof(text), "%.1f%%", 100.0 * point.energetic_error);
+      return text;
+    }
+  }
+  return "-";
+}
+
+// The shooting rows (one per speed and prescribed gait) with the wrong-gait
+// penalty and the energetic error of each scheme's point of that gait, then
+// the ratio of the two schemes' errors at each speed where both exist.
+void ReferenceTable(const SpeedSweepResult& result, std::ostringstream* table) {
+  char line[512];
+  std::snprintf(line,
+                sizeof(line),
+                "multiple-shooting reference (prescribed sequence)\n"
+                "%-18s %6s %-6s %-9s %9s %8s %9s %9s %8s  %s\n",
+                "method",
+                "speed",
+                "usable",
+                "sequence",
+                "COT",
+                "penalty",
+                "error_BE",
+                "error_PT",
+                "time_s",
+                "from");
+  *table << line;
+  for (const SpeedSweepReference& reference : result.references) {
+    std::snprintf(
+        line,
+        sizeof(line),
+        "%-18s %6.3f %-6s %-9s %9.5f %8.3f %9s %9s %8.1f  %s%s%s\n",
+        "multiple_shooting",
+        reference.speed,
+        reference.usable ? "yes" : "NO",
+        reference.gait.c_str(),
+        reference.cost_of_transport,
+        reference.penalty,
+        ErrorText(
+            result, Scheme::kBackwardEuler, reference.speed, reference.gait)
+            .c_str(),
+        ErrorText(
+            result, Scheme::kPartialTrapezoid, reference.speed, reference.gait)
+            .c_str(),
+        reference.time_s,
+        reference.refined.empty() ? reference.message.c_str()
+                                  : reference.refined.c_str(),
+        reference.sequence_from.empty() ||
+                reference.sequence_from == reference.refined
+            ? ""
+            : " with the sequence of ",
+        reference.sequence_from == reference.refined
+            ? ""
+            : reference.sequence_from.c_str());
+    *table << line;
+  }
+  std::vector<double> ratios;
+  for (const SpeedSweepPoint& be : result.points) {
+    if (be.scheme != Scheme::kBackwardEuler || !(be.energetic_error > 0.0)) {
+      continue;
+    }
+    for (const SpeedSweepPoint& pt : result.points) {
+      if (pt.scheme == Scheme::kPartialTrapezoid &&
+          std::abs(pt.speed - be.speed) < 1e-9 && pt.label == be.label &&
+          std::isfinite(pt.energetic_error)) {
+        ratios.push_back(pt.energetic_error / be.energetic_error);
+        std::snprintf(line,
+                      sizeof(line),
+                      "energetic error PT / BE at v = %.3f (%s): %.2f\n",
+                      be.speed,
+                      be.label.c_str(),
+                      ratios.back());
+        *table << line;
+      }
+    }
+  }
+  if (ratios.size() > 1) {
+    std::sort(ratios.begin(), ratios.end());
+    const size_t n = ratios.size();
+    const double median =
+        n % 2 == 1 ? ratios[n / 2] : 0.5 * (ratios[n / 2 - 1] + ratios[n / 2]);
+    std::snprintf(line,
+                  sizeof(line),
+                  "energetic error PT / BE: median %.2f over %zu speeds\n",
+                  median,
+                  n);
+    *table << line;
+  }
+}
+
 }  // namespace
 
 void FindSweepTransitions(SpeedSweepResult* result) {
@@ -667,6 +768,7 @@ bool MergeSpeedSweeps(const std::vector<std::string>& parts,
             .string();
       };
       point.directory = relative(point.directory);
+      point.energetic_error = NAN;  // references are not merged
       for (SweepCandidate& candidate : point.candidates) {
         candidate.directory = relative(candidate.directory);
       }
@@ -743,6 +845,7 @@ std::string SpeedSweepTable(const SpeedSweepResult& result) {
       table << line;
     }
   }
+  if (!result.references.empty()) ReferenceTable(result, &table);
   return table.str();
 }
 

@@ -53,6 +53,7 @@
 #ifndef CERES_GAIT_CERES_GAIT_SPEED_SWEEP_H_
 #define CERES_GAIT_CERES_GAIT_SPEED_SWEEP_H_
 
+#include <cmath>
 #include <map>
 #include <string>
 #include <vector>
@@ -113,6 +114,24 @@ struct SweepCandidate {
   bool reused = false;  // read from an earlier run
 };
 
+// The multiple-shooting reference at one speed with one prescribed contact
+// sequence (ceres_gait/speed_sweep_reference.h).
+struct SpeedSweepReference {
+  double speed = 0.0;
+  std::string gait;  // the prescribed sequence: "walking" or "running"
+  bool usable = false;
+  std::string message;
+  double cost_of_transport = NAN;
+  // cost_of_transport / the lowest usable reference COT at this speed (the
+  // wrong-gait penalty; 1 for the better gait); NaN when not usable.
+  double penalty = NAN;
+  double time_s = 0.0;
+  std::string directory;      // relative to the sweep's directory
+  std::string refined;        // the collocation point it started from
+  std::string sequence_from;  // the collocation point whose sequence it has
+  bool reused = false;        // read from an earlier run
+};
+
 struct SpeedSweepPoint {
   Scheme scheme = Scheme::kBackwardEuler;
   double speed = 0.0;
@@ -131,12 +150,17 @@ struct SpeedSweepPoint {
   std::string start;          // the winning candidate's start
   std::string directory;      // the winning candidate's directory
   std::vector<SweepCandidate> candidates;
+  // |COT - COT_shooting| / COT_shooting against the reference of this
+  // point's gait label at its speed; NaN without one.
+  double energetic_error = NAN;
 };
 
 struct SpeedSweepResult {
   std::string problem;
   std::vector<SpeedSweepPoint> points;  // by scheme, then speed
   std::map<Scheme, std::vector<GaitTransition>> transitions;
+  // By speed, then gait; empty unless the sweep was refined.
+  std::vector<SpeedSweepReference> references;
   double wall_time_s = 0.0;
 };
 
@@ -149,7 +173,8 @@ bool RunSpeedSweep(const SpeedSweepOptions& options,
 // Joins sweep files (paths of files, or directories whose sweep.json /
 // sweep_shard*.json are read) into output_dir/sweep.json; for a speed and
 // scheme found in several parts the better point wins. Point directories
-// are rewritten relative to output_dir.
+// are rewritten relative to output_dir. Shooting references are not merged:
+// refine the merged sweep (ceres_gait/speed_sweep_reference.h).
 bool MergeSpeedSweeps(const std::vector<std::string>& parts,
                       const std::string& output_dir,
                       SpeedSweepResult* result,
@@ -158,7 +183,8 @@ bool MergeSpeedSweeps(const std::vector<std::string>& parts,
 // The per-gait transitions of each scheme's points.
 void FindSweepTransitions(SpeedSweepResult* result);
 
-// The table of points, then the transitions, as printed by the CLI.
+// The table of points, then the transitions, then the references (with
+// each collocation point's energetic error), as printed by the CLI.
 std::string SpeedSweepTable(const SpeedSweepResult& result);
 
 }  // namespace ceres_gait

@@ -51,7 +51,22 @@ json PointJson(const SpeedSweepPoint& point) {
           {"solve_time_s", point.solve_time_s},
           {"start", point.start},
           {"directory", point.directory},
-          {"candidates", candidates}};
+          {"candidates", candidates},
+          {"energetic_error", NumberOrNull(point.energetic_error)}};
+}
+
+json ReferenceJson(const SpeedSweepReference& reference) {
+  return {{"speed", reference.speed},
+          {"gait", reference.gait},
+          {"usable", reference.usable},
+          {"message", reference.message},
+          {"cost_of_transport", NumberOrNull(reference.cost_of_transport)},
+          {"penalty", NumberOrNull(reference.penalty)},
+          {"time_s", reference.time_s},
+          {"directory", reference.directory},
+          {"refined", reference.refined},
+          {"sequence_from", reference.sequence_from},
+          {"reused", reference.reused}};
 }
 
 json TransitionJson(const GaitTransition& transition) {
@@ -185,6 +200,38 @@ bool ReadPoint(const json& value,
     }
     point->candidates.push_back(candidate);
   }
+  // Written since the sweep's shooting reference; absent in older files.
+  point->energetic_error = NAN;
+  if (value.contains("energetic_error") &&
+      !reader->GetOrNull(
+          value, "energetic_error", where, &point->energetic_error)) {
+    return false;
+  }
+  if (!std::isfinite(point->energetic_error)) point->energetic_error = NAN;
+  return true;
+}
+
+bool ReadReference(const json& value,
+                   const std::string& where,
+                   Reader* reader,
+                   SpeedSweepReference* reference) {
+  if (!(reader->Get(value, "speed", where, &reference->speed) &&
+        reader->Get(value, "gait", where, &reference->gait) &&
+        reader->Get(value, "usable", where, &reference->usable) &&
+        reader->Get(value, "message", where, &reference->message) &&
+        reader->GetOrNull(
+            value, "cost_of_transport", where, &reference->cost_of_transport) &&
+        reader->GetOrNull(value, "penalty", where, &reference->penalty) &&
+        reader->Get(value, "time_s", where, &reference->time_s) &&
+        reader->Get(value, "directory", where, &reference->directory) &&
+        reader->Get(value, "refined", where, &reference->refined) &&
+        reader->Get(value, "sequence_from", where, &reference->sequence_from) &&
+        reader->Get(value, "reused", where, &reference->reused))) {
+    return false;
+  }
+  for (double* number : {&reference->cost_of_transport, &reference->penalty}) {
+    if (!std::isfinite(*number)) *number = NAN;
+  }
   return true;
 }
 
@@ -203,11 +250,18 @@ std::string SpeedSweepJson(const SpeedSweepResult& result) {
     }
     transitions[ToString(scheme)] = entries;
   }
-  const json sweep = {{"problem", result.problem},
-                      {"parameter", "speed"},
-                      {"wall_time_s", result.wall_time_s},
-                      {"points", points},
-                      {"transitions", transitions}};
+  json sweep = {{"problem", result.problem},
+                {"parameter", "speed"},
+                {"wall_time_s", result.wall_time_s},
+                {"points", points},
+                {"transitions", transitions}};
+  if (!result.references.empty()) {
+    json references = json::array();
+    for (const SpeedSweepReference& reference : result.references) {
+      references.push_back(ReferenceJson(reference));
+    }
+    sweep["reference"] = references;
+  }
   return sweep.dump(1) + "\n";
 }
 
@@ -249,6 +303,21 @@ bool ReadSpeedSweepFile(const std::string& path,
       return false;
     }
     result->points.push_back(point);
+  }
+  if (sweep.contains("reference")) {
+    const json references = sweep["reference"];
+    if (!references.is_array())
+      return reader.Fail("reference", "must be a list");
+    for (size_t i = 0; i < references.size(); ++i) {
+      SpeedSweepReference reference;
+      if (!ReadReference(references[i],
+                         "reference[" + std::to_string(i) + "].",
+                         &reader,
+                         &reference)) {
+        return false;
+      }
+      result->references.push_back(reference);
+    }
   }
   FindSweepTransitions(result);
   return true;

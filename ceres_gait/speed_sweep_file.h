@@ -13,10 +13,14 @@
 //                candidates), start (the winner), directory (the winner's
 //                result directory, relative to the file), candidates [{start,
 //                directory, usable, cost_of_transport, label, solve_time_s,
-//                reused}]
+//                reused}], energetic_error (null without a reference of
+//                its gait; ceres_gait/speed_sweep_reference.h)
 //   transitions  per scheme, a list of {from, to, speed_below, speed_above,
 //                speed, flight_fraction_below, flight_fraction_above,
 //                abrupt_flight} (ceres_gait/gait_transitions.h)
+//   reference    only in a refined sweep: per speed and gait {speed, gait,
+//                usable, message, cost_of_transport, penalty, time_s,
+//                directory, refined, sequence_from, reused}
 #ifndef CERES_GAIT_CERES_GAIT_SPEED_SWEEP_FILE_H_
 #define CERES_GAIT_CERES_GAIT_SPEED_SWEEP_FILE_H_
 

@@ -12,7 +12,9 @@ SWEEP_DIR):
 
   fig8_cost_of_transport.png/.svg   COT against speed, one panel per scheme,
       each point coloured by its gait label, points that are not usable
-      drawn hollow;
+      drawn hollow; in a refined sweep (ceres_gait/speed_sweep_reference.h)
+      the multiple-shooting COT of the prescribed walking and running
+      sequences as dashed lines in every panel (usable references only);
   fig9_support_and_flight.png/.svg  double-support time and flight time of
       the full stride against speed, per scheme;
   <scheme>/fig6_stick_figures.png/.svg, <scheme>/fig7_vertical_forces...
@@ -104,6 +106,32 @@ def read_sweep(sweep_dir):
     return schemes
 
 
+def read_references(sweep_dir):
+    """The usable shooting references of sweep.json by gait, each sorted by
+    speed: {gait: [(speed, cot)]}; empty when the sweep was not refined."""
+    path = os.path.join(sweep_dir, "sweep.json")
+    root = load_json(path, "sweep file")
+    references = root.get("reference", [])
+    if not isinstance(references, list):
+        raise InputError(f"{path}: reference must be a list")
+    gaits = {}
+    for i, reference in enumerate(references):
+        where = f"{path}: reference[{i}]"
+        if not isinstance(reference, dict):
+            raise InputError(f"{where}: not an object")
+        if not isinstance(reference.get("gait"), str):
+            raise InputError(f"{where}.gait must be a string")
+        if not is_number(reference.get("speed")):
+            raise InputError(f"{where}.speed must be a number")
+        cot = reference.get("cost_of_transport")
+        if reference.get("usable") is True and is_number(cot):
+            gaits.setdefault(reference["gait"], []).append(
+                (float(reference["speed"]), float(cot)))
+    for entries in gaits.values():
+        entries.sort()
+    return gaits
+
+
 def colour(label):
     return GAIT_COLOURS.get(label, "tab:orange")
 
@@ -124,9 +152,14 @@ def per_scheme_figure(out_dir, schemes, base, ylabel, draw):
     return plot_biped.save(figure, out_dir, base)
 
 
-def draw_cost_of_transport(axis, points):
+def draw_cost_of_transport(axis, points, references=None):
     axis.plot([p["speed"] for p in points], [p["cot"] for p in points],
               color="0.6", linewidth=0.8, zorder=1)
+    for gait, entries in (references or {}).items():
+        axis.plot([speed for speed, _ in entries],
+                  [cot for _, cot in entries], "--", marker="x",
+                  color=colour(gait), linewidth=1.0, zorder=1,
+                  label=f"shooting, {gait} sequence")
     seen = set()
     for p in points:
         first = p["label"] not in seen
@@ -169,8 +202,10 @@ def representative_points(points, count=3):
 def plot_sweep(sweep_dir, out_dir):
     out_dir = out_dir or sweep_dir
     schemes = read_sweep(sweep_dir)
-    written = per_scheme_figure(out_dir, schemes, "fig8_cost_of_transport",
-                                "cost of transport", draw_cost_of_transport)
+    references = read_references(sweep_dir)
+    written = per_scheme_figure(
+        out_dir, schemes, "fig8_cost_of_transport", "cost of transport",
+        lambda axis, points: draw_cost_of_transport(axis, points, references))
     written += per_scheme_figure(out_dir, schemes, "fig9_support_and_flight",
                                  "time per stride [sqrt(l0/g)]",
                                  draw_support_and_flight)

@@ -43,6 +43,8 @@ ceres_gait_add_test(gait_analysis_test ceres_gait/gait_analysis_test.cc)
 ceres_gait_add_test(biped_gait_problem_test ceres_gait/biped_gait_problem_test.cc)
 ceres_gait_add_test(gait_transitions_test ceres_gait/gait_transitions_test.cc)
 ceres_gait_add_test(speed_sweep_test ceres_gait/speed_sweep_test.cc)
+ceres_gait_add_test(speed_sweep_reference_test
+                    ceres_gait/speed_sweep_reference_test.cc)
 ceres_gait_add_test(loss_functions_test ceres_gait/loss_functions_test.cc)
 ceres_gait_add_test(tracking_loss_test ceres_gait/tracking_loss_test.cc)
 ceres_gait_add_test(user_model_test ceres_gait/user_model_test.cc)

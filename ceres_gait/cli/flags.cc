@@ -96,9 +96,10 @@ DEFINE_string(sequence,
               "scaled to this stride time.");
 DEFINE_string(reference,
               "none",
-              "sweep of an apex height: 'shooting' refines every height with "
-              "the multiple-shooting reference (Fig. 5's reference column; "
-              "--intervals, --substeps apply), 'none' does not.");
+              "sweep: 'shooting' refines every apex height (Fig. 5), or "
+              "every speed with the walking and the running sequence "
+              "(Fig. 8), with the multiple-shooting reference (--intervals, "
+              "--substeps apply); 'none' does not.");
 DEFINE_string(
     loss,
     "",
@@ -552,7 +553,8 @@ std::string Usage() {
            "shooting)\n"
            "  ceres_gait sweep biped [--speeds=0.1:1.3:0.05] [--schemes=...] "
            "[--directions=up,down]\n"
-           "        [--restarts=K] [--jobs=J] [--shard=I/N]\n"
+           "        [--restarts=K] [--jobs=J] [--shard=I/N] "
+           "[--reference=shooting]\n"
            "                                      the optimal gait and COT vs "
            "speed, continued up and down\n"
            "  ceres_gait sweep --merge PART... --output_dir=DIR\n"
@@ -566,6 +568,11 @@ std::string Usage() {
            "result's contact sequence;\n"
            "                                      prints its energetic "
            "error\n"
+           "  ceres_gait refine SWEEP_DIR [--intervals=8] [--substeps=8]\n"
+           "                                      every speed of a biped "
+           "sweep with the walking and the\n"
+           "                                      running sequence (Fig. 8's "
+           "reference)\n"
            "  ceres_gait --help\n\n"
            "PROBLEM is a built-in name ("
         << BuiltinProblemNames()

@@ -20,6 +20,7 @@
 #include "ceres_gait/result_reader.h"
 #include "ceres_gait/result_writer.h"
 #include "ceres_gait/speed_sweep.h"
+#include "ceres_gait/speed_sweep_reference.h"
 #include "glog/logging.h"
 #include "homotopy/homotopy_solver.h"
 #include "nlohmann/json.hpp"
@@ -193,6 +194,20 @@ int MergeSweeps(const ParsedCommandLine& command_line) {
   return UsableExitCode(result.points);
 }
 
+// The shooting reference of the speed sweep in sweep_dir: prints the table
+// with the reference rows; the exit code of its references.
+int RefineSweep(const std::string& sweep_dir, const ShootingOptions& options) {
+  SpeedSweepResult result;
+  std::string error;
+  if (!RefineSpeedSweep(sweep_dir, options, &result, &error)) {
+    return UsageError("refine: " + error);
+  }
+  std::cout << SpeedSweepTable(result) << "wrote " << sweep_dir
+            << "/sweep.json and one result directory per reference under "
+            << sweep_dir << "/shooting_<gait>/v<speed>/\n";
+  return UsableExitCode(result.references);
+}
+
 // `sweep` of a half-stride gait over speed.
 int SpeedSweepCommand(const ParsedCommandLine& command_line,
                       ProblemSpec problem) {
@@ -205,6 +220,18 @@ int SpeedSweepCommand(const ParsedCommandLine& command_line,
       !ShardFlag(&options.shard_index, &options.shard_count, &error) ||
       !JobsFlag(&options.jobs, &error)) {
     return UsageError(error);
+  }
+  bool shooting_reference = false;
+  ShootingOptions shooting;
+  if (!ShootingReferenceFlag(&shooting_reference, &error) ||
+      !ShootingFlags(
+          &shooting.intervals_per_phase, &shooting.substeps, &error)) {
+    return UsageError(error);
+  }
+  if (shooting_reference && options.shard_count > 1) {
+    return UsageError(
+        "--reference=shooting: a shard is not the whole sweep; merge the "
+        "shards, then `ceres_gait refine MERGED_DIR`");
   }
   if (command_line.set_flags.count("restarts")) {
     options.restarts = RestartsFlag();
@@ -223,7 +250,11 @@ int SpeedSweepCommand(const ParsedCommandLine& command_line,
             << (options.shard_count > 1 ? "/sweep_shard*.json" : "/sweep.json")
             << " and one result directory per candidate under "
             << options.output_dir << "/<scheme>/v<speed>/\n";
-  return UsableExitCode(result.points);
+  const int status = UsableExitCode(result.points);
+  if (!shooting_reference) return status;
+  shooting.verbosity = options.verbosity;
+  const int reference_status = RefineSweep(options.output_dir, shooting);
+  return status == kUsable ? reference_status : status;
 }
 
 int Sweep(const ParsedCommandLine& command_line) {
@@ -248,11 +279,6 @@ int Sweep(const ParsedCommandLine& command_line) {
     return UsageError(error);
   }
   if (options.problem.half_stride) {
-    if (command_line.set_flags.count("reference")) {
-      return UsageError(
-          "--reference: the shooting reference is built into apex sweeps "
-          "only; refine a speed sweep's results with `refine`");
-    }
     return SpeedSweepCommand(command_line, options.problem);
   }
   if (command_line.set_flags.count("restarts") &&
@@ -318,6 +344,16 @@ int Refine(const ParsedCommandLine& command_line) {
   }
   options.verbosity = Verbose() ? 1 : 0;
   const std::string& source = command_line.positional[0];
+  if (std::filesystem::is_regular_file(std::filesystem::path(source) /
+                                       "sweep.json")) {
+    if (!SequenceFlag().empty() || command_line.set_flags.count("output_dir")) {
+      return UsageError(
+          "refine SWEEP_DIR prescribes the sweep's walking and running "
+          "sequences and writes into SWEEP_DIR: --sequence and --output_dir "
+          "do not apply");
+    }
+    return RefineSweep(source, options);
+  }
   Refinement refinement;
   std::vector<ShootingPhase> sequence;
   if (!SequenceFlag().empty()) {

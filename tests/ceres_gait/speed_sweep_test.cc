@@ -3,22 +3,27 @@
 // must have, the winner is the best usable candidate, every result
 // directory was solved at its point's speed and scheme, sweep.json reads
 // back to the same points, a rerun reuses every candidate, shards and
-// --merge join to the same points. Also the sweep file's and the options'
-// errors.
+// --merge join to the same points, the merged sweep's shooting reference
+// has an entry per speed and gait with its source's sequence. Also the sweep
+// file's and the options' errors.
 #include "ceres_gait/speed_sweep.h"
 
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <set>
 #include <string>
+#include <vector>
 
 #include "ceres_gait/builtin_problems.h"
 #include "ceres_gait/speed_sweep_file.h"
+#include "ceres_gait/speed_sweep_reference.h"
 #include "gtest/gtest.h"
 #include "nlohmann/json.hpp"
+#include "shooting/refine.h"
 #include "tests/small_biped_problem.h"
 
 namespace ceres_gait {
@@ -187,6 +192,79 @@ void ExpectShardsMerge(const fs::path& directory,
   EXPECT_TRUE(fs::exists(merged_dir / "sweep.json"));
 }
 
+// The shooting reference of the merged sweep, with a shooting grid far too
+// coarse and short to converge (the choices are tested in
+// speed_sweep_reference_test.cc; here, that every speed and gait gets its
+// entry, that a refinement prescribes its source's contact sequence, and
+// that a second run reads the refinements back instead of solving them).
+void ExpectShootingReference(const fs::path& directory) {
+  const fs::path merged_dir = directory / "merged";
+  ShootingOptions shooting;
+  shooting.intervals_per_phase = 2;
+  shooting.substeps = 1;
+  shooting.max_outer_iterations = 2;
+  shooting.max_iterations_per_solve = 10;
+  shooting.num_threads = 1;
+  SpeedSweepResult refined;
+  std::string error;
+  ASSERT_TRUE(RefineSpeedSweep(
+      merged_dir.string(), shooting, &refined, &error, /*progress=*/false))
+      << error;
+  ASSERT_EQ(refined.references.size(), 4u);  // 2 speeds x walking, running
+  int attempted = 0;
+  for (size_t i = 0; i < refined.references.size(); ++i) {
+    const SpeedSweepReference& reference = refined.references[i];
+    EXPECT_DOUBLE_EQ(reference.speed, i < 2 ? 0.4 : 0.5);
+    EXPECT_EQ(reference.gait, ReferenceGaits()[i % 2]);
+    const int source = SequenceSource(refined.points, reference.gait);
+    if (source < 0) {
+      EXPECT_NE(reference.message.find(reference.gait), std::string::npos)
+          << reference.message;
+      continue;
+    }
+    ++attempted;
+    const nlohmann::json written =
+        ReadJson(merged_dir / reference.directory / "result.json");
+    EXPECT_EQ(written["method"], "multiple_shooting");
+    // The contact sets of the prescribed sequence, by name (biped: L, R).
+    ProblemSpec spec;
+    std::vector<ShootingPhase> expected;
+    const std::string start = (merged_dir / reference.refined).string();
+    ASSERT_TRUE(ReadRefinementProblem(start, &spec, &error)) << error;
+    ASSERT_TRUE(ParseContactSequence(
+        spec,
+        "@" + (merged_dir / reference.sequence_from).string(),
+        shooting,
+        &expected,
+        &error))
+        << error;
+    ASSERT_EQ(written["phases"].size(), expected.size());
+    for (size_t p = 0; p < expected.size(); ++p) {
+      std::vector<std::string> names;
+      if (expected[p].closed & 1u) names.push_back("L");
+      if (expected[p].closed & 2u) names.push_back("R");
+      EXPECT_EQ(
+          written["phases"][p]["contacts"].get<std::vector<std::string>>(),
+          names)
+          << reference.directory << " phase " << p;
+    }
+  }
+  std::printf("[ reference ] %d of 4 references had a sequence source\n",
+              attempted);
+  const nlohmann::json sweep = ReadJson(merged_dir / "sweep.json");
+  EXPECT_EQ(sweep["reference"].size(), 4u);
+  SpeedSweepResult again;
+  ASSERT_TRUE(RefineSpeedSweep(
+      merged_dir.string(), shooting, &again, &error, /*progress=*/false))
+      << error;
+  ASSERT_EQ(again.references.size(), 4u);
+  for (size_t i = 0; i < 4; ++i) {
+    if (refined.references[i].refined.empty()) continue;
+    EXPECT_TRUE(again.references[i].reused) << again.references[i].directory;
+    EXPECT_EQ(again.references[i].usable, refined.references[i].usable);
+  }
+}
+
 // One test (one process, one solve of the small sweep) for all the checks.
 TEST(SpeedSweep, SmallSweepEndToEnd) {
   const fs::path directory =
@@ -212,6 +290,10 @@ TEST(SpeedSweep, SmallSweepEndToEnd) {
   {
     SCOPED_TRACE("shards and merge");
     ExpectShardsMerge(directory, result);
+  }
+  {
+    SCOPED_TRACE("shooting reference");
+    ExpectShootingReference(directory);
   }
   fs::remove_all(directory);
 }

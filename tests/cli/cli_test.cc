@@ -249,6 +249,16 @@ TEST_F(CliTest, RefineWritesTheShootingResult) {
   ExpectUsageError("refine " + hop + " --substeps=0", "--substeps");
   const std::string not_result = WriteFile("x.json", "{\"name\": 1}");
   ExpectUsageError("refine " + not_result, "not a collocation result");
+  // A directory with a sweep.json is a sweep to refine: it takes neither a
+  // sequence nor an output directory, and a malformed sweep file is named.
+  fs::create_directories(Path("sweep_dir"));
+  WriteFile("sweep_dir/sweep.json", "{\"problem\": \"biped\"}");
+  ExpectUsageError("refine " + Path("sweep_dir") + " --sequence=L",
+                   "--sequence");
+  const ToolRun malformed_sweep = RunTool("refine " + Path("sweep_dir"));
+  EXPECT_EQ(malformed_sweep.exit_code, 2) << malformed_sweep.output;
+  EXPECT_NE(malformed_sweep.output.find("parameter"), std::string::npos)
+      << malformed_sweep.output;
 }
 
 TEST_F(CliTest, BadProblemFilesExitTwoNamingFileAndField) {
@@ -363,7 +373,8 @@ TEST_F(CliTest, SweepWithTheShootingReference) {
   EXPECT_NE(run.output.find("multiple_shooting"), std::string::npos)
       << run.output;
   ExpectUsageError("sweep hopper_hop --reference=exact", "--reference");
-  ExpectUsageError("sweep biped --reference=shooting", "--reference");
+  ExpectUsageError("sweep biped --reference=shooting --shard=1/2",
+                   "--reference");
 }
 
 TEST_F(CliTest, SpeedSweepAndPlotFlagErrors) {

@@ -6,8 +6,9 @@ result per point, from plot_biped_test.write_result), runs the script as a
 subprocess and checks the figures and animations it writes: Figs. 8 and 9
 name every gait, Figs. 6 and 7 are drawn per scheme, and each GIF loops with
 one frame per knot of the full stride and frames that differ (the legs
-move). Also the choice of the three speeds shown and the errors for missing
-or malformed input.
+move). Also the shooting references of a refined sweep in Fig. 8, the
+choice of the three speeds shown and the errors for missing or malformed
+input.
 
 Run with
   /usr/bin/python3 -m unittest tests/scripts/plot_sweep_test.py
@@ -144,6 +145,46 @@ class PlotSweepTest(unittest.TestCase):
                          [0.1, 0.2, 0.5])
         single = module.representative_points(points(["running"]))
         self.assertEqual(len(single), 1)
+
+    def test_shooting_references_in_figure_8(self):
+        # A refined sweep: the usable references of each gait are drawn as
+        # one dashed line per prescribed sequence; a reference that is not
+        # usable is left out, and a malformed one is named.
+        module = plot_test_support.load_module("plot_sweep", SCRIPT)
+        refined = os.path.join(self.tmp, "refined")
+        shutil.copytree(self.sweep, refined, dirs_exist_ok=True)
+        path = os.path.join(refined, "sweep.json")
+        with open(path) as f:
+            root = json.load(f)
+        root["reference"] = [
+            {"speed": speed, "gait": gait, "usable": usable,
+             "cost_of_transport": cot}
+            for speed, gait, usable, cot in (
+                (0.3, "walking", True, 0.05), (0.3, "running", True, 0.10),
+                (0.9, "walking", False, 0.50), (0.9, "running", True, 0.20))]
+        with open(path, "w") as f:
+            json.dump(root, f)
+        references = module.read_references(refined)
+        self.assertEqual(references, {"walking": [(0.3, 0.05)],
+                                      "running": [(0.3, 0.10), (0.9, 0.20)]})
+        written = module.per_scheme_figure(
+            refined, module.read_sweep(refined), "fig8_cost_of_transport",
+            "cost of transport",
+            lambda axis, points: module.draw_cost_of_transport(
+                axis, points, references))
+        svg_path = os.path.join(refined, "fig8_cost_of_transport.svg")
+        self.assertIn(svg_path, written)
+        with open(svg_path, encoding="utf-8") as f:
+            svg = f.read()
+        for text in ("shooting, walking sequence",
+                     "shooting, running sequence"):
+            self.assertTrue(text in svg, text)
+        root["reference"] = [{"gait": "walking"}]
+        with open(path, "w") as f:
+            json.dump(root, f)
+        with self.assertRaises(module.InputError) as raised:
+            module.read_references(refined)
+        self.assertIn("reference[0].speed", str(raised.exception))
 
     def test_missing_or_malformed_sweep(self):
         result = plot_test_support.run_script(

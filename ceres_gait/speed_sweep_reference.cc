@@ -1,0 +1,280 @@
+#include "ceres_gait/speed_sweep_reference.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <vector>
+
+#include "ceres_gait/atomic_file.h"
+#include "ceres_gait/speed_sweep_file.h"
+#include "nlohmann/json.hpp"
+#include "shooting/refine.h"
+
+namespace ceres_gait {
+namespace {
+
+std::string ReferenceDirectory(const std::string& gait, double speed) {
+  char name[96];
+  std::snprintf(name, sizeof(name), "shooting_%s/v%.4g", gait.c_str(), speed);
+  return name;
+}
+
+// Whether `path` ends with the path components of `tail` after its leading
+// ".." (a merged sweep names its points relative to itself, "../part/...").
+bool EndsWithPath(const std::string& path, const std::string& tail) {
+  std::vector<std::filesystem::path> a, b;
+  for (const auto& part : std::filesystem::path(path).lexically_normal()) {
+    a.push_back(part);
+  }
+  for (const auto& part : std::filesystem::path(tail).lexically_normal()) {
+    if (!(b.empty() && (part == ".." || part == "."))) b.push_back(part);
+  }
+  return !b.empty() && b.size() <= a.size() &&
+         std::equal(b.rbegin(), b.rend(), a.rbegin());
+}
+
+// Reads an earlier refinement in `directory` into *reference when it was
+// written by multiple shooting with the same intervals and substeps, from
+// the same collocation result (reference->refined).
+bool ReadEarlierReference(const std::string& directory,
+                          const ShootingOptions& options,
+                          SpeedSweepReference* reference) {
+  std::ifstream file(directory + "/result.json");
+  if (!file) return false;
+  const nlohmann::json result = nlohmann::json::parse(file, nullptr, false);
+  if (result.is_discarded() || !result.is_object() ||
+      result.value("method", "") != "multiple_shooting") {
+    return false;
+  }
+  const nlohmann::json shooting = result.value("shooting", nlohmann::json());
+  const nlohmann::json metrics = result.value("metrics", nlohmann::json());
+  if (!shooting.is_object() || !metrics.is_object() ||
+      shooting.value("intervals_per_phase", -1) !=
+          options.intervals_per_phase ||
+      shooting.value("substeps", -1) != options.substeps ||
+      !metrics.contains("cost_of_transport") ||
+      !metrics["cost_of_transport"].is_number() || !result.contains("usable") ||
+      !result["usable"].is_boolean()) {
+    return false;
+  }
+  const nlohmann::json collocation =
+      result.value("collocation", nlohmann::json());
+  if (!collocation.is_object() || !collocation.contains("path") ||
+      !collocation["path"].is_string() ||
+      !EndsWithPath(collocation["path"].get<std::string>(),
+                    reference->refined + "/result.json")) {
+    return false;
+  }
+  reference->usable = result["usable"].get<bool>();
+  reference->message = result.value("message", "");
+  reference->cost_of_transport = metrics["cost_of_transport"].get<double>();
+  reference->time_s = metrics.value("solve_time_s", 0.0);
+  reference->reused = true;
+  return true;
+}
+
+// Refines reference->refined with the sequence of reference->sequence_from
+// (its own when the two are the same) into reference->directory; false only
+// on an I/O failure.
+bool RefineOne(const std::string& sweep_dir,
+               const ShootingOptions& options,
+               SpeedSweepReference* reference,
+               std::string* error) {
+  const std::string result_path = sweep_dir + "/" + reference->refined;
+  std::vector<ShootingPhase> sequence;
+  if (reference->sequence_from != reference->refined) {
+    ProblemSpec spec;
+    std::string parse_error;
+    if (!ReadRefinementProblem(result_path, &spec, &parse_error) ||
+        !ParseContactSequence(spec,
+                              "@" + sweep_dir + "/" + reference->sequence_from,
+                              options,
+                              &sequence,
+                              &parse_error)) {
+      reference->message = parse_error;
+      return true;
+    }
+  }
+  Refinement refinement;
+  std::string refine_error;
+  if (!RefineCollocationResult(result_path,
+                               options,
+                               sequence.empty() ? nullptr : &sequence,
+                               &refinement,
+                               &refine_error)) {
+    reference->message = refine_error;
+    return true;
+  }
+  if (!WriteRefinement(
+          refinement, options, sweep_dir + "/" + reference->directory, error)) {
+    return false;
+  }
+  const ShootingSolution& shooting = refinement.shooting;
+  reference->usable = shooting.usable;
+  reference->message = shooting.message;
+  reference->cost_of_transport = shooting.cost_of_transport;
+  reference->time_s = shooting.time_s;
+  return true;
+}
+
+}  // namespace
+
+const std::vector<std::string>& ReferenceGaits() {
+  static const std::vector<std::string> gaits = {"walking", "running"};
+  return gaits;
+}
+
+int SequenceSource(const std::vector<SpeedSweepPoint>& points,
+                   const std::string& gait) {
+  // Walking: the lowest speed; otherwise (running) the highest.
+  const bool lowest = gait == "walking";
+  int found = -1;
+  for (size_t i = 0; i < points.size(); ++i) {
+    const SpeedSweepPoint& point = points[i];
+    if (!point.usable || point.label != gait) continue;
+    if (found < 0) {
+      found = static_cast<int>(i);
+      continue;
+    }
+    const SpeedSweepPoint& best = points[found];
+    const bool same_speed = std::abs(point.speed - best.speed) < 1e-9;
+    if (same_speed
+            ? point.scheme == Scheme::kPartialTrapezoid
+            : (lowest ? point.speed < best.speed : point.speed > best.speed)) {
+      found = static_cast<int>(i);
+    }
+  }
+  return found;
+}
+
+RefinementStart StartToRefine(const std::vector<SpeedSweepPoint>& points,
+                              double speed,
+                              const std::string& gait) {
+  const auto at_speed = [&](const SpeedSweepPoint& point) {
+    return std::abs(point.speed - speed) < 1e-9;
+  };
+  // A usable candidate of the gait: partial trapezoid first, then lower COT.
+  bool best_is_pt = false;
+  const SweepCandidate* best = nullptr;
+  for (const SpeedSweepPoint& point : points) {
+    if (!at_speed(point)) continue;
+    const bool is_pt = point.scheme == Scheme::kPartialTrapezoid;
+    for (const SweepCandidate& candidate : point.candidates) {
+      if (!candidate.usable || candidate.label != gait) continue;
+      if (best == nullptr || (is_pt && !best_is_pt) ||
+          (is_pt == best_is_pt &&
+           candidate.cost_of_transport < best->cost_of_transport)) {
+        best = &candidate;
+        best_is_pt = is_pt;
+      }
+    }
+  }
+  if (best != nullptr) return {best->directory, best->label};
+  // Else the usable point: partial trapezoid first.
+  const SpeedSweepPoint* found = nullptr;
+  for (const SpeedSweepPoint& point : points) {
+    if (!at_speed(point) || !point.usable) continue;
+    if (found == nullptr || point.scheme == Scheme::kPartialTrapezoid) {
+      found = &point;
+    }
+  }
+  if (found != nullptr) return {found->directory, found->label};
+  return {};
+}
+
+void CompareWithReferences(SpeedSweepResult* result) {
+  const auto same_speed = [](double a, double b) {
+    return std::abs(a - b) < 1e-9;
+  };
+  const auto usable_cot = [](const SpeedSweepReference& reference) {
+    return reference.usable && reference.cost_of_transport > 0.0;
+  };
+  for (SpeedSweepReference& reference : result->references) {
+    double lowest = HUGE_VAL;
+    for (const SpeedSweepReference& other : result->references) {
+      if (same_speed(other.speed, reference.speed) && usable_cot(other)) {
+        lowest = std::min(lowest, other.cost_of_transport);
+      }
+    }
+    reference.penalty =
+        usable_cot(reference) ? reference.cost_of_transport / lowest : NAN;
+  }
+  for (SpeedSweepPoint& point : result->points) {
+    point.energetic_error = NAN;
+    for (const SpeedSweepReference& reference : result->references) {
+      if (same_speed(reference.speed, point.speed) &&
+          reference.gait == point.label && usable_cot(reference) &&
+          point.usable) {
+        point.energetic_error =
+            std::abs(point.cost_of_transport - reference.cost_of_transport) /
+            reference.cost_of_transport;
+      }
+    }
+  }
+}
+
+bool RefineSpeedSweep(const std::string& sweep_dir,
+                      const ShootingOptions& options,
+                      SpeedSweepResult* result,
+                      std::string* error,
+                      bool progress) {
+  const std::string sweep_file = sweep_dir + "/sweep.json";
+  if (!ReadSpeedSweepFile(sweep_file, result, error)) return false;
+  std::vector<double> speeds;
+  for (const SpeedSweepPoint& point : result->points) {
+    if (std::none_of(speeds.begin(), speeds.end(), [&](double speed) {
+          return std::abs(speed - point.speed) < 1e-9;
+        })) {
+      speeds.push_back(point.speed);
+    }
+  }
+  std::sort(speeds.begin(), speeds.end());
+  result->references.clear();
+  for (double speed : speeds) {
+    for (const std::string& gait : ReferenceGaits()) {
+      SpeedSweepReference reference;
+      reference.speed = speed;
+      reference.gait = gait;
+      reference.directory = ReferenceDirectory(gait, speed);
+      const RefinementStart start = StartToRefine(result->points, speed, gait);
+      const int source = SequenceSource(result->points, gait);
+      if (start.directory.empty()) {
+        reference.message = "no usable collocation result to refine";
+      } else if (source < 0) {
+        reference.message = "the sweep has no usable " + gait + " gait";
+      } else {
+        reference.refined = start.directory;
+        reference.sequence_from = start.label == gait
+                                      ? reference.refined
+                                      : result->points[source].directory;
+        if (!ReadEarlierReference(
+                sweep_dir + "/" + reference.directory, options, &reference) &&
+            !RefineOne(sweep_dir, options, &reference, error)) {
+          return false;
+        }
+      }
+      if (progress) {
+        std::fprintf(stderr,
+                     "[reference] v %.3f %-8s %s COT = %.5f (%.1f s%s, from "
+                     "%s, sequence of %s)%s%s\n",
+                     speed,
+                     gait.c_str(),
+                     reference.usable ? "usable    " : "NOT usable",
+                     reference.cost_of_transport,
+                     reference.time_s,
+                     reference.reused ? ", reused" : "",
+                     reference.refined.c_str(),
+                     reference.sequence_from.c_str(),
+                     reference.usable ? "" : ": ",
+                     reference.usable ? "" : reference.message.c_str());
+      }
+      result->references.push_back(reference);
+    }
+  }
+  CompareWithReferences(result);
+  return WriteFileAtomically(sweep_file, SpeedSweepJson(*result), error);
+}
+
+}  // namespace ceres_gait
