@@ -6,6 +6,10 @@
 // has M_p + 1 torque nodes, so torques may jump at events). D [1] is the
 // total duration sum_p T_p.
 //
+// FlowResidual: the base of the three residuals of an interval that share
+// its flow (ShootingFlow, integrated once per evaluation): the constraint,
+// the work cost and the impulse condition.
+//
 // ShootingInterval: one interval's flow map and what its end must match.
 // The augmented state (q, q', W) is integrated by `substeps` RK4 steps
 // (shooting/runge_kutta.h) of the constrained dynamics of C_p
@@ -56,6 +60,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <initializer_list>
 #include <memory>
 #include <mutex>
 #include <vector>
@@ -152,30 +157,6 @@ class ShootingFlow {
   const ShootingIntervalSpec& spec() const { return spec_; }
   const Model& model() const { return model_; }
 
-  // The flow at the first four parameter blocks (s, tau_start, tau_end,
-  // T_p) of a residual with `num_blocks` blocks, with dx/dp when any of its
-  // Jacobians is requested; returns whether one is.
-  bool EvaluateAtBlocks(double const* const* parameters,
-                        int num_blocks,
-                        double** jacobians,
-                        double delta,
-                        Vec<double, kStates>* x,
-                        Jacobian* jacobian) {
-    const bool any_jacobian =
-        jacobians != nullptr &&
-        std::any_of(jacobians, jacobians + num_blocks, [](double* j) {
-          return j != nullptr;
-        });
-    Evaluate(parameters[0],
-             parameters[1],
-             parameters[2],
-             parameters[3][0],
-             delta,
-             x,
-             any_jacobian ? jacobian : nullptr);
-    return any_jacobian;
-  }
-
   // x = (q_e, q'_e, W) at p; with `jacobian`, also dx/dp.
   void Evaluate(const double* s,
                 const double* tau_start,
@@ -239,6 +220,81 @@ class ShootingFlow {
   std::array<double, kInputs + 1> key_;
   Vec<double, kStates> value_;
   Jacobian jacobian_;
+};
+
+// The base of the residuals that share an interval's flow (its constraint,
+// its work cost, its impulse condition): parameter blocks 0-3 are the flow's
+// inputs p = (s, tau_start, tau_end, T_p), then the residual's own blocks.
+template <typename Model>
+class FlowResidual : public ceres::CostFunction {
+ public:
+  using Flow = ShootingFlow<Model>;
+  using FlowDerivative =
+      Eigen::Matrix<double, Eigen::Dynamic, Flow::kInputs, Eigen::RowMajor>;
+
+ protected:
+  // `smoothing` points at delta > 0 (the flow's work rate), read at every
+  // evaluation.
+  FlowResidual(std::shared_ptr<Flow> flow,
+               const double* smoothing,
+               int num_residuals,
+               std::initializer_list<int> own_blocks)
+      : flow_(std::move(flow)), smoothing_(smoothing) {
+    set_num_residuals(num_residuals);
+    constexpr int kN = Model::kNumCoordinates;
+    constexpr int kNu = Model::kNumInputs;
+    for (int size : {2 * kN, kNu, kNu, 1}) {
+      mutable_parameter_block_sizes()->push_back(size);
+    }
+    for (int size : own_blocks) {
+      mutable_parameter_block_sizes()->push_back(size);
+    }
+  }
+
+  // The flow x = (q_e, q'_e, W) at the parameters, with dx/dp when any
+  // Jacobian is requested; returns whether one is.
+  bool EvaluateFlow(double const* const* parameters,
+                    double** jacobians,
+                    Vec<double, Flow::kStates>* x,
+                    typename Flow::Jacobian* flow_jacobian) const {
+    const int blocks = static_cast<int>(parameter_block_sizes().size());
+    const bool any_jacobian =
+        jacobians != nullptr &&
+        std::any_of(jacobians, jacobians + blocks, [](double* j) {
+          return j != nullptr;
+        });
+    flow_->Evaluate(parameters[0],
+                    parameters[1],
+                    parameters[2],
+                    parameters[3][0],
+                    *smoothing_,
+                    x,
+                    any_jacobian ? flow_jacobian : nullptr);
+    return any_jacobian;
+  }
+
+  // Writes dr/dp [rows x (2n + 2 nu + 1)] into the requested Jacobians of
+  // blocks 0-3.
+  void WriteFlowJacobians(const FlowDerivative& d_p, double** jacobians) const {
+    int column = 0;
+    for (int block = 0; block < 4; ++block) {
+      const int size = parameter_block_sizes()[block];
+      if (jacobians[block] != nullptr) {
+        Eigen::Map<Eigen::Matrix<double,
+                                 Eigen::Dynamic,
+                                 Eigen::Dynamic,
+                                 Eigen::RowMajor>>(
+            jacobians[block], d_p.rows(), size) = d_p.middleCols(column, size);
+      }
+      column += size;
+    }
+  }
+
+  const Flow& flow() const { return *flow_; }
+
+ private:
+  std::shared_ptr<Flow> flow_;
+  const double* smoothing_;
 };
 
 // Whether the n values are all finite (a residual block's return value).
@@ -319,21 +375,17 @@ void ShootingEndResiduals(const Model& model,
 // rows are then differentiated once more over (x, tau_end) and, apart, over
 // (s_next, D), on which they depend directly.
 template <typename Model>
-class ShootingInterval final : public ceres::CostFunction {
+class ShootingInterval final : public FlowResidual<Model> {
  public:
   static constexpr int kN = Model::kNumCoordinates;
   static constexpr int kNu = Model::kNumInputs;
   static constexpr int kC = Model::kNumContacts;
   using Flow = ShootingFlow<Model>;
+  using Base = FlowResidual<Model>;
 
-  // `smoothing` points at delta > 0, read at every evaluation.
+  // Own blocks: s_next (or s_first) [2n], D [1].
   ShootingInterval(std::shared_ptr<Flow> flow, const double* smoothing)
-      : flow_(std::move(flow)), smoothing_(smoothing) {
-    set_num_residuals(Rows(flow_->spec()));
-    for (int size : {2 * kN, kNu, kNu, 1, 2 * kN, 1}) {
-      mutable_parameter_block_sizes()->push_back(size);
-    }
-  }
+      : Base(flow, smoothing, Rows(flow->spec()), {2 * kN, 1}) {}
 
   static int Rows(const ShootingIntervalSpec& spec) {
     int rows = 2 * kN;
@@ -350,15 +402,16 @@ class ShootingInterval final : public ceres::CostFunction {
                 double* residuals,
                 double** jacobians) const override {
     constexpr int kStates = Flow::kStates;
-    const int rows = num_residuals();
+    const int rows = this->num_residuals();
+    const Flow& flow = this->flow();
     Vec<double, Flow::kStates> x;
     typename Flow::Jacobian flow_jacobian;
-    const bool any_jacobian = flow_->EvaluateAtBlocks(
-        parameters, 6, jacobians, *smoothing_, &x, &flow_jacobian);
+    const bool any_jacobian =
+        this->EvaluateFlow(parameters, jacobians, &x, &flow_jacobian);
     const Vec<double, kNu> tau = ConstVecMap<double, kNu>(parameters[2]);
     if (!any_jacobian) {
-      ShootingEndResiduals(flow_->model(),
-                           flow_->spec(),
+      ShootingEndResiduals(flow.model(),
+                           flow.spec(),
                            x,
                            tau,
                            parameters[4],
@@ -377,8 +430,8 @@ class ShootingInterval final : public ceres::CostFunction {
       for (int i = 0; i < 2 * kN; ++i) held[i] = J(parameters[4][i]);
       held[2 * kN] = J(parameters[5][0]);
       std::vector<J> r(rows);
-      ShootingEndResiduals(flow_->model(),
-                           flow_->spec(),
+      ShootingEndResiduals(flow.model(),
+                           flow.spec(),
                            xj,
                            tauj,
                            held.data(),
@@ -390,23 +443,16 @@ class ShootingInterval final : public ceres::CostFunction {
         residuals[i] = r[i].a;
         end.row(i) = r[i].v.transpose();
       }
-      // Chain rule into the blocks s, tau_start, tau_end, T.
-      const Eigen::
-          Matrix<double, Eigen::Dynamic, Flow::kInputs, Eigen::RowMajor>
-              through = end.template leftCols<kStates>() * flow_jacobian;
-      int column = 0;
-      for (int block = 0; block < 4; ++block) {
-        const int size = parameter_block_sizes()[block];
-        if (jacobians[block] != nullptr) {
-          Eigen::Map<Eigen::Matrix<double,
-                                   Eigen::Dynamic,
-                                   Eigen::Dynamic,
-                                   Eigen::RowMajor>>
-              out(jacobians[block], rows, size);
-          out = through.middleCols(column, size);
-          if (block == 2) out += end.template rightCols<kNu>();
-        }
-        column += size;
+      // Chain rule into the blocks s, tau_start, tau_end, T; tau_end also
+      // enters directly.
+      this->WriteFlowJacobians(end.template leftCols<kStates>() * flow_jacobian,
+                               jacobians);
+      if (jacobians[2] != nullptr) {
+        Eigen::Map<Eigen::Matrix<double,
+                                 Eigen::Dynamic,
+                                 Eigen::Dynamic,
+                                 Eigen::RowMajor>>(jacobians[2], rows, kNu) +=
+            end.template rightCols<kNu>();
       }
     }
     // d r / d (s_next, D), with x and tau_end held.
@@ -420,8 +466,8 @@ class ShootingInterval final : public ceres::CostFunction {
       for (int i = 0; i < 2 * kN; ++i) free[i] = J(parameters[4][i], i);
       free[2 * kN] = J(parameters[5][0], 2 * kN);
       std::vector<J> r(rows);
-      ShootingEndResiduals(flow_->model(),
-                           flow_->spec(),
+      ShootingEndResiduals(flow.model(),
+                           flow.spec(),
                            xj,
                            tauj,
                            free.data(),
@@ -446,10 +492,6 @@ class ShootingInterval final : public ceres::CostFunction {
     if (flow == nullptr) flow = std::make_shared<Flow>(model, spec);
     return new ShootingInterval(std::move(flow), smoothing);
   }
-
- private:
-  std::shared_ptr<Flow> flow_;
-  const double* smoothing_;
 };
 
 template <typename Model>
@@ -567,34 +609,29 @@ class ClosedContactState {
 };
 
 template <typename Model>
-class ShootingWorkCost final : public ceres::CostFunction {
+class ShootingWorkCost final : public FlowResidual<Model> {
  public:
   static constexpr int kN = Model::kNumCoordinates;
-  static constexpr int kNu = Model::kNumInputs;
   using Flow = ShootingFlow<Model>;
+  using Base = FlowResidual<Model>;
 
   // speed > 0: cost of transport W / (v D); speed 0: the work W itself.
+  // Own block: D [1].
   ShootingWorkCost(std::shared_ptr<Flow> flow,
                    const double* smoothing,
                    double speed,
                    double regularization = 1e-10)
-      : flow_(std::move(flow)),
-        smoothing_(smoothing),
+      : Base(std::move(flow), smoothing, 1, {1}),
         speed_(speed),
-        regularization_(regularization) {
-    set_num_residuals(1);
-    for (int size : {2 * kN, kNu, kNu, 1, 1}) {
-      mutable_parameter_block_sizes()->push_back(size);
-    }
-  }
+        regularization_(regularization) {}
 
   bool Evaluate(double const* const* parameters,
                 double* residuals,
                 double** jacobians) const override {
     Vec<double, Flow::kStates> x;
     typename Flow::Jacobian flow_jacobian;
-    const bool any_jacobian = flow_->EvaluateAtBlocks(
-        parameters, 5, jacobians, *smoothing_, &x, &flow_jacobian);
+    const bool any_jacobian =
+        this->EvaluateFlow(parameters, jacobians, &x, &flow_jacobian);
     const double work = x[2 * kN];
     const double total = parameters[4][0];
     const double scale = speed_ > 0.0 ? 1.0 / (speed_ * total) : 1.0;
@@ -604,16 +641,7 @@ class ShootingWorkCost final : public ceres::CostFunction {
     if (!any_jacobian) return true;
     // dr/dW and dr/dD of r = sqrt(2 W scale + eta).
     const double d_work = scale / r;
-    int column = 0;
-    for (int block = 0; block < 4; ++block) {
-      const int size = parameter_block_sizes()[block];
-      if (jacobians[block] != nullptr) {
-        for (int k = 0; k < size; ++k) {
-          jacobians[block][k] = d_work * flow_jacobian(2 * kN, column + k);
-        }
-      }
-      column += size;
-    }
+    this->WriteFlowJacobians(d_work * flow_jacobian.row(2 * kN), jacobians);
     if (jacobians[4] != nullptr) {
       jacobians[4][0] = speed_ > 0.0 ? -work * scale / total / r : 0.0;
     }
@@ -630,28 +658,21 @@ class ShootingWorkCost final : public ceres::CostFunction {
   }
 
  private:
-  std::shared_ptr<Flow> flow_;
-  const double* smoothing_;
   double speed_;
   double regularization_;
 };
 
 template <typename Model>
-class ShootingImpactImpulse final : public ceres::CostFunction {
+class ShootingImpactImpulse final : public FlowResidual<Model> {
  public:
   static constexpr int kN = Model::kNumCoordinates;
-  static constexpr int kNu = Model::kNumInputs;
   static constexpr int kC = Model::kNumContacts;
   using Flow = ShootingFlow<Model>;
+  using Base = FlowResidual<Model>;
 
-  // `smoothing` points at delta > 0 (the flow's work rate uses it).
+  // No own blocks.
   ShootingImpactImpulse(std::shared_ptr<Flow> flow, const double* smoothing)
-      : flow_(std::move(flow)), smoothing_(smoothing) {
-    set_num_residuals(Rows(flow_->spec()));
-    for (int size : {2 * kN, kNu, kNu, 1}) {
-      mutable_parameter_block_sizes()->push_back(size);
-    }
-  }
+      : Base(flow, smoothing, Rows(flow->spec()), {}) {}
 
   // The feet that stay closed through a touchdown (none: no rows).
   static unsigned StayingClosed(const ShootingIntervalSpec& spec) {
@@ -670,9 +691,9 @@ class ShootingImpactImpulse final : public ceres::CostFunction {
                 double** jacobians) const override {
     Vec<double, Flow::kStates> x;
     typename Flow::Jacobian flow_jacobian;
-    const bool any_jacobian = flow_->EvaluateAtBlocks(
-        parameters, 4, jacobians, *smoothing_, &x, &flow_jacobian);
-    const int rows = num_residuals();
+    const bool any_jacobian =
+        this->EvaluateFlow(parameters, jacobians, &x, &flow_jacobian);
+    const int rows = this->num_residuals();
     if (!any_jacobian) {
       Impulses<double>(x.template head<2 * kN>(), residuals);
       return AllFinite(residuals, rows);
@@ -689,20 +710,8 @@ class ShootingImpactImpulse final : public ceres::CostFunction {
       residuals[i] = g[i].a;
       dg.row(i) = g[i].v.transpose();
     }
-    const Eigen::Matrix<double, Eigen::Dynamic, Flow::kInputs, Eigen::RowMajor>
-        through = dg * flow_jacobian.template topRows<2 * kN>();
-    int column = 0;
-    for (int block = 0; block < 4; ++block) {
-      const int size = parameter_block_sizes()[block];
-      if (jacobians[block] != nullptr) {
-        Eigen::Map<Eigen::Matrix<double,
-                                 Eigen::Dynamic,
-                                 Eigen::Dynamic,
-                                 Eigen::RowMajor>>(
-            jacobians[block], rows, size) = through.middleCols(column, size);
-      }
-      column += size;
-    }
+    this->WriteFlowJacobians(dg * flow_jacobian.template topRows<2 * kN>(),
+                             jacobians);
     return AllFinite(residuals, rows);
   }
 
@@ -718,9 +727,9 @@ class ShootingImpactImpulse final : public ceres::CostFunction {
   // g_c = -Lambda_y,c for the feet that stay closed, in contact order.
   template <typename T>
   void Impulses(const Vec<T, 2 * kN>& end, T* g) const {
-    const ShootingIntervalSpec& spec = flow_->spec();
+    const ShootingIntervalSpec& spec = this->flow().spec();
     const Vec<T, Model::kNumContactForces> impulse =
-        ImpactMap(flow_->model(),
+        ImpactMap(this->flow().model(),
                   Vec<T, kN>(end.template head<kN>()),
                   Vec<T, kN>(end.template tail<kN>()),
                   spec.next_closed)
@@ -732,9 +741,6 @@ class ShootingImpactImpulse final : public ceres::CostFunction {
       }
     }
   }
-
-  std::shared_ptr<Flow> flow_;
-  const double* smoothing_;
 };
 
 // TotalDuration: r = D - sum_p T_p. Blocks: D [1], T_0 [1], ..., T_P-1 [1].
