@@ -87,6 +87,10 @@ DEFINE_string(guess,
               "linear_swing (default: the problem's).");
 DEFINE_int32(intervals, 8, "refine: shooting intervals per contact phase.");
 DEFINE_int32(substeps, 8, "refine: RK4 steps per shooting interval.");
+DEFINE_int32(iterations_per_solve,
+             ceres_gait::ShootingOptions().max_iterations_per_solve,
+             "refine: Ceres iterations per inner solve of the shooting "
+             "reference (fewer: more frequent multiplier updates).");
 DEFINE_string(sequence,
               "",
               "refine: a prescribed contact sequence instead of the result's, "
@@ -149,6 +153,7 @@ const std::set<std::string>& KnownFlags() {
                                               "reference",
                                               "intervals",
                                               "substeps",
+                                              "iterations_per_solve",
                                               "sequence"};
   return flags;
 }
@@ -473,7 +478,7 @@ int RestartsFlag() { return FLAGS_restarts; }
 
 std::string SequenceFlag() { return FLAGS_sequence; }
 
-bool ShootingFlags(int* intervals, int* substeps, std::string* error) {
+bool ShootingFlags(ShootingOptions* options, std::string* error) {
   if (FLAGS_intervals < 1) {
     *error =
         "--intervals=" + std::to_string(FLAGS_intervals) + ": must be >= 1";
@@ -483,8 +488,15 @@ bool ShootingFlags(int* intervals, int* substeps, std::string* error) {
     *error = "--substeps=" + std::to_string(FLAGS_substeps) + ": must be >= 1";
     return false;
   }
-  *intervals = FLAGS_intervals;
-  *substeps = FLAGS_substeps;
+  if (FLAGS_iterations_per_solve < 1) {
+    *error =
+        "--iterations_per_solve=" + std::to_string(FLAGS_iterations_per_solve) +
+        ": must be >= 1";
+    return false;
+  }
+  options->intervals_per_phase = FLAGS_intervals;
+  options->substeps = FLAGS_substeps;
+  options->max_iterations_per_solve = FLAGS_iterations_per_solve;
   return true;
 }
 
@@ -563,6 +575,7 @@ std::string Usage() {
            "  ceres_gait plot DIR                 the figures of a result, "
            "sweep or comparison directory\n"
            "  ceres_gait refine RESULT_DIR [--intervals=8] [--substeps=8]\n"
+           "        [--iterations_per_solve=1000]\n"
            "        [--sequence=PHASE[:DURATION],...|@RESULT_DIR]\n"
            "                                      multiple shooting with the "
            "result's contact sequence;\n"

@@ -14,6 +14,7 @@
 
 #include "ceres_gait/scheme.h"
 #include "nlohmann/json.hpp"
+#include "shooting/multiple_shooting.h"
 
 namespace ceres_gait {
 namespace cli {
@@ -60,8 +61,9 @@ bool ShardFlag(int* index, int* count, std::string* error);
 bool Merge();
 // The value of --restarts (meaningful when it was given).
 int RestartsFlag();
-// --intervals and --substeps of `refine`, checked. False with *error.
-bool ShootingFlags(int* intervals, int* substeps, std::string* error);
+// --intervals, --substeps and --iterations_per_solve of the shooting
+// reference into *options, checked. False with *error.
+bool ShootingFlags(ShootingOptions* options, std::string* error);
 // --sequence (refine), empty when not given.
 std::string SequenceFlag();
 // --reference of an apex sweep: true for "shooting", false for "none".

@@ -224,8 +224,7 @@ int SpeedSweepCommand(const ParsedCommandLine& command_line,
   bool shooting_reference = false;
   ShootingOptions shooting;
   if (!ShootingReferenceFlag(&shooting_reference, &error) ||
-      !ShootingFlags(
-          &shooting.intervals_per_phase, &shooting.substeps, &error)) {
+      !ShootingFlags(&shooting, &error)) {
     return UsageError(error);
   }
   if (shooting_reference && options.shard_count > 1) {
@@ -292,9 +291,7 @@ int Sweep(const ParsedCommandLine& command_line) {
   if (!SweepApexHeights(&options.apex_heights, &error) ||
       !SchemesFlag(&options.schemes, &error) ||
       !ShootingReferenceFlag(&options.shooting_reference, &error) ||
-      !ShootingFlags(&options.shooting.intervals_per_phase,
-                     &options.shooting.substeps,
-                     &error)) {
+      !ShootingFlags(&options.shooting, &error)) {
     return UsageError(error);
   }
   options.output_dir =
@@ -339,7 +336,7 @@ int Refine(const ParsedCommandLine& command_line) {
   }
   ShootingOptions options;
   std::string error;
-  if (!ShootingFlags(&options.intervals_per_phase, &options.substeps, &error)) {
+  if (!ShootingFlags(&options, &error)) {
     return UsageError(error);
   }
   options.verbosity = Verbose() ? 1 : 0;

@@ -241,12 +241,24 @@ TEST_F(CliTest, RefineWritesTheShootingResult) {
   EXPECT_GE(error, 0.0);
   EXPECT_LT(error, 0.1);  // the partial trapezoidal W is within 10 %
   EXPECT_EQ(result["trajectory"]["q"].size(), 13u);  // 3 x 4 nodes + end
+  // --iterations_per_solve caps every inner solve (Ceres counts its
+  // iteration 0 as well: at most 3 + 1 per solve).
+  const std::string capped = Path("capped");
+  RunTool("refine " + hop + " --intervals=4 --substeps=4 " +
+          "--iterations_per_solve=3 --output_dir=" + capped);
+  const nlohmann::json short_solves = ReadJson(capped + "/result.json");
+  EXPECT_LE(short_solves["shooting"]["ceres_iterations"].get<int>(),
+            4 * short_solves["shooting"]["outer_iterations"].get<int>());
+  EXPECT_GT(result["shooting"]["ceres_iterations"].get<int>(),
+            4 * result["shooting"]["outer_iterations"].get<int>());
 
   ExpectUsageError("refine", "RESULT_DIR");
   ExpectUsageError("refine " + Path("nothing_here"), "cannot be read");
   ExpectUsageError("refine " + hop + "/shooting", "already");
   ExpectUsageError("refine " + hop + " --intervals=0", "--intervals");
   ExpectUsageError("refine " + hop + " --substeps=0", "--substeps");
+  ExpectUsageError("refine " + hop + " --iterations_per_solve=0",
+                   "--iterations_per_solve");
   const std::string not_result = WriteFile("x.json", "{\"name\": 1}");
   ExpectUsageError("refine " + not_result, "not a collocation result");
   // A directory with a sweep.json is a sweep to refine: it takes neither a
