@@ -69,6 +69,19 @@ unsigned MirrorClosedSet(unsigned closed) {
   }
 }
 
+// Whether a cyclic sequence ends in the contact state it starts in (after
+// the mirror for a half stride); any sequence of a problem that is not
+// cyclic does.
+template <typename Model>
+bool SequenceCloses(const ProblemSpec& spec,
+                    const std::vector<ShootingPhase>& phases) {
+  if (spec.half_stride) {
+    return phases.front().closed ==
+           MirrorClosedSet<Model>(phases.back().closed);
+  }
+  return !spec.periodic || phases.front().closed == phases.back().closed;
+}
+
 template <typename Model>
 bool SequenceForModel(const ProblemSpec& spec,
                       const Trajectory& collocation,
@@ -96,19 +109,11 @@ bool SequenceForModel(const ProblemSpec& spec,
   }
   // A cyclic sequence may start inside a phase (the first and the last run
   // then have the same contacts and join continuously), but not at an event.
-  if (spec.periodic && phases->front().closed != phases->back().closed) {
-    *error =
-        "contact sequence: the periodic motion starts and ends in different "
-        "contact states (an event at the boundary), which shooting does not "
-        "support";
-    return false;
-  }
-  if (spec.half_stride &&
-      phases->front().closed != MirrorClosedSet<Model>(phases->back().closed)) {
-    *error =
-        "contact sequence: the half stride starts and ends in different "
-        "contact states (an event at the boundary), which shooting does not "
-        "support";
+  if (!SequenceCloses<Model>(spec, *phases)) {
+    *error = std::string("contact sequence: the ") +
+             (spec.half_stride ? "half stride" : "periodic motion") +
+             " starts and ends in different contact states (an event at the "
+             "boundary), which shooting does not support";
     return false;
   }
   return true;
@@ -225,6 +230,12 @@ bool SolveForModel(const ProblemSpec& spec,
                    std::string* error) {
   constexpr int kN = Model::kNumCoordinates;
   constexpr int kNu = Model::kNumInputs;
+  if (!SequenceCloses<Model>(spec, phases)) {
+    *error =
+        "contact sequence: a cyclic motion must start in the contact state "
+        "it ends in (after the mirror for a half stride)";
+    return false;
+  }
   const auto start_time = std::chrono::steady_clock::now();
   typename Model::Parameters parameters;
   if (!ApplyParameterMap(spec.model_parameters, &parameters, error) ||
@@ -717,16 +728,6 @@ bool SolveMultipleShooting(const ProblemSpec& spec,
           collocation.num_coordinates() ||
       !collocation.AllFinite()) {
     *error = "initial guess: not a finite trajectory of model " + spec.model;
-    return false;
-  }
-  if ((spec.periodic || spec.half_stride) &&
-      !(spec.model == PlanarBiped::Name() && spec.half_stride
-            ? phases.front().closed ==
-                  MirrorClosedSet<PlanarBiped>(phases.back().closed)
-            : phases.front().closed == phases.back().closed)) {
-    *error =
-        "contact sequence: a cyclic motion must start in the contact state "
-        "it ends in (after the mirror for a half stride)";
     return false;
   }
   for (const ShootingPhase& phase : phases) {
