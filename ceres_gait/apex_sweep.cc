@@ -61,7 +61,7 @@ bool RefineHeights(const ApexSweepOptions& options,
     if (!RefineCollocationResult(
             options.output_dir + "/" + reference.refined + "/result.json",
             options.shooting,
-            nullptr,
+            /*sequence_text=*/"",
             &refinement,
             &refine_error)) {
       reference.message = refine_error;

@@ -37,7 +37,9 @@ bool EndsWithPath(const std::string& path, const std::string& tail) {
 
 // Reads an earlier refinement in `directory` into *reference when it was
 // written by multiple shooting with the same intervals and substeps, from
-// the same collocation result (reference->refined).
+// the same collocation result (reference->refined) and with the same
+// prescribed sequence (reference->sequence_from). A refinement that does
+// not record its sequence is solved again.
 bool ReadEarlierReference(const std::string& directory,
                           const ShootingOptions& options,
                           SpeedSweepReference* reference) {
@@ -67,12 +69,32 @@ bool ReadEarlierReference(const std::string& directory,
                     reference->refined + "/result.json")) {
     return false;
   }
+  // The prescribed sequence: its own (null), or "@" + the source point.
+  const nlohmann::json sequence =
+      collocation.value("sequence", nlohmann::json());
+  const bool own = reference->sequence_from == reference->refined;
+  if (own ? !sequence.is_null()
+          : !(sequence.is_string() &&
+              sequence.get<std::string>().rfind('@', 0) == 0 &&
+              EndsWithPath(sequence.get<std::string>().substr(1),
+                           reference->sequence_from))) {
+    return false;
+  }
   reference->usable = result["usable"].get<bool>();
   reference->message = result.value("message", "");
   reference->cost_of_transport = metrics["cost_of_transport"].get<double>();
   reference->time_s = metrics.value("solve_time_s", 0.0);
   reference->reused = true;
   return true;
+}
+
+// The sequence RefineCollocationResult is given for `reference`: empty for
+// the refined point's own, else "@" and the source point's directory.
+std::string SequenceText(const std::string& sweep_dir,
+                         const SpeedSweepReference& reference) {
+  return reference.sequence_from == reference.refined
+             ? std::string()
+             : "@" + sweep_dir + "/" + reference.sequence_from;
 }
 
 // Refines reference->refined with the sequence of reference->sequence_from
@@ -83,25 +105,11 @@ bool RefineOne(const std::string& sweep_dir,
                SpeedSweepReference* reference,
                std::string* error) {
   const std::string result_path = sweep_dir + "/" + reference->refined;
-  std::vector<ShootingPhase> sequence;
-  if (reference->sequence_from != reference->refined) {
-    ProblemSpec spec;
-    std::string parse_error;
-    if (!ReadRefinementProblem(result_path, &spec, &parse_error) ||
-        !ParseContactSequence(spec,
-                              "@" + sweep_dir + "/" + reference->sequence_from,
-                              options,
-                              &sequence,
-                              &parse_error)) {
-      reference->message = parse_error;
-      return true;
-    }
-  }
   Refinement refinement;
   std::string refine_error;
   if (!RefineCollocationResult(result_path,
                                options,
-                               sequence.empty() ? nullptr : &sequence,
+                               SequenceText(sweep_dir, *reference),
                                &refinement,
                                &refine_error)) {
     reference->message = refine_error;

@@ -73,52 +73,67 @@ std::vector<double> Energies(const ProblemSpec& spec,
 
 }  // namespace
 
-bool RefineCollocationResult(const std::string& result_path,
-                             const ShootingOptions& options,
-                             const std::vector<ShootingPhase>* sequence,
-                             Refinement* refinement,
-                             std::string* error) {
+bool ReadCollocationResult(const std::string& result_path,
+                           CollocationResult* result,
+                           std::string* error) {
   const std::string file = ResultFile(result_path);
-  json result;
-  if (!ReadJsonFile(file, &result, error)) return false;
-  if (!result.is_object() || !result.contains("problem") ||
-      !result.contains("knots") || !result["knots"].is_number_integer()) {
+  json root;
+  if (!ReadJsonFile(file, &root, error)) return false;
+  if (!root.is_object() || !root.contains("problem") ||
+      !root.contains("knots") || !root["knots"].is_number_integer()) {
     *error = file + ": not a collocation result (problem, knots missing)";
     return false;
   }
-  if (result.value("method", "") == "multiple_shooting") {
-    *error = file + ": already a multiple-shooting result";
+  if (root.value("method", "") == "multiple_shooting") {
+    *error = file + ": a multiple-shooting result, not a collocation result";
     return false;
   }
-  refinement->collocation_path = file;
-  if (!ParseProblemSpec(result["problem"].dump(),
-                        file + " problem",
-                        &refinement->spec,
-                        error)) {
+  result->file = file;
+  if (!ParseProblemSpec(
+          root["problem"].dump(), file + " problem", &result->spec, error)) {
     return false;
   }
-  const ProblemSpec& spec = refinement->spec;
   ModelDescription model;
-  FindModelDescription(spec.model, &model);
-  Trajectory collocation;
+  FindModelDescription(result->spec.model, &model);
   if (!ReadInitialGuess(
-          file, model, result["knots"].get<int>(), &collocation, error)) {
+          file, model, root["knots"].get<int>(), &result->trajectory, error)) {
     return false;
   }
-  const json& metrics = result.value("metrics", json::object());
-  const char* objective_key =
-      spec.cost == "cost_of_transport" ? "cost_of_transport" : "positive_work";
+  const json& metrics = root.value("metrics", json::object());
+  const char* objective_key = result->spec.cost == "cost_of_transport"
+                                  ? "cost_of_transport"
+                                  : "positive_work";
   if (!metrics.contains(objective_key) || !metrics[objective_key].is_number()) {
     *error = file + ": metrics." + objective_key + ": missing";
     return false;
   }
-  refinement->collocation_objective = metrics[objective_key].get<double>();
-  if (sequence != nullptr) {
-    refinement->sequence = *sequence;
-    const double stride = (collocation.num_knots() - 1) * collocation.h_value();
+  result->objective = metrics[objective_key].get<double>();
+  return true;
+}
+
+bool RefineCollocationResult(const std::string& result_path,
+                             const ShootingOptions& options,
+                             const std::string& sequence_text,
+                             Refinement* refinement,
+                             std::string* error) {
+  CollocationResult collocation;
+  if (!ReadCollocationResult(result_path, &collocation, error)) return false;
+  const std::string& file = collocation.file;
+  const ProblemSpec& spec = collocation.spec;
+  refinement->collocation_path = file;
+  refinement->spec = spec;
+  refinement->collocation_objective = collocation.objective;
+  refinement->sequence_text = sequence_text;
+  const Trajectory& trajectory = collocation.trajectory;
+  if (!sequence_text.empty()) {
+    if (!ParseContactSequence(
+            spec, sequence_text, options, &refinement->sequence, error)) {
+      return false;
+    }
+    const double stride = (trajectory.num_knots() - 1) * trajectory.h_value();
     double given = 0.0, proportions = 0.0;
     int missing = 0;
-    for (const ShootingPhase& phase : *sequence) {
+    for (const ShootingPhase& phase : refinement->sequence) {
       if (phase.duration > 0.0) given += phase.duration;
       if (phase.duration < 0.0) proportions -= phase.duration;
       if (phase.duration == 0.0) ++missing;
@@ -138,12 +153,12 @@ bool RefineCollocationResult(const std::string& result_path,
       }
     }
   } else if (!ContactSequenceOf(
-                 spec, collocation, options, &refinement->sequence, error)) {
+                 spec, trajectory, options, &refinement->sequence, error)) {
     *error = file + ": " + *error;
     return false;
   }
   if (!SolveMultipleShooting(spec,
-                             collocation,
+                             trajectory,
                              refinement->sequence,
                              options,
                              &refinement->shooting,
@@ -157,20 +172,6 @@ bool RefineCollocationResult(const std::string& result_path,
   return true;
 }
 
-bool ReadRefinementProblem(const std::string& result_path,
-                           ProblemSpec* spec,
-                           std::string* error) {
-  const std::string file = ResultFile(result_path);
-  json result;
-  if (!ReadJsonFile(file, &result, error)) return false;
-  if (!result.is_object() || !result.contains("problem")) {
-    *error = file + ": not a collocation result (problem missing)";
-    return false;
-  }
-  return ParseProblemSpec(
-      result["problem"].dump(), file + " problem", spec, error);
-}
-
 bool ParseContactSequence(const ProblemSpec& spec,
                           const std::string& text,
                           const ShootingOptions& options,
@@ -178,27 +179,15 @@ bool ParseContactSequence(const ProblemSpec& spec,
                           std::string* error) {
   phases->clear();
   if (!text.empty() && text[0] == '@') {
-    const std::string file = ResultFile(text.substr(1));
-    json result;
-    if (!ReadJsonFile(file, &result, error)) return false;
-    ProblemSpec other_spec;
-    if (!result.contains("problem") || !result.contains("knots") ||
-        !ParseProblemSpec(
-            result["problem"].dump(), file + " problem", &other_spec, error)) {
-      if (error->empty()) *error = file + ": not a collocation result";
+    CollocationResult other;
+    if (!ReadCollocationResult(text.substr(1), &other, error)) return false;
+    if (other.spec.model != spec.model) {
+      *error = other.file + ": another model (" + other.spec.model + ")";
       return false;
     }
-    if (other_spec.model != spec.model) {
-      *error = file + ": another model (" + other_spec.model + ")";
-      return false;
-    }
-    ModelDescription model;
-    FindModelDescription(other_spec.model, &model);
-    Trajectory trajectory;
-    if (!ReadInitialGuess(
-            file, model, result["knots"].get<int>(), &trajectory, error) ||
-        !ContactSequenceOf(other_spec, trajectory, options, phases, error)) {
-      *error = file + ": " + *error;
+    if (!ContactSequenceOf(
+            other.spec, other.trajectory, options, phases, error)) {
+      *error = other.file + ": " + *error;
       return false;
     }
     // Proportions, scaled to the refined result's stride time.
@@ -288,7 +277,10 @@ std::string RefinementJson(const Refinement& refinement,
       {"path", refinement.collocation_path},
       {"scheme", ToString(spec.scheme)},
       {"objective", refinement.collocation_objective},
-      {"energetic_error", NumberOrNull(refinement.energetic_error)}};
+      {"energetic_error", NumberOrNull(refinement.energetic_error)},
+      {"sequence",
+       refinement.sequence_text.empty() ? json(nullptr)
+                                        : json(refinement.sequence_text)}};
   root["shooting"] = {{"intervals_per_phase", options.intervals_per_phase},
                       {"substeps", options.substeps},
                       {"outer_iterations", s.outer_iterations},

@@ -13,8 +13,9 @@
 // metrics, trajectory with t, q, qd, tau, lambda, energy per node), with
 // method "multiple_shooting" and scheme "multiple_shooting", plus:
 //   phases      per phase: contacts (names of the closed contacts), duration
-//   collocation the refined result: path, scheme, objective, and
-//               energetic_error
+//   collocation the refined result: path, scheme, objective,
+//               energetic_error, and sequence (the prescribed sequence as
+//               given, "@RESULT_DIR" or phases; null: the result's own)
 //   shooting    intervals_per_phase, substeps, outer_iterations,
 //               ceres_iterations
 // trajectory rows are the shooting nodes (not uniform in time) plus the end
@@ -27,13 +28,32 @@
 #include <vector>
 
 #include "ceres_gait/problem_spec.h"
+#include "ceres_gait/trajectory.h"
 #include "shooting/multiple_shooting.h"
 
 namespace ceres_gait {
 
+// A collocation result read back for refinement.
+struct CollocationResult {
+  std::string file;  // its result.json
+  ProblemSpec spec;
+  Trajectory trajectory;   // at the result's knots
+  double objective = 0.0;  // metrics.positive_work or cost_of_transport
+};
+
+// Reads RESULT_DIR/result.json (or the .json file itself). False with a
+// one-line *error naming the file for an unreadable file, a missing field or
+// a multiple-shooting result (its nodes are not uniform in time).
+bool ReadCollocationResult(const std::string& result_path,
+                           CollocationResult* result,
+                           std::string* error);
+
 struct Refinement {
   std::string collocation_path;
   ProblemSpec spec;  // the collocation result's problem
+  // The prescribed sequence as given to RefineCollocationResult; empty: the
+  // result's own.
+  std::string sequence_text;
   std::vector<ShootingPhase> sequence;
   double collocation_objective = 0.0;
   ShootingSolution shooting;
@@ -42,21 +62,17 @@ struct Refinement {
 };
 
 // Reads RESULT_DIR/result.json (or the .json file itself), takes its
-// contact sequence (or `sequence` when non-null, with durations completed
-// or scaled to the result's stride time as ParseContactSequence describes)
-// and solves the shooting problem. False with a one-line *error for an
-// unreadable result or an unsupported sequence; a shooting solve that does not
-// converge returns true with refinement->shooting.usable false.
+// contact sequence (or the one `sequence_text` gives when not empty, parsed
+// by ParseContactSequence, with durations completed or scaled to the
+// result's stride time as described there) and solves the shooting problem.
+// False with a one-line *error for an unreadable result or an unsupported
+// sequence; a shooting solve that does not converge returns true with
+// refinement->shooting.usable false.
 bool RefineCollocationResult(const std::string& result_path,
                              const ShootingOptions& options,
-                             const std::vector<ShootingPhase>* sequence,
+                             const std::string& sequence_text,
                              Refinement* refinement,
                              std::string* error);
-
-// The problem of a collocation result (RESULT_DIR or its result.json).
-bool ReadRefinementProblem(const std::string& result_path,
-                           ProblemSpec* spec,
-                           std::string* error);
 
 // A contact sequence from text: phases separated by commas, each a set of
 // closed contacts ("flight", "L", "R", "LR" for the biped; "flight",

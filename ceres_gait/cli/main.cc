@@ -352,21 +352,8 @@ int Refine(const ParsedCommandLine& command_line) {
     return RefineSweep(source, options);
   }
   Refinement refinement;
-  std::vector<ShootingPhase> sequence;
-  if (!SequenceFlag().empty()) {
-    // The problem is needed to name the contacts: read it from the result.
-    Refinement probe;
-    if (!ReadRefinementProblem(source, &probe.spec, &error) ||
-        !ParseContactSequence(
-            probe.spec, SequenceFlag(), options, &sequence, &error)) {
-      return UsageError("refine: --sequence: " + error);
-    }
-  }
-  if (!RefineCollocationResult(source,
-                               options,
-                               sequence.empty() ? nullptr : &sequence,
-                               &refinement,
-                               &error)) {
+  if (!RefineCollocationResult(
+          source, options, SequenceFlag(), &refinement, &error)) {
     return UsageError("refine: " + error);
   }
   const std::string output_dir =

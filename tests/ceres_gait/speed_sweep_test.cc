@@ -226,13 +226,24 @@ void ExpectShootingReference(const fs::path& directory) {
     const nlohmann::json written =
         ReadJson(merged_dir / reference.directory / "result.json");
     EXPECT_EQ(written["method"], "multiple_shooting");
+    // The prescribed sequence is recorded: null for the point's own.
+    const nlohmann::json& recorded = written["collocation"]["sequence"];
+    if (reference.sequence_from == reference.refined) {
+      EXPECT_TRUE(recorded.is_null()) << recorded;
+    } else {
+      ASSERT_TRUE(recorded.is_string()) << recorded;
+      const std::string text = recorded.get<std::string>();
+      EXPECT_EQ(text.substr(0, 1), "@");
+      EXPECT_NE(text.find(reference.sequence_from), std::string::npos) << text;
+    }
     // The contact sets of the prescribed sequence, by name (biped: L, R).
-    ProblemSpec spec;
+    CollocationResult start;
     std::vector<ShootingPhase> expected;
-    const std::string start = (merged_dir / reference.refined).string();
-    ASSERT_TRUE(ReadRefinementProblem(start, &spec, &error)) << error;
+    ASSERT_TRUE(ReadCollocationResult(
+        (merged_dir / reference.refined).string(), &start, &error))
+        << error;
     ASSERT_TRUE(ParseContactSequence(
-        spec,
+        start.spec,
         "@" + (merged_dir / reference.sequence_from).string(),
         shooting,
         &expected,
@@ -262,6 +273,23 @@ void ExpectShootingReference(const fs::path& directory) {
     if (refined.references[i].refined.empty()) continue;
     EXPECT_TRUE(again.references[i].reused) << again.references[i].directory;
     EXPECT_EQ(again.references[i].usable, refined.references[i].usable);
+  }
+  // A refinement that records another prescribed sequence is solved again.
+  for (size_t i = 0; i < 4; ++i) {
+    if (refined.references[i].refined.empty()) continue;
+    const fs::path file =
+        merged_dir / refined.references[i].directory / "result.json";
+    nlohmann::json changed = ReadJson(file);
+    changed["collocation"]["sequence"] = "@another/point";
+    std::ofstream(file) << changed.dump();
+    SpeedSweepResult third;
+    ASSERT_TRUE(RefineSpeedSweep(
+        merged_dir.string(), shooting, &third, &error, /*progress=*/false))
+        << error;
+    ASSERT_EQ(third.references.size(), 4u);
+    EXPECT_FALSE(third.references[i].reused) << third.references[i].directory;
+    EXPECT_NE(ReadJson(file)["collocation"]["sequence"], "@another/point");
+    break;
   }
 }
 

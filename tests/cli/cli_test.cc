@@ -237,6 +237,7 @@ TEST_F(CliTest, RefineWritesTheShootingResult) {
   EXPECT_EQ(result["usable"], true);
   EXPECT_EQ(result["phases"].size(), 3u);
   EXPECT_EQ(result["shooting"]["intervals_per_phase"], 4);
+  EXPECT_TRUE(result["collocation"]["sequence"].is_null());  // its own
   const double error = result["collocation"]["energetic_error"].get<double>();
   EXPECT_GE(error, 0.0);
   EXPECT_LT(error, 0.1);  // the partial trapezoidal W is within 10 %
@@ -254,7 +255,11 @@ TEST_F(CliTest, RefineWritesTheShootingResult) {
 
   ExpectUsageError("refine", "RESULT_DIR");
   ExpectUsageError("refine " + Path("nothing_here"), "cannot be read");
-  ExpectUsageError("refine " + hop + "/shooting", "already");
+  // A shooting result (nodes not uniform in time) is neither refined nor a
+  // sequence source.
+  ExpectUsageError("refine " + hop + "/shooting", "multiple-shooting result");
+  ExpectUsageError("refine " + hop + " --sequence=@" + hop + "/shooting",
+                   "multiple-shooting result");
   ExpectUsageError("refine " + hop + " --intervals=0", "--intervals");
   ExpectUsageError("refine " + hop + " --substeps=0", "--substeps");
   ExpectUsageError("refine " + hop + " --iterations_per_solve=0",
