@@ -33,7 +33,9 @@
 //   residual, Jacobian, linear solver, preprocessor   Ceres's time split of
 //               the median run summed over stages, in s and in % of its
 //               wall time (the rest is minimizer and homotopy bookkeeping);
-//   ms/iter     the median run's wall time per iteration.
+//   ms/iter     the median run's wall time per iteration;
+//   IPOPT rows are followed by the time of IPOPT's callbacks (f, g, their
+//               Jacobians, the Hessian with --ipopt_hessian=exact).
 // Then, per (solver, speed, scheme), the exponent p of time ~ N^p and of
 // time-per-iteration ~ N^p (least squares on log time vs log N, with R^2)
 // and the growth of time per knot from the smallest to the largest N; and
@@ -143,6 +145,11 @@ DEFINE_double(mesh_initial_relaxation,
 DEFINE_double(initial_penalty,
               -1.0,
               "HomotopyOptions::initial_penalty (default: the problem's).");
+DEFINE_string(ipopt_hessian,
+              "limited_memory",
+              "The IPOPT peer's Hessian of the Lagrangian: limited_memory "
+              "(quasi-Newton) or exact (central differences of the exact "
+              "Jacobians, IpoptPeerOptions::exact_hessian).");
 DEFINE_string(json,
               "",
               "Optional: also write the rows to this file as a JSON list.");
@@ -171,6 +178,7 @@ const std::vector<std::string>& BenchFlags() {
                                                  "stage_function_tolerance",
                                                  "mesh_continuation_knots",
                                                  "mesh_initial_relaxation",
+                                                 "ipopt_hessian",
                                                  "json"};
   return flags;
 }
@@ -390,6 +398,9 @@ struct Figures {
   double jacobian_s = NAN;
   double linear_solver_s = NAN;
   double preprocessor_s = NAN;
+  // IPOPT only: the time in its callbacks (f, g, their Jacobians and, with
+  // --ipopt_hessian=exact, the Hessian); the rest is IPOPT and MUMPS.
+  double callbacks_s = NAN;
   std::string message;
 };
 
@@ -469,6 +480,7 @@ Run SolveOnce(const Case& c) {
   }
 #ifdef CERES_GAIT_HAVE_IPOPT
   ceres_gait::IpoptPeerOptions options;
+  options.exact_hessian = FLAGS_ipopt_hessian == "exact";
   ceres_gait::IpoptPeerSummary summary;
   ceres_gait::SolveWithIpopt(options, problem.get(), &summary);
   run.wall_s =
@@ -480,6 +492,7 @@ Run SolveOnce(const Case& c) {
   run.figures.stages = summary.stages;
   run.figures.iterations = summary.iterations;
   run.figures.jacobian_evaluations = summary.jacobian_evaluations;
+  run.figures.callbacks_s = summary.evaluation_time_s;
   run.figures.message = summary.message;
 #endif
   return run;
@@ -540,10 +553,12 @@ std::string SecondsAndPercent(double seconds, double wall) {
 void PrintHeader(int repetitions, int num_threads) {
   std::printf(
       "\n%s: wall time of the solve over %d repetition(s), %d Ceres "
-      "thread(s); time split of the median run [s (%% of its wall time)]\n\n",
+      "thread(s), IPOPT Hessian %s; time split of the median run [s (%% of "
+      "its wall time)]\n\n",
       FLAGS_problem.c_str(),
       repetitions,
-      num_threads);
+      num_threads,
+      FLAGS_ipopt_hessian.c_str());
   std::printf(
       "%-6s %-17s %5s %9s %5s %6s %6s %6s %6s %9s %9s %9s %11s %8s %16s %16s "
       "%16s %16s %8s\n",
@@ -597,6 +612,10 @@ void PrintRow(const Row& row) {
       SecondsAndPercent(f.linear_solver_s, row.median_s).c_str(),
       SecondsAndPercent(f.preprocessor_s, row.median_s).c_str(),
       row.ms_per_iteration());
+  if (std::isfinite(f.callbacks_s)) {
+    std::printf("       (IPOPT callbacks: %s of the median run)\n",
+                SecondsAndPercent(f.callbacks_s, row.median_s).c_str());
+  }
   std::fflush(stdout);
 }
 
@@ -745,8 +764,9 @@ nlohmann::json Number(double value) {
 // solver, time_s (median), time_min_s, time_max_s, usable (every
 // repetition), cost, max_violation, stages, iterations,
 // jacobian_evaluations, residual_s, jacobian_s, linear_solver_s,
-// preprocessor_s}; the figures are those of the median run, the time split
-// null for IPOPT.
+// preprocessor_s, callbacks_s}; the figures are those of the median run, the
+// Ceres time split null for IPOPT, callbacks_s (IPOPT's time in its
+// callbacks) null for Ceres.
 bool WriteJson(const std::string& path,
                const std::vector<Row>& rows,
                std::string* error) {
@@ -773,6 +793,7 @@ bool WriteJson(const std::string& path,
         {"jacobian_s", Number(f.jacobian_s)},
         {"linear_solver_s", Number(f.linear_solver_s)},
         {"preprocessor_s", Number(f.preprocessor_s)},
+        {"callbacks_s", Number(f.callbacks_s)},
     });
   }
   std::ofstream out(path);
@@ -801,6 +822,11 @@ int main(int argc, char** argv) {
   if (FLAGS_num_threads < 1) {
     UsageError("--num_threads=" + std::to_string(FLAGS_num_threads) +
                ": must be >= 1");
+  }
+  if (FLAGS_ipopt_hessian != "limited_memory" &&
+      FLAGS_ipopt_hessian != "exact") {
+    UsageError("--ipopt_hessian=" + FLAGS_ipopt_hessian +
+               ": must be limited_memory or exact");
   }
   if (!FLAGS_knots.empty() && !FLAGS_time_steps.empty()) {
     UsageError("--knots and --time_steps: give one of them");
