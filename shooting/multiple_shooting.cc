@@ -37,7 +37,13 @@ bool ShootingOptions::IsValid(std::string* error) const {
   if (!(initial_penalty > 0.0 && max_penalty >= initial_penalty)) {
     return fail("need max_penalty >= initial_penalty > 0");
   }
+  if (!(smoothing_violation > 0.0)) {
+    return fail("smoothing_violation must be > 0");
+  }
   if (!(tolerance > 0.0)) return fail("tolerance must be > 0");
+  if (!(objective_tolerance > 0.0)) {
+    return fail("objective_tolerance must be > 0");
+  }
   if (max_outer_iterations < 1 || max_iterations_per_solve < 1) {
     return fail("iteration limits must be >= 1");
   }
