@@ -44,8 +44,11 @@ bool ShootingOptions::IsValid(std::string* error) const {
   if (!(objective_tolerance > 0.0)) {
     return fail("objective_tolerance must be > 0");
   }
-  if (max_outer_iterations < 1 || max_iterations_per_solve < 1) {
-    return fail("iteration limits must be >= 1");
+  if (max_outer_iterations < 1) {
+    return fail("max_outer_iterations must be >= 1");
+  }
+  if (max_iterations_per_solve < 1) {
+    return fail("max_iterations_per_solve must be >= 1");
   }
   if (num_threads < 1) return fail("num_threads must be >= 1");
   if (!(min_phase_duration > 0.0))
