@@ -42,6 +42,10 @@
 // where both solvers ran, the time ratio IPOPT / Ceres and the cost
 // difference. Progress lines go to stderr. With --json=FILE the rows are
 // also written as a JSON list of records (see WriteJson below).
+// With --cross_starts=EPSILON (and both solvers), every case is solved once
+// more by each solver from the other's solution (rows ceres<ipopt and
+// ipopt<ceres, epsilon from EPSILON down): whether the two reach different
+// local minima, or one of them stops short of a minimum the other finds.
 //
 // How to run it: a Release build, on an otherwise idle machine (the threads of
 // --num_threads should have cores of their own):
@@ -150,6 +154,13 @@ DEFINE_string(ipopt_hessian,
               "The IPOPT peer's Hessian of the Lagrangian: limited_memory "
               "(quasi-Newton) or exact (central differences of the exact "
               "Jacobians, IpoptPeerOptions::exact_hessian).");
+DEFINE_double(cross_starts,
+              0.0,
+              "> 0: where both solvers ran a case, also solve it once more "
+              "with each solver started from the other's solution (rows "
+              "ceres<ipopt and ipopt<ceres), over an epsilon schedule that "
+              "begins at this relaxation. Does each solver keep the other's "
+              "optimum, or descend from it?");
 DEFINE_string(json,
               "",
               "Optional: also write the rows to this file as a JSON list.");
@@ -179,6 +190,7 @@ const std::vector<std::string>& BenchFlags() {
                                                  "mesh_continuation_knots",
                                                  "mesh_initial_relaxation",
                                                  "ipopt_hessian",
+                                                 "cross_starts",
                                                  "json"};
   return flags;
 }
@@ -407,11 +419,16 @@ struct Figures {
 struct Run {
   double wall_s = 0.0;
   Figures figures;
+  ceres_gait::Trajectory solution;
 };
 
 struct Case {
   std::string solver;
   ceres_gait::ProblemSpec spec;
+  // Cross starts: the row's label ("ceres<ipopt") and the point the solve
+  // starts from instead of the problem's initial guess.
+  std::string label;
+  const ceres_gait::Trajectory* start = nullptr;
 };
 
 struct Row {
@@ -425,7 +442,8 @@ struct Row {
   double median_s = 0.0;
   double min_s = 0.0;
   double max_s = 0.0;
-  Figures median;  // the median run's
+  Figures median;                   // the median run's
+  ceres_gait::Trajectory solution;  // the median run's
 
   bool usable() const { return num_usable == repetitions; }
   double ms_per_iteration() const {
@@ -467,6 +485,9 @@ Run SolveOnce(const Case& c) {
               << ", N = " << c.spec.knots << "): " << error << "\n";
     std::exit(1);
   }
+  if (c.start != nullptr) {
+    problem->mutable_trajectory()->CopyValuesFrom(*c.start);
+  }
   Run run;
   const auto start = std::chrono::steady_clock::now();
   if (c.solver == "ceres") {
@@ -476,6 +497,7 @@ Run SolveOnce(const Case& c) {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
             .count();
     run.figures = CeresFigures(summary);
+    run.solution = problem->trajectory();
     return run;
   }
 #ifdef CERES_GAIT_HAVE_IPOPT
@@ -494,6 +516,7 @@ Run SolveOnce(const Case& c) {
   run.figures.jacobian_evaluations = summary.jacobian_evaluations;
   run.figures.callbacks_s = summary.evaluation_time_s;
   run.figures.message = summary.message;
+  run.solution = problem->trajectory();
 #endif
   return run;
 }
@@ -501,7 +524,7 @@ Run SolveOnce(const Case& c) {
 // Solves the case `repetitions` times.
 Row Measure(const Case& c, int repetitions) {
   Row row;
-  row.solver = c.solver;
+  row.solver = c.label.empty() ? c.solver : c.label;
   row.scheme = c.spec.scheme;
   row.speed = c.spec.half_stride ? c.spec.speed : 0.0;
   row.h = c.spec.h;
@@ -513,8 +536,8 @@ Row Measure(const Case& c, int repetitions) {
     const Run& run = runs.back();
     if (run.figures.usable) ++row.num_usable;
     std::fprintf(stderr,
-                 "  %-5s %-17s v=%-5g N=%-5d run %d/%d: %8.3f s, %s%s\n",
-                 c.solver.c_str(),
+                 "  %-11s %-17s v=%-5g N=%-5d run %d/%d: %8.3f s, %s%s\n",
+                 row.solver.c_str(),
                  ceres_gait::ToString(row.scheme),
                  row.speed,
                  row.knots,
@@ -534,7 +557,32 @@ Row Measure(const Case& c, int repetitions) {
   const Run& median = runs[order[(order.size() - 1) / 2]];
   row.median = median.figures;
   row.median_s = median.wall_s;
+  row.solution = median.solution;
   return row;
+}
+
+// Each solver started from the other's solution of the same case (one run
+// each), over an epsilon schedule from --cross_starts down to the problem's
+// final relaxation, without mesh continuation. Empty unless both solvers ran.
+std::vector<Row> CrossStarts(const ceres_gait::ProblemSpec& point,
+                             const std::vector<Row>& measured) {
+  const Row* ceres = nullptr;
+  const Row* ipopt = nullptr;
+  for (const Row& row : measured) {
+    if (row.solver == "ceres") ceres = &row;
+    if (row.solver == "ipopt") ipopt = &row;
+  }
+  std::vector<Row> rows;
+  if (ceres == nullptr || ipopt == nullptr) return rows;
+  ceres_gait::ProblemSpec spec = point;
+  spec.homotopy.initial_relaxation =
+      std::max(FLAGS_cross_starts, spec.homotopy.final_relaxation);
+  spec.homotopy.mesh_continuation_knots = 0;
+  Case c{"ceres", spec, "ceres<ipopt", &ipopt->solution};
+  rows.push_back(Measure(c, 1));
+  c = {"ipopt", spec, "ipopt<ceres", &ceres->solution};
+  rows.push_back(Measure(c, 1));
+  return rows;
 }
 
 std::string SecondsAndPercent(double seconds, double wall) {
@@ -560,7 +608,7 @@ void PrintHeader(int repetitions, int num_threads) {
       num_threads,
       FLAGS_ipopt_hessian.c_str());
   std::printf(
-      "%-6s %-17s %5s %9s %5s %6s %6s %6s %6s %9s %9s %9s %11s %8s %16s %16s "
+      "%-11s %-17s %5s %9s %5s %6s %6s %6s %6s %9s %9s %9s %11s %8s %16s %16s "
       "%16s %16s %8s\n",
       "solver",
       "scheme",
@@ -591,7 +639,7 @@ void PrintRow(const Row& row) {
                                  : std::to_string(row.num_usable) + "/" +
                                        std::to_string(row.repetitions);
   std::printf(
-      "%-6s %-17s %5g %9.3g %5d %6s %6d %6d %6d %9.3f %9.3f %9.3f %11.5g "
+      "%-11s %-17s %5g %9.3g %5d %6s %6d %6d %6d %9.3f %9.3f %9.3f %11.5g "
       "%8.1e %16s %16s %16s %16s %8.3f\n",
       row.solver.c_str(),
       ceres_gait::ToString(row.scheme),
@@ -699,7 +747,7 @@ void PrintFits(const std::vector<Row>& rows) {
     const double growth = (largest->median_s / largest->knots) /
                           (smallest->median_s / smallest->knots);
     std::printf(
-        "  %-5s %-17s v=%-5g time ~ N^%s; time/iteration ~ N^%s; "
+        "  %-11s %-17s v=%-5g time ~ N^%s; time/iteration ~ N^%s; "
         "time/N grew %.2fx from N = %d to %d  [%zu rows%s]\n",
         first.solver.c_str(),
         ceres_gait::ToString(first.scheme),
@@ -828,6 +876,10 @@ int main(int argc, char** argv) {
     UsageError("--ipopt_hessian=" + FLAGS_ipopt_hessian +
                ": must be limited_memory or exact");
   }
+  if (!(FLAGS_cross_starts >= 0.0)) {
+    UsageError("--cross_starts=" + std::to_string(FLAGS_cross_starts) +
+               ": must be >= 0");
+  }
   if (!FLAGS_knots.empty() && !FLAGS_time_steps.empty()) {
     UsageError("--knots and --time_steps: give one of them");
   }
@@ -881,9 +933,19 @@ int main(int argc, char** argv) {
         grid.push_back(step_spec);
       }
       for (const ceres_gait::ProblemSpec& point : grid) {
+        const size_t first_row = rows.size();
         for (const std::string& solver : solvers) {
-          rows.push_back(Measure({solver, point}, FLAGS_repetitions));
+          rows.push_back(
+              Measure({solver, point, "", nullptr}, FLAGS_repetitions));
           PrintRow(rows.back());
+        }
+        if (FLAGS_cross_starts > 0.0) {
+          const std::vector<Row> cross = CrossStarts(
+              point, std::vector<Row>(rows.begin() + first_row, rows.end()));
+          for (const Row& row : cross) {
+            rows.push_back(row);
+            PrintRow(rows.back());
+          }
         }
       }
     }
