@@ -46,6 +46,8 @@
 // more by each solver from the other's solution (rows ceres<ipopt and
 // ipopt<ceres, epsilon from EPSILON down): whether the two reach different
 // local minima, or one of them stops short of a minimum the other finds.
+// With --seeds, repetition r starts from the default start perturbed with
+// seed r, and rows add the best and the median cost of the usable runs.
 //
 // How to run it: a Release build, on an otherwise idle machine (the threads of
 // --num_threads should have cores of their own):
@@ -104,6 +106,12 @@ DEFINE_string(solvers,
               "ceres",
               "Comma-separated solvers: ceres, ipopt (when built with it).");
 DEFINE_int32(repetitions, 3, "Solves per case, >= 1.");
+DEFINE_bool(seeds,
+            false,
+            "Start repetition r (0, 1, ...) from the problem's initial guess "
+            "perturbed with seed r (0: unperturbed; ProblemSpec::seed), so "
+            "that the repetitions sample local minima; rows then also give "
+            "the best and the median cost over the usable runs.");
 DEFINE_int32(num_threads,
              2,
              "HomotopyOptions::num_threads (Ceres threads), >= 1.");
@@ -177,6 +185,7 @@ const std::vector<std::string>& BenchFlags() {
                                                  "schemes",
                                                  "solvers",
                                                  "repetitions",
+                                                 "seeds",
                                                  "num_threads",
                                                  "linear_solver",
                                                  "sparse_linear_algebra",
@@ -217,6 +226,13 @@ bool IsBenchFlag(const std::string& name) {
   return std::find(flags.begin(), flags.end(), name) != flags.end();
 }
 
+bool IsBoolFlag(const std::string& name) {
+  gflags::CommandLineFlagInfo info;
+  return IsBenchFlag(name) &&
+         gflags::GetCommandLineFlagInfo(name.c_str(), &info) &&
+         info.type == "bool";
+}
+
 // Checks every argument before gflags sees it, so that an unknown flag or a
 // bad value is a one-line error with exit code 2 (gflags itself would print
 // its own message and exit with 1). Only this program's flags are accepted.
@@ -234,13 +250,22 @@ void CheckArguments(int argc, char** argv) {
     }
     const std::string body = arg.substr(arg[1] == '-' ? 2 : 1);
     const size_t equals = body.find('=');
-    const std::string name = body.substr(0, equals);
+    std::string name = body.substr(0, equals);
+    std::string value;
+    if (equals == std::string::npos && !IsBenchFlag(name) &&
+        name.rfind("no", 0) == 0 && IsBoolFlag(name.substr(2))) {
+      name = name.substr(2);  // --noseeds
+      value = "false";
+    }
     if (!IsBenchFlag(name)) {
       UsageError("unknown flag '" + arg + "' (see --help)");
     }
-    std::string value;
-    if (equals != std::string::npos) {
+    if (!value.empty()) {
+      // set above
+    } else if (equals != std::string::npos) {
       value = body.substr(equals + 1);
+    } else if (IsBoolFlag(name)) {
+      value = "true";  // --seeds
     } else if (i + 1 < argc) {
       value = argv[++i];  // "--flag value", as gflags accepts it
     } else {
@@ -442,7 +467,9 @@ struct Row {
   double median_s = 0.0;
   double min_s = 0.0;
   double max_s = 0.0;
-  Figures median;                   // the median run's
+  Figures median;  // the median run's
+  // The exact cost of every usable run, in run order.
+  std::vector<double> usable_costs;
   ceres_gait::Trajectory solution;  // the median run's
 
   bool usable() const { return num_usable == repetitions; }
@@ -532,9 +559,14 @@ Row Measure(const Case& c, int repetitions) {
   row.repetitions = repetitions;
   std::vector<Run> runs;
   for (int r = 0; r < repetitions; ++r) {
-    runs.push_back(SolveOnce(c));
+    Case seeded = c;
+    if (FLAGS_seeds && c.start == nullptr) seeded.spec.seed = r;
+    runs.push_back(SolveOnce(seeded));
     const Run& run = runs.back();
-    if (run.figures.usable) ++row.num_usable;
+    if (run.figures.usable) {
+      ++row.num_usable;
+      row.usable_costs.push_back(run.figures.cost);
+    }
     std::fprintf(stderr,
                  "  %-11s %-17s v=%-5g N=%-5d run %d/%d: %8.3f s, %s%s\n",
                  row.solver.c_str(),
@@ -583,6 +615,20 @@ std::vector<Row> CrossStarts(const ceres_gait::ProblemSpec& point,
   c = {"ipopt", spec, "ipopt<ceres", &ceres->solution};
   rows.push_back(Measure(c, 1));
   return rows;
+}
+
+// The lowest and the median (lower middle) cost over the usable runs; NaN
+// when none was usable.
+double BestCost(const Row& row) {
+  if (row.usable_costs.empty()) return NAN;
+  return *std::min_element(row.usable_costs.begin(), row.usable_costs.end());
+}
+
+double MedianCost(const Row& row) {
+  if (row.usable_costs.empty()) return NAN;
+  std::vector<double> costs = row.usable_costs;
+  std::sort(costs.begin(), costs.end());
+  return costs[(costs.size() - 1) / 2];
 }
 
 std::string SecondsAndPercent(double seconds, double wall) {
@@ -663,6 +709,21 @@ void PrintRow(const Row& row) {
   if (std::isfinite(f.callbacks_s)) {
     std::printf("       (IPOPT callbacks: %s of the median run)\n",
                 SecondsAndPercent(f.callbacks_s, row.median_s).c_str());
+  }
+  if (FLAGS_seeds && row.repetitions > 1) {
+    std::string costs;
+    for (double cost : row.usable_costs) {
+      char text[32];
+      std::snprintf(text, sizeof(text), " %.5g", cost);
+      costs += text;
+    }
+    std::printf(
+        "       (seeds 0-%d: %d usable, cost best %.5g, median %.5g;%s)\n",
+        row.repetitions - 1,
+        row.num_usable,
+        BestCost(row),
+        MedianCost(row),
+        costs.c_str());
   }
   std::fflush(stdout);
 }
@@ -776,8 +837,9 @@ void PrintComparison(const std::vector<Row>& rows) {
       if (!printed_header) {
         std::printf(
             "\nCeres against IPOPT on the same NLP (time ratio > 1: Ceres "
-            "faster; cost difference (ceres - ipopt) / ipopt):\n");
-        std::printf("  %-17s %5s %6s %8s %8s %12s %10s %7s %7s\n",
+            "faster; cost difference (ceres - ipopt) / ipopt of the median "
+            "runs, and of the best usable runs):\n");
+        std::printf("  %-17s %5s %6s %8s %8s %12s %10s %10s %7s %7s\n",
                     "scheme",
                     "speed",
                     "knots",
@@ -785,21 +847,25 @@ void PrintComparison(const std::vector<Row>& rows) {
                     "ipopt_s",
                     "ipopt/ceres",
                     "cost_diff",
+                    "best_diff",
                     "ceres",
                     "ipopt");
         printed_header = true;
       }
-      std::printf("  %-17s %5g %6d %8.3f %8.3f %12.2f %+9.2f%% %7s %7s\n",
-                  ceres_gait::ToString(ceres.scheme),
-                  ceres.speed,
-                  ceres.knots,
-                  ceres.median_s,
-                  ipopt.median_s,
-                  ipopt.median_s / ceres.median_s,
-                  100.0 * (ceres.median.cost - ipopt.median.cost) /
-                      std::abs(ipopt.median.cost),
-                  ceres.usable() ? "usable" : "NOT",
-                  ipopt.usable() ? "usable" : "NOT");
+      std::printf(
+          "  %-17s %5g %6d %8.3f %8.3f %12.2f %+9.2f%% %+9.2f%% %7s %7s\n",
+          ceres_gait::ToString(ceres.scheme),
+          ceres.speed,
+          ceres.knots,
+          ceres.median_s,
+          ipopt.median_s,
+          ipopt.median_s / ceres.median_s,
+          100.0 * (ceres.median.cost - ipopt.median.cost) /
+              std::abs(ipopt.median.cost),
+          100.0 * (BestCost(ceres) - BestCost(ipopt)) /
+              std::abs(BestCost(ipopt)),
+          ceres.usable() ? "usable" : "NOT",
+          ipopt.usable() ? "usable" : "NOT");
     }
   }
 }
@@ -812,7 +878,8 @@ nlohmann::json Number(double value) {
 // solver, time_s (median), time_min_s, time_max_s, usable (every
 // repetition), cost, max_violation, stages, iterations,
 // jacobian_evaluations, residual_s, jacobian_s, linear_solver_s,
-// preprocessor_s, callbacks_s}; the figures are those of the median run, the
+// preprocessor_s, callbacks_s, usable_costs (the cost of every usable
+// repetition)}; the figures are those of the median run, the
 // Ceres time split null for IPOPT, callbacks_s (IPOPT's time in its
 // callbacks) null for Ceres.
 bool WriteJson(const std::string& path,
@@ -842,6 +909,7 @@ bool WriteJson(const std::string& path,
         {"linear_solver_s", Number(f.linear_solver_s)},
         {"preprocessor_s", Number(f.preprocessor_s)},
         {"callbacks_s", Number(f.callbacks_s)},
+        {"usable_costs", row.usable_costs},
     });
   }
   std::ofstream out(path);
