@@ -44,8 +44,9 @@
 // also written as a JSON list of records (see WriteJson below).
 // With --cross_starts=EPSILON (and both solvers), every case is solved once
 // more by each solver from the other's solution (rows ceres<ipopt and
-// ipopt<ceres, epsilon from EPSILON down): whether the two reach different
-// local minima, or one of them stops short of a minimum the other finds.
+// ipopt<ceres, epsilon from EPSILON down) and, as controls, from its own
+// (ceres<ceres, ipopt<ipopt): whether the two reach different local minima,
+// or one of them stops short of a minimum the other finds.
 // With --seeds, repetition r starts from the default start perturbed with
 // seed r, and rows add the best and the median cost of the usable runs.
 //
@@ -166,7 +167,8 @@ DEFINE_double(cross_starts,
               0.0,
               "> 0: where both solvers ran a case, also solve it once more "
               "with each solver started from the other's solution (rows "
-              "ceres<ipopt and ipopt<ceres), over an epsilon schedule that "
+              "ceres<ipopt and ipopt<ceres) and from its own (ceres<ceres, "
+              "ipopt<ipopt: the controls), over an epsilon schedule that "
               "begins at this relaxation. Does each solver keep the other's "
               "optimum, or descend from it?");
 DEFINE_string(json,
@@ -593,9 +595,10 @@ Row Measure(const Case& c, int repetitions) {
   return row;
 }
 
-// Each solver started from the other's solution of the same case (one run
-// each), over an epsilon schedule from --cross_starts down to the problem's
-// final relaxation, without mesh continuation. Empty unless both solvers ran.
+// Each solver started from the other's solution of the same case and from
+// its own (one run each), over an epsilon schedule from --cross_starts down
+// to the problem's final relaxation, without mesh continuation. Empty unless
+// both solvers ran.
 std::vector<Row> CrossStarts(const ceres_gait::ProblemSpec& point,
                              const std::vector<Row>& measured) {
   const Row* ceres = nullptr;
@@ -610,10 +613,15 @@ std::vector<Row> CrossStarts(const ceres_gait::ProblemSpec& point,
   spec.homotopy.initial_relaxation =
       std::max(FLAGS_cross_starts, spec.homotopy.final_relaxation);
   spec.homotopy.mesh_continuation_knots = 0;
-  Case c{"ceres", spec, "ceres<ipopt", &ipopt->solution};
-  rows.push_back(Measure(c, 1));
-  c = {"ipopt", spec, "ipopt<ceres", &ceres->solution};
-  rows.push_back(Measure(c, 1));
+  // The restarts from the solver's own solution are the controls: they show
+  // how far a restart alone moves a point that the solver already accepted.
+  const std::vector<Case> cases = {
+      {"ceres", spec, "ceres<ipopt", &ipopt->solution},
+      {"ipopt", spec, "ipopt<ceres", &ceres->solution},
+      {"ceres", spec, "ceres<ceres", &ceres->solution},
+      {"ipopt", spec, "ipopt<ipopt", &ipopt->solution},
+  };
+  for (const Case& c : cases) rows.push_back(Measure(c, 1));
   return rows;
 }
 

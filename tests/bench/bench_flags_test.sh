@@ -35,5 +35,8 @@ if [ "$have_ipopt" = 1 ]; then
     fail "--cross_starts run failed: $(cat "$out/stderr")"
   grep -Eq '^ceres<ipopt .* yes ' "$out/stdout" || fail "no usable ceres<ipopt row"
   grep -Eq '^ipopt<ceres .* yes ' "$out/stdout" || fail "no usable ipopt<ceres row"
+  for row in "ceres<ceres" "ipopt<ipopt"; do
+    grep -Eq "^$row .* yes " "$out/stdout" || fail "no usable $row row"
+  done
 fi
 echo "bench flags: ok"
