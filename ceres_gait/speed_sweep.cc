@@ -560,6 +560,15 @@ std::string ErrorText(const SpeedSweepResult& result,
   return "-";
 }
 
+// The wrong-gait penalty as text ("-" where there is no usable gait to
+// compare with).
+std::string PenaltyText(double penalty) {
+  if (!std::isfinite(penalty)) return "-";
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.3f", penalty);
+  return text;
+}
+
 // The shooting rows (one per speed and prescribed gait) with the wrong-gait
 // penalty and the energetic error of each scheme's point of that gait, then
 // the ratio of the two schemes' errors at each speed where both exist.
@@ -584,13 +593,13 @@ void ReferenceTable(const SpeedSweepResult& result, std::ostringstream* table) {
     std::snprintf(
         line,
         sizeof(line),
-        "%-18s %6.3f %-6s %-9s %9.5f %8.3f %9s %9s %8.1f  %s%s%s\n",
+        "%-18s %6.3f %-6s %-9s %9.5f %8s %9s %9s %8.1f  %s%s%s\n",
         "multiple_shooting",
         reference.speed,
         reference.usable ? "yes" : "NO",
         reference.gait.c_str(),
         reference.cost_of_transport,
-        reference.penalty,
+        PenaltyText(reference.penalty).c_str(),
         ErrorText(
             result, Scheme::kBackwardEuler, reference.speed, reference.gait)
             .c_str(),

@@ -199,15 +199,21 @@ void CompareWithReferences(SpeedSweepResult* result) {
   const auto usable_cot = [](const SpeedSweepReference& reference) {
     return reference.usable && reference.cost_of_transport > 0.0;
   };
+  // The penalty compares gaits, so it needs at least two usable ones at the
+  // speed: against itself alone a gait would show 1, "the better gait",
+  // whatever the other gait would cost.
   for (SpeedSweepReference& reference : result->references) {
     double lowest = HUGE_VAL;
+    int num_usable = 0;
     for (const SpeedSweepReference& other : result->references) {
       if (same_speed(other.speed, reference.speed) && usable_cot(other)) {
         lowest = std::min(lowest, other.cost_of_transport);
+        ++num_usable;
       }
     }
-    reference.penalty =
-        usable_cot(reference) ? reference.cost_of_transport / lowest : NAN;
+    reference.penalty = usable_cot(reference) && num_usable >= 2
+                            ? reference.cost_of_transport / lowest
+                            : NAN;
   }
   for (SpeedSweepPoint& point : result->points) {
     point.energetic_error = NAN;

@@ -137,7 +137,8 @@ TEST(SpeedSweepReferenceTest, PenaltiesAndEnergeticErrors) {
   EXPECT_DOUBLE_EQ(r[2].penalty, 0.4 / 0.16);  // walking at 1.0: 2.5
   EXPECT_DOUBLE_EQ(r[3].penalty, 1.0);
   EXPECT_TRUE(std::isnan(r[4].penalty));  // not usable
-  EXPECT_DOUBLE_EQ(r[5].penalty, 1.0);    // the only usable one
+  // The only usable gait at 0.6: no other gait to compare with.
+  EXPECT_TRUE(std::isnan(r[5].penalty));
   const std::vector<SpeedSweepPoint>& p = result.points;
   EXPECT_DOUBLE_EQ(p[0].energetic_error, (0.060 - 0.025) / 0.025);
   EXPECT_TRUE(std::isnan(p[1].energetic_error));  // skipping: no reference
