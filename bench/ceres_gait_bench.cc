@@ -155,6 +155,13 @@ DEFINE_double(mesh_initial_relaxation,
               -1.0,
               "HomotopyOptions::mesh_initial_relaxation (default: the "
               "problem's).");
+DEFINE_int32(max_restarts,
+             -1,
+             "HomotopyOptions::max_restarts (default: the problem's).");
+DEFINE_double(cost_change_tolerance,
+              -1.0,
+              "HomotopyOptions::cost_change_tolerance (default: the "
+              "problem's).");
 DEFINE_double(initial_penalty,
               -1.0,
               "HomotopyOptions::initial_penalty (default: the problem's).");
@@ -197,6 +204,8 @@ const std::vector<std::string>& BenchFlags() {
                                                  "stage_iterations_per_knot",
                                                  "relaxation_reduction",
                                                  "initial_penalty",
+                                                 "cost_change_tolerance",
+                                                 "max_restarts",
                                                  "stage_function_tolerance",
                                                  "mesh_continuation_knots",
                                                  "mesh_initial_relaxation",
@@ -416,6 +425,12 @@ void ApplySolverFlags(ceres_gait::HomotopyOptions* options) {
   }
   if (FLAGS_mesh_initial_relaxation >= 0.0) {
     options->mesh_initial_relaxation = FLAGS_mesh_initial_relaxation;
+  }
+  if (FLAGS_max_restarts >= 0) {
+    options->max_restarts = FLAGS_max_restarts;
+  }
+  if (FLAGS_cost_change_tolerance >= 0.0) {
+    options->cost_change_tolerance = FLAGS_cost_change_tolerance;
   }
   if (FLAGS_initial_penalty >= 0.0) {
     options->initial_penalty = FLAGS_initial_penalty;

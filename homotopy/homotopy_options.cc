@@ -86,6 +86,18 @@ bool HomotopyOptions::IsValid(std::string* error) const {
                 "1 <= max_polish_stages",
                 error);
   }
+  if (max_restarts < 0) {
+    return Fail("max_restarts", max_restarts, "0 <= max_restarts", error);
+  }
+  if (!(restart_relaxation > 0.0 && std::isfinite(restart_relaxation))) {
+    return Fail("restart_relaxation",
+                restart_relaxation,
+                "0 < restart_relaxation",
+                error);
+  }
+  if (!(restart_gain >= 0.0 && std::isfinite(restart_gain))) {
+    return Fail("restart_gain", restart_gain, "0 <= restart_gain", error);
+  }
   if (max_iterations_per_stage < 1) {
     return Fail("max_iterations_per_stage",
                 max_iterations_per_stage,

@@ -90,6 +90,23 @@ struct HomotopyOptions {
   double mesh_coarsening = 0.25;
   double mesh_initial_relaxation = 1e-9;
 
+  // ---- restarts from the solution -------------------------------------------
+  // After a usable solution, up to max_restarts restarts of the schedule from
+  // it: the multipliers set to zero, the penalty back to initial_penalty and
+  // epsilon from restart_relaxation (clamped to [final_relaxation,
+  // initial_relaxation]) down, without mesh continuation. A restart is kept
+  // when it is usable and lowers the objective by more than restart_gain
+  // (relative); the first that does not ends the restarts, and the point it
+  // started from is returned. Why: the polishing stages settle (the cost
+  // changes by less than cost_change_tolerance per stage) where the
+  // objective can still be lowered: on the biped (v = 1.0, backward Euler,
+  // N = 40, from the default start) five restarts lowered the COT from 0.2472
+  // to 0.2236 at 1.9x the time, and IPOPT started from the same point reached
+  // 0.2045 (DESIGN.md section 7.19). 0 (the default) turns them off.
+  int max_restarts = 0;
+  double restart_relaxation = 1e-8;
+  double restart_gain = 1e-3;
+
   // ---- the usable test
   // --------------------------------------------------------- Largest dynamics
   // defect, boundary defect and complementarity violation (normalised units) of

@@ -176,11 +176,16 @@ std::string HomotopySummary::BriefReport() const {
                 total_ceres_iterations,
                 total_time_in_seconds,
                 usable ? "usable" : "NOT usable");
-  if (coarse_knots.empty()) return line;
+  std::string report = line;
+  if (num_restarts > 0) {
+    report += " (" + std::to_string(num_restarts_kept) + " of " +
+              std::to_string(num_restarts) + " restarts kept)";
+  }
+  if (coarse_knots.empty()) return report;
   std::string mesh = " (after mesh continuation on";
   for (int knots : coarse_knots) mesh += " " + std::to_string(knots);
   mesh += " knots, " + std::to_string(num_coarse_stages) + " stages)";
-  return line + mesh;
+  return report + mesh;
 }
 
 std::string HomotopySummary::FullReport() const {
@@ -396,6 +401,74 @@ void SolveOnGrid(const HomotopyOptions& options,
   summary->total_time_in_seconds = Seconds(start);
 }
 
+// Adds the work of `other` (iterations, evaluations, Ceres's time split,
+// back-offs) to `summary`.
+void AddEffort(const HomotopySummary& other, HomotopySummary* summary) {
+  summary->total_ceres_iterations += other.total_ceres_iterations;
+  summary->total_residual_evaluations += other.total_residual_evaluations;
+  summary->total_jacobian_evaluations += other.total_jacobian_evaluations;
+  summary->residual_evaluation_time_in_seconds +=
+      other.residual_evaluation_time_in_seconds;
+  summary->jacobian_evaluation_time_in_seconds +=
+      other.jacobian_evaluation_time_in_seconds;
+  summary->linear_solver_time_in_seconds += other.linear_solver_time_in_seconds;
+  summary->preprocessor_time_in_seconds += other.preprocessor_time_in_seconds;
+  summary->num_backoffs += other.num_backoffs;
+}
+
+// Restarts from a usable solution (HomotopyOptions::max_restarts): each one
+// zeroes the multipliers, resets the penalty and runs the schedule again
+// from restart_relaxation; it is kept while it stays usable and lowers the
+// objective by more than restart_gain. The stages of every restart are
+// appended to summary->stages (numbered on), kept or not.
+void RestartFromSolution(const HomotopyOptions& options,
+                         GaitProblem* problem,
+                         HomotopySummary* summary) {
+  HomotopyOptions restart_options = options;
+  restart_options.initial_relaxation =
+      std::min(std::max(options.restart_relaxation, options.final_relaxation),
+               options.initial_relaxation);
+  ConstraintSet* constraints = problem->mutable_constraints();
+  for (int r = 0; r < options.max_restarts && summary->IsSolutionUsable();
+       ++r) {
+    const Snapshot kept =
+        Save(*problem, *constraints->penalty(ConstraintGroup::kDynamics));
+    constraints->SetMultipliers(
+        std::vector<double>(kept.multipliers.size(), 0.0));
+    HomotopySummary restart;
+    SolveOnGrid(restart_options, problem, &restart);
+    ++summary->num_restarts;
+    AddEffort(restart, summary);
+    const int offset = static_cast<int>(summary->stages.size());
+    for (HomotopyStage stage : restart.stages) {
+      stage.index += offset;
+      summary->stages.push_back(stage);
+    }
+    const double previous = summary->final_point.objective;
+    const bool gained =
+        restart.IsSolutionUsable() &&
+        restart.final_point.objective <
+            previous - options.restart_gain * std::abs(previous);
+    if (options.verbosity > 0) {
+      std::cerr << "restart " << r + 1 << ": objective " << previous << " -> "
+                << restart.final_point.objective
+                << (restart.IsSolutionUsable() ? "" : " (not usable)")
+                << (gained ? ", kept" : ", not kept") << std::endl;
+    }
+    if (!gained) {
+      Restore(kept, problem);
+      break;
+    }
+    ++summary->num_restarts_kept;
+    summary->final_point = restart.final_point;
+    summary->final_point.index += offset;
+    summary->final_objective_change = restart.final_objective_change;
+    summary->message = "Converged: feasible at the final relaxation, after " +
+                       std::to_string(summary->num_restarts_kept) +
+                       " restart(s).";
+  }
+}
+
 // The knots of the next coarser grid of mesh continuation, or 0 when
 // `problem` is not coarsened.
 int CoarserKnots(const HomotopyOptions& options, const GaitProblem& problem) {
@@ -434,7 +507,10 @@ bool SolveOnCoarserGrid(const HomotopyOptions& options,
                       std::to_string(coarse_knots) + " knots: " + error;
     return false;
   }
-  SolveHomotopy(options, coarse_problem.get(), coarse);
+  // Restarts polish the returned solution only, not the coarse levels.
+  HomotopyOptions coarse_options = options;
+  coarse_options.max_restarts = 0;
+  SolveHomotopy(coarse_options, coarse_problem.get(), coarse);
   if (!coarse->IsSolutionUsable()) return false;
   problem->mutable_trajectory()->CopyValuesFrom(
       coarse_problem->trajectory().Resampled(knots));
@@ -473,23 +549,13 @@ void SolveHomotopy(const HomotopyOptions& options,
     }
   }
   SolveOnGrid(grid_options, problem, summary);
+  RestartFromSolution(options, problem, summary);
   if (coarse_knots > 0) {
     summary->coarse_knots = coarse.coarse_knots;
     summary->coarse_knots.push_back(coarse_knots);
     summary->num_coarse_stages =
         coarse.num_coarse_stages + static_cast<int>(coarse.stages.size());
-    summary->total_ceres_iterations += coarse.total_ceres_iterations;
-    summary->total_residual_evaluations += coarse.total_residual_evaluations;
-    summary->total_jacobian_evaluations += coarse.total_jacobian_evaluations;
-    summary->residual_evaluation_time_in_seconds +=
-        coarse.residual_evaluation_time_in_seconds;
-    summary->jacobian_evaluation_time_in_seconds +=
-        coarse.jacobian_evaluation_time_in_seconds;
-    summary->linear_solver_time_in_seconds +=
-        coarse.linear_solver_time_in_seconds;
-    summary->preprocessor_time_in_seconds +=
-        coarse.preprocessor_time_in_seconds;
-    summary->num_backoffs += coarse.num_backoffs;
+    AddEffort(coarse, summary);
   }
   summary->total_time_in_seconds = Seconds(start);
 }

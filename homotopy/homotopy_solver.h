@@ -85,6 +85,10 @@ struct HomotopySummary {
   // the driver went back to an earlier, better usable point).
   HomotopyStage final_point;
   int num_backoffs = 0;
+  // Restarts from the solution (HomotopyOptions::max_restarts): how many ran
+  // and how many were kept; their stages are in `stages`.
+  int num_restarts = 0;
+  int num_restarts_kept = 0;
   // Mesh continuation: the knots of every grid solved before this one,
   // coarsest first (empty without continuation), and how many homotopy
   // stages they took. Iterations, evaluations and times below include them.

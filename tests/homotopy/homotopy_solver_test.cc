@@ -1,6 +1,7 @@
 // The homotopy driver: invalid options are reported, not solved; the
 // relaxation schedule reaches its final value with the expected number of
-// stages; a non-convergent run says which constraint failed and where.
+// stages; a non-convergent run says which constraint failed and where;
+// restarts from the solution keep only improvements.
 #include "homotopy/homotopy_solver.h"
 
 #include <cmath>
@@ -93,6 +94,75 @@ TEST(HomotopySolver, NotConvergedSaysWhichConstraintAndWhere) {
   EXPECT_NE(summary.failed_constraint.find("at knot"), std::string::npos)
       << summary.failed_constraint;
   EXPECT_NE(summary.message.find(summary.failed_constraint), std::string::npos);
+}
+
+TEST(HomotopyOptions, IsValidNamesTheRestartFields) {
+  std::string error;
+  HomotopyOptions options;
+  options.max_restarts = -1;
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_NE(error.find("max_restarts"), std::string::npos) << error;
+  options = HomotopyOptions();
+  options.restart_relaxation = 0.0;
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_NE(error.find("restart_relaxation"), std::string::npos) << error;
+  options = HomotopyOptions();
+  options.restart_gain = std::nan("");
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_NE(error.find("restart_gain"), std::string::npos) << error;
+}
+
+std::unique_ptr<GaitProblem> HoppingProblem() {
+  ProblemSpec spec;
+  std::string error;
+  EXPECT_TRUE(LoadProblem("hopper_hop", &spec, &error)) << error;
+  spec.scheme = Scheme::kBackwardEuler;
+  std::unique_ptr<GaitProblem> problem;
+  EXPECT_TRUE(BuildGaitProblem(spec, nullptr, &problem, &error)) << error;
+  return problem;
+}
+
+// Restarts from the solution never return a worse point than the solve they
+// start from: a kept restart lowered the objective by more than
+// restart_gain, a rejected one leaves the point exactly as it was.
+TEST(HomotopySolver, RestartsKeepOnlyImprovements) {
+  auto plain = HoppingProblem();
+  HomotopySummary plain_summary;
+  SolveHomotopy(plain->spec().homotopy, plain.get(), &plain_summary);
+  ASSERT_TRUE(plain_summary.IsSolutionUsable()) << plain_summary.message;
+  EXPECT_EQ(plain_summary.num_restarts, 0);
+
+  auto restarted = HoppingProblem();
+  HomotopyOptions options = restarted->spec().homotopy;
+  options.max_restarts = 3;
+  HomotopySummary summary;
+  SolveHomotopy(options, restarted.get(), &summary);
+  ASSERT_TRUE(summary.IsSolutionUsable()) << summary.message;
+  EXPECT_GE(summary.num_restarts, 1);
+  EXPECT_LE(summary.num_restarts, 3);
+  EXPECT_LE(summary.num_restarts_kept, summary.num_restarts);
+  EXPECT_GT(summary.stages.size(), plain_summary.stages.size());
+  EXPECT_GT(summary.total_ceres_iterations,
+            plain_summary.total_ceres_iterations);
+  // The reported objective is the returned point's.
+  EXPECT_NEAR(summary.final_point.objective, restarted->Objective(), 1e-12);
+  const double bound =
+      plain_summary.final_point.objective *
+      std::pow(1.0 - options.restart_gain, summary.num_restarts_kept);
+  EXPECT_LE(restarted->Objective(), bound + 1e-12);
+  if (summary.num_restarts_kept == 0) {
+    // Every restart rejected: the very point of the plain solve.
+    const Trajectory& a = plain->trajectory();
+    const Trajectory& b = restarted->trajectory();
+    for (int k = 0; k < a.num_knots(); ++k) {
+      for (int i = 0; i < a.num_coordinates(); ++i) {
+        EXPECT_EQ(a.q(k)[i], b.q(k)[i]) << "knot " << k;
+        EXPECT_EQ(a.qd(k)[i], b.qd(k)[i]) << "knot " << k;
+      }
+    }
+    EXPECT_EQ(a.h_value(), b.h_value());
+  }
+  EXPECT_NE(summary.BriefReport().find("restarts kept"), std::string::npos);
 }
 
 }  // namespace
