@@ -101,8 +101,9 @@ struct HomotopyOptions {
   // changes by less than cost_change_tolerance per stage) where the
   // objective can still be lowered: on the biped (v = 1.0, backward Euler,
   // N = 40, from the default start) five restarts lowered the COT from 0.2472
-  // to 0.2236 at 1.9x the time, and IPOPT started from the same point reached
-  // 0.2045 (DESIGN.md section 7.19). 0 (the default) turns them off.
+  // to 0.2236 at 3x the iterations, and IPOPT started from such a point
+  // (seed 1, COT 0.2530) reached 0.2045; on hopper_hop no restart found a lower
+  // W (DESIGN.md section 7.19). 0 (the default) turns them off.
   int max_restarts = 0;
   double restart_relaxation = 1e-8;
   double restart_gain = 1e-3;
