@@ -24,9 +24,10 @@
 //
 // Results, in the sweep file (ceres_gait/speed_sweep_file.h): "reference",
 // one entry per speed and gait, with the penalty COT / min over the usable
-// gaits at that speed (null unless at least two gaits are usable there); each point's "energetic_error" |COT - COT_shooting| /
-// COT_shooting against the reference of its own gait label (null when its
-// label is neither walking nor running, or that reference is not usable).
+// gaits at that speed (null unless at least two gaits are usable there); each
+// point's "energetic_error" |COT - COT_shooting| / COT_shooting against the
+// reference of its own gait label (null when its label is neither walking nor
+// running, or that reference is not usable).
 #ifndef CERES_GAIT_CERES_GAIT_SPEED_SWEEP_REFERENCE_H_
 #define CERES_GAIT_CERES_GAIT_SPEED_SWEEP_REFERENCE_H_
 
