@@ -262,17 +262,16 @@ void CheckArguments(int argc, char** argv) {
     const std::string body = arg.substr(arg[1] == '-' ? 2 : 1);
     const size_t equals = body.find('=');
     std::string name = body.substr(0, equals);
-    std::string value;
-    if (equals == std::string::npos && !IsBenchFlag(name) &&
-        name.rfind("no", 0) == 0 && IsBoolFlag(name.substr(2))) {
-      name = name.substr(2);  // --noseeds
-      value = "false";
-    }
+    // --noseeds: a boolean flag set to false, as gflags accepts it.
+    const bool negated = equals == std::string::npos && !IsBenchFlag(name) &&
+                         name.rfind("no", 0) == 0 && IsBoolFlag(name.substr(2));
+    if (negated) name = name.substr(2);
     if (!IsBenchFlag(name)) {
       UsageError("unknown flag '" + arg + "' (see --help)");
     }
-    if (!value.empty()) {
-      // set above
+    std::string value;
+    if (negated) {
+      value = "false";
     } else if (equals != std::string::npos) {
       value = body.substr(equals + 1);
     } else if (IsBoolFlag(name)) {
@@ -612,18 +611,19 @@ Row Measure(const Case& c, int repetitions) {
 
 // Each solver started from the other's solution of the same case and from
 // its own (one run each), over an epsilon schedule from --cross_starts down
-// to the problem's final relaxation, without mesh continuation. Empty unless
-// both solvers ran.
+// to the problem's final relaxation, without mesh continuation. The case's
+// rows are rows[first_row...]. Empty unless both solvers ran.
 std::vector<Row> CrossStarts(const ceres_gait::ProblemSpec& point,
-                             const std::vector<Row>& measured) {
+                             const std::vector<Row>& rows,
+                             size_t first_row) {
   const Row* ceres = nullptr;
   const Row* ipopt = nullptr;
-  for (const Row& row : measured) {
-    if (row.solver == "ceres") ceres = &row;
-    if (row.solver == "ipopt") ipopt = &row;
+  for (size_t i = first_row; i < rows.size(); ++i) {
+    if (rows[i].solver == "ceres") ceres = &rows[i];
+    if (rows[i].solver == "ipopt") ipopt = &rows[i];
   }
-  std::vector<Row> rows;
-  if (ceres == nullptr || ipopt == nullptr) return rows;
+  std::vector<Row> cross;
+  if (ceres == nullptr || ipopt == nullptr) return cross;
   ceres_gait::ProblemSpec spec = point;
   spec.homotopy.initial_relaxation =
       std::max(FLAGS_cross_starts, spec.homotopy.final_relaxation);
@@ -636,8 +636,8 @@ std::vector<Row> CrossStarts(const ceres_gait::ProblemSpec& point,
       {"ceres", spec, "ceres<ceres", &ceres->solution},
       {"ipopt", spec, "ipopt<ipopt", &ipopt->solution},
   };
-  for (const Case& c : cases) rows.push_back(Measure(c, 1));
-  return rows;
+  for (const Case& c : cases) cross.push_back(Measure(c, 1));
+  return cross;
 }
 
 // The lowest and the median (lower middle) cost over the usable runs; NaN
@@ -1031,8 +1031,7 @@ int main(int argc, char** argv) {
           PrintRow(rows.back());
         }
         if (FLAGS_cross_starts > 0.0) {
-          const std::vector<Row> cross = CrossStarts(
-              point, std::vector<Row>(rows.begin() + first_row, rows.end()));
+          const std::vector<Row> cross = CrossStarts(point, rows, first_row);
           for (const Row& row : cross) {
             rows.push_back(row);
             PrintRow(rows.back());

@@ -58,13 +58,11 @@ ceres_gait_add_test(stiffness_dynamics_test examples/stiffness_dynamics_test.cc)
 if(TARGET ceres_gait_ipopt_peer)
   ceres_gait_add_test(ipopt_gait_solver_test bench/ipopt_gait_solver_test.cc)
   target_link_libraries(ipopt_gait_solver_test PRIVATE ceres_gait_ipopt_peer)
-endif()
-# bench/: ceres_gait_bench's flags, end to end on the passive hopper
-if(TARGET ceres_gait_ipopt_peer)
   set(CERES_GAIT_BENCH_HAS_IPOPT 1)
 else()
   set(CERES_GAIT_BENCH_HAS_IPOPT 0)
 endif()
+# bench/: ceres_gait_bench's flags, end to end on the passive hopper
 add_test(NAME bench_flags
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_flags_test.sh
           $<TARGET_FILE:ceres_gait_bench> ${CERES_GAIT_BENCH_HAS_IPOPT})
