@@ -4,8 +4,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <memory>
 #include <sstream>
+#include <utility>
 
 #include "ceres/ceres.h"
 #include "ceres_gait/constraint_set.h"
@@ -36,6 +38,9 @@ bool ShootingOptions::IsValid(std::string* error) const {
   }
   if (!(initial_penalty > 0.0 && max_penalty >= initial_penalty)) {
     return fail("need max_penalty >= initial_penalty > 0");
+  }
+  if (!(finer_grid_smoothing > 0.0)) {
+    return fail("finer_grid_smoothing must be > 0");
   }
   if (!(smoothing_violation > 0.0)) {
     return fail("smoothing_violation must be > 0");
@@ -229,10 +234,121 @@ double ExactIntervalWork(const Model& model,
       /*exact_power=*/true)[2 * Model::kNumCoordinates];
 }
 
+// The start of a finer grid on the coarse solution: coarse interval J of
+// phase p becomes fine intervals J r ... J r + r - 1 (r = fine / coarse
+// intervals per phase). Their torque nodes sample the coarse interval's
+// linear torque, and their nodes are the coarse node integrated along it
+// with the fine grid's substeps, so that the start is feasible up to the
+// integration error.
+template <typename Model>
+void StartOnCoarseSolution(const Model& model,
+                           const ShootingSolution& coarse,
+                           int substeps,
+                           std::vector<std::vector<double>>* nodes,
+                           std::vector<std::vector<double>>* torques,
+                           std::vector<double>* durations) {
+  constexpr int kN = Model::kNumCoordinates;
+  constexpr int kNu = Model::kNumInputs;
+  const int num_phases = static_cast<int>(coarse.phases.size());
+  const int coarse_m = coarse.intervals_per_phase;
+  const int m = static_cast<int>(torques->size()) / num_phases - 1;
+  const int r = m / coarse_m;
+  for (int p = 0; p < num_phases; ++p) {
+    (*durations)[p] = coarse.phases[p].duration;
+    const double length = (*durations)[p] / m;
+    for (int big = 0; big < coarse_m; ++big) {
+      const int c = p * coarse_m + big;
+      const Vec<double, kNu> tau_a =
+          ConstVecMap<double, kNu>(coarse.tau[c].data());
+      const Vec<double, kNu> tau_b =
+          ConstVecMap<double, kNu>(coarse.tau_end[c].data());
+      Vec<double, 2 * kN> s;
+      s.template head<kN>() = ConstVecMap<double, kN>(coarse.q[c].data());
+      s.template tail<kN>() = ConstVecMap<double, kN>(coarse.qd[c].data());
+      for (int i = 0; i < r; ++i) {
+        const int j = big * r + i;
+        const Vec<double, kNu> start =
+            tau_a + (double(i) / r) * (tau_b - tau_a);
+        const Vec<double, kNu> end =
+            tau_a + (double(i + 1) / r) * (tau_b - tau_a);
+        std::copy(start.data(),
+                  start.data() + kNu,
+                  (*torques)[p * (m + 1) + j].begin());
+        if (j + 1 == m) {
+          std::copy(end.data(),
+                    end.data() + kNu,
+                    (*torques)[p * (m + 1) + m].begin());
+        }
+        std::copy(s.data(), s.data() + 2 * kN, (*nodes)[p * m + j].begin());
+        ShootingIntervalSpec interval;
+        interval.closed = coarse.phases[p].closed;
+        interval.fraction = 1.0;
+        interval.substeps = substeps;
+        s = IntegrateShootingInterval(
+                model, interval, 1.0, s.data(), start, end, length)
+                .template head<2 * kN>();
+      }
+    }
+  }
+  // A motion that is not cyclic has a last node of its own.
+  if (static_cast<int>(nodes->size()) > num_phases * m) {
+    std::copy(
+        coarse.q.back().begin(), coarse.q.back().end(), nodes->back().begin());
+    std::copy(coarse.qd.back().begin(),
+              coarse.qd.back().end(),
+              nodes->back().begin() + kN);
+  }
+}
+
+// The coarse solution's multipliers on the finer grid's blocks (see
+// SolveMultipleShootingOnFinerGrid). Blocks are matched by group, node and
+// their order among the blocks of that group and node; a block whose
+// coarse partner has another size keeps 0.
+void TransferMultipliers(const ShootingSolution& coarse,
+                         int m,
+                         ConstraintSet* constraints) {
+  const int coarse_m = coarse.intervals_per_phase;
+  const int r = m / coarse_m;
+  std::map<std::pair<int, int>, std::vector<const std::vector<double>*>>
+      coarse_blocks;
+  for (const auto& block : coarse.multipliers) {
+    coarse_blocks[{block.group, block.node}].push_back(&block.values);
+  }
+  std::map<std::pair<int, int>, int> seen;
+  for (const ConstraintSet::Block& block : constraints->blocks()) {
+    const int group = static_cast<int>(block.group);
+    const int order = seen[{group, block.knot}]++;
+    const int p = block.knot / m;
+    const int j = block.knot % m;
+    bool same_time = true;  // the block sits at a time the coarse grid has
+    if (block.group == ConstraintGroup::kContact) {
+      // Order 0: the node's inequalities (at its start); 1: a touchdown's
+      // impulse condition (at its end).
+      same_time = order == 0 ? j % r == 0 : (j + 1) % r == 0;
+    } else if (block.group == ConstraintGroup::kLimits) {
+      same_time = j % r == 0;
+    }
+    // The continuity multipliers are the costate, continuous in time: every
+    // fine interval takes those of the coarse interval it lies in.
+    const int coarse_node = block.group == ConstraintGroup::kBoundary
+                                ? block.knot
+                                : p * coarse_m + j / r;
+    const auto found = coarse_blocks.find({group, coarse_node});
+    std::vector<double>* target = block.cost->mutable_multipliers();
+    if (!same_time || found == coarse_blocks.end() ||
+        order >= static_cast<int>(found->second.size()) ||
+        found->second[order]->size() != target->size()) {
+      continue;
+    }
+    *target = *found->second[order];
+  }
+}
+
 template <typename Model>
 bool SolveForModel(const ProblemSpec& spec,
                    const ModelDescription& description,
-                   const Trajectory& collocation,
+                   const Trajectory* collocation,
+                   const ShootingSolution* coarse,
                    const std::vector<ShootingPhase>& phases,
                    const ShootingOptions& options,
                    ShootingSolution* solution,
@@ -275,8 +391,13 @@ bool SolveForModel(const ProblemSpec& spec,
     durations[p] = std::max(phases[p].duration, options.min_phase_duration);
     total_duration += durations[p];
   }
-  // Initial guess: the collocation trajectory at the node times.
-  {
+  if (coarse != nullptr) {
+    StartOnCoarseSolution(
+        model, *coarse, options.substeps, &nodes, &torques, &durations);
+    total_duration = coarse->total_duration;
+  } else {
+    // Initial guess: the collocation trajectory at the node times.
+    const Trajectory& guess = *collocation;
     double phase_start = 0.0;
     std::vector<double> q, qd;
     for (int p = 0; p < num_phases; ++p) {
@@ -284,7 +405,7 @@ bool SolveForModel(const ProblemSpec& spec,
         const double t = phase_start + durations[p] * j / m;
         if (j < m) {
           const int index = p * m + j;
-          Interpolate(collocation, t, &q, &qd);
+          Interpolate(guess, t, &q, &qd);
           std::copy(q.begin(), q.end(), nodes[index].begin());
           std::copy(qd.begin(), qd.end(), nodes[index].begin() + kN);
           if (options.project_initial_guess) {
@@ -294,17 +415,16 @@ bool SolveForModel(const ProblemSpec& spec,
         // The collocation torque of the interval that holds t (inside the
         // phase: a little after its start, a little before its end).
         const double inside = t + (j == m ? -0.25 : 0.25) * durations[p] / m;
-        const int knot = std::clamp(
-            static_cast<int>(std::ceil(inside / collocation.h_value())),
-            1,
-            collocation.num_knots() - 1);
-        std::copy(
-            collocation.tau(knot), collocation.tau(knot) + kNu, torque(p, j));
+        const int knot =
+            std::clamp(static_cast<int>(std::ceil(inside / guess.h_value())),
+                       1,
+                       guess.num_knots() - 1);
+        std::copy(guess.tau(knot), guess.tau(knot) + kNu, torque(p, j));
       }
       phase_start += durations[p];
     }
     if (!cyclic) {
-      Interpolate(collocation, phase_start, &q, &qd);
+      Interpolate(guess, phase_start, &q, &qd);
       std::copy(q.begin(), q.end(), nodes.back().begin());
       std::copy(qd.begin(), qd.end(), nodes.back().begin() + kN);
     }
@@ -498,6 +618,17 @@ bool SolveForModel(const ProblemSpec& spec,
     }
   }
 
+  double penalty = options.initial_penalty;
+  if (coarse != nullptr) {
+    smoothing = std::clamp(options.finer_grid_smoothing,
+                           options.final_smoothing,
+                           options.initial_smoothing);
+    penalty = std::clamp(
+        coarse->penalty, options.initial_penalty, options.max_penalty);
+    constraints.SetPenalty(penalty);
+    TransferMultipliers(*coarse, m, &constraints);
+  }
+
   // The augmented-Lagrangian loop.
   ceres::Solver::Options solver;
   solver.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
@@ -507,7 +638,6 @@ bool SolveForModel(const ProblemSpec& spec,
   solver.function_tolerance = 1e-12;
   solver.gradient_tolerance = 1e-12;
   solver.parameter_tolerance = 1e-12;
-  double penalty = options.initial_penalty;
   double previous_violation = INFINITY;
   double previous_objective = INFINITY;
   // The exact positive work (max, not softplus) of the current point.
@@ -549,10 +679,16 @@ bool SolveForModel(const ProblemSpec& spec,
              std::to_string(violations[group].row);
     return violations[group].max_violation;
   };
+  {
+    std::string where;
+    solution->initial_violation = worst(&where);
+    solution->initial_objective = objective();
+  }
   if (options.verbosity >= 1) {
     std::fprintf(stderr,
-                 "sequence: %s\n",
-                 DescribeContactSequence(spec, phases).c_str());
+                 "sequence: %s\n  initial objective %.6f\n",
+                 DescribeContactSequence(spec, phases).c_str(),
+                 solution->initial_objective);
     const auto violations = constraints.Violations();
     for (int g = 0; g < kNumConstraintGroups; ++g) {
       std::fprintf(stderr,
@@ -565,24 +701,30 @@ bool SolveForModel(const ProblemSpec& spec,
   }
   bool converged = false;
   solution->ceres_iterations = 0;
+  solution->stationarity = INFINITY;
   int outer = 0;
   for (; outer < options.max_outer_iterations; ++outer) {
     ceres::Solver::Summary summary;
     ceres::Solve(solver, &problem, &summary);
     solution->ceres_iterations += static_cast<int>(summary.iterations.size());
+    if (!summary.iterations.empty()) {
+      solution->stationarity = summary.iterations.back().gradient_max_norm;
+    }
     std::string where;
     const double violation = worst(&where);
     const double value = objective();
     if (options.verbosity >= 1) {
       std::fprintf(stderr,
                    "outer %d: max violation %.3e (%s), objective %.6f, "
-                   "penalty %.1e, smoothing %.1e, %d Ceres iterations: %s\n",
+                   "penalty %.1e, smoothing %.1e, stationarity %.1e, %d Ceres "
+                   "iterations: %s\n",
                    outer,
                    violation,
                    where.c_str(),
                    value,
                    penalty,
                    smoothing,
+                   solution->stationarity,
                    static_cast<int>(summary.iterations.size()),
                    summary.message.c_str());
     }
@@ -592,6 +734,8 @@ bool SolveForModel(const ProblemSpec& spec,
     if (violation <= options.tolerance &&
         smoothing <= options.final_smoothing && settled) {
       converged = true;
+      // The multipliers of the solution (for a start on a finer grid).
+      constraints.UpdateMultipliers();
       ++outer;
       break;
     }
@@ -610,6 +754,13 @@ bool SolveForModel(const ProblemSpec& spec,
     }
   }
   solution->outer_iterations = outer;
+  solution->intervals_per_phase = m;
+  solution->penalty = penalty;
+  solution->multipliers.clear();
+  for (const ConstraintSet::Block& block : constraints.blocks()) {
+    solution->multipliers.push_back(
+        {static_cast<int>(block.group), block.knot, block.cost->multipliers()});
+  }
 
   // The solution.
   solution->phases = phases;
@@ -746,12 +897,65 @@ bool SolveMultipleShooting(const ProblemSpec& spec,
     }
   }
   if (spec.model == Hopper1D::Name()) {
+    return SolveForModel<Hopper1D>(spec,
+                                   description,
+                                   &collocation,
+                                   nullptr,
+                                   phases,
+                                   options,
+                                   solution,
+                                   error);
+  }
+  if (spec.model == PlanarBiped::Name()) {
+    return SolveForModel<PlanarBiped>(spec,
+                                      description,
+                                      &collocation,
+                                      nullptr,
+                                      phases,
+                                      options,
+                                      solution,
+                                      error);
+  }
+  *error = "model.name: '" + spec.model + "' has no shooting reference";
+  return false;
+}
+
+bool SolveMultipleShootingOnFinerGrid(const ProblemSpec& spec,
+                                      const ShootingSolution& coarse,
+                                      const ShootingOptions& options,
+                                      ShootingSolution* solution,
+                                      std::string* error) {
+  if (!options.IsValid(error)) return false;
+  const int coarse_m = coarse.intervals_per_phase;
+  const int m = options.intervals_per_phase;
+  if (coarse_m < 1 || m % coarse_m != 0) {
+    *error = "shooting options: intervals_per_phase " + std::to_string(m) +
+             " is not a multiple of the coarse solution's " +
+             std::to_string(coarse_m);
+    return false;
+  }
+  ModelDescription description;
+  if (!FindModelDescription(spec.model, &description)) {
+    *error = "model.name: '" + spec.model + "' is not a known model";
+    return false;
+  }
+  // One sample per node and one for the end.
+  const size_t num_samples = coarse.phases.size() * coarse_m + 1;
+  if (coarse.phases.empty() || coarse.q.size() != num_samples ||
+      coarse.qd.size() != num_samples || coarse.tau.size() != num_samples ||
+      coarse.tau_end.size() != num_samples) {
+    *error = "coarse shooting solution: not a solution on " +
+             std::to_string(coarse_m) + " intervals per phase";
+    return false;
+  }
+  const std::vector<ShootingPhase>& phases = coarse.phases;
+  if (spec.model == Hopper1D::Name()) {
     return SolveForModel<Hopper1D>(
-        spec, description, collocation, phases, options, solution, error);
+        spec, description, nullptr, &coarse, phases, options, solution, error);
   }
   if (spec.model == PlanarBiped::Name()) {
     return SolveForModel<PlanarBiped>(
-        spec, description, collocation, phases, options, solution, error);
+        spec, description, nullptr, &coarse, phases, options, solution, error);
   }
   *error = "model.name: '" + spec.model + "' has no shooting reference";
   return false;

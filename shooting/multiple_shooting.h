@@ -45,6 +45,12 @@ struct ShootingOptions {
   // Softplus width delta of the positive power: from initial to final.
   double initial_smoothing = 1e-2;
   double final_smoothing = 1e-6;
+  // The smoothing a solve on a finer grid starts from
+  // (SolveMultipleShootingOnFinerGrid; clamped to [final, initial]). Started
+  // at the final 1e-6, where max(P, 0) is nearly a kink, the solve crept
+  // (hopper_hop, 8 -> 16 intervals: W -0.06 % in 20 outer iterations, still
+  // falling); from 1e-3 it settled 1.06 % lower in 5.
+  double finer_grid_smoothing = 1e-3;
   // delta is lowered (x 0.1 per outer iteration) only while the violation is
   // below this.
   double smoothing_violation = 1e-5;
@@ -108,6 +114,28 @@ struct ShootingSolution {
   int outer_iterations = 0;
   int ceres_iterations = 0;
   double time_s = 0.0;
+  // The largest gradient entry of the last inner solve's objective at its
+  // end: with the multipliers updated from that point, the stationarity of
+  // the Lagrangian (0 at a KKT point; a settled objective with a large value
+  // here is a stall, not an optimum).
+  double stationarity = 0.0;
+  // The objective (exact positive work) and the worst violation of the
+  // start, before the first inner solve.
+  double initial_objective = 0.0;
+  double initial_violation = 0.0;
+
+  // What a solve on a finer grid starts from
+  // (SolveMultipleShootingOnFinerGrid): the grid, the penalty the solve ended
+  // with, and the multipliers of every constraint block in the order the blocks
+  // were added, with the block's group (ConstraintGroup) and node.
+  struct BlockMultipliers {
+    int group = 0;
+    int node = 0;
+    std::vector<double> values;
+  };
+  int intervals_per_phase = 0;
+  double penalty = 0.0;
+  std::vector<BlockMultipliers> multipliers;
 };
 
 // The contact sequence of a collocation trajectory of `spec`: interval
@@ -132,6 +160,24 @@ bool SolveMultipleShooting(const ProblemSpec& spec,
                            const ShootingOptions& options,
                            ShootingSolution* solution,
                            std::string* error);
+
+// Solves the same shooting problem on options.intervals_per_phase
+// intervals per phase, a multiple of coarse.intervals_per_phase, started
+// exactly on the coarse solution `coarse` of `spec` (same sequence): each
+// coarse interval is split, the new nodes integrated along it under its
+// linear torque, which the finer grid holds exactly. So the start is
+// feasible up to the integration error and has the coarse objective. The
+// softplus smoothing starts at options.finer_grid_smoothing, the penalty at
+// coarse.penalty, and the multipliers at the
+// coarse ones: an interval's continuity multipliers (the costate) from the
+// coarse interval it lies in, a node's or an event's multipliers from the
+// coarse node or event at the same time, 0 at new nodes. False with *error
+// for a coarse solution of another grid or sequence.
+bool SolveMultipleShootingOnFinerGrid(const ProblemSpec& spec,
+                                      const ShootingSolution& coarse,
+                                      const ShootingOptions& options,
+                                      ShootingSolution* solution,
+                                      std::string* error);
 
 // "flight 0.71 | stance 0.52 | flight 0.71" style description of a sequence,
 // with the contact names of the model ("L", "R" for the biped).

@@ -1,10 +1,12 @@
 #include "shooting/refine.h"
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <utility>
 
 #include "ceres_gait/atomic_file.h"
 #include "ceres_gait/model_catalog.h"
@@ -169,7 +171,77 @@ bool RefineCollocationResult(const std::string& result_path,
   refinement->energetic_error =
       std::abs(refinement->collocation_objective - reference) /
       std::abs(reference);
+  refinement->grids = {GridLevelOf(refinement->shooting)};
   return true;
+}
+
+GridLevel GridLevelOf(const ShootingSolution& solution) {
+  GridLevel level;
+  level.intervals_per_phase = solution.intervals_per_phase;
+  level.objective = solution.objective;
+  level.usable = solution.usable;
+  level.max_violation = solution.max_violation;
+  level.stationarity = solution.stationarity;
+  level.outer_iterations = solution.outer_iterations;
+  level.ceres_iterations = solution.ceres_iterations;
+  level.time_s = solution.time_s;
+  return level;
+}
+
+bool RefineOnFinerGrids(const std::vector<int>& intervals_per_phase,
+                        const ShootingOptions& options,
+                        Refinement* refinement,
+                        std::string* error) {
+  for (int intervals : intervals_per_phase) {
+    ShootingOptions grid = options;
+    grid.intervals_per_phase = intervals;
+    ShootingSolution finer;
+    if (!SolveMultipleShootingOnFinerGrid(
+            refinement->spec, refinement->shooting, grid, &finer, error)) {
+      return false;
+    }
+    refinement->shooting = std::move(finer);
+    refinement->grids.push_back(GridLevelOf(refinement->shooting));
+    const double reference = refinement->shooting.objective;
+    refinement->energetic_error =
+        std::abs(refinement->collocation_objective - reference) /
+        std::abs(reference);
+  }
+  return true;
+}
+
+std::string GridTable(const Refinement& refinement) {
+  const char* what = refinement.spec.cost == "cost_of_transport" ? "COT" : "W";
+  std::ostringstream table;
+  table << "| intervals | " << what
+        << " | change | usable | max violation | stationarity | outer / "
+           "Ceres iterations | time |\n|---|---|---|---|---|---|---|---|\n";
+  char line[256];
+  for (size_t i = 0; i < refinement.grids.size(); ++i) {
+    const GridLevel& level = refinement.grids[i];
+    char change[32] = "-";
+    if (i > 0) {
+      const double previous = refinement.grids[i - 1].objective;
+      std::snprintf(change,
+                    sizeof(change),
+                    "%+.3f %%",
+                    100.0 * (level.objective - previous) / std::abs(previous));
+    }
+    std::snprintf(line,
+                  sizeof(line),
+                  "| %d | %.6f | %s | %s | %.1e | %.1e | %d / %d | %.1f s |\n",
+                  level.intervals_per_phase,
+                  level.objective,
+                  change,
+                  level.usable ? "yes" : "no",
+                  level.max_violation,
+                  level.stationarity,
+                  level.outer_iterations,
+                  level.ceres_iterations,
+                  level.time_s);
+    table << line;
+  }
+  return table.str();
 }
 
 bool ParseContactSequence(const ProblemSpec& spec,
@@ -281,10 +353,23 @@ std::string RefinementJson(const Refinement& refinement,
       {"sequence",
        refinement.sequence_text.empty() ? json(nullptr)
                                         : json(refinement.sequence_text)}};
-  root["shooting"] = {{"intervals_per_phase", options.intervals_per_phase},
+  json grids = json::array();
+  for (const GridLevel& level : refinement.grids) {
+    grids.push_back({{"intervals_per_phase", level.intervals_per_phase},
+                     {"objective", NumberOrNull(level.objective)},
+                     {"usable", level.usable},
+                     {"max_violation", level.max_violation},
+                     {"stationarity", NumberOrNull(level.stationarity)},
+                     {"outer_iterations", level.outer_iterations},
+                     {"ceres_iterations", level.ceres_iterations},
+                     {"time_s", level.time_s}});
+  }
+  root["shooting"] = {{"intervals_per_phase", s.intervals_per_phase},
                       {"substeps", options.substeps},
                       {"outer_iterations", s.outer_iterations},
-                      {"ceres_iterations", s.ceres_iterations}};
+                      {"ceres_iterations", s.ceres_iterations},
+                      {"stationarity", NumberOrNull(s.stationarity)},
+                      {"grids", grids}};
   const std::vector<double> energies = Energies(spec, s);
   root["trajectory"] = {{"t", s.t},
                         {"q", s.q},

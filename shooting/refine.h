@@ -17,7 +17,10 @@
 //               energetic_error, and sequence (the prescribed sequence as
 //               given, "@RESULT_DIR" or phases; null: the result's own)
 //   shooting    intervals_per_phase, substeps, outer_iterations,
-//               ceres_iterations
+//               ceres_iterations, stationarity (of the last grid), and
+//               grids: per grid solved (RefineOnFinerGrids), coarse to fine,
+//               intervals_per_phase, objective, usable, max_violation,
+//               stationarity, outer_iterations, ceres_iterations, time_s
 // trajectory rows are the shooting nodes (not uniform in time) plus the end
 // of the stride; tau and tau_end of a row are the torques at the two ends
 // of the interval that starts there (linear in between).
@@ -48,6 +51,19 @@ bool ReadCollocationResult(const std::string& result_path,
                            CollocationResult* result,
                            std::string* error);
 
+// One grid of a refinement (RefineOnFinerGrids): the solve on
+// intervals_per_phase intervals per phase.
+struct GridLevel {
+  int intervals_per_phase = 0;
+  double objective = 0.0;
+  bool usable = false;
+  double max_violation = 0.0;
+  double stationarity = 0.0;  // ShootingSolution::stationarity
+  int outer_iterations = 0;
+  int ceres_iterations = 0;
+  double time_s = 0.0;
+};
+
 struct Refinement {
   std::string collocation_path;
   ProblemSpec spec;  // the collocation result's problem
@@ -59,7 +75,12 @@ struct Refinement {
   ShootingSolution shooting;
   // |W_collocation - W_shooting| / W_shooting.
   double energetic_error = 0.0;
+  // The grids solved, coarse to fine; `shooting` is the last.
+  std::vector<GridLevel> grids;
 };
+
+// A GridLevel's figures of a solution.
+GridLevel GridLevelOf(const ShootingSolution& solution);
 
 // Reads RESULT_DIR/result.json (or the .json file itself), takes its
 // contact sequence (or the one `sequence_text` gives when not empty, parsed
@@ -73,6 +94,26 @@ bool RefineCollocationResult(const std::string& result_path,
                              const std::string& sequence_text,
                              Refinement* refinement,
                              std::string* error);
+
+// Continues a refinement on finer grids: for each entry of
+// `intervals_per_phase` (each a multiple of the previous grid's), the shooting
+// problem on that grid started exactly on the previous solution
+// (SolveMultipleShootingOnFinerGrid), with `options` otherwise. The last
+// solve becomes refinement->shooting and the energetic error is the last
+// grid's; every grid adds a row to refinement->grids. Halving the grid is
+// how a user sees whether the torque parametrisation has converged: from an
+// exact start on the nested grid, a finer optimum is never worse, so the
+// change of the objective from grid to grid measures what the grid costs.
+// False with *error for a grid that is not a multiple of the previous one.
+bool RefineOnFinerGrids(const std::vector<int>& intervals_per_phase,
+                        const ShootingOptions& options,
+                        Refinement* refinement,
+                        std::string* error);
+
+// The grids of a refinement as a Markdown table, one row each: the
+// objective and its change against the coarser grid, usable, the worst
+// violation, the stationarity, iterations and time.
+std::string GridTable(const Refinement& refinement);
 
 // A contact sequence from text: phases separated by commas, each a set of
 // closed contacts ("flight", "L", "R", "LR" for the biped; "flight",

@@ -1,6 +1,7 @@
 #include "ceres_gait/cli/flags.h"
 
 #include <cmath>
+#include <cstdlib>
 #include <sstream>
 
 #include "ceres_gait/builtin_problems.h"
@@ -86,6 +87,12 @@ DEFINE_string(guess,
               "Generic initial guess: hold, standing, legs_crossing or "
               "linear_swing (default: the problem's).");
 DEFINE_int32(intervals, 8, "refine: shooting intervals per contact phase.");
+DEFINE_string(finer_intervals,
+              "",
+              "refine RESULT_DIR: after the solve on --intervals, solve again "
+              "on each of these grids, M1,M2,... (each a multiple of the "
+              "previous), started exactly on the previous solution; prints "
+              "the objective per grid and its change.");
 DEFINE_int32(substeps, 8, "refine: RK4 steps per shooting interval.");
 DEFINE_int32(iterations_per_solve,
              ceres_gait::ShootingOptions().max_iterations_per_solve,
@@ -152,6 +159,7 @@ const std::set<std::string>& KnownFlags() {
                                               "loss",
                                               "reference",
                                               "intervals",
+                                              "finer_intervals",
                                               "substeps",
                                               "iterations_per_solve",
                                               "sequence"};
@@ -500,6 +508,26 @@ bool ShootingFlags(ShootingOptions* options, std::string* error) {
   return true;
 }
 
+bool FinerIntervalsFlag(std::vector<int>* intervals, std::string* error) {
+  intervals->clear();
+  if (FLAGS_finer_intervals.empty()) return true;
+  int previous = FLAGS_intervals;
+  for (const std::string& item : SplitCommas(FLAGS_finer_intervals)) {
+    char* end = nullptr;
+    const long value = std::strtol(item.c_str(), &end, 10);
+    if (item.empty() || *end != '\0' || value <= previous ||
+        value % previous != 0 || value > 100000) {
+      *error = "--finer_intervals=" + FLAGS_finer_intervals + ": '" + item +
+               "' is not a multiple of the previous grid " +
+               std::to_string(previous) + " larger than it";
+      return false;
+    }
+    previous = static_cast<int>(value);
+    intervals->push_back(previous);
+  }
+  return true;
+}
+
 bool ShootingReferenceFlag(bool* shooting_reference, std::string* error) {
   if (FLAGS_reference != "none" && FLAGS_reference != "shooting") {
     *error = "--reference=" + FLAGS_reference + ": expected none or shooting";
@@ -575,6 +603,7 @@ std::string Usage() {
            "  ceres_gait plot DIR                 the figures of a result, "
            "sweep or comparison directory\n"
            "  ceres_gait refine RESULT_DIR [--intervals=8] [--substeps=8]\n"
+           "        [--finer_intervals=16,32,...]\n"
            "        [--iterations_per_solve=1000]\n"
            "        [--sequence=PHASE[:DURATION],...|@RESULT_DIR]\n"
            "                                      multiple shooting with the "

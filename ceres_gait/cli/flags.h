@@ -64,6 +64,9 @@ int RestartsFlag();
 // --intervals, --substeps and --iterations_per_solve of the shooting
 // reference into *options, checked. False with *error.
 bool ShootingFlags(ShootingOptions* options, std::string* error);
+// --finer_intervals (refine RESULT_DIR), parsed: each a multiple of the one
+// before (the first of --intervals); empty when not given. False with *error.
+bool FinerIntervalsFlag(std::vector<int>* intervals, std::string* error);
 // --sequence (refine), empty when not given.
 std::string SequenceFlag();
 // --reference of an apex sweep: true for "shooting", false for "none".

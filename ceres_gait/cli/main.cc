@@ -335,25 +335,29 @@ int Refine(const ParsedCommandLine& command_line) {
                       std::to_string(command_line.positional.size()) + ")");
   }
   ShootingOptions options;
+  std::vector<int> finer_intervals;
   std::string error;
-  if (!ShootingFlags(&options, &error)) {
+  if (!ShootingFlags(&options, &error) ||
+      !FinerIntervalsFlag(&finer_intervals, &error)) {
     return UsageError(error);
   }
   options.verbosity = Verbose() ? 1 : 0;
   const std::string& source = command_line.positional[0];
   if (std::filesystem::is_regular_file(std::filesystem::path(source) /
                                        "sweep.json")) {
-    if (!SequenceFlag().empty() || command_line.set_flags.count("output_dir")) {
+    if (!SequenceFlag().empty() || !finer_intervals.empty() ||
+        command_line.set_flags.count("output_dir")) {
       return UsageError(
           "refine SWEEP_DIR prescribes the sweep's walking and running "
-          "sequences and writes into SWEEP_DIR: --sequence and --output_dir "
-          "do not apply");
+          "sequences and writes into SWEEP_DIR: --sequence, "
+          "--finer_intervals and --output_dir do not apply");
     }
     return RefineSweep(source, options);
   }
   Refinement refinement;
   if (!RefineCollocationResult(
-          source, options, SequenceFlag(), &refinement, &error)) {
+          source, options, SequenceFlag(), &refinement, &error) ||
+      !RefineOnFinerGrids(finer_intervals, options, &refinement, &error)) {
     return UsageError("refine: " + error);
   }
   const std::string output_dir =
@@ -368,6 +372,7 @@ int Refine(const ParsedCommandLine& command_line) {
   }
   const ShootingSolution& s = refinement.shooting;
   const char* what = refinement.spec.cost == "cost_of_transport" ? "COT" : "W";
+  if (refinement.grids.size() > 1) std::cout << GridTable(refinement);
   std::cout << "contact sequence: "
             << DescribeContactSequence(refinement.spec, s.phases) << "\n"
             << s.message << " (" << s.time_s << " s)\n"

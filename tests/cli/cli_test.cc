@@ -253,6 +253,29 @@ TEST_F(CliTest, RefineWritesTheShootingResult) {
   EXPECT_GT(result["shooting"]["ceres_iterations"].get<int>(),
             4 * result["shooting"]["outer_iterations"].get<int>());
 
+  // --finer_intervals: the solve again on 8 intervals, from the 4-interval
+  // solution; a row per grid in the table and in result.json.
+  const std::string grids = Path("grids");
+  const ToolRun chained = RunTool("refine " + hop +
+                                  " --intervals=4 --substeps=4 "
+                                  "--finer_intervals=8 --output_dir=" +
+                                  grids);
+  ASSERT_EQ(chained.exit_code, 0) << chained.output;
+  EXPECT_NE(chained.output.find("| 8 | "), std::string::npos) << chained.output;
+  const nlohmann::json chain = ReadJson(grids + "/result.json");
+  ASSERT_EQ(chain["shooting"]["grids"].size(), 2u);
+  EXPECT_EQ(chain["shooting"]["grids"][0]["intervals_per_phase"], 4);
+  EXPECT_EQ(chain["shooting"]["intervals_per_phase"], 8);
+  EXPECT_EQ(chain["trajectory"]["q"].size(), 25u);  // 3 x 8 nodes + end
+  EXPECT_LE(chain["shooting"]["grids"][1]["objective"].get<double>(),
+            1.0001 * chain["shooting"]["grids"][0]["objective"].get<double>());
+  ExpectUsageError("refine " + hop + " --intervals=4 --finer_intervals=6",
+                   "--finer_intervals");
+  ExpectUsageError("refine " + hop + " --intervals=4 --finer_intervals=4",
+                   "--finer_intervals");
+  ExpectUsageError("refine " + hop + " --finer_intervals=16,x",
+                   "--finer_intervals");
+
   ExpectUsageError("refine", "RESULT_DIR");
   ExpectUsageError("refine " + Path("nothing_here"), "cannot be read");
   // A shooting result (nodes not uniform in time) is neither refined nor a

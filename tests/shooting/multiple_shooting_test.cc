@@ -9,7 +9,8 @@
 //     sequence, and the solution re-simulated independently by the
 //     event-driven simulation (shooting/hybrid_simulation.h) with the
 //     solution's torques: the same touchdown and lift-off times, the same
-//     states at the nodes and the same positive work.
+//     states at the nodes and the same positive work;
+//   - a finer grid started exactly on a coarse solution.
 #include "shooting/multiple_shooting.h"
 
 #include <cmath>
@@ -324,6 +325,83 @@ TEST(MultipleShootingTest, HopperHopAgreesWithTheEventDrivenSimulation) {
   const Vec<double, 3> q_end = simulated.q.back();
   EXPECT_NEAR(q_end[0], solution.q.back()[0], 1e-3);
   EXPECT_NEAR(q_end[1], solution.q.back()[1], 1e-3);
+}
+
+// A finer grid started on the coarse solution: the start is the coarse
+// trajectory itself (feasible to the integration error, the same objective),
+// the solve ends usable and no worse than the coarse optimum, and a grid
+// that is not a multiple of the coarse one is refused.
+TEST(MultipleShootingTest, FinerGridStartsOnTheCoarseSolution) {
+  ProblemSpec spec;
+  std::string error;
+  ASSERT_TRUE(LoadProblem("hopper_hop", &spec, &error)) << error;
+  MultiStartResult collocation;
+  ASSERT_TRUE(SolveFromStarts(spec, nullptr, 0, &collocation, &error)) << error;
+  ShootingOptions options;
+  options.intervals_per_phase = 4;
+  options.substeps = 12;
+  options.max_iterations_per_solve = 300;
+  std::vector<ShootingPhase> phases;
+  ASSERT_TRUE(ContactSequenceOf(
+      spec, collocation.problem->trajectory(), options, &phases, &error))
+      << error;
+  ShootingSolution coarse;
+  ASSERT_TRUE(SolveMultipleShooting(spec,
+                                    collocation.problem->trajectory(),
+                                    phases,
+                                    options,
+                                    &coarse,
+                                    &error))
+      << error;
+  ASSERT_TRUE(coarse.usable) << coarse.message;
+  EXPECT_EQ(coarse.intervals_per_phase, 4);
+  EXPECT_GE(coarse.penalty, options.initial_penalty);
+  // Every constraint block's multipliers, for the start of a finer grid.
+  EXPECT_FALSE(coarse.multipliers.empty());
+
+  ShootingOptions fine_options = options;
+  fine_options.intervals_per_phase = 8;
+  ShootingSolution fine;
+  ASSERT_TRUE(SolveMultipleShootingOnFinerGrid(
+      spec, coarse, fine_options, &fine, &error))
+      << error;
+  // The new nodes are the coarse flow sampled at the half intervals, so the
+  // violation at the start is the difference between one RK4 pass over a
+  // coarse interval and two over its halves: the coarse integration error
+  // (the coarse solution's own violation is below its 1e-8 tolerance). It is
+  // largest in the flight phases (the light foot on its spring); measured
+  // 1.3e-4 at 6 steps, so about 8e-6 at 12 (h^4).
+  EXPECT_LT(fine.initial_violation, 3e-5);
+  // The exact work of the same motion, integrated on the finer grid (max(P, 0)
+  // has a kink, so its quadrature converges slower than the state's: 1.7e-6
+  // relative, measured).
+  EXPECT_NEAR(
+      fine.initial_objective, coarse.objective, 1e-5 * coarse.objective);
+  EXPECT_TRUE(fine.usable) << fine.message;
+  EXPECT_EQ(fine.intervals_per_phase, 8);
+  EXPECT_EQ(fine.q.size(), 3u * 8u + 1u);
+  // The nested grid holds the coarse optimum: the finer one is no worse
+  // (up to the settled test's relative 1e-5 per outer iteration).
+  EXPECT_LE(fine.objective, coarse.objective * (1.0 + 1e-4));
+  std::printf(
+      "4 intervals: W %.6f; 8 from it: W %.6f (start %.6f, violation "
+      "%.1e), %d outer iterations\n",
+      coarse.objective,
+      fine.objective,
+      fine.initial_objective,
+      fine.initial_violation,
+      fine.outer_iterations);
+
+  fine_options.intervals_per_phase = 6;
+  EXPECT_FALSE(SolveMultipleShootingOnFinerGrid(
+      spec, coarse, fine_options, &fine, &error));
+  EXPECT_NE(error.find("intervals_per_phase"), std::string::npos) << error;
+  ShootingSolution truncated = coarse;
+  truncated.q.pop_back();
+  fine_options.intervals_per_phase = 8;
+  EXPECT_FALSE(SolveMultipleShootingOnFinerGrid(
+      spec, truncated, fine_options, &fine, &error));
+  EXPECT_NE(error.find("coarse shooting solution"), std::string::npos) << error;
 }
 
 }  // namespace
