@@ -63,7 +63,11 @@ bool RefineHeights(const ApexSweepOptions& options,
             options.shooting,
             /*sequence_text=*/"",
             &refinement,
-            &refine_error)) {
+            &refine_error) ||
+        !RefineOnFinerGrids(options.finer_intervals,
+                            options.shooting,
+                            &refinement,
+                            &refine_error)) {
       reference.message = refine_error;
       references->push_back(reference);
       continue;
@@ -78,14 +82,16 @@ bool RefineHeights(const ApexSweepOptions& options,
     reference.usable = shooting.usable;
     reference.message = shooting.message;
     reference.positive_work = shooting.objective;
-    reference.time_s = shooting.time_s;
+    for (const GridLevel& level : refinement.grids) {
+      reference.time_s += level.time_s;
+    }
     references->push_back(reference);
     std::fprintf(stderr,
                  "[reference] apex %.3f: %s W = %.4f (%.1f s, from %s)\n",
                  apex_height,
                  shooting.usable ? "usable    " : "NOT usable",
                  shooting.objective,
-                 shooting.time_s,
+                 reference.time_s,
                  reference.refined.c_str());
     if (!shooting.usable || !(shooting.objective > 0.0)) continue;
     for (ApexSweepPoint& point : *points) {

@@ -11,8 +11,9 @@
 //
 // With `shooting_reference`, each height is then refined by the
 // multiple-shooting reference (shooting/refine.h) from its partial-trapezoid
-// result (the backward-Euler one when that is the only usable scheme), written
-// to shooting_apex_height<y>/. sweep.json gains "reference" (one entry per
+// result (the backward-Euler one when that is the only usable scheme), on the
+// finer grids too where `finer_intervals` asks for them, written to
+// shooting_apex_height<y>/. sweep.json gains "reference" (one entry per
 // height: apex_height, positive_work, usable, message, time_s, directory,
 // refined) and every collocation point its "energetic_error"
 // |W_collocation - W_shooting| / W_shooting (null without a usable
@@ -42,6 +43,10 @@ struct ApexSweepOptions {
   // about 40 s per height on hopper_hop).
   bool shooting_reference = false;
   ShootingOptions shooting;
+  // Finer grids for the reference: after the solve on
+  // shooting.intervals_per_phase, each of these in turn from the previous
+  // solution (RefineOnFinerGrids); the last is the reference.
+  std::vector<int> finer_intervals;
 };
 
 // The shooting reference of one apex height.
@@ -50,7 +55,7 @@ struct ApexSweepReference {
   bool usable = false;
   std::string message;
   double positive_work = 0.0;
-  double time_s = 0.0;
+  double time_s = 0.0;    // all grids
   std::string directory;  // relative to output_dir
   std::string refined;    // the collocation directory it started from
 };

@@ -89,10 +89,11 @@ DEFINE_string(guess,
 DEFINE_int32(intervals, 8, "refine: shooting intervals per contact phase.");
 DEFINE_string(finer_intervals,
               "",
-              "refine RESULT_DIR: after the solve on --intervals, solve again "
-              "on each of these grids, M1,M2,... (each a multiple of the "
-              "previous), started exactly on the previous solution; prints "
-              "the objective per grid and its change.");
+              "refine RESULT_DIR and sweep hopper_hop --reference=shooting: "
+              "after the solve on --intervals, solve again on each of these "
+              "grids, M1,M2,... (each a multiple of the previous), started "
+              "exactly on the previous solution; refine prints the "
+              "objective per grid and its change.");
 DEFINE_int32(substeps, 8, "refine: RK4 steps per shooting interval.");
 DEFINE_int32(iterations_per_solve,
              ceres_gait::ShootingOptions().max_iterations_per_solve,
@@ -588,6 +589,7 @@ std::string Usage() {
            "  ceres_gait sweep hopper_hop [--apex_heights=1.1:1.5:0.05] "
            "[--schemes=...]\n"
            "        [--reference=shooting] [--intervals=8] [--substeps=8]\n"
+           "        [--finer_intervals=16,32,...]\n"
            "                                      W vs apex height, each "
            "point warm-started from its neighbour (and refined by multiple "
            "shooting)\n"

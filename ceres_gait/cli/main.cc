@@ -227,6 +227,11 @@ int SpeedSweepCommand(const ParsedCommandLine& command_line,
       !ShootingFlags(&shooting, &error)) {
     return UsageError(error);
   }
+  if (command_line.set_flags.count("finer_intervals")) {
+    return UsageError(
+        "--finer_intervals: the biped sweep's reference solves one grid "
+        "(refine one of its results with --finer_intervals instead)");
+  }
   if (shooting_reference && options.shard_count > 1) {
     return UsageError(
         "--reference=shooting: a shard is not the whole sweep; merge the "
@@ -291,7 +296,8 @@ int Sweep(const ParsedCommandLine& command_line) {
   if (!SweepApexHeights(&options.apex_heights, &error) ||
       !SchemesFlag(&options.schemes, &error) ||
       !ShootingReferenceFlag(&options.shooting_reference, &error) ||
-      !ShootingFlags(&options.shooting, &error)) {
+      !ShootingFlags(&options.shooting, &error) ||
+      !FinerIntervalsFlag(&options.finer_intervals, &error)) {
     return UsageError(error);
   }
   options.output_dir =

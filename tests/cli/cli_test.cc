@@ -275,6 +275,9 @@ TEST_F(CliTest, RefineWritesTheShootingResult) {
                    "--finer_intervals");
   ExpectUsageError("refine " + hop + " --finer_intervals=16,x",
                    "--finer_intervals");
+  ExpectUsageError("sweep biped --finer_intervals=16", "--finer_intervals");
+  ExpectUsageError("sweep hopper_hop --intervals=8 --finer_intervals=12",
+                   "--finer_intervals");
 
   ExpectUsageError("refine", "RESULT_DIR");
   ExpectUsageError("refine " + Path("nothing_here"), "cannot be read");
