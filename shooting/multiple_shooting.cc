@@ -49,6 +49,13 @@ bool ShootingOptions::IsValid(std::string* error) const {
   if (!(objective_tolerance > 0.0)) {
     return fail("objective_tolerance must be > 0");
   }
+  if (!(creep_tolerance > 0.0)) return fail("creep_tolerance must be > 0");
+  if (creep_outer_iterations < 1) {
+    return fail("creep_outer_iterations must be >= 1");
+  }
+  if (max_smoothing_restarts < 0) {
+    return fail("max_smoothing_restarts must be >= 0");
+  }
   if (max_outer_iterations < 1) {
     return fail("max_outer_iterations must be >= 1");
   }
@@ -702,6 +709,8 @@ bool SolveForModel(const ProblemSpec& spec,
   bool converged = false;
   solution->ceres_iterations = 0;
   solution->stationarity = INFINITY;
+  solution->smoothing_restarts = 0;
+  int creeping = 0;  // outer iterations feasible at the final smoothing
   int outer = 0;
   for (; outer < options.max_outer_iterations; ++outer) {
     ceres::Solver::Summary summary;
@@ -739,6 +748,7 @@ bool SolveForModel(const ProblemSpec& spec,
       ++outer;
       break;
     }
+    const double objective_before = previous_objective;
     previous_objective = value;
     constraints.UpdateMultipliers();
     if (violation > options.tolerance &&
@@ -747,9 +757,32 @@ bool SolveForModel(const ProblemSpec& spec,
       constraints.SetPenalty(penalty);
     }
     previous_violation = violation;
-    // Sharpen the work rate only near feasibility: with an infeasible point
-    // a sharp max(.) lets the solve trade violation for work.
-    if (violation < options.smoothing_violation) {
+    // Feasible at the final smoothing while the objective still falls
+    // (ShootingOptions::creep_tolerance): the creep along the kink of
+    // max(P, 0). The smoothing goes back up and is
+    // lowered again from there.
+    const bool falling =
+        objective_before - value > options.creep_tolerance * std::abs(value);
+    creeping = violation <= options.tolerance &&
+                       smoothing <= options.final_smoothing && falling
+                   ? creeping + 1
+                   : 0;
+    if (creeping >= options.creep_outer_iterations &&
+        solution->smoothing_restarts < options.max_smoothing_restarts) {
+      smoothing = std::clamp(options.finer_grid_smoothing,
+                             options.final_smoothing,
+                             options.initial_smoothing);
+      ++solution->smoothing_restarts;
+      creeping = 0;
+      if (options.verbosity >= 1) {
+        std::fprintf(stderr,
+                     "  still falling at the final smoothing: smoothing "
+                     "back to %.1e\n",
+                     smoothing);
+      }
+    } else if (violation < options.smoothing_violation) {
+      // Sharpen the work rate only near feasibility: with an infeasible
+      // point a sharp max(.) lets the solve trade violation for work.
       smoothing = std::max(0.1 * smoothing, options.final_smoothing);
     }
   }
@@ -849,6 +882,51 @@ bool SolveForModel(const ProblemSpec& spec,
   return true;
 }
 
+// SolveForModel for the model `spec` names, from the collocation
+// trajectory or the coarse solution (the other is null).
+bool SolveForNamedModel(const ProblemSpec& spec,
+                        const Trajectory* collocation,
+                        const ShootingSolution* coarse,
+                        const std::vector<ShootingPhase>& phases,
+                        const ShootingOptions& options,
+                        ShootingSolution* solution,
+                        std::string* error) {
+  ModelDescription description;
+  if (!FindModelDescription(spec.model, &description)) {
+    *error = "model.name: '" + spec.model + "' is not a known model";
+    return false;
+  }
+  if (collocation != nullptr &&
+      (static_cast<int>(description.coordinates.size()) !=
+           collocation->num_coordinates() ||
+       !collocation->AllFinite())) {
+    *error = "initial guess: not a finite trajectory of model " + spec.model;
+    return false;
+  }
+  if (spec.model == Hopper1D::Name()) {
+    return SolveForModel<Hopper1D>(spec,
+                                   description,
+                                   collocation,
+                                   coarse,
+                                   phases,
+                                   options,
+                                   solution,
+                                   error);
+  }
+  if (spec.model == PlanarBiped::Name()) {
+    return SolveForModel<PlanarBiped>(spec,
+                                      description,
+                                      collocation,
+                                      coarse,
+                                      phases,
+                                      options,
+                                      solution,
+                                      error);
+  }
+  *error = "model.name: '" + spec.model + "' has no shooting reference";
+  return false;
+}
+
 }  // namespace
 
 bool ContactSequenceOf(const ProblemSpec& spec,
@@ -879,45 +957,14 @@ bool SolveMultipleShooting(const ProblemSpec& spec,
     *error = "contact sequence: no phase";
     return false;
   }
-  ModelDescription description;
-  if (!FindModelDescription(spec.model, &description)) {
-    *error = "model.name: '" + spec.model + "' is not a known model";
-    return false;
-  }
-  if (static_cast<int>(description.coordinates.size()) !=
-          collocation.num_coordinates() ||
-      !collocation.AllFinite()) {
-    *error = "initial guess: not a finite trajectory of model " + spec.model;
-    return false;
-  }
   for (const ShootingPhase& phase : phases) {
     if (!(phase.duration > 0.0) || !std::isfinite(phase.duration)) {
       *error = "contact sequence: every phase needs a duration > 0";
       return false;
     }
   }
-  if (spec.model == Hopper1D::Name()) {
-    return SolveForModel<Hopper1D>(spec,
-                                   description,
-                                   &collocation,
-                                   nullptr,
-                                   phases,
-                                   options,
-                                   solution,
-                                   error);
-  }
-  if (spec.model == PlanarBiped::Name()) {
-    return SolveForModel<PlanarBiped>(spec,
-                                      description,
-                                      &collocation,
-                                      nullptr,
-                                      phases,
-                                      options,
-                                      solution,
-                                      error);
-  }
-  *error = "model.name: '" + spec.model + "' has no shooting reference";
-  return false;
+  return SolveForNamedModel(
+      spec, &collocation, nullptr, phases, options, solution, error);
 }
 
 bool SolveMultipleShootingOnFinerGrid(const ProblemSpec& spec,
@@ -934,11 +981,6 @@ bool SolveMultipleShootingOnFinerGrid(const ProblemSpec& spec,
              std::to_string(coarse_m);
     return false;
   }
-  ModelDescription description;
-  if (!FindModelDescription(spec.model, &description)) {
-    *error = "model.name: '" + spec.model + "' is not a known model";
-    return false;
-  }
   // One sample per node and one for the end.
   const size_t num_samples = coarse.phases.size() * coarse_m + 1;
   if (coarse.phases.empty() || coarse.q.size() != num_samples ||
@@ -948,17 +990,8 @@ bool SolveMultipleShootingOnFinerGrid(const ProblemSpec& spec,
              std::to_string(coarse_m) + " intervals per phase";
     return false;
   }
-  const std::vector<ShootingPhase>& phases = coarse.phases;
-  if (spec.model == Hopper1D::Name()) {
-    return SolveForModel<Hopper1D>(
-        spec, description, nullptr, &coarse, phases, options, solution, error);
-  }
-  if (spec.model == PlanarBiped::Name()) {
-    return SolveForModel<PlanarBiped>(
-        spec, description, nullptr, &coarse, phases, options, solution, error);
-  }
-  *error = "model.name: '" + spec.model + "' has no shooting reference";
-  return false;
+  return SolveForNamedModel(
+      spec, nullptr, &coarse, coarse.phases, options, solution, error);
 }
 
 std::string DescribeContactSequence(const ProblemSpec& spec,

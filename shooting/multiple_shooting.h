@@ -51,6 +51,16 @@ struct ShootingOptions {
   // (hopper_hop, 8 -> 16 intervals: W -0.06 % in 20 outer iterations, still
   // falling); from 1e-3 it settled 1.06 % lower in 5.
   double finer_grid_smoothing = 1e-3;
+  // A solve that stays feasible at the final smoothing while its objective
+  // falls by more than creep_tolerance (relative) per outer iteration, for
+  // creep_outer_iterations outer iterations in a row, goes back to
+  // finer_grid_smoothing, at most max_smoothing_restarts times: the creep
+  // along the kink (measured on the biped's v = 0.25 walk: COT -0.8 % over 7
+  // outer iterations at 1e-6, -0.06 % to -0.25 % each; the v = 1.0 run,
+  // which settles, fell by 1e-5 per outer iteration).
+  double creep_tolerance = 1e-4;
+  int creep_outer_iterations = 3;
+  int max_smoothing_restarts = 1;
   // delta is lowered (x 0.1 per outer iteration) only while the violation is
   // below this.
   double smoothing_violation = 1e-5;
@@ -123,6 +133,9 @@ struct ShootingSolution {
   // start, before the first inner solve.
   double initial_objective = 0.0;
   double initial_violation = 0.0;
+  // How often the smoothing went back up (ShootingOptions::
+  // max_smoothing_restarts).
+  int smoothing_restarts = 0;
 
   // What a solve on a finer grid starts from
   // (SolveMultipleShootingOnFinerGrid): the grid, the penalty the solve ended

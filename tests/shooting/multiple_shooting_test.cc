@@ -250,35 +250,49 @@ TEST(ContactSequenceTest, ParsedFromText) {
   EXPECT_NE(error.find("contact state"), std::string::npos) << error;
 }
 
-TEST(MultipleShootingTest, HopperHopAgreesWithTheEventDrivenSimulation) {
-  ProblemSpec spec;
+// hopper_hop solved by collocation, then by shooting on 4 intervals per
+// phase with `substeps` RK4 steps from the collocation's sequence (flight,
+// stance, flight). *collocation_work: the collocation's W.
+void SolveHopperHopByShooting(int substeps,
+                              ProblemSpec* spec,
+                              ShootingOptions* options,
+                              ShootingSolution* solution,
+                              double* collocation_work) {
   std::string error;
-  ASSERT_TRUE(LoadProblem("hopper_hop", &spec, &error)) << error;
+  ASSERT_TRUE(LoadProblem("hopper_hop", spec, &error)) << error;
   MultiStartResult collocation;
-  ASSERT_TRUE(SolveFromStarts(spec, nullptr, 0, &collocation, &error)) << error;
+  ASSERT_TRUE(SolveFromStarts(*spec, nullptr, 0, &collocation, &error))
+      << error;
   ASSERT_TRUE(collocation.summary.IsSolutionUsable());
-  ShootingOptions options;
-  options.intervals_per_phase = 4;
-  options.substeps = 6;
-  options.max_iterations_per_solve = 300;
+  *collocation_work = collocation.problem->Objective();
+  options->intervals_per_phase = 4;
+  options->substeps = substeps;
+  options->max_iterations_per_solve = 300;
   std::vector<ShootingPhase> phases;
   ASSERT_TRUE(ContactSequenceOf(
-      spec, collocation.problem->trajectory(), options, &phases, &error))
+      *spec, collocation.problem->trajectory(), *options, &phases, &error))
       << error;
   ASSERT_EQ(phases.size(), 3u);  // flight, stance, flight
-  ShootingSolution solution;
-  ASSERT_TRUE(SolveMultipleShooting(spec,
+  ASSERT_TRUE(SolveMultipleShooting(*spec,
                                     collocation.problem->trajectory(),
                                     phases,
-                                    options,
-                                    &solution,
+                                    *options,
+                                    solution,
                                     &error))
       << error;
+}
+
+TEST(MultipleShootingTest, HopperHopAgreesWithTheEventDrivenSimulation) {
+  ProblemSpec spec;
+  ShootingOptions options;
+  ShootingSolution solution;
+  double collocation_work = 0.0;
+  SolveHopperHopByShooting(6, &spec, &options, &solution, &collocation_work);
+  if (HasFatalFailure()) return;
   EXPECT_TRUE(solution.usable) << solution.message;
   EXPECT_LT(solution.max_violation, 1e-7);
   // Within a few percent of the collocation's W (a different, coarse
   // discretisation of the same optimum).
-  const double collocation_work = collocation.problem->Objective();
   EXPECT_NEAR(solution.positive_work, collocation_work, 0.1 * collocation_work);
 
   // Re-simulate with the solution's torques (linear per interval).
@@ -333,26 +347,12 @@ TEST(MultipleShootingTest, HopperHopAgreesWithTheEventDrivenSimulation) {
 // that is not a multiple of the coarse one is refused.
 TEST(MultipleShootingTest, FinerGridStartsOnTheCoarseSolution) {
   ProblemSpec spec;
-  std::string error;
-  ASSERT_TRUE(LoadProblem("hopper_hop", &spec, &error)) << error;
-  MultiStartResult collocation;
-  ASSERT_TRUE(SolveFromStarts(spec, nullptr, 0, &collocation, &error)) << error;
   ShootingOptions options;
-  options.intervals_per_phase = 4;
-  options.substeps = 12;
-  options.max_iterations_per_solve = 300;
-  std::vector<ShootingPhase> phases;
-  ASSERT_TRUE(ContactSequenceOf(
-      spec, collocation.problem->trajectory(), options, &phases, &error))
-      << error;
   ShootingSolution coarse;
-  ASSERT_TRUE(SolveMultipleShooting(spec,
-                                    collocation.problem->trajectory(),
-                                    phases,
-                                    options,
-                                    &coarse,
-                                    &error))
-      << error;
+  double collocation_work = 0.0;
+  SolveHopperHopByShooting(12, &spec, &options, &coarse, &collocation_work);
+  if (HasFatalFailure()) return;
+  std::string error;
   ASSERT_TRUE(coarse.usable) << coarse.message;
   EXPECT_EQ(coarse.intervals_per_phase, 4);
   EXPECT_GE(coarse.penalty, options.initial_penalty);
