@@ -291,8 +291,13 @@ void StartOnCoarseSolution(const Model& model,
         interval.closed = coarse.phases[p].closed;
         interval.fraction = 1.0;
         interval.substeps = substeps;
-        s = IntegrateShootingInterval(
-                model, interval, 1.0, s.data(), start, end, length)
+        s = IntegrateShootingInterval(model,
+                                      interval,
+                                      /*delta=*/1.0,  // (the work is unused)
+                                      s.data(),
+                                      start,
+                                      end,
+                                      length)
                 .template head<2 * kN>();
       }
     }
@@ -710,7 +715,10 @@ bool SolveForModel(const ProblemSpec& spec,
   solution->ceres_iterations = 0;
   solution->stationarity = INFINITY;
   solution->smoothing_restarts = 0;
-  int creeping = 0;  // outer iterations feasible at the final smoothing
+  // Outer iterations in a row feasible at the final smoothing with the
+  // objective still falling (the creep), and the last relative change.
+  int creeping = 0;
+  double last_change = INFINITY;
   int outer = 0;
   for (; outer < options.max_outer_iterations; ++outer) {
     ceres::Solver::Summary summary;
@@ -749,6 +757,8 @@ bool SolveForModel(const ProblemSpec& spec,
       break;
     }
     const double objective_before = previous_objective;
+    last_change =
+        std::abs(value - previous_objective) / std::max(std::abs(value), 1e-12);
     previous_objective = value;
     constraints.UpdateMultipliers();
     if (violation > options.tolerance &&
@@ -759,8 +769,7 @@ bool SolveForModel(const ProblemSpec& spec,
     previous_violation = violation;
     // Feasible at the final smoothing while the objective still falls
     // (ShootingOptions::creep_tolerance): the creep along the kink of
-    // max(P, 0). The smoothing goes back up and is
-    // lowered again from there.
+    // max(P, 0). The smoothing goes back up and is lowered again from there.
     const bool falling =
         objective_before - value > options.creep_tolerance * std::abs(value);
     creeping = violation <= options.tolerance &&
@@ -873,7 +882,14 @@ bool SolveForModel(const ProblemSpec& spec,
   } else {
     message << "Not converged after " << outer
             << " outer iterations: max violation " << solution->max_violation
-            << " (" << where << "), smoothing " << smoothing << ".";
+            << " (" << where << "), smoothing " << smoothing;
+    if (solution->max_violation <= options.tolerance &&
+        smoothing <= options.final_smoothing) {
+      // Feasible: what failed is the settled test.
+      message << "; feasible, but the objective still changed by "
+              << last_change << " (relative) in the last outer iteration";
+    }
+    message << ".";
   }
   solution->message = message.str();
   solution->time_s = std::chrono::duration<double>(
