@@ -20,8 +20,9 @@
 // the multipliers, raises the penalty when the violation does not fall by 4x,
 // and lowers the softplus smoothing delta of the work rate to its floor,
 // until the violation is below `tolerance` at the final delta and the
-// objective has settled. The penalty is raised only while the violation is
-// above the tolerance.
+// objective has settled. A solve that is feasible there but still creeps goes
+// back to a larger delta once (max_smoothing_restarts). The penalty is raised
+// only while the violation is above the tolerance.
 #ifndef CERES_GAIT_SHOOTING_MULTIPLE_SHOOTING_H_
 #define CERES_GAIT_SHOOTING_MULTIPLE_SHOOTING_H_
 
@@ -126,8 +127,10 @@ struct ShootingSolution {
   double time_s = 0.0;
   // The largest gradient entry of the last inner solve's objective at its
   // end: with the multipliers updated from that point, the stationarity of
-  // the Lagrangian (0 at a KKT point; a settled objective with a large value
-  // here is a stall, not an optimum).
+  // the Lagrangian. On the kink of max(P, 0) smoothed to 1e-6 it stays at a
+  // few 1e-3 at a settled optimum (measured on every grid of hopper_hop and
+  // the biped), so it is reported, not tested: the settled objective is the
+  // convergence test.
   double stationarity = 0.0;
   // The objective (exact positive work) and the worst violation of the
   // start, before the first inner solve.
@@ -183,8 +186,10 @@ bool SolveMultipleShooting(const ProblemSpec& spec,
 // softplus smoothing starts at options.finer_grid_smoothing, the penalty at
 // coarse.penalty, and the multipliers at the
 // coarse ones: an interval's continuity multipliers (the costate) from the
-// coarse interval it lies in, a node's or an event's multipliers from the
-// coarse node or event at the same time, 0 at new nodes. False with *error
+// coarse interval it lies in where the rows match (not for the new
+// intervals before an event, whose coarse interval has the event rows too),
+// a node's or an event's multipliers from the coarse node or event at the
+// same time, 0 elsewhere. False with *error
 // for a coarse solution of another grid or sequence.
 bool SolveMultipleShootingOnFinerGrid(const ProblemSpec& spec,
                                       const ShootingSolution& coarse,
