@@ -251,9 +251,9 @@ template <typename Model>
 void StartOnCoarseSolution(const Model& model,
                            const ShootingSolution& coarse,
                            int substeps,
+                           const std::vector<double>& durations,
                            std::vector<std::vector<double>>* nodes,
-                           std::vector<std::vector<double>>* torques,
-                           std::vector<double>* durations) {
+                           std::vector<std::vector<double>>* torques) {
   constexpr int kN = Model::kNumCoordinates;
   constexpr int kNu = Model::kNumInputs;
   const int num_phases = static_cast<int>(coarse.phases.size());
@@ -261,8 +261,7 @@ void StartOnCoarseSolution(const Model& model,
   const int m = static_cast<int>(torques->size()) / num_phases - 1;
   const int r = m / coarse_m;
   for (int p = 0; p < num_phases; ++p) {
-    (*durations)[p] = coarse.phases[p].duration;
-    const double length = (*durations)[p] / m;
+    const double length = durations[p] / m;
     for (int big = 0; big < coarse_m; ++big) {
       const int c = p * coarse_m + big;
       const Vec<double, kNu> tau_a =
@@ -404,9 +403,9 @@ bool SolveForModel(const ProblemSpec& spec,
     total_duration += durations[p];
   }
   if (coarse != nullptr) {
+    // The durations above are the coarse solution's (its phases).
     StartOnCoarseSolution(
-        model, *coarse, options.substeps, &nodes, &torques, &durations);
-    total_duration = coarse->total_duration;
+        model, *coarse, options.substeps, durations, &nodes, &torques);
   } else {
     // Initial guess: the collocation trajectory at the node times.
     const Trajectory& guess = *collocation;
@@ -910,6 +909,12 @@ bool SolveForNamedModel(const ProblemSpec& spec,
   ModelDescription description;
   if (!FindModelDescription(spec.model, &description)) {
     *error = "model.name: '" + spec.model + "' is not a known model";
+    return false;
+  }
+  const size_t num_coordinates = description.coordinates.size();
+  if (coarse != nullptr && (coarse->q.front().size() != num_coordinates ||
+                            coarse->qd.front().size() != num_coordinates)) {
+    *error = "coarse shooting solution: not a solution of model " + spec.model;
     return false;
   }
   if (collocation != nullptr &&

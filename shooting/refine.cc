@@ -73,6 +73,17 @@ std::vector<double> Energies(const ProblemSpec& spec,
   return energies;
 }
 
+// Makes `shooting` the refinement's solution: its row in the grids and the
+// energetic error against it.
+void AdoptGrid(ShootingSolution shooting, Refinement* refinement) {
+  refinement->shooting = std::move(shooting);
+  refinement->grids.push_back(GridLevelOf(refinement->shooting));
+  const double reference = refinement->shooting.objective;
+  refinement->energetic_error =
+      std::abs(refinement->collocation_objective - reference) /
+      std::abs(reference);
+}
+
 }  // namespace
 
 bool ReadCollocationResult(const std::string& result_path,
@@ -159,19 +170,13 @@ bool RefineCollocationResult(const std::string& result_path,
     *error = file + ": " + *error;
     return false;
   }
-  if (!SolveMultipleShooting(spec,
-                             trajectory,
-                             refinement->sequence,
-                             options,
-                             &refinement->shooting,
-                             error)) {
+  ShootingSolution shooting;
+  if (!SolveMultipleShooting(
+          spec, trajectory, refinement->sequence, options, &shooting, error)) {
     return false;
   }
-  const double reference = refinement->shooting.objective;
-  refinement->energetic_error =
-      std::abs(refinement->collocation_objective - reference) /
-      std::abs(reference);
-  refinement->grids = {GridLevelOf(refinement->shooting)};
+  refinement->grids.clear();
+  AdoptGrid(std::move(shooting), refinement);
   return true;
 }
 
@@ -200,12 +205,7 @@ bool RefineOnFinerGrids(const std::vector<int>& intervals_per_phase,
             refinement->spec, refinement->shooting, grid, &finer, error)) {
       return false;
     }
-    refinement->shooting = std::move(finer);
-    refinement->grids.push_back(GridLevelOf(refinement->shooting));
-    const double reference = refinement->shooting.objective;
-    refinement->energetic_error =
-        std::abs(refinement->collocation_objective - reference) /
-        std::abs(reference);
+    AdoptGrid(std::move(finer), refinement);
   }
   return true;
 }
