@@ -404,5 +404,84 @@ TEST(MultipleShootingTest, FinerGridStartsOnTheCoarseSolution) {
   EXPECT_NE(error.find("coarse shooting solution"), std::string::npos) << error;
 }
 
+// The smoothing restart (ShootingOptions::max_smoothing_restarts). With the
+// settled and the creep tolerances at 1e-8, the hopper's first outer
+// iterations at the final smoothing still fall by more than that (by up to
+// 1e-6, relative) and count as a creep: the restart must trigger once, and
+// the solve must go through the smoothing schedule again and still end usable
+// and no worse than the same solve without a restart. A solve that is
+// feasible but never settles says so.
+TEST(MultipleShootingTest, SmoothingRestartTriggersOnceOnACreep) {
+  ProblemSpec spec;
+  std::string error;
+  ASSERT_TRUE(LoadProblem("hopper_hop", &spec, &error)) << error;
+  MultiStartResult collocation;
+  ASSERT_TRUE(SolveFromStarts(spec, nullptr, 0, &collocation, &error)) << error;
+  ShootingOptions options;
+  options.intervals_per_phase = 4;
+  options.substeps = 6;
+  options.max_iterations_per_solve = 300;
+  options.objective_tolerance = 1e-8;
+  options.creep_tolerance = 1e-8;
+  options.creep_outer_iterations = 2;
+  options.max_outer_iterations = 30;
+  std::vector<ShootingPhase> phases;
+  ASSERT_TRUE(ContactSequenceOf(
+      spec, collocation.problem->trajectory(), options, &phases, &error))
+      << error;
+  options.max_smoothing_restarts = 0;
+  ShootingSolution plain;
+  ASSERT_TRUE(SolveMultipleShooting(
+      spec, collocation.problem->trajectory(), phases, options, &plain, &error))
+      << error;
+  options.max_smoothing_restarts = 1;
+  ShootingSolution restarted;
+  ASSERT_TRUE(SolveMultipleShooting(spec,
+                                    collocation.problem->trajectory(),
+                                    phases,
+                                    options,
+                                    &restarted,
+                                    &error))
+      << error;
+  EXPECT_TRUE(plain.usable) << plain.message;
+  EXPECT_EQ(plain.smoothing_restarts, 0);
+  EXPECT_TRUE(restarted.usable) << restarted.message;
+  EXPECT_EQ(restarted.smoothing_restarts, 1);
+  // The schedule from 1e-3 down to the final 1e-6 is three more outer
+  // iterations at least.
+  EXPECT_GE(restarted.outer_iterations, 3 + 2);
+  EXPECT_LE(restarted.objective, plain.objective * (1.0 + 1e-6));
+
+  // A feasible solve that never settles (a settled test below the solve's
+  // own noise) is not usable, and says that it is the settled test that
+  // failed.
+  options.max_smoothing_restarts = 0;
+  options.objective_tolerance = 1e-15;
+  options.max_outer_iterations = 12;
+  ShootingSolution unsettled;
+  ASSERT_TRUE(SolveMultipleShooting(spec,
+                                    collocation.problem->trajectory(),
+                                    phases,
+                                    options,
+                                    &unsettled,
+                                    &error))
+      << error;
+  EXPECT_FALSE(unsettled.usable);
+  EXPECT_LE(unsettled.max_violation, options.tolerance);
+  EXPECT_NE(unsettled.message.find("feasible, but the objective still changed"),
+            std::string::npos)
+      << unsettled.message;
+  std::printf(
+      "without a restart W %.7f (%d outer, usable %d), with one %.7f (%d "
+      "outer, %d restarts, usable %d)\n",
+      plain.objective,
+      plain.outer_iterations,
+      plain.usable,
+      restarted.objective,
+      restarted.outer_iterations,
+      restarted.smoothing_restarts,
+      restarted.usable);
+}
+
 }  // namespace
 }  // namespace ceres_gait
