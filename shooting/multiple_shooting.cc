@@ -20,6 +20,7 @@
 #include "residuals/coordinate_limits.h"
 #include "residuals/fixed_values.h"
 #include "shooting/contact_dynamics.h"
+#include "shooting/newton_minimizer.h"
 #include "shooting/runge_kutta.h"
 #include "shooting/shooting_residuals.h"
 
@@ -59,6 +60,7 @@ bool ShootingOptions::IsValid(std::string* error) const {
   if (max_outer_iterations < 1) {
     return fail("max_outer_iterations must be >= 1");
   }
+  if (newton_iterations < 0) return fail("newton_iterations must be >= 0");
   if (max_iterations_per_solve < 1) {
     return fail("max_iterations_per_solve must be >= 1");
   }
@@ -714,6 +716,7 @@ bool SolveForModel(const ProblemSpec& spec,
   solution->ceres_iterations = 0;
   solution->stationarity = INFINITY;
   solution->smoothing_restarts = 0;
+  solution->newton_steps = 0;
   // Outer iterations in a row feasible at the final smoothing with the
   // objective still falling (the creep), and the last relative change.
   int creeping = 0;
@@ -725,6 +728,27 @@ bool SolveForModel(const ProblemSpec& spec,
     solution->ceres_iterations += static_cast<int>(summary.iterations.size());
     if (!summary.iterations.empty()) {
       solution->stationarity = summary.iterations.back().gradient_max_norm;
+    }
+    if (options.newton_iterations > 0) {
+      NewtonOptions newton;
+      newton.max_iterations = options.newton_iterations;
+      newton.num_threads = options.num_threads;
+      NewtonSummary newton_summary;
+      if (MinimizeWithNewtonSteps(&problem, newton, &newton_summary)) {
+        solution->newton_steps += newton_summary.iterations;
+        solution->stationarity = newton_summary.gradient_max_norm;
+      }
+      if (options.verbosity >= 1) {
+        std::fprintf(stderr,
+                     "  Newton: %d steps, cost %.9e -> %.9e, gradient %.1e, "
+                     "%d groups: %s\n",
+                     newton_summary.iterations,
+                     newton_summary.initial_cost,
+                     newton_summary.final_cost,
+                     newton_summary.gradient_max_norm,
+                     newton_summary.colours,
+                     newton_summary.message.c_str());
+      }
     }
     std::string where;
     const double violation = worst(&where);

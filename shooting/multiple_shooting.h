@@ -77,6 +77,15 @@ struct ShootingOptions {
   double objective_tolerance = 1e-5;
   int max_outer_iterations = 40;
   int max_iterations_per_solve = 1000;
+  // Newton steps (shooting/newton_minimizer.h: the whole Hessian of the
+  // augmented Lagrangian, with the multiplier-weighted curvature of the
+  // constraints that Gauss-Newton drops) after each inner solve. 0:
+  // Gauss-Newton only. Where the work rate is smooth they end the inner
+  // solve at a gradient of 1e-9 to 1e-7 where Gauss-Newton stopped at 1e-6
+  // to 1e-3; at smoothing 1e-5 and below (the kink of max(P, 0)) they do
+  // not converge and change W by less than 1e-4 (hopper_hop, DESIGN.md
+  // section 7.18).
+  int newton_iterations = 0;
   int num_threads = 2;
   // 0: quiet; 1: the sequence, the initial violations and one line per
   // outer iteration on stderr; 2: also Ceres's iteration log on stdout.
@@ -139,6 +148,9 @@ struct ShootingSolution {
   // How often the smoothing went back up (ShootingOptions::
   // max_smoothing_restarts).
   int smoothing_restarts = 0;
+  // Accepted Newton steps over the solve (ShootingOptions::
+  // newton_iterations).
+  int newton_steps = 0;
 
   // What a solve on a finer grid starts from
   // (SolveMultipleShootingOnFinerGrid): the grid, the penalty the solve ended
