@@ -36,7 +36,8 @@ bool EndsWithPath(const std::string& path, const std::string& tail) {
 }
 
 // Reads an earlier refinement in `directory` into *reference when it was
-// written by multiple shooting with the same intervals and substeps, from
+// written by multiple shooting with the same intervals, substeps and Newton
+// steps (ShootingOptions::newton_iterations; none when not recorded), from
 // the same collocation result (reference->refined) and with the same
 // prescribed sequence (reference->sequence_from). A refinement that does
 // not record its sequence is solved again.
@@ -56,6 +57,7 @@ bool ReadEarlierReference(const std::string& directory,
       shooting.value("intervals_per_phase", -1) !=
           options.intervals_per_phase ||
       shooting.value("substeps", -1) != options.substeps ||
+      shooting.value("newton_iterations", 0) != options.newton_iterations ||
       !metrics.contains("cost_of_transport") ||
       !metrics["cost_of_transport"].is_number() || !result.contains("usable") ||
       !result["usable"].is_boolean()) {

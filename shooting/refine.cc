@@ -368,6 +368,8 @@ std::string RefinementJson(const Refinement& refinement,
                       {"substeps", options.substeps},
                       {"outer_iterations", s.outer_iterations},
                       {"ceres_iterations", s.ceres_iterations},
+                      {"newton_iterations", options.newton_iterations},
+                      {"newton_steps", s.newton_steps},
                       {"stationarity", NumberOrNull(s.stationarity)},
                       {"grids", grids}};
   const std::vector<double> energies = Energies(spec, s);

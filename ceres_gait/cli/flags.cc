@@ -99,6 +99,11 @@ DEFINE_int32(iterations_per_solve,
              ceres_gait::ShootingOptions().max_iterations_per_solve,
              "refine: Ceres iterations per inner solve of the shooting "
              "reference (fewer: more frequent multiplier updates).");
+DEFINE_int32(newton_iterations,
+             ceres_gait::ShootingOptions().newton_iterations,
+             "refine: Newton steps with the whole Hessian of the augmented "
+             "Lagrangian after each inner solve at the final smoothing "
+             "(0: Gauss-Newton only).");
 DEFINE_string(sequence,
               "",
               "refine: a prescribed contact sequence instead of the result's, "
@@ -163,6 +168,7 @@ const std::set<std::string>& KnownFlags() {
                                               "finer_intervals",
                                               "substeps",
                                               "iterations_per_solve",
+                                              "newton_iterations",
                                               "sequence"};
   return flags;
 }
@@ -503,6 +509,12 @@ bool ShootingFlags(ShootingOptions* options, std::string* error) {
         ": must be >= 1";
     return false;
   }
+  if (FLAGS_newton_iterations < 0) {
+    *error = "--newton_iterations=" + std::to_string(FLAGS_newton_iterations) +
+             ": must be >= 0";
+    return false;
+  }
+  options->newton_iterations = FLAGS_newton_iterations;
   options->intervals_per_phase = FLAGS_intervals;
   options->substeps = FLAGS_substeps;
   options->max_iterations_per_solve = FLAGS_iterations_per_solve;

@@ -290,6 +290,8 @@ TEST_F(CliTest, RefineWritesTheShootingResult) {
   ExpectUsageError("refine " + hop + " --substeps=0", "--substeps");
   ExpectUsageError("refine " + hop + " --iterations_per_solve=0",
                    "--iterations_per_solve");
+  ExpectUsageError("refine " + hop + " --newton_iterations=-1",
+                   "--newton_iterations");
   const std::string not_result = WriteFile("x.json", "{\"name\": 1}");
   ExpectUsageError("refine " + not_result, "not a collocation result");
   // A directory with a sweep.json is a sweep to refine: it takes neither a

@@ -483,5 +483,43 @@ TEST(MultipleShootingTest, SmoothingRestartTriggersOnceOnACreep) {
       restarted.usable);
 }
 
+// Newton steps after every inner solve (ShootingOptions::newton_iterations):
+// the same hop, usable, with W within 1e-4 of the Gauss-Newton solve's.
+TEST(MultipleShootingTest, NewtonStepsReachTheSameHop) {
+  ProblemSpec spec;
+  ShootingOptions options;
+  ShootingSolution gauss_newton;
+  double collocation_work = 0.0;
+  SolveHopperHopByShooting(
+      6, &spec, &options, &gauss_newton, &collocation_work);
+  if (HasFatalFailure()) return;
+  ASSERT_TRUE(gauss_newton.usable) << gauss_newton.message;
+  EXPECT_EQ(gauss_newton.newton_steps, 0);
+  std::string error;
+  MultiStartResult collocation;
+  ASSERT_TRUE(SolveFromStarts(spec, nullptr, 0, &collocation, &error)) << error;
+  std::vector<ShootingPhase> phases;
+  ASSERT_TRUE(ContactSequenceOf(
+      spec, collocation.problem->trajectory(), options, &phases, &error))
+      << error;
+  options.newton_iterations = 4;
+  ShootingSolution newton;
+  ASSERT_TRUE(SolveMultipleShooting(spec,
+                                    collocation.problem->trajectory(),
+                                    phases,
+                                    options,
+                                    &newton,
+                                    &error))
+      << error;
+  EXPECT_TRUE(newton.usable) << newton.message;
+  EXPECT_GT(newton.newton_steps, 0);
+  EXPECT_NEAR(
+      newton.objective, gauss_newton.objective, 1e-4 * gauss_newton.objective);
+  std::printf("Gauss-Newton W %.7f; with %d Newton steps W %.7f\n",
+              gauss_newton.objective,
+              newton.newton_steps,
+              newton.objective);
+}
+
 }  // namespace
 }  // namespace ceres_gait

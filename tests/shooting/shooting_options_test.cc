@@ -67,6 +67,8 @@ std::vector<BadOptions> AllBadOptions() {
        [](ShootingOptions* o) { o->max_outer_iterations = 0; }},
       {"max_iterations_per_solve",
        [](ShootingOptions* o) { o->max_iterations_per_solve = 0; }},
+      {"newton_iterations",
+       [](ShootingOptions* o) { o->newton_iterations = -1; }},
       {"num_threads", [](ShootingOptions* o) { o->num_threads = 0; }},
       {"min_phase_duration",
        [](ShootingOptions* o) { o->min_phase_duration = 0.0; }},
