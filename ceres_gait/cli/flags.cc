@@ -618,7 +618,7 @@ std::string Usage() {
            "sweep or comparison directory\n"
            "  ceres_gait refine RESULT_DIR [--intervals=8] [--substeps=8]\n"
            "        [--finer_intervals=16,32,...]\n"
-           "        [--iterations_per_solve=1000]\n"
+           "        [--iterations_per_solve=1000] [--newton_iterations=0]\n"
            "        [--sequence=PHASE[:DURATION],...|@RESULT_DIR]\n"
            "                                      multiple shooting with the "
            "result's contact sequence;\n"
