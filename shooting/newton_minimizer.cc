@@ -153,21 +153,47 @@ std::vector<std::vector<int>> ColourColumns(
   return groups;
 }
 
+// Dense columns: more neighbours in H than a quarter of the columns (and than
+// 60, so that a small problem has none).
+std::vector<bool> DenseColumns(const std::vector<std::vector<int>>& adjacent) {
+  const int n = static_cast<int>(adjacent.size());
+  std::vector<bool> dense(n, false);
+  for (int j = 0; j < n; ++j) {
+    dense[j] = static_cast<int>(adjacent[j].size()) > std::max(60, n / 4);
+  }
+  return dense;
+}
+
+// The pattern of H, its dense columns and the perturbation groups.
+struct Colouring {
+  std::vector<std::vector<int>> adjacent;
+  std::vector<bool> dense;
+  std::vector<std::vector<int>> groups;
+};
+
+Colouring ColouringOf(const ceres::CRSMatrix& jacobian) {
+  Colouring colouring;
+  colouring.adjacent = HessianPattern(jacobian);
+  colouring.dense = DenseColumns(colouring.adjacent);
+  colouring.groups = ColourColumns(colouring.adjacent, colouring.dense);
+  return colouring;
+}
+
 // H = J^T J + sym(S) at the current point of `space` (see the header), where
 // `residuals` and `jacobian` were evaluated. False if a perturbed point could
 // not be evaluated. The parameters are restored on return.
 bool AssembleHessian(ceres::Problem* problem,
                      const TangentSpace& space,
                      const ceres::Problem::EvaluateOptions& evaluate,
-                     const std::vector<std::vector<int>>& adjacent,
-                     const std::vector<bool>& dense,
-                     const std::vector<std::vector<int>>& groups,
+                     const Colouring& colouring,
                      const std::vector<double>& residuals,
                      const ceres::CRSMatrix& jacobian,
                      double relative_step,
                      SparseMatrix* hessian,
                      int* jacobian_evaluations) {
   const int n = space.dimension();
+  const std::vector<std::vector<int>>& adjacent = colouring.adjacent;
+  const std::vector<bool>& dense = colouring.dense;
   const SparseMatrix j_matrix = ToSparse(jacobian);
   const Eigen::VectorXd r =
       Eigen::Map<const Eigen::VectorXd>(residuals.data(), residuals.size());
@@ -176,7 +202,7 @@ bool AssembleHessian(ceres::Problem* problem,
   std::vector<Eigen::Triplet<double>> second_order;
   std::vector<int> owner(n, -1);
   bool evaluated = true;
-  for (const std::vector<int>& group : groups) {
+  for (const std::vector<int>& group : colouring.groups) {
     Eigen::VectorXd step = Eigen::VectorXd::Zero(n);
     for (int j : group) step[j] = relative_step * scale[j];
     Eigen::VectorXd difference = Eigen::VectorXd::Zero(n);
@@ -228,17 +254,6 @@ bool AssembleHessian(ceres::Problem* problem,
   return true;
 }
 
-// Dense columns: more neighbours in H than a quarter of the columns (and than
-// 60, so that a small problem has none).
-std::vector<bool> DenseColumns(const std::vector<std::vector<int>>& adjacent) {
-  const int n = static_cast<int>(adjacent.size());
-  std::vector<bool> dense(n, false);
-  for (int j = 0; j < n; ++j) {
-    dense[j] = static_cast<int>(adjacent[j].size()) > std::max(60, n / 4);
-  }
-  return dense;
-}
-
 }  // namespace
 
 bool EvaluateNewtonHessian(ceres::Problem* problem,
@@ -254,17 +269,13 @@ bool EvaluateNewtonHessian(ceres::Problem* problem,
   if (!problem->Evaluate(evaluate, nullptr, &residuals, nullptr, &jacobian)) {
     return false;
   }
-  const auto adjacent = HessianPattern(jacobian);
-  const auto dense = DenseColumns(adjacent);
-  const auto groups = ColourColumns(adjacent, dense);
-  if (colours != nullptr) *colours = static_cast<int>(groups.size());
+  const Colouring colouring = ColouringOf(jacobian);
+  if (colours != nullptr) *colours = static_cast<int>(colouring.groups.size());
   int evaluations = 0;
   return AssembleHessian(problem,
                          space,
                          evaluate,
-                         adjacent,
-                         dense,
-                         groups,
+                         colouring,
                          residuals,
                          jacobian,
                          options.relative_step,
@@ -297,10 +308,8 @@ bool MinimizeWithNewtonSteps(ceres::Problem* problem,
   summary->initial_cost = cost;
 
   // The pattern of H, its dense columns and the perturbation groups.
-  const std::vector<std::vector<int>> adjacent = HessianPattern(jacobian);
-  const std::vector<bool> dense = DenseColumns(adjacent);
-  const std::vector<std::vector<int>> groups = ColourColumns(adjacent, dense);
-  summary->colours = static_cast<int>(groups.size());
+  const Colouring colouring = ColouringOf(jacobian);
+  summary->colours = static_cast<int>(colouring.groups.size());
 
   double nu = options.initial_damping;
   std::ostringstream why;
@@ -323,9 +332,7 @@ bool MinimizeWithNewtonSteps(ceres::Problem* problem,
     if (!AssembleHessian(problem,
                          space,
                          evaluate,
-                         adjacent,
-                         dense,
-                         groups,
+                         colouring,
                          residuals,
                          jacobian,
                          options.relative_step,
