@@ -942,8 +942,7 @@ bool SolveForNamedModel(const ProblemSpec& spec,
     return false;
   }
   if (collocation != nullptr &&
-      (static_cast<int>(description.coordinates.size()) !=
-           collocation->num_coordinates() ||
+      (static_cast<int>(num_coordinates) != collocation->num_coordinates() ||
        !collocation->AllFinite())) {
     *error = "initial guess: not a finite trajectory of model " + spec.model;
     return false;

@@ -180,8 +180,9 @@ Colouring ColouringOf(const ceres::CRSMatrix& jacobian) {
 }
 
 // H = J^T J + sym(S) at the current point of `space` (see the header), where
-// `residuals` and `jacobian` were evaluated. False if a perturbed point could
-// not be evaluated. The parameters are restored on return.
+// `residuals` and `jacobian` were evaluated, and diag(J^T J) if
+// `gauss_newton_diagonal` is not null. False if a perturbed point could not
+// be evaluated. The parameters are restored on return.
 bool AssembleHessian(ceres::Problem* problem,
                      const TangentSpace& space,
                      const ceres::Problem::EvaluateOptions& evaluate,
@@ -190,6 +191,7 @@ bool AssembleHessian(ceres::Problem* problem,
                      const ceres::CRSMatrix& jacobian,
                      double relative_step,
                      SparseMatrix* hessian,
+                     Eigen::VectorXd* gauss_newton_diagonal,
                      int* jacobian_evaluations) {
   const int n = space.dimension();
   const std::vector<std::vector<int>>& adjacent = colouring.adjacent;
@@ -248,8 +250,13 @@ bool AssembleHessian(ceres::Problem* problem,
   if (!evaluated) return false;
   SparseMatrix s_matrix(n, n);
   s_matrix.setFromTriplets(second_order.begin(), second_order.end());
+  const SparseMatrix gauss_newton =
+      SparseMatrix(j_matrix.transpose() * j_matrix);
+  if (gauss_newton_diagonal != nullptr) {
+    *gauss_newton_diagonal = gauss_newton.diagonal();
+  }
   *hessian =
-      SparseMatrix(j_matrix.transpose() * j_matrix) +
+      gauss_newton +
       SparseMatrix(0.5 * (s_matrix + SparseMatrix(s_matrix.transpose())));
   return true;
 }
@@ -280,6 +287,7 @@ bool EvaluateNewtonHessian(ceres::Problem* problem,
                          jacobian,
                          options.relative_step,
                          hessian,
+                         /*gauss_newton_diagonal=*/nullptr,
                          &evaluations);
 }
 
@@ -322,13 +330,13 @@ bool MinimizeWithNewtonSteps(ceres::Problem* problem,
       why << "gradient " << summary->gradient_max_norm << " <= tolerance";
       break;
     }
-    const SparseMatrix j_matrix = ToSparse(jacobian);
     const auto base = space.Save();
     const std::vector<double> base_residuals = residuals;
     const std::vector<double> base_gradient = gradient;
     const double base_cost = cost;
 
     SparseMatrix hessian;
+    Eigen::VectorXd diagonal;  // D = diag(J^T J), clamped below
     if (!AssembleHessian(problem,
                          space,
                          evaluate,
@@ -337,13 +345,11 @@ bool MinimizeWithNewtonSteps(ceres::Problem* problem,
                          jacobian,
                          options.relative_step,
                          &hessian,
+                         &diagonal,
                          &summary->jacobian_evaluations)) {
       why << "the problem could not be evaluated at a perturbed point";
       break;
     }
-    const SparseMatrix gauss_newton =
-        SparseMatrix(j_matrix.transpose() * j_matrix);
-    Eigen::VectorXd diagonal = gauss_newton.diagonal();
     for (int j = 0; j < n; ++j) {
       diagonal[j] = std::clamp(diagonal[j], 1e-6, 1e32);
     }
@@ -403,10 +409,9 @@ bool MinimizeWithNewtonSteps(ceres::Problem* problem,
       nu *= 4.0;
     }
     if (!accepted && !stopped) {
+      // The trials evaluated only the cost: the residuals, gradient and
+      // Jacobian still belong to `base`.
       space.Restore(base);
-      residuals = base_residuals;
-      gradient = base_gradient;
-      cost = base_cost;
       why << "no damping of " << options.max_damping_trials
           << " trials reduced the cost";
       break;

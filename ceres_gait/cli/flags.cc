@@ -102,8 +102,7 @@ DEFINE_int32(iterations_per_solve,
 DEFINE_int32(newton_iterations,
              ceres_gait::ShootingOptions().newton_iterations,
              "refine: Newton steps with the whole Hessian of the augmented "
-             "Lagrangian after each inner solve at the final smoothing "
-             "(0: Gauss-Newton only).");
+             "Lagrangian after each inner solve (0: Gauss-Newton only).");
 DEFINE_string(sequence,
               "",
               "refine: a prescribed contact sequence instead of the result's, "
