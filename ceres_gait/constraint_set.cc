@@ -20,6 +20,8 @@ const char* ToString(ConstraintGroup group) {
       return "limits";
     case ConstraintGroup::kFriction:
       return "friction";
+    case ConstraintGroup::kInterior:
+      return "interior";
   }
   return "unknown";
 }

@@ -21,8 +21,10 @@ enum class ConstraintGroup {
   kBoundary = 2,  // initial / final state conditions, periodicity
   kLimits = 3,    // inequality bounds (time step, coordinate ranges)
   kFriction = 4,  // friction cone and no-slip of loaded feet, per knot
+  kInterior = 5,  // between the nodes of a shooting interval (clearance,
+                  // positive power), one block per interval
 };
-constexpr int kNumConstraintGroups = 5;
+constexpr int kNumConstraintGroups = 6;
 const char* ToString(ConstraintGroup group);
 
 // The worst violation within one group, and where it is.
@@ -84,7 +86,8 @@ class ConstraintSet {
 
  private:
   std::vector<Block> blocks_;
-  std::array<double, kNumConstraintGroups> penalties_{1.0, 1.0, 1.0, 1.0, 1.0};
+  std::array<double, kNumConstraintGroups> penalties_{
+      1.0, 1.0, 1.0, 1.0, 1.0, 1.0};
   double boundary_scale_ = 1.0;
 };
 

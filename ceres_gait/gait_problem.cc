@@ -148,6 +148,8 @@ ResidualGroup LossGroupOf(ConstraintGroup group) {
       return ResidualGroup::kLimits;
     case ConstraintGroup::kFriction:
       return ResidualGroup::kFriction;
+    case ConstraintGroup::kInterior:  // (multiple shooting only)
+      return ResidualGroup::kContact;
   }
   return ResidualGroup::kDynamics;
 }

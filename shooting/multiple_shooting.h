@@ -15,6 +15,9 @@
 // conditions of their phase (open feet above ground, closed feet pushing,
 // inside the friction cone).
 //
+// Open feet stay above the ground between the nodes as well (at every RK4
+// step: interior_clearance).
+//
 // Every condition is an augmented-Lagrangian constraint
 // (residuals/augmented_lagrangian_cost_function.h). The outer loop updates
 // the multipliers, raises the penalty when the violation does not fall by 4x,
@@ -22,7 +25,9 @@
 // until the violation is below `tolerance` at the final delta and the
 // objective has settled. A solve that is feasible there but still creeps goes
 // back to a larger delta once (max_smoothing_restarts). The penalty is raised
-// only while the violation is above the tolerance.
+// only while the violation is above the tolerance. With positive_power_slack
+// the work is a linear function of slack variables instead of the softplus,
+// and the solve converges when feasible and settled.
 #ifndef CERES_GAIT_SHOOTING_MULTIPLE_SHOOTING_H_
 #define CERES_GAIT_SHOOTING_MULTIPLE_SHOOTING_H_
 
@@ -86,6 +91,18 @@ struct ShootingOptions {
   // not converge and change W by less than 1e-4 (hopper_hop, DESIGN.md
   // section 7.18).
   int newton_iterations = 0;
+  // The positive work as slack variables: a slack s >= max(P, 0) per motor
+  // power P at every RK4 stage (inequalities of the augmented Lagrangian)
+  // and the work as their RK4 quadrature, which is linear in s
+  // (shooting/shooting_residuals.h, ShootingSlackWorkCost). The problem is
+  // then smooth up to the active sets of the inequalities, and the softplus
+  // smoothing and its restarts are not used. false: the softplus work rate
+  // lowered to final_smoothing.
+  bool positive_power_slack = false;
+  // Open contacts above the ground after every RK4 step inside an interval,
+  // not only at the nodes (ShootingIntervalInterior): without it a swing foot
+  // may dip below the ground between two nodes.
+  bool interior_clearance = true;
   int num_threads = 2;
   // 0: quiet; 1: the sequence, the initial violations and one line per
   // outer iteration on stderr; 2: also Ceres's iteration log on stdout.

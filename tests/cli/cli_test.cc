@@ -242,6 +242,24 @@ TEST_F(CliTest, RefineWritesTheShootingResult) {
   EXPECT_GE(error, 0.0);
   EXPECT_LT(error, 0.1);  // the partial trapezoidal W is within 10 %
   EXPECT_EQ(result["trajectory"]["q"].size(), 13u);  // 3 x 4 nodes + end
+  // The defaults: softplus work, clearance at every RK4 step.
+  EXPECT_EQ(result["shooting"]["positive_power"], "softplus");
+  EXPECT_EQ(result["shooting"]["interior_clearance"], true);
+  // --power_slack: the work on slack variables reaches the same hop;
+  // --nointerior_clearance is recorded.
+  const std::string slack = Path("slack");
+  ASSERT_EQ(
+      RunTool("refine " + hop + " --intervals=4 --substeps=4 " +
+              "--power_slack --nointerior_clearance --output_dir=" + slack)
+          .exit_code,
+      0);
+  const nlohmann::json slack_result = ReadJson(slack + "/result.json");
+  EXPECT_EQ(slack_result["shooting"]["positive_power"], "slack");
+  EXPECT_EQ(slack_result["shooting"]["interior_clearance"], false);
+  EXPECT_EQ(slack_result["usable"], true);
+  EXPECT_NEAR(slack_result["metrics"]["positive_work"].get<double>(),
+              result["metrics"]["positive_work"].get<double>(),
+              1e-3 * result["metrics"]["positive_work"].get<double>());
   // --iterations_per_solve caps every inner solve (Ceres counts its
   // iteration 0 as well: at most 3 + 1 per solve).
   const std::string capped = Path("capped");
