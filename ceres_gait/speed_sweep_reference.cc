@@ -37,9 +37,9 @@ bool EndsWithPath(const std::string& path, const std::string& tail) {
 
 // Reads an earlier refinement in `directory` into *reference when it was
 // written by multiple shooting with the same intervals, substeps, Newton
-// steps (ShootingOptions::newton_iterations; none when not recorded), work
-// (positive_power_slack; softplus when not recorded) and clearance
-// (interior_clearance; nodes only when not recorded), from
+// steps (ShootingOptions::newton_iterations; none when not recorded) and
+// clearance (ShootingOptions::interior_clearance; at the nodes only when
+// not recorded), from
 // the same collocation result (reference->refined) and with the same
 // prescribed sequence (reference->sequence_from). A refinement that does
 // not record its sequence is solved again.
@@ -60,8 +60,6 @@ bool ReadEarlierReference(const std::string& directory,
           options.intervals_per_phase ||
       shooting.value("substeps", -1) != options.substeps ||
       shooting.value("newton_iterations", 0) != options.newton_iterations ||
-      shooting.value("positive_power", "softplus") !=
-          (options.positive_power_slack ? "slack" : "softplus") ||
       shooting.value("interior_clearance", false) !=
           options.interior_clearance ||
       !metrics.contains("cost_of_transport") ||

@@ -444,17 +444,6 @@ bool SolveForModel(const ProblemSpec& spec,
   }
 
   double smoothing = options.initial_smoothing;
-  // Per interval, the slacks of its stage powers (positive_power_slack),
-  // held at kSlackUnused (their rows inactive) until the work switches to
-  // them, and the softplus work costs the switch replaces.
-  constexpr double kSlackUnused = 1e6;
-  std::vector<std::vector<double>> slacks(num_intervals);
-  std::vector<ceres::ResidualBlockId> softplus_costs;
-  bool slack_work = false;
-  std::vector<std::shared_ptr<ShootingFlow<Model>>> flows(num_intervals);
-  // Per interval, its interior constraint block (nullptr: none).
-  std::vector<AugmentedLagrangianCostFunction*> interiors(num_intervals,
-                                                          nullptr);
   ceres::Problem problem;
   ConstraintSet constraints;
   constraints.set_boundary_scale(1.0);
@@ -505,7 +494,6 @@ bool SolveForModel(const ProblemSpec& spec,
       interval.closed = phases[p].closed;
       interval.fraction = 1.0 / m;
       interval.substeps = options.substeps;
-      interval.stage_powers = options.positive_power_slack;
       interval.interior_gaps = options.interior_clearance;
       int next = index + 1;
       if (j + 1 < m) {
@@ -562,25 +550,19 @@ bool SolveForModel(const ProblemSpec& spec,
                                   ConstraintKind::kInequality);
       }
       if (ShootingIntervalInterior<Model>::Rows(interval) > 0) {
-        std::vector<double*> blocks = {
-            nodes[index].data(), torque(p, j), torque(p, j + 1), &durations[p]};
-        const int powers = NumStagePowers<Model>(interval);
-        if (powers > 0) {
-          slacks[index].assign(powers, kSlackUnused);
-          blocks.push_back(slacks[index].data());
-        }
         constraints.AddConstraint(ShootingIntervalInterior<Model>::Create(
                                       model, interval, &smoothing, flow),
                                   ConstraintGroup::kInterior,
                                   index,
-                                  blocks,
+                                  {nodes[index].data(),
+                                   torque(p, j),
+                                   torque(p, j + 1),
+                                   &durations[p]},
                                   &problem,
                                   ConstraintKind::kInequality);
-        interiors[index] = constraints.blocks().back().cost;
-        if (powers > 0) problem.SetParameterBlockConstant(slacks[index].data());
       }
       if (spec.cost != "none") {
-        softplus_costs.push_back(problem.AddResidualBlock(
+        problem.AddResidualBlock(
             ShootingWorkCost<Model>::Create(
                 model,
                 interval,
@@ -592,9 +574,8 @@ bool SolveForModel(const ProblemSpec& spec,
              torque(p, j),
              torque(p, j + 1),
              &durations[p],
-             &total_duration}));
+             &total_duration});
       }
-      flows[index] = flow;
     }
   }
   {
@@ -744,66 +725,6 @@ bool SolveForModel(const ProblemSpec& spec,
                    violations[g].row);
     }
   }
-  // The work from the softplus to the slacks (positive_power_slack): each
-  // slack starts on max(P, 0) of its stage power at the current point, and
-  // each interval's softplus cost gives way to the quadrature of its slacks.
-  // The multipliers of the slack rows start on the cost's gradient, the
-  // multipliers of the linear cost at that point: mu_k = dcost/ds_k on
-  // P_k - s_k <= 0 where P_k > 0, on -s_k <= 0 elsewhere.
-  using FlowState = Vec<double, ShootingFlow<Model>::kStates>;
-  const auto switch_to_slack_work = [&]() {
-    for (int p = 0; p < num_phases; ++p) {
-      for (int j = 0; j < m; ++j) {
-        const int index = p * m + j;
-        if (slacks[index].empty()) continue;
-        FlowState x;
-        Eigen::VectorXd interior;
-        flows[index]->Evaluate(nodes[index].data(),
-                               torque(p, j),
-                               torque(p, j + 1),
-                               durations[p],
-                               smoothing,
-                               &x,
-                               nullptr,
-                               &interior);
-        for (size_t k = 0; k < slacks[index].size(); ++k) {
-          slacks[index][k] = std::max(interior[k], 0.0);
-        }
-        problem.SetParameterBlockVariable(slacks[index].data());
-        if (spec.cost == "none") continue;
-        auto* cost = new ShootingSlackWorkCost<Model>(
-            flows[index]->spec(),
-            spec.cost == "cost_of_transport" ? spec.speed : 0.0);
-        problem.AddResidualBlock(
-            cost,
-            nullptr,
-            {slacks[index].data(), &durations[p], &total_duration});
-        const int powers = static_cast<int>(slacks[index].size());
-        const double* blocks[] = {
-            slacks[index].data(), &durations[p], &total_duration};
-        double r = 0.0;
-        std::vector<double> d_slack(powers);
-        double* jacobians[] = {d_slack.data(), nullptr, nullptr};
-        cost->Evaluate(blocks, &r, jacobians);
-        std::vector<double>* mu = interiors[index]->mutable_multipliers();
-        for (int k = 0; k < powers; ++k) {
-          const bool positive = interior[k] > 0.0;
-          (*mu)[k] = positive ? r * d_slack[k] : 0.0;
-          (*mu)[powers + k] = positive ? 0.0 : r * d_slack[k];
-        }
-      }
-    }
-    for (ceres::ResidualBlockId id : softplus_costs) {
-      problem.RemoveResidualBlock(id);
-    }
-    softplus_costs.clear();
-    slack_work = true;
-    // The slack costs carry a constant a^2 / 2 each
-    // (ShootingSlackWorkCost), 100 times the objective in all: the relative
-    // tolerance is lowered by as much, so that the solve stops at the same
-    // absolute change.
-    solver.function_tolerance = 1e-14;
-  };
   bool converged = false;
   solution->ceres_iterations = 0;
   solution->stationarity = INFINITY;
@@ -863,24 +784,8 @@ bool SolveForModel(const ProblemSpec& spec,
     const bool settled =
         std::abs(value - previous_objective) <=
         options.objective_tolerance * std::max(std::abs(value), 1e-12);
-    if (options.positive_power_slack && !slack_work &&
-        violation <= options.tolerance &&
-        smoothing <= options.final_smoothing) {
-      // Feasible at the final smoothing: the rest of the solve on the
-      // slacks, without the kink.
-      constraints.UpdateMultipliers();
-      switch_to_slack_work();
-      previous_objective = value;
-      previous_violation = violation;
-      creeping = 0;
-      if (options.verbosity >= 1) {
-        std::fprintf(stderr, "  the work on slack variables from here\n");
-      }
-      continue;
-    }
     if (violation <= options.tolerance &&
-        smoothing <= options.final_smoothing && settled &&
-        slack_work == options.positive_power_slack) {
+        smoothing <= options.final_smoothing && settled) {
       converged = true;
       // The multipliers of the solution (for a start on a finer grid).
       constraints.UpdateMultipliers();
@@ -907,7 +812,7 @@ bool SolveForModel(const ProblemSpec& spec,
                        smoothing <= options.final_smoothing && falling
                    ? creeping + 1
                    : 0;
-    if (!slack_work && creeping >= options.creep_outer_iterations &&
+    if (creeping >= options.creep_outer_iterations &&
         solution->smoothing_restarts < options.max_smoothing_restarts) {
       smoothing = std::clamp(options.finer_grid_smoothing,
                              options.final_smoothing,

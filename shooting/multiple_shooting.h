@@ -25,9 +25,7 @@
 // until the violation is below `tolerance` at the final delta and the
 // objective has settled. A solve that is feasible there but still creeps goes
 // back to a larger delta once (max_smoothing_restarts). The penalty is raised
-// only while the violation is above the tolerance. With positive_power_slack
-// the work is a linear function of slack variables instead of the softplus,
-// and the solve converges when feasible and settled.
+// only while the violation is above the tolerance.
 #ifndef CERES_GAIT_SHOOTING_MULTIPLE_SHOOTING_H_
 #define CERES_GAIT_SHOOTING_MULTIPLE_SHOOTING_H_
 
@@ -91,14 +89,6 @@ struct ShootingOptions {
   // not converge and change W by less than 1e-4 (hopper_hop, DESIGN.md
   // section 7.18).
   int newton_iterations = 0;
-  // The positive work as slack variables: a slack s >= max(P, 0) per motor
-  // power P at every RK4 stage (inequalities of the augmented Lagrangian)
-  // and the work as their RK4 quadrature, which is linear in s
-  // (shooting/shooting_residuals.h, ShootingSlackWorkCost). The problem is
-  // then smooth up to the active sets of the inequalities, and the softplus
-  // smoothing and its restarts are not used. false: the softplus work rate
-  // lowered to final_smoothing.
-  bool positive_power_slack = false;
   // Open contacts above the ground after every RK4 step inside an interval,
   // not only at the nodes (ShootingIntervalInterior): without it a swing foot
   // may dip below the ground between two nodes.

@@ -364,17 +364,15 @@ std::string RefinementJson(const Refinement& refinement,
                      {"ceres_iterations", level.ceres_iterations},
                      {"time_s", level.time_s}});
   }
-  root["shooting"] = {
-      {"intervals_per_phase", s.intervals_per_phase},
-      {"substeps", options.substeps},
-      {"outer_iterations", s.outer_iterations},
-      {"ceres_iterations", s.ceres_iterations},
-      {"newton_iterations", options.newton_iterations},
-      {"newton_steps", s.newton_steps},
-      {"positive_power", options.positive_power_slack ? "slack" : "softplus"},
-      {"interior_clearance", options.interior_clearance},
-      {"stationarity", NumberOrNull(s.stationarity)},
-      {"grids", grids}};
+  root["shooting"] = {{"intervals_per_phase", s.intervals_per_phase},
+                      {"substeps", options.substeps},
+                      {"outer_iterations", s.outer_iterations},
+                      {"ceres_iterations", s.ceres_iterations},
+                      {"newton_iterations", options.newton_iterations},
+                      {"newton_steps", s.newton_steps},
+                      {"interior_clearance", options.interior_clearance},
+                      {"stationarity", NumberOrNull(s.stationarity)},
+                      {"grids", grids}};
   const std::vector<double> energies = Energies(spec, s);
   root["trajectory"] = {{"t", s.t},
                         {"q", s.q},

@@ -49,28 +49,10 @@
 // tau_j [nu], tau_j+1 [nu], T_p [1] (the interval's flow, shared).
 //
 // ShootingIntervalInterior: inequalities g <= 0 between an interval's ends,
-// from the same flow. With stage powers (ShootingOptions::
-// positive_power_slack), a slack s_k per motor power P_k at each RK4 stage
-// (NumStagePowers): g = P_k - s_k and g = -s_k, so that s_k >= max(P_k, 0),
-// with equality at a minimum of the work below. (Not a bound of the block:
-// Ceres projects a step onto its bounds after the trust-region model chose
-// it, and with many slacks on their bound the projected steps stalled.) With
-// interior gaps (ShootingOptions::interior_clearance): g = -phi_y,c after each
-// RK4 step but the last, for each open contact c (the nodes alone let a swing
-// foot dip below the ground between them). Blocks: s [2n], tau_j [nu], tau_j+1
-// [nu], T_p [1], then the slacks [NumStagePowers] if any.
-//
-// ShootingSlackWorkCost: the work of one interval from its slacks, the RK4
-// quadrature of the work channel with s_k for max(P_k, 0):
-//   W = (T_p / (M_p substeps)) sum_steps sum_i (s_0 + 2 s_1 + 2 s_2 + s_3)/6,
-// as the cost: r = sqrt(a^2 + 2 (.)) with (.) = W or W / (v D), so that
-// 1/2 r^2 = a^2 / 2 + (.), the objective up to a constant. Unlike
-// sqrt(2 W + eta) (ShootingWorkCost) it stays defined where a step makes
-// W slightly negative (slacks below 0 by the violation of their rows), and
-// its Gauss-Newton curvature (.)'^2 / (a^2 + 2 (.)) does not grow as 1 / W
-// on intervals without work. The kink of max(P, 0) is left to the
-// inequalities above, and no
-// smoothing is needed. Blocks: slacks [NumStagePowers], T_p [1], D [1].
+// from the same flow (ShootingOptions::interior_clearance): g = -phi_y,c
+// after each RK4 step but the last, for each open contact c. The nodes alone
+// let a swing foot dip below the ground between them. Blocks: s [2n], tau_j
+// [nu], tau_j+1 [nu], T_p [1].
 //
 // TotalDuration: D - sum_p T_p = 0. Blocks: D [1], T_0 [1] ... T_P-1 [1].
 //
@@ -105,11 +87,8 @@ struct ShootingIntervalSpec {
   unsigned closed = 0;    // C_p
   double fraction = 1.0;  // interval length / T_p = 1 / M_p
   int substeps = 8;       // RK4 steps per interval
-  // The interior outputs of the flow (IntervalInterior): the motor powers
-  // at every RK4 stage (the positive work as slack variables), and the gaps
-  // of the open contacts after every RK4 step but the last (clearance
-  // between the nodes).
-  bool stage_powers = false;
+  // The interior outputs of the flow: the gaps of the open contacts after
+  // every RK4 step but the last (clearance between the nodes).
   bool interior_gaps = false;
   IntervalEnd end = IntervalEnd::kContinue;
   unsigned next_closed = 0;  // C_p+1 (transition)
@@ -117,14 +96,6 @@ struct ShootingIntervalSpec {
   int left_angle = -1;       // hip angle indices (mirrored)
   int right_angle = -1;
 };
-
-// The number of motor powers P = tau_i u_i' an interval's flow records: one
-// per input at each of the 4 stages of each RK4 step (spec.stage_powers),
-// step after step, stage after stage, input after input.
-template <typename Model>
-int NumStagePowers(const ShootingIntervalSpec& spec) {
-  return spec.stage_powers ? 4 * spec.substeps * Model::kNumInputs : 0;
-}
 
 // The number of interior gaps an interval's flow records: phi_y of each open
 // contact after each RK4 step but the last (spec.interior_gaps; the last
@@ -138,18 +109,11 @@ int NumInteriorGaps(const ShootingIntervalSpec& spec) {
   return open * (spec.substeps - 1);
 }
 
-// The RK4 quadrature weight of stage k (0-3) of a step of length h: the work
-// channel of a step gains h (P_0 + 2 P_1 + 2 P_2 + P_3) / 6.
-inline double StageWeight(int stage) {
-  return stage == 1 || stage == 2 ? 2.0 / 6.0 : 1.0 / 6.0;
-}
-
 // The flow of one interval: (q, q') after the interval and the positive work
 // W over it, by `substeps` RK4 steps of the augmented state. The power is
 // softplus_delta(tau u') (the cost), or max(tau u', 0) with `exact_power`
-// (the reported work; delta is then unused). With `interior`, the stage
-// powers and interior gaps the spec asks for are appended to it, powers
-// first (NumStagePowers, NumInteriorGaps).
+// (the reported work; delta is then unused). With `interior`, the interior
+// gaps the spec asks for are appended to it (NumInteriorGaps).
 template <typename Model, typename T>
 Vec<T, 2 * Model::kNumCoordinates + 1> IntegrateShootingInterval(
     const Model& model,
@@ -166,9 +130,6 @@ Vec<T, 2 * Model::kNumCoordinates + 1> IntegrateShootingInterval(
   using Augmented = Vec<T, 2 * kN + 1>;
   const std::array<int, Model::kNumInputs> motors = Model::MotorCoordinates();
   const T length = duration * T(spec.fraction);
-  const bool record_powers = interior != nullptr && spec.stage_powers;
-  std::vector<T> gaps;
-  // RungeKutta4Step evaluates its four stages in order.
   const auto rate = [&](const T& t, const Augmented& x) {
     const Vec<T, Model::kNumInputs> tau =
         tau_start + (t / length) * (tau_end - tau_start);
@@ -181,7 +142,6 @@ Vec<T, 2 * Model::kNumCoordinates + 1> IntegrateShootingInterval(
     T power(0.0);
     for (int i = 0; i < Model::kNumInputs; ++i) {
       const T motor_power = tau[i] * qd[motors[i]];
-      if (record_powers) interior->push_back(motor_power);
       power +=
           exact_power ? max(motor_power, T(0.0)) : SoftPlus(motor_power, delta);
     }
@@ -198,20 +158,17 @@ Vec<T, 2 * Model::kNumCoordinates + 1> IntegrateShootingInterval(
       const Vec<T, Model::kNumContacts> phi =
           model.ContactGaps(Vec<T, kN>(x.template head<kN>()));
       for (int c = 0; c < Model::kNumContacts; ++c) {
-        if (!(spec.closed >> c & 1u)) gaps.push_back(phi[c]);
+        if (!(spec.closed >> c & 1u)) interior->push_back(phi[c]);
       }
     }
-  }
-  if (interior != nullptr) {
-    interior->insert(interior->end(), gaps.begin(), gaps.end());
   }
   return x;
 }
 
 // The flow of one interval with its derivatives with respect to the
 // parameters it depends on, p = (s [2n], tau_start [nu], tau_end [nu],
-// T_p [1]), and the interior outputs the spec asks for (stage powers and
-// interior gaps, IntegrateShootingInterval) with theirs. Shared by the
+// T_p [1]), and the interior gaps the spec asks for
+// (IntegrateShootingInterval) with theirs. Shared by the
 // residuals of an interval: the last evaluation, with and without
 // derivatives, is kept, keyed by p and delta, so that the blocks integrate
 // the interval once per evaluation of the problem. Thread-safe (Ceres may
@@ -230,12 +187,11 @@ class ShootingFlow {
   ShootingFlow(const Model& model, const ShootingIntervalSpec& spec)
       : model_(model),
         spec_(spec),
-        num_interior_(NumStagePowers<Model>(spec) +
-                      NumInteriorGaps<Model>(spec)) {}
+        num_interior_(NumInteriorGaps<Model>(spec)) {}
 
   const ShootingIntervalSpec& spec() const { return spec_; }
   const Model& model() const { return model_; }
-  // Stage powers, then interior gaps.
+  // The number of interior gaps.
   int num_interior() const { return num_interior_; }
 
   // x = (q_e, q'_e, W) at p; with `jacobian`, also dx/dp; with `interior`
@@ -875,60 +831,27 @@ class ShootingIntervalInterior final : public FlowResidual<Model> {
   using Flow = ShootingFlow<Model>;
   using Base = FlowResidual<Model>;
 
-  // Own block: the slacks s [NumStagePowers] when the spec has stage powers.
+  // No own blocks.
   ShootingIntervalInterior(std::shared_ptr<Flow> flow, const double* smoothing)
-      : Base(flow,
-             smoothing,
-             Rows(flow->spec()),
-             NumStagePowers<Model>(flow->spec()) > 0
-                 ? std::vector<int>{NumStagePowers<Model>(flow->spec())}
-                 : std::vector<int>{}) {}
+      : Base(flow, smoothing, Rows(flow->spec()), {}) {}
 
   static int Rows(const ShootingIntervalSpec& spec) {
-    return 2 * NumStagePowers<Model>(spec) + NumInteriorGaps<Model>(spec);
+    return NumInteriorGaps<Model>(spec);
   }
 
   bool Evaluate(double const* const* parameters,
                 double* residuals,
                 double** jacobians) const override {
-    const int powers = NumStagePowers<Model>(this->flow().spec());
-    const int gaps = NumInteriorGaps<Model>(this->flow().spec());
     const int rows = this->num_residuals();
     Vec<double, Flow::kStates> x;
     typename Flow::Jacobian flow_jacobian;
-    Eigen::VectorXd interior;
-    typename Flow::InteriorJacobian interior_jacobian;
-    const bool any_jacobian = this->EvaluateFlow(parameters,
-                                                 jacobians,
-                                                 &x,
-                                                 &flow_jacobian,
-                                                 &interior,
-                                                 &interior_jacobian);
-    const double* slack = powers > 0 ? parameters[4] : nullptr;
-    for (int k = 0; k < powers; ++k) {
-      residuals[k] = interior[k] - slack[k];
-      residuals[powers + k] = -slack[k];
-    }
-    for (int l = 0; l < gaps; ++l) {
-      residuals[2 * powers + l] = -interior[powers + l];
-    }
+    Eigen::VectorXd gaps;
+    typename Flow::InteriorJacobian gap_jacobian;
+    const bool any_jacobian = this->EvaluateFlow(
+        parameters, jacobians, &x, &flow_jacobian, &gaps, &gap_jacobian);
+    for (int l = 0; l < rows; ++l) residuals[l] = -gaps[l];
     if (!any_jacobian) return AllFinite(residuals, rows);
-    typename Base::FlowDerivative d_p =
-        Base::FlowDerivative::Zero(rows, Flow::kInputs);
-    d_p.topRows(powers) = interior_jacobian.topRows(powers);
-    d_p.bottomRows(gaps) = -interior_jacobian.bottomRows(gaps);
-    this->WriteFlowJacobians(d_p, jacobians);
-    if (powers > 0 && jacobians[4] != nullptr) {
-      Eigen::Map<
-          Eigen::
-              Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>
-          d_slack(jacobians[4], rows, powers);
-      d_slack.setZero();
-      for (int k = 0; k < powers; ++k) {
-        d_slack(k, k) = -1.0;
-        d_slack(powers + k, k) = -1.0;
-      }
-    }
+    this->WriteFlowJacobians(-gap_jacobian, jacobians);
     return AllFinite(residuals, rows);
   }
 
@@ -939,63 +862,6 @@ class ShootingIntervalInterior final : public FlowResidual<Model> {
     if (flow == nullptr) flow = std::make_shared<Flow>(model, spec);
     return new ShootingIntervalInterior(std::move(flow), smoothing);
   }
-};
-
-template <typename Model>
-class ShootingSlackWorkCost final : public ceres::CostFunction {
- public:
-  // a^2 of the residual r = sqrt(a^2 + 2 (.)) (see the file comment): the
-  // cost keeps a constant a^2 / 2 per interval.
-  static constexpr double kOffsetSquared = 1.0;
-
-  // speed > 0: cost of transport W / (v D); speed 0: the work W itself.
-  ShootingSlackWorkCost(const ShootingIntervalSpec& spec, double speed)
-      : spec_(spec), speed_(speed) {
-    set_num_residuals(1);
-    for (int size : {NumStagePowers<Model>(spec), 1, 1}) {
-      mutable_parameter_block_sizes()->push_back(size);
-    }
-  }
-
-  bool Evaluate(double const* const* parameters,
-                double* residuals,
-                double** jacobians) const override {
-    constexpr int kNu = Model::kNumInputs;
-    const int powers = NumStagePowers<Model>(spec_);
-    const double* slack = parameters[0];
-    const double duration = parameters[1][0];
-    const double total = parameters[2][0];
-    // W = (T_p fraction / substeps) sum_k w_k s_k.
-    const double step = duration * spec_.fraction / spec_.substeps;
-    double sum = 0.0;
-    for (int k = 0; k < powers; ++k) {
-      sum += StageWeight((k / kNu) % 4) * slack[k];
-    }
-    const double work = step * sum;
-    const double scale = speed_ > 0.0 ? 1.0 / (speed_ * total) : 1.0;
-    const double squared = kOffsetSquared + 2.0 * work * scale;
-    if (!(squared > 0.0)) return false;
-    const double r = std::sqrt(squared);
-    residuals[0] = r;
-    if (jacobians == nullptr) return true;
-    // dr/d(.) = 1 / r.
-    if (jacobians[0] != nullptr) {
-      for (int k = 0; k < powers; ++k) {
-        jacobians[0][k] = scale * step * StageWeight((k / kNu) % 4) / r;
-      }
-    }
-    if (jacobians[1] != nullptr) {
-      jacobians[1][0] = scale * work / duration / r;
-    }
-    if (jacobians[2] != nullptr) {
-      jacobians[2][0] = speed_ > 0.0 ? -work * scale / total / r : 0.0;
-    }
-    return true;
-  }
-
- private:
-  ShootingIntervalSpec spec_;
-  double speed_;
 };
 
 // TotalDuration: r = D - sum_p T_p. Blocks: D [1], T_0 [1], ..., T_P-1 [1].

@@ -103,10 +103,6 @@ DEFINE_int32(newton_iterations,
              ceres_gait::ShootingOptions().newton_iterations,
              "refine: Newton steps with the whole Hessian of the augmented "
              "Lagrangian after each inner solve (0: Gauss-Newton only).");
-DEFINE_bool(power_slack,
-            ceres_gait::ShootingOptions().positive_power_slack,
-            "refine: the positive work as slack variables s >= max(P, 0) per "
-            "RK4 stage instead of the softplus work rate.");
 DEFINE_bool(interior_clearance,
             ceres_gait::ShootingOptions().interior_clearance,
             "refine: open feet above the ground at every RK4 step, not only "
@@ -176,7 +172,6 @@ const std::set<std::string>& KnownFlags() {
                                               "substeps",
                                               "iterations_per_solve",
                                               "newton_iterations",
-                                              "power_slack",
                                               "interior_clearance",
                                               "sequence"};
   return flags;
@@ -184,7 +179,7 @@ const std::set<std::string>& KnownFlags() {
 
 bool IsBoolFlag(const std::string& name) {
   return name == "verbose" || name == "limits" || name == "merge" ||
-         name == "power_slack" || name == "interior_clearance";
+         name == "interior_clearance";
 }
 
 std::vector<std::string> SplitCommas(const std::string& text) {
@@ -525,7 +520,6 @@ bool ShootingFlags(ShootingOptions* options, std::string* error) {
     return false;
   }
   options->newton_iterations = FLAGS_newton_iterations;
-  options->positive_power_slack = FLAGS_power_slack;
   options->interior_clearance = FLAGS_interior_clearance;
   options->intervals_per_phase = FLAGS_intervals;
   options->substeps = FLAGS_substeps;
@@ -631,7 +625,7 @@ std::string Usage() {
            "  ceres_gait refine RESULT_DIR [--intervals=8] [--substeps=8]\n"
            "        [--finer_intervals=16,32,...]\n"
            "        [--iterations_per_solve=1000] [--newton_iterations=0]\n"
-           "        [--power_slack] [--nointerior_clearance]\n"
+           "        [--nointerior_clearance]\n"
            "        [--sequence=PHASE[:DURATION],...|@RESULT_DIR]\n"
            "                                      multiple shooting with the "
            "result's contact sequence;\n"

@@ -242,22 +242,19 @@ TEST_F(CliTest, RefineWritesTheShootingResult) {
   EXPECT_GE(error, 0.0);
   EXPECT_LT(error, 0.1);  // the partial trapezoidal W is within 10 %
   EXPECT_EQ(result["trajectory"]["q"].size(), 13u);  // 3 x 4 nodes + end
-  // The defaults: softplus work, clearance at every RK4 step.
-  EXPECT_EQ(result["shooting"]["positive_power"], "softplus");
+  // The default: clearance at every RK4 step. Without it
+  // (--nointerior_clearance, recorded) the hop is the same: no foot dips
+  // between the nodes of this one.
   EXPECT_EQ(result["shooting"]["interior_clearance"], true);
-  // --power_slack: the work on slack variables reaches the same hop;
-  // --nointerior_clearance is recorded.
-  const std::string slack = Path("slack");
-  ASSERT_EQ(
-      RunTool("refine " + hop + " --intervals=4 --substeps=4 " +
-              "--power_slack --nointerior_clearance --output_dir=" + slack)
-          .exit_code,
-      0);
-  const nlohmann::json slack_result = ReadJson(slack + "/result.json");
-  EXPECT_EQ(slack_result["shooting"]["positive_power"], "slack");
-  EXPECT_EQ(slack_result["shooting"]["interior_clearance"], false);
-  EXPECT_EQ(slack_result["usable"], true);
-  EXPECT_NEAR(slack_result["metrics"]["positive_work"].get<double>(),
+  const std::string nodes_only = Path("nodes_only");
+  ASSERT_EQ(RunTool("refine " + hop + " --intervals=4 --substeps=4 " +
+                    "--nointerior_clearance --output_dir=" + nodes_only)
+                .exit_code,
+            0);
+  const nlohmann::json nodes_result = ReadJson(nodes_only + "/result.json");
+  EXPECT_EQ(nodes_result["shooting"]["interior_clearance"], false);
+  EXPECT_EQ(nodes_result["usable"], true);
+  EXPECT_NEAR(nodes_result["metrics"]["positive_work"].get<double>(),
               result["metrics"]["positive_work"].get<double>(),
               1e-3 * result["metrics"]["positive_work"].get<double>());
   // --iterations_per_solve caps every inner solve (Ceres counts its

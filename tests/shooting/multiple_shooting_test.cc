@@ -183,11 +183,10 @@ TEST(ShootingResidualTest, IntervalJacobiansForEveryEnd) {
                                RiddersOptions(1e-3)));
 }
 
-// The rows between an interval's ends: the slack rows of the stage powers
-// and the clearance of the open foot after each RK4 step, against the flow
-// integrated step by step, and the slack work against the interval's exact
-// positive work.
-TEST(ShootingResidualTest, InteriorRowsAndSlackWork) {
+// The clearance rows between an interval's ends: minus the gap of the open
+// foot after each RK4 step but the last, against the flow integrated over
+// the first steps only.
+TEST(ShootingResidualTest, InteriorClearanceRows) {
   const PlanarBiped biped;
   const double smoothing = 1e-2;
   std::mt19937 rng(5);
@@ -202,93 +201,38 @@ TEST(ShootingResidualTest, InteriorRowsAndSlackWork) {
   spec.closed = 1u;  // left stance, the right foot open
   spec.fraction = 0.5;
   spec.substeps = 3;
-  spec.stage_powers = true;
   spec.interior_gaps = true;
-  const int powers = NumStagePowers<PlanarBiped>(spec);
-  ASSERT_EQ(powers, 4 * 3 * 4);
   ASSERT_EQ(NumInteriorGaps<PlanarBiped>(spec), 2);
   std::unique_ptr<ceres::CostFunction> interior(
       ShootingIntervalInterior<PlanarBiped>::Create(biped, spec, &smoothing));
-  ASSERT_EQ(interior->num_residuals(), 2 * powers + 2);
-
-  std::vector<double> stage;
-  IntegrateShootingInterval(biped,
-                            spec,
-                            smoothing,
-                            s.data(),
-                            tau_start,
-                            tau_end,
-                            duration,
-                            /*exact_power=*/false,
-                            &stage);
-  ASSERT_EQ(static_cast<int>(stage.size()), powers + 2);
-  // The first stage of the first step is the node itself: P_i = tau_i u_i'.
-  const auto motors = PlanarBiped::MotorCoordinates();
-  for (int i = 0; i < 4; ++i) {
-    EXPECT_NEAR(stage[i], tau_start[i] * s[11 + motors[i]], 1e-14) << i;
-  }
-  // The gaps after steps 1 and 2: the same flow over the first i steps.
+  ASSERT_EQ(interior->num_residuals(), 2);
+  const Blocks blocks = {Values(s),
+                         {tau_start.data(), tau_start.data() + 4},
+                         {tau_end.data(), tau_end.data() + 4},
+                         {duration}};
+  const double* parameters[] = {
+      blocks[0].data(), blocks[1].data(), blocks[2].data(), blocks[3].data()};
+  double g[2];
+  ASSERT_TRUE(interior->Evaluate(parameters, g, nullptr));
   for (int i = 1; i <= 2; ++i) {
     ShootingIntervalSpec part = spec;
     part.substeps = i;
     part.fraction = spec.fraction * i / spec.substeps;
-    part.stage_powers = part.interior_gaps = false;
+    part.interior_gaps = false;
     const Vec<double, 4> tau_i =
         tau_start + (double(i) / spec.substeps) * (tau_end - tau_start);
     const auto x = IntegrateShootingInterval(
         biped, part, smoothing, s.data(), tau_start, tau_i, duration);
     const double gap = biped.ContactGaps(Vec<double, 11>(x.head<11>()))[1];
-    EXPECT_NEAR(stage[powers + i - 1], gap, 1e-12) << i;
+    EXPECT_NEAR(g[i - 1], -gap, 1e-12) << i;
   }
-
-  // Rows at slacks s_k = max(P_k, 0) + 0.01 k / powers (off the kink).
-  std::vector<double> slack(powers);
-  for (int k = 0; k < powers; ++k) {
-    slack[k] = std::max(stage[k], 0.0) + 0.01 * k / powers;
-  }
-  const Blocks blocks = {Values(s),
-                         {tau_start.data(), tau_start.data() + 4},
-                         {tau_end.data(), tau_end.data() + 4},
-                         {duration},
-                         slack};
-  std::vector<double> g(interior->num_residuals());
-  const double* parameters[] = {blocks[0].data(),
-                                blocks[1].data(),
-                                blocks[2].data(),
-                                blocks[3].data(),
-                                blocks[4].data()};
-  ASSERT_TRUE(interior->Evaluate(parameters, g.data(), nullptr));
-  for (int k = 0; k < powers; ++k) {
-    EXPECT_NEAR(g[k], stage[k] - slack[k], 1e-14) << k;
-    EXPECT_EQ(g[powers + k], -slack[k]) << k;
-  }
-  EXPECT_NEAR(g[2 * powers], -stage[powers], 1e-14);
   EXPECT_TRUE(JacobiansCorrect(*interior, blocks, RiddersOptions(1e-3), 1e-8));
-
-  // The slack work at s = max(P, 0) is the interval's exact positive work,
-  // the RK4 quadrature of max(tau u', 0): 1/2 r^2 - a^2/2 = c with
-  // c = W / (v D).
-  for (int k = 0; k < powers; ++k) slack[k] = std::max(stage[k], 0.0);
-  const double exact_work = IntegrateShootingInterval(biped,
-                                                      spec,
-                                                      0.0,
-                                                      s.data(),
-                                                      tau_start,
-                                                      tau_end,
-                                                      duration,
-                                                      /*exact_power=*/true)[22];
-  ASSERT_GT(exact_work, 1e-3);
-  const double speed = 0.4;
-  const double total = 1.1;
-  ShootingSlackWorkCost<PlanarBiped> cost(spec, speed);
-  double r = 0.0;
-  const double* cost_parameters[] = {slack.data(), &duration, &total};
-  ASSERT_TRUE(cost.Evaluate(cost_parameters, &r, nullptr));
-  const double a2 = ShootingSlackWorkCost<PlanarBiped>::kOffsetSquared;
-  const double c = exact_work / (speed * total);
-  EXPECT_NEAR(0.5 * r * r - 0.5 * a2, c, 1e-14);
-  EXPECT_TRUE(JacobiansCorrect(
-      cost, {slack, {duration}, {total}}, RiddersOptions(1e-3), 1e-8));
+  // No rows in double support, nor with one RK4 step per interval.
+  spec.closed = 3u;
+  EXPECT_EQ(ShootingIntervalInterior<PlanarBiped>::Rows(spec), 0);
+  spec.closed = 1u;
+  spec.substeps = 1;
+  EXPECT_EQ(ShootingIntervalInterior<PlanarBiped>::Rows(spec), 0);
 }
 
 TEST(ContactSequenceTest, RunsOfEqualContactSetsArePhases) {
@@ -631,36 +575,6 @@ TEST(MultipleShootingTest, NewtonStepsReachTheSameHop) {
               gauss_newton.objective,
               newton.newton_steps,
               newton.objective);
-}
-
-// The positive work as slack variables (ShootingOptions::
-// positive_power_slack) reaches the hop the softplus reaches: the hop
-// converges there, so the two solutions of the same problem must agree.
-TEST(MultipleShootingTest, SlackWorkReachesTheSameHop) {
-  ProblemSpec spec;
-  ShootingOptions options;
-  ShootingSolution softplus;
-  double collocation_work = 0.0;
-  SolveHopperHopByShooting(6, &spec, &options, &softplus, &collocation_work);
-  if (HasFatalFailure()) return;
-  ASSERT_TRUE(softplus.usable) << softplus.message;
-  std::string error;
-  MultiStartResult collocation;
-  ASSERT_TRUE(SolveFromStarts(spec, nullptr, 0, &collocation, &error)) << error;
-  std::vector<ShootingPhase> phases;
-  ASSERT_TRUE(ContactSequenceOf(
-      spec, collocation.problem->trajectory(), options, &phases, &error))
-      << error;
-  options.positive_power_slack = true;
-  ShootingSolution slack;
-  ASSERT_TRUE(SolveMultipleShooting(
-      spec, collocation.problem->trajectory(), phases, options, &slack, &error))
-      << error;
-  EXPECT_TRUE(slack.usable) << slack.message;
-  EXPECT_LT(slack.max_violation, 1e-7);
-  EXPECT_NEAR(slack.objective, softplus.objective, 1e-4 * softplus.objective);
-  std::printf(
-      "softplus W %.7f; slack W %.7f\n", softplus.objective, slack.objective);
 }
 
 }  // namespace
