@@ -537,15 +537,15 @@ bool SolveForModel(const ProblemSpec& spec,
           {nodes[index].data(), torque(p, j)},
           &problem,
           ConstraintKind::kInequality);
+      // The inequalities on the interval's flow alone.
+      const std::vector<double*> flow_blocks = {
+          nodes[index].data(), torque(p, j), torque(p, j + 1), &durations[p]};
       if (ShootingImpactImpulse<Model>::Rows(interval) > 0) {
         constraints.AddConstraint(ShootingImpactImpulse<Model>::Create(
                                       model, interval, &smoothing, flow),
                                   ConstraintGroup::kContact,
                                   index,
-                                  {nodes[index].data(),
-                                   torque(p, j),
-                                   torque(p, j + 1),
-                                   &durations[p]},
+                                  flow_blocks,
                                   &problem,
                                   ConstraintKind::kInequality);
       }
@@ -554,10 +554,7 @@ bool SolveForModel(const ProblemSpec& spec,
                                       model, interval, &smoothing, flow),
                                   ConstraintGroup::kInterior,
                                   index,
-                                  {nodes[index].data(),
-                                   torque(p, j),
-                                   torque(p, j + 1),
-                                   &durations[p]},
+                                  flow_blocks,
                                   &problem,
                                   ConstraintKind::kInequality);
       }
