@@ -21,8 +21,8 @@ enum class ConstraintGroup {
   kBoundary = 2,  // initial / final state conditions, periodicity
   kLimits = 3,    // inequality bounds (time step, coordinate ranges)
   kFriction = 4,  // friction cone and no-slip of loaded feet, per knot
-  kInterior = 5,  // between the nodes of a shooting interval (clearance,
-                  // positive power), one block per interval
+  kInterior = 5,  // clearance between the nodes of a shooting interval,
+                  // one block per interval
 };
 constexpr int kNumConstraintGroups = 6;
 const char* ToString(ConstraintGroup group);

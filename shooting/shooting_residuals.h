@@ -66,6 +66,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <initializer_list>
 #include <memory>
 #include <mutex>
 #include <vector>
@@ -104,8 +105,9 @@ template <typename Model>
 int NumInteriorGaps(const ShootingIntervalSpec& spec) {
   if (!spec.interior_gaps) return 0;
   int open = 0;
-  for (int c = 0; c < Model::kNumContacts; ++c)
+  for (int c = 0; c < Model::kNumContacts; ++c) {
     open += !(spec.closed >> c & 1u);
+  }
   return open * (spec.substeps - 1);
 }
 
@@ -191,11 +193,9 @@ class ShootingFlow {
 
   const ShootingIntervalSpec& spec() const { return spec_; }
   const Model& model() const { return model_; }
-  // The number of interior gaps.
-  int num_interior() const { return num_interior_; }
 
   // x = (q_e, q'_e, W) at p; with `jacobian`, also dx/dp; with `interior`
-  // (and `interior_jacobian`), the interior outputs (and their dp).
+  // (and `interior_jacobian`), the interior gaps (and their dp).
   void Evaluate(const double* s,
                 const double* tau_start,
                 const double* tau_end,
@@ -314,7 +314,7 @@ class FlowResidual : public ceres::CostFunction {
   FlowResidual(std::shared_ptr<Flow> flow,
                const double* smoothing,
                int num_residuals,
-               const std::vector<int>& own_blocks)
+               std::initializer_list<int> own_blocks)
       : flow_(std::move(flow)), smoothing_(smoothing) {
     set_num_residuals(num_residuals);
     constexpr int kN = Model::kNumCoordinates;
@@ -328,7 +328,7 @@ class FlowResidual : public ceres::CostFunction {
   }
 
   // The flow x = (q_e, q'_e, W) at the parameters, with dx/dp when any
-  // Jacobian is requested, and the interior outputs (with theirs) when
+  // Jacobian is requested, and the interior gaps (with theirs) when
   // `interior` is given; returns whether a Jacobian is requested.
   bool EvaluateFlow(
       double const* const* parameters,
