@@ -114,8 +114,9 @@ DEFINE_bool(seeds,
             "that the repetitions sample local minima; rows then also give "
             "the best and the median cost over the usable runs.");
 DEFINE_int32(num_threads,
-             2,
-             "HomotopyOptions::num_threads (Ceres threads), >= 1.");
+             0,
+             "HomotopyOptions::num_threads (Ceres threads), >= 1 (0, the "
+             "default: the problem's).");
 DEFINE_string(linear_solver,
               "",
               "HomotopyOptions::linear_solver: sparse_normal_cholesky or "
@@ -147,6 +148,10 @@ DEFINE_double(stage_function_tolerance,
               -1.0,
               "HomotopyOptions::stage_function_tolerance (default: the "
               "problem's).");
+DEFINE_double(intermediate_function_tolerance,
+              -1.0,
+              "HomotopyOptions::intermediate_function_tolerance (default: "
+              "the problem's).");
 DEFINE_int32(mesh_continuation_knots,
              -1,
              "HomotopyOptions::mesh_continuation_knots (0: off; default: the "
@@ -187,31 +192,33 @@ namespace {
 constexpr int kUsageError = 2;
 
 const std::vector<std::string>& BenchFlags() {
-  static const std::vector<std::string> flags = {"problem",
-                                                 "knots",
-                                                 "time_steps",
-                                                 "speeds",
-                                                 "schemes",
-                                                 "solvers",
-                                                 "repetitions",
-                                                 "seeds",
-                                                 "num_threads",
-                                                 "linear_solver",
-                                                 "sparse_linear_algebra",
-                                                 "trust_region_strategy",
-                                                 "max_iterations_per_stage",
-                                                 "max_polish_stages",
-                                                 "stage_iterations_per_knot",
-                                                 "relaxation_reduction",
-                                                 "initial_penalty",
-                                                 "cost_change_tolerance",
-                                                 "max_restarts",
-                                                 "stage_function_tolerance",
-                                                 "mesh_continuation_knots",
-                                                 "mesh_initial_relaxation",
-                                                 "ipopt_hessian",
-                                                 "cross_starts",
-                                                 "json"};
+  static const std::vector<std::string> flags = {
+      "problem",
+      "knots",
+      "time_steps",
+      "speeds",
+      "schemes",
+      "solvers",
+      "repetitions",
+      "seeds",
+      "num_threads",
+      "linear_solver",
+      "sparse_linear_algebra",
+      "trust_region_strategy",
+      "max_iterations_per_stage",
+      "max_polish_stages",
+      "stage_iterations_per_knot",
+      "relaxation_reduction",
+      "initial_penalty",
+      "cost_change_tolerance",
+      "max_restarts",
+      "stage_function_tolerance",
+      "intermediate_function_tolerance",
+      "mesh_continuation_knots",
+      "mesh_initial_relaxation",
+      "ipopt_hessian",
+      "cross_starts",
+      "json"};
   return flags;
 }
 
@@ -393,7 +400,7 @@ std::vector<std::string> Solvers() {
 
 // The flags that override the problem's HomotopyOptions.
 void ApplySolverFlags(ceres_gait::HomotopyOptions* options) {
-  options->num_threads = FLAGS_num_threads;
+  if (FLAGS_num_threads > 0) options->num_threads = FLAGS_num_threads;
   options->verbosity = 0;
   if (!FLAGS_linear_solver.empty()) {
     options->linear_solver = FLAGS_linear_solver;
@@ -418,6 +425,10 @@ void ApplySolverFlags(ceres_gait::HomotopyOptions* options) {
   }
   if (FLAGS_stage_function_tolerance >= 0.0) {
     options->stage_function_tolerance = FLAGS_stage_function_tolerance;
+  }
+  if (FLAGS_intermediate_function_tolerance >= 0.0) {
+    options->intermediate_function_tolerance =
+        FLAGS_intermediate_function_tolerance;
   }
   if (FLAGS_mesh_continuation_knots >= 0) {
     options->mesh_continuation_knots = FLAGS_mesh_continuation_knots;
@@ -958,9 +969,9 @@ int main(int argc, char** argv) {
     UsageError("--repetitions=" + std::to_string(FLAGS_repetitions) +
                ": must be >= 1");
   }
-  if (FLAGS_num_threads < 1) {
+  if (FLAGS_num_threads < 0) {
     UsageError("--num_threads=" + std::to_string(FLAGS_num_threads) +
-               ": must be >= 1");
+               ": must be >= 1 (0: the problem's)");
   }
   if (FLAGS_ipopt_hessian != "limited_memory" &&
       FLAGS_ipopt_hessian != "exact") {
@@ -1005,7 +1016,7 @@ int main(int argc, char** argv) {
     steps = TimeSteps(spec.duration);
   }
 
-  PrintHeader(FLAGS_repetitions, FLAGS_num_threads);
+  PrintHeader(FLAGS_repetitions, spec.homotopy.num_threads);
   std::vector<Row> rows;
   for (double speed : speeds) {
     for (ceres_gait::Scheme scheme : schemes) {

@@ -129,6 +129,13 @@ bool HomotopyOptions::IsValid(std::string* error) const {
                 "0 < stage_function_tolerance < 1",
                 error);
   }
+  if (!(intermediate_function_tolerance >= 0.0 &&
+        intermediate_function_tolerance < 1.0)) {
+    return Fail("intermediate_function_tolerance",
+                intermediate_function_tolerance,
+                "0 <= intermediate_function_tolerance < 1",
+                error);
+  }
   if (mesh_continuation_knots < 0) {
     return Fail("mesh_continuation_knots",
                 mesh_continuation_knots,

@@ -69,6 +69,11 @@ struct HomotopyOptions {
   // fewer iterations with backward Euler, 16 % / 11 % with the partial
   // trapezoid, W the same to five digits; DESIGN.md section 7.19.
   double stage_function_tolerance = 1e-8;
+  // Ceres's function_tolerance of the stages above the final epsilon, when
+  // larger than stage_function_tolerance (0: the same). Those stages only
+  // carry the point towards the next epsilon; the final-epsilon stages keep
+  // stage_function_tolerance and decide the objective.
+  double intermediate_function_tolerance = 0.0;
 
   // ---- mesh continuation ------------------------------------------------
   // A problem with more knots than mesh_continuation_knots is first solved
@@ -118,7 +123,11 @@ struct HomotopyOptions {
   double cost_change_tolerance = 1e-4;
 
   // ---- Ceres ----------------------------------------------------------------
-  // Threads for Jacobian evaluation and the linear solver.
+  // Threads for Jacobian evaluation and the linear solver. The hopper
+  // problem files set 1: their residual blocks are so cheap that a second
+  // thread slowed every hopper grid up to N = 1000 by 10-50 % (hopper_hop BE
+  // N = 40: 0.065 s with 1, 0.086 s with 2) and broke even at N = 4000; on the
+  // biped two threads save 20-35 % per iteration (DESIGN.md section 7.19).
   int num_threads = 2;
   // Sparse library of the SPARSE_NORMAL_CHOLESKY linear solver:
   // "suite_sparse" (CHOLMOD) or "eigen_sparse" (Eigen's simplicial

@@ -262,6 +262,11 @@ void SolveOnGrid(const HomotopyOptions& options,
     // stage holds it too).
     problem->HoldTimeStep(last_good == nullptr);
     ceres::Solver::Options stage_options = solver_options;
+    if (relaxation > options.final_relaxation) {
+      stage_options.function_tolerance =
+          std::max(options.stage_function_tolerance,
+                   options.intermediate_function_tolerance);
+    }
     if (stage_options.linear_solver_type == ceres::SPARSE_SCHUR) {
       stage_options.linear_solver_ordering = ForceEliminationOrdering(problem);
     }

@@ -1,7 +1,8 @@
 // The homotopy driver: invalid options are reported, not solved; the
 // relaxation schedule reaches its final value with the expected number of
 // stages; a non-convergent run says which constraint failed and where;
-// restarts from the solution keep only improvements.
+// a looser intermediate tolerance shortens only the early stages; restarts
+// from the solution keep only improvements.
 #include "homotopy/homotopy_solver.h"
 
 #include <cmath>
@@ -35,6 +36,10 @@ TEST(HomotopyOptions, IsValidNamesTheField) {
   options.final_relaxation = 1.0;  // above initial_relaxation
   EXPECT_FALSE(options.IsValid(&error));
   EXPECT_NE(error.find("final_relaxation"), std::string::npos);
+  options = HomotopyOptions();
+  options.intermediate_function_tolerance = -1e-5;
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_NE(error.find("intermediate_function_tolerance"), std::string::npos);
 }
 
 TEST(HomotopySolver, InvalidOptionsSolveNothing) {
@@ -120,6 +125,39 @@ std::unique_ptr<GaitProblem> HoppingProblem() {
   std::unique_ptr<GaitProblem> problem;
   EXPECT_TRUE(BuildGaitProblem(spec, nullptr, &problem, &error)) << error;
   return problem;
+}
+
+// A looser function tolerance above the final epsilon only shortens the
+// intermediate stages: the solve stays usable, and the final-epsilon stages,
+// which keep stage_function_tolerance, reach the same W (backward Euler,
+// N = 40: 0.46687 either way; 1e-4 allows for the settled test's own
+// tolerance).
+TEST(HomotopySolver, IntermediateToleranceShortensOnlyTheEarlyStages) {
+  auto tight = HoppingProblem();
+  HomotopySummary tight_summary;
+  SolveHomotopy(tight->spec().homotopy, tight.get(), &tight_summary);
+  ASSERT_TRUE(tight_summary.IsSolutionUsable()) << tight_summary.message;
+
+  auto loose = HoppingProblem();
+  HomotopyOptions options = loose->spec().homotopy;
+  options.intermediate_function_tolerance = 1e-5;
+  HomotopySummary loose_summary;
+  SolveHomotopy(options, loose.get(), &loose_summary);
+  ASSERT_TRUE(loose_summary.IsSolutionUsable()) << loose_summary.message;
+
+  const auto intermediate_iterations = [&](const HomotopySummary& summary) {
+    int iterations = 0;
+    for (const HomotopyStage& stage : summary.stages) {
+      if (stage.relaxation > options.final_relaxation) {
+        iterations += stage.ceres_iterations;
+      }
+    }
+    return iterations;
+  };
+  EXPECT_LT(intermediate_iterations(loose_summary),
+            intermediate_iterations(tight_summary));
+  EXPECT_NEAR(
+      loose->Objective(), tight->Objective(), 1e-4 * tight->Objective());
 }
 
 // Restarts from the solution never return a worse point than the solve they
