@@ -88,8 +88,8 @@ struct ShootingIntervalSpec {
   unsigned closed = 0;    // C_p
   double fraction = 1.0;  // interval length / T_p = 1 / M_p
   int substeps = 8;       // RK4 steps per interval
-  // The interior outputs of the flow: the gaps of the open contacts after
-  // every RK4 step but the last (clearance between the nodes).
+  // Whether the flow also records the gaps of the open contacts after every
+  // RK4 step but the last (clearance between the nodes; NumInteriorGaps).
   bool interior_gaps = false;
   IntervalEnd end = IntervalEnd::kContinue;
   unsigned next_closed = 0;  // C_p+1 (transition)
@@ -850,8 +850,7 @@ class ShootingIntervalInterior final : public FlowResidual<Model> {
     const bool any_jacobian = this->EvaluateFlow(
         parameters, jacobians, &x, &flow_jacobian, &gaps, &gap_jacobian);
     for (int l = 0; l < rows; ++l) residuals[l] = -gaps[l];
-    if (!any_jacobian) return AllFinite(residuals, rows);
-    this->WriteFlowJacobians(-gap_jacobian, jacobians);
+    if (any_jacobian) this->WriteFlowJacobians(-gap_jacobian, jacobians);
     return AllFinite(residuals, rows);
   }
 
