@@ -85,7 +85,7 @@ struct ShootingOptions {
   // constraints that Gauss-Newton drops) after each inner solve. 0:
   // Gauss-Newton only. Where the work rate is smooth they end the inner
   // solve at a gradient of 1e-9 to 1e-7 where Gauss-Newton stopped at 1e-6
-  // to 1e-3; at smoothing 1e-5 and below (the kink of max(P, 0)) they do
+  // to 1e-3; at smoothing 1e-4 and below (the kink of max(P, 0)) they do
   // not converge and change W by less than 1e-4 (hopper_hop, DESIGN.md
   // section 7.18).
   int newton_iterations = 0;

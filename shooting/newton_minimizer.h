@@ -32,10 +32,10 @@
 // the problem's bounds by projection. Loss functions are used as
 // Problem::Evaluate applies them (Ceres's first-order correction).
 //
-// The differences need the residuals to be smooth at the scale of the step:
-// on a kink narrower than h_j (the softplus of the shooting's positive power
-// at delta = 1e-6) the steps do not converge (measured, DESIGN.md
-// section 7.18).
+// Near a kink the steps do not converge: on the softplus of the shooting's
+// positive power at delta <= 1e-4 the quadratic model holds only over steps
+// that change the power by less than delta, whatever the difference step
+// (1e-5 and 1e-8 measured, DESIGN.md section 7.18).
 #ifndef CERES_GAIT_SHOOTING_NEWTON_MINIMIZER_H_
 #define CERES_GAIT_SHOOTING_NEWTON_MINIMIZER_H_
 
