@@ -37,9 +37,10 @@ bool EndsWithPath(const std::string& path, const std::string& tail) {
 
 // Reads an earlier refinement in `directory` into *reference when it was
 // written by multiple shooting with the same intervals, substeps, Newton
-// steps (ShootingOptions::newton_iterations; none when not recorded) and
+// steps (ShootingOptions::newton_iterations; none when not recorded),
 // clearance (ShootingOptions::interior_clearance; at the nodes only when
-// not recorded), from
+// not recorded) and work cost (ShootingOptions::work_cost_per_stage; one
+// residual per interval when not recorded), from
 // the same collocation result (reference->refined) and with the same
 // prescribed sequence (reference->sequence_from). A refinement that does
 // not record its sequence is solved again.
@@ -62,6 +63,8 @@ bool ReadEarlierReference(const std::string& directory,
       shooting.value("newton_iterations", 0) != options.newton_iterations ||
       shooting.value("interior_clearance", false) !=
           options.interior_clearance ||
+      shooting.value("work_cost_per_stage", false) !=
+          options.work_cost_per_stage ||
       !metrics.contains("cost_of_transport") ||
       !metrics["cost_of_transport"].is_number() || !result.contains("usable") ||
       !result["usable"].is_boolean()) {

@@ -495,6 +495,7 @@ bool SolveForModel(const ProblemSpec& spec,
       interval.fraction = 1.0 / m;
       interval.substeps = options.substeps;
       interval.interior_gaps = options.interior_clearance;
+      interval.work_terms = options.work_cost_per_stage;
       int next = index + 1;
       if (j + 1 < m) {
         interval.end = IntervalEnd::kContinue;

@@ -93,6 +93,16 @@ struct ShootingOptions {
   // not only at the nodes (ShootingIntervalInterior): without it a swing foot
   // may dip below the ground between two nodes.
   bool interior_clearance = true;
+  // The work cost as one residual per RK4 stage and input (the square root
+  // of each term of W's quadrature) instead of one per interval: the same
+  // objective, with the curvature of each smoothed power across its kink in
+  // Gauss-Newton's model (ShootingWorkCost). With one residual per interval
+  // the inner solves ended at their iteration cap with gradients of 1e-3 to
+  // 1e-2 and the biped's walk crept for 40 outer iterations; per stage they
+  // end on the function tolerance at 1e-5 to 1e-7 while the power is smooth,
+  // the walk settles in 11 outer iterations and the run at v = 1.0 lands
+  // 23 % lower (DESIGN.md section 7.18).
+  bool work_cost_per_stage = true;
   int num_threads = 2;
   // 0: quiet; 1: the sequence, the initial violations and one line per
   // outer iteration on stderr; 2: also Ceres's iteration log on stdout.

@@ -371,6 +371,7 @@ std::string RefinementJson(const Refinement& refinement,
                       {"newton_iterations", options.newton_iterations},
                       {"newton_steps", s.newton_steps},
                       {"interior_clearance", options.interior_clearance},
+                      {"work_cost_per_stage", options.work_cost_per_stage},
                       {"stationarity", NumberOrNull(s.stationarity)},
                       {"grids", grids}};
   const std::vector<double> energies = Energies(spec, s);

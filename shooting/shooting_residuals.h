@@ -58,8 +58,15 @@
 //
 // ShootingWorkCost: the same integration's work W of one interval as the
 // cost, 1/2 r^2 = W (cost "positive_work") or W / (v D) (cost
-// "cost_of_transport"), r = sqrt(2 (.) + eta); W > 0 (softplus). Blocks:
-// s [2n], tau_j [nu], tau_j+1 [nu], T_p [1], D [1].
+// "cost_of_transport"), r = sqrt(2 (.) + eta); W > 0 (softplus). With the
+// spec's work_terms, one residual per term w_l of W's RK4 quadrature (per
+// step, stage and input: W = sum_l w_l), r_l = sqrt(2 w_l scale + eta):
+// the same objective, and Gauss-Newton's model J^T J then holds the
+// curvature of each smoothed power across its kink
+// (c / (8 delta ln 2) grad P grad P^T at P = 0 for a term c softplus_delta(P),
+// against the exact c / (4 delta)), where the one residual per interval
+// gives a single rank-one term. Blocks: s [2n], tau_j [nu], tau_j+1 [nu],
+// T_p [1], D [1].
 #ifndef CERES_GAIT_SHOOTING_SHOOTING_RESIDUALS_H_
 #define CERES_GAIT_SHOOTING_SHOOTING_RESIDUALS_H_
 
@@ -91,6 +98,9 @@ struct ShootingIntervalSpec {
   // Whether the flow also records the gaps of the open contacts after every
   // RK4 step but the last (clearance between the nodes; NumInteriorGaps).
   bool interior_gaps = false;
+  // Whether the flow also records the terms of W's RK4 quadrature
+  // (NumWorkTerms), and the work cost has one residual per term.
+  bool work_terms = false;
   IntervalEnd end = IntervalEnd::kContinue;
   unsigned next_closed = 0;  // C_p+1 (transition)
   double speed = 0.0;        // v (mirrored)
@@ -111,11 +121,21 @@ int NumInteriorGaps(const ShootingIntervalSpec& spec) {
   return open * (spec.substeps - 1);
 }
 
+// The number of terms of W's RK4 quadrature an interval's flow records:
+// per step, stage (k1 ... k4) and input (spec.work_terms).
+template <typename Model>
+int NumWorkTerms(const ShootingIntervalSpec& spec) {
+  return spec.work_terms ? spec.substeps * 4 * Model::kNumInputs : 0;
+}
+
 // The flow of one interval: (q, q') after the interval and the positive work
 // W over it, by `substeps` RK4 steps of the augmented state. The power is
 // softplus_delta(tau u') (the cost), or max(tau u', 0) with `exact_power`
 // (the reported work; delta is then unused). With `interior`, the interior
-// gaps the spec asks for are appended to it (NumInteriorGaps).
+// gaps the spec asks for are appended to it (NumInteriorGaps). With
+// `work_terms`, the terms of W's quadrature are appended to it, per step i,
+// stage k and input m: (h / 6) b_k power_m(stage k of step i), b = (1, 2, 2,
+// 1), whose sum is W (NumWorkTerms).
 template <typename Model, typename T>
 Vec<T, 2 * Model::kNumCoordinates + 1> IntegrateShootingInterval(
     const Model& model,
@@ -126,7 +146,8 @@ Vec<T, 2 * Model::kNumCoordinates + 1> IntegrateShootingInterval(
     const Vec<T, Model::kNumInputs>& tau_end,
     const T& duration,
     bool exact_power = false,
-    std::vector<T>* interior = nullptr) {
+    std::vector<T>* interior = nullptr,
+    std::vector<T>* work_terms = nullptr) {
   using std::max;
   constexpr int kN = Model::kNumCoordinates;
   using Augmented = Vec<T, 2 * kN + 1>;
@@ -144,8 +165,10 @@ Vec<T, 2 * Model::kNumCoordinates + 1> IntegrateShootingInterval(
     T power(0.0);
     for (int i = 0; i < Model::kNumInputs; ++i) {
       const T motor_power = tau[i] * qd[motors[i]];
-      power +=
+      const T positive =
           exact_power ? max(motor_power, T(0.0)) : SoftPlus(motor_power, delta);
+      if (work_terms != nullptr) work_terms->push_back(positive);
+      power += positive;
     }
     dx[2 * kN] = power;
     return dx;
@@ -154,8 +177,17 @@ Vec<T, 2 * Model::kNumCoordinates + 1> IntegrateShootingInterval(
   x.template head<2 * kN>() = ConstVecMap<T, 2 * kN>(s);
   x[2 * kN] = T(0.0);
   const T h = length / T(spec.substeps);
+  constexpr int kStageTerms = 4 * Model::kNumInputs;
+  const double stage_weights[4] = {1.0, 2.0, 2.0, 1.0};
   for (int i = 0; i < spec.substeps; ++i) {
     x = RungeKutta4Step<T, 2 * kN + 1>(rate, T(i) * h, x, h);
+    if (work_terms != nullptr) {
+      // The four rate evaluations of this step pushed their powers in order.
+      T* step_terms = work_terms->data() + work_terms->size() - kStageTerms;
+      for (int l = 0; l < kStageTerms; ++l) {
+        step_terms[l] *= h * T(stage_weights[l / Model::kNumInputs] / 6.0);
+      }
+    }
     if (interior != nullptr && spec.interior_gaps && i + 1 < spec.substeps) {
       const Vec<T, Model::kNumContacts> phi =
           model.ContactGaps(Vec<T, kN>(x.template head<kN>()));
@@ -169,8 +201,9 @@ Vec<T, 2 * Model::kNumCoordinates + 1> IntegrateShootingInterval(
 
 // The flow of one interval with its derivatives with respect to the
 // parameters it depends on, p = (s [2n], tau_start [nu], tau_end [nu],
-// T_p [1]), and the interior gaps the spec asks for
-// (IntegrateShootingInterval) with theirs. Shared by the
+// T_p [1]), and the outputs the spec asks for with theirs: the interior gaps
+// (NumInteriorGaps), then the work terms (NumWorkTerms;
+// IntegrateShootingInterval). Shared by the
 // residuals of an interval: the last evaluation, with and without
 // derivatives, is kept, keyed by p and delta, so that the blocks integrate
 // the interval once per evaluation of the problem. Thread-safe (Ceres may
@@ -183,19 +216,21 @@ class ShootingFlow {
   static constexpr int kStates = 2 * kN + 1;            // (q, q', W)
   static constexpr int kInputs = 2 * kN + 2 * kNu + 1;  // p
   using Jacobian = Eigen::Matrix<double, kStates, kInputs, Eigen::RowMajor>;
-  using InteriorJacobian =
+  using OutputJacobian =
       Eigen::Matrix<double, Eigen::Dynamic, kInputs, Eigen::RowMajor>;
 
   ShootingFlow(const Model& model, const ShootingIntervalSpec& spec)
       : model_(model),
         spec_(spec),
-        num_interior_(NumInteriorGaps<Model>(spec)) {}
+        num_gaps_(NumInteriorGaps<Model>(spec)),
+        num_outputs_(num_gaps_ + NumWorkTerms<Model>(spec)) {}
 
   const ShootingIntervalSpec& spec() const { return spec_; }
   const Model& model() const { return model_; }
 
-  // x = (q_e, q'_e, W) at p; with `jacobian`, also dx/dp; with `interior`
-  // (and `interior_jacobian`), the interior gaps (and their dp).
+  // x = (q_e, q'_e, W) at p; with `jacobian`, also dx/dp; with `outputs`
+  // (and `output_jacobian`), the interior gaps and the work terms (and their
+  // dp).
   void Evaluate(const double* s,
                 const double* tau_start,
                 const double* tau_end,
@@ -203,8 +238,8 @@ class ShootingFlow {
                 double delta,
                 Vec<double, kStates>* x,
                 Jacobian* jacobian,
-                Eigen::VectorXd* interior = nullptr,
-                InteriorJacobian* interior_jacobian = nullptr) {
+                Eigen::VectorXd* outputs = nullptr,
+                OutputJacobian* output_jacobian = nullptr) {
     Key key;
     std::copy(s, s + 2 * kN, key.begin());
     std::copy(tau_start, tau_start + kNu, key.begin() + 2 * kN);
@@ -214,88 +249,93 @@ class ShootingFlow {
     std::lock_guard<std::mutex> lock(mutex_);
     if (jacobian == nullptr) {
       if (!(values_cached_ && key == values_key_)) {
-        std::vector<double> outputs;
-        outputs.reserve(num_interior_);
-        values_ =
-            Integrate<double>(s, tau_start, tau_end, duration, delta, &outputs);
-        values_interior_ = Eigen::Map<const Eigen::VectorXd>(
-            outputs.data(), static_cast<int>(outputs.size()));
+        std::vector<double> recorded;
+        values_ = Integrate<double>(
+            s, tau_start, tau_end, duration, delta, &recorded);
+        values_outputs_ = Eigen::Map<const Eigen::VectorXd>(
+            recorded.data(), static_cast<int>(recorded.size()));
         values_key_ = key;
         values_cached_ = true;
       }
       *x = values_;
-      if (interior != nullptr) *interior = values_interior_;
+      if (outputs != nullptr) *outputs = values_outputs_;
       return;
     }
     if (!(cached_ && key == key_)) {
       using J = ceres::Jet<double, kInputs>;
       std::array<J, kInputs> p;
       for (int i = 0; i < kInputs; ++i) p[i] = J(key[i], i);
-      std::vector<J> outputs;
-      outputs.reserve(num_interior_);
+      std::vector<J> recorded;
       const Vec<J, kStates> flow = Integrate<J>(p.data(),
                                                 p.data() + 2 * kN,
                                                 p.data() + 2 * kN + kNu,
                                                 p[kInputs - 1],
                                                 J(delta),
-                                                &outputs);
+                                                &recorded);
       for (int i = 0; i < kStates; ++i) {
         value_[i] = flow[i].a;
         jacobian_.row(i) = flow[i].v.transpose();
       }
-      interior_.resize(num_interior_);
-      interior_jacobian_.resize(num_interior_, kInputs);
-      for (int i = 0; i < num_interior_; ++i) {
-        interior_[i] = outputs[i].a;
-        interior_jacobian_.row(i) = outputs[i].v.transpose();
+      outputs_.resize(num_outputs_);
+      output_jacobian_.resize(num_outputs_, kInputs);
+      for (int i = 0; i < num_outputs_; ++i) {
+        outputs_[i] = recorded[i].a;
+        output_jacobian_.row(i) = recorded[i].v.transpose();
       }
       key_ = key;
       cached_ = true;
     }
     *x = value_;
     *jacobian = jacobian_;
-    if (interior != nullptr) *interior = interior_;
-    if (interior_jacobian != nullptr) *interior_jacobian = interior_jacobian_;
+    if (outputs != nullptr) *outputs = outputs_;
+    if (output_jacobian != nullptr) *output_jacobian = output_jacobian_;
   }
 
  private:
   using Key = std::array<double, kInputs + 1>;
 
+  // The flow, with the outputs (gaps, then work terms) in *recorded.
   template <typename T>
   Vec<T, kStates> Integrate(const T* s,
                             const T* tau_start,
                             const T* tau_end,
                             const T& duration,
                             const T& delta,
-                            std::vector<T>* interior) const {
-    return IntegrateShootingInterval(
-        model_,
-        spec_,
-        delta,
-        s,
-        Vec<T, kNu>(ConstVecMap<T, kNu>(tau_start)),
-        Vec<T, kNu>(ConstVecMap<T, kNu>(tau_end)),
-        duration,
-        /*exact_power=*/false,
-        num_interior_ > 0 ? interior : nullptr);
+                            std::vector<T>* recorded) const {
+    recorded->reserve(num_outputs_);
+    std::vector<T> work_terms;
+    const Vec<T, kStates> x =
+        IntegrateShootingInterval(model_,
+                                  spec_,
+                                  delta,
+                                  s,
+                                  Vec<T, kNu>(ConstVecMap<T, kNu>(tau_start)),
+                                  Vec<T, kNu>(ConstVecMap<T, kNu>(tau_end)),
+                                  duration,
+                                  /*exact_power=*/false,
+                                  num_gaps_ > 0 ? recorded : nullptr,
+                                  spec_.work_terms ? &work_terms : nullptr);
+    recorded->insert(recorded->end(), work_terms.begin(), work_terms.end());
+    return x;
   }
 
   Model model_;
   ShootingIntervalSpec spec_;
-  int num_interior_;
+  int num_gaps_;
+  int num_outputs_;
   std::mutex mutex_;
   // The last evaluation with derivatives.
   bool cached_ = false;
   Key key_;
   Vec<double, kStates> value_;
   Jacobian jacobian_;
-  Eigen::VectorXd interior_;
-  InteriorJacobian interior_jacobian_;
+  Eigen::VectorXd outputs_;
+  OutputJacobian output_jacobian_;
   // The last evaluation without.
   bool values_cached_ = false;
   Key values_key_;
   Vec<double, kStates> values_;
-  Eigen::VectorXd values_interior_;
+  Eigen::VectorXd values_outputs_;
 };
 
 // The base of the residuals that share an interval's flow (its constraint,
@@ -328,15 +368,15 @@ class FlowResidual : public ceres::CostFunction {
   }
 
   // The flow x = (q_e, q'_e, W) at the parameters, with dx/dp when any
-  // Jacobian is requested, and the interior gaps (with theirs) when
-  // `interior` is given; returns whether a Jacobian is requested.
+  // Jacobian is requested, and the flow's outputs (with theirs) when
+  // `outputs` is given; returns whether a Jacobian is requested.
   bool EvaluateFlow(
       double const* const* parameters,
       double** jacobians,
       Vec<double, Flow::kStates>* x,
       typename Flow::Jacobian* flow_jacobian,
-      Eigen::VectorXd* interior = nullptr,
-      typename Flow::InteriorJacobian* interior_jacobian = nullptr) const {
+      Eigen::VectorXd* outputs = nullptr,
+      typename Flow::OutputJacobian* output_jacobian = nullptr) const {
     const int blocks = static_cast<int>(parameter_block_sizes().size());
     const bool any_jacobian =
         jacobians != nullptr &&
@@ -350,8 +390,8 @@ class FlowResidual : public ceres::CostFunction {
                     *smoothing_,
                     x,
                     any_jacobian ? flow_jacobian : nullptr,
-                    interior,
-                    any_jacobian ? interior_jacobian : nullptr);
+                    outputs,
+                    any_jacobian ? output_jacobian : nullptr);
     return any_jacobian;
   }
 
@@ -703,29 +743,60 @@ class ShootingWorkCost final : public FlowResidual<Model> {
                    const double* smoothing,
                    double speed,
                    double regularization = 1e-10)
-      : Base(std::move(flow), smoothing, 1, {1}),
+      : Base(flow, smoothing, Rows(flow->spec()), {1}),
+        num_gaps_(NumInteriorGaps<Model>(flow->spec())),
         speed_(speed),
         regularization_(regularization) {}
+
+  // One residual, or one per work term (spec.work_terms).
+  static int Rows(const ShootingIntervalSpec& spec) {
+    return spec.work_terms ? NumWorkTerms<Model>(spec) : 1;
+  }
 
   bool Evaluate(double const* const* parameters,
                 double* residuals,
                 double** jacobians) const override {
+    const int rows = this->num_residuals();
+    const bool per_term = this->flow().spec().work_terms;
     Vec<double, Flow::kStates> x;
     typename Flow::Jacobian flow_jacobian;
+    Eigen::VectorXd outputs;
+    typename Flow::OutputJacobian output_jacobian;
     const bool any_jacobian =
-        this->EvaluateFlow(parameters, jacobians, &x, &flow_jacobian);
-    const double work = x[2 * kN];
+        per_term
+            ? this->EvaluateFlow(parameters,
+                                 jacobians,
+                                 &x,
+                                 &flow_jacobian,
+                                 &outputs,
+                                 &output_jacobian)
+            : this->EvaluateFlow(parameters, jacobians, &x, &flow_jacobian);
+    // The works w_l whose residuals these are, and their dp.
+    const Eigen::VectorXd works =
+        per_term ? Eigen::VectorXd(outputs.segment(num_gaps_, rows))
+                 : Eigen::VectorXd::Constant(1, x[2 * kN]);
     const double total = parameters[4][0];
     const double scale = speed_ > 0.0 ? 1.0 / (speed_ * total) : 1.0;
-    const double r = std::sqrt(2.0 * work * scale + regularization_);
-    residuals[0] = r;
-    if (!std::isfinite(r)) return false;
+    for (int l = 0; l < rows; ++l) {
+      residuals[l] = std::sqrt(2.0 * works[l] * scale + regularization_);
+    }
+    if (!AllFinite(residuals, rows)) return false;
     if (!any_jacobian) return true;
-    // dr/dW and dr/dD of r = sqrt(2 W scale + eta).
-    const double d_work = scale / r;
-    this->WriteFlowJacobians(d_work * flow_jacobian.row(2 * kN), jacobians);
+    // dr/dw = scale / r and dr/dD = -w scale / (D r) of r = sqrt(2 w scale +
+    // eta).
+    const Eigen::ArrayXd d_work =
+        scale / Eigen::Map<const Eigen::ArrayXd>(residuals, rows);
+    typename Base::FlowDerivative d_p =
+        per_term ? typename Base::FlowDerivative(
+                       output_jacobian.middleRows(num_gaps_, rows))
+                 : typename Base::FlowDerivative(flow_jacobian.row(2 * kN));
+    d_p.array().colwise() *= d_work;
+    this->WriteFlowJacobians(d_p, jacobians);
     if (jacobians[4] != nullptr) {
-      jacobians[4][0] = speed_ > 0.0 ? -work * scale / total / r : 0.0;
+      for (int l = 0; l < rows; ++l) {
+        jacobians[4][l] =
+            speed_ > 0.0 ? -works[l] * scale / total / residuals[l] : 0.0;
+      }
     }
     return true;
   }
@@ -740,6 +811,7 @@ class ShootingWorkCost final : public FlowResidual<Model> {
   }
 
  private:
+  int num_gaps_;  // the flow's outputs before its work terms
   double speed_;
   double regularization_;
 };
@@ -845,12 +917,14 @@ class ShootingIntervalInterior final : public FlowResidual<Model> {
     const int rows = this->num_residuals();
     Vec<double, Flow::kStates> x;
     typename Flow::Jacobian flow_jacobian;
-    Eigen::VectorXd gaps;
-    typename Flow::InteriorJacobian gap_jacobian;
+    Eigen::VectorXd outputs;  // the gaps first
+    typename Flow::OutputJacobian output_jacobian;
     const bool any_jacobian = this->EvaluateFlow(
-        parameters, jacobians, &x, &flow_jacobian, &gaps, &gap_jacobian);
-    for (int l = 0; l < rows; ++l) residuals[l] = -gaps[l];
-    if (any_jacobian) this->WriteFlowJacobians(-gap_jacobian, jacobians);
+        parameters, jacobians, &x, &flow_jacobian, &outputs, &output_jacobian);
+    for (int l = 0; l < rows; ++l) residuals[l] = -outputs[l];
+    if (any_jacobian) {
+      this->WriteFlowJacobians(-output_jacobian.topRows(rows), jacobians);
+    }
     return AllFinite(residuals, rows);
   }
 

@@ -103,6 +103,12 @@ DEFINE_int32(newton_iterations,
              ceres_gait::ShootingOptions().newton_iterations,
              "refine: Newton steps with the whole Hessian of the augmented "
              "Lagrangian after each inner solve (0: Gauss-Newton only).");
+DEFINE_bool(work_cost_per_stage,
+            ceres_gait::ShootingOptions().work_cost_per_stage,
+            "refine: the work cost as one residual per RK4 stage and input "
+            "(the same objective as one per interval, "
+            "--nowork_cost_per_stage, with a better Gauss-Newton model "
+            "across the kink of the positive power).");
 DEFINE_bool(interior_clearance,
             ceres_gait::ShootingOptions().interior_clearance,
             "refine: open feet above the ground at every RK4 step, not only "
@@ -173,13 +179,14 @@ const std::set<std::string>& KnownFlags() {
                                               "iterations_per_solve",
                                               "newton_iterations",
                                               "interior_clearance",
+                                              "work_cost_per_stage",
                                               "sequence"};
   return flags;
 }
 
 bool IsBoolFlag(const std::string& name) {
   return name == "verbose" || name == "limits" || name == "merge" ||
-         name == "interior_clearance";
+         name == "interior_clearance" || name == "work_cost_per_stage";
 }
 
 std::vector<std::string> SplitCommas(const std::string& text) {
@@ -521,6 +528,7 @@ bool ShootingFlags(ShootingOptions* options, std::string* error) {
   }
   options->newton_iterations = FLAGS_newton_iterations;
   options->interior_clearance = FLAGS_interior_clearance;
+  options->work_cost_per_stage = FLAGS_work_cost_per_stage;
   options->intervals_per_phase = FLAGS_intervals;
   options->substeps = FLAGS_substeps;
   options->max_iterations_per_solve = FLAGS_iterations_per_solve;
@@ -625,7 +633,7 @@ std::string Usage() {
            "  ceres_gait refine RESULT_DIR [--intervals=8] [--substeps=8]\n"
            "        [--finer_intervals=16,32,...]\n"
            "        [--iterations_per_solve=1000] [--newton_iterations=0]\n"
-           "        [--nointerior_clearance]\n"
+           "        [--nointerior_clearance] [--nowork_cost_per_stage]\n"
            "        [--sequence=PHASE[:DURATION],...|@RESULT_DIR]\n"
            "                                      multiple shooting with the "
            "result's contact sequence;\n"

@@ -257,6 +257,22 @@ TEST_F(CliTest, RefineWritesTheShootingResult) {
   EXPECT_NEAR(nodes_result["metrics"]["positive_work"].get<double>(),
               result["metrics"]["positive_work"].get<double>(),
               1e-3 * result["metrics"]["positive_work"].get<double>());
+  // The default: one work residual per RK4 stage. With one per interval
+  // (--nowork_cost_per_stage, recorded) the objective is the same, and so
+  // is the hop's W to 0.1 %.
+  EXPECT_EQ(result["shooting"]["work_cost_per_stage"], true);
+  const std::string per_interval = Path("per_interval");
+  ASSERT_EQ(RunTool("refine " + hop + " --intervals=4 --substeps=4 " +
+                    "--nowork_cost_per_stage --output_dir=" + per_interval)
+                .exit_code,
+            0);
+  const nlohmann::json interval_result =
+      ReadJson(per_interval + "/result.json");
+  EXPECT_EQ(interval_result["shooting"]["work_cost_per_stage"], false);
+  EXPECT_EQ(interval_result["usable"], true);
+  EXPECT_NEAR(interval_result["metrics"]["positive_work"].get<double>(),
+              result["metrics"]["positive_work"].get<double>(),
+              1e-3 * result["metrics"]["positive_work"].get<double>());
   // --iterations_per_solve caps every inner solve (Ceres counts its
   // iteration 0 as well: at most 3 + 1 per solve).
   const std::string capped = Path("capped");

@@ -1,7 +1,8 @@
 // The multiple-shooting reference:
 //   - Jacobians of the interval residual (continuity, a touchdown with its
 //     impact and event row, a lift-off, the periodic and the mirrored end)
-//     and of the work cost, against numerical differentiation; the
+//     and of the work cost, against numerical differentiation; the work
+//     cost split per RK4 stage, against the interval's work; the
 //     impulse condition of a touchdown beside a foot already down, against
 //     the impact map at the integrated end;
 //   - the contact sequence of a collocation trajectory;
@@ -13,6 +14,7 @@
 //   - a finer grid started exactly on a coarse solution.
 #include "shooting/multiple_shooting.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -233,6 +235,79 @@ TEST(ShootingResidualTest, InteriorClearanceRows) {
   spec.closed = 1u;
   spec.substeps = 1;
   EXPECT_EQ(ShootingIntervalInterior<PlanarBiped>::Rows(spec), 0);
+}
+
+// The work cost split per RK4 stage and input: its terms sum to the work of
+// the same interval integrated with one residual, 1/2 sum r_l^2 = W scale +
+// rows eta / 2, and its Jacobians are right, with and beside the clearance
+// rows that share the flow's outputs.
+TEST(ShootingResidualTest, WorkCostPerStageSumsToTheIntervalWork) {
+  const PlanarBiped biped;
+  const double smoothing = 1e-2;
+  const double eta = 1e-10;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  Eigen::VectorXd s(22);
+  s << biped.NominalConfiguration(), Eigen::VectorXd::Zero(11);
+  for (int i = 0; i < 22; ++i) s[i] += 0.3 * unit(rng);
+  const Blocks blocks = {
+      Values(s), {0.4, -0.6, 0.3, 0.5}, {0.5, -0.3, -0.2, 0.45}, {0.4}, {1.7}};
+  const double* parameters[] = {blocks[0].data(),
+                                blocks[1].data(),
+                                blocks[2].data(),
+                                blocks[3].data(),
+                                blocks[4].data()};
+  const double speed = 0.4;
+  ShootingIntervalSpec spec;
+  spec.closed = 1u;
+  spec.fraction = 0.5;
+  spec.substeps = 3;
+  spec.interior_gaps = true;  // the work terms follow the two gaps
+  std::unique_ptr<ceres::CostFunction> whole(
+      ShootingWorkCost<PlanarBiped>::Create(biped, spec, &smoothing, speed));
+  ASSERT_EQ(whole->num_residuals(), 1);
+  double r_whole = 0.0;
+  ASSERT_TRUE(whole->Evaluate(parameters, &r_whole, nullptr));
+  spec.work_terms = true;
+  ASSERT_EQ(NumWorkTerms<PlanarBiped>(spec), 3 * 4 * 4);
+  std::unique_ptr<ceres::CostFunction> split(
+      ShootingWorkCost<PlanarBiped>::Create(biped, spec, &smoothing, speed));
+  ASSERT_EQ(split->num_residuals(), 48);
+  std::vector<double> r(48);
+  ASSERT_TRUE(split->Evaluate(parameters, r.data(), nullptr));
+  double half_sum = 0.0;
+  for (double value : r) half_sum += 0.5 * value * value;
+  const double scaled_work = 0.5 * (r_whole * r_whole - eta);
+  ASSERT_GT(scaled_work, 1e-3);
+  EXPECT_NEAR(half_sum - 48 * eta / 2, scaled_work, 1e-12 * scaled_work);
+  // The terms are the positive powers at the RK4 stages: at least one motor
+  // works at some stage and some stage terms are (nearly) zero.
+  EXPECT_GT(*std::max_element(r.begin(), r.end()), 0.01);
+  EXPECT_TRUE(JacobiansCorrect(*split, blocks, RiddersOptions(1e-3), 1e-8));
+  // The clearance rows still read the gaps from the shared flow.
+  const auto flow = std::make_shared<ShootingFlow<PlanarBiped>>(biped, spec);
+  std::unique_ptr<ceres::CostFunction> interior(
+      ShootingIntervalInterior<PlanarBiped>::Create(
+          biped, spec, &smoothing, flow));
+  std::unique_ptr<ceres::CostFunction> shared(
+      ShootingWorkCost<PlanarBiped>::Create(
+          biped, spec, &smoothing, speed, flow));
+  ASSERT_EQ(interior->num_residuals(), 2);
+  spec.work_terms = false;
+  std::unique_ptr<ceres::CostFunction> interior_alone(
+      ShootingIntervalInterior<PlanarBiped>::Create(biped, spec, &smoothing));
+  double g[2], g_alone[2];
+  ASSERT_TRUE(interior->Evaluate(parameters, g, nullptr));
+  ASSERT_TRUE(interior_alone->Evaluate(parameters, g_alone, nullptr));
+  EXPECT_EQ(g[0], g_alone[0]);
+  EXPECT_EQ(g[1], g_alone[1]);
+  std::vector<double> r_shared(48);
+  ASSERT_TRUE(shared->Evaluate(parameters, r_shared.data(), nullptr));
+  EXPECT_EQ(r_shared, r);
+  EXPECT_TRUE(JacobiansCorrect(*interior,
+                               {blocks[0], blocks[1], blocks[2], blocks[3]},
+                               RiddersOptions(1e-3),
+                               1e-8));
 }
 
 TEST(ContactSequenceTest, RunsOfEqualContactSetsArePhases) {
@@ -478,9 +553,11 @@ TEST(MultipleShootingTest, SmoothingRestartTriggersOnceOnACreep) {
   options.creep_outer_iterations = 2;
   options.max_outer_iterations = 30;
   // The creep this test needs: on this grid the solve without clearance
-  // rows between the nodes creeps (13 outer iterations, the same W to 1e-7);
-  // with them it settled in 10 without a restart.
+  // rows between the nodes, with one work residual per interval, creeps (13
+  // outer iterations, the same W to 1e-7); with the rows it settled in 10
+  // without a restart.
   options.interior_clearance = false;
+  options.work_cost_per_stage = false;
   std::vector<ShootingPhase> phases;
   ASSERT_TRUE(ContactSequenceOf(
       spec, collocation.problem->trajectory(), options, &phases, &error))
