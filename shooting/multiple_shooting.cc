@@ -386,6 +386,10 @@ bool SolveForModel(const ProblemSpec& spec,
   const int m = options.intervals_per_phase;
   const bool cyclic = spec.periodic || spec.half_stride;
   const int num_intervals = num_phases * m;
+  // The time gauge (ShootingOptions::centre_start_in_phase).
+  const bool centre_start = options.centre_start_in_phase && cyclic &&
+                            num_phases >= 2 && spec.initial_q.empty() &&
+                            spec.initial_qd.empty();
   const int num_nodes = num_intervals + (cyclic ? 0 : 1);
 
   // Parameter memory.
@@ -509,8 +513,10 @@ bool SolveForModel(const ProblemSpec& spec,
         if constexpr (HasLegs<Model>::value) {
           interval.end = IntervalEnd::kMirrored;
           interval.speed = spec.speed;
-          interval.left_angle = Model::AlphaIndex(0);
-          interval.right_angle = Model::AlphaIndex(1);
+          if (!centre_start) {
+            interval.left_angle = Model::AlphaIndex(0);
+            interval.right_angle = Model::AlphaIndex(1);
+          }
           next = 0;
         }
       } else {
@@ -583,6 +589,15 @@ bool SolveForModel(const ProblemSpec& spec,
                               ConstraintGroup::kBoundary,
                               0,
                               blocks,
+                              &problem);
+  }
+  // With nothing fixed at node 0 the start may lie anywhere along the phase
+  // that joins across the boundary: it is held in its middle.
+  if (centre_start) {
+    constraints.AddConstraint(new EqualDurations,
+                              ConstraintGroup::kBoundary,
+                              0,
+                              {&durations[0], &durations[num_phases - 1]},
                               &problem);
   }
   // A sequence that starts in stance starts on the ground, at rest there.

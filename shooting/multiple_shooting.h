@@ -115,6 +115,20 @@ struct ShootingOptions {
   bool project_initial_guess = true;
   // Hold x at node 0 of a half stride (the translation gauge).
   bool pin_translation = true;
+  // The time gauge of a cyclic sequence that starts inside a phase (its
+  // first and last phases join across the boundary) and has nothing fixed
+  // at node 0: every condition and the cost are invariant under a shift of
+  // the start along the motion. true: the start is held in the middle of
+  // that phase, T_0 = T_last (EqualDurations), and a half stride drops the
+  // mirrored end's alpha_L = alpha_R row. false: that row holds the start
+  // where the legs cross, as in collocation (a periodic motion then has no
+  // time gauge). The crossing gauge forces the crossing into the phase the
+  // sequence starts in: a collocation run that crosses in flight (flight, L,
+  // flight) cannot become a run that crosses in stance, and the shooting
+  // solves of that sequence pushed their first flight to
+  // min_phase_duration and stopped infeasible on that row at v = 0.25 and
+  // 0.5 (DESIGN.md section 7.18).
+  bool centre_start_in_phase = true;
 
   bool IsValid(std::string* error) const;
 };

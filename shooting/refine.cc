@@ -372,6 +372,7 @@ std::string RefinementJson(const Refinement& refinement,
                       {"newton_steps", s.newton_steps},
                       {"interior_clearance", options.interior_clearance},
                       {"work_cost_per_stage", options.work_cost_per_stage},
+                      {"centre_start_in_phase", options.centre_start_in_phase},
                       {"stationarity", NumberOrNull(s.stationarity)},
                       {"grids", grids}};
   const std::vector<double> energies = Energies(spec, s);

@@ -56,6 +56,9 @@
 //
 // TotalDuration: D - sum_p T_p = 0. Blocks: D [1], T_0 [1] ... T_P-1 [1].
 //
+// EqualDurations: T_a - T_b = 0 (ShootingOptions::centre_start_in_phase).
+// Blocks: T_a [1], T_b [1].
+//
 // ShootingWorkCost: the same integration's work W of one interval as the
 // cost, 1/2 r^2 = W (cost "positive_work") or W / (v D) (cost
 // "cost_of_transport"), r = sqrt(2 (.) + eta); W > 0 (softplus). With the
@@ -81,6 +84,7 @@
 #include "ceres/autodiff_cost_function.h"
 #include "ceres/cost_function.h"
 #include "ceres/jet.h"
+#include "ceres/sized_cost_function.h"
 #include "models/eigen_types.h"
 #include "models/model_traits.h"
 #include "residuals/smooth_functions.h"
@@ -104,7 +108,7 @@ struct ShootingIntervalSpec {
   IntervalEnd end = IntervalEnd::kContinue;
   unsigned next_closed = 0;  // C_p+1 (transition)
   double speed = 0.0;        // v (mirrored)
-  int left_angle = -1;       // hip angle indices (mirrored)
+  int left_angle = -1;       // hip angle indices (mirrored; -1: no row)
   int right_angle = -1;
 };
 
@@ -485,7 +489,9 @@ void ShootingEndResiduals(const Model& model,
         r[0] = q_end[0] - s_next[0] - T(spec.speed) * total_duration[0];
         for (int i = 1; i < kN; ++i) r[i] = q_end[i] - q_mirror[i];
         for (int i = 0; i < kN; ++i) r[kN + i] = qd_end[i] - qd_mirror[i];
-        r[row++] = q_end[spec.left_angle] - q_end[spec.right_angle];
+        if (spec.left_angle >= 0) {
+          r[row++] = q_end[spec.left_angle] - q_end[spec.right_angle];
+        }
       }
       break;
   }
@@ -516,7 +522,7 @@ class ShootingInterval final : public FlowResidual<Model> {
         rows += ((spec.closed ^ spec.next_closed) >> c) & 1u;
       }
     }
-    if (spec.end == IntervalEnd::kMirrored) rows += 1;
+    if (spec.end == IntervalEnd::kMirrored && spec.left_angle >= 0) rows += 1;
     return rows;
   }
 
@@ -956,6 +962,21 @@ class TotalDuration final : public ceres::CostFunction {
       for (int p = 0; p < blocks; ++p) {
         if (jacobians[p] != nullptr) jacobians[p][0] = p == 0 ? 1.0 : -1.0;
       }
+    }
+    return true;
+  }
+};
+
+// EqualDurations: r = T_a - T_b. Blocks: T_a [1], T_b [1].
+class EqualDurations final : public ceres::SizedCostFunction<1, 1, 1> {
+ public:
+  bool Evaluate(double const* const* parameters,
+                double* residuals,
+                double** jacobians) const override {
+    residuals[0] = parameters[0][0] - parameters[1][0];
+    if (jacobians != nullptr) {
+      if (jacobians[0] != nullptr) jacobians[0][0] = 1.0;
+      if (jacobians[1] != nullptr) jacobians[1][0] = -1.0;
     }
     return true;
   }

@@ -11,7 +11,8 @@
 //     event-driven simulation (shooting/hybrid_simulation.h) with the
 //     solution's torques: the same touchdown and lift-off times, the same
 //     states at the nodes and the same positive work;
-//   - a finer grid started exactly on a coarse solution.
+//   - a finer grid started exactly on a coarse solution;
+//   - the time gauge (centre_start_in_phase) left out where node 0 is fixed.
 #include "shooting/multiple_shooting.h"
 
 #include <algorithm>
@@ -529,6 +530,62 @@ TEST(MultipleShootingTest, FinerGridStartsOnTheCoarseSolution) {
   EXPECT_FALSE(SolveMultipleShootingOnFinerGrid(
       spec, truncated, fine_options, &fine, &error));
   EXPECT_NE(error.find("coarse shooting solution"), std::string::npos) << error;
+}
+
+// The time gauge (ShootingOptions::centre_start_in_phase) holds the start of
+// a cyclic sequence in the middle of its phase only where nothing is fixed at
+// node 0: hopper_hop fixes the apex state there, so the option must leave its
+// problem as it is (the same solution to round-off). Its row passes against
+// numerical differentiation, and a mirrored end without the hip angles has
+// no crossing row.
+TEST(MultipleShootingTest, TimeGaugeOnlyWithoutFixedInitialValues) {
+  ProblemSpec spec;
+  ShootingOptions options;
+  ShootingSolution centred;
+  double collocation_work = 0.0;
+  SolveHopperHopByShooting(6, &spec, &options, &centred, &collocation_work);
+  if (HasFatalFailure()) return;
+  ASSERT_TRUE(options.centre_start_in_phase);
+  ASSERT_FALSE(spec.initial_q.empty());
+  std::string error;
+  MultiStartResult collocation;
+  ASSERT_TRUE(SolveFromStarts(spec, nullptr, 0, &collocation, &error)) << error;
+  std::vector<ShootingPhase> phases;
+  ASSERT_TRUE(ContactSequenceOf(
+      spec, collocation.problem->trajectory(), options, &phases, &error))
+      << error;
+  options.centre_start_in_phase = false;
+  ShootingSolution free_start;
+  ASSERT_TRUE(SolveMultipleShooting(spec,
+                                    collocation.problem->trajectory(),
+                                    phases,
+                                    options,
+                                    &free_start,
+                                    &error))
+      << error;
+  ASSERT_EQ(free_start.phases.size(), centred.phases.size());
+  for (size_t p = 0; p < centred.phases.size(); ++p) {
+    EXPECT_NEAR(
+        free_start.phases[p].duration, centred.phases[p].duration, 1e-9);
+  }
+  EXPECT_NEAR(free_start.objective, centred.objective, 1e-9);
+
+  EqualDurations equal;
+  Blocks durations = {{0.7}, {0.4}};
+  EXPECT_TRUE(JacobiansCorrect(equal, durations, RiddersOptions(1e-3)));
+  double r = 0.0;
+  const double* blocks[] = {durations[0].data(), durations[1].data()};
+  ASSERT_TRUE(equal.Evaluate(blocks, &r, nullptr));
+  EXPECT_NEAR(r, 0.3, 1e-15);
+
+  ShootingIntervalSpec mirrored;
+  mirrored.end = IntervalEnd::kMirrored;
+  EXPECT_EQ(ShootingInterval<PlanarBiped>::Rows(mirrored),
+            2 * PlanarBiped::kNumCoordinates);
+  mirrored.left_angle = PlanarBiped::AlphaIndex(0);
+  mirrored.right_angle = PlanarBiped::AlphaIndex(1);
+  EXPECT_EQ(ShootingInterval<PlanarBiped>::Rows(mirrored),
+            2 * PlanarBiped::kNumCoordinates + 1);
 }
 
 // The smoothing restart (ShootingOptions::max_smoothing_restarts). With the
