@@ -71,6 +71,7 @@ add_library(ceres_gait
   # shooting/: the multiple-shooting reference
   shooting/multiple_shooting.cc
   shooting/refine.cc
+  shooting/resimulation.cc
   shooting/newton_minimizer.cc
 )
 add_library(ceres_gait::ceres_gait ALIAS ceres_gait)

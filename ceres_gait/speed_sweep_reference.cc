@@ -41,8 +41,8 @@ bool EndsWithPath(const std::string& path, const std::string& tail) {
 // clearance (ShootingOptions::interior_clearance; at the nodes only when
 // not recorded), work cost (ShootingOptions::work_cost_per_stage; one
 // residual per interval when not recorded) and time gauge
-// (ShootingOptions::centre_start_in_phase; the legs' crossing when not
-// recorded), from
+// (ShootingOptions::time_gauge; the legs' crossing when not recorded),
+// from
 // the same collocation result (reference->refined) and with the same
 // prescribed sequence (reference->sequence_from). A refinement that does
 // not record its sequence is solved again.
@@ -67,8 +67,8 @@ bool ReadEarlierReference(const std::string& directory,
           options.interior_clearance ||
       shooting.value("work_cost_per_stage", false) !=
           options.work_cost_per_stage ||
-      shooting.value("centre_start_in_phase", false) !=
-          options.centre_start_in_phase ||
+      shooting.value("time_gauge", "crossing") !=
+          ToString(options.time_gauge) ||
       !metrics.contains("cost_of_transport") ||
       !metrics["cost_of_transport"].is_number() || !result.contains("usable") ||
       !result["usable"].is_boolean()) {

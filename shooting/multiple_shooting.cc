@@ -26,6 +26,30 @@
 
 namespace ceres_gait {
 
+const char* ToString(TimeGauge gauge) {
+  switch (gauge) {
+    case TimeGauge::kLegCrossing:
+      return "crossing";
+    case TimeGauge::kMiddleOfPhase:
+      return "middle";
+    case TimeGauge::kAutomatic:
+      break;
+  }
+  return "auto";
+}
+
+bool ParseTimeGauge(const std::string& text, TimeGauge* gauge) {
+  for (TimeGauge g : {TimeGauge::kAutomatic,
+                      TimeGauge::kLegCrossing,
+                      TimeGauge::kMiddleOfPhase}) {
+    if (text == ToString(g)) {
+      *gauge = g;
+      return true;
+    }
+  }
+  return false;
+}
+
 bool ShootingOptions::IsValid(std::string* error) const {
   const auto fail = [error](const std::string& what) {
     *error = "shooting options: " + what;
@@ -386,10 +410,18 @@ bool SolveForModel(const ProblemSpec& spec,
   const int m = options.intervals_per_phase;
   const bool cyclic = spec.periodic || spec.half_stride;
   const int num_intervals = num_phases * m;
-  // The time gauge (ShootingOptions::centre_start_in_phase).
-  const bool centre_start = options.centre_start_in_phase && cyclic &&
-                            num_phases >= 2 && spec.initial_q.empty() &&
-                            spec.initial_qd.empty();
+  // The time gauge (ShootingOptions::time_gauge).
+  const bool start_fixed = !spec.initial_q.empty() || !spec.initial_qd.empty();
+  bool centre_start = false;
+  if (cyclic && num_phases >= 2 && !start_fixed) {
+    centre_start = options.time_gauge == TimeGauge::kMiddleOfPhase ||
+                   (options.time_gauge == TimeGauge::kAutomatic &&
+                    (!spec.half_stride || phases.front().closed == 0));
+  }
+  solution->time_gauge = start_fixed || !cyclic ? "fixed"
+                         : centre_start         ? "middle"
+                         : spec.half_stride     ? "crossing"
+                                                : "none";
   const int num_nodes = num_intervals + (cyclic ? 0 : 1);
 
   // Parameter memory.

@@ -37,6 +37,28 @@
 
 namespace ceres_gait {
 
+// Where a cyclic shooting problem starts (ShootingOptions::time_gauge):
+//   kLegCrossing    where the legs cross: the mirrored end's
+//                   alpha_L = alpha_R row, the collocation's gauge (a
+//                   periodic problem then has no gauge). It puts the
+//                   crossing in the phase the sequence starts in.
+//   kMiddleOfPhase  the middle of the joined phase: T_0 = T_last
+//                   (EqualDurations), without the crossing row.
+//   kAutomatic      the middle of the phase when that phase is a flight (a
+//                   half stride of a run taken from a collocation that
+//                   crosses in flight) or the problem has no crossing row,
+//                   the crossing otherwise.
+// Measured on the biped (8 intervals, RK4 4; DESIGN.md section 7.18): with
+// the crossing gauge, the running sequence flight, L, flight pushed its
+// first flight to min_phase_duration and stopped infeasible on the crossing
+// row at v = 0.25 and 0.5, and settled at COT 0.097179 at v = 1.0; held in
+// the middle of the flight, all three converged (v = 1.0: 0.082955). The
+// v = 0.25 walk (L, LR, R) converged with the crossing gauge (0.016924)
+// and still crept after 40 outer iterations in the middle one (0.01737).
+enum class TimeGauge { kAutomatic, kLegCrossing, kMiddleOfPhase };
+const char* ToString(TimeGauge gauge);  // "auto", "crossing", "middle"
+bool ParseTimeGauge(const std::string& text, TimeGauge* gauge);
+
 struct ShootingOptions {
   // Shooting intervals per phase. More intervals: more accurate torques
   // (piecewise constant) and easier convergence, larger problems.
@@ -116,19 +138,10 @@ struct ShootingOptions {
   // Hold x at node 0 of a half stride (the translation gauge).
   bool pin_translation = true;
   // The time gauge of a cyclic sequence that starts inside a phase (its
-  // first and last phases join across the boundary) and has nothing fixed
-  // at node 0: every condition and the cost are invariant under a shift of
-  // the start along the motion. true: the start is held in the middle of
-  // that phase, T_0 = T_last (EqualDurations), and a half stride drops the
-  // mirrored end's alpha_L = alpha_R row. false: that row holds the start
-  // where the legs cross, as in collocation (a periodic motion then has no
-  // time gauge). The crossing gauge forces the crossing into the phase the
-  // sequence starts in: a collocation run that crosses in flight (flight, L,
-  // flight) cannot become a run that crosses in stance, and the shooting
-  // solves of that sequence pushed their first flight to
-  // min_phase_duration and stopped infeasible on that row at v = 0.25 and
-  // 0.5 (DESIGN.md section 7.18).
-  bool centre_start_in_phase = true;
+  // first and last phases join across the boundary) with nothing fixed at
+  // node 0: every condition and the cost are invariant under a shift of the
+  // start along the motion (TimeGauge).
+  TimeGauge time_gauge = TimeGauge::kAutomatic;
 
   bool IsValid(std::string* error) const;
 };
@@ -176,6 +189,9 @@ struct ShootingSolution {
   // start, before the first inner solve.
   double initial_objective = 0.0;
   double initial_violation = 0.0;
+  // The time gauge applied: "crossing", "middle", "fixed" (node 0 fixed by
+  // the problem) or "none" (ShootingOptions::time_gauge).
+  std::string time_gauge;
   // How often the smoothing went back up (ShootingOptions::
   // max_smoothing_restarts).
   int smoothing_restarts = 0;

@@ -82,6 +82,48 @@ void AdoptGrid(ShootingSolution shooting, Refinement* refinement) {
   refinement->energetic_error =
       std::abs(refinement->collocation_objective - reference) /
       std::abs(reference);
+  refinement->resimulation_error.clear();
+  if (!ResimulateShootingSolution(refinement->spec,
+                                  refinement->shooting,
+                                  ResimulationOptions(),
+                                  &refinement->resimulation,
+                                  &refinement->resimulation_error)) {
+    refinement->resimulation = Resimulation();
+  }
+}
+
+json ResimulationJson(const Refinement& refinement) {
+  if (!refinement.resimulation_error.empty()) {
+    return {{"error", refinement.resimulation_error}};
+  }
+  const Resimulation& r = refinement.resimulation;
+  json phases = json::array();
+  for (const ResimulatedPhase& phase : r.phases) {
+    json events = json::array();
+    for (const HybridEvent& event : phase.events) {
+      events.push_back(
+          {{"kind",
+            event.kind == HybridEvent::Kind::kTouchdown ? "touchdown"
+                                                        : "liftoff"},
+           {"contact", event.contact},
+           {"t", event.t}});
+    }
+    phases.push_back({{"start", phase.start},
+                      {"duration", phase.duration},
+                      {"deviation", phase.deviation},
+                      {"expected_events", phase.expected_events},
+                      {"matched_events", phase.matched_events},
+                      {"max_event_offset", phase.max_event_offset},
+                      {"unexpected_events", phase.unexpected_events},
+                      {"extra_events", phase.extra_events},
+                      {"events", events}});
+  }
+  return {{"sequence_reproduced", r.sequence_reproduced},
+          {"max_deviation", r.max_deviation},
+          {"max_event_offset", r.max_event_offset},
+          {"extra_events", r.extra_events},
+          {"summary", r.summary},
+          {"phases", phases}};
 }
 
 }  // namespace
@@ -364,6 +406,7 @@ std::string RefinementJson(const Refinement& refinement,
                      {"ceres_iterations", level.ceres_iterations},
                      {"time_s", level.time_s}});
   }
+  root["resimulation"] = ResimulationJson(refinement);
   root["shooting"] = {{"intervals_per_phase", s.intervals_per_phase},
                       {"substeps", options.substeps},
                       {"outer_iterations", s.outer_iterations},
@@ -372,7 +415,8 @@ std::string RefinementJson(const Refinement& refinement,
                       {"newton_steps", s.newton_steps},
                       {"interior_clearance", options.interior_clearance},
                       {"work_cost_per_stage", options.work_cost_per_stage},
-                      {"centre_start_in_phase", options.centre_start_in_phase},
+                      {"time_gauge", ToString(options.time_gauge)},
+                      {"time_gauge_applied", s.time_gauge},
                       {"stationarity", NumberOrNull(s.stationarity)},
                       {"grids", grids}};
   const std::vector<double> energies = Energies(spec, s);

@@ -16,6 +16,11 @@
 //   collocation the refined result: path, scheme, objective,
 //               energetic_error, and sequence (the prescribed sequence as
 //               given, "@RESULT_DIR" or phases; null: the result's own)
+//   resimulation the solution re-simulated phase by phase
+//               (shooting/resimulation.h): sequence_reproduced,
+//               max_deviation, max_event_offset, extra_events, summary, and
+//               per phase its events (kind, contact, t from the phase start),
+//               deviation, max_event_offset; or error
 //   shooting    intervals_per_phase, substeps, outer_iterations,
 //               ceres_iterations, stationarity (of the last grid), and
 //               grids: per grid solved (RefineOnFinerGrids), coarse to fine,
@@ -33,6 +38,7 @@
 #include "ceres_gait/problem_spec.h"
 #include "ceres_gait/trajectory.h"
 #include "shooting/multiple_shooting.h"
+#include "shooting/resimulation.h"
 
 namespace ceres_gait {
 
@@ -77,6 +83,11 @@ struct Refinement {
   double energetic_error = 0.0;
   // The grids solved, coarse to fine; `shooting` is the last.
   std::vector<GridLevel> grids;
+  // `shooting` re-simulated phase by phase by the event-driven simulation
+  // (shooting/resimulation.h); resimulation_error says why not when it
+  // could not be.
+  Resimulation resimulation;
+  std::string resimulation_error;
 };
 
 // A GridLevel's figures of a solution.

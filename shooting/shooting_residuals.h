@@ -56,7 +56,7 @@
 //
 // TotalDuration: D - sum_p T_p = 0. Blocks: D [1], T_0 [1] ... T_P-1 [1].
 //
-// EqualDurations: T_a - T_b = 0 (ShootingOptions::centre_start_in_phase).
+// EqualDurations: T_a - T_b = 0 (ShootingOptions::time_gauge).
 // Blocks: T_a [1], T_b [1].
 //
 // ShootingWorkCost: the same integration's work W of one interval as the

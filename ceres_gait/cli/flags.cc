@@ -109,11 +109,12 @@ DEFINE_bool(work_cost_per_stage,
             "(the same objective as one per interval, "
             "--nowork_cost_per_stage, with a better Gauss-Newton model "
             "across the kink of the positive power).");
-DEFINE_bool(centre_start_in_phase,
-            ceres_gait::ShootingOptions().centre_start_in_phase,
-            "refine: hold the start of a cyclic sequence in the middle of "
-            "the phase it starts in (first and last phase durations equal) "
-            "instead of where the legs cross (--nocentre_start_in_phase).");
+DEFINE_string(time_gauge,
+              "auto",
+              "refine: where a cyclic sequence starts: crossing (where the "
+              "legs cross, as in collocation), middle (the middle of the "
+              "phase it starts in) or auto (middle when that phase is a "
+              "flight, crossing otherwise).");
 DEFINE_bool(interior_clearance,
             ceres_gait::ShootingOptions().interior_clearance,
             "refine: open feet above the ground at every RK4 step, not only "
@@ -185,15 +186,14 @@ const std::set<std::string>& KnownFlags() {
                                               "newton_iterations",
                                               "interior_clearance",
                                               "work_cost_per_stage",
-                                              "centre_start_in_phase",
+                                              "time_gauge",
                                               "sequence"};
   return flags;
 }
 
 bool IsBoolFlag(const std::string& name) {
   return name == "verbose" || name == "limits" || name == "merge" ||
-         name == "interior_clearance" || name == "work_cost_per_stage" ||
-         name == "centre_start_in_phase";
+         name == "interior_clearance" || name == "work_cost_per_stage";
 }
 
 std::vector<std::string> SplitCommas(const std::string& text) {
@@ -536,7 +536,11 @@ bool ShootingFlags(ShootingOptions* options, std::string* error) {
   options->newton_iterations = FLAGS_newton_iterations;
   options->interior_clearance = FLAGS_interior_clearance;
   options->work_cost_per_stage = FLAGS_work_cost_per_stage;
-  options->centre_start_in_phase = FLAGS_centre_start_in_phase;
+  if (!ParseTimeGauge(FLAGS_time_gauge, &options->time_gauge)) {
+    *error = "--time_gauge=" + FLAGS_time_gauge +
+             ": must be auto, crossing or middle";
+    return false;
+  }
   options->intervals_per_phase = FLAGS_intervals;
   options->substeps = FLAGS_substeps;
   options->max_iterations_per_solve = FLAGS_iterations_per_solve;
@@ -642,7 +646,7 @@ std::string Usage() {
            "        [--finer_intervals=16,32,...]\n"
            "        [--iterations_per_solve=1000] [--newton_iterations=0]\n"
            "        [--nointerior_clearance] [--nowork_cost_per_stage]\n"
-           "        [--nocentre_start_in_phase]\n"
+           "        [--time_gauge=auto|crossing|middle]\n"
            "        [--sequence=PHASE[:DURATION],...|@RESULT_DIR]\n"
            "                                      multiple shooting with the "
            "result's contact sequence;\n"

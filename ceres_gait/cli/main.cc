@@ -386,6 +386,11 @@ int Refine(const ParsedCommandLine& command_line) {
             << ") " << refinement.collocation_objective << ", " << what
             << " shooting " << s.objective << ": energetic error "
             << 100.0 * refinement.energetic_error << " %\n"
+            << "re-simulated: "
+            << (refinement.resimulation_error.empty()
+                    ? refinement.resimulation.summary
+                    : refinement.resimulation_error)
+            << "\n"
             << "wrote " << output_dir << "/result.json\n";
   return s.usable ? kUsable : kNotUsable;
 }

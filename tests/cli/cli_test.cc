@@ -242,6 +242,16 @@ TEST_F(CliTest, RefineWritesTheShootingResult) {
   EXPECT_GE(error, 0.0);
   EXPECT_LT(error, 0.1);  // the partial trapezoidal W is within 10 %
   EXPECT_EQ(result["trajectory"]["q"].size(), 13u);  // 3 x 4 nodes + end
+  // The solution re-simulated by the event-driven simulation, printed and
+  // recorded; the time gauge recorded (not applied: the apex is fixed).
+  EXPECT_NE(run.output.find("re-simulated: sequence reproduced"),
+            std::string::npos)
+      << run.output;
+  EXPECT_EQ(result["resimulation"]["sequence_reproduced"], true);
+  EXPECT_EQ(result["resimulation"]["phases"].size(), 3u);
+  EXPECT_LT(result["resimulation"]["max_deviation"].get<double>(), 1e-2);
+  EXPECT_EQ(result["shooting"]["time_gauge"], "auto");
+  EXPECT_EQ(result["shooting"]["time_gauge_applied"], "fixed");
   // The default: clearance at every RK4 step. Without it
   // (--nointerior_clearance, recorded) the hop is the same: no foot dips
   // between the nodes of this one.
@@ -319,6 +329,7 @@ TEST_F(CliTest, RefineWritesTheShootingResult) {
                    "multiple-shooting result");
   ExpectUsageError("refine " + hop + " --intervals=0", "--intervals");
   ExpectUsageError("refine " + hop + " --substeps=0", "--substeps");
+  ExpectUsageError("refine " + hop + " --time_gauge=start", "--time_gauge");
   ExpectUsageError("refine " + hop + " --iterations_per_solve=0",
                    "--iterations_per_solve");
   ExpectUsageError("refine " + hop + " --newton_iterations=-1",

@@ -12,7 +12,10 @@
 //     solution's torques: the same touchdown and lift-off times, the same
 //     states at the nodes and the same positive work;
 //   - a finer grid started exactly on a coarse solution;
-//   - the time gauge (centre_start_in_phase) left out where node 0 is fixed.
+//   - the time gauge (ShootingOptions::time_gauge) left out where node 0 is
+//     fixed;
+//   - the phase-by-phase re-simulation of a solution, and of two solutions
+//     whose first phase the dynamics does not end where the sequence says.
 #include "shooting/multiple_shooting.h"
 
 #include <algorithm>
@@ -31,6 +34,7 @@
 #include "models/planar_biped.h"
 #include "shooting/hybrid_simulation.h"
 #include "shooting/refine.h"
+#include "shooting/resimulation.h"
 #include "shooting/shooting_residuals.h"
 #include "tests/gradient_check.h"
 
@@ -469,6 +473,59 @@ TEST(MultipleShootingTest, HopperHopAgreesWithTheEventDrivenSimulation) {
   EXPECT_NEAR(q_end[1], solution.q.back()[1], 1e-3);
 }
 
+// The phase-by-phase re-simulation (shooting/resimulation.h) of the hop:
+// the sequence is reproduced with its events at the phase ends and the
+// nodes on the simulated course. Started higher, the body lands after the
+// first phase's end and beyond the event window; started lower, it lands
+// well before it: both are reported as a sequence not reproduced, naming
+// the first phase.
+TEST(MultipleShootingTest, ResimulationChecksTheSequence) {
+  ProblemSpec spec;
+  ShootingOptions options;
+  ShootingSolution solution;
+  double collocation_work = 0.0;
+  SolveHopperHopByShooting(6, &spec, &options, &solution, &collocation_work);
+  if (HasFatalFailure()) return;
+  ASSERT_TRUE(solution.usable) << solution.message;
+  std::string error;
+  Resimulation resimulation;
+  ASSERT_TRUE(ResimulateShootingSolution(
+      spec, solution, ResimulationOptions(), &resimulation, &error))
+      << error;
+  EXPECT_TRUE(resimulation.sequence_reproduced) << resimulation.summary;
+  ASSERT_EQ(resimulation.phases.size(), 3u);
+  EXPECT_EQ(resimulation.phases[0].expected_events, 1);
+  EXPECT_EQ(resimulation.phases[1].expected_events, 1);
+  EXPECT_EQ(resimulation.phases[2].expected_events, 0);  // joins phase 0
+  for (const ResimulatedPhase& phase : resimulation.phases) {
+    EXPECT_EQ(phase.matched_events, phase.expected_events);
+    EXPECT_EQ(phase.unexpected_events, 0);
+  }
+  // RK4 with 6 steps per interval (4 intervals per phase) against
+  // Dormand-Prince at 1e-10: the shooting's integration error (measured
+  // 3.5e-4 in the states, 5.9e-6 in the event times).
+  EXPECT_LT(resimulation.max_deviation, 1e-3);
+  EXPECT_LT(resimulation.max_event_offset, 1e-4);
+  std::printf("re-simulated: %s\n", resimulation.summary.c_str());
+
+  for (double shift : {0.1, -0.1}) {
+    ShootingSolution moved = solution;
+    moved.q[0][0] += shift;  // the body's height at the apex
+    ASSERT_TRUE(ResimulateShootingSolution(
+        spec, moved, ResimulationOptions(), &resimulation, &error))
+        << error;
+    EXPECT_FALSE(resimulation.sequence_reproduced) << shift;
+    EXPECT_NE(resimulation.summary.find("phase 0"), std::string::npos)
+        << resimulation.summary;
+    EXPECT_EQ(resimulation.phases[0].unexpected_events, shift < 0 ? 1 : 0);
+    EXPECT_EQ(resimulation.phases[0].matched_events, 0);
+  }
+  spec.model = "no_such_model";
+  EXPECT_FALSE(ResimulateShootingSolution(
+      spec, solution, ResimulationOptions(), &resimulation, &error));
+  EXPECT_NE(error.find("no_such_model"), std::string::npos) << error;
+}
+
 // A finer grid started on the coarse solution: the start is the coarse
 // trajectory itself (feasible to the integration error, the same objective),
 // the solve ends usable and no worse than the coarse optimum, and a grid
@@ -532,21 +589,22 @@ TEST(MultipleShootingTest, FinerGridStartsOnTheCoarseSolution) {
   EXPECT_NE(error.find("coarse shooting solution"), std::string::npos) << error;
 }
 
-// The time gauge (ShootingOptions::centre_start_in_phase) holds the start of
-// a cyclic sequence in the middle of its phase only where nothing is fixed at
-// node 0: hopper_hop fixes the apex state there, so the option must leave its
-// problem as it is (the same solution to round-off). Its row passes against
-// numerical differentiation, and a mirrored end without the hip angles has
-// no crossing row.
+// The time gauge (ShootingOptions::time_gauge) holds the start of a cyclic
+// sequence only where nothing is fixed at node 0: hopper_hop fixes the apex
+// state there, so every gauge must leave its problem as it is (the same
+// solution to round-off) and the solution says "fixed". The gauge row
+// passes against numerical differentiation, a mirrored end without the hip
+// angles has no crossing row, and the gauge names parse back.
 TEST(MultipleShootingTest, TimeGaugeOnlyWithoutFixedInitialValues) {
   ProblemSpec spec;
   ShootingOptions options;
-  ShootingSolution centred;
+  ShootingSolution automatic;
   double collocation_work = 0.0;
-  SolveHopperHopByShooting(6, &spec, &options, &centred, &collocation_work);
+  SolveHopperHopByShooting(6, &spec, &options, &automatic, &collocation_work);
   if (HasFatalFailure()) return;
-  ASSERT_TRUE(options.centre_start_in_phase);
+  ASSERT_EQ(options.time_gauge, TimeGauge::kAutomatic);
   ASSERT_FALSE(spec.initial_q.empty());
+  EXPECT_EQ(automatic.time_gauge, "fixed");
   std::string error;
   MultiStartResult collocation;
   ASSERT_TRUE(SolveFromStarts(spec, nullptr, 0, &collocation, &error)) << error;
@@ -554,21 +612,21 @@ TEST(MultipleShootingTest, TimeGaugeOnlyWithoutFixedInitialValues) {
   ASSERT_TRUE(ContactSequenceOf(
       spec, collocation.problem->trajectory(), options, &phases, &error))
       << error;
-  options.centre_start_in_phase = false;
-  ShootingSolution free_start;
+  options.time_gauge = TimeGauge::kMiddleOfPhase;
+  ShootingSolution middle;
   ASSERT_TRUE(SolveMultipleShooting(spec,
                                     collocation.problem->trajectory(),
                                     phases,
                                     options,
-                                    &free_start,
+                                    &middle,
                                     &error))
       << error;
-  ASSERT_EQ(free_start.phases.size(), centred.phases.size());
-  for (size_t p = 0; p < centred.phases.size(); ++p) {
-    EXPECT_NEAR(
-        free_start.phases[p].duration, centred.phases[p].duration, 1e-9);
+  EXPECT_EQ(middle.time_gauge, "fixed");
+  ASSERT_EQ(middle.phases.size(), automatic.phases.size());
+  for (size_t p = 0; p < automatic.phases.size(); ++p) {
+    EXPECT_NEAR(middle.phases[p].duration, automatic.phases[p].duration, 1e-9);
   }
-  EXPECT_NEAR(free_start.objective, centred.objective, 1e-9);
+  EXPECT_NEAR(middle.objective, automatic.objective, 1e-9);
 
   EqualDurations equal;
   Blocks durations = {{0.7}, {0.4}};
@@ -586,6 +644,16 @@ TEST(MultipleShootingTest, TimeGaugeOnlyWithoutFixedInitialValues) {
   mirrored.right_angle = PlanarBiped::AlphaIndex(1);
   EXPECT_EQ(ShootingInterval<PlanarBiped>::Rows(mirrored),
             2 * PlanarBiped::kNumCoordinates + 1);
+
+  for (TimeGauge gauge : {TimeGauge::kAutomatic,
+                          TimeGauge::kLegCrossing,
+                          TimeGauge::kMiddleOfPhase}) {
+    TimeGauge parsed = TimeGauge::kAutomatic;
+    EXPECT_TRUE(ParseTimeGauge(ToString(gauge), &parsed));
+    EXPECT_EQ(parsed, gauge);
+  }
+  TimeGauge parsed;
+  EXPECT_FALSE(ParseTimeGauge("start", &parsed));
 }
 
 // The smoothing restart (ShootingOptions::max_smoothing_restarts). With the
