@@ -22,7 +22,10 @@
 //               per phase its events (kind, contact, t from the phase start),
 //               deviation, max_event_offset; or error
 //   shooting    intervals_per_phase, substeps, outer_iterations,
-//               ceres_iterations, stationarity (of the last grid), and
+//               ceres_iterations, the options that change the problem
+//               (newton_iterations, interior_clearance, work_cost_per_stage,
+//               time_gauge and the gauge applied, time_gauge_applied),
+//               stationarity (of the last grid), and
 //               grids: per grid solved (RefineOnFinerGrids), coarse to fine,
 //               intervals_per_phase, objective, usable, max_violation,
 //               stationarity, outer_iterations, ceres_iterations, time_s
