@@ -123,15 +123,26 @@ bool ResimulateForModel(const ProblemSpec& spec,
     };
     for (int j = 0; j < m; ++j) {
       const size_t row = static_cast<size_t>(p * m + j);
-      const bool on_course = phase.events.empty();
+      const size_t events_before = phase.events.size();
       if (!simulate(row, 0.0, solution.t[row + 1] - solution.t[row])) {
         return false;
       }
+      // Compared while the simulation follows the phase: no event before
+      // this interval, and in it only events inside the window of the
+      // phase's end (the phase's own event a little early).
+      bool on_course = events_before == 0;
+      for (size_t e = events_before; e < phase.events.size(); ++e) {
+        on_course = on_course &&
+                    phase.events[e].t >= phase.duration - options.event_window;
+      }
       if (!on_course) continue;
       // The node after this interval; at the phase's end it is after the
-      // event's impact, so only its positions compare when a foot lands.
+      // event's impact, so only its positions compare when a foot lands or
+      // an event came early.
       const Vec<double, 2 * kN> node = state(row + 1);
-      const int compared = (j + 1 == m && closing != 0) ? kN : 2 * kN;
+      const int compared =
+          (j + 1 == m && (closing != 0 || phase.events.size() > 0)) ? kN
+                                                                    : 2 * kN;
       for (int i = 0; i < compared; ++i) {
         phase.deviation = std::max(phase.deviation, std::abs(x[i] - node[i]));
       }
