@@ -189,8 +189,9 @@ struct ShootingSolution {
   // start, before the first inner solve.
   double initial_objective = 0.0;
   double initial_violation = 0.0;
-  // The time gauge applied: "crossing", "middle", "fixed" (node 0 fixed by
-  // the problem) or "none" (ShootingOptions::time_gauge).
+  // The time gauge applied (ShootingOptions::time_gauge): "crossing",
+  // "middle", "fixed" (values fixed at node 0, or a motion that is not
+  // cyclic) or "none" (a periodic motion under kLegCrossing).
   std::string time_gauge;
   // How often the smoothing went back up (ShootingOptions::
   // max_smoothing_restarts).
