@@ -118,9 +118,7 @@ bool CreateContactRowsForModel(const ProblemSpec& spec,
                                std::unique_ptr<ceres::CostFunction>* rows,
                                std::string* error) {
   typename Model::Parameters parameters;
-  if (!ApplyParameterMap(spec.model_parameters, &parameters, error) ||
-      !parameters.IsValid(error)) {
-    *error = "model.parameters: " + *error;
+  if (!ModelParametersOf(spec.model_parameters, &parameters, error)) {
     return false;
   }
   rows->reset(ScholtesContact<Model>::Create(Model(parameters), spec.h));

@@ -202,9 +202,7 @@ bool BuildForModel(const ProblemSpec& spec,
                    std::string* error) {
   constexpr int kN = Model::kNumCoordinates;
   typename Model::Parameters parameters;
-  if (!ApplyParameterMap(spec.model_parameters, &parameters, error) ||
-      !parameters.IsValid(error)) {
-    *error = "model.parameters: " + *error;
+  if (!ModelParametersOf(spec.model_parameters, &parameters, error)) {
     return false;
   }
   const Model model(parameters);

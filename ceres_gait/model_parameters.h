@@ -42,6 +42,20 @@ bool ApplyParameterMap(const std::map<std::string, double>& values,
   return true;
 }
 
+// The parameters of a problem's model: `values` (the problem's
+// model.parameters) applied onto the defaults in *params, then validated.
+// Returns false with *error "model.parameters: ..." naming the field.
+template <typename Params>
+bool ModelParametersOf(const std::map<std::string, double>& values,
+                       Params* params,
+                       std::string* error) {
+  if (!ApplyParameterMap(values, params, error) || !params->IsValid(error)) {
+    *error = "model.parameters: " + *error;
+    return false;
+  }
+  return true;
+}
+
 }  // namespace ceres_gait
 
 #endif  // CERES_GAIT_CERES_GAIT_MODEL_PARAMETERS_H_

@@ -400,9 +400,7 @@ bool SolveForModel(const ProblemSpec& spec,
   }
   const auto start_time = std::chrono::steady_clock::now();
   typename Model::Parameters parameters;
-  if (!ApplyParameterMap(spec.model_parameters, &parameters, error) ||
-      !parameters.IsValid(error)) {
-    *error = "model.parameters: " + *error;
+  if (!ModelParametersOf(spec.model_parameters, &parameters, error)) {
     return false;
   }
   const Model model(parameters);

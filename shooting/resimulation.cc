@@ -34,9 +34,7 @@ bool ResimulateForModel(const ProblemSpec& spec,
   constexpr int kNu = Model::kNumInputs;
   constexpr int kC = Model::kNumContacts;
   typename Model::Parameters parameters;
-  if (!ApplyParameterMap(spec.model_parameters, &parameters, error) ||
-      !parameters.IsValid(error)) {
-    *error = "model.parameters: " + *error;
+  if (!ModelParametersOf(spec.model_parameters, &parameters, error)) {
     return false;
   }
   const Model model(parameters);
@@ -147,13 +145,16 @@ bool ResimulateForModel(const ProblemSpec& spec,
         phase.deviation = std::max(phase.deviation, std::abs(x[i] - node[i]));
       }
     }
-    // Look past the end for the events not yet seen.
-    const auto seen = [&](const HybridEvent& event) {
+    // Whether an event is one of those that open the next phase.
+    const auto expected = [&](const HybridEvent& event) {
       const bool touchdown = event.kind == HybridEvent::Kind::kTouchdown;
       return ((touchdown ? closing : opening) >> event.contact & 1u) != 0;
     };
+    // Look past the end for the events not yet seen.
     int seen_so_far = 0;
-    for (const HybridEvent& event : phase.events) seen_so_far += seen(event);
+    for (const HybridEvent& event : phase.events) {
+      seen_so_far += expected(event);
+    }
     if (seen_so_far < phase.expected_events) {
       const size_t last = static_cast<size_t>(p * m + m - 1);
       const double length = solution.t[last + 1] - solution.t[last];
@@ -166,13 +167,11 @@ bool ResimulateForModel(const ProblemSpec& spec,
     for (const HybridEvent& event : phase.events) {
       const double offset = event.t - phase.duration;
       const unsigned bit = 1u << event.contact;
-      const unsigned wanted =
-          event.kind == HybridEvent::Kind::kTouchdown ? closing : opening;
       if (offset < -options.event_window) {
         ++phase.unexpected_events;
       } else if (offset > options.event_window) {
         continue;
-      } else if ((wanted & bit) && !(matched & bit)) {
+      } else if (expected(event) && !(matched & bit)) {
         matched |= bit;
         ++phase.matched_events;
         phase.max_event_offset =
@@ -182,13 +181,11 @@ bool ResimulateForModel(const ProblemSpec& spec,
     }
     for (const HybridEvent& event : phase.events) {
       const double offset = event.t - phase.duration;
-      const unsigned wanted =
-          event.kind == HybridEvent::Kind::kTouchdown ? closing : opening;
       if (offset >= -options.event_window &&
           offset <= (phase.matched_events == phase.expected_events
                          ? last_match + 1e-12
                          : options.event_window) &&
-          !(wanted >> event.contact & 1u)) {
+          !expected(event)) {
         ++phase.extra_events;
       }
     }

@@ -110,7 +110,7 @@ DEFINE_bool(work_cost_per_stage,
             "--nowork_cost_per_stage, with a better Gauss-Newton model "
             "across the kink of the positive power).");
 DEFINE_string(time_gauge,
-              "auto",
+              ceres_gait::ToString(ceres_gait::ShootingOptions().time_gauge),
               "refine: where a cyclic sequence starts: crossing (where the "
               "legs cross, as in collocation), middle (the middle of the "
               "phase it starts in) or auto (middle when that phase is a "

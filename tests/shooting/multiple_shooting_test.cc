@@ -384,12 +384,15 @@ TEST(ContactSequenceTest, ParsedFromText) {
 
 // hopper_hop solved by collocation, then by shooting on 4 intervals per
 // phase with `substeps` RK4 steps from the collocation's sequence (flight,
-// stance, flight). *collocation_work: the collocation's W.
+// stance, flight). *collocation_work: the collocation's W; *guess and
+// *sequence (when given): the collocation trajectory and its sequence.
 void SolveHopperHopByShooting(int substeps,
                               ProblemSpec* spec,
                               ShootingOptions* options,
                               ShootingSolution* solution,
-                              double* collocation_work) {
+                              double* collocation_work,
+                              Trajectory* guess = nullptr,
+                              std::vector<ShootingPhase>* sequence = nullptr) {
   std::string error;
   ASSERT_TRUE(LoadProblem("hopper_hop", spec, &error)) << error;
   MultiStartResult collocation;
@@ -412,6 +415,8 @@ void SolveHopperHopByShooting(int substeps,
                                     solution,
                                     &error))
       << error;
+  if (guess != nullptr) *guess = collocation.problem->trajectory();
+  if (sequence != nullptr) *sequence = phases;
 }
 
 TEST(MultipleShootingTest, HopperHopAgreesWithTheEventDrivenSimulation) {
@@ -600,26 +605,19 @@ TEST(MultipleShootingTest, TimeGaugeOnlyWithoutFixedInitialValues) {
   ShootingOptions options;
   ShootingSolution automatic;
   double collocation_work = 0.0;
-  SolveHopperHopByShooting(6, &spec, &options, &automatic, &collocation_work);
+  Trajectory guess;
+  std::vector<ShootingPhase> phases;
+  SolveHopperHopByShooting(
+      6, &spec, &options, &automatic, &collocation_work, &guess, &phases);
   if (HasFatalFailure()) return;
   ASSERT_EQ(options.time_gauge, TimeGauge::kAutomatic);
   ASSERT_FALSE(spec.initial_q.empty());
   EXPECT_EQ(automatic.time_gauge, "fixed");
   std::string error;
-  MultiStartResult collocation;
-  ASSERT_TRUE(SolveFromStarts(spec, nullptr, 0, &collocation, &error)) << error;
-  std::vector<ShootingPhase> phases;
-  ASSERT_TRUE(ContactSequenceOf(
-      spec, collocation.problem->trajectory(), options, &phases, &error))
-      << error;
   options.time_gauge = TimeGauge::kMiddleOfPhase;
   ShootingSolution middle;
-  ASSERT_TRUE(SolveMultipleShooting(spec,
-                                    collocation.problem->trajectory(),
-                                    phases,
-                                    options,
-                                    &middle,
-                                    &error))
+  ASSERT_TRUE(
+      SolveMultipleShooting(spec, guess, phases, options, &middle, &error))
       << error;
   EXPECT_EQ(middle.time_gauge, "fixed");
   ASSERT_EQ(middle.phases.size(), automatic.phases.size());
