@@ -55,6 +55,11 @@ struct HybridSimulationOptions {
   // The simulation stops with an error after this many events or steps.
   int max_events = 1000;
   int max_steps = 10000000;
+  // True: no events; the contacts closed0 stay closed over the whole
+  // duration, whatever the gaps and forces do (the prescribed phase that a
+  // shooting interval integrates; a caller inspects the samples for a foot
+  // below the ground or pulling on it).
+  bool hold_contacts = false;
 };
 
 struct HybridEvent {
@@ -187,7 +192,7 @@ bool SimulateHybrid(const Model& model,
     }
   };
   record();
-  release_pulling_contacts();
+  if (!options.hold_contacts) release_pulling_contacts();
   arm();
   double h = std::min(options.initial_step, duration);
   while (t < duration) {
@@ -223,11 +228,14 @@ bool SimulateHybrid(const Model& model,
     }
     ++result->num_steps;
     // An event: some function positive at the step start and <= 0 at its end.
-    const Vec<double, kC> before = event_values(t, x);
-    const Vec<double, kC> after = event_values(t + h, step.x);
     int crossing = -1;
     double crossing_time = t + h;
     State crossing_state = step.x;
+    const Vec<double, kC> before =
+        options.hold_contacts ? Vec<double, kC>::Zero() : event_values(t, x);
+    const Vec<double, kC> after = options.hold_contacts
+                                      ? Vec<double, kC>::Zero()
+                                      : event_values(t + h, step.x);
     for (int c = 0; c < kC; ++c) {
       if (!(before[c] > 0.0 && after[c] <= 0.0)) continue;
       if (!(closed >> c & 1u) && !(armed >> c & 1u)) continue;

@@ -92,6 +92,13 @@ void AdoptGrid(ShootingSolution shooting, Refinement* refinement) {
   }
 }
 
+// {contact, value, t} of a held phase's lowest gap or force; null when the
+// phase has no such foot.
+json ContactValue(int contact, double value, double t) {
+  if (contact < 0) return nullptr;
+  return {{"contact", contact}, {"value", value}, {"t", t}};
+}
+
 json ResimulationJson(const Refinement& refinement) {
   if (!refinement.resimulation_error.empty()) {
     return {{"error", refinement.resimulation_error}};
@@ -116,12 +123,24 @@ json ResimulationJson(const Refinement& refinement) {
                       {"max_event_offset", phase.max_event_offset},
                       {"unexpected_events", phase.unexpected_events},
                       {"extra_events", phase.extra_events},
-                      {"events", events}});
+                      {"grazed", phase.grazed},
+                      {"events", events},
+                      {"lowest_gap",
+                       ContactValue(phase.lowest_gap_contact,
+                                    phase.lowest_gap,
+                                    phase.lowest_gap_time)},
+                      {"lowest_normal_force",
+                       ContactValue(phase.lowest_normal_force_contact,
+                                    phase.lowest_normal_force,
+                                    phase.lowest_normal_force_time)}});
   }
   return {{"sequence_reproduced", r.sequence_reproduced},
+          {"reproduced_up_to_grazes", r.reproduced_up_to_grazes},
           {"max_deviation", r.max_deviation},
           {"max_event_offset", r.max_event_offset},
           {"extra_events", r.extra_events},
+          {"max_penetration", r.max_penetration},
+          {"max_pull", r.max_pull},
           {"summary", r.summary},
           {"phases", phases}};
 }
@@ -219,6 +238,96 @@ bool RefineCollocationResult(const std::string& result_path,
   }
   refinement->grids.clear();
   AdoptGrid(std::move(shooting), refinement);
+  return true;
+}
+
+bool ReadShootingResult(const std::string& result_path,
+                        ProblemSpec* spec,
+                        ShootingSolution* solution,
+                        std::string* error) {
+  const std::string file = ResultFile(result_path);
+  json root;
+  if (!ReadJsonFile(file, &root, error)) return false;
+  if (!root.is_object() || root.value("method", "") != "multiple_shooting") {
+    *error = file + ": not a multiple-shooting result (method)";
+    return false;
+  }
+  if (!root.contains("problem")) {
+    *error = file + ": problem: missing";
+    return false;
+  }
+  if (!ParseProblemSpec(
+          root["problem"].dump(), file + " problem", spec, error)) {
+    return false;
+  }
+  const auto fail = [&](const std::string& field, const std::string& why) {
+    *error = file + ": " + field + ": " + why;
+    return false;
+  };
+  *solution = ShootingSolution();
+  const json& shooting = root.value("shooting", json::object());
+  if (!shooting.contains("intervals_per_phase") ||
+      !shooting["intervals_per_phase"].is_number_integer() ||
+      shooting["intervals_per_phase"].get<int>() < 1) {
+    return fail("shooting.intervals_per_phase", "missing or < 1");
+  }
+  solution->intervals_per_phase = shooting["intervals_per_phase"].get<int>();
+  const bool biped = spec->model == PlanarBiped::Name();
+  const json& phases = root.value("phases", json::array());
+  if (!phases.is_array() || phases.empty()) return fail("phases", "missing");
+  for (size_t p = 0; p < phases.size(); ++p) {
+    const std::string field = "phases[" + std::to_string(p) + "]";
+    const json& phase = phases[p];
+    if (!phase.is_object() || !phase.contains("contacts") ||
+        !phase["contacts"].is_array() || !phase.contains("duration") ||
+        !phase["duration"].is_number() ||
+        !(phase["duration"].get<double>() > 0.0)) {
+      return fail(field, "needs contacts and a duration > 0");
+    }
+    ShootingPhase parsed;
+    parsed.duration = phase["duration"].get<double>();
+    for (const json& contact : phase["contacts"]) {
+      const std::string name =
+          contact.is_string() ? contact.get<std::string>() : std::string();
+      if (biped && (name == "L" || name == "R")) {
+        parsed.closed |= name == "L" ? 1u : 2u;
+      } else if (!biped && name == "foot") {
+        parsed.closed |= 1u;
+      } else {
+        return fail(
+            field + ".contacts",
+            "unknown contact '" + name + "'" + (biped ? " (L, R)" : " (foot)"));
+      }
+    }
+    solution->phases.push_back(parsed);
+  }
+  const json& trajectory = root.value("trajectory", json::object());
+  const size_t rows =
+      solution->phases.size() * solution->intervals_per_phase + 1;
+  try {
+    solution->t = trajectory.at("t").get<std::vector<double>>();
+    solution->q = trajectory.at("q").get<std::vector<std::vector<double>>>();
+    solution->qd = trajectory.at("qd").get<std::vector<std::vector<double>>>();
+    solution->tau =
+        trajectory.at("tau").get<std::vector<std::vector<double>>>();
+    solution->tau_end =
+        trajectory.at("tau_end").get<std::vector<std::vector<double>>>();
+  } catch (const json::exception&) {
+    return fail("trajectory",
+                "needs t, q, qd, tau and tau_end as arrays of numbers");
+  }
+  for (const auto& [name, size] :
+       {std::pair<const char*, size_t>{"t", solution->t.size()},
+        {"q", solution->q.size()},
+        {"qd", solution->qd.size()},
+        {"tau", solution->tau.size()},
+        {"tau_end", solution->tau_end.size()}}) {
+    if (size != rows) {
+      return fail(std::string("trajectory.") + name,
+                  std::to_string(size) + " rows, the phases and grid need " +
+                      std::to_string(rows));
+    }
+  }
   return true;
 }
 

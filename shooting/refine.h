@@ -144,6 +144,16 @@ bool ParseContactSequence(const ProblemSpec& spec,
                           std::vector<ShootingPhase>* phases,
                           std::string* error);
 
+// Reads a shooting result written by WriteRefinement (RESULT_DIR/
+// result.json or the file itself, method "multiple_shooting"): its problem,
+// and of the solution what a re-simulation needs (the phases, the grid, the
+// nodes' times, states and torques). False with a one-line *error naming the
+// file and the field that is missing or inconsistent.
+bool ReadShootingResult(const std::string& result_path,
+                        ProblemSpec* spec,
+                        ShootingSolution* solution,
+                        std::string* error);
+
 // The text of the shooting result.json.
 std::string RefinementJson(const Refinement& refinement,
                            const ShootingOptions& options);

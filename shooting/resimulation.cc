@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "ceres_gait/model_parameters.h"
 #include "models/hopper1d.h"
@@ -18,9 +19,17 @@ std::string ContactName(int contact) {
   return "the foot";
 }
 
+// Small quantities: two digits.
 std::string Number(double value) {
   char text[32];
   std::snprintf(text, sizeof(text), "%.2g", value);
+  return text;
+}
+
+// Times within a phase: four digits.
+std::string Time(double value) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.4g", value);
   return text;
 }
 
@@ -52,6 +61,9 @@ bool ResimulateForModel(const ProblemSpec& spec,
   HybridSimulationOptions simulation;
   simulation.relative_tolerance = options.relative_tolerance;
   simulation.absolute_tolerance = options.absolute_tolerance;
+  HybridSimulationOptions held = simulation;
+  held.hold_contacts = true;
+  held.max_step = options.sample_step;
   const auto state = [&](size_t row) {
     Vec<double, 2 * kN> x;
     for (int i = 0; i < kN; ++i) {
@@ -78,7 +90,14 @@ bool ResimulateForModel(const ProblemSpec& spec,
 
   *resimulation = Resimulation();
   resimulation->sequence_reproduced = true;
+  resimulation->reproduced_up_to_grazes = true;
   std::string worst_phase;
+  // Where the deepest penetration and the strongest pull are.
+  std::string deepest, strongest;
+  const auto where = [](int p, int contact, double t, double of) {
+    return "phase " + std::to_string(p) + ", " + ContactName<Model>(contact) +
+           " at " + Time(t) + " of " + Time(of);
+  };
   for (int p = 0; p < num_phases; ++p) {
     ResimulatedPhase phase;
     phase.closed = solution.phases[p].closed;
@@ -92,7 +111,69 @@ bool ResimulateForModel(const ProblemSpec& spec,
       phase.expected_events += ((closing | opening) >> c) & 1u;
     }
 
+    // 1. Held: the deviation at the nodes, the lowest gap and force.
+    phase.lowest_gap = std::numeric_limits<double>::infinity();
+    phase.lowest_normal_force = std::numeric_limits<double>::infinity();
     Vec<double, 2 * kN> x = state(p * m);
+    for (int j = 0; j < m; ++j) {
+      const size_t row = static_cast<size_t>(p * m + j);
+      HybridSimulationResult<Model> result;
+      const FeedbackLaw<Model> law = torque_law(row);
+      if (!SimulateHybrid(model,
+                          Vec<double, kN>(x.template head<kN>()),
+                          Vec<double, kN>(x.template tail<kN>()),
+                          phase.closed,
+                          law,
+                          solution.t[row + 1] - solution.t[row],
+                          held,
+                          &result)) {
+        *error = "re-simulation of phase " + std::to_string(p) + ": " +
+                 result.message;
+        return false;
+      }
+      for (size_t i = 0; i < result.t.size(); ++i) {
+        const double t = solution.t[row] + result.t[i] - phase.start;
+        const Vec<double, kC> gaps = model.ContactGaps(result.q[i]);
+        Vec<double, Model::kNumContactForces> lambda =
+            Vec<double, Model::kNumContactForces>::Zero();
+        if (phase.closed != 0) {
+          lambda =
+              ConstrainedDynamics(model,
+                                  result.q[i],
+                                  result.qd[i],
+                                  law(result.t[i], result.q[i], result.qd[i]),
+                                  phase.closed)
+                  .lambda;
+        }
+        for (int c = 0; c < kC; ++c) {
+          if (phase.closed >> c & 1u) {
+            const double normal = lambda[Model::NormalForceIndex(c)];
+            if (normal < phase.lowest_normal_force) {
+              phase.lowest_normal_force = normal;
+              phase.lowest_normal_force_contact = c;
+              phase.lowest_normal_force_time = t;
+            }
+          } else if (gaps[c] < phase.lowest_gap) {
+            phase.lowest_gap = gaps[c];
+            phase.lowest_gap_contact = c;
+            phase.lowest_gap_time = t;
+          }
+        }
+      }
+      x << result.q.back(), result.qd.back();
+      // The node after this interval; at the phase's end it follows the
+      // impact when a foot lands, so only its positions compare.
+      const Vec<double, 2 * kN> node = state(row + 1);
+      const int compared = (j + 1 == m && closing != 0) ? kN : 2 * kN;
+      for (int i = 0; i < compared; ++i) {
+        phase.deviation = std::max(phase.deviation, std::abs(x[i] - node[i]));
+      }
+    }
+    if (phase.lowest_gap_contact < 0) phase.lowest_gap = 0.0;
+    if (phase.lowest_normal_force_contact < 0) phase.lowest_normal_force = 0.0;
+
+    // 2. With events.
+    x = state(p * m);
     unsigned closed = phase.closed;
     const auto simulate = [&](size_t row, double from, double length) {
       HybridSimulationResult<Model> result;
@@ -121,28 +202,8 @@ bool ResimulateForModel(const ProblemSpec& spec,
     };
     for (int j = 0; j < m; ++j) {
       const size_t row = static_cast<size_t>(p * m + j);
-      const size_t events_before = phase.events.size();
       if (!simulate(row, 0.0, solution.t[row + 1] - solution.t[row])) {
         return false;
-      }
-      // Compared while the simulation follows the phase: no event before
-      // this interval, and in it only events inside the window of the
-      // phase's end (the phase's own event a little early).
-      bool on_course = events_before == 0;
-      for (size_t e = events_before; e < phase.events.size(); ++e) {
-        on_course = on_course &&
-                    phase.events[e].t >= phase.duration - options.event_window;
-      }
-      if (!on_course) continue;
-      // The node after this interval; at the phase's end it is after the
-      // event's impact, so only its positions compare when a foot lands or
-      // an event came early.
-      const Vec<double, 2 * kN> node = state(row + 1);
-      const int compared =
-          (j + 1 == m && (closing != 0 || phase.events.size() > 0)) ? kN
-                                                                    : 2 * kN;
-      for (int i = 0; i < compared; ++i) {
-        phase.deviation = std::max(phase.deviation, std::abs(x[i] - node[i]));
       }
     }
     // Whether an event is one of those that open the next phase.
@@ -192,9 +253,15 @@ bool ResimulateForModel(const ProblemSpec& spec,
     if (phase.unexpected_events > 0 ||
         phase.matched_events < phase.expected_events) {
       resimulation->sequence_reproduced = false;
+      // A graze: the first event, before the window, is a swing foot's
+      // touchdown, and held it stays within graze_depth of the ground.
+      const HybridEvent* first =
+          phase.events.empty() ? nullptr : &phase.events.front();
+      phase.grazed = phase.unexpected_events > 0 &&
+                     first->kind == HybridEvent::Kind::kTouchdown &&
+                     -phase.lowest_gap <= options.graze_depth;
+      if (!phase.grazed) resimulation->reproduced_up_to_grazes = false;
       if (worst_phase.empty()) {
-        const HybridEvent* first =
-            phase.events.empty() ? nullptr : &phase.events.front();
         worst_phase =
             "phase " + std::to_string(p) +
             (first != nullptr && phase.unexpected_events > 0
@@ -203,7 +270,7 @@ bool ResimulateForModel(const ProblemSpec& spec,
                             ? "touchdown of "
                             : "lift-off of ") +
                        ContactName<Model>(first->contact) + " at " +
-                       Number(first->t) + " of " + Number(phase.duration)
+                       Time(first->t) + " of " + Time(phase.duration)
                  : ": its end event not within " +
                        Number(options.event_window));
       }
@@ -212,20 +279,39 @@ bool ResimulateForModel(const ProblemSpec& spec,
         std::max(resimulation->max_deviation, phase.deviation);
     resimulation->max_event_offset =
         std::max(resimulation->max_event_offset, phase.max_event_offset);
+    if (-phase.lowest_gap > resimulation->max_penetration) {
+      resimulation->max_penetration = -phase.lowest_gap;
+      deepest = where(
+          p, phase.lowest_gap_contact, phase.lowest_gap_time, phase.duration);
+    }
+    if (-phase.lowest_normal_force > resimulation->max_pull) {
+      resimulation->max_pull = -phase.lowest_normal_force;
+      strongest = where(p,
+                        phase.lowest_normal_force_contact,
+                        phase.lowest_normal_force_time,
+                        phase.duration);
+    }
     resimulation->extra_events += phase.extra_events;
     resimulation->phases.push_back(phase);
   }
   resimulation->summary =
-      std::string(resimulation->sequence_reproduced
-                      ? "sequence reproduced"
-                      : "sequence NOT reproduced (" + worst_phase + ")") +
+      std::string(
+          resimulation->sequence_reproduced ? "sequence reproduced"
+          : resimulation->reproduced_up_to_grazes
+              ? "sequence reproduced up to grazes (first: " + worst_phase + ")"
+              : "sequence NOT reproduced (" + worst_phase + ")") +
       ", events within " + Number(resimulation->max_event_offset) +
-      " of the phase ends, state deviation at the nodes <= " +
-      Number(resimulation->max_deviation) +
+      " of the phase ends" +
       (resimulation->extra_events > 0
            ? ", " + std::to_string(resimulation->extra_events) +
                  " extra event(s) at phase ends"
-           : "");
+           : "") +
+      "; contacts held: state deviation at the nodes <= " +
+      Number(resimulation->max_deviation) +
+      ", swing feet <= " + Number(resimulation->max_penetration) +
+      " below the ground" + (deepest.empty() ? "" : " (" + deepest + ")") +
+      ", stance feet pull <= " + Number(resimulation->max_pull) +
+      (strongest.empty() ? "" : " (" + strongest + ")");
   return true;
 }
 

@@ -6,14 +6,23 @@
 // impact that opens it), each interval of the phase is simulated in turn
 // from the simulation's own state, under the interval's linear torque
 // tau(t) = (1 - a) tau_j + a tau_j+1, a = (t - t_j) / (t_j+1 - t_j), with
-// Dormand-Prince 5(4) and event location. Restarting every phase at its node
-// keeps the open-loop divergence of an unstable gait (a walk) to one phase;
-// within a phase it is the state deviation reported:
+// Dormand-Prince 5(4). Restarting every phase at its node keeps the
+// open-loop divergence of an unstable gait (a walk) to one phase. Each phase
+// is simulated twice:
 //
-//   deviation = max over the phase's nodes of max_i |x_sim,i - x_node,i|
+// 1. With its contacts held (HybridSimulationOptions::hold_contacts): the
+//    dynamics the shooting intervals integrate, sampled at least every
+//    `sample_step`. Reported: the state deviation
 //
-// (x = (q, q'), at every node of the phase after the first, and at the end
-// of the phase before its event).
+//      deviation = max over the phase's nodes of max_i |x_sim,i - x_node,i|
+//
+//    (x = (q, q'), at every node of the phase after the first, positions
+//    only at a last node that follows an impact), the lowest gap phi_y of
+//    the open feet (negative: a swing foot below the ground between the
+//    points where the shooting holds clearance) and the lowest normal force
+//    lambda_y of the closed feet (negative: a stance foot pulling on the
+//    ground), each with its foot and time.
+// 2. With event location, as the hybrid dynamics would run.
 //
 // Events: the phase must end with the event that opens the next phase (the
 // touchdowns of the feet that close, the lift-offs of the feet that open;
@@ -25,7 +34,10 @@
 // torque extrapolated, for at most `event_window`. Each expected event's
 // time against the phase's end is its offset (negative: early). Any other
 // event inside the window (e.g. a foot that an impact unloads and the
-// simulation releases) is listed as extra.
+// simulation releases) is listed as extra. A phase whose first event is an
+// unexpected touchdown of a swing foot that the held simulation keeps within
+// `graze_depth` below the ground is grazed: the sequence is then reproduced
+// up to grazes.
 #ifndef CERES_GAIT_SHOOTING_RESIMULATION_H_
 #define CERES_GAIT_SHOOTING_RESIMULATION_H_
 
@@ -45,13 +57,32 @@ struct ResimulationOptions {
   // How far from a phase's end its events may be [sqrt(l0/g)], and how far
   // past the end the simulation looks for them.
   double event_window = 1e-2;
+  // How far below the ground [l0] a swing foot of the held simulation may
+  // go for an unexpected touchdown to count as a graze: the optimum skims
+  // the ground with its swing foot, and between the RK4 points where the
+  // shooting holds clearance it dips by about a h^2 / 8 (h the RK4 step, a
+  // the foot's vertical acceleration); the event-driven simulation takes
+  // such a touch for a touchdown.
+  double graze_depth = 1e-4;
+  // Largest step of the held simulation [sqrt(l0/g)]: the lowest gap and
+  // force are those at its samples.
+  double sample_step = 1e-3;
 };
 
 struct ResimulatedPhase {
   unsigned closed = 0;  // the phase's contacts
   double start = 0.0;   // its start time in the solution
   double duration = 0.0;
-  double deviation = 0.0;  // the state deviation at its nodes
+  double deviation = 0.0;  // the state deviation at its nodes (held)
+  // The lowest gap of an open foot and the lowest normal force of a closed
+  // one in the held simulation, with foot and time from the phase's start
+  // (foot -1: the phase has no open, or no closed, foot).
+  double lowest_gap = 0.0;
+  int lowest_gap_contact = -1;
+  double lowest_gap_time = 0.0;
+  double lowest_normal_force = 0.0;
+  int lowest_normal_force_contact = -1;
+  double lowest_normal_force_time = 0.0;
   // Events seen, with times from the phase's start, in time order.
   std::vector<HybridEvent> events;
   int expected_events = 0;        // opening the next phase
@@ -59,14 +90,23 @@ struct ResimulatedPhase {
   double max_event_offset = 0.0;  // largest |t_event - duration| of those
   int unexpected_events = 0;      // before the window
   int extra_events = 0;           // inside the window, not expected
+  // Not reproduced, but the first event is an unexpected touchdown of a
+  // swing foot that the held simulation keeps within graze_depth.
+  bool grazed = false;
 };
 
 struct Resimulation {
   std::vector<ResimulatedPhase> phases;
   double max_deviation = 0.0;
   double max_event_offset = 0.0;
+  // Over the phases: the deepest swing foot below the ground and the
+  // strongest pull of a stance foot, max(0, -lowest), in the held simulation.
+  double max_penetration = 0.0;
+  double max_pull = 0.0;
   // Every expected event seen inside its window and no unexpected one.
   bool sequence_reproduced = false;
+  // Every phase reproduced or grazed.
+  bool reproduced_up_to_grazes = false;
   int extra_events = 0;
   // One line: what agreed and what did not, with the worst phase.
   std::string summary;

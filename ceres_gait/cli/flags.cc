@@ -657,6 +657,10 @@ std::string Usage() {
            "sweep with the walking and the\n"
            "                                      running sequence (Fig. 8's "
            "reference)\n"
+           "  ceres_gait resimulate RESULT_DIR    re-simulate a shooting "
+           "result with the event-driven\n"
+           "                                      dynamics: does it do what "
+           "its sequence says?\n"
            "  ceres_gait --help\n\n"
            "PROBLEM is a built-in name ("
         << BuiltinProblemNames()

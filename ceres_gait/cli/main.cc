@@ -4,6 +4,7 @@
 //
 // Exit codes: 0 usable, 1 solved but not usable (the result is still written
 // and marked usable: false), 2 usage or input error (nothing written).
+#include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -23,8 +24,10 @@
 #include "ceres_gait/speed_sweep_reference.h"
 #include "glog/logging.h"
 #include "homotopy/homotopy_solver.h"
+#include "models/planar_biped.h"
 #include "nlohmann/json.hpp"
 #include "shooting/refine.h"
+#include "shooting/resimulation.h"
 
 namespace ceres_gait {
 namespace cli {
@@ -395,6 +398,76 @@ int Refine(const ParsedCommandLine& command_line) {
   return s.usable ? kUsable : kNotUsable;
 }
 
+// Re-simulates a saved shooting result: the summary line and a row per
+// phase. Exit 0 when the sequence is reproduced (up to grazes), 1 when not.
+int Resimulate(const ParsedCommandLine& command_line) {
+  if (command_line.positional.size() != 1) {
+    return UsageError("resimulate takes exactly one RESULT_DIR (got " +
+                      std::to_string(command_line.positional.size()) + ")");
+  }
+  ProblemSpec spec;
+  ShootingSolution solution;
+  Resimulation resimulation;
+  std::string error;
+  if (!ReadShootingResult(
+          command_line.positional[0], &spec, &solution, &error) ||
+      !ResimulateShootingSolution(
+          spec, solution, ResimulationOptions(), &resimulation, &error)) {
+    return UsageError("resimulate: " + error);
+  }
+  const bool biped = spec.model == PlanarBiped::Name();
+  const auto foot = [biped](int contact) -> std::string {
+    if (contact < 0) return "-";
+    return biped ? (contact == 0 ? "L" : "R") : "foot";
+  };
+  char line[256];
+  std::cout << "| phase | contacts | duration | deviation | lowest gap (foot, "
+               "t) | lowest normal force (foot, t) | events (t) | verdict |\n"
+               "|---|---|---|---|---|---|---|---|\n";
+  for (size_t p = 0; p < resimulation.phases.size(); ++p) {
+    const ResimulatedPhase& phase = resimulation.phases[p];
+    std::string contacts;
+    for (int c = 0; c < (biped ? 2 : 1); ++c) {
+      if (phase.closed >> c & 1u) contacts += foot(c);
+    }
+    std::string events;
+    for (const HybridEvent& event : phase.events) {
+      std::snprintf(line,
+                    sizeof(line),
+                    "%s%s %s %.4g",
+                    events.empty() ? "" : ", ",
+                    event.kind == HybridEvent::Kind::kTouchdown ? "touchdown"
+                                                                : "lift-off",
+                    foot(event.contact).c_str(),
+                    event.t);
+      events += line;
+    }
+    std::snprintf(line,
+                  sizeof(line),
+                  "| %zu | %s | %.4g | %.2g | %.2g (%s, %.4g) | %.3g (%s, "
+                  "%.4g) | %s | %s |\n",
+                  p,
+                  contacts.empty() ? "flight" : contacts.c_str(),
+                  phase.duration,
+                  phase.deviation,
+                  phase.lowest_gap,
+                  foot(phase.lowest_gap_contact).c_str(),
+                  phase.lowest_gap_time,
+                  phase.lowest_normal_force,
+                  foot(phase.lowest_normal_force_contact).c_str(),
+                  phase.lowest_normal_force_time,
+                  events.empty() ? "none" : events.c_str(),
+                  phase.unexpected_events == 0 &&
+                          phase.matched_events == phase.expected_events
+                      ? "reproduced"
+                  : phase.grazed ? "grazed"
+                                 : "NOT reproduced");
+    std::cout << line;
+  }
+  std::cout << "re-simulated: " << resimulation.summary << "\n";
+  return resimulation.reproduced_up_to_grazes ? kUsable : kNotUsable;
+}
+
 int Main(int argc, char** argv) {
   ParsedCommandLine command_line;
   std::string error;
@@ -411,9 +484,10 @@ int Main(int argc, char** argv) {
   if (command_line.command == "sweep") return Sweep(command_line);
   if (command_line.command == "plot") return Plot(command_line);
   if (command_line.command == "refine") return Refine(command_line);
-  return UsageError(
-      "unknown command '" + command_line.command +
-      "' (expected solve, check, compare, sweep, plot or refine; see --help)");
+  if (command_line.command == "resimulate") return Resimulate(command_line);
+  return UsageError("unknown command '" + command_line.command +
+                    "' (expected solve, check, compare, sweep, plot, refine "
+                    "or resimulate; see --help)");
 }
 
 }  // namespace

@@ -252,6 +252,20 @@ TEST_F(CliTest, RefineWritesTheShootingResult) {
   EXPECT_LT(result["resimulation"]["max_deviation"].get<double>(), 1e-2);
   EXPECT_EQ(result["shooting"]["time_gauge"], "auto");
   EXPECT_EQ(result["shooting"]["time_gauge_applied"], "fixed");
+  // `resimulate` reads the saved result back and prints the same verdict,
+  // with a row per phase; a collocation result is not one it reads.
+  const ToolRun again = RunTool("resimulate " + hop + "/shooting");
+  EXPECT_EQ(again.exit_code, 0) << again.output;
+  EXPECT_NE(
+      again.output.find("re-simulated: " +
+                        result["resimulation"]["summary"].get<std::string>()),
+      std::string::npos)
+      << again.output;
+  EXPECT_NE(again.output.find("| 1 | foot | "), std::string::npos)
+      << again.output;
+  EXPECT_EQ(result["resimulation"]["reproduced_up_to_grazes"], true);
+  ExpectUsageError("resimulate " + hop, "not a multiple-shooting result");
+  ExpectUsageError("resimulate", "RESULT_DIR");
   // The default: clearance at every RK4 step. Without it
   // (--nointerior_clearance, recorded) the hop is the same: no foot dips
   // between the nodes of this one.

@@ -3,6 +3,8 @@
 //     (ceres_gait/passive_hopper_analytic.h): every event time to 1e-8 and
 //     the state between events;
 //   - energy conservation of the undamped, unactuated biped in flight;
+//   - held contacts: no events, a fall through the ground and a stance foot
+//     that pulls;
 //   - the contact-constrained dynamics satisfy M q'' = f + J_C^T lambda and
 //     J_C q'' + J_C' q' = 0, with the biped's J' q' checked against a
 //     central difference of its contact Jacobian;
@@ -102,6 +104,80 @@ TEST(HybridSimulationTest, PassiveHopperEventTimesMatchTheExactSolution) {
       EXPECT_NEAR(simulated.q[i][2], 0.0, 1e-12) << t;
     }
   }
+}
+
+// HybridSimulationOptions::hold_contacts: a fall that goes on through the
+// ground (y = y0 - t^2 / 2, the foot's gap negative, no event), and a stance
+// whose closed foot stays on the ground while the extending leg pulls on it
+// (a negative normal force where events would lift it off).
+TEST(HybridSimulationTest, HeldContactsIgnoreTheEvents) {
+  const Hopper1D hopper(PassiveParameters());
+  const double r_foot = hopper.parameters().r_foot;
+  HybridSimulationOptions held;
+  held.hold_contacts = true;
+  HybridSimulationResult<Hopper1D> fall, stance, with_events;
+  const Vec<double, 3> apex(1.3, 1.0, 0.0);
+  ASSERT_TRUE(SimulateHybrid(hopper,
+                             apex,
+                             Vec<double, 3>::Zero(),
+                             0u,
+                             HoldMotor(hopper),
+                             1.2,
+                             held,
+                             &fall))
+      << fall.message;
+  EXPECT_TRUE(fall.events.empty());
+  for (size_t i = 0; i < fall.t.size(); ++i) {
+    EXPECT_NEAR(fall.q[i][0], 1.3 - 0.5 * fall.t[i] * fall.t[i], 1e-9);
+    EXPECT_NEAR(fall.q[i][1], 1.0, 1e-9);
+    EXPECT_EQ(fall.closed[i], 0u);
+  }
+  EXPECT_NEAR(hopper.ContactGaps(fall.q.back())[0], 0.3 - 0.72 - r_foot, 1e-9);
+  ASSERT_TRUE(SimulateHybrid(hopper,
+                             apex,
+                             Vec<double, 3>::Zero(),
+                             0u,
+                             HoldMotor(hopper),
+                             1.2,
+                             HybridSimulationOptions(),
+                             &with_events));
+  ASSERT_FALSE(with_events.events.empty());
+  EXPECT_NEAR(with_events.events[0].t, std::sqrt(2.0 * (0.3 - r_foot)), 1e-8);
+
+  // Foot on the ground, body and leg rising at 1: the leg stretches its
+  // spring, which pulls the foot up.
+  const Vec<double, 3> down(1.0 + r_foot, 1.0, 0.0);
+  const Vec<double, 3> rising(1.0, 1.0, 0.0);
+  ASSERT_TRUE(SimulateHybrid(
+      hopper, down, rising, 1u, HoldMotor(hopper), 0.5, held, &stance))
+      << stance.message;
+  EXPECT_TRUE(stance.events.empty());
+  double lowest_force = 0.0;
+  for (size_t i = 0; i < stance.t.size(); ++i) {
+    EXPECT_NEAR(hopper.ContactGaps(stance.q[i])[0], 0.0, 1e-9);
+    EXPECT_EQ(stance.closed[i], 1u);
+    const auto lambda =
+        ConstrainedDynamics(
+            hopper,
+            stance.q[i],
+            stance.qd[i],
+            HoldMotor(hopper)(stance.t[i], stance.q[i], stance.qd[i]),
+            1u)
+            .lambda;
+    lowest_force =
+        std::min(lowest_force, lambda[Hopper1D::NormalForceIndex(0)]);
+  }
+  EXPECT_LT(lowest_force, -0.1);
+  ASSERT_TRUE(SimulateHybrid(hopper,
+                             down,
+                             rising,
+                             1u,
+                             HoldMotor(hopper),
+                             0.5,
+                             HybridSimulationOptions(),
+                             &with_events));
+  ASSERT_FALSE(with_events.events.empty());
+  EXPECT_EQ(with_events.events[0].kind, HybridEvent::Kind::kLiftoff);
 }
 
 TEST(HybridSimulationTest, UndampedBipedConservesEnergyInFlight) {

@@ -15,12 +15,16 @@
 //   - the time gauge (ShootingOptions::time_gauge) left out where node 0 is
 //     fixed;
 //   - the phase-by-phase re-simulation of a solution, and of two solutions
-//     whose first phase the dynamics does not end where the sequence says.
+//     whose first phase the dynamics does not end where the sequence says;
+//   - a saved biped walk read back and re-simulated: grazes of its swing
+//     foot told from failures; bad shooting result files refused by field.
 #include "shooting/multiple_shooting.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <memory>
 #include <random>
 #include <string>
@@ -32,6 +36,7 @@
 #include "gtest/gtest.h"
 #include "models/hopper1d.h"
 #include "models/planar_biped.h"
+#include "nlohmann/json.hpp"
 #include "shooting/hybrid_simulation.h"
 #include "shooting/refine.h"
 #include "shooting/resimulation.h"
@@ -511,6 +516,15 @@ TEST(MultipleShootingTest, ResimulationChecksTheSequence) {
   // 3.5e-4 in the states, 5.9e-6 in the event times).
   EXPECT_LT(resimulation.max_deviation, 1e-3);
   EXPECT_LT(resimulation.max_event_offset, 1e-4);
+  // Held, the foot stays above the ground in flight and pushes on it in
+  // stance, up to that integration error (at most 1e-3 in the states).
+  EXPECT_TRUE(resimulation.reproduced_up_to_grazes);
+  EXPECT_LT(resimulation.max_penetration, 1e-3);
+  EXPECT_LT(resimulation.max_pull, 1e-2);
+  EXPECT_EQ(resimulation.phases[0].lowest_gap_contact, 0);
+  EXPECT_EQ(resimulation.phases[0].lowest_normal_force_contact, -1);
+  EXPECT_EQ(resimulation.phases[1].lowest_gap_contact, -1);
+  EXPECT_EQ(resimulation.phases[1].lowest_normal_force_contact, 0);
   std::printf("re-simulated: %s\n", resimulation.summary.c_str());
 
   for (double shift : {0.1, -0.1}) {
@@ -524,11 +538,103 @@ TEST(MultipleShootingTest, ResimulationChecksTheSequence) {
         << resimulation.summary;
     EXPECT_EQ(resimulation.phases[0].unexpected_events, shift < 0 ? 1 : 0);
     EXPECT_EQ(resimulation.phases[0].matched_events, 0);
+    // No graze: started 0.1 lower, the held foot ends far below the ground.
+    EXPECT_FALSE(resimulation.reproduced_up_to_grazes) << shift;
+    EXPECT_FALSE(resimulation.phases[0].grazed) << shift;
+    if (shift < 0) EXPECT_GT(resimulation.max_penetration, 0.05);
   }
   spec.model = "no_such_model";
   EXPECT_FALSE(ResimulateShootingSolution(
       spec, solution, ResimulationOptions(), &resimulation, &error));
   EXPECT_NE(error.find("no_such_model"), std::string::npos) << error;
+}
+
+// A saved biped reference (tests/data/biped_walk_shooting.json, the walking
+// reference of Fig. 8 at v = 0.25 on 8 intervals of 4 RK4 steps; the command
+// that wrote it is in the file): its swing foot skims the ground, held above
+// it at the RK4 points only, so between them it dips below by about
+// a h^2 / 8 and the event-driven simulation sees a touchdown. Read back by
+// ReadShootingResult, the re-simulation classifies that as a graze, and no
+// longer when graze_depth is below the dip.
+TEST(MultipleShootingTest, ResimulationTellsGrazesOfASavedBipedWalk) {
+  const std::string file = std::string(CERES_GAIT_SOURCE_DIR) +
+                           "/tests/data/biped_walk_shooting.json";
+  ProblemSpec spec;
+  ShootingSolution solution;
+  std::string error;
+  ASSERT_TRUE(ReadShootingResult(file, &spec, &solution, &error)) << error;
+  ASSERT_EQ(solution.phases.size(), 3u);
+  EXPECT_EQ(solution.phases[0].closed, 1u);  // L, LR, R
+  EXPECT_EQ(solution.phases[1].closed, 3u);
+  EXPECT_EQ(solution.phases[2].closed, 2u);
+  EXPECT_EQ(solution.intervals_per_phase, 8);
+  Resimulation resimulation;
+  ASSERT_TRUE(ResimulateShootingSolution(
+      spec, solution, ResimulationOptions(), &resimulation, &error))
+      << error;
+  std::printf("re-simulated: %s\n", resimulation.summary.c_str());
+  EXPECT_FALSE(resimulation.sequence_reproduced);
+  EXPECT_TRUE(resimulation.reproduced_up_to_grazes);
+  // The RK4 steps are T_p / 32 = 0.044 long; a swing foot's vertical
+  // acceleration is of order 1, so the dip is of order 2.4e-4 at most.
+  EXPECT_GT(resimulation.max_penetration, 0.0);
+  EXPECT_LT(resimulation.max_penetration, 1e-4);
+  // The stance feet push, but for the drift at a lift-off's end.
+  EXPECT_LT(resimulation.max_pull, 1e-5);
+  int grazed = 0;
+  for (const ResimulatedPhase& phase : resimulation.phases) {
+    grazed += phase.grazed;
+    if (phase.grazed) {
+      ASSERT_FALSE(phase.events.empty());
+      EXPECT_EQ(phase.events[0].kind, HybridEvent::Kind::kTouchdown);
+      EXPECT_FALSE(phase.closed >> phase.events[0].contact & 1u);
+    }
+  }
+  EXPECT_GE(grazed, 1);
+
+  ResimulationOptions strict;
+  strict.graze_depth = 0.5 * resimulation.max_penetration;
+  Resimulation strict_resimulation;
+  ASSERT_TRUE(ResimulateShootingSolution(
+      spec, solution, strict, &strict_resimulation, &error));
+  EXPECT_FALSE(strict_resimulation.reproduced_up_to_grazes);
+  EXPECT_NE(strict_resimulation.summary.find("NOT reproduced"),
+            std::string::npos);
+}
+
+// A shooting result that is not one, or is cut short, is refused by name.
+TEST(MultipleShootingTest, ReadShootingResultRefusesBadFiles) {
+  const std::string directory = ::testing::TempDir() + "/read_shooting";
+  std::filesystem::create_directories(directory);
+  const std::string source = std::string(CERES_GAIT_SOURCE_DIR) +
+                             "/tests/data/biped_walk_shooting.json";
+  std::ifstream stream(source);
+  const nlohmann::json good = nlohmann::json::parse(stream);
+  const auto refused = [&](nlohmann::json edited, const std::string& field) {
+    const std::string file = directory + "/result.json";
+    std::ofstream(file) << edited.dump();
+    ProblemSpec spec;
+    ShootingSolution solution;
+    std::string error;
+    EXPECT_FALSE(ReadShootingResult(directory, &spec, &solution, &error))
+        << field;
+    EXPECT_NE(error.find(field), std::string::npos) << error;
+  };
+  nlohmann::json edited = good;
+  edited["method"] = "collocation";
+  refused(edited, "method");
+  edited = good;
+  edited["trajectory"]["q"].erase(edited["trajectory"]["q"].begin());
+  refused(edited, "trajectory.q");
+  edited = good;
+  edited["phases"][1]["contacts"] = {"X"};
+  refused(edited, "phases[1].contacts");
+  edited = good;
+  edited["phases"][0]["duration"] = -1.0;
+  refused(edited, "phases[0]");
+  edited = good;
+  edited["shooting"].erase("intervals_per_phase");
+  refused(edited, "shooting.intervals_per_phase");
 }
 
 // A finer grid started on the coarse solution: the start is the coarse
