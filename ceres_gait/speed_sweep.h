@@ -130,6 +130,9 @@ struct SpeedSweepReference {
   std::string refined;        // the collocation point it started from
   std::string sequence_from;  // the collocation point whose sequence it has
   bool reused = false;        // read from an earlier run
+  // The re-simulation's verdict (ResimulationVerdict); empty when the
+  // solution was not re-simulated.
+  std::string resimulation;
 };
 
 struct SpeedSweepPoint {

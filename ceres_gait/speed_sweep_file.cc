@@ -66,7 +66,8 @@ json ReferenceJson(const SpeedSweepReference& reference) {
           {"directory", reference.directory},
           {"refined", reference.refined},
           {"sequence_from", reference.sequence_from},
-          {"reused", reference.reused}};
+          {"reused", reference.reused},
+          {"resimulation", reference.resimulation}};
 }
 
 json TransitionJson(const GaitTransition& transition) {
@@ -227,6 +228,11 @@ bool ReadReference(const json& value,
         reader->Get(value, "refined", where, &reference->refined) &&
         reader->Get(value, "sequence_from", where, &reference->sequence_from) &&
         reader->Get(value, "reused", where, &reference->reused))) {
+    return false;
+  }
+  // Absent from sweeps written before the re-simulation.
+  if (value.contains("resimulation") &&
+      !reader->Get(value, "resimulation", where, &reference->resimulation)) {
     return false;
   }
   for (double* number : {&reference->cost_of_transport, &reference->penalty}) {

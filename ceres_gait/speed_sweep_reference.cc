@@ -97,6 +97,15 @@ bool ReadEarlierReference(const std::string& directory,
   reference->message = result.value("message", "");
   reference->cost_of_transport = metrics["cost_of_transport"].get<double>();
   reference->time_s = metrics.value("solve_time_s", 0.0);
+  const nlohmann::json resimulation =
+      result.value("resimulation", nlohmann::json());
+  if (resimulation.is_object() &&
+      resimulation.contains("sequence_reproduced")) {
+    reference->resimulation = ResimulationVerdict(
+        resimulation.value("sequence_reproduced", false),
+        resimulation.value("reproduced_up_to_grazes", false),
+        resimulation.value("max_penetration", 0.0));
+  }
   reference->reused = true;
   return true;
 }
@@ -137,6 +146,12 @@ bool RefineOne(const std::string& sweep_dir,
   reference->message = shooting.message;
   reference->cost_of_transport = shooting.cost_of_transport;
   reference->time_s = shooting.time_s;
+  reference->resimulation =
+      refinement.resimulation_error.empty()
+          ? ResimulationVerdict(refinement.resimulation.sequence_reproduced,
+                                refinement.resimulation.reproduced_up_to_grazes,
+                                refinement.resimulation.max_penetration)
+          : "";
   return true;
 }
 
@@ -285,7 +300,7 @@ bool RefineSpeedSweep(const std::string& sweep_dir,
       if (progress) {
         std::fprintf(stderr,
                      "[reference] v %.3f %-8s %s COT = %.5f (%.1f s%s, from "
-                     "%s, sequence of %s)%s%s\n",
+                     "%s, sequence of %s%s%s)%s%s\n",
                      speed,
                      gait.c_str(),
                      reference.usable ? "usable    " : "NOT usable",
@@ -294,6 +309,8 @@ bool RefineSpeedSweep(const std::string& sweep_dir,
                      reference.reused ? ", reused" : "",
                      reference.refined.c_str(),
                      reference.sequence_from.c_str(),
+                     reference.resimulation.empty() ? "" : ", re-simulated: ",
+                     reference.resimulation.c_str(),
                      reference.usable ? "" : ": ",
                      reference.usable ? "" : reference.message.c_str());
       }

@@ -18,9 +18,12 @@
 //               given, "@RESULT_DIR" or phases; null: the result's own)
 //   resimulation the solution re-simulated phase by phase
 //               (shooting/resimulation.h): sequence_reproduced,
-//               max_deviation, max_event_offset, extra_events, summary, and
-//               per phase its events (kind, contact, t from the phase start),
-//               deviation, max_event_offset; or error
+//               reproduced_up_to_grazes, max_deviation, max_event_offset,
+//               extra_events, max_penetration, max_pull, summary, and per
+//               phase its events (kind, contact, t from the phase start),
+//               deviation, max_event_offset, grazed, and the held
+//               simulation's lowest_gap and lowest_normal_force (contact,
+//               value, t; null without such a foot); or error
 //   shooting    intervals_per_phase, substeps, outer_iterations,
 //               ceres_iterations, the options that change the problem
 //               (newton_iterations, interior_clearance, work_cost_per_stage,

@@ -111,26 +111,57 @@ bool ResimulateForModel(const ProblemSpec& spec,
       phase.expected_events += ((closing | opening) >> c) & 1u;
     }
 
-    // 1. Held: the deviation at the nodes, the lowest gap and force.
-    phase.lowest_gap = std::numeric_limits<double>::infinity();
-    phase.lowest_normal_force = std::numeric_limits<double>::infinity();
-    Vec<double, 2 * kN> x = state(p * m);
-    for (int j = 0; j < m; ++j) {
-      const size_t row = static_cast<size_t>(p * m + j);
-      HybridSimulationResult<Model> result;
+    // Simulates interval `row` from `from` into it for `length` with
+    // `how`, from x with the contacts `closed`; moves x and closed to the
+    // end, and the events, with times from the phase's start, to the phase.
+    Vec<double, 2 * kN> x;
+    unsigned closed = 0;
+    const auto simulate = [&](size_t row,
+                              double from,
+                              double length,
+                              const HybridSimulationOptions& how,
+                              HybridSimulationResult<Model>* result) {
       const FeedbackLaw<Model> law = torque_law(row);
+      const FeedbackLaw<Model> shifted =
+          [&law, from](
+              double s, const Vec<double, kN>& a, const Vec<double, kN>& b) {
+            return law(s + from, a, b);
+          };
       if (!SimulateHybrid(model,
                           Vec<double, kN>(x.template head<kN>()),
                           Vec<double, kN>(x.template tail<kN>()),
-                          phase.closed,
-                          law,
-                          solution.t[row + 1] - solution.t[row],
-                          held,
-                          &result)) {
+                          closed,
+                          shifted,
+                          length,
+                          how,
+                          result)) {
         *error = "re-simulation of phase " + std::to_string(p) + ": " +
-                 result.message;
+                 result->message;
         return false;
       }
+      const double offset = solution.t[row] + from - phase.start;
+      for (HybridEvent event : result->events) {
+        event.t += offset;
+        phase.events.push_back(event);
+      }
+      x << result->q.back(), result->qd.back();
+      closed = result->closed.back();
+      return true;
+    };
+
+    // 1. Held: the deviation at the nodes, the lowest gap and force.
+    phase.lowest_gap = std::numeric_limits<double>::infinity();
+    phase.lowest_normal_force = std::numeric_limits<double>::infinity();
+    x = state(p * m);
+    closed = phase.closed;
+    for (int j = 0; j < m; ++j) {
+      const size_t row = static_cast<size_t>(p * m + j);
+      HybridSimulationResult<Model> result;
+      if (!simulate(
+              row, 0.0, solution.t[row + 1] - solution.t[row], held, &result)) {
+        return false;
+      }
+      const FeedbackLaw<Model> law = torque_law(row);
       for (size_t i = 0; i < result.t.size(); ++i) {
         const double t = solution.t[row] + result.t[i] - phase.start;
         const Vec<double, kC> gaps = model.ContactGaps(result.q[i]);
@@ -160,7 +191,6 @@ bool ResimulateForModel(const ProblemSpec& spec,
           }
         }
       }
-      x << result.q.back(), result.qd.back();
       // The node after this interval; at the phase's end it follows the
       // impact when a foot lands, so only its positions compare.
       const Vec<double, 2 * kN> node = state(row + 1);
@@ -174,35 +204,15 @@ bool ResimulateForModel(const ProblemSpec& spec,
 
     // 2. With events.
     x = state(p * m);
-    unsigned closed = phase.closed;
-    const auto simulate = [&](size_t row, double from, double length) {
-      HybridSimulationResult<Model> result;
-      const Vec<double, kN> q = x.template head<kN>();
-      const Vec<double, kN> qd = x.template tail<kN>();
-      const FeedbackLaw<Model> law = torque_law(row);
-      const FeedbackLaw<Model> shifted =
-          [&law, from](
-              double s, const Vec<double, kN>& a, const Vec<double, kN>& b) {
-            return law(s + from, a, b);
-          };
-      if (!SimulateHybrid(
-              model, q, qd, closed, shifted, length, simulation, &result)) {
-        *error = "re-simulation of phase " + std::to_string(p) + ": " +
-                 result.message;
-        return false;
-      }
-      const double offset = solution.t[row] + from - phase.start;
-      for (HybridEvent event : result.events) {
-        event.t += offset;
-        phase.events.push_back(event);
-      }
-      x << result.q.back(), result.qd.back();
-      closed = result.closed.back();
-      return true;
-    };
+    closed = phase.closed;
     for (int j = 0; j < m; ++j) {
       const size_t row = static_cast<size_t>(p * m + j);
-      if (!simulate(row, 0.0, solution.t[row + 1] - solution.t[row])) {
+      HybridSimulationResult<Model> result;
+      if (!simulate(row,
+                    0.0,
+                    solution.t[row + 1] - solution.t[row],
+                    simulation,
+                    &result)) {
         return false;
       }
     }
@@ -219,7 +229,10 @@ bool ResimulateForModel(const ProblemSpec& spec,
     if (seen_so_far < phase.expected_events) {
       const size_t last = static_cast<size_t>(p * m + m - 1);
       const double length = solution.t[last + 1] - solution.t[last];
-      if (!simulate(last, length, options.event_window)) return false;
+      HybridSimulationResult<Model> result;
+      if (!simulate(last, length, options.event_window, simulation, &result)) {
+        return false;
+      }
     }
     // Classify: before the window, expected inside it, extra inside it (up
     // to the last expected event, or the window's end).
@@ -262,17 +275,16 @@ bool ResimulateForModel(const ProblemSpec& spec,
                      -phase.lowest_gap <= options.graze_depth;
       if (!phase.grazed) resimulation->reproduced_up_to_grazes = false;
       if (worst_phase.empty()) {
-        worst_phase =
-            "phase " + std::to_string(p) +
-            (first != nullptr && phase.unexpected_events > 0
-                 ? std::string(": ") +
-                       (first->kind == HybridEvent::Kind::kTouchdown
-                            ? "touchdown of "
-                            : "lift-off of ") +
-                       ContactName<Model>(first->contact) + " at " +
-                       Time(first->t) + " of " + Time(phase.duration)
-                 : ": its end event not within " +
-                       Number(options.event_window));
+        worst_phase = "phase " + std::to_string(p) +
+                      (first != nullptr && phase.unexpected_events > 0
+                           ? std::string(": ") +
+                                 (first->kind == HybridEvent::Kind::kTouchdown
+                                      ? "touchdown of "
+                                      : "lift-off of ") +
+                                 ContactName<Model>(first->contact) + " at " +
+                                 Time(first->t) + " of " + Time(phase.duration)
+                           : ": its end event not within " +
+                                 Number(options.event_window));
       }
     }
     resimulation->max_deviation =
@@ -316,6 +328,14 @@ bool ResimulateForModel(const ProblemSpec& spec,
 }
 
 }  // namespace
+
+std::string ResimulationVerdict(bool sequence_reproduced,
+                                bool reproduced_up_to_grazes,
+                                double max_penetration) {
+  if (sequence_reproduced) return "reproduced";
+  if (!reproduced_up_to_grazes) return "NOT reproduced";
+  return "reproduced up to grazes (" + Number(max_penetration) + " deep)";
+}
 
 bool ResimulateShootingSolution(const ProblemSpec& spec,
                                 const ShootingSolution& solution,

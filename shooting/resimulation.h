@@ -112,6 +112,12 @@ struct Resimulation {
   std::string summary;
 };
 
+// A few words on the outcome: "reproduced", "reproduced up to grazes
+// (1.2e-05 deep)" with the deepest penetration, or "NOT reproduced".
+std::string ResimulationVerdict(bool sequence_reproduced,
+                                bool reproduced_up_to_grazes,
+                                double max_penetration);
+
 // Re-simulates `solution`, a shooting solution of `spec`. False with *error
 // for a solution of another model, or a simulation that fails (its message).
 bool ResimulateShootingSolution(const ProblemSpec& spec,
