@@ -99,8 +99,9 @@ bool ReadEarlierReference(const std::string& directory,
   reference->time_s = metrics.value("solve_time_s", 0.0);
   const nlohmann::json resimulation =
       result.value("resimulation", nlohmann::json());
+  // (A result written before grazes were told apart has no verdict.)
   if (resimulation.is_object() &&
-      resimulation.contains("sequence_reproduced")) {
+      resimulation.contains("reproduced_up_to_grazes")) {
     reference->resimulation = ResimulationVerdict(
         resimulation.value("sequence_reproduced", false),
         resimulation.value("reproduced_up_to_grazes", false),
