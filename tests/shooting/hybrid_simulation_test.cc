@@ -116,15 +116,17 @@ TEST(HybridSimulationTest, HeldContactsIgnoreTheEvents) {
   HybridSimulationOptions held;
   held.hold_contacts = true;
   HybridSimulationResult<Hopper1D> fall, stance, with_events;
+  const auto simulate = [&](const Vec<double, 3>& q0,
+                            const Vec<double, 3>& qd0,
+                            unsigned closed,
+                            double duration,
+                            const HybridSimulationOptions& options,
+                            HybridSimulationResult<Hopper1D>* result) {
+    return SimulateHybrid(
+        hopper, q0, qd0, closed, HoldMotor(hopper), duration, options, result);
+  };
   const Vec<double, 3> apex(1.3, 1.0, 0.0);
-  ASSERT_TRUE(SimulateHybrid(hopper,
-                             apex,
-                             Vec<double, 3>::Zero(),
-                             0u,
-                             HoldMotor(hopper),
-                             1.2,
-                             held,
-                             &fall))
+  ASSERT_TRUE(simulate(apex, Vec<double, 3>::Zero(), 0u, 1.2, held, &fall))
       << fall.message;
   EXPECT_TRUE(fall.events.empty());
   for (size_t i = 0; i < fall.t.size(); ++i) {
@@ -133,14 +135,12 @@ TEST(HybridSimulationTest, HeldContactsIgnoreTheEvents) {
     EXPECT_EQ(fall.closed[i], 0u);
   }
   EXPECT_NEAR(hopper.ContactGaps(fall.q.back())[0], 0.3 - 0.72 - r_foot, 1e-9);
-  ASSERT_TRUE(SimulateHybrid(hopper,
-                             apex,
-                             Vec<double, 3>::Zero(),
-                             0u,
-                             HoldMotor(hopper),
-                             1.2,
-                             HybridSimulationOptions(),
-                             &with_events));
+  ASSERT_TRUE(simulate(apex,
+                       Vec<double, 3>::Zero(),
+                       0u,
+                       1.2,
+                       HybridSimulationOptions(),
+                       &with_events));
   ASSERT_FALSE(with_events.events.empty());
   EXPECT_NEAR(with_events.events[0].t, std::sqrt(2.0 * (0.3 - r_foot)), 1e-8);
 
@@ -148,9 +148,7 @@ TEST(HybridSimulationTest, HeldContactsIgnoreTheEvents) {
   // spring, which pulls the foot up.
   const Vec<double, 3> down(1.0 + r_foot, 1.0, 0.0);
   const Vec<double, 3> rising(1.0, 1.0, 0.0);
-  ASSERT_TRUE(SimulateHybrid(
-      hopper, down, rising, 1u, HoldMotor(hopper), 0.5, held, &stance))
-      << stance.message;
+  ASSERT_TRUE(simulate(down, rising, 1u, 0.5, held, &stance)) << stance.message;
   EXPECT_TRUE(stance.events.empty());
   double lowest_force = 0.0;
   for (size_t i = 0; i < stance.t.size(); ++i) {
@@ -168,14 +166,8 @@ TEST(HybridSimulationTest, HeldContactsIgnoreTheEvents) {
         std::min(lowest_force, lambda[Hopper1D::NormalForceIndex(0)]);
   }
   EXPECT_LT(lowest_force, -0.1);
-  ASSERT_TRUE(SimulateHybrid(hopper,
-                             down,
-                             rising,
-                             1u,
-                             HoldMotor(hopper),
-                             0.5,
-                             HybridSimulationOptions(),
-                             &with_events));
+  ASSERT_TRUE(
+      simulate(down, rising, 1u, 0.5, HybridSimulationOptions(), &with_events));
   ASSERT_FALSE(with_events.events.empty());
   EXPECT_EQ(with_events.events[0].kind, HybridEvent::Kind::kLiftoff);
 }
