@@ -328,6 +328,11 @@ bool ReadShootingResult(const std::string& result_path,
                       std::to_string(rows));
     }
   }
+  for (size_t k = 1; k < rows; ++k) {
+    if (!(solution->t[k] > solution->t[k - 1])) {
+      return fail("trajectory.t", "not increasing at row " + std::to_string(k));
+    }
+  }
   return true;
 }
 

@@ -58,6 +58,22 @@ bool ResimulateForModel(const ProblemSpec& spec,
     *error = "shooting solution: not a solution of model " + spec.model;
     return false;
   }
+  // Every node's state, and the torques of every interval (the rows before
+  // the last).
+  for (size_t row = 0; row < num_rows; ++row) {
+    const bool interval = row + 1 < num_rows;
+    if (solution.q[row].size() != static_cast<size_t>(kN) ||
+        solution.qd[row].size() != static_cast<size_t>(kN) ||
+        (interval &&
+         (solution.tau[row].size() != static_cast<size_t>(kNu) ||
+          solution.tau_end[row].size() != static_cast<size_t>(kNu)))) {
+      *error = "shooting solution: row " + std::to_string(row) +
+               " of q, qd, tau or tau_end is not of model " + spec.model +
+               " (" + std::to_string(kN) + " coordinates, " +
+               std::to_string(kNu) + " inputs)";
+      return false;
+    }
+  }
   HybridSimulationOptions simulation;
   simulation.relative_tolerance = options.relative_tolerance;
   simulation.absolute_tolerance = options.absolute_tolerance;
@@ -267,7 +283,8 @@ bool ResimulateForModel(const ProblemSpec& spec,
         phase.matched_events < phase.expected_events) {
       resimulation->sequence_reproduced = false;
       // A graze: the first event, before the window, is a swing foot's
-      // touchdown, and held it stays within graze_depth of the ground.
+      // touchdown, and held, the swing feet stay within graze_depth of the
+      // ground.
       const HybridEvent* first =
           phase.events.empty() ? nullptr : &phase.events.front();
       phase.grazed = phase.unexpected_events > 0 &&

@@ -35,9 +35,9 @@
 // time against the phase's end is its offset (negative: early). Any other
 // event inside the window (e.g. a foot that an impact unloads and the
 // simulation releases) is listed as extra. A phase whose first event is an
-// unexpected touchdown of a swing foot that the held simulation keeps within
-// `graze_depth` below the ground is grazed: the sequence is then reproduced
-// up to grazes.
+// unexpected touchdown of a swing foot, and whose swing feet the held
+// simulation keeps within `graze_depth` below the ground, is grazed: the
+// sequence is then reproduced up to grazes.
 #ifndef CERES_GAIT_SHOOTING_RESIMULATION_H_
 #define CERES_GAIT_SHOOTING_RESIMULATION_H_
 
@@ -91,7 +91,8 @@ struct ResimulatedPhase {
   int unexpected_events = 0;      // before the window
   int extra_events = 0;           // inside the window, not expected
   // Not reproduced, but the first event is an unexpected touchdown of a
-  // swing foot that the held simulation keeps within graze_depth.
+  // swing foot, and held, the phase's swing feet stay within graze_depth
+  // of the ground.
   bool grazed = false;
 };
 

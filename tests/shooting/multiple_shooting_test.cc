@@ -635,6 +635,22 @@ TEST(MultipleShootingTest, ReadShootingResultRefusesBadFiles) {
   edited = good;
   edited["shooting"].erase("intervals_per_phase");
   refused(edited, "shooting.intervals_per_phase");
+  edited = good;
+  edited["trajectory"]["t"][5] = 0.0;
+  refused(edited, "trajectory.t");
+
+  // Read, but a row of another width: the re-simulation refuses it.
+  edited = good;
+  edited["trajectory"]["qd"][7].erase(edited["trajectory"]["qd"][7].begin());
+  std::ofstream(directory + "/result.json") << edited.dump();
+  ProblemSpec spec;
+  ShootingSolution solution;
+  std::string error;
+  ASSERT_TRUE(ReadShootingResult(directory, &spec, &solution, &error)) << error;
+  Resimulation resimulation;
+  EXPECT_FALSE(ResimulateShootingSolution(
+      spec, solution, ResimulationOptions(), &resimulation, &error));
+  EXPECT_NE(error.find("row 7"), std::string::npos) << error;
 }
 
 // A finer grid started on the coarse solution: the start is the coarse
