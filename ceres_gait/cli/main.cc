@@ -445,7 +445,7 @@ int Resimulate(const ParsedCommandLine& command_line) {
     std::snprintf(line,
                   sizeof(line),
                   "| %zu | %s | %.4g | %.2g | %.2g (%s, %.4g) | %.3g (%s, "
-                  "%.4g) | %s | %s |\n",
+                  "%.4g) | ",
                   p,
                   contacts.empty() ? "flight" : contacts.c_str(),
                   phase.duration,
@@ -455,14 +455,14 @@ int Resimulate(const ParsedCommandLine& command_line) {
                   phase.lowest_gap_time,
                   phase.lowest_normal_force,
                   foot(phase.lowest_normal_force_contact).c_str(),
-                  phase.lowest_normal_force_time,
-                  events.empty() ? "none" : events.c_str(),
-                  phase.unexpected_events == 0 &&
-                          phase.matched_events == phase.expected_events
-                      ? "reproduced"
-                  : phase.grazed ? "grazed"
-                                 : "NOT reproduced");
-    std::cout << line;
+                  phase.lowest_normal_force_time);
+    const char* verdict = phase.unexpected_events == 0 &&
+                                  phase.matched_events == phase.expected_events
+                              ? "reproduced"
+                          : phase.grazed ? "grazed"
+                                         : "NOT reproduced";
+    std::cout << line << (events.empty() ? "none" : events) << " | " << verdict
+              << " |\n";
   }
   std::cout << "re-simulated: " << resimulation.summary << "\n";
   return resimulation.reproduced_up_to_grazes ? kUsable : kNotUsable;
