@@ -1094,6 +1094,11 @@ bool SolveMultipleShootingOnFinerGrid(const ProblemSpec& spec,
       spec, nullptr, &coarse, coarse.phases, options, solution, error);
 }
 
+std::string ContactName(const ProblemSpec& spec, int contact) {
+  if (spec.model == PlanarBiped::Name()) return contact == 0 ? "L" : "R";
+  return "foot";
+}
+
 std::string DescribeContactSequence(const ProblemSpec& spec,
                                     const std::vector<ShootingPhase>& phases) {
   const bool biped = spec.model == PlanarBiped::Name();

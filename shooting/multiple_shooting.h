@@ -257,6 +257,10 @@ bool SolveMultipleShootingOnFinerGrid(const ProblemSpec& spec,
                                       ShootingSolution* solution,
                                       std::string* error);
 
+// The name of contact `contact` of the spec's model, as result.json writes
+// it: "L", "R" for the biped, "foot" for the hopper.
+std::string ContactName(const ProblemSpec& spec, int contact);
+
 // "flight 0.71 | stance 0.52 | flight 0.71" style description of a sequence,
 // with the contact names of the model ("L", "R" for the biped).
 std::string DescribeContactSequence(const ProblemSpec& spec,

@@ -273,6 +273,7 @@ bool ReadShootingResult(const std::string& result_path,
   }
   solution->intervals_per_phase = shooting["intervals_per_phase"].get<int>();
   const bool biped = spec->model == PlanarBiped::Name();
+  const int num_contacts = biped ? 2 : 1;
   const json& phases = root.value("phases", json::array());
   if (!phases.is_array() || phases.empty()) return fail("phases", "missing");
   for (size_t p = 0; p < phases.size(); ++p) {
@@ -289,15 +290,16 @@ bool ReadShootingResult(const std::string& result_path,
     for (const json& contact : phase["contacts"]) {
       const std::string name =
           contact.is_string() ? contact.get<std::string>() : std::string();
-      if (biped && (name == "L" || name == "R")) {
-        parsed.closed |= name == "L" ? 1u : 2u;
-      } else if (!biped && name == "foot") {
-        parsed.closed |= 1u;
-      } else {
+      int found = -1;
+      for (int c = 0; c < num_contacts; ++c) {
+        if (name == ContactName(*spec, c)) found = c;
+      }
+      if (found < 0) {
         return fail(
             field + ".contacts",
             "unknown contact '" + name + "'" + (biped ? " (L, R)" : " (foot)"));
       }
+      parsed.closed |= 1u << found;
     }
     solution->phases.push_back(parsed);
   }
@@ -494,8 +496,7 @@ std::string RefinementJson(const Refinement& refinement,
     json contacts = json::array();
     for (int c = 0; c < static_cast<int>(model.contact_forces.size()); ++c) {
       if (phase.closed >> c & 1u) {
-        contacts.push_back(
-            spec.model == PlanarBiped::Name() ? (c == 0 ? "L" : "R") : "foot");
+        contacts.push_back(ContactName(spec, c));
       }
     }
     phases.push_back({{"contacts", contacts}, {"duration", phase.duration}});

@@ -13,12 +13,6 @@
 namespace ceres_gait {
 namespace {
 
-template <typename Model>
-std::string ContactName(int contact) {
-  if constexpr (Model::kNumContacts == 2) return contact == 0 ? "L" : "R";
-  return "the foot";
-}
-
 // Small quantities: two digits.
 std::string Number(double value) {
   char text[32];
@@ -110,8 +104,8 @@ bool ResimulateForModel(const ProblemSpec& spec,
   std::string worst_phase;
   // Where the deepest penetration and the strongest pull are.
   std::string deepest, strongest;
-  const auto where = [](int p, int contact, double t, double of) {
-    return "phase " + std::to_string(p) + ", " + ContactName<Model>(contact) +
+  const auto where = [&spec](int p, int contact, double t, double of) {
+    return "phase " + std::to_string(p) + ", " + ContactName(spec, contact) +
            " at " + Time(t) + " of " + Time(of);
   };
   for (int p = 0; p < num_phases; ++p) {
@@ -298,7 +292,7 @@ bool ResimulateForModel(const ProblemSpec& spec,
                                  (first->kind == HybridEvent::Kind::kTouchdown
                                       ? "touchdown of "
                                       : "lift-off of ") +
-                                 ContactName<Model>(first->contact) + " at " +
+                                 ContactName(spec, first->contact) + " at " +
                                  Time(first->t) + " of " + Time(phase.duration)
                            : ": its end event not within " +
                                  Number(options.event_window));

@@ -416,9 +416,8 @@ int Resimulate(const ParsedCommandLine& command_line) {
     return UsageError("resimulate: " + error);
   }
   const bool biped = spec.model == PlanarBiped::Name();
-  const auto foot = [biped](int contact) -> std::string {
-    if (contact < 0) return "-";
-    return biped ? (contact == 0 ? "L" : "R") : "foot";
+  const auto foot = [&spec](int contact) -> std::string {
+    return contact < 0 ? "-" : ContactName(spec, contact);
   };
   char line[256];
   std::cout << "| phase | contacts | duration | deviation | lowest gap (foot, "

@@ -541,7 +541,9 @@ TEST(MultipleShootingTest, ResimulationChecksTheSequence) {
     // No graze: started 0.1 lower, the held foot ends far below the ground.
     EXPECT_FALSE(resimulation.reproduced_up_to_grazes) << shift;
     EXPECT_FALSE(resimulation.phases[0].grazed) << shift;
-    if (shift < 0) EXPECT_GT(resimulation.max_penetration, 0.05);
+    if (shift < 0) {
+      EXPECT_GT(resimulation.max_penetration, 0.05);
+    }
   }
   spec.model = "no_such_model";
   EXPECT_FALSE(ResimulateShootingSolution(
