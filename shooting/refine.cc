@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "ceres_gait/atomic_file.h"
+#include "ceres_gait/constraint_set.h"
 #include "ceres_gait/model_catalog.h"
 #include "ceres_gait/model_parameters.h"
 #include "ceres_gait/result_reader.h"
@@ -75,9 +76,11 @@ std::vector<double> Energies(const ProblemSpec& spec,
 
 // Makes `shooting` the refinement's solution: its row in the grids and the
 // energetic error against it.
-void AdoptGrid(ShootingSolution shooting, Refinement* refinement) {
+void AdoptGrid(ShootingSolution shooting,
+               int substeps,
+               Refinement* refinement) {
   refinement->shooting = std::move(shooting);
-  refinement->grids.push_back(GridLevelOf(refinement->shooting));
+  refinement->grids.push_back(GridLevelOf(refinement->shooting, substeps));
   const double reference = refinement->shooting.objective;
   refinement->energetic_error =
       std::abs(refinement->collocation_objective - reference) /
@@ -237,7 +240,7 @@ bool RefineCollocationResult(const std::string& result_path,
     return false;
   }
   refinement->grids.clear();
-  AdoptGrid(std::move(shooting), refinement);
+  AdoptGrid(std::move(shooting), options.substeps, refinement);
   return true;
 }
 
@@ -335,12 +338,135 @@ bool ReadShootingResult(const std::string& result_path,
       return fail("trajectory.t", "not increasing at row " + std::to_string(k));
     }
   }
+  // What a continuation starts from (results written before these keys
+  // existed have neither: a continuation then starts at zero multipliers).
+  if (shooting.contains("penalty")) {
+    if (!shooting["penalty"].is_number() ||
+        !(shooting["penalty"].get<double>() >= 0.0)) {
+      return fail("shooting.penalty", "not a number >= 0");
+    }
+    solution->penalty = shooting["penalty"].get<double>();
+  }
+  if (shooting.contains("multipliers")) {
+    const json& blocks = shooting["multipliers"];
+    if (!blocks.is_array()) return fail("shooting.multipliers", "not an array");
+    for (size_t b = 0; b < blocks.size(); ++b) {
+      const json& block = blocks[b];
+      ShootingSolution::BlockMultipliers parsed;
+      try {
+        parsed.group = block.at("group").get<int>();
+        parsed.node = block.at("node").get<int>();
+        parsed.values = block.at("values").get<std::vector<double>>();
+      } catch (const json::exception&) {
+        return fail("shooting.multipliers[" + std::to_string(b) + "]",
+                    "needs group, node and values (numbers)");
+      }
+      if (parsed.group < 0 || parsed.group >= kNumConstraintGroups) {
+        return fail(
+            "shooting.multipliers[" + std::to_string(b) + "].group",
+            std::to_string(parsed.group) + " is not a constraint group");
+      }
+      solution->multipliers.push_back(std::move(parsed));
+    }
+  }
   return true;
 }
 
-GridLevel GridLevelOf(const ShootingSolution& solution) {
+bool IsShootingResult(const std::string& result_path) {
+  json root;
+  std::string error;
+  return ReadJsonFile(ResultFile(result_path), &root, &error) &&
+         root.is_object() && root.value("method", "") == "multiple_shooting";
+}
+
+bool ReadRefinement(const std::string& result_path,
+                    Refinement* refinement,
+                    ShootingOptions* options,
+                    std::string* error) {
+  *refinement = Refinement();
+  if (!ReadShootingResult(
+          result_path, &refinement->spec, &refinement->shooting, error)) {
+    return false;
+  }
+  const std::string file = ResultFile(result_path);
+  // ReadShootingResult has parsed the file, so it is JSON.
+  json root;
+  ReadJsonFile(file, &root, error);
+  const auto fail = [&](const std::string& field, const std::string& why) {
+    *error = file + ": " + field + ": " + why;
+    return false;
+  };
+  ShootingSolution& s = refinement->shooting;
+  const json& metrics = root.value("metrics", json::object());
+  const json& collocation = root.value("collocation", json::object());
+  const json& shooting = root.value("shooting", json::object());
+  try {
+    s.objective = metrics.at("objective").get<double>();
+    s.positive_work = metrics.at("positive_work").get<double>();
+    s.max_violation = metrics.at("max_violation").get<double>();
+    s.usable = root.at("usable").get<bool>();
+    s.message = root.at("message").get<std::string>();
+  } catch (const json::exception&) {
+    return fail("metrics", "needs objective, positive_work and max_violation");
+  }
+  try {
+    refinement->collocation_path = collocation.at("path").get<std::string>();
+    refinement->collocation_objective =
+        collocation.at("objective").get<double>();
+    const json& sequence = collocation.value("sequence", json(nullptr));
+    refinement->sequence_text =
+        sequence.is_string() ? sequence.get<std::string>() : std::string();
+  } catch (const json::exception&) {
+    return fail("collocation", "needs path and objective");
+  }
+  refinement->sequence = s.phases;
+  try {
+    options->substeps = shooting.at("substeps").get<int>();
+    options->max_iterations_per_solve = shooting.value(
+        "iterations_per_solve", options->max_iterations_per_solve);
+    options->newton_iterations = shooting.at("newton_iterations").get<int>();
+    options->interior_clearance = shooting.at("interior_clearance").get<bool>();
+    options->work_cost_per_stage =
+        shooting.at("work_cost_per_stage").get<bool>();
+    if (!ParseTimeGauge(shooting.at("time_gauge").get<std::string>(),
+                        &options->time_gauge)) {
+      return fail("shooting.time_gauge", "must be auto, crossing or middle");
+    }
+    for (const json& grid : shooting.at("grids")) {
+      GridLevel level;
+      level.intervals_per_phase = grid.at("intervals_per_phase").get<int>();
+      // Results written before grids recorded it: the file's substeps.
+      level.substeps = grid.value("substeps", options->substeps);
+      const json& objective = grid.at("objective");
+      level.objective =
+          objective.is_number() ? objective.get<double>() : std::nan("");
+      level.usable = grid.at("usable").get<bool>();
+      level.max_violation = grid.at("max_violation").get<double>();
+      const json& stationarity = grid.value("stationarity", json(nullptr));
+      level.stationarity =
+          stationarity.is_number() ? stationarity.get<double>() : std::nan("");
+      level.outer_iterations = grid.at("outer_iterations").get<int>();
+      level.ceres_iterations = grid.at("ceres_iterations").get<int>();
+      level.time_s = grid.at("time_s").get<double>();
+      refinement->grids.push_back(level);
+    }
+  } catch (const json::exception&) {
+    return fail("shooting",
+                "needs substeps, newton_iterations, interior_clearance, "
+                "work_cost_per_stage, time_gauge and grids");
+  }
+  options->intervals_per_phase = s.intervals_per_phase;
+  if (!options->IsValid(error)) {
+    *error = file + ": shooting: " + *error;
+    return false;
+  }
+  return true;
+}
+
+GridLevel GridLevelOf(const ShootingSolution& solution, int substeps) {
   GridLevel level;
   level.intervals_per_phase = solution.intervals_per_phase;
+  level.substeps = substeps;
   level.objective = solution.objective;
   level.usable = solution.usable;
   level.max_violation = solution.max_violation;
@@ -363,7 +489,7 @@ bool RefineOnFinerGrids(const std::vector<int>& intervals_per_phase,
             refinement->spec, refinement->shooting, grid, &finer, error)) {
       return false;
     }
-    AdoptGrid(std::move(finer), refinement);
+    AdoptGrid(std::move(finer), grid.substeps, refinement);
   }
   return true;
 }
@@ -371,9 +497,9 @@ bool RefineOnFinerGrids(const std::vector<int>& intervals_per_phase,
 std::string GridTable(const Refinement& refinement) {
   const char* what = refinement.spec.cost == "cost_of_transport" ? "COT" : "W";
   std::ostringstream table;
-  table << "| intervals | " << what
+  table << "| intervals | RK4 steps | " << what
         << " | change | usable | max violation | stationarity | outer / "
-           "Ceres iterations | time |\n|---|---|---|---|---|---|---|---|\n";
+           "Ceres iterations | time |\n|---|---|---|---|---|---|---|---|---|\n";
   char line[256];
   for (size_t i = 0; i < refinement.grids.size(); ++i) {
     const GridLevel& level = refinement.grids[i];
@@ -387,8 +513,10 @@ std::string GridTable(const Refinement& refinement) {
     }
     std::snprintf(line,
                   sizeof(line),
-                  "| %d | %.6f | %s | %s | %.1e | %.1e | %d / %d | %.1f s |\n",
+                  "| %d | %d | %.6f | %s | %s | %.1e | %.1e | %d / %d | %.1f "
+                  "s |\n",
                   level.intervals_per_phase,
+                  level.substeps,
                   level.objective,
                   change,
                   level.usable ? "yes" : "no",
@@ -513,6 +641,7 @@ std::string RefinementJson(const Refinement& refinement,
   json grids = json::array();
   for (const GridLevel& level : refinement.grids) {
     grids.push_back({{"intervals_per_phase", level.intervals_per_phase},
+                     {"substeps", level.substeps},
                      {"objective", NumberOrNull(level.objective)},
                      {"usable", level.usable},
                      {"max_violation", level.max_violation},
@@ -522,18 +651,28 @@ std::string RefinementJson(const Refinement& refinement,
                      {"time_s", level.time_s}});
   }
   root["resimulation"] = ResimulationJson(refinement);
-  root["shooting"] = {{"intervals_per_phase", s.intervals_per_phase},
-                      {"substeps", options.substeps},
-                      {"outer_iterations", s.outer_iterations},
-                      {"ceres_iterations", s.ceres_iterations},
-                      {"newton_iterations", options.newton_iterations},
-                      {"newton_steps", s.newton_steps},
-                      {"interior_clearance", options.interior_clearance},
-                      {"work_cost_per_stage", options.work_cost_per_stage},
-                      {"time_gauge", ToString(options.time_gauge)},
-                      {"time_gauge_applied", s.time_gauge},
-                      {"stationarity", NumberOrNull(s.stationarity)},
-                      {"grids", grids}};
+  json multipliers = json::array();
+  for (const ShootingSolution::BlockMultipliers& block : s.multipliers) {
+    multipliers.push_back({{"group", block.group},
+                           {"node", block.node},
+                           {"values", block.values}});
+  }
+  root["shooting"] = {
+      {"intervals_per_phase", s.intervals_per_phase},
+      {"substeps", options.substeps},
+      {"iterations_per_solve", options.max_iterations_per_solve},
+      {"outer_iterations", s.outer_iterations},
+      {"ceres_iterations", s.ceres_iterations},
+      {"newton_iterations", options.newton_iterations},
+      {"newton_steps", s.newton_steps},
+      {"interior_clearance", options.interior_clearance},
+      {"work_cost_per_stage", options.work_cost_per_stage},
+      {"time_gauge", ToString(options.time_gauge)},
+      {"time_gauge_applied", s.time_gauge},
+      {"stationarity", NumberOrNull(s.stationarity)},
+      {"grids", grids},
+      {"penalty", s.penalty},
+      {"multipliers", multipliers}};
   const std::vector<double> energies = Energies(spec, s);
   root["trajectory"] = {{"t", s.t},
                         {"q", s.q},

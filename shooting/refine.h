@@ -27,11 +27,15 @@
 //   shooting    intervals_per_phase, substeps, outer_iterations,
 //               ceres_iterations, the options that change the problem
 //               (newton_iterations, interior_clearance, work_cost_per_stage,
-//               time_gauge and the gauge applied, time_gauge_applied),
-//               stationarity (of the last grid), and
+//               time_gauge and the gauge applied, time_gauge_applied,
+//               iterations_per_solve), stationarity (of the last grid), the
+//               penalty and the multipliers of every constraint block
+//               (group, node, values) the solve ended with, from which
+//               ReadRefinement continues, and
 //               grids: per grid solved (RefineOnFinerGrids), coarse to fine,
-//               intervals_per_phase, objective, usable, max_violation,
-//               stationarity, outer_iterations, ceres_iterations, time_s
+//               intervals_per_phase, substeps, objective, usable,
+//               max_violation, stationarity, outer_iterations,
+//               ceres_iterations, time_s
 // trajectory rows are the shooting nodes (not uniform in time) plus the end
 // of the stride; tau and tau_end of a row are the torques at the two ends
 // of the interval that starts there (linear in between).
@@ -67,6 +71,7 @@ bool ReadCollocationResult(const std::string& result_path,
 // intervals_per_phase intervals per phase.
 struct GridLevel {
   int intervals_per_phase = 0;
+  int substeps = 0;  // RK4 steps per interval
   double objective = 0.0;
   bool usable = false;
   double max_violation = 0.0;
@@ -96,8 +101,9 @@ struct Refinement {
   std::string resimulation_error;
 };
 
-// A GridLevel's figures of a solution.
-GridLevel GridLevelOf(const ShootingSolution& solution);
+// A GridLevel's figures of a solution integrated with `substeps` RK4 steps
+// per interval.
+GridLevel GridLevelOf(const ShootingSolution& solution, int substeps);
 
 // Reads RESULT_DIR/result.json (or the .json file itself), takes its
 // contact sequence (or the one `sequence_text` gives when not empty, parsed
@@ -128,9 +134,9 @@ bool RefineOnFinerGrids(const std::vector<int>& intervals_per_phase,
                         Refinement* refinement,
                         std::string* error);
 
-// The grids of a refinement as a Markdown table, one row each: the
-// objective and its change against the coarser grid, usable, the worst
-// violation, the stationarity, iterations and time.
+// The grids of a refinement as a Markdown table, one row each: the grid and
+// its RK4 steps, the objective and its change against the grid before, usable,
+// the worst violation, the stationarity, iterations and time.
 std::string GridTable(const Refinement& refinement);
 
 // A contact sequence from text: phases separated by commas, each a set of
@@ -156,6 +162,25 @@ bool ReadShootingResult(const std::string& result_path,
                         ProblemSpec* spec,
                         ShootingSolution* solution,
                         std::string* error);
+
+// True when result_path (RESULT_DIR or its result.json) holds a shooting
+// result (method "multiple_shooting").
+bool IsShootingResult(const std::string& result_path);
+
+// Reads a shooting result back as a refinement to continue
+// (RefineOnFinerGrids): ReadShootingResult's solution with its penalty and
+// multipliers, the refined collocation (path, objective, the sequence as
+// given), the grids solved so far, and in *options what the file records of
+// the options it was solved with (intervals_per_phase, substeps,
+// iterations_per_solve, newton_iterations, interior_clearance,
+// work_cost_per_stage, time_gauge; the others keep their values). A result
+// written before the penalty and multipliers were recorded continues from
+// zero multipliers and the initial penalty. False with a one-line *error
+// naming the file and the field.
+bool ReadRefinement(const std::string& result_path,
+                    Refinement* refinement,
+                    ShootingOptions* options,
+                    std::string* error);
 
 // The text of the shooting result.json.
 std::string RefinementJson(const Refinement& refinement,

@@ -548,9 +548,15 @@ bool ShootingFlags(ShootingOptions* options, std::string* error) {
 }
 
 bool FinerIntervalsFlag(std::vector<int>* intervals, std::string* error) {
+  return FinerIntervalsFlag(FLAGS_intervals, intervals, error);
+}
+
+bool FinerIntervalsFlag(int previous_grid,
+                        std::vector<int>* intervals,
+                        std::string* error) {
   intervals->clear();
   if (FLAGS_finer_intervals.empty()) return true;
-  int previous = FLAGS_intervals;
+  int previous = previous_grid;
   for (const std::string& item : SplitCommas(FLAGS_finer_intervals)) {
     char* end = nullptr;
     const long value = std::strtol(item.c_str(), &end, 10);
@@ -652,6 +658,15 @@ std::string Usage() {
            "result's contact sequence;\n"
            "                                      prints its energetic "
            "error\n"
+           "  ceres_gait refine SHOOTING_RESULT_DIR [--intervals=M] "
+           "[--finer_intervals=...]\n"
+           "        [--substeps=S] [--output_dir=DIR]\n"
+           "                                      continue a saved shooting "
+           "result from its solution\n"
+           "                                      and multipliers: on a finer "
+           "grid, or the same grid\n"
+           "                                      with other substeps (its "
+           "options otherwise)\n"
            "  ceres_gait refine SWEEP_DIR [--intervals=8] [--substeps=8]\n"
            "                                      every speed of a biped "
            "sweep with the walking and the\n"

@@ -67,6 +67,10 @@ bool ShootingFlags(ShootingOptions* options, std::string* error);
 // --finer_intervals (refine RESULT_DIR), parsed: each a multiple of the one
 // before (the first of --intervals); empty when not given. False with *error.
 bool FinerIntervalsFlag(std::vector<int>* intervals, std::string* error);
+// The same, the first a multiple of `previous_grid` instead.
+bool FinerIntervalsFlag(int previous_grid,
+                        std::vector<int>* intervals,
+                        std::string* error);
 // --sequence (refine), empty when not given.
 std::string SequenceFlag();
 // --reference of an apex sweep: true for "shooting", false for "none".

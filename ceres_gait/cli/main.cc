@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <set>
 #include <string>
 
 #include "ceres_gait/apex_sweep.h"
@@ -338,11 +339,115 @@ int Plot(const ParsedCommandLine& command_line) {
   return status;
 }
 
+// Writes a refinement into output_dir and prints its grids, sequence,
+// energetic error and re-simulation. The exit code: usable or not.
+int ReportRefinement(const Refinement& refinement,
+                     const ShootingOptions& options,
+                     const std::string& output_dir) {
+  std::string error;
+  if (!WriteRefinement(refinement, options, output_dir, &error)) {
+    std::cerr << "ceres_gait: " << error << "\n";
+    return kNotUsable;
+  }
+  const ShootingSolution& s = refinement.shooting;
+  const char* what = refinement.spec.cost == "cost_of_transport" ? "COT" : "W";
+  if (refinement.grids.size() > 1) std::cout << GridTable(refinement);
+  std::cout << "contact sequence: "
+            << DescribeContactSequence(refinement.spec, s.phases) << "\n"
+            << s.message << " (" << s.time_s << " s)\n"
+            << what << " collocation (" << ToString(refinement.spec.scheme)
+            << ") " << refinement.collocation_objective << ", " << what
+            << " shooting " << s.objective << ": energetic error "
+            << 100.0 * refinement.energetic_error << " %\n"
+            << "re-simulated: "
+            << (refinement.resimulation_error.empty()
+                    ? refinement.resimulation.summary
+                    : refinement.resimulation_error)
+            << "\n"
+            << "wrote " << output_dir << "/result.json\n";
+  return s.usable ? kUsable : kNotUsable;
+}
+
+// `refine SHOOTING_RESULT_DIR`: continues a saved shooting result on
+// --intervals (a multiple of its grid, or the same grid with other
+// --substeps: the integrator check) and then on --finer_intervals, from its
+// solution, penalty and multipliers. The options are the saved ones; the
+// shooting flags given override them.
+int ContinueRefinement(const ParsedCommandLine& command_line,
+                       const std::string& source) {
+  Refinement refinement;
+  ShootingOptions options;
+  ShootingOptions flags;
+  std::string error;
+  if (!ShootingFlags(&flags, &error)) return UsageError(error);
+  if (!ReadRefinement(source, &refinement, &options, &error)) {
+    return UsageError("refine: " + error);
+  }
+  if (!SequenceFlag().empty()) {
+    return UsageError(
+        "refine SHOOTING_RESULT_DIR continues the result's own sequence: "
+        "--sequence does not apply");
+  }
+  const std::set<std::string>& set = command_line.set_flags;
+  if (set.count("substeps")) options.substeps = flags.substeps;
+  if (set.count("iterations_per_solve")) {
+    options.max_iterations_per_solve = flags.max_iterations_per_solve;
+  }
+  if (set.count("newton_iterations")) {
+    options.newton_iterations = flags.newton_iterations;
+  }
+  if (set.count("interior_clearance")) {
+    options.interior_clearance = flags.interior_clearance;
+  }
+  if (set.count("work_cost_per_stage")) {
+    options.work_cost_per_stage = flags.work_cost_per_stage;
+  }
+  if (set.count("time_gauge")) options.time_gauge = flags.time_gauge;
+  options.verbosity = Verbose() ? 1 : 0;
+  const int saved_grid = refinement.shooting.intervals_per_phase;
+  std::vector<int> grids;
+  if (set.count("intervals")) {
+    if (flags.intervals_per_phase % saved_grid != 0) {
+      return UsageError(
+          "--intervals=" + std::to_string(flags.intervals_per_phase) +
+          ": not a multiple of the result's " + std::to_string(saved_grid) +
+          " intervals per phase");
+    }
+    grids.push_back(flags.intervals_per_phase);
+  }
+  std::vector<int> finer;
+  if (!FinerIntervalsFlag(
+          grids.empty() ? saved_grid : grids.back(), &finer, &error)) {
+    return UsageError(error);
+  }
+  grids.insert(grids.end(), finer.begin(), finer.end());
+  if (grids.empty()) {
+    return UsageError(
+        "refine SHOOTING_RESULT_DIR continues the result: give --intervals=M "
+        "(a multiple of its " +
+        std::to_string(saved_grid) + ") or --finer_intervals=M1,M2,...");
+  }
+  if (!RefineOnFinerGrids(grids, options, &refinement, &error)) {
+    return UsageError("refine: " + error);
+  }
+  // Beside the source by default: RESULT_DIR_m<intervals>_s<substeps>.
+  std::filesystem::path source_dir = source;
+  if (source_dir.extension() == ".json") source_dir = source_dir.parent_path();
+  const std::string output_dir =
+      set.count("output_dir") ? OutputDirectory(set, "")
+                              : source_dir.lexically_normal().string() + "_m" +
+                                    std::to_string(grids.back()) + "_s" +
+                                    std::to_string(options.substeps);
+  return ReportRefinement(refinement, options, output_dir);
+}
+
 int Refine(const ParsedCommandLine& command_line) {
   if (command_line.positional.size() != 1) {
     return UsageError("refine takes exactly one RESULT_DIR (got " +
                       std::to_string(command_line.positional.size()) + ")");
   }
+  const std::string& source = command_line.positional[0];
+  if (IsShootingResult(source)) return ContinueRefinement(command_line, source);
   ShootingOptions options;
   std::vector<int> finer_intervals;
   std::string error;
@@ -351,7 +456,6 @@ int Refine(const ParsedCommandLine& command_line) {
     return UsageError(error);
   }
   options.verbosity = Verbose() ? 1 : 0;
-  const std::string& source = command_line.positional[0];
   if (std::filesystem::is_regular_file(std::filesystem::path(source) /
                                        "sweep.json")) {
     if (!SequenceFlag().empty() || !finer_intervals.empty() ||
@@ -375,27 +479,7 @@ int Refine(const ParsedCommandLine& command_line) {
           : (std::filesystem::path(refinement.collocation_path).parent_path() /
              "shooting")
                 .string();
-  if (!WriteRefinement(refinement, options, output_dir, &error)) {
-    std::cerr << "ceres_gait: " << error << "\n";
-    return kNotUsable;
-  }
-  const ShootingSolution& s = refinement.shooting;
-  const char* what = refinement.spec.cost == "cost_of_transport" ? "COT" : "W";
-  if (refinement.grids.size() > 1) std::cout << GridTable(refinement);
-  std::cout << "contact sequence: "
-            << DescribeContactSequence(refinement.spec, s.phases) << "\n"
-            << s.message << " (" << s.time_s << " s)\n"
-            << what << " collocation (" << ToString(refinement.spec.scheme)
-            << ") " << refinement.collocation_objective << ", " << what
-            << " shooting " << s.objective << ": energetic error "
-            << 100.0 * refinement.energetic_error << " %\n"
-            << "re-simulated: "
-            << (refinement.resimulation_error.empty()
-                    ? refinement.resimulation.summary
-                    : refinement.resimulation_error)
-            << "\n"
-            << "wrote " << output_dir << "/result.json\n";
-  return s.usable ? kUsable : kNotUsable;
+  return ReportRefinement(refinement, options, output_dir);
 }
 
 // Re-simulates a saved shooting result: the summary line and a row per

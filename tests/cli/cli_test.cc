@@ -324,6 +324,54 @@ TEST_F(CliTest, RefineWritesTheShootingResult) {
   EXPECT_EQ(chain["trajectory"]["q"].size(), 25u);  // 3 x 8 nodes + end
   EXPECT_LE(chain["shooting"]["grids"][1]["objective"].get<double>(),
             1.0001 * chain["shooting"]["grids"][0]["objective"].get<double>());
+
+  // A saved shooting result continues from its solution, penalty and
+  // multipliers with its own options (RK4 4 steps here, not the flag's
+  // default 8): 4 -> 8 intervals from the file is the in-process chain
+  // above (the same objective and iterations, up to the summation order of
+  // two Ceres threads).
+  const std::string continued = Path("continued");
+  const ToolRun resumed = RunTool("refine " + hop +
+                                  "/shooting --finer_intervals=8 "
+                                  "--output_dir=" +
+                                  continued);
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
+  const nlohmann::json resumed_chain = ReadJson(continued + "/result.json");
+  EXPECT_EQ(resumed_chain["shooting"]["substeps"], 4);
+  ASSERT_EQ(resumed_chain["shooting"]["grids"].size(), 2u);
+  EXPECT_EQ(resumed_chain["shooting"]["grids"][0],
+            result["shooting"]["grids"][0]);
+  EXPECT_NEAR(resumed_chain["metrics"]["objective"].get<double>(),
+              chain["metrics"]["objective"].get<double>(),
+              1e-9 * chain["metrics"]["objective"].get<double>());
+  EXPECT_NEAR(resumed_chain["shooting"]["ceres_iterations"].get<double>(),
+              chain["shooting"]["ceres_iterations"].get<double>(),
+              0.05 * chain["shooting"]["ceres_iterations"].get<double>());
+  EXPECT_EQ(resumed_chain["collocation"]["objective"],
+            result["collocation"]["objective"]);
+  EXPECT_FALSE(resumed_chain["shooting"]["multipliers"].empty());
+  // The same grid with other RK4 steps (the integrator check): a second
+  // row on 4 intervals, 8 steps recorded, W within 1 % (the 4-step
+  // integration error of this grid), written beside the source by default.
+  const ToolRun integrator =
+      RunTool("refine " + hop + "/shooting --intervals=4 --substeps=8");
+  ASSERT_EQ(integrator.exit_code, 0) << integrator.output;
+  EXPECT_NE(integrator.output.find("| 4 | 8 | "), std::string::npos)
+      << integrator.output;
+  const nlohmann::json steps = ReadJson(hop + "/shooting_m4_s8/result.json");
+  EXPECT_EQ(steps["shooting"]["grids"][1]["substeps"], 8);
+  EXPECT_EQ(steps["shooting"]["substeps"], 8);
+  EXPECT_NEAR(steps["metrics"]["objective"].get<double>(),
+              result["metrics"]["objective"].get<double>(),
+              1e-2 * result["metrics"]["objective"].get<double>());
+  ExpectUsageError("refine " + hop + "/shooting", "--finer_intervals");
+  ExpectUsageError("refine " + hop + "/shooting --intervals=6",
+                   "not a multiple");
+  ExpectUsageError("refine " + hop + "/shooting --finer_intervals=4",
+                   "--finer_intervals");
+  ExpectUsageError(
+      "refine " + hop + "/shooting --intervals=8 --sequence=stance",
+      "--sequence");
   ExpectUsageError("refine " + hop + " --intervals=4 --finer_intervals=6",
                    "--finer_intervals");
   ExpectUsageError("refine " + hop + " --intervals=4 --finer_intervals=4",
@@ -336,9 +384,7 @@ TEST_F(CliTest, RefineWritesTheShootingResult) {
 
   ExpectUsageError("refine", "RESULT_DIR");
   ExpectUsageError("refine " + Path("nothing_here"), "cannot be read");
-  // A shooting result (nodes not uniform in time) is neither refined nor a
-  // sequence source.
-  ExpectUsageError("refine " + hop + "/shooting", "multiple-shooting result");
+  // A shooting result (nodes not uniform in time) is no sequence source.
   ExpectUsageError("refine " + hop + " --sequence=@" + hop + "/shooting",
                    "multiple-shooting result");
   ExpectUsageError("refine " + hop + " --intervals=0", "--intervals");

@@ -640,6 +640,17 @@ TEST(MultipleShootingTest, ReadShootingResultRefusesBadFiles) {
   edited = good;
   edited["trajectory"]["t"][5] = 0.0;
   refused(edited, "trajectory.t");
+  // What a continuation starts from (the saved file predates these keys).
+  edited = good;
+  edited["shooting"]["penalty"] = -1.0;
+  refused(edited, "shooting.penalty");
+  edited = good;
+  edited["shooting"]["multipliers"] = {{{"group", 1}, {"node", 0}}};
+  refused(edited, "shooting.multipliers[0]");
+  edited = good;
+  edited["shooting"]["multipliers"] = {
+      {{"group", 17}, {"node", 0}, {"values", {1.0}}}};
+  refused(edited, "shooting.multipliers[0].group");
 
   // Read, but a row of another width: the re-simulation refuses it.
   edited = good;
