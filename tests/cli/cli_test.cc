@@ -310,14 +310,20 @@ TEST_F(CliTest, RefineWritesTheShootingResult) {
 
   // --finer_intervals: the solve again on 8 intervals, from the 4-interval
   // solution; a row per grid in the table and in result.json.
-  const std::string grids = Path("grids");
-  const ToolRun chained = RunTool("refine " + hop +
-                                  " --intervals=4 --substeps=4 "
-                                  "--finer_intervals=8 --output_dir=" +
-                                  grids);
-  ASSERT_EQ(chained.exit_code, 0) << chained.output;
+  // `refine ARGUMENTS --output_dir=DIR` (exit 0), its output and result.
+  const auto refine_into =
+      [&](const std::string& arguments, const std::string& name, ToolRun* run) {
+        const std::string directory = Path(name);
+        *run = RunTool("refine " + arguments + " --output_dir=" + directory);
+        EXPECT_EQ(run->exit_code, 0) << run->output;
+        return ReadJson(directory + "/result.json");
+      };
+  ToolRun chained;
+  const nlohmann::json chain =
+      refine_into(hop + " --intervals=4 --substeps=4 --finer_intervals=8",
+                  "grids",
+                  &chained);
   EXPECT_NE(chained.output.find("| 8 | "), std::string::npos) << chained.output;
-  const nlohmann::json chain = ReadJson(grids + "/result.json");
   ASSERT_EQ(chain["shooting"]["grids"].size(), 2u);
   EXPECT_EQ(chain["shooting"]["grids"][0]["intervals_per_phase"], 4);
   EXPECT_EQ(chain["shooting"]["intervals_per_phase"], 8);
@@ -330,13 +336,9 @@ TEST_F(CliTest, RefineWritesTheShootingResult) {
   // default 8): 4 -> 8 intervals from the file is the in-process chain
   // above (the same objective and iterations, up to the summation order of
   // two Ceres threads).
-  const std::string continued = Path("continued");
-  const ToolRun resumed = RunTool("refine " + hop +
-                                  "/shooting --finer_intervals=8 "
-                                  "--output_dir=" +
-                                  continued);
-  ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
-  const nlohmann::json resumed_chain = ReadJson(continued + "/result.json");
+  ToolRun resumed;
+  const nlohmann::json resumed_chain =
+      refine_into(hop + "/shooting --finer_intervals=8", "continued", &resumed);
   EXPECT_EQ(resumed_chain["shooting"]["substeps"], 4);
   ASSERT_EQ(resumed_chain["shooting"]["grids"].size(), 2u);
   EXPECT_EQ(resumed_chain["shooting"]["grids"][0],
