@@ -226,6 +226,21 @@ bool ResimulateForModel(const ProblemSpec& spec,
         return false;
       }
     }
+    // The expected events the phase's end state is at (end_event_tolerance),
+    // before the simulation looks past the end.
+    const size_t last_row = static_cast<size_t>(p * m + m - 1);
+    const Vec<double, kN> q_end = x.template head<kN>();
+    const Vec<double, kN> qd_end = x.template tail<kN>();
+    const unsigned at_end = ExpectedEventsAtEnd(
+        model,
+        q_end,
+        qd_end,
+        torque_law(last_row)(
+            solution.t[last_row + 1] - solution.t[last_row], q_end, qd_end),
+        closed,
+        closing,
+        opening,
+        options.end_event_tolerance);
     // Whether an event is one of those that open the next phase.
     const auto expected = [&](const HybridEvent& event) {
       const bool touchdown = event.kind == HybridEvent::Kind::kTouchdown;
@@ -261,6 +276,14 @@ bool ResimulateForModel(const ProblemSpec& spec,
         phase.max_event_offset =
             std::max(phase.max_event_offset, std::abs(offset));
         last_match = std::max(last_match, offset);
+      }
+    }
+    for (int c = 0; c < kC; ++c) {
+      if ((at_end >> c & 1u) && !(matched >> c & 1u)) {
+        matched |= 1u << c;
+        ++phase.matched_events;
+        ++phase.events_at_end;
+        last_match = std::max(last_match, 0.0);
       }
     }
     for (const HybridEvent& event : phase.events) {
@@ -315,6 +338,7 @@ bool ResimulateForModel(const ProblemSpec& spec,
                         phase.duration);
     }
     resimulation->extra_events += phase.extra_events;
+    resimulation->events_at_end += phase.events_at_end;
     resimulation->phases.push_back(phase);
   }
   resimulation->summary =
@@ -325,6 +349,10 @@ bool ResimulateForModel(const ProblemSpec& spec,
               : "sequence NOT reproduced (" + worst_phase + ")") +
       ", events within " + Number(resimulation->max_event_offset) +
       " of the phase ends" +
+      (resimulation->events_at_end > 0
+           ? " (" + std::to_string(resimulation->events_at_end) +
+                 " at a phase end without crossing)"
+           : std::string()) +
       (resimulation->extra_events > 0
            ? ", " + std::to_string(resimulation->extra_events) +
                  " extra event(s) at phase ends"

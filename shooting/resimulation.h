@@ -37,14 +37,19 @@
 // simulation releases) is listed as extra. A phase whose first event is an
 // unexpected touchdown of a swing foot, and whose swing feet the held
 // simulation keeps within `graze_depth` below the ground, is grazed: the
-// sequence is then reproduced up to grazes.
+// sequence is then reproduced up to grazes. An expected event that the
+// simulation does not cross but that the phase ends at (a foot landing with
+// no approach velocity, whose gap goes to zero without crossing) is matched
+// at the end (ExpectedEventsAtEnd).
 #ifndef CERES_GAIT_SHOOTING_RESIMULATION_H_
 #define CERES_GAIT_SHOOTING_RESIMULATION_H_
 
+#include <cmath>
 #include <string>
 #include <vector>
 
 #include "ceres_gait/problem_spec.h"
+#include "shooting/contact_dynamics.h"
 #include "shooting/hybrid_simulation.h"
 #include "shooting/multiple_shooting.h"
 
@@ -67,6 +72,13 @@ struct ResimulationOptions {
   // Largest step of the held simulation [sqrt(l0/g)]: the lowest gap and
   // force are those at its samples.
   double sample_step = 1e-3;
+  // An expected event that the simulation does not cross but ends the phase
+  // at: the landing foot within this of the ground [l0], or the leaving
+  // foot's normal force within this of zero [m0 g]. The optimum lands a
+  // foot with no approach velocity where it can (an impact loses energy):
+  // measured on the biped's v = 1.0 run on 64 intervals, the foot ended its
+  // flight 3.8e-10 above the ground and never crossed.
+  double end_event_tolerance = 1e-6;
 };
 
 struct ResimulatedPhase {
@@ -90,6 +102,9 @@ struct ResimulatedPhase {
   double max_event_offset = 0.0;  // largest |t_event - duration| of those
   int unexpected_events = 0;      // before the window
   int extra_events = 0;           // inside the window, not expected
+  // Of the matched events, those the phase ends at without crossing
+  // (ResimulationOptions::end_event_tolerance).
+  int events_at_end = 0;
   // Not reproduced, but the first event is an unexpected touchdown of a
   // swing foot, and held, the phase's swing feet stay within graze_depth
   // of the ground.
@@ -109,9 +124,42 @@ struct Resimulation {
   // Every phase reproduced or grazed.
   bool reproduced_up_to_grazes = false;
   int extra_events = 0;
+  int events_at_end = 0;  // ResimulatedPhase::events_at_end, summed
   // One line: what agreed and what did not, with the worst phase.
   std::string summary;
 };
+
+// The expected events (touchdowns of the contacts in `closing`, lift-offs
+// of those in `opening`) that the state (q, q') with the contacts `closed`
+// and torques tau is at: an open contact of `closing` within `tolerance` of
+// the ground, or a closed contact of `opening` whose normal force of the
+// constrained dynamics is within `tolerance` of zero. One bit per contact.
+template <typename Model>
+unsigned ExpectedEventsAtEnd(const Model& model,
+                             const Vec<double, Model::kNumCoordinates>& q,
+                             const Vec<double, Model::kNumCoordinates>& qd,
+                             const Vec<double, Model::kNumInputs>& tau,
+                             unsigned closed,
+                             unsigned closing,
+                             unsigned opening,
+                             double tolerance) {
+  const auto gaps = model.ContactGaps(q);
+  Vec<double, Model::kNumContactForces> lambda =
+      Vec<double, Model::kNumContactForces>::Zero();
+  if (closed != 0) {
+    lambda = ConstrainedDynamics(model, q, qd, tau, closed).lambda;
+  }
+  unsigned at_end = 0;
+  for (int c = 0; c < Model::kNumContacts; ++c) {
+    const bool open = !(closed >> c & 1u);
+    const bool landed =
+        (closing >> c & 1u) && open && std::abs(gaps[c]) <= tolerance;
+    const bool left = (opening >> c & 1u) && !open &&
+                      std::abs(lambda[Model::NormalForceIndex(c)]) <= tolerance;
+    if (landed || left) at_end |= 1u << c;
+  }
+  return at_end;
+}
 
 // A few words on the outcome: "reproduced", "reproduced up to grazes
 // (1.2e-05 deep)" with the deepest penetration, or "NOT reproduced".

@@ -45,8 +45,13 @@
 // the plastic impact (eqs. 9-10) at the interval's end e (before the impact)
 // on a foot that was already down. A negative impulse would pull that foot
 // onto the ground; the event-driven simulation releases it instead, so the
-// prescribed sequence would not be what the dynamics does. Blocks: s [2n],
-// tau_j [nu], tau_j+1 [nu], T_p [1] (the interval's flow, shared).
+// prescribed sequence would not be what the dynamics does. And one per foot
+// that the touchdown releases (closed before, open after: a swap L -> R):
+// g = +Lambda_y,c of the impact with that foot kept closed as well. The
+// simulation releases a foot only when that impulse would pull (and the
+// plastic impact's complementarity has one solution), so a positive one
+// means the foot stays down. Blocks: s [2n], tau_j [nu], tau_j+1 [nu],
+// T_p [1] (the interval's flow, shared).
 //
 // ShootingIntervalInterior: inequalities g <= 0 between an interval's ends,
 // from the same flow (ShootingOptions::interior_clearance): g = -phi_y,c
@@ -834,15 +839,21 @@ class ShootingImpactImpulse final : public FlowResidual<Model> {
   ShootingImpactImpulse(std::shared_ptr<Flow> flow, const double* smoothing)
       : Base(flow, smoothing, Rows(flow->spec()), {}) {}
 
-  // The feet that stay closed through a touchdown (none: no rows).
+  // The feet that stay closed through a touchdown, and those it releases
+  // (none: no rows).
   static unsigned StayingClosed(const ShootingIntervalSpec& spec) {
-    if (spec.end != IntervalEnd::kTransition) return 0u;
-    if ((spec.next_closed & ~spec.closed) == 0u) return 0u;
+    if (!HasTouchdown(spec)) return 0u;
     return spec.closed & spec.next_closed;
+  }
+  static unsigned Released(const ShootingIntervalSpec& spec) {
+    if (!HasTouchdown(spec)) return 0u;
+    return spec.closed & ~spec.next_closed;
   }
   static int Rows(const ShootingIntervalSpec& spec) {
     int rows = 0;
-    for (int c = 0; c < kC; ++c) rows += StayingClosed(spec) >> c & 1u;
+    for (int c = 0; c < kC; ++c) {
+      rows += ((StayingClosed(spec) | Released(spec)) >> c) & 1u;
+    }
     return rows;
   }
 
@@ -884,20 +895,36 @@ class ShootingImpactImpulse final : public FlowResidual<Model> {
   }
 
  private:
-  // g_c = -Lambda_y,c for the feet that stay closed, in contact order.
+  static bool HasTouchdown(const ShootingIntervalSpec& spec) {
+    return spec.end == IntervalEnd::kTransition &&
+           (spec.next_closed & ~spec.closed) != 0u;
+  }
+
+  // g_c = -Lambda_y,c for the feet that stay closed, then g_c = +Lambda_y,c
+  // (with them kept closed) for the feet released, each in contact order.
   template <typename T>
   void Impulses(const Vec<T, 2 * kN>& end, T* g) const {
     const ShootingIntervalSpec& spec = this->flow().spec();
-    const Vec<T, Model::kNumContactForces> impulse =
-        ImpactMap(this->flow().model(),
-                  Vec<T, kN>(end.template head<kN>()),
-                  Vec<T, kN>(end.template tail<kN>()),
-                  spec.next_closed)
-            .second;
+    const Vec<T, kN> q = end.template head<kN>();
+    const Vec<T, kN> qd = end.template tail<kN>();
     int row = 0;
-    for (int c = 0; c < kC; ++c) {
-      if (StayingClosed(spec) >> c & 1u) {
-        g[row++] = -impulse[Model::NormalForceIndex(c)];
+    if (StayingClosed(spec) != 0u) {
+      const Vec<T, Model::kNumContactForces> impulse =
+          ImpactMap(this->flow().model(), q, qd, spec.next_closed).second;
+      for (int c = 0; c < kC; ++c) {
+        if (StayingClosed(spec) >> c & 1u) {
+          g[row++] = -impulse[Model::NormalForceIndex(c)];
+        }
+      }
+    }
+    if (Released(spec) != 0u) {
+      const Vec<T, Model::kNumContactForces> impulse =
+          ImpactMap(this->flow().model(), q, qd, spec.next_closed | spec.closed)
+              .second;
+      for (int c = 0; c < kC; ++c) {
+        if (Released(spec) >> c & 1u) {
+          g[row++] = impulse[Model::NormalForceIndex(c)];
+        }
       }
     }
   }

@@ -525,6 +525,11 @@ int Resimulate(const ParsedCommandLine& command_line) {
                     event.t);
       events += line;
     }
+    if (phase.events_at_end > 0) {
+      events += (events.empty() ? "" : ", ") +
+                std::to_string(phase.events_at_end) +
+                " at the end without crossing";
+    }
     std::snprintf(line,
                   sizeof(line),
                   "| %zu | %s | %.4g | %.2g | %.2g (%s, %.4g) | %.3g (%s, "

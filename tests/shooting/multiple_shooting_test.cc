@@ -145,6 +145,17 @@ TEST(ShootingResidualTest, IntervalJacobiansForEveryEnd) {
     double g = 0.0;
     ASSERT_TRUE(impulse->Evaluate(parameters, &g, nullptr));
     EXPECT_NEAR(g, -lambda[PlanarBiped::NormalForceIndex(0)], 1e-12);
+    // A swap (L -> R: the right foot lands as the left leaves): one row,
+    // the left foot's impulse of the impact with both feet closed, not
+    // negated (it must pull for the foot to be released).
+    spec.next_closed = 2u;
+    std::unique_ptr<ceres::CostFunction> swap(
+        ShootingImpactImpulse<PlanarBiped>::Create(biped, spec, &smoothing));
+    ASSERT_EQ(swap->num_residuals(), 1);
+    EXPECT_TRUE(JacobiansCorrect(*swap, blocks, RiddersOptions(1e-3), 1e-8));
+    double released = 0.0;
+    ASSERT_TRUE(swap->Evaluate(parameters, &released, nullptr));
+    EXPECT_NEAR(released, lambda[PlanarBiped::NormalForceIndex(0)], 1e-12);
     for (const auto& [closed, next_closed] :
          std::vector<std::pair<unsigned, unsigned>>{{0u, 1u}, {3u, 2u}}) {
       spec.closed = closed;
@@ -664,6 +675,60 @@ TEST(MultipleShootingTest, ReadShootingResultRefusesBadFiles) {
   EXPECT_FALSE(ResimulateShootingSolution(
       spec, solution, ResimulationOptions(), &resimulation, &error));
   EXPECT_NE(error.find("row 7"), std::string::npos) << error;
+}
+
+// An expected event that the state is at without crossing
+// (ExpectedEventsAtEnd): a landing foot within the tolerance of the ground
+// counts, one farther up does not, nor a foot that is not landing; a
+// leaving stance foot counts only when its normal force is within the
+// tolerance of zero.
+TEST(MultipleShootingTest, ExpectedEventsAtTheEndWithoutCrossing) {
+  const PlanarBiped biped;
+  Vec<double, 11> q = biped.NominalConfiguration();
+  const Vec<double, 11> qd = Vec<double, 11>::Zero();
+  const Vec<double, 4> tau = Vec<double, 4>::Zero();
+  // Both feet at the same height: lift the biped to put them at `gap`.
+  const auto at_gap = [&](double gap) {
+    Vec<double, 11> lifted = q;
+    lifted[PlanarBiped::kY] += gap - biped.ContactGaps(q)[0];
+    return lifted;
+  };
+  ASSERT_NEAR(biped.ContactGaps(q)[0], biped.ContactGaps(q)[1], 1e-12);
+  const double tolerance = 1e-6;
+  // Flight: L lands (closing L).
+  EXPECT_EQ(
+      ExpectedEventsAtEnd(biped, at_gap(5e-7), qd, tau, 0u, 1u, 0u, tolerance),
+      1u);
+  EXPECT_EQ(
+      ExpectedEventsAtEnd(biped, at_gap(-5e-7), qd, tau, 0u, 1u, 0u, tolerance),
+      1u);
+  EXPECT_EQ(
+      ExpectedEventsAtEnd(biped, at_gap(2e-6), qd, tau, 0u, 1u, 0u, tolerance),
+      0u);
+  // Both feet that close.
+  EXPECT_EQ(
+      ExpectedEventsAtEnd(biped, at_gap(5e-7), qd, tau, 0u, 3u, 0u, tolerance),
+      3u);
+  // R at the ground but not landing: nothing expected of it.
+  EXPECT_EQ(
+      ExpectedEventsAtEnd(biped, at_gap(5e-7), qd, tau, 0u, 0u, 0u, tolerance),
+      0u);
+  // Standing on L (closed), L leaving: its normal force (0.05 at the
+  // nominal configuration, at rest, without torques) is far from zero.
+  const Vec<double, 11> standing = at_gap(0.0);
+  const auto lambda = ConstrainedDynamics(biped, standing, qd, tau, 1u).lambda;
+  EXPECT_GT(lambda[PlanarBiped::NormalForceIndex(0)], 1e3 * tolerance);
+  EXPECT_EQ(
+      ExpectedEventsAtEnd(biped, standing, qd, tau, 1u, 0u, 1u, tolerance), 0u);
+  EXPECT_EQ(ExpectedEventsAtEnd(biped,
+                                standing,
+                                qd,
+                                tau,
+                                1u,
+                                0u,
+                                1u,
+                                2.0 * lambda[PlanarBiped::NormalForceIndex(0)]),
+            1u);
 }
 
 // A finer grid started on the coarse solution: the start is the coarse
