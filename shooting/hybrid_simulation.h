@@ -17,7 +17,8 @@
 //   touchdown of open contact i  the normal gap phi_y,i falls to 0 from
 //                                above: plastic impact (eqs. 9-10) closing
 //                                C + {i}; a contact whose normal impulse
-//                                comes out negative is released instead;
+//                                comes out negative is released instead
+//                                (a lift-off event at the same time);
 //   lift-off of closed contact i the normal force lambda_y,i falls to 0 from
 //                                above: C - {i}, no impact.
 // After every event, closed contacts whose normal force is negative are
@@ -306,6 +307,12 @@ bool SimulateHybrid(const Model& model,
         if (!pulling || pass == kC) {
           x.template tail<kN>() = qd_after;
           break;
+        }
+      }
+      // The feet the impact released leave at the touchdown.
+      for (int c = 0; c < kC; ++c) {
+        if ((closed >> c & 1u) && !(after_impact >> c & 1u)) {
+          result->events.push_back({t, c, HybridEvent::Kind::kLiftoff});
         }
       }
       closed = after_impact;

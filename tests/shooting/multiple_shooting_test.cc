@@ -677,6 +677,40 @@ TEST(MultipleShootingTest, ReadShootingResultRefusesBadFiles) {
   EXPECT_NE(error.find("row 7"), std::string::npos) << error;
 }
 
+// A saved walk without double support (tests/data/biped_swap_shooting.json:
+// L, then R; the right foot lands as the left leaves, and the impact with
+// both feet closed would pull on the left one). The event-driven simulation
+// releases the left foot at the touchdown and says so with a lift-off at
+// the same time, so phase 0 ends with both of its expected events.
+TEST(MultipleShootingTest, ResimulationReleasesTheLeavingFootOfASwap) {
+  const std::string file = std::string(CERES_GAIT_SOURCE_DIR) +
+                           "/tests/data/biped_swap_shooting.json";
+  ProblemSpec spec;
+  ShootingSolution solution;
+  std::string error;
+  ASSERT_TRUE(ReadShootingResult(file, &spec, &solution, &error)) << error;
+  ASSERT_EQ(solution.phases.size(), 2u);
+  EXPECT_EQ(solution.phases[0].closed, 1u);
+  EXPECT_EQ(solution.phases[1].closed, 2u);
+  Resimulation resimulation;
+  ASSERT_TRUE(ResimulateShootingSolution(
+      spec, solution, ResimulationOptions(), &resimulation, &error))
+      << error;
+  std::printf("re-simulated: %s\n", resimulation.summary.c_str());
+  const ResimulatedPhase& swap = resimulation.phases[0];
+  EXPECT_EQ(swap.expected_events, 2);
+  EXPECT_EQ(swap.matched_events, 2);
+  EXPECT_EQ(swap.unexpected_events, 0);
+  ASSERT_EQ(swap.events.size(), 2u);
+  EXPECT_EQ(swap.events[0].kind, HybridEvent::Kind::kTouchdown);
+  EXPECT_EQ(swap.events[0].contact, 1);
+  EXPECT_EQ(swap.events[1].kind, HybridEvent::Kind::kLiftoff);
+  EXPECT_EQ(swap.events[1].contact, 0);
+  EXPECT_EQ(swap.events[1].t, swap.events[0].t);
+  EXPECT_NEAR(swap.events[0].t, swap.duration, 1e-4);
+  EXPECT_TRUE(resimulation.reproduced_up_to_grazes);
+}
+
 // An expected event that the state is at without crossing
 // (ExpectedEventsAtEnd): a landing foot within the tolerance of the ground
 // counts, one farther up does not, nor a foot that is not landing; a
