@@ -562,6 +562,21 @@ TEST(MultipleShootingTest, ResimulationChecksTheSequence) {
   EXPECT_NE(error.find("no_such_model"), std::string::npos) << error;
 }
 
+// A shooting result saved under tests/data, read by ReadShootingResult.
+::testing::AssertionResult ReadSavedShootingResult(const std::string& name,
+                                                   ProblemSpec* spec,
+                                                   ShootingSolution* solution) {
+  std::string error;
+  if (ReadShootingResult(
+          std::string(CERES_GAIT_SOURCE_DIR) + "/tests/data/" + name,
+          spec,
+          solution,
+          &error)) {
+    return ::testing::AssertionSuccess();
+  }
+  return ::testing::AssertionFailure() << error;
+}
+
 // A saved biped reference (tests/data/biped_walk_shooting.json, the walking
 // reference of Fig. 8 at v = 0.25 on 8 intervals of 4 RK4 steps; the command
 // that wrote it is in the file): its swing foot skims the ground, held above
@@ -570,12 +585,11 @@ TEST(MultipleShootingTest, ResimulationChecksTheSequence) {
 // ReadShootingResult, the re-simulation classifies that as a graze, and no
 // longer when graze_depth is below the dip.
 TEST(MultipleShootingTest, ResimulationTellsGrazesOfASavedBipedWalk) {
-  const std::string file = std::string(CERES_GAIT_SOURCE_DIR) +
-                           "/tests/data/biped_walk_shooting.json";
   ProblemSpec spec;
   ShootingSolution solution;
   std::string error;
-  ASSERT_TRUE(ReadShootingResult(file, &spec, &solution, &error)) << error;
+  ASSERT_TRUE(
+      ReadSavedShootingResult("biped_walk_shooting.json", &spec, &solution));
   ASSERT_EQ(solution.phases.size(), 3u);
   EXPECT_EQ(solution.phases[0].closed, 1u);  // L, LR, R
   EXPECT_EQ(solution.phases[1].closed, 3u);
@@ -683,12 +697,11 @@ TEST(MultipleShootingTest, ReadShootingResultRefusesBadFiles) {
 // releases the left foot at the touchdown and says so with a lift-off at
 // the same time, so phase 0 ends with both of its expected events.
 TEST(MultipleShootingTest, ResimulationReleasesTheLeavingFootOfASwap) {
-  const std::string file = std::string(CERES_GAIT_SOURCE_DIR) +
-                           "/tests/data/biped_swap_shooting.json";
   ProblemSpec spec;
   ShootingSolution solution;
   std::string error;
-  ASSERT_TRUE(ReadShootingResult(file, &spec, &solution, &error)) << error;
+  ASSERT_TRUE(
+      ReadSavedShootingResult("biped_swap_shooting.json", &spec, &solution));
   ASSERT_EQ(solution.phases.size(), 2u);
   EXPECT_EQ(solution.phases[0].closed, 1u);
   EXPECT_EQ(solution.phases[1].closed, 2u);
