@@ -367,6 +367,12 @@ TEST_F(CliTest, RefineWritesTheShootingResult) {
               result["metrics"]["objective"].get<double>(),
               1e-2 * result["metrics"]["objective"].get<double>());
   ExpectUsageError("refine " + hop + "/shooting", "--finer_intervals");
+  // A shooting result without what a continuation needs (this one is
+  // trimmed to what resimulate reads) is refused, naming the field.
+  ExpectUsageError("refine " + std::string(CERES_GAIT_SOURCE_DIR) +
+                       "/tests/data/biped_walk_shooting.json "
+                       "--finer_intervals=16",
+                   "metrics");
   ExpectUsageError("refine " + hop + "/shooting --intervals=6",
                    "not a multiple");
   ExpectUsageError("refine " + hop + "/shooting --finer_intervals=4",
