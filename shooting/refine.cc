@@ -246,13 +246,14 @@ bool RefineCollocationResult(const std::string& result_path,
   return true;
 }
 
-bool ReadShootingResult(const std::string& result_path,
-                        ProblemSpec* spec,
-                        ShootingSolution* solution,
-                        std::string* error) {
-  const std::string file = ResultFile(result_path);
-  json root;
-  if (!ReadJsonFile(file, &root, error)) return false;
+namespace {
+
+// ReadShootingResult on the parsed `root` of `file`.
+bool ParseShootingResult(const std::string& file,
+                         const json& root,
+                         ProblemSpec* spec,
+                         ShootingSolution* solution,
+                         std::string* error) {
   if (!root.is_object() || root.value("method", "") != "multiple_shooting") {
     *error = file + ": not a multiple-shooting result (method)";
     return false;
@@ -374,6 +375,18 @@ bool ReadShootingResult(const std::string& result_path,
   return true;
 }
 
+}  // namespace
+
+bool ReadShootingResult(const std::string& result_path,
+                        ProblemSpec* spec,
+                        ShootingSolution* solution,
+                        std::string* error) {
+  const std::string file = ResultFile(result_path);
+  json root;
+  return ReadJsonFile(file, &root, error) &&
+         ParseShootingResult(file, root, spec, solution, error);
+}
+
 bool IsShootingResult(const std::string& result_path) {
   json root;
   std::string error;
@@ -386,14 +399,13 @@ bool ReadRefinement(const std::string& result_path,
                     ShootingOptions* options,
                     std::string* error) {
   *refinement = Refinement();
-  if (!ReadShootingResult(
-          result_path, &refinement->spec, &refinement->shooting, error)) {
+  const std::string file = ResultFile(result_path);
+  json root;
+  if (!ReadJsonFile(file, &root, error) ||
+      !ParseShootingResult(
+          file, root, &refinement->spec, &refinement->shooting, error)) {
     return false;
   }
-  const std::string file = ResultFile(result_path);
-  // ReadShootingResult has parsed the file, so it is JSON.
-  json root;
-  ReadJsonFile(file, &root, error);
   const auto fail = [&](const std::string& field, const std::string& why) {
     *error = file + ": " + field + ": " + why;
     return false;
