@@ -70,6 +70,8 @@ add_library(ceres_gait
   ceres_gait/multi_start.cc
   # shooting/: the multiple-shooting reference
   shooting/multiple_shooting.cc
+  shooting/node_spacing.cc
+  shooting/grid_extrapolation.cc
   shooting/refine.cc
   shooting/resimulation.cc
   shooting/newton_minimizer.cc

@@ -36,7 +36,8 @@ bool EndsWithPath(const std::string& path, const std::string& tail) {
 }
 
 // Reads an earlier refinement in `directory` into *reference when it was
-// written by multiple shooting with the same intervals, substeps, Newton
+// written by multiple shooting with the same intervals, node spacing
+// (uniform when not recorded), substeps, Newton
 // steps (ShootingOptions::newton_iterations; none when not recorded),
 // clearance (ShootingOptions::interior_clearance; at the nodes only when
 // not recorded), work cost (ShootingOptions::work_cost_per_stage; one
@@ -62,6 +63,8 @@ bool ReadEarlierReference(const std::string& directory,
       shooting.value("intervals_per_phase", -1) !=
           options.intervals_per_phase ||
       shooting.value("substeps", -1) != options.substeps ||
+      shooting.value("node_spacing", "uniform") !=
+          ToString(options.node_spacing) ||
       shooting.value("newton_iterations", 0) != options.newton_iterations ||
       shooting.value("interior_clearance", false) !=
           options.interior_clearance ||

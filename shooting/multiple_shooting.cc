@@ -269,7 +269,8 @@ double ExactIntervalWork(const Model& model,
 
 // The start of a finer grid on the coarse solution: coarse interval J of
 // phase p becomes fine intervals J r ... J r + r - 1 (r = fine / coarse
-// intervals per phase). Their torque nodes sample the coarse interval's
+// intervals per phase; the grids share their node spacing, which nests).
+// Their torque nodes sample the coarse interval's
 // linear torque, and their nodes are the coarse node integrated along it
 // with the fine grid's substeps, so that the start is feasible up to the
 // integration error.
@@ -286,8 +287,8 @@ void StartOnCoarseSolution(const Model& model,
   const int coarse_m = coarse.intervals_per_phase;
   const int m = static_cast<int>(torques->size()) / num_phases - 1;
   const int r = m / coarse_m;
+  const NodeSpacing spacing = coarse.node_spacing;
   for (int p = 0; p < num_phases; ++p) {
-    const double length = durations[p] / m;
     for (int big = 0; big < coarse_m; ++big) {
       const int c = p * coarse_m + big;
       const Vec<double, kNu> tau_a =
@@ -297,12 +298,20 @@ void StartOnCoarseSolution(const Model& model,
       Vec<double, 2 * kN> s;
       s.template head<kN>() = ConstVecMap<double, kN>(coarse.q[c].data());
       s.template tail<kN>() = ConstVecMap<double, kN>(coarse.qd[c].data());
+      // Where fine node j lies in coarse interval `big` (0 to 1).
+      const double big_start = NodeFraction(spacing, coarse_m, big);
+      const double big_length = IntervalFraction(spacing, coarse_m, big);
+      const auto within = [&](int j) {
+        return (NodeFraction(spacing, m, j) - big_start) / big_length;
+      };
       for (int i = 0; i < r; ++i) {
         const int j = big * r + i;
-        const Vec<double, kNu> start =
-            tau_a + (double(i) / r) * (tau_b - tau_a);
+        const Vec<double, kNu> start = tau_a + within(j) * (tau_b - tau_a);
         const Vec<double, kNu> end =
-            tau_a + (double(i + 1) / r) * (tau_b - tau_a);
+            i + 1 == r
+                ? tau_b
+                : Vec<double, kNu>(tau_a + within(j + 1) * (tau_b - tau_a));
+        const double length = durations[p] * IntervalFraction(spacing, m, j);
         std::copy(start.data(),
                   start.data() + kNu,
                   (*torques)[p * (m + 1) + j].begin());
@@ -449,7 +458,9 @@ bool SolveForModel(const ProblemSpec& spec,
     std::vector<double> q, qd;
     for (int p = 0; p < num_phases; ++p) {
       for (int j = 0; j <= m; ++j) {
-        const double t = phase_start + durations[p] * j / m;
+        const double t =
+            phase_start +
+            durations[p] * NodeFraction(options.node_spacing, m, j);
         if (j < m) {
           const int index = p * m + j;
           Interpolate(guess, t, &q, &qd);
@@ -461,7 +472,11 @@ bool SolveForModel(const ProblemSpec& spec,
         }
         // The collocation torque of the interval that holds t (inside the
         // phase: a little after its start, a little before its end).
-        const double inside = t + (j == m ? -0.25 : 0.25) * durations[p] / m;
+        const double inside =
+            t + (j == m
+                     ? -0.25 * IntervalFraction(options.node_spacing, m, j - 1)
+                     : 0.25 * IntervalFraction(options.node_spacing, m, j)) *
+                    durations[p];
         const int knot =
             std::clamp(static_cast<int>(std::ceil(inside / guess.h_value())),
                        1,
@@ -526,7 +541,7 @@ bool SolveForModel(const ProblemSpec& spec,
       const int index = p * m + j;
       ShootingIntervalSpec interval;
       interval.closed = phases[p].closed;
-      interval.fraction = 1.0 / m;
+      interval.fraction = IntervalFraction(options.node_spacing, m, j);
       interval.substeps = options.substeps;
       interval.interior_gaps = options.interior_clearance;
       interval.work_terms = options.work_cost_per_stage;
@@ -721,7 +736,7 @@ bool SolveForModel(const ProblemSpec& spec,
                 ConstVecMap<double, 2 * kN>(nodes[index].data())),
             Vec<double, kNu>(ConstVecMap<double, kNu>(torque(p, j))),
             Vec<double, kNu>(ConstVecMap<double, kNu>(torque(p, j + 1))),
-            durations[p] / m,
+            durations[p] * IntervalFraction(options.node_spacing, m, j),
             phases[p].closed,
             4 * options.substeps);
       }
@@ -876,6 +891,7 @@ bool SolveForModel(const ProblemSpec& spec,
   }
   solution->outer_iterations = outer;
   solution->intervals_per_phase = m;
+  solution->node_spacing = options.node_spacing;
   solution->penalty = penalty;
   solution->multipliers.clear();
   for (const ConstraintSet::Block& block : constraints.blocks()) {
@@ -920,7 +936,7 @@ bool SolveForModel(const ProblemSpec& spec,
                  torques[p * (m + 1) + j],
                  torques[p * (m + 1) + j + 1],
                  phases[p].closed);
-      t += durations[p] / m;
+      t += durations[p] * IntervalFraction(options.node_spacing, m, j);
     }
   }
   // The end: node 0 again for a cyclic problem (its mirror for a half
@@ -1079,6 +1095,13 @@ bool SolveMultipleShootingOnFinerGrid(const ProblemSpec& spec,
     *error = "shooting options: intervals_per_phase " + std::to_string(m) +
              " is not a multiple of the coarse solution's " +
              std::to_string(coarse_m);
+    return false;
+  }
+  if (options.node_spacing != coarse.node_spacing) {
+    *error = std::string("shooting options: node_spacing ") +
+             ToString(options.node_spacing) + " is not the coarse solution's " +
+             ToString(coarse.node_spacing) +
+             " (a finer grid continues only on nodes that nest)";
     return false;
   }
   // One sample per node and one for the end.

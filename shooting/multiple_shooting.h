@@ -34,6 +34,7 @@
 
 #include "ceres_gait/problem_spec.h"
 #include "ceres_gait/trajectory.h"
+#include "shooting/node_spacing.h"
 
 namespace ceres_gait {
 
@@ -63,6 +64,10 @@ struct ShootingOptions {
   // Shooting intervals per phase. More intervals: more accurate torques
   // (piecewise constant) and easier convergence, larger problems.
   int intervals_per_phase = 8;
+  // Where the nodes lie in each phase (shooting/node_spacing.h): uniform,
+  // or clustered at the phase's ends (cosine), where the walks' motor
+  // impulses are.
+  NodeSpacing node_spacing = NodeSpacing::kUniform;
   // RK4 steps per interval. The integration error falls as substeps^-4.
   int substeps = 8;
   // A collocation interval is in contact for a foot whose normal force
@@ -210,6 +215,7 @@ struct ShootingSolution {
     std::vector<double> values;
   };
   int intervals_per_phase = 0;
+  NodeSpacing node_spacing = NodeSpacing::kUniform;
   double penalty = 0.0;
   std::vector<BlockMultipliers> multipliers;
 };

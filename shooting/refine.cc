@@ -16,6 +16,7 @@
 #include "models/hopper1d.h"
 #include "models/planar_biped.h"
 #include "nlohmann/json.hpp"
+#include "shooting/grid_extrapolation.h"
 
 namespace ceres_gait {
 namespace {
@@ -100,6 +101,17 @@ void AdoptGrid(ShootingSolution shooting,
 json ContactValue(int contact, double value, double t) {
   if (contact < 0) return nullptr;
   return {{"contact", contact}, {"value", value}, {"t", t}};
+}
+
+// ExtrapolateGrid of the refinement's last three grids, or null.
+json GridExtrapolationJson(const std::vector<GridLevel>& grids) {
+  const GridExtrapolation e = ExtrapolateGrid(grids);
+  if (!e.valid) return json(nullptr);
+  return {
+      {"intervals_per_phase", {e.intervals[0], e.intervals[1], e.intervals[2]}},
+      {"order", e.order},
+      {"limit", e.limit},
+      {"finest_error", e.finest_error}};
 }
 
 json ResimulationJson(const Refinement& refinement) {
@@ -278,6 +290,12 @@ bool ParseShootingResult(const std::string& file,
     return fail("shooting.intervals_per_phase", "missing or < 1");
   }
   solution->intervals_per_phase = shooting["intervals_per_phase"].get<int>();
+  // Results written before the spacing was recorded: uniform.
+  const json& spacing = shooting.value("node_spacing", json("uniform"));
+  if (!spacing.is_string() ||
+      !ParseNodeSpacing(spacing.get<std::string>(), &solution->node_spacing)) {
+    return fail("shooting.node_spacing", "must be uniform or cosine");
+  }
   const bool biped = spec->model == PlanarBiped::Name();
   const int num_contacts = biped ? 2 : 1;
   const json& phases = root.value("phases", json::array());
@@ -470,6 +488,7 @@ bool ReadRefinement(const std::string& result_path,
                 "work_cost_per_stage, time_gauge and grids");
   }
   options->intervals_per_phase = s.intervals_per_phase;
+  options->node_spacing = s.node_spacing;
   if (!options->IsValid(error)) {
     *error = file + ": shooting: " + *error;
     return false;
@@ -673,6 +692,7 @@ std::string RefinementJson(const Refinement& refinement,
   }
   root["shooting"] = {
       {"intervals_per_phase", s.intervals_per_phase},
+      {"node_spacing", ToString(s.node_spacing)},
       {"substeps", options.substeps},
       {"iterations_per_solve", options.max_iterations_per_solve},
       {"outer_iterations", s.outer_iterations},
@@ -685,6 +705,7 @@ std::string RefinementJson(const Refinement& refinement,
       {"time_gauge_applied", s.time_gauge},
       {"stationarity", NumberOrNull(s.stationarity)},
       {"grids", grids},
+      {"grid_extrapolation", GridExtrapolationJson(refinement.grids)},
       {"penalty", s.penalty},
       {"multipliers", multipliers}};
   const std::vector<double> energies = Energies(spec, s);

@@ -1,10 +1,10 @@
 // The residuals of the multiple-shooting reference (shooting/
 // multiple_shooting.h). A phase p has a constant set C_p of closed contacts,
-// a free duration T_p and M_p shooting intervals of length T_p / M_p; each
-// interval j has a node state s = (q, q') [2n] and the torques tau_j,
-// tau_j+1 [nu] at its ends, between which the torque is linear (each phase
-// has M_p + 1 torque nodes, so torques may jump at events). D [1] is the
-// total duration sum_p T_p.
+// a free duration T_p and M_p shooting intervals of length T_p / M_p (or
+// graded: shooting/node_spacing.h); each interval j has a node state s = (q,
+// q') [2n] and the torques tau_j, tau_j+1 [nu] at its ends, between which the
+// torque is linear (each phase has M_p + 1 torque nodes, so torques may jump at
+// events). D [1] is the total duration sum_p T_p.
 //
 // FlowResidual: the base of the three residuals of an interval that share
 // its flow (ShootingFlow, integrated once per evaluation): the constraint,
@@ -102,7 +102,7 @@ enum class IntervalEnd { kContinue, kTransition, kPeriodic, kMirrored };
 
 struct ShootingIntervalSpec {
   unsigned closed = 0;    // C_p
-  double fraction = 1.0;  // interval length / T_p = 1 / M_p
+  double fraction = 1.0;  // interval length / T_p (1 / M_p when uniform)
   int substeps = 8;       // RK4 steps per interval
   // Whether the flow also records the gaps of the open contacts after every
   // RK4 step but the last (clearance between the nodes; NumInteriorGaps).

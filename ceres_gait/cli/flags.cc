@@ -115,6 +115,11 @@ DEFINE_string(time_gauge,
               "legs cross, as in collocation), middle (the middle of the "
               "phase it starts in) or auto (middle when that phase is a "
               "flight, crossing otherwise).");
+DEFINE_string(node_spacing,
+              ceres_gait::ToString(ceres_gait::ShootingOptions().node_spacing),
+              "refine: where the shooting nodes lie in each phase: uniform, "
+              "or cosine (Chebyshev points, clustered at the phase's ends, "
+              "where the biped's walks push their motors with impulses).");
 DEFINE_bool(interior_clearance,
             ceres_gait::ShootingOptions().interior_clearance,
             "refine: open feet above the ground at every RK4 step, not only "
@@ -187,6 +192,7 @@ const std::set<std::string>& KnownFlags() {
                                               "interior_clearance",
                                               "work_cost_per_stage",
                                               "time_gauge",
+                                              "node_spacing",
                                               "sequence"};
   return flags;
 }
@@ -541,6 +547,11 @@ bool ShootingFlags(ShootingOptions* options, std::string* error) {
              ": must be auto, crossing or middle";
     return false;
   }
+  if (!ParseNodeSpacing(FLAGS_node_spacing, &options->node_spacing)) {
+    *error =
+        "--node_spacing=" + FLAGS_node_spacing + ": must be uniform or cosine";
+    return false;
+  }
   options->intervals_per_phase = FLAGS_intervals;
   options->substeps = FLAGS_substeps;
   options->max_iterations_per_solve = FLAGS_iterations_per_solve;
@@ -652,7 +663,8 @@ std::string Usage() {
            "        [--finer_intervals=16,32,...]\n"
            "        [--iterations_per_solve=1000] [--newton_iterations=0]\n"
            "        [--nointerior_clearance] [--nowork_cost_per_stage]\n"
-           "        [--time_gauge=auto|crossing|middle]\n"
+           "        [--time_gauge=auto|crossing|middle] "
+           "[--node_spacing=uniform|cosine]\n"
            "        [--sequence=PHASE[:DURATION],...|@RESULT_DIR]\n"
            "                                      multiple shooting with the "
            "result's contact sequence;\n"

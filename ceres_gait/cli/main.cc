@@ -27,6 +27,7 @@
 #include "homotopy/homotopy_solver.h"
 #include "models/planar_biped.h"
 #include "nlohmann/json.hpp"
+#include "shooting/grid_extrapolation.h"
 #include "shooting/refine.h"
 #include "shooting/resimulation.h"
 
@@ -352,6 +353,9 @@ int ReportRefinement(const Refinement& refinement,
   const ShootingSolution& s = refinement.shooting;
   const char* what = refinement.spec.cost == "cost_of_transport" ? "COT" : "W";
   if (refinement.grids.size() > 1) std::cout << GridTable(refinement);
+  const std::string extrapolation =
+      DescribeGridExtrapolation(ExtrapolateGrid(refinement.grids), what);
+  if (!extrapolation.empty()) std::cout << extrapolation << "\n";
   std::cout << "contact sequence: "
             << DescribeContactSequence(refinement.spec, s.phases) << "\n"
             << s.message << " (" << s.time_s << " s)\n"
@@ -403,6 +407,14 @@ int ContinueRefinement(const ParsedCommandLine& command_line,
     options.work_cost_per_stage = flags.work_cost_per_stage;
   }
   if (set.count("time_gauge")) options.time_gauge = flags.time_gauge;
+  if (set.count("node_spacing") &&
+      flags.node_spacing != refinement.shooting.node_spacing) {
+    return UsageError(std::string("refine SHOOTING_RESULT_DIR continues on "
+                                  "the result's own node spacing (") +
+                      ToString(refinement.shooting.node_spacing) +
+                      "): --node_spacing=" + ToString(flags.node_spacing) +
+                      " does not nest with it");
+  }
   options.verbosity = Verbose() ? 1 : 0;
   const int saved_grid = refinement.shooting.intervals_per_phase;
   std::vector<int> grids;

@@ -367,6 +367,29 @@ TEST_F(CliTest, RefineWritesTheShootingResult) {
               result["metrics"]["objective"].get<double>(),
               1e-2 * result["metrics"]["objective"].get<double>());
   ExpectUsageError("refine " + hop + "/shooting", "--finer_intervals");
+  EXPECT_EQ(result["shooting"]["node_spacing"], "uniform");
+  EXPECT_TRUE(chain["shooting"]["grid_extrapolation"].is_null());  // 2 grids
+  // --node_spacing=cosine: recorded, and kept by a continuation from the
+  // file, whose nodes are then every other node of the finer grid.
+  ToolRun cosine_run;
+  const nlohmann::json cosine =
+      refine_into(hop + " --intervals=4 --substeps=4 --node_spacing=cosine",
+                  "cosine",
+                  &cosine_run);
+  EXPECT_EQ(cosine["shooting"]["node_spacing"], "cosine");
+  const nlohmann::json cosine_fine = refine_into(
+      Path("cosine") + " --finer_intervals=8", "cosine_8", &cosine_run);
+  EXPECT_EQ(cosine_fine["shooting"]["node_spacing"], "cosine");
+  ASSERT_EQ(cosine_fine["trajectory"]["t"].size(), 25u);
+  const double first = cosine_fine["phases"][0]["duration"].get<double>();
+  EXPECT_NEAR(cosine_fine["trajectory"]["t"][1].get<double>(),
+              first * 0.5 * (1.0 - std::cos(M_PI / 8.0)),
+              1e-9);
+  ExpectUsageError("refine " + hop + "/shooting --finer_intervals=8 " +
+                       "--node_spacing=cosine",
+                   "node spacing");
+  ExpectUsageError("refine " + hop + " --node_spacing=chebyshev",
+                   "--node_spacing");
   // A shooting result without what a continuation needs (this one is
   // trimmed to what resimulate reads) is refused, naming the field.
   ExpectUsageError("refine " + std::string(CERES_GAIT_SOURCE_DIR) +

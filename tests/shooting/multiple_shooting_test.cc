@@ -665,6 +665,9 @@ TEST(MultipleShootingTest, ReadShootingResultRefusesBadFiles) {
   edited = good;
   edited["trajectory"]["t"][5] = 0.0;
   refused(edited, "trajectory.t");
+  edited = good;
+  edited["shooting"]["node_spacing"] = "chebyshev";
+  refused(edited, "shooting.node_spacing");
   // What a continuation starts from (the saved file predates these keys).
   edited = good;
   edited["shooting"]["penalty"] = -1.0;
@@ -839,6 +842,73 @@ TEST(MultipleShootingTest, FinerGridStartsOnTheCoarseSolution) {
   EXPECT_FALSE(SolveMultipleShootingOnFinerGrid(
       spec, truncated, fine_options, &fine, &error));
   EXPECT_NE(error.find("coarse shooting solution"), std::string::npos) << error;
+}
+
+// Cosine node spacing (shooting/node_spacing.h) on hopper_hop: the nodes of
+// each phase lie at its start plus T_p (1 - cos(pi j / M)) / 2, the solve
+// converges to the hop the uniform grid finds, and a finer grid of the same
+// spacing starts exactly on it (the nodes nest), while one of the other
+// spacing is refused.
+TEST(MultipleShootingTest, CosineNodesContinueOnAFinerGrid) {
+  ProblemSpec spec;
+  ShootingOptions options;
+  options.node_spacing = NodeSpacing::kCosine;
+  ShootingSolution coarse;
+  double collocation_work = 0.0;
+  SolveHopperHopByShooting(12, &spec, &options, &coarse, &collocation_work);
+  if (HasFatalFailure()) return;
+  ASSERT_TRUE(coarse.usable) << coarse.message;
+  EXPECT_EQ(coarse.node_spacing, NodeSpacing::kCosine);
+  const int m = coarse.intervals_per_phase;
+  double phase_start = 0.0;
+  for (size_t p = 0; p < coarse.phases.size(); ++p) {
+    const double duration = coarse.phases[p].duration;
+    for (int j = 0; j < m; ++j) {
+      EXPECT_NEAR(coarse.t[p * m + j],
+                  phase_start + duration * 0.5 * (1.0 - std::cos(M_PI * j / m)),
+                  1e-12)
+          << "phase " << p << " node " << j;
+    }
+    phase_start += duration;
+  }
+  EXPECT_NEAR(coarse.t.back(), phase_start, 1e-12);
+  // The same optimum as the collocation's, on another grid.
+  EXPECT_NEAR(coarse.positive_work, collocation_work, 0.1 * collocation_work);
+
+  ShootingOptions fine_options = options;
+  fine_options.intervals_per_phase = 8;
+  fine_options.node_spacing = NodeSpacing::kUniform;
+  ShootingSolution fine;
+  std::string error;
+  EXPECT_FALSE(SolveMultipleShootingOnFinerGrid(
+      spec, coarse, fine_options, &fine, &error));
+  EXPECT_NE(error.find("node_spacing"), std::string::npos) << error;
+  fine_options.node_spacing = NodeSpacing::kCosine;
+  ASSERT_TRUE(SolveMultipleShootingOnFinerGrid(
+      spec, coarse, fine_options, &fine, &error))
+      << error;
+  // As for the uniform grid (FinerGridStartsOnTheCoarseSolution): the start
+  // is the coarse motion, up to the coarse integration error. That error
+  // grows like the interval length^5, and the widest cosine interval of 4 is
+  // sin(3 pi / 8) sin(pi / 8) = 0.354 of the phase against 0.25: 5.7x the
+  // uniform grid's bound of 3e-5 (measured 3.9e-5).
+  EXPECT_LT(fine.initial_violation, 1.5e-4);
+  EXPECT_NEAR(
+      fine.initial_objective, coarse.objective, 1e-5 * coarse.objective);
+  EXPECT_TRUE(fine.usable) << fine.message;
+  EXPECT_LE(fine.objective, coarse.objective * (1.0 + 1e-4));
+  for (int j = 0; j <= 4; ++j) {
+    EXPECT_NEAR(fine.t[2 * j] - fine.t[0],
+                fine.phases[0].duration * 0.5 * (1.0 - std::cos(M_PI * j / 4)),
+                1e-12);
+  }
+  std::printf(
+      "cosine nodes: 4 intervals W %.6f, 8 from it W %.6f (start %.6f, "
+      "violation %.1e)\n",
+      coarse.objective,
+      fine.objective,
+      fine.initial_objective,
+      fine.initial_violation);
 }
 
 // The time gauge (ShootingOptions::time_gauge) holds the start of a cyclic

@@ -1,0 +1,63 @@
+// Extrapolation of a refinement's objective to the grid limit
+// (shooting/grid_extrapolation.h).
+#include "shooting/grid_extrapolation.h"
+
+#include <cmath>
+#include <cstdio>
+
+namespace ceres_gait {
+
+GridExtrapolation ExtrapolateGrid(const std::vector<GridLevel>& grids) {
+  GridExtrapolation result;
+  if (grids.size() < 3) return result;
+  const GridLevel* level[3] = {
+      &grids[grids.size() - 3], &grids[grids.size() - 2], &grids.back()};
+  for (const GridLevel* l : level) {
+    if (!l->usable || !std::isfinite(l->objective) ||
+        l->substeps != level[0]->substeps || l->intervals_per_phase < 1) {
+      return result;
+    }
+  }
+  const int m0 = level[0]->intervals_per_phase;
+  const int m1 = level[1]->intervals_per_phase;
+  const int m2 = level[2]->intervals_per_phase;
+  if (m1 % m0 != 0 || m2 % m1 != 0) return result;
+  const int r = m1 / m0;
+  if (r < 2 || m2 / m1 != r) return result;
+  const double d1 = level[1]->objective - level[0]->objective;
+  const double d2 = level[2]->objective - level[1]->objective;
+  if (d1 == 0.0 || d2 == 0.0 || (d1 > 0.0) != (d2 > 0.0) ||
+      std::abs(d2) >= std::abs(d1)) {
+    return result;
+  }
+  result.valid = true;
+  result.intervals[0] = m0;
+  result.intervals[1] = m1;
+  result.intervals[2] = m2;
+  result.order = std::log(d1 / d2) / std::log(double(r));
+  result.limit = level[2]->objective + d2 * d2 / (d1 - d2);
+  result.finest_error =
+      (level[2]->objective - result.limit) / std::abs(result.limit);
+  return result;
+}
+
+std::string DescribeGridExtrapolation(const GridExtrapolation& extrapolation,
+                                      const char* what) {
+  if (!extrapolation.valid) return std::string();
+  char line[256];
+  std::snprintf(line,
+                sizeof(line),
+                "observed order %.2f from %d, %d, %d intervals: extrapolated "
+                "%s %.6f; %d intervals are %+.3f %% from it",
+                extrapolation.order,
+                extrapolation.intervals[0],
+                extrapolation.intervals[1],
+                extrapolation.intervals[2],
+                what,
+                extrapolation.limit,
+                extrapolation.intervals[2],
+                100.0 * extrapolation.finest_error);
+  return line;
+}
+
+}  // namespace ceres_gait
