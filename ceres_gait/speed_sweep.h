@@ -118,7 +118,9 @@ struct SweepCandidate {
 // sequence (ceres_gait/speed_sweep_reference.h).
 struct SpeedSweepReference {
   double speed = 0.0;
-  std::string gait;  // the prescribed sequence: "walking" or "running"
+  // The prescribed sequence: "walking", "running" or "swap_walking"
+  // (ReferenceGaits).
+  std::string gait;
   bool usable = false;
   std::string message;
   double cost_of_transport = NAN;

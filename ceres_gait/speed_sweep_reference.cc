@@ -15,6 +15,17 @@
 namespace ceres_gait {
 namespace {
 
+// The gait whose sequence is given, not taken from the sweep: walking
+// without double support, one foot landing as the other leaves.
+constexpr char kSwapWalking[] = "swap_walking";
+constexpr char kSwapWalkingSequence[] = "L,R";
+
+// The collocation gait a reference of `gait` starts from and takes its
+// sequence source from: a swap walk starts from a walk.
+std::string CollocationGait(const std::string& gait) {
+  return gait == kSwapWalking ? "walking" : gait;
+}
+
 std::string ReferenceDirectory(const std::string& gait, double speed) {
   char name[96];
   std::snprintf(name, sizeof(name), "shooting_%s/v%.4g", gait.c_str(), speed);
@@ -85,15 +96,18 @@ bool ReadEarlierReference(const std::string& directory,
                     reference->refined + "/result.json")) {
     return false;
   }
-  // The prescribed sequence: its own (null), or "@" + the source point.
+  // The prescribed sequence: its own (null), the swap walk's, or "@" + the
+  // source point.
   const nlohmann::json sequence =
       collocation.value("sequence", nlohmann::json());
   const bool own = reference->sequence_from == reference->refined;
-  if (own ? !sequence.is_null()
-          : !(sequence.is_string() &&
-              sequence.get<std::string>().rfind('@', 0) == 0 &&
-              EndsWithPath(sequence.get<std::string>().substr(1),
-                           reference->sequence_from))) {
+  if (reference->gait == kSwapWalking) {
+    if (sequence != kSwapWalkingSequence) return false;
+  } else if (own ? !sequence.is_null()
+                 : !(sequence.is_string() &&
+                     sequence.get<std::string>().rfind('@', 0) == 0 &&
+                     EndsWithPath(sequence.get<std::string>().substr(1),
+                                  reference->sequence_from))) {
     return false;
   }
   reference->usable = result["usable"].get<bool>();
@@ -115,9 +129,11 @@ bool ReadEarlierReference(const std::string& directory,
 }
 
 // The sequence RefineCollocationResult is given for `reference`: empty for
-// the refined point's own, else "@" and the source point's directory.
+// the refined point's own, the swap walk's, else "@" and the source point's
+// directory.
 std::string SequenceText(const std::string& sweep_dir,
                          const SpeedSweepReference& reference) {
+  if (reference.gait == kSwapWalking) return kSwapWalkingSequence;
   return reference.sequence_from == reference.refined
              ? std::string()
              : "@" + sweep_dir + "/" + reference.sequence_from;
@@ -162,7 +178,8 @@ bool RefineOne(const std::string& sweep_dir,
 }  // namespace
 
 const std::vector<std::string>& ReferenceGaits() {
-  static const std::vector<std::string> gaits = {"walking", "running"};
+  static const std::vector<std::string> gaits = {
+      "walking", "running", kSwapWalking};
   return gaits;
 }
 
@@ -284,15 +301,17 @@ bool RefineSpeedSweep(const std::string& sweep_dir,
       reference.speed = speed;
       reference.gait = gait;
       reference.directory = ReferenceDirectory(gait, speed);
-      const RefinementStart start = StartToRefine(result->points, speed, gait);
-      const int source = SequenceSource(result->points, gait);
+      const std::string like = CollocationGait(gait);
+      const RefinementStart start = StartToRefine(result->points, speed, like);
+      const int source = SequenceSource(result->points, like);
       if (start.directory.empty()) {
         reference.message = "no usable collocation result to refine";
-      } else if (source < 0) {
-        reference.message = "the sweep has no usable " + gait + " gait";
+      } else if (source < 0 && gait != kSwapWalking) {
+        reference.message = "the sweep has no usable " + like + " gait";
       } else {
         reference.refined = start.directory;
-        reference.sequence_from = start.label == gait
+        reference.sequence_from = gait == kSwapWalking ? kSwapWalkingSequence
+                                  : start.label == gait
                                       ? reference.refined
                                       : result->points[source].directory;
         if (!ReadEarlierReference(

@@ -1,16 +1,22 @@
 // The multiple-shooting reference of a biped speed sweep (paper Fig. 8): at
 // every speed of a sweep, the collocation gait is refined by multiple
-// shooting (shooting/refine.h) twice, once with the walking and once with
-// the running contact sequence prescribed. The figure then shows what each
-// prescribed gait costs with accurate dynamics (the wrong-gait penalty), and
-// how far each collocation scheme's COT is from it (the energetic error).
+// shooting (shooting/refine.h) three times, with the walking, the running
+// and the swap-walking contact sequence prescribed. The swap walk (L, R:
+// one foot lands as the other leaves) is the limit of a walk whose double
+// support shrinks to nothing; from v = 0.75 on it was the cheaper walk
+// (DESIGN.md section 7.18), where the L, LR, R walk did not converge. The
+// figure then shows what each prescribed gait costs with accurate dynamics (the
+// wrong-gait penalty), and how far each collocation scheme's COT is from it
+// (the energetic error).
 //
 // Sequences: the walking sequence is that of the sweep's usable point
 // labelled "walking" at the lowest speed, the running sequence that of the
 // usable point labelled "running" at the highest speed (a partial-trapezoid
 // point is preferred to a backward-Euler one at the same speed); its phase
 // durations are scaled to the stride time of the point refined. A point
-// whose own label is the prescribed gait keeps its own sequence.
+// whose own label is the prescribed gait keeps its own sequence. The swap
+// walk's sequence is "L,R" with equal durations; it starts where the walk
+// does.
 // Start: at each speed, the sweep's usable candidate with the prescribed
 // gait's label (a partial-trapezoid one first, then the lowest COT): the
 // sweep keeps every candidate, and a running trajectory is the better guess

@@ -55,6 +55,7 @@ GAIT_COLOURS = {
     "walking": "tab:blue",
     "elastic_walking": "tab:green",
     "running": "tab:red",
+    "swap_walking": "tab:cyan",  # a reference sequence only (L, R)
     "skipping": "tab:brown",
     "hopping": "tab:purple",
     "standing": "tab:gray",

@@ -33,6 +33,8 @@ double NodeFraction(NodeSpacing spacing, int intervals, int node) {
 }
 
 double IntervalFraction(NodeSpacing spacing, int intervals, int interval) {
+  // Uniform: 1 / M itself, not a difference of two rounded fractions.
+  if (spacing == NodeSpacing::kUniform) return 1.0 / intervals;
   return NodeFraction(spacing, intervals, interval + 1) -
          NodeFraction(spacing, intervals, interval);
 }

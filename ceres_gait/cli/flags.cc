@@ -134,8 +134,9 @@ DEFINE_string(sequence,
 DEFINE_string(reference,
               "none",
               "sweep: 'shooting' refines every apex height (Fig. 5), or "
-              "every speed with the walking and the running sequence "
-              "(Fig. 8), with the multiple-shooting reference (--intervals, "
+              "every speed with the walking, the running and the swap-walking "
+              "(L, R) sequence (Fig. 8), with the multiple-shooting reference "
+              "(--intervals, "
               "--substeps apply); 'none' does not.");
 DEFINE_string(
     loss,
@@ -681,9 +682,9 @@ std::string Usage() {
            "options otherwise)\n"
            "  ceres_gait refine SWEEP_DIR [--intervals=8] [--substeps=8]\n"
            "                                      every speed of a biped "
-           "sweep with the walking and the\n"
-           "                                      running sequence (Fig. 8's "
-           "reference)\n"
+           "sweep with the walking, the\n"
+           "                                      running and the swap-walking "
+           "sequence (Fig. 8's reference)\n"
            "  ceres_gait resimulate RESULT_DIR    re-simulate a shooting "
            "result with the event-driven\n"
            "                                      dynamics: does it do what "

@@ -474,7 +474,8 @@ int Refine(const ParsedCommandLine& command_line) {
         command_line.set_flags.count("output_dir")) {
       return UsageError(
           "refine SWEEP_DIR prescribes the sweep's walking and running "
-          "sequences and writes into SWEEP_DIR: --sequence, "
+          "sequences and the swap walk's, and writes into SWEEP_DIR: "
+          "--sequence, "
           "--finer_intervals and --output_dir do not apply");
     }
     return RefineSweep(source, options);

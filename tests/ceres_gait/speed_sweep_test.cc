@@ -210,12 +210,32 @@ void ExpectShootingReference(const fs::path& directory) {
   ASSERT_TRUE(RefineSpeedSweep(
       merged_dir.string(), shooting, &refined, &error, /*progress=*/false))
       << error;
-  ASSERT_EQ(refined.references.size(), 4u);  // 2 speeds x walking, running
+  // 2 speeds x walking, running, swap walking
+  const size_t num_gaits = ReferenceGaits().size();
+  ASSERT_EQ(num_gaits, 3u);
+  const size_t num_references = 2 * num_gaits;
+  ASSERT_EQ(refined.references.size(), num_references);
   int attempted = 0;
   for (size_t i = 0; i < refined.references.size(); ++i) {
     const SpeedSweepReference& reference = refined.references[i];
-    EXPECT_DOUBLE_EQ(reference.speed, i < 2 ? 0.4 : 0.5);
-    EXPECT_EQ(reference.gait, ReferenceGaits()[i % 2]);
+    EXPECT_DOUBLE_EQ(reference.speed, i < num_gaits ? 0.4 : 0.5);
+    EXPECT_EQ(reference.gait, ReferenceGaits()[i % num_gaits]);
+    if (reference.gait == "swap_walking") {
+      // Its sequence is given: L, then R, from the walk's start.
+      if (reference.refined.empty()) continue;
+      ++attempted;
+      EXPECT_EQ(reference.sequence_from, "L,R");
+      EXPECT_EQ(
+          reference.refined,
+          StartToRefine(refined.points, reference.speed, "walking").directory);
+      const nlohmann::json written =
+          ReadJson(merged_dir / reference.directory / "result.json");
+      EXPECT_EQ(written["collocation"]["sequence"], "L,R");
+      ASSERT_EQ(written["phases"].size(), 2u);
+      EXPECT_EQ(written["phases"][0]["contacts"], nlohmann::json::array({"L"}));
+      EXPECT_EQ(written["phases"][1]["contacts"], nlohmann::json::array({"R"}));
+      continue;
+    }
     const int source = SequenceSource(refined.points, reference.gait);
     if (source < 0) {
       EXPECT_NE(reference.message.find(reference.gait), std::string::npos)
@@ -260,22 +280,23 @@ void ExpectShootingReference(const fs::path& directory) {
           << reference.directory << " phase " << p;
     }
   }
-  std::printf("[ reference ] %d of 4 references had a sequence source\n",
-              attempted);
+  std::printf("[ reference ] %d of %zu references had a sequence source\n",
+              attempted,
+              num_references);
   const nlohmann::json sweep = ReadJson(merged_dir / "sweep.json");
-  EXPECT_EQ(sweep["reference"].size(), 4u);
+  EXPECT_EQ(sweep["reference"].size(), num_references);
   SpeedSweepResult again;
   ASSERT_TRUE(RefineSpeedSweep(
       merged_dir.string(), shooting, &again, &error, /*progress=*/false))
       << error;
-  ASSERT_EQ(again.references.size(), 4u);
-  for (size_t i = 0; i < 4; ++i) {
+  ASSERT_EQ(again.references.size(), num_references);
+  for (size_t i = 0; i < num_references; ++i) {
     if (refined.references[i].refined.empty()) continue;
     EXPECT_TRUE(again.references[i].reused) << again.references[i].directory;
     EXPECT_EQ(again.references[i].usable, refined.references[i].usable);
   }
   // A refinement that records another prescribed sequence is solved again.
-  for (size_t i = 0; i < 4; ++i) {
+  for (size_t i = 0; i < num_references; ++i) {
     if (refined.references[i].refined.empty()) continue;
     const fs::path file =
         merged_dir / refined.references[i].directory / "result.json";
@@ -286,7 +307,7 @@ void ExpectShootingReference(const fs::path& directory) {
     ASSERT_TRUE(RefineSpeedSweep(
         merged_dir.string(), shooting, &third, &error, /*progress=*/false))
         << error;
-    ASSERT_EQ(third.references.size(), 4u);
+    ASSERT_EQ(third.references.size(), num_references);
     EXPECT_FALSE(third.references[i].reused) << third.references[i].directory;
     EXPECT_NE(ReadJson(file)["collocation"]["sequence"], "@another/point");
     break;
