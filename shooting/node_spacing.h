@@ -11,11 +11,16 @@
 // (s_j(M) = s_{r j}(r M)), so a solution continues exactly on a finer grid
 // of the same spacing.
 //
-// Why cosine: the biped's walks push the motor of the leg that leaves the
-// ground with an impulse at the phase boundary. Torques are linear over an
-// interval, so that impulse is a ramp over the phase's first interval, and
-// the cost of transport converges at first order in that interval's length
-// (DESIGN.md section 7.18). Cosine nodes make that length O(1 / M^2).
+// Why cosine: torques are linear over an interval, so an impulse at a phase
+// boundary (the biped's swap walk yanks the length motor of the leg that
+// leaves the ground: a ramp over the phase's first interval with the same
+// area, 0.26, on 8, 16 and 32 intervals) costs in proportion to that
+// interval's length, which cosine nodes make O(1 / M^2). Measured on that
+// walk (v = 0.75, RK4 4; DESIGN.md section 7.18) it is not what limits the
+// grid convergence: COT 0.116335 on 8 cosine intervals against 0.114532
+// uniform, 0.111533 on 16 against 0.111527. The first-order convergence
+// comes from torque jumps inside the phases (from pushing to coasting),
+// which no fixed spacing resolves. Uniform stays the default.
 #ifndef CERES_GAIT_SHOOTING_NODE_SPACING_H_
 #define CERES_GAIT_SHOOTING_NODE_SPACING_H_
 

@@ -31,7 +31,8 @@ TEST(NodeSpacingTest, EndsOrderAndTheChebyshevFormula) {
             1.0,
             1e-15);
       }
-      EXPECT_NEAR(sum, 1.0, 1e-15);
+      // Up to M roundings (uniform: M times the rounded 1 / M).
+      EXPECT_NEAR(sum, 1.0, m * 2.3e-16);
     }
   }
   // The cosine grid's end intervals shrink like 1 / M^2 (pi^2 / (4 M^2)),
