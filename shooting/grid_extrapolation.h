@@ -8,10 +8,14 @@
 //   limit           W* ~ W(r^2 M) + d2 / (r^p - 1) = W(r^2 M) + d2^2 / (d1 -
 //   d2).
 // This is what a user needs when the grid converges slowly: the biped's
-// walks converge at first order (their optimal torques jump inside a phase,
-// from pushing to coasting, and a piecewise-linear torque that is continuous
-// in the phase resolves a jump within one interval; DESIGN.md section 7.18),
-// so a table of changes alone overstates how converged the finest grid is.
+// swap walk converged at first order up to 32 intervals (its torques are cut
+// at full positive power inside a phase, faster than one interval, and a
+// linear torque resolves the cut within that interval), so a table of
+// changes alone overstates how converged the finest grid is. It holds only
+// in the asymptotic range: from 8, 16, 32 intervals that walk gave order
+// 1.10 and a limit 0.6 % low; from 16, 32, 64, where the cut spans two
+// intervals, order 1.83 (DESIGN.md section 7.18). Compare the orders of
+// two successive triples.
 #ifndef CERES_GAIT_SHOOTING_GRID_EXTRAPOLATION_H_
 #define CERES_GAIT_SHOOTING_GRID_EXTRAPOLATION_H_
 

@@ -19,8 +19,9 @@
 // walk (v = 0.75, RK4 4; DESIGN.md section 7.18) it is not what limits the
 // grid convergence: COT 0.116335 on 8 cosine intervals against 0.114532
 // uniform, 0.111533 on 16 against 0.111527. The first-order convergence
-// comes from torque jumps inside the phases (from pushing to coasting),
-// which no fixed spacing resolves. Uniform stays the default.
+// comes from a torque cut inside the stance, at full positive power, that
+// a fixed spacing resolves only once its intervals are shorter than the cut.
+// Uniform stays the default.
 #ifndef CERES_GAIT_SHOOTING_NODE_SPACING_H_
 #define CERES_GAIT_SHOOTING_NODE_SPACING_H_
 
