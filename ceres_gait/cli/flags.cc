@@ -118,8 +118,8 @@ DEFINE_string(time_gauge,
 DEFINE_string(node_spacing,
               ceres_gait::ToString(ceres_gait::ShootingOptions().node_spacing),
               "refine: where the shooting nodes lie in each phase: uniform, "
-              "or cosine (Chebyshev points, clustered at the phase's ends, "
-              "where the biped's walks push their motors with impulses).");
+              "or cosine (Chebyshev points, clustered at the phase's ends; "
+              "on the biped's walk it measured no gain).");
 DEFINE_bool(interior_clearance,
             ceres_gait::ShootingOptions().interior_clearance,
             "refine: open feet above the ground at every RK4 step, not only "
