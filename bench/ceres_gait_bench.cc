@@ -123,8 +123,8 @@ DEFINE_string(linear_solver,
               "sparse_schur (default: the problem's).");
 DEFINE_string(sparse_linear_algebra,
               "",
-              "HomotopyOptions::sparse_linear_algebra: suite_sparse or "
-              "eigen_sparse (default: the problem's).");
+              "HomotopyOptions::sparse_linear_algebra: suite_sparse, "
+              "eigen_sparse or cx_sparse (default: the problem's).");
 DEFINE_string(trust_region_strategy,
               "",
               "HomotopyOptions::trust_region_strategy: levenberg_marquardt or "

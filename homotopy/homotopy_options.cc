@@ -1,5 +1,7 @@
 #include "homotopy/homotopy_options.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <sstream>
 
@@ -22,10 +24,11 @@ bool Fail(const char* field,
 }  // namespace
 
 bool HomotopyOptions::IsValid(std::string* error) const {
-  if (sparse_linear_algebra != "suite_sparse" &&
-      sparse_linear_algebra != "eigen_sparse") {
+  ceres::SparseLinearAlgebraLibraryType library;
+  if (!ParseSparseLinearAlgebra(sparse_linear_algebra, &library)) {
     *error = "sparse_linear_algebra = '" + sparse_linear_algebra +
-             "': expected suite_sparse or eigen_sparse";
+             "': expected suite_sparse, eigen_sparse or cx_sparse (one that "
+             "the installed Ceres was built with)";
     return false;
   }
   if (linear_solver != "sparse_normal_cholesky" &&
@@ -157,6 +160,23 @@ bool HomotopyOptions::IsValid(std::string* error) const {
     return Fail("num_threads", num_threads, "1 <= num_threads", error);
   }
   return true;
+}
+
+bool ParseSparseLinearAlgebra(const std::string& name,
+                              ceres::SparseLinearAlgebraLibraryType* type) {
+  // Ceres's names are the upper-case forms of the project's.
+  if (std::any_of(name.begin(), name.end(), [](char c) {
+        return std::isupper(static_cast<unsigned char>(c));
+      })) {
+    return false;
+  }
+  std::string upper = name;
+  std::transform(upper.begin(), upper.end(), upper.begin(), [](char c) {
+    return static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  });
+  return ceres::StringToSparseLinearAlgebraLibraryType(upper, type) &&
+         *type != ceres::NO_SPARSE &&
+         ceres::IsSparseLinearAlgebraLibraryTypeAvailable(*type);
 }
 
 }  // namespace ceres_gait

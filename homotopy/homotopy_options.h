@@ -11,6 +11,8 @@
 
 #include <string>
 
+#include "ceres/types.h"
+
 namespace ceres_gait {
 
 struct HomotopyOptions {
@@ -130,9 +132,11 @@ struct HomotopyOptions {
   // biped two threads save 20-35 % per iteration (DESIGN.md section 7.19).
   int num_threads = 2;
   // Sparse library of the SPARSE_NORMAL_CHOLESKY linear solver:
-  // "suite_sparse" (CHOLMOD) or "eigen_sparse" (Eigen's simplicial
-  // Cholesky, which factorised the biped's normal equations at N = 40 in half
-  // the time of CHOLMOD: bench/).
+  // "suite_sparse" (CHOLMOD), "eigen_sparse" (Eigen's simplicial Cholesky,
+  // which factorised the biped's normal equations at N = 40 in half the time
+  // of CHOLMOD: bench/) or "cx_sparse" (CXSparse, where the installed Ceres
+  // has it: 5-15 % fewer instructions per iteration than CHOLMOD on hopper_hop
+  // at N <= 100, DESIGN.md section 7.19; Ceres 2.2 removes it).
   std::string sparse_linear_algebra = "suite_sparse";
   // Linear solver of the trust-region step: "sparse_normal_cholesky" (J^T J
   // factorised whole) or "sparse_schur" (the per-knot contact-force blocks
@@ -152,6 +156,12 @@ struct HomotopyOptions {
 
   bool IsValid(std::string* error) const;
 };
+
+// The Ceres library named by HomotopyOptions::sparse_linear_algebra (its
+// lower-case Ceres name, e.g. "suite_sparse"); false if there is none of that
+// name or the installed Ceres was built without it.
+bool ParseSparseLinearAlgebra(const std::string& name,
+                              ceres::SparseLinearAlgebraLibraryType* type);
 
 }  // namespace ceres_gait
 

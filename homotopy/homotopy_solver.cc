@@ -30,9 +30,9 @@ ceres::Solver::Options StageSolverOptions(const HomotopyOptions& options,
   solver.linear_solver_type = options.linear_solver == "sparse_schur"
                                   ? ceres::SPARSE_SCHUR
                                   : ceres::SPARSE_NORMAL_CHOLESKY;
-  solver.sparse_linear_algebra_library_type =
-      options.sparse_linear_algebra == "eigen_sparse" ? ceres::EIGEN_SPARSE
-                                                      : ceres::SUITE_SPARSE;
+  // IsValid() has accepted the name.
+  ParseSparseLinearAlgebra(options.sparse_linear_algebra,
+                           &solver.sparse_linear_algebra_library_type);
   solver.function_tolerance = options.stage_function_tolerance;
   solver.gradient_tolerance = 1e-14;
   solver.parameter_tolerance = 1e-14;

@@ -2,12 +2,14 @@
 // relaxation schedule reaches its final value with the expected number of
 // stages; a non-convergent run says which constraint failed and where;
 // a looser intermediate tolerance shortens only the early stages; restarts
-// from the solution keep only improvements.
+// from the solution keep only improvements; every sparse library the
+// installed Ceres has reaches the same simulation.
 #include "homotopy/homotopy_solver.h"
 
 #include <cmath>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "ceres_gait/builtin_problems.h"
 #include "gtest/gtest.h"
@@ -81,6 +83,53 @@ TEST(HomotopySolver, ScheduleReachesTheFinalRelaxation) {
   EXPECT_EQ(summary.termination, HomotopyTermination::kConverged);
   EXPECT_EQ(summary.failed_constraint, "");
   EXPECT_NE(summary.FullReport().find("stage  0"), std::string::npos);
+}
+
+TEST(HomotopyOptions, SparseLibrariesAreCeresNamesInLowerCase) {
+  ceres::SparseLinearAlgebraLibraryType type;
+  ASSERT_TRUE(ParseSparseLinearAlgebra("suite_sparse", &type));
+  EXPECT_EQ(type, ceres::SUITE_SPARSE);
+  ASSERT_TRUE(ParseSparseLinearAlgebra("eigen_sparse", &type));
+  EXPECT_EQ(type, ceres::EIGEN_SPARSE);
+  EXPECT_FALSE(ParseSparseLinearAlgebra("SUITE_SPARSE", &type));
+  EXPECT_FALSE(ParseSparseLinearAlgebra("no_sparse", &type));
+  EXPECT_FALSE(ParseSparseLinearAlgebra("dense", &type));
+  EXPECT_FALSE(ParseSparseLinearAlgebra("", &type));
+  HomotopyOptions options;
+  std::string error;
+  options.sparse_linear_algebra = "cx_sparse";
+  EXPECT_EQ(options.IsValid(&error),
+            ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::CX_SPARSE))
+      << error;
+}
+
+// The passive drop is a simulation: its solution is unique, so the linear
+// algebra may change the path but not where it ends.
+TEST(HomotopySolver, EverySparseLibraryReachesTheSameSimulation) {
+  std::vector<double> reference;
+  for (const char* library : {"suite_sparse", "eigen_sparse", "cx_sparse"}) {
+    ceres::SparseLinearAlgebraLibraryType type;
+    if (!ParseSparseLinearAlgebra(library, &type)) continue;
+    auto problem = PassiveProblem(0.2);
+    HomotopyOptions options = problem->spec().homotopy;
+    options.sparse_linear_algebra = library;
+    HomotopySummary summary;
+    SolveHomotopy(options, problem.get(), &summary);
+    ASSERT_TRUE(summary.IsSolutionUsable()) << library;
+    const Trajectory& trajectory = problem->trajectory();
+    std::vector<double> heights;
+    for (int k = 0; k < trajectory.num_knots(); ++k) {
+      heights.push_back(trajectory.q(k)[0]);
+    }
+    if (reference.empty()) {
+      reference = heights;
+      continue;
+    }
+    ASSERT_EQ(heights.size(), reference.size());
+    for (size_t k = 0; k < heights.size(); ++k) {
+      EXPECT_NEAR(heights[k], reference[k], 1e-6) << library << " knot " << k;
+    }
+  }
 }
 
 TEST(HomotopySolver, NotConvergedSaysWhichConstraintAndWhere) {
