@@ -7,11 +7,15 @@
 
 namespace ceres_gait {
 
-GridExtrapolation ExtrapolateGrid(const std::vector<GridLevel>& grids) {
+namespace {
+
+// Aitken's extrapolation of grids[end - 3 .. end - 1].
+GridExtrapolation ExtrapolateTriple(const std::vector<GridLevel>& grids,
+                                    size_t end) {
   GridExtrapolation result;
-  if (grids.size() < 3) return result;
+  if (end < 3 || end > grids.size()) return result;
   const GridLevel* level[3] = {
-      &grids[grids.size() - 3], &grids[grids.size() - 2], &grids.back()};
+      &grids[end - 3], &grids[end - 2], &grids[end - 1]};
   for (const GridLevel* l : level) {
     if (!l->usable || !std::isfinite(l->objective) ||
         l->substeps != level[0]->substeps || l->intervals_per_phase < 1) {
@@ -41,18 +45,43 @@ GridExtrapolation ExtrapolateGrid(const std::vector<GridLevel>& grids) {
   return result;
 }
 
+}  // namespace
+
+GridExtrapolation ExtrapolateGrid(const std::vector<GridLevel>& grids) {
+  GridExtrapolation result = ExtrapolateTriple(grids, grids.size());
+  if (!result.valid || grids.size() < 4) return result;
+  const GridExtrapolation previous = ExtrapolateTriple(grids, grids.size() - 1);
+  // Its RK4 steps equal the last triple's: the two share two grids.
+  if (!previous.valid) return result;
+  result.has_previous_order = true;
+  result.previous_order = previous.order;
+  result.steady = std::abs(result.order - previous.order) <=
+                  kSteadyOrderTolerance * std::abs(result.order);
+  return result;
+}
+
 std::string DescribeGridExtrapolation(const GridExtrapolation& extrapolation,
                                       const char* what) {
   if (!extrapolation.valid) return std::string();
-  char line[256];
+  char previous[128] = "";
+  if (extrapolation.has_previous_order) {
+    std::snprintf(
+        previous,
+        sizeof(previous),
+        " (%.2f from the three before: %s)",
+        extrapolation.previous_order,
+        extrapolation.steady ? "steady" : "not steady, the limit is a guess");
+  }
+  char line[384];
   std::snprintf(line,
                 sizeof(line),
-                "observed order %.2f from %d, %d, %d intervals: extrapolated "
-                "%s %.6f; %d intervals are %+.3f %% from it",
+                "observed order %.2f from %d, %d, %d intervals%s: "
+                "extrapolated %s %.6f; %d intervals are %+.3f %% from it",
                 extrapolation.order,
                 extrapolation.intervals[0],
                 extrapolation.intervals[1],
                 extrapolation.intervals[2],
+                previous,
                 what,
                 extrapolation.limit,
                 extrapolation.intervals[2],

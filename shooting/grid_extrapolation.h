@@ -26,6 +26,13 @@
 
 namespace ceres_gait {
 
+// Largest |p - p_previous| / p of two successive triples for which the
+// extrapolation is called steady. The v = 0.75 swap walk's 1.10 then 1.83
+// (40 %) is not: its first limit was 0.6 % low. The v = 1.0 run's 2.35 then
+// 2.02 (16 %) is: its two limits agree to 1.2e-4 relative, about the finest
+// grid's own distance from the limit.
+inline constexpr double kSteadyOrderTolerance = 0.25;
+
 struct GridExtrapolation {
   // False when the last three grids do not allow it: fewer than three, other
   // RK4 steps, a ratio of intervals that is not the same integer r >= 2
@@ -37,13 +44,21 @@ struct GridExtrapolation {
   double limit = 0.0;            // W*
   // (W(r^2 M) - W*) / |W*|: how far the finest grid is from the limit.
   double finest_error = 0.0;
+  // The order of the three grids before the last (grids[n-4 .. n-2]), when
+  // those are valid by the same rules.
+  bool has_previous_order = false;
+  double previous_order = 0.0;
+  // has_previous_order and |order - previous_order| <= kSteadyOrderTolerance
+  // * order: the grids are in the asymptotic range as far as four can tell.
+  bool steady = false;
 };
 
 GridExtrapolation ExtrapolateGrid(const std::vector<GridLevel>& grids);
 
-// One line for the refinement's report: "observed order 1.07 from 8, 16, 32
-// intervals: extrapolated COT 0.108723; 32 intervals are +1.29 % from it",
-// or an empty string when the extrapolation is not valid.
+// One line for the refinement's report: "observed order 1.83 from 16, 32, 64
+// intervals (1.10 from the three before: not steady, the limit is a guess):
+// extrapolated COT 0.109575; 64 intervals are +0.141 % from it", or an empty
+// string when the extrapolation is not valid.
 std::string DescribeGridExtrapolation(const GridExtrapolation& extrapolation,
                                       const char* what);
 

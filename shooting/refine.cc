@@ -111,7 +111,10 @@ json GridExtrapolationJson(const std::vector<GridLevel>& grids) {
       {"intervals_per_phase", {e.intervals[0], e.intervals[1], e.intervals[2]}},
       {"order", e.order},
       {"limit", e.limit},
-      {"finest_error", e.finest_error}};
+      {"finest_error", e.finest_error},
+      {"previous_order",
+       e.has_previous_order ? json(e.previous_order) : json(nullptr)},
+      {"steady", e.steady}};
 }
 
 json ResimulationJson(const Refinement& refinement) {
