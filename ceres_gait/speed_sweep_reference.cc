@@ -47,14 +47,14 @@ bool EndsWithPath(const std::string& path, const std::string& tail) {
 }
 
 // Reads an earlier refinement in `directory` into *reference when it was
-// written by multiple shooting with the same intervals, node spacing
-// (uniform when not recorded), substeps, Newton
+// written by multiple shooting with the same intervals, iterations per inner
+// solve (ShootingOptions::max_iterations_per_solve; solved again when not
+// recorded), node spacing (uniform when not recorded), substeps, Newton
 // steps (ShootingOptions::newton_iterations; none when not recorded),
 // clearance (ShootingOptions::interior_clearance; at the nodes only when
 // not recorded), work cost (ShootingOptions::work_cost_per_stage; one
 // residual per interval when not recorded) and time gauge
-// (ShootingOptions::time_gauge; the legs' crossing when not recorded),
-// from
+// (ShootingOptions::time_gauge; the legs' crossing when not recorded), from
 // the same collocation result (reference->refined) and with the same
 // prescribed sequence (reference->sequence_from). A refinement that does
 // not record its sequence is solved again.
@@ -74,6 +74,8 @@ bool ReadEarlierReference(const std::string& directory,
       shooting.value("intervals_per_phase", -1) !=
           options.intervals_per_phase ||
       shooting.value("substeps", -1) != options.substeps ||
+      shooting.value("iterations_per_solve", -1) !=
+          options.max_iterations_per_solve ||
       shooting.value("node_spacing", "uniform") !=
           ToString(options.node_spacing) ||
       shooting.value("newton_iterations", 0) != options.newton_iterations ||

@@ -295,23 +295,39 @@ void ExpectShootingReference(const fs::path& directory) {
     EXPECT_TRUE(again.references[i].reused) << again.references[i].directory;
     EXPECT_EQ(again.references[i].usable, refined.references[i].usable);
   }
-  // A refinement that records another prescribed sequence is solved again.
+  // A refinement that records another prescribed sequence, or another
+  // iteration budget per inner solve, is solved again; the others are reused.
+  std::vector<size_t> refined_indices;
   for (size_t i = 0; i < num_references; ++i) {
-    if (refined.references[i].refined.empty()) continue;
-    const fs::path file =
-        merged_dir / refined.references[i].directory / "result.json";
-    nlohmann::json changed = ReadJson(file);
-    changed["collocation"]["sequence"] = "@another/point";
-    std::ofstream(file) << changed.dump();
-    SpeedSweepResult third;
-    ASSERT_TRUE(RefineSpeedSweep(
-        merged_dir.string(), shooting, &third, &error, /*progress=*/false))
-        << error;
-    ASSERT_EQ(third.references.size(), num_references);
-    EXPECT_FALSE(third.references[i].reused) << third.references[i].directory;
-    EXPECT_NE(ReadJson(file)["collocation"]["sequence"], "@another/point");
-    break;
+    if (!refined.references[i].refined.empty()) refined_indices.push_back(i);
   }
+  ASSERT_GE(refined_indices.size(), 2u);
+  const size_t other_sequence = refined_indices[0];
+  const size_t other_budget = refined_indices[1];
+  const auto file_of = [&](size_t i) {
+    return merged_dir / refined.references[i].directory / "result.json";
+  };
+  nlohmann::json changed = ReadJson(file_of(other_sequence));
+  changed["collocation"]["sequence"] = "@another/point";
+  std::ofstream(file_of(other_sequence)) << changed.dump();
+  changed = ReadJson(file_of(other_budget));
+  changed["shooting"]["iterations_per_solve"] =
+      shooting.max_iterations_per_solve + 1;
+  std::ofstream(file_of(other_budget)) << changed.dump();
+  SpeedSweepResult third;
+  ASSERT_TRUE(RefineSpeedSweep(
+      merged_dir.string(), shooting, &third, &error, /*progress=*/false))
+      << error;
+  ASSERT_EQ(third.references.size(), num_references);
+  for (size_t i : refined_indices) {
+    const bool changed_here = i == other_sequence || i == other_budget;
+    EXPECT_EQ(third.references[i].reused, !changed_here)
+        << third.references[i].directory;
+  }
+  EXPECT_NE(ReadJson(file_of(other_sequence))["collocation"]["sequence"],
+            "@another/point");
+  EXPECT_EQ(ReadJson(file_of(other_budget))["shooting"]["iterations_per_solve"],
+            shooting.max_iterations_per_solve);
 }
 
 // One test (one process, one solve of the small sweep) for all the checks.
