@@ -66,7 +66,8 @@ DEFINE_double(stage_iterations_per_knot,
               "problem's).");
 DEFINE_int32(num_threads,
              0,
-             "HomotopyOptions::num_threads (default: the problem's).");
+             "HomotopyOptions::num_threads (default: the problem's); "
+             "refine: ShootingOptions::num_threads (default: 2).");
 DEFINE_double(speed,
               0.0,
               "Average forward speed v of a half-stride gait [sqrt(l0 g)] "
@@ -540,6 +541,12 @@ bool ShootingFlags(ShootingOptions* options, std::string* error) {
              ": must be >= 0";
     return false;
   }
+  if (FLAGS_num_threads < 0) {
+    *error =
+        "--num_threads=" + std::to_string(FLAGS_num_threads) + ": must be >= 1";
+    return false;
+  }
+  if (FLAGS_num_threads > 0) options->num_threads = FLAGS_num_threads;
   options->newton_iterations = FLAGS_newton_iterations;
   options->interior_clearance = FLAGS_interior_clearance;
   options->work_cost_per_stage = FLAGS_work_cost_per_stage;
@@ -662,7 +669,8 @@ std::string Usage() {
            "sweep or comparison directory\n"
            "  ceres_gait refine RESULT_DIR [--intervals=8] [--substeps=8]\n"
            "        [--finer_intervals=16,32,...]\n"
-           "        [--iterations_per_solve=1000] [--newton_iterations=0]\n"
+           "        [--iterations_per_solve=1000] [--newton_iterations=0] "
+           "[--num_threads=2]\n"
            "        [--nointerior_clearance] [--nowork_cost_per_stage]\n"
            "        [--time_gauge=auto|crossing|middle] "
            "[--node_spacing=uniform|cosine]\n"
@@ -673,7 +681,7 @@ std::string Usage() {
            "error\n"
            "  ceres_gait refine SHOOTING_RESULT_DIR [--intervals=M] "
            "[--finer_intervals=...]\n"
-           "        [--substeps=S] [--output_dir=DIR]\n"
+           "        [--substeps=S] [--num_threads=2] [--output_dir=DIR]\n"
            "                                      continue a saved shooting "
            "result from its solution\n"
            "                                      and multipliers: on a finer "

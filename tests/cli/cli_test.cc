@@ -334,11 +334,13 @@ TEST_F(CliTest, RefineWritesTheShootingResult) {
   // A saved shooting result continues from its solution, penalty and
   // multipliers with its own options (RK4 4 steps here, not the flag's
   // default 8): 4 -> 8 intervals from the file is the in-process chain
-  // above (the same objective and iterations, up to the summation order of
-  // two Ceres threads).
+  // above (the same objective and iterations, up to the summation order:
+  // this one runs on one Ceres thread, the chain on two).
   ToolRun resumed;
   const nlohmann::json resumed_chain =
-      refine_into(hop + "/shooting --finer_intervals=8", "continued", &resumed);
+      refine_into(hop + "/shooting --finer_intervals=8 --num_threads=1",
+                  "continued",
+                  &resumed);
   EXPECT_EQ(resumed_chain["shooting"]["substeps"], 4);
   ASSERT_EQ(resumed_chain["shooting"]["grids"].size(), 2u);
   EXPECT_EQ(resumed_chain["shooting"]["grids"][0],
@@ -407,6 +409,9 @@ TEST_F(CliTest, RefineWritesTheShootingResult) {
                    "--finer_intervals");
   ExpectUsageError("refine " + hop + " --intervals=4 --finer_intervals=4",
                    "--finer_intervals");
+  ExpectUsageError("refine " + hop + " --num_threads=-1", "--num_threads");
+  ExpectUsageError("refine " + hop + "/shooting --num_threads=-2",
+                   "--num_threads");
   ExpectUsageError("refine " + hop + " --finer_intervals=16,x",
                    "--finer_intervals");
   ExpectUsageError("sweep biped --finer_intervals=16", "--finer_intervals");
