@@ -132,11 +132,12 @@ struct HomotopyOptions {
   // biped two threads save 20-35 % per iteration (DESIGN.md section 7.19).
   int num_threads = 2;
   // Sparse library of the SPARSE_NORMAL_CHOLESKY linear solver:
-  // "suite_sparse" (CHOLMOD), "eigen_sparse" (Eigen's simplicial Cholesky,
-  // which factorised the biped's normal equations at N = 40 in half the time
-  // of CHOLMOD: bench/) or "cx_sparse" (CXSparse, where the installed Ceres
-  // has it: 5-15 % fewer instructions per iteration than CHOLMOD on hopper_hop
-  // at N <= 100, DESIGN.md section 7.19; Ceres 2.2 removes it).
+  // "suite_sparse" (CHOLMOD), "eigen_sparse" (Eigen's simplicial Cholesky;
+  // biped.json's: it once factorised the biped's normal equations at N = 40
+  // in half CHOLMOD's time, though on 2026-12-21 the two were equal) or
+  // "cx_sparse" (CXSparse, where the installed Ceres has it: 5-15 % fewer
+  // instructions per iteration than CHOLMOD on hopper_hop at N <= 100;
+  // Ceres 2.2 removes it). DESIGN.md section 7.19.
   std::string sparse_linear_algebra = "suite_sparse";
   // Linear solver of the trust-region step: "sparse_normal_cholesky" (J^T J
   // factorised whole) or "sparse_schur" (the per-knot contact-force blocks
