@@ -161,6 +161,7 @@ json ResimulationJson(const Refinement& refinement) {
           {"events_at_end", r.events_at_end},
           {"max_penetration", r.max_penetration},
           {"max_pull", r.max_pull},
+          {"max_friction_excess", r.max_friction_excess},
           {"summary", r.summary},
           {"phases", phases}};
 }

@@ -8,6 +8,7 @@
 
 #include "ceres_gait/model_parameters.h"
 #include "models/hopper1d.h"
+#include "models/model_traits.h"
 #include "models/planar_biped.h"
 
 namespace ceres_gait {
@@ -41,6 +42,9 @@ bool ResimulateForModel(const ProblemSpec& spec,
     return false;
   }
   const Model model(parameters);
+  // The friction coefficient of the ground (-1: a model without friction).
+  double mu = -1.0;
+  if constexpr (HasFriction<Model>::value) mu = parameters.mu;
   const int num_phases = static_cast<int>(solution.phases.size());
   const int m = solution.intervals_per_phase;
   const size_t num_rows = static_cast<size_t>(num_phases * m + 1);
@@ -102,8 +106,9 @@ bool ResimulateForModel(const ProblemSpec& spec,
   resimulation->sequence_reproduced = true;
   resimulation->reproduced_up_to_grazes = true;
   std::string worst_phase;
-  // Where the deepest penetration and the strongest pull are.
-  std::string deepest, strongest;
+  // Where the deepest penetration, the strongest pull and the largest
+  // friction excess are.
+  std::string deepest, strongest, slipping;
   const auto where = [&spec](int p, int contact, double t, double of) {
     return "phase " + std::to_string(p) + ", " + ContactName(spec, contact) +
            " at " + Time(t) + " of " + Time(of);
@@ -162,6 +167,7 @@ bool ResimulateForModel(const ProblemSpec& spec,
     // 1. Held: the deviation at the nodes, the lowest gap and force.
     phase.lowest_gap = std::numeric_limits<double>::infinity();
     phase.lowest_normal_force = std::numeric_limits<double>::infinity();
+    phase.friction_excess = -std::numeric_limits<double>::infinity();
     x = state(p * m);
     closed = phase.closed;
     for (int j = 0; j < m; ++j) {
@@ -194,6 +200,15 @@ bool ResimulateForModel(const ProblemSpec& spec,
               phase.lowest_normal_force_contact = c;
               phase.lowest_normal_force_time = t;
             }
+            const int tangential = Model::TangentialForceIndex(c);
+            if (tangential >= 0 && mu >= 0.0) {
+              const double excess = std::abs(lambda[tangential]) - mu * normal;
+              if (excess > phase.friction_excess) {
+                phase.friction_excess = excess;
+                phase.friction_excess_contact = c;
+                phase.friction_excess_time = t;
+              }
+            }
           } else if (gaps[c] < phase.lowest_gap) {
             phase.lowest_gap = gaps[c];
             phase.lowest_gap_contact = c;
@@ -211,6 +226,7 @@ bool ResimulateForModel(const ProblemSpec& spec,
     }
     if (phase.lowest_gap_contact < 0) phase.lowest_gap = 0.0;
     if (phase.lowest_normal_force_contact < 0) phase.lowest_normal_force = 0.0;
+    if (phase.friction_excess_contact < 0) phase.friction_excess = 0.0;
 
     // 2. With events.
     x = state(p * m);
@@ -337,6 +353,13 @@ bool ResimulateForModel(const ProblemSpec& spec,
                         phase.lowest_normal_force_time,
                         phase.duration);
     }
+    if (phase.friction_excess > resimulation->max_friction_excess) {
+      resimulation->max_friction_excess = phase.friction_excess;
+      slipping = where(p,
+                       phase.friction_excess_contact,
+                       phase.friction_excess_time,
+                       phase.duration);
+    }
     resimulation->extra_events += phase.extra_events;
     resimulation->events_at_end += phase.events_at_end;
     resimulation->phases.push_back(phase);
@@ -362,7 +385,11 @@ bool ResimulateForModel(const ProblemSpec& spec,
       ", swing feet <= " + Number(resimulation->max_penetration) +
       " below the ground" + (deepest.empty() ? "" : " (" + deepest + ")") +
       ", stance feet pull <= " + Number(resimulation->max_pull) +
-      (strongest.empty() ? "" : " (" + strongest + ")");
+      (strongest.empty() ? "" : " (" + strongest + ")") +
+      (mu >= 0.0 ? ", outside the friction cone by <= " +
+                       Number(resimulation->max_friction_excess) +
+                       (slipping.empty() ? "" : " (" + slipping + ")")
+                 : std::string());
   return true;
 }
 

@@ -19,9 +19,12 @@
 //    (x = (q, q'), at every node of the phase after the first, positions
 //    only at a last node that follows an impact), the lowest gap phi_y of
 //    the open feet (negative: a swing foot below the ground between the
-//    points where the shooting holds clearance) and the lowest normal force
+//    points where the shooting holds clearance), the lowest normal force
 //    lambda_y of the closed feet (negative: a stance foot pulling on the
-//    ground), each with its foot and time.
+//    ground) and the largest friction excess |lambda_x| - mu lambda_y of
+//    the closed feet (positive: a stance foot outside its friction cone
+//    between the nodes, where the shooting holds the cone), each with its
+//    foot and time.
 // 2. With event location, as the hybrid dynamics would run.
 //
 // Events: the phase must end with the event that opens the next phase (the
@@ -95,6 +98,11 @@ struct ResimulatedPhase {
   double lowest_normal_force = 0.0;
   int lowest_normal_force_contact = -1;
   double lowest_normal_force_time = 0.0;
+  // The largest |lambda_x| - mu lambda_y of a closed foot (foot -1: none
+  // closed, or a model without friction).
+  double friction_excess = 0.0;
+  int friction_excess_contact = -1;
+  double friction_excess_time = 0.0;
   // Events seen, with times from the phase's start, in time order.
   std::vector<HybridEvent> events;
   int expected_events = 0;        // opening the next phase
@@ -119,6 +127,8 @@ struct Resimulation {
   // strongest pull of a stance foot, max(0, -lowest), in the held simulation.
   double max_penetration = 0.0;
   double max_pull = 0.0;
+  // The largest friction excess of a stance foot, max(0, excess), held.
+  double max_friction_excess = 0.0;
   // Every expected event seen inside its window and no unexpected one.
   bool sequence_reproduced = false;
   // Every phase reproduced or grazed.

@@ -32,11 +32,13 @@
 #include <vector>
 
 #include "ceres_gait/builtin_problems.h"
+#include "ceres_gait/model_parameters.h"
 #include "ceres_gait/multi_start.h"
 #include "gtest/gtest.h"
 #include "models/hopper1d.h"
 #include "models/planar_biped.h"
 #include "nlohmann/json.hpp"
+#include "shooting/contact_dynamics.h"
 #include "shooting/hybrid_simulation.h"
 #include "shooting/refine.h"
 #include "shooting/resimulation.h"
@@ -536,6 +538,10 @@ TEST(MultipleShootingTest, ResimulationChecksTheSequence) {
   EXPECT_EQ(resimulation.phases[0].lowest_normal_force_contact, -1);
   EXPECT_EQ(resimulation.phases[1].lowest_gap_contact, -1);
   EXPECT_EQ(resimulation.phases[1].lowest_normal_force_contact, 0);
+  // The hopper's foot has no tangential force: no friction cone to leave.
+  EXPECT_EQ(resimulation.phases[1].friction_excess_contact, -1);
+  EXPECT_EQ(resimulation.max_friction_excess, 0.0);
+  EXPECT_EQ(resimulation.summary.find("friction"), std::string::npos);
   std::printf("re-simulated: %s\n", resimulation.summary.c_str());
 
   for (double shift : {0.1, -0.1}) {
@@ -618,6 +624,45 @@ TEST(MultipleShootingTest, ResimulationTellsGrazesOfASavedBipedWalk) {
     }
   }
   EXPECT_GE(grazed, 1);
+  // The friction cone, held: at the first node of each stance phase the
+  // excess is at least |lambda_x| - mu lambda_y of the constrained dynamics
+  // at that node's state and torque, evaluated here; the overall maximum is
+  // the phases' maximum, and the summary gives it.
+  PlanarBiped::Parameters parameters;
+  ASSERT_TRUE(ModelParametersOf(spec.model_parameters, &parameters, &error))
+      << error;
+  const PlanarBiped biped(parameters);
+  const int m = solution.intervals_per_phase;
+  double largest = 0.0;
+  for (size_t p = 0; p < resimulation.phases.size(); ++p) {
+    const ResimulatedPhase& phase = resimulation.phases[p];
+    const size_t node = p * m;
+    using V = Vec<double, PlanarBiped::kNumCoordinates>;
+    const auto lambda =
+        ConstrainedDynamics(biped,
+                            V(ConstVecMap<double, PlanarBiped::kNumCoordinates>(
+                                solution.q[node].data())),
+                            V(ConstVecMap<double, PlanarBiped::kNumCoordinates>(
+                                solution.qd[node].data())),
+                            Vec<double, PlanarBiped::kNumInputs>(
+                                ConstVecMap<double, PlanarBiped::kNumInputs>(
+                                    solution.tau[node].data())),
+                            phase.closed)
+            .lambda;
+    ASSERT_GE(phase.friction_excess_contact, 0) << "phase " << p;
+    for (int c = 0; c < PlanarBiped::kNumContacts; ++c) {
+      if (!(phase.closed >> c & 1u)) continue;
+      const double excess =
+          std::abs(lambda[PlanarBiped::TangentialForceIndex(c)]) -
+          parameters.mu * lambda[PlanarBiped::NormalForceIndex(c)];
+      EXPECT_GE(phase.friction_excess, excess - 1e-9) << "phase " << p;
+    }
+    largest = std::max(largest, phase.friction_excess);
+  }
+  EXPECT_EQ(resimulation.max_friction_excess, largest);
+  EXPECT_NE(resimulation.summary.find("outside the friction cone by <="),
+            std::string::npos)
+      << resimulation.summary;
 
   ResimulationOptions strict;
   strict.graze_depth = 0.5 * resimulation.max_penetration;
