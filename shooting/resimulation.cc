@@ -164,7 +164,8 @@ bool ResimulateForModel(const ProblemSpec& spec,
       return true;
     };
 
-    // 1. Held: the deviation at the nodes, the lowest gap and force.
+    // 1. Held: the deviation at the nodes, the lowest gap and force, the
+    // largest friction excess.
     phase.lowest_gap = std::numeric_limits<double>::infinity();
     phase.lowest_normal_force = std::numeric_limits<double>::infinity();
     phase.friction_excess = -std::numeric_limits<double>::infinity();
