@@ -52,7 +52,9 @@ bool EndsWithPath(const std::string& path, const std::string& tail) {
 // recorded), node spacing (uniform when not recorded), substeps, Newton
 // steps (ShootingOptions::newton_iterations; none when not recorded),
 // clearance (ShootingOptions::interior_clearance; at the nodes only when
-// not recorded), work cost (ShootingOptions::work_cost_per_stage; one
+// not recorded), end-state contacts
+// (ShootingOptions::end_contact_constraints; off when not recorded), work
+// cost (ShootingOptions::work_cost_per_stage; one
 // residual per interval when not recorded) and time gauge
 // (ShootingOptions::time_gauge; the legs' crossing when not recorded), from
 // the same collocation result (reference->refined) and with the same
@@ -81,6 +83,8 @@ bool ReadEarlierReference(const std::string& directory,
       shooting.value("newton_iterations", 0) != options.newton_iterations ||
       shooting.value("interior_clearance", false) !=
           options.interior_clearance ||
+      shooting.value("end_contact_constraints", false) !=
+          options.end_contact_constraints ||
       shooting.value("work_cost_per_stage", false) !=
           options.work_cost_per_stage ||
       shooting.value("time_gauge", "crossing") !=

@@ -601,6 +601,15 @@ bool SolveForModel(const ProblemSpec& spec,
                                   &problem,
                                   ConstraintKind::kInequality);
       }
+      if (options.end_contact_constraints && j + 1 == m) {
+        constraints.AddConstraint(ShootingEndContacts<Model>::Create(
+                                      model, interval, mu, &smoothing, flow),
+                                  ConstraintGroup::kContact,
+                                  index,
+                                  flow_blocks,
+                                  &problem,
+                                  ConstraintKind::kInequality);
+      }
       if (ShootingIntervalInterior<Model>::Rows(interval) > 0) {
         constraints.AddConstraint(ShootingIntervalInterior<Model>::Create(
                                       model, interval, &smoothing, flow),

@@ -120,6 +120,13 @@ struct ShootingOptions {
   // not only at the nodes (ShootingIntervalInterior): without it a swing foot
   // may dip below the ground between two nodes.
   bool interior_clearance = true;
+  // The contact inequalities of the nodes (closed feet pushing, inside
+  // their friction cones; open feet above the ground) also at the end state
+  // of each phase's last interval, before its impact or lift-off
+  // (ShootingEndContacts). Without them a leaving stance foot is free at its
+  // last instant: every walk and run reference solved without them leaves
+  // its friction cone there by 0.025-0.038 (DESIGN.md section 7.18).
+  bool end_contact_constraints = false;
   // The work cost as one residual per RK4 stage and input (the square root
   // of each term of W's quadrature) instead of one per interval: the same
   // objective, with the curvature of each smoothed power across its kink in

@@ -462,6 +462,8 @@ bool ReadRefinement(const std::string& result_path,
         "iterations_per_solve", options->max_iterations_per_solve);
     options->newton_iterations = shooting.at("newton_iterations").get<int>();
     options->interior_clearance = shooting.at("interior_clearance").get<bool>();
+    options->end_contact_constraints =
+        shooting.value("end_contact_constraints", false);
     options->work_cost_per_stage =
         shooting.at("work_cost_per_stage").get<bool>();
     if (!ParseTimeGauge(shooting.at("time_gauge").get<std::string>(),
@@ -704,6 +706,7 @@ std::string RefinementJson(const Refinement& refinement,
       {"newton_iterations", options.newton_iterations},
       {"newton_steps", s.newton_steps},
       {"interior_clearance", options.interior_clearance},
+      {"end_contact_constraints", options.end_contact_constraints},
       {"work_cost_per_stage", options.work_cost_per_stage},
       {"time_gauge", ToString(options.time_gauge)},
       {"time_gauge_applied", s.time_gauge},

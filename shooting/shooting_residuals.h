@@ -970,6 +970,82 @@ class ShootingIntervalInterior final : public FlowResidual<Model> {
   }
 };
 
+// ShootingEndContacts: the contact inequalities of ShootingNodeConstraints
+// (closed feet: -lambda_y <= 0 and |lambda_x| <= mu lambda_y; open feet:
+// -phi_y <= 0) at the end state of a phase's last interval, before its
+// impact or lift-off, with the interval's end torque:
+//
+//   g(x_e(p), tau_end) <= 0,   x_e = the flow's (q_e, q'_e).
+//
+// The nodes hold these with each interval's start torque, but a phase's
+// end state is no node of that phase (the node there is the next phase's
+// start, after the impact), so without this block a stance foot may leave
+// its friction cone at its last instant (DESIGN.md section 7.18).
+// dg/dp = dg/dx dx_e/dp + dg/dtau_end dtau_end/dp, the first factors by
+// automatic differentiation of the node constraints.
+template <typename Model>
+class ShootingEndContacts final : public FlowResidual<Model> {
+ public:
+  using Flow = ShootingFlow<Model>;
+  using Base = FlowResidual<Model>;
+  static constexpr int kN = Model::kNumCoordinates;
+  static constexpr int kNu = Model::kNumInputs;
+  static constexpr int kVariables = 2 * kN + kNu;  // (x_e, tau_end)
+
+  ShootingEndContacts(std::shared_ptr<Flow> flow,
+                      const double* smoothing,
+                      const ShootingNodeConstraints<Model>& constraints)
+      : Base(flow, smoothing, constraints.num_residuals(), {}),
+        constraints_(constraints) {}
+
+  bool Evaluate(double const* const* parameters,
+                double* residuals,
+                double** jacobians) const override {
+    const int rows = this->num_residuals();
+    Vec<double, Flow::kStates> x;
+    typename Flow::Jacobian flow_jacobian;
+    const bool any_jacobian =
+        this->EvaluateFlow(parameters, jacobians, &x, &flow_jacobian);
+    using J = ceres::Jet<double, kVariables>;
+    std::vector<J> variables(kVariables);
+    for (int i = 0; i < 2 * kN; ++i) variables[i] = J(x[i], i);
+    for (int i = 0; i < kNu; ++i) {
+      variables[2 * kN + i] = J(parameters[2][i], 2 * kN + i);
+    }
+    std::vector<J> g(rows);
+    constraints_(variables.data(), variables.data() + 2 * kN, g.data());
+    for (int r = 0; r < rows; ++r) residuals[r] = g[r].a;
+    if (any_jacobian) {
+      typename Base::FlowDerivative d_p =
+          Base::FlowDerivative::Zero(rows, Flow::kInputs);
+      for (int r = 0; r < rows; ++r) {
+        const Eigen::Matrix<double, 1, 2 * kN> d_x =
+            g[r].v.template head<2 * kN>().transpose();
+        d_p.row(r) = d_x * flow_jacobian.template topRows<2 * kN>();
+        d_p.row(r).template segment<kNu>(2 * kN + kNu) +=
+            g[r].v.template tail<kNu>().transpose();
+      }
+      this->WriteFlowJacobians(d_p, jacobians);
+    }
+    return AllFinite(residuals, rows);
+  }
+
+  static ceres::CostFunction* Create(const Model& model,
+                                     const ShootingIntervalSpec& spec,
+                                     double mu,
+                                     const double* smoothing,
+                                     std::shared_ptr<Flow> flow = nullptr) {
+    if (flow == nullptr) flow = std::make_shared<Flow>(model, spec);
+    return new ShootingEndContacts(
+        std::move(flow),
+        smoothing,
+        ShootingNodeConstraints<Model>(model, spec.closed, mu));
+  }
+
+ private:
+  ShootingNodeConstraints<Model> constraints_;
+};
+
 // TotalDuration: r = D - sum_p T_p. Blocks: D [1], T_0 [1], ..., T_P-1 [1].
 class TotalDuration final : public ceres::CostFunction {
  public:

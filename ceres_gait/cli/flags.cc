@@ -125,6 +125,11 @@ DEFINE_bool(interior_clearance,
             ceres_gait::ShootingOptions().interior_clearance,
             "refine: open feet above the ground at every RK4 step, not only "
             "at the shooting nodes.");
+DEFINE_bool(end_contact_constraints,
+            ceres_gait::ShootingOptions().end_contact_constraints,
+            "refine: the contact inequalities of the nodes also at each "
+            "phase's end state, before its impact or lift-off (without "
+            "them a leaving stance foot may leave its friction cone there).");
 DEFINE_string(sequence,
               "",
               "refine: a prescribed contact sequence instead of the result's, "
@@ -192,6 +197,7 @@ const std::set<std::string>& KnownFlags() {
                                               "iterations_per_solve",
                                               "newton_iterations",
                                               "interior_clearance",
+                                              "end_contact_constraints",
                                               "work_cost_per_stage",
                                               "time_gauge",
                                               "node_spacing",
@@ -201,7 +207,8 @@ const std::set<std::string>& KnownFlags() {
 
 bool IsBoolFlag(const std::string& name) {
   return name == "verbose" || name == "limits" || name == "merge" ||
-         name == "interior_clearance" || name == "work_cost_per_stage";
+         name == "interior_clearance" || name == "work_cost_per_stage" ||
+         name == "end_contact_constraints";
 }
 
 std::vector<std::string> SplitCommas(const std::string& text) {
@@ -549,6 +556,7 @@ bool ShootingFlags(ShootingOptions* options, std::string* error) {
   if (FLAGS_num_threads > 0) options->num_threads = FLAGS_num_threads;
   options->newton_iterations = FLAGS_newton_iterations;
   options->interior_clearance = FLAGS_interior_clearance;
+  options->end_contact_constraints = FLAGS_end_contact_constraints;
   options->work_cost_per_stage = FLAGS_work_cost_per_stage;
   if (!ParseTimeGauge(FLAGS_time_gauge, &options->time_gauge)) {
     *error = "--time_gauge=" + FLAGS_time_gauge +
@@ -671,7 +679,8 @@ std::string Usage() {
            "        [--finer_intervals=16,32,...]\n"
            "        [--iterations_per_solve=1000] [--newton_iterations=0] "
            "[--num_threads=2]\n"
-           "        [--nointerior_clearance] [--nowork_cost_per_stage]\n"
+           "        [--nointerior_clearance] [--nowork_cost_per_stage] "
+           "[--end_contact_constraints]\n"
            "        [--time_gauge=auto|crossing|middle] "
            "[--node_spacing=uniform|cosine]\n"
            "        [--sequence=PHASE[:DURATION],...|@RESULT_DIR]\n"

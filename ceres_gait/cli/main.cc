@@ -400,6 +400,9 @@ int ContinueRefinement(const ParsedCommandLine& command_line,
   if (set.count("newton_iterations")) {
     options.newton_iterations = flags.newton_iterations;
   }
+  if (set.count("end_contact_constraints")) {
+    options.end_contact_constraints = flags.end_contact_constraints;
+  }
   if (set.count("interior_clearance")) {
     options.interior_clearance = flags.interior_clearance;
   }

@@ -260,6 +260,47 @@ TEST(ShootingResidualTest, InteriorClearanceRows) {
   EXPECT_EQ(ShootingIntervalInterior<PlanarBiped>::Rows(spec), 0);
 }
 
+// The end-state contact rows: the node constraints (here: the left foot's
+// -lambda_y and friction rows, the right foot's -phi_y) at the flow's end
+// state, before any impact, with the end torque; against the node
+// constraints evaluated on a separate integration of the interval.
+TEST(ShootingResidualTest, EndContactRows) {
+  const PlanarBiped biped;
+  const double smoothing = 1e-2;
+  const double mu = 0.8;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  Eigen::VectorXd s(22);
+  s << biped.NominalConfiguration(), Eigen::VectorXd::Zero(11);
+  for (int i = 0; i < 22; ++i) s[i] += 0.05 * unit(rng);
+  const Vec<double, 4> tau_start(0.1, -0.2, 0.05, 0.3);
+  const Vec<double, 4> tau_end(0.2, -0.1, 0.0, 0.25);
+  const double duration = 0.4;
+  ShootingIntervalSpec spec;
+  spec.closed = 1u;
+  spec.fraction = 0.5;
+  spec.substeps = 3;
+  std::unique_ptr<ceres::CostFunction> end(
+      ShootingEndContacts<PlanarBiped>::Create(biped, spec, mu, &smoothing));
+  ASSERT_EQ(end->num_residuals(), 4);
+  const Blocks blocks = {Values(s),
+                         {tau_start.data(), tau_start.data() + 4},
+                         {tau_end.data(), tau_end.data() + 4},
+                         {duration}};
+  const double* parameters[] = {
+      blocks[0].data(), blocks[1].data(), blocks[2].data(), blocks[3].data()};
+  double g[4];
+  ASSERT_TRUE(end->Evaluate(parameters, g, nullptr));
+  const auto x = IntegrateShootingInterval(
+      biped, spec, smoothing, s.data(), tau_start, tau_end, duration);
+  const Vec<double, 22> x_end = x.head<22>();
+  double expected[4];
+  ShootingNodeConstraints<PlanarBiped>(biped, spec.closed, mu)(
+      x_end.data(), tau_end.data(), expected);
+  for (int r = 0; r < 4; ++r) EXPECT_NEAR(g[r], expected[r], 1e-12) << r;
+  EXPECT_TRUE(JacobiansCorrect(*end, blocks, RiddersOptions(1e-3), 1e-8));
+}
+
 // The work cost split per RK4 stage and input: its terms sum to the work of
 // the same interval integrated with one residual, 1/2 sum r_l^2 = W scale +
 // rows eta / 2, and its Jacobians are right, with and beside the clearance
