@@ -208,20 +208,33 @@ TEST(ShootingResidualTest, IntervalJacobiansForEveryEnd) {
                                RiddersOptions(1e-3)));
 }
 
+// A biped interval's inputs for the residual tests: the nominal
+// configuration at rest, every state perturbed by up to 0.05 (seeded), and
+// fixed start and end torques and duration.
+struct BipedIntervalInputs {
+  explicit BipedIntervalInputs(unsigned seed) : s(22) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> unit(-1.0, 1.0);
+    s << PlanarBiped().NominalConfiguration(), Eigen::VectorXd::Zero(11);
+    for (int i = 0; i < 22; ++i) s[i] += 0.05 * unit(rng);
+  }
+  Eigen::VectorXd s;
+  const Vec<double, 4> tau_start{0.1, -0.2, 0.05, 0.3};
+  const Vec<double, 4> tau_end{0.2, -0.1, 0.0, 0.25};
+  const double duration = 0.4;
+};
+
 // The clearance rows between an interval's ends: minus the gap of the open
 // foot after each RK4 step but the last, against the flow integrated over
 // the first steps only.
 TEST(ShootingResidualTest, InteriorClearanceRows) {
   const PlanarBiped biped;
   const double smoothing = 1e-2;
-  std::mt19937 rng(5);
-  std::uniform_real_distribution<double> unit(-1.0, 1.0);
-  Eigen::VectorXd s(22);
-  s << biped.NominalConfiguration(), Eigen::VectorXd::Zero(11);
-  for (int i = 0; i < 22; ++i) s[i] += 0.05 * unit(rng);
-  const Vec<double, 4> tau_start(0.1, -0.2, 0.05, 0.3);
-  const Vec<double, 4> tau_end(0.2, -0.1, 0.0, 0.25);
-  const double duration = 0.4;
+  const BipedIntervalInputs inputs(5);
+  const Eigen::VectorXd& s = inputs.s;
+  const Vec<double, 4>& tau_start = inputs.tau_start;
+  const Vec<double, 4>& tau_end = inputs.tau_end;
+  const double duration = inputs.duration;
   ShootingIntervalSpec spec;
   spec.closed = 1u;  // left stance, the right foot open
   spec.fraction = 0.5;
@@ -268,14 +281,11 @@ TEST(ShootingResidualTest, EndContactRows) {
   const PlanarBiped biped;
   const double smoothing = 1e-2;
   const double mu = 0.8;
-  std::mt19937 rng(7);
-  std::uniform_real_distribution<double> unit(-1.0, 1.0);
-  Eigen::VectorXd s(22);
-  s << biped.NominalConfiguration(), Eigen::VectorXd::Zero(11);
-  for (int i = 0; i < 22; ++i) s[i] += 0.05 * unit(rng);
-  const Vec<double, 4> tau_start(0.1, -0.2, 0.05, 0.3);
-  const Vec<double, 4> tau_end(0.2, -0.1, 0.0, 0.25);
-  const double duration = 0.4;
+  const BipedIntervalInputs inputs(7);
+  const Eigen::VectorXd& s = inputs.s;
+  const Vec<double, 4>& tau_start = inputs.tau_start;
+  const Vec<double, 4>& tau_end = inputs.tau_end;
+  const double duration = inputs.duration;
   ShootingIntervalSpec spec;
   spec.closed = 1u;
   spec.fraction = 0.5;
