@@ -125,8 +125,9 @@ struct ShootingOptions {
   // of each phase's last interval, before its impact or lift-off
   // (ShootingEndContacts). Without them a leaving stance foot is free at its
   // last instant: every walk and run reference solved without them leaves
-  // its friction cone there by 0.025-0.038 (DESIGN.md section 7.18).
-  bool end_contact_constraints = false;
+  // its friction cone there by 0.025-0.038 (DESIGN.md section 7.18). On by
+  // default; results that do not record it were solved without it.
+  bool end_contact_constraints = true;
   // The work cost as one residual per RK4 stage and input (the square root
   // of each term of W's quadrature) instead of one per interval: the same
   // objective, with the curvature of each smoothed power across its kink in

@@ -129,7 +129,8 @@ DEFINE_bool(end_contact_constraints,
             ceres_gait::ShootingOptions().end_contact_constraints,
             "refine: the contact inequalities of the nodes also at each "
             "phase's end state, before its impact or lift-off (without "
-            "them a leaving stance foot may leave its friction cone there).");
+            "them, --noend_contact_constraints, a leaving stance foot may "
+            "leave its friction cone there).");
 DEFINE_string(sequence,
               "",
               "refine: a prescribed contact sequence instead of the result's, "
@@ -680,7 +681,7 @@ std::string Usage() {
            "        [--iterations_per_solve=1000] [--newton_iterations=0] "
            "[--num_threads=2]\n"
            "        [--nointerior_clearance] [--nowork_cost_per_stage] "
-           "[--end_contact_constraints]\n"
+           "[--noend_contact_constraints]\n"
            "        [--time_gauge=auto|crossing|middle] "
            "[--node_spacing=uniform|cosine]\n"
            "        [--sequence=PHASE[:DURATION],...|@RESULT_DIR]\n"

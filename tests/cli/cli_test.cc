@@ -297,6 +297,23 @@ TEST_F(CliTest, RefineWritesTheShootingResult) {
   EXPECT_NEAR(interval_result["metrics"]["positive_work"].get<double>(),
               result["metrics"]["positive_work"].get<double>(),
               1e-3 * result["metrics"]["positive_work"].get<double>());
+  // The default: the contact inequalities also at each phase's end state.
+  // Without them (--noend_contact_constraints, recorded) the hop's W is the
+  // same to 0.1 %: the hop's lift-off (normal force zero) and touchdown
+  // (gap zero) meet them with equality, and it has no friction.
+  EXPECT_EQ(result["shooting"]["end_contact_constraints"], true);
+  const std::string nodes_contacts = Path("node_contacts_only");
+  ASSERT_EQ(
+      RunTool("refine " + hop + " --intervals=4 --substeps=4 " +
+              "--noend_contact_constraints --output_dir=" + nodes_contacts)
+          .exit_code,
+      0);
+  const nlohmann::json open_end = ReadJson(nodes_contacts + "/result.json");
+  EXPECT_EQ(open_end["shooting"]["end_contact_constraints"], false);
+  EXPECT_EQ(open_end["usable"], true);
+  EXPECT_NEAR(open_end["metrics"]["positive_work"].get<double>(),
+              result["metrics"]["positive_work"].get<double>(),
+              1e-3 * result["metrics"]["positive_work"].get<double>());
   // --iterations_per_solve caps every inner solve (Ceres counts its
   // iteration 0 as well: at most 3 + 1 per solve).
   const std::string capped = Path("capped");
@@ -369,6 +386,12 @@ TEST_F(CliTest, RefineWritesTheShootingResult) {
               result["metrics"]["objective"].get<double>(),
               1e-2 * result["metrics"]["objective"].get<double>());
   ExpectUsageError("refine " + hop + "/shooting", "--finer_intervals");
+  // A continuation keeps the end-state contact rows as its source had them.
+  ToolRun open_end_run;
+  const nlohmann::json open_end_fine = refine_into(
+      nodes_contacts + " --finer_intervals=8", "open_end_8", &open_end_run);
+  EXPECT_EQ(open_end_fine["shooting"]["end_contact_constraints"], false);
+  EXPECT_EQ(resumed_chain["shooting"]["end_contact_constraints"], true);
   EXPECT_EQ(result["shooting"]["node_spacing"], "uniform");
   EXPECT_TRUE(chain["shooting"]["grid_extrapolation"].is_null());  // 2 grids
   // --node_spacing=cosine: recorded, and kept by a continuation from the
