@@ -296,14 +296,17 @@ void ExpectShootingReference(const fs::path& directory) {
     EXPECT_EQ(again.references[i].usable, refined.references[i].usable);
   }
   // A refinement that records another prescribed sequence, or another
-  // iteration budget per inner solve, is solved again; the others are reused.
+  // iteration budget per inner solve, or none of the end-state contact rows
+  // (written before they were the default: solved without them), is solved
+  // again; the others are reused.
   std::vector<size_t> refined_indices;
   for (size_t i = 0; i < num_references; ++i) {
     if (!refined.references[i].refined.empty()) refined_indices.push_back(i);
   }
-  ASSERT_GE(refined_indices.size(), 2u);
+  ASSERT_GE(refined_indices.size(), 3u);
   const size_t other_sequence = refined_indices[0];
   const size_t other_budget = refined_indices[1];
+  const size_t without_end_rows = refined_indices[2];
   const auto file_of = [&](size_t i) {
     return merged_dir / refined.references[i].directory / "result.json";
   };
@@ -314,13 +317,18 @@ void ExpectShootingReference(const fs::path& directory) {
   changed["shooting"]["iterations_per_solve"] =
       shooting.max_iterations_per_solve + 1;
   std::ofstream(file_of(other_budget)) << changed.dump();
+  changed = ReadJson(file_of(without_end_rows));
+  ASSERT_EQ(changed["shooting"]["end_contact_constraints"], true);
+  changed["shooting"].erase("end_contact_constraints");
+  std::ofstream(file_of(without_end_rows)) << changed.dump();
   SpeedSweepResult third;
   ASSERT_TRUE(RefineSpeedSweep(
       merged_dir.string(), shooting, &third, &error, /*progress=*/false))
       << error;
   ASSERT_EQ(third.references.size(), num_references);
   for (size_t i : refined_indices) {
-    const bool changed_here = i == other_sequence || i == other_budget;
+    const bool changed_here =
+        i == other_sequence || i == other_budget || i == without_end_rows;
     EXPECT_EQ(third.references[i].reused, !changed_here)
         << third.references[i].directory;
   }
@@ -328,6 +336,9 @@ void ExpectShootingReference(const fs::path& directory) {
             "@another/point");
   EXPECT_EQ(ReadJson(file_of(other_budget))["shooting"]["iterations_per_solve"],
             shooting.max_iterations_per_solve);
+  EXPECT_EQ(ReadJson(file_of(
+                without_end_rows))["shooting"]["end_contact_constraints"],
+            true);
 }
 
 // One test (one process, one solve of the small sweep) for all the checks.
