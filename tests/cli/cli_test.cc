@@ -266,54 +266,35 @@ TEST_F(CliTest, RefineWritesTheShootingResult) {
   EXPECT_EQ(result["resimulation"]["reproduced_up_to_grazes"], true);
   ExpectUsageError("resimulate " + hop, "not a multiple-shooting result");
   ExpectUsageError("resimulate", "RESULT_DIR");
-  // The default: clearance at every RK4 step. Without it
-  // (--nointerior_clearance, recorded) the hop is the same: no foot dips
-  // between the nodes of this one.
-  EXPECT_EQ(result["shooting"]["interior_clearance"], true);
-  const std::string nodes_only = Path("nodes_only");
-  ASSERT_EQ(RunTool("refine " + hop + " --intervals=4 --substeps=4 " +
-                    "--nointerior_clearance --output_dir=" + nodes_only)
-                .exit_code,
-            0);
-  const nlohmann::json nodes_result = ReadJson(nodes_only + "/result.json");
-  EXPECT_EQ(nodes_result["shooting"]["interior_clearance"], false);
-  EXPECT_EQ(nodes_result["usable"], true);
-  EXPECT_NEAR(nodes_result["metrics"]["positive_work"].get<double>(),
-              result["metrics"]["positive_work"].get<double>(),
-              1e-3 * result["metrics"]["positive_work"].get<double>());
-  // The default: one work residual per RK4 stage. With one per interval
-  // (--nowork_cost_per_stage, recorded) the objective is the same, and so
-  // is the hop's W to 0.1 %.
-  EXPECT_EQ(result["shooting"]["work_cost_per_stage"], true);
-  const std::string per_interval = Path("per_interval");
-  ASSERT_EQ(RunTool("refine " + hop + " --intervals=4 --substeps=4 " +
-                    "--nowork_cost_per_stage --output_dir=" + per_interval)
-                .exit_code,
-            0);
-  const nlohmann::json interval_result =
-      ReadJson(per_interval + "/result.json");
-  EXPECT_EQ(interval_result["shooting"]["work_cost_per_stage"], false);
-  EXPECT_EQ(interval_result["usable"], true);
-  EXPECT_NEAR(interval_result["metrics"]["positive_work"].get<double>(),
-              result["metrics"]["positive_work"].get<double>(),
-              1e-3 * result["metrics"]["positive_work"].get<double>());
-  // The default: the contact inequalities also at each phase's end state.
-  // Without them (--noend_contact_constraints, recorded) the hop's W is the
-  // same to 0.1 %: the hop's lift-off (normal force zero) and touchdown
-  // (gap zero) meet them with equality, and it has no friction.
-  EXPECT_EQ(result["shooting"]["end_contact_constraints"], true);
+  // Each of the defaults below, turned off by its flag, is recorded as false
+  // in result.json and leaves the hop usable with the same W to 0.1 %.
+  // `refine HOP --intervals=4 --substeps=4 --no<option>` into `name`.
+  const auto expect_same_hop_without = [&](const std::string& option,
+                                           const std::string& name) {
+    SCOPED_TRACE(option);
+    EXPECT_EQ(result["shooting"][option], true);
+    const std::string directory = Path(name);
+    ASSERT_EQ(RunTool("refine " + hop + " --intervals=4 --substeps=4 --no" +
+                      option + " --output_dir=" + directory)
+                  .exit_code,
+              0);
+    const nlohmann::json without = ReadJson(directory + "/result.json");
+    EXPECT_EQ(without["shooting"][option], false);
+    EXPECT_EQ(without["usable"], true);
+    EXPECT_NEAR(without["metrics"]["positive_work"].get<double>(),
+                result["metrics"]["positive_work"].get<double>(),
+                1e-3 * result["metrics"]["positive_work"].get<double>());
+  };
+  // Clearance at every RK4 step: no foot of this hop dips between nodes.
+  expect_same_hop_without("interior_clearance", "nodes_only");
+  // One work residual per RK4 stage: with one per interval the objective is
+  // the same.
+  expect_same_hop_without("work_cost_per_stage", "per_interval");
+  // The contact inequalities also at each phase's end state: the hop's
+  // lift-off (normal force zero) and touchdown (gap zero) meet them with
+  // equality, and it has no friction.
   const std::string nodes_contacts = Path("node_contacts_only");
-  ASSERT_EQ(
-      RunTool("refine " + hop + " --intervals=4 --substeps=4 " +
-              "--noend_contact_constraints --output_dir=" + nodes_contacts)
-          .exit_code,
-      0);
-  const nlohmann::json open_end = ReadJson(nodes_contacts + "/result.json");
-  EXPECT_EQ(open_end["shooting"]["end_contact_constraints"], false);
-  EXPECT_EQ(open_end["usable"], true);
-  EXPECT_NEAR(open_end["metrics"]["positive_work"].get<double>(),
-              result["metrics"]["positive_work"].get<double>(),
-              1e-3 * result["metrics"]["positive_work"].get<double>());
+  expect_same_hop_without("end_contact_constraints", "node_contacts_only");
   // --iterations_per_solve caps every inner solve (Ceres counts its
   // iteration 0 as well: at most 3 + 1 per solve).
   const std::string capped = Path("capped");
