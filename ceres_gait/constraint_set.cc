@@ -22,6 +22,8 @@ const char* ToString(ConstraintGroup group) {
       return "friction";
     case ConstraintGroup::kInterior:
       return "interior";
+    case ConstraintGroup::kEndContact:
+      return "end_contact";
   }
   return "unknown";
 }

@@ -1,5 +1,6 @@
 // ConstraintSet: the constraint residual blocks of a transcribed problem,
-// grouped (dynamics, contact, boundary, limits, friction), each an
+// grouped (dynamics, contact, boundary, limits, friction; the shooting adds
+// interior and end_contact), each an
 // augmented-Lagrangian cost function with its knot and parameter blocks, so
 // that the homotopy driver can measure violations, update multipliers and set
 // penalties between ceres::Solve calls without knowing the model.
@@ -16,15 +17,17 @@
 namespace ceres_gait {
 
 enum class ConstraintGroup {
-  kDynamics = 0,  // discretised equations of motion, one block per interval
-  kContact = 1,   // relaxed complementarity, one block per knot
-  kBoundary = 2,  // initial / final state conditions, periodicity
-  kLimits = 3,    // inequality bounds (time step, coordinate ranges)
-  kFriction = 4,  // friction cone and no-slip of loaded feet, per knot
-  kInterior = 5,  // clearance between the nodes of a shooting interval,
-                  // one block per interval
+  kDynamics = 0,    // discretised equations of motion, one block per interval
+  kContact = 1,     // relaxed complementarity, one block per knot
+  kBoundary = 2,    // initial / final state conditions, periodicity
+  kLimits = 3,      // inequality bounds (time step, coordinate ranges)
+  kFriction = 4,    // friction cone and no-slip of loaded feet, per knot
+  kInterior = 5,    // clearance between the nodes of a shooting interval,
+                    // one block per interval
+  kEndContact = 6,  // contact inequalities at a shooting phase's end state,
+                    // one block per phase (at its last interval's index)
 };
-constexpr int kNumConstraintGroups = 6;
+constexpr int kNumConstraintGroups = 7;
 const char* ToString(ConstraintGroup group);
 
 // The worst violation within one group, and where it is.

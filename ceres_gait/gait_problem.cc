@@ -149,6 +149,7 @@ ResidualGroup LossGroupOf(ConstraintGroup group) {
     case ConstraintGroup::kFriction:
       return ResidualGroup::kFriction;
     case ConstraintGroup::kInterior:  // (multiple shooting only)
+    case ConstraintGroup::kEndContact:
       return ResidualGroup::kContact;
   }
   return ResidualGroup::kDynamics;

@@ -604,7 +604,7 @@ bool SolveForModel(const ProblemSpec& spec,
       if (options.end_contact_constraints && j + 1 == m) {
         constraints.AddConstraint(ShootingEndContacts<Model>::Create(
                                       model, interval, mu, &smoothing, flow),
-                                  ConstraintGroup::kContact,
+                                  ConstraintGroup::kEndContact,
                                   index,
                                   flow_blocks,
                                   &problem,

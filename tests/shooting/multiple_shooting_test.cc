@@ -1091,9 +1091,11 @@ TEST(MultipleShootingTest, SmoothingRestartTriggersOnceOnACreep) {
   // The creep this test needs: on this grid the solve without clearance
   // rows between the nodes, with one work residual per interval, creeps (13
   // outer iterations, the same W to 1e-7); with the rows it settled in 10
-  // without a restart.
+  // without a restart. With the end-state contact rows (the hop's lift-off
+  // and touchdown meet them with equality) it settled in 8.
   options.interior_clearance = false;
   options.work_cost_per_stage = false;
+  options.end_contact_constraints = false;
   std::vector<ShootingPhase> phases;
   ASSERT_TRUE(ContactSequenceOf(
       spec, collocation.problem->trajectory(), options, &phases, &error))
