@@ -89,8 +89,12 @@ class ConstraintSet {
 
  private:
   std::vector<Block> blocks_;
-  std::array<double, kNumConstraintGroups> penalties_{
-      1.0, 1.0, 1.0, 1.0, 1.0, 1.0};
+  // 1 for every group until SetPenalty.
+  std::array<double, kNumConstraintGroups> penalties_ = [] {
+    std::array<double, kNumConstraintGroups> ones;
+    ones.fill(1.0);
+    return ones;
+  }();
   double boundary_scale_ = 1.0;
 };
 

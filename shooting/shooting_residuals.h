@@ -991,6 +991,8 @@ class ShootingEndContacts final : public FlowResidual<Model> {
   static constexpr int kN = Model::kNumCoordinates;
   static constexpr int kNu = Model::kNumInputs;
   static constexpr int kVariables = 2 * kN + kNu;  // (x_e, tau_end)
+  // At most -lambda_y and two friction rows per contact.
+  static constexpr int kMaxRows = 3 * Model::kNumContacts;
 
   ShootingEndContacts(std::shared_ptr<Flow> flow,
                       const double* smoothing,
@@ -1007,12 +1009,12 @@ class ShootingEndContacts final : public FlowResidual<Model> {
     const bool any_jacobian =
         this->EvaluateFlow(parameters, jacobians, &x, &flow_jacobian);
     using J = ceres::Jet<double, kVariables>;
-    std::vector<J> variables(kVariables);
+    std::array<J, kVariables> variables;
     for (int i = 0; i < 2 * kN; ++i) variables[i] = J(x[i], i);
     for (int i = 0; i < kNu; ++i) {
       variables[2 * kN + i] = J(parameters[2][i], 2 * kN + i);
     }
-    std::vector<J> g(rows);
+    std::array<J, kMaxRows> g;
     constraints_(variables.data(), variables.data() + 2 * kN, g.data());
     for (int r = 0; r < rows; ++r) residuals[r] = g[r].a;
     if (any_jacobian) {
