@@ -268,12 +268,11 @@ TEST_F(CliTest, RefineWritesTheShootingResult) {
   ExpectUsageError("resimulate", "RESULT_DIR");
   // Each of the defaults below, turned off by its flag, is recorded as false
   // in result.json and leaves the hop usable with the same W to 0.1 %.
-  // `refine HOP --intervals=4 --substeps=4 --no<option>` into `name`.
+  // `refine HOP --intervals=4 --substeps=4 --no<option>` into `directory`.
   const auto expect_same_hop_without = [&](const std::string& option,
-                                           const std::string& name) {
+                                           const std::string& directory) {
     SCOPED_TRACE(option);
     EXPECT_EQ(result["shooting"][option], true);
-    const std::string directory = Path(name);
     ASSERT_EQ(RunTool("refine " + hop + " --intervals=4 --substeps=4 --no" +
                       option + " --output_dir=" + directory)
                   .exit_code,
@@ -286,15 +285,15 @@ TEST_F(CliTest, RefineWritesTheShootingResult) {
                 1e-3 * result["metrics"]["positive_work"].get<double>());
   };
   // Clearance at every RK4 step: no foot of this hop dips between nodes.
-  expect_same_hop_without("interior_clearance", "nodes_only");
+  expect_same_hop_without("interior_clearance", Path("nodes_only"));
   // One work residual per RK4 stage: with one per interval the objective is
   // the same.
-  expect_same_hop_without("work_cost_per_stage", "per_interval");
+  expect_same_hop_without("work_cost_per_stage", Path("per_interval"));
   // The contact inequalities also at each phase's end state: the hop's
   // lift-off (normal force zero) and touchdown (gap zero) meet them with
   // equality, and it has no friction.
   const std::string nodes_contacts = Path("node_contacts_only");
-  expect_same_hop_without("end_contact_constraints", "node_contacts_only");
+  expect_same_hop_without("end_contact_constraints", nodes_contacts);
   // --iterations_per_solve caps every inner solve (Ceres counts its
   // iteration 0 as well: at most 3 + 1 per solve).
   const std::string capped = Path("capped");

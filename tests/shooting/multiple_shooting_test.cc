@@ -218,6 +218,13 @@ struct BipedIntervalInputs {
     s << PlanarBiped().NominalConfiguration(), Eigen::VectorXd::Zero(11);
     for (int i = 0; i < 22; ++i) s[i] += 0.05 * unit(rng);
   }
+  // The blocks of a flow residual: s, tau_start, tau_end, T_p.
+  Blocks FlowBlocks() const {
+    return {Values(s),
+            {tau_start.data(), tau_start.data() + 4},
+            {tau_end.data(), tau_end.data() + 4},
+            {duration}};
+  }
   Eigen::VectorXd s;
   const Vec<double, 4> tau_start{0.1, -0.2, 0.05, 0.3};
   const Vec<double, 4> tau_end{0.2, -0.1, 0.0, 0.25};
@@ -231,10 +238,6 @@ TEST(ShootingResidualTest, InteriorClearanceRows) {
   const PlanarBiped biped;
   const double smoothing = 1e-2;
   const BipedIntervalInputs inputs(5);
-  const Eigen::VectorXd& s = inputs.s;
-  const Vec<double, 4>& tau_start = inputs.tau_start;
-  const Vec<double, 4>& tau_end = inputs.tau_end;
-  const double duration = inputs.duration;
   ShootingIntervalSpec spec;
   spec.closed = 1u;  // left stance, the right foot open
   spec.fraction = 0.5;
@@ -244,10 +247,7 @@ TEST(ShootingResidualTest, InteriorClearanceRows) {
   std::unique_ptr<ceres::CostFunction> interior(
       ShootingIntervalInterior<PlanarBiped>::Create(biped, spec, &smoothing));
   ASSERT_EQ(interior->num_residuals(), 2);
-  const Blocks blocks = {Values(s),
-                         {tau_start.data(), tau_start.data() + 4},
-                         {tau_end.data(), tau_end.data() + 4},
-                         {duration}};
+  const Blocks blocks = inputs.FlowBlocks();
   const double* parameters[] = {
       blocks[0].data(), blocks[1].data(), blocks[2].data(), blocks[3].data()};
   double g[2];
@@ -258,9 +258,15 @@ TEST(ShootingResidualTest, InteriorClearanceRows) {
     part.fraction = spec.fraction * i / spec.substeps;
     part.interior_gaps = false;
     const Vec<double, 4> tau_i =
-        tau_start + (double(i) / spec.substeps) * (tau_end - tau_start);
-    const auto x = IntegrateShootingInterval(
-        biped, part, smoothing, s.data(), tau_start, tau_i, duration);
+        inputs.tau_start +
+        (double(i) / spec.substeps) * (inputs.tau_end - inputs.tau_start);
+    const auto x = IntegrateShootingInterval(biped,
+                                             part,
+                                             smoothing,
+                                             inputs.s.data(),
+                                             inputs.tau_start,
+                                             tau_i,
+                                             inputs.duration);
     const double gap = biped.ContactGaps(Vec<double, 11>(x.head<11>()))[1];
     EXPECT_NEAR(g[i - 1], -gap, 1e-12) << i;
   }
@@ -282,10 +288,6 @@ TEST(ShootingResidualTest, EndContactRows) {
   const double smoothing = 1e-2;
   const double mu = 0.8;
   const BipedIntervalInputs inputs(7);
-  const Eigen::VectorXd& s = inputs.s;
-  const Vec<double, 4>& tau_start = inputs.tau_start;
-  const Vec<double, 4>& tau_end = inputs.tau_end;
-  const double duration = inputs.duration;
   ShootingIntervalSpec spec;
   spec.closed = 1u;
   spec.fraction = 0.5;
@@ -293,20 +295,22 @@ TEST(ShootingResidualTest, EndContactRows) {
   std::unique_ptr<ceres::CostFunction> end(
       ShootingEndContacts<PlanarBiped>::Create(biped, spec, mu, &smoothing));
   ASSERT_EQ(end->num_residuals(), 4);
-  const Blocks blocks = {Values(s),
-                         {tau_start.data(), tau_start.data() + 4},
-                         {tau_end.data(), tau_end.data() + 4},
-                         {duration}};
+  const Blocks blocks = inputs.FlowBlocks();
   const double* parameters[] = {
       blocks[0].data(), blocks[1].data(), blocks[2].data(), blocks[3].data()};
   double g[4];
   ASSERT_TRUE(end->Evaluate(parameters, g, nullptr));
-  const auto x = IntegrateShootingInterval(
-      biped, spec, smoothing, s.data(), tau_start, tau_end, duration);
+  const auto x = IntegrateShootingInterval(biped,
+                                           spec,
+                                           smoothing,
+                                           inputs.s.data(),
+                                           inputs.tau_start,
+                                           inputs.tau_end,
+                                           inputs.duration);
   const Vec<double, 22> x_end = x.head<22>();
   double expected[4];
   ShootingNodeConstraints<PlanarBiped>(biped, spec.closed, mu)(
-      x_end.data(), tau_end.data(), expected);
+      x_end.data(), inputs.tau_end.data(), expected);
   for (int r = 0; r < 4; ++r) EXPECT_NEAR(g[r], expected[r], 1e-12) << r;
   EXPECT_TRUE(JacobiansCorrect(*end, blocks, RiddersOptions(1e-3), 1e-8));
 }
