@@ -24,8 +24,9 @@ enum class ConstraintGroup {
   kFriction = 4,    // friction cone and no-slip of loaded feet, per knot
   kInterior = 5,    // clearance between the nodes of a shooting interval,
                     // one block per interval
-  kEndContact = 6,  // contact inequalities at a shooting phase's end state,
-                    // one block per phase (at its last interval's index)
+  kEndContact = 6,  // contact conditions at a shooting phase's end state,
+                    // up to two blocks per phase (at its last interval's
+                    // index: the inequalities, a lift-off's lambda_x = 0)
 };
 constexpr int kNumConstraintGroups = 7;
 const char* ToString(ConstraintGroup group);

@@ -602,13 +602,21 @@ bool SolveForModel(const ProblemSpec& spec,
                                   ConstraintKind::kInequality);
       }
       if (options.end_contact_constraints && j + 1 == m) {
-        constraints.AddConstraint(ShootingEndContacts<Model>::Create(
-                                      model, interval, mu, &smoothing, flow),
-                                  ConstraintGroup::kEndContact,
-                                  index,
-                                  flow_blocks,
-                                  &problem,
-                                  ConstraintKind::kInequality);
+        for (const auto& [which, kind] :
+             {std::pair(EndContactRows::kInequalities,
+                        ConstraintKind::kInequality),
+              std::pair(EndContactRows::kLiftOffTangential,
+                        ConstraintKind::kEquality)}) {
+          if (ShootingEndContacts<Model>::Rows(interval, which) == 0) continue;
+          constraints.AddConstraint(
+              ShootingEndContacts<Model>::Create(
+                  model, interval, mu, which, &smoothing, flow),
+              ConstraintGroup::kEndContact,
+              index,
+              flow_blocks,
+              &problem,
+              kind);
+        }
       }
       if (ShootingIntervalInterior<Model>::Rows(interval) > 0) {
         constraints.AddConstraint(ShootingIntervalInterior<Model>::Create(

@@ -120,10 +120,11 @@ struct ShootingOptions {
   // not only at the nodes (ShootingIntervalInterior): without it a swing foot
   // may dip below the ground between two nodes.
   bool interior_clearance = true;
-  // The contact inequalities of the nodes (closed feet pushing, inside
-  // their friction cones; open feet above the ground) also at the end state
-  // of each phase's last interval, before its impact or lift-off
-  // (ShootingEndContacts). Without them a leaving stance foot is free at its
+  // The contact conditions of the nodes also at the end state of each
+  // phase's last interval, before its impact or lift-off, where no other
+  // row holds them (ShootingEndContacts): feet that stay closed push and
+  // stay inside their friction cones; a foot that lifts off has no
+  // tangential force left. Without them a leaving stance foot is free at its
   // last instant: every walk and run reference solved without them leaves
   // its friction cone there by 0.025-0.038 (DESIGN.md section 7.18). On by
   // default; results that do not record it were solved without it.

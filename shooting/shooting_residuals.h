@@ -59,6 +59,12 @@
 // let a swing foot dip below the ground between them. Blocks: s [2n], tau_j
 // [nu], tau_j+1 [nu], T_p [1].
 //
+// ShootingEndContacts: the contact conditions at a phase's end state, before
+// its impact or lift-off, with the end torque, that neither the nodes nor
+// the event rows hold (ShootingOptions::end_contact_constraints): the
+// normal-force and friction inequalities of the feet that stay closed, and
+// lambda_x = 0 for a foot that lifts off. Blocks: as the interval's flow.
+//
 // TotalDuration: D - sum_p T_p = 0. Blocks: D [1], T_0 [1] ... T_P-1 [1].
 //
 // EqualDurations: T_a - T_b = 0 (ShootingOptions::time_gauge).
@@ -652,7 +658,8 @@ class ShootingNodeConstraints {
     const Vec<T, kN> q = ConstVecMap<T, kN>(s);
     const Vec<T, kN> qd = ConstVecMap<T, kN>(s + kN);
     const Vec<T, kC> gaps = model_.ContactGaps(q);
-    Vec<T, Model::kNumContactForces> lambda;
+    Vec<T, Model::kNumContactForces> lambda =
+        Vec<T, Model::kNumContactForces>::Zero();
     if (closed_ != 0) {
       lambda =
           ConstrainedDynamics(
@@ -970,35 +977,77 @@ class ShootingIntervalInterior final : public FlowResidual<Model> {
   }
 };
 
-// ShootingEndContacts: the contact inequalities of ShootingNodeConstraints
-// (closed feet: -lambda_y <= 0 and |lambda_x| <= mu lambda_y; open feet:
-// -phi_y <= 0) at the end state of a phase's last interval, before its
-// impact or lift-off, with the interval's end torque:
+// ShootingEndContacts: the contact conditions at the end state of a phase's
+// last interval, before its impact or lift-off, with the interval's end
+// torque, that no other block holds. With lambda = the constrained dynamics'
+// contact forces of the phase's closed set at x_e = the flow's (q_e, q'_e):
 //
-//   g(x_e(p), tau_end) <= 0,   x_e = the flow's (q_e, q'_e).
+//   feet that stay closed (kInequalities):
+//     -lambda_y <= 0,  lambda_x - mu lambda_y <= 0,  -lambda_x - mu lambda_y <=
+//     0
+//   feet that lift off at the phase's end (kLiftOffTangential, equalities):
+//     lambda_x = 0
+//   open feet, only where the end state is no other node's (an acyclic
+//   problem's last interval; kInequalities):
+//     -phi_y <= 0
 //
-// The nodes hold these with each interval's start torque, but a phase's
-// end state is no node of that phase (the node there is the next phase's
-// start, after the impact), so without this block a stance foot may leave
-// its friction cone at its last instant (DESIGN.md section 7.18).
+// The nodes hold the node constraints with each interval's start torque, but
+// a phase's end state is no node of that phase (the node there is the next
+// phase's start, after the impact), so without this block a stance foot may
+// leave its friction cone at its last instant (DESIGN.md section 7.18).
+// Left out, because other rows hold them exactly: an open foot's gap (the
+// positions do not jump, so it is the next node's gap, or the touchdown
+// event phi_y = 0), and a leaving foot's -lambda_y (the lift-off event
+// lambda_y = 0 at the same state and torque). With lambda_y = 0 the cone
+// leaves only lambda_x = 0, one equality instead of two opposed
+// inequalities. Rows repeated, or three rows in a plane of two, make the
+// active constraints' Jacobian rank-deficient at the solution.
 // dg/dp = dg/dx dx_e/dp + dg/dtau_end dtau_end/dp, the first factors by
-// automatic differentiation of the node constraints.
+// automatic differentiation.
+enum class EndContactRows { kInequalities, kLiftOffTangential };
+
 template <typename Model>
 class ShootingEndContacts final : public FlowResidual<Model> {
  public:
   using Flow = ShootingFlow<Model>;
   using Base = FlowResidual<Model>;
   static constexpr int kN = Model::kNumCoordinates;
+  static constexpr int kC = Model::kNumContacts;
   static constexpr int kNu = Model::kNumInputs;
   static constexpr int kVariables = 2 * kN + kNu;  // (x_e, tau_end)
   // At most -lambda_y and two friction rows per contact.
-  static constexpr int kMaxRows = 3 * Model::kNumContacts;
+  static constexpr int kMaxRows = 3 * kC;
 
   ShootingEndContacts(std::shared_ptr<Flow> flow,
                       const double* smoothing,
-                      const ShootingNodeConstraints<Model>& constraints)
-      : Base(flow, smoothing, constraints.num_residuals(), {}),
-        constraints_(constraints) {}
+                      double mu,
+                      EndContactRows which)
+      : Base(flow, smoothing, Rows(flow->spec(), which), {}),
+        mu_(mu),
+        which_(which) {}
+
+  // The feet that lift off at the end of this interval.
+  static unsigned Leaving(const ShootingIntervalSpec& spec) {
+    if (spec.end != IntervalEnd::kTransition) return 0u;
+    return spec.closed & ~spec.next_closed;
+  }
+
+  static int Rows(const ShootingIntervalSpec& spec, EndContactRows which) {
+    int rows = 0;
+    for (int c = 0; c < kC; ++c) {
+      const bool closed = spec.closed >> c & 1u;
+      const bool leaving = Leaving(spec) >> c & 1u;
+      const bool tangential = Model::TangentialForceIndex(c) >= 0;
+      if (which == EndContactRows::kLiftOffTangential) {
+        rows += leaving && tangential ? 1 : 0;
+      } else if (!closed) {
+        rows += spec.end == IntervalEnd::kContinue ? 1 : 0;
+      } else if (!leaving) {
+        rows += tangential ? 3 : 1;
+      }
+    }
+    return rows;
+  }
 
   bool Evaluate(double const* const* parameters,
                 double* residuals,
@@ -1009,13 +1058,12 @@ class ShootingEndContacts final : public FlowResidual<Model> {
     const bool any_jacobian =
         this->EvaluateFlow(parameters, jacobians, &x, &flow_jacobian);
     using J = ceres::Jet<double, kVariables>;
-    std::array<J, kVariables> variables;
-    for (int i = 0; i < 2 * kN; ++i) variables[i] = J(x[i], i);
-    for (int i = 0; i < kNu; ++i) {
-      variables[2 * kN + i] = J(parameters[2][i], 2 * kN + i);
-    }
+    Vec<J, 2 * kN> end;
+    for (int i = 0; i < 2 * kN; ++i) end[i] = J(x[i], i);
+    Vec<J, kNu> tau;
+    for (int i = 0; i < kNu; ++i) tau[i] = J(parameters[2][i], 2 * kN + i);
     std::array<J, kMaxRows> g;
-    constraints_(variables.data(), variables.data() + 2 * kN, g.data());
+    Conditions(end, tau, g.data());
     for (int r = 0; r < rows; ++r) residuals[r] = g[r].a;
     if (any_jacobian) {
       typename Base::FlowDerivative d_p =
@@ -1035,17 +1083,52 @@ class ShootingEndContacts final : public FlowResidual<Model> {
   static ceres::CostFunction* Create(const Model& model,
                                      const ShootingIntervalSpec& spec,
                                      double mu,
+                                     EndContactRows which,
                                      const double* smoothing,
                                      std::shared_ptr<Flow> flow = nullptr) {
     if (flow == nullptr) flow = std::make_shared<Flow>(model, spec);
-    return new ShootingEndContacts(
-        std::move(flow),
-        smoothing,
-        ShootingNodeConstraints<Model>(model, spec.closed, mu));
+    return new ShootingEndContacts(std::move(flow), smoothing, mu, which);
   }
 
  private:
-  ShootingNodeConstraints<Model> constraints_;
+  // The rows of Rows(spec, which_), in contact order.
+  template <typename T>
+  void Conditions(const Vec<T, 2 * kN>& end,
+                  const Vec<T, kNu>& tau,
+                  T* g) const {
+    const ShootingIntervalSpec& spec = this->flow().spec();
+    const Vec<T, kN> q = end.template head<kN>();
+    const Vec<T, kN> qd = end.template tail<kN>();
+    const Vec<T, kC> gaps = this->flow().model().ContactGaps(q);
+    Vec<T, Model::kNumContactForces> lambda =
+        Vec<T, Model::kNumContactForces>::Zero();
+    if (spec.closed != 0u) {
+      lambda =
+          ConstrainedDynamics(this->flow().model(), q, qd, tau, spec.closed)
+              .lambda;
+    }
+    int row = 0;
+    for (int c = 0; c < kC; ++c) {
+      const bool closed = spec.closed >> c & 1u;
+      const bool leaving = Leaving(spec) >> c & 1u;
+      const int tangential = Model::TangentialForceIndex(c);
+      if (which_ == EndContactRows::kLiftOffTangential) {
+        if (leaving && tangential >= 0) g[row++] = lambda[tangential];
+      } else if (!closed) {
+        if (spec.end == IntervalEnd::kContinue) g[row++] = -gaps[c];
+      } else if (!leaving) {
+        const T normal = lambda[Model::NormalForceIndex(c)];
+        g[row++] = -normal;
+        if (tangential >= 0) {
+          g[row++] = lambda[tangential] - T(mu_) * normal;
+          g[row++] = -lambda[tangential] - T(mu_) * normal;
+        }
+      }
+    }
+  }
+
+  double mu_;
+  EndContactRows which_;
 };
 
 // TotalDuration: r = D - sum_p T_p. Blocks: D [1], T_0 [1], ..., T_P-1 [1].

@@ -289,9 +289,9 @@ TEST_F(CliTest, RefineWritesTheShootingResult) {
   // One work residual per RK4 stage: with one per interval the objective is
   // the same.
   expect_same_hop_without("work_cost_per_stage", Path("per_interval"));
-  // The contact inequalities also at each phase's end state: the hop's
-  // lift-off (normal force zero) and touchdown (gap zero) meet them with
-  // equality, and it has no friction.
+  // The contact conditions also at each phase's end state: the hop has no
+  // such rows (the event rows hold its lift-off's normal force and its
+  // touchdown's gap, and it has no friction).
   const std::string nodes_contacts = Path("node_contacts_only");
   expect_same_hop_without("end_contact_constraints", nodes_contacts);
   // --iterations_per_solve caps every inner solve (Ceres counts its

@@ -279,40 +279,103 @@ TEST(ShootingResidualTest, InteriorClearanceRows) {
   EXPECT_EQ(ShootingIntervalInterior<PlanarBiped>::Rows(spec), 0);
 }
 
-// The end-state contact rows: the node constraints (here: the left foot's
-// -lambda_y and friction rows, the right foot's -phi_y) at the flow's end
-// state, before any impact, with the end torque; against the node
-// constraints evaluated on a separate integration of the interval.
+// The end-state contact rows: the node constraints at the flow's end state,
+// before any impact, with the end torque, less those that other rows hold
+// (open feet's gaps unless the end is no other node's; a leaving foot's
+// -lambda_y), and lambda_x = 0 for a leaving foot; against the node
+// constraints evaluated on a separate integration of the interval. The
+// biped's node rows in contact order: per closed foot -lambda_y,
+// lambda_x - mu lambda_y, -lambda_x - mu lambda_y; per open foot -phi_y.
 TEST(ShootingResidualTest, EndContactRows) {
   const PlanarBiped biped;
   const double smoothing = 1e-2;
   const double mu = 0.8;
   const BipedIntervalInputs inputs(7);
-  ShootingIntervalSpec spec;
-  spec.closed = 1u;
-  spec.fraction = 0.5;
-  spec.substeps = 3;
-  std::unique_ptr<ceres::CostFunction> end(
-      ShootingEndContacts<PlanarBiped>::Create(biped, spec, mu, &smoothing));
-  ASSERT_EQ(end->num_residuals(), 4);
   const Blocks blocks = inputs.FlowBlocks();
   const double* parameters[] = {
       blocks[0].data(), blocks[1].data(), blocks[2].data(), blocks[3].data()};
-  double g[4];
-  ASSERT_TRUE(end->Evaluate(parameters, g, nullptr));
-  const auto x = IntegrateShootingInterval(biped,
-                                           spec,
-                                           smoothing,
-                                           inputs.s.data(),
-                                           inputs.tau_start,
-                                           inputs.tau_end,
-                                           inputs.duration);
-  const Vec<double, 22> x_end = x.head<22>();
-  double expected[4];
-  ShootingNodeConstraints<PlanarBiped>(biped, spec.closed, mu)(
-      x_end.data(), inputs.tau_end.data(), expected);
-  for (int r = 0; r < 4; ++r) EXPECT_NEAR(g[r], expected[r], 1e-12) << r;
-  EXPECT_TRUE(JacobiansCorrect(*end, blocks, RiddersOptions(1e-3), 1e-8));
+  struct Case {
+    const char* name;
+    IntervalEnd end;
+    unsigned closed, next_closed;
+    // The expected rows, as combinations of the node rows: rows of the
+    // node constraints, or (for the lift-off) (node[a] - node[b]) / 2.
+    std::vector<int> inequalities;
+    std::vector<std::pair<int, int>> tangential;
+  };
+  const std::vector<Case> cases = {
+      // An acyclic problem's last interval: every node row, the open
+      // foot's gap as well.
+      {"left stance, last interval",
+       IntervalEnd::kContinue,
+       1u,
+       0u,
+       {0, 1, 2, 3},
+       {}},
+      // The right foot touches down: the left foot's rows; the right gap
+      // is the event's.
+      {"right touchdown", IntervalEnd::kTransition, 1u, 3u, {0, 1, 2}, {}},
+      // A swap: the left foot leaves (lambda_x = 0), the right lands.
+      {"swap", IntervalEnd::kTransition, 1u, 2u, {}, {{1, 2}}},
+      // The left foot lifts off from double support: the right foot's rows
+      // and the left's lambda_x.
+      {"left lift-off", IntervalEnd::kTransition, 3u, 2u, {3, 4, 5}, {{1, 2}}},
+      // A half stride's end: the open foot's gap is the first node's.
+      {"mirrored", IntervalEnd::kMirrored, 1u, 0u, {0, 1, 2}, {}},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    ShootingIntervalSpec spec;
+    spec.closed = c.closed;
+    spec.next_closed = c.next_closed;
+    spec.end = c.end;
+    spec.fraction = 0.5;
+    spec.substeps = 3;
+    const auto x = IntegrateShootingInterval(biped,
+                                             spec,
+                                             smoothing,
+                                             inputs.s.data(),
+                                             inputs.tau_start,
+                                             inputs.tau_end,
+                                             inputs.duration);
+    const Vec<double, 22> x_end = x.head<22>();
+    const ShootingNodeConstraints<PlanarBiped> node(biped, spec.closed, mu);
+    std::vector<double> expected(node.num_residuals());
+    node(x_end.data(), inputs.tau_end.data(), expected.data());
+    for (const auto& [which, size] :
+         {std::pair(EndContactRows::kInequalities, c.inequalities.size()),
+          std::pair(EndContactRows::kLiftOffTangential, c.tangential.size())}) {
+      ASSERT_EQ(ShootingEndContacts<PlanarBiped>::Rows(spec, which),
+                static_cast<int>(size));
+      if (size == 0) continue;
+      std::unique_ptr<ceres::CostFunction> end(
+          ShootingEndContacts<PlanarBiped>::Create(
+              biped, spec, mu, which, &smoothing));
+      ASSERT_EQ(end->num_residuals(), static_cast<int>(size));
+      std::vector<double> g(size);
+      ASSERT_TRUE(end->Evaluate(parameters, g.data(), nullptr));
+      for (size_t r = 0; r < size; ++r) {
+        const double want = which == EndContactRows::kInequalities
+                                ? expected[c.inequalities[r]]
+                                : 0.5 * (expected[c.tangential[r].first] -
+                                         expected[c.tangential[r].second]);
+        EXPECT_NEAR(g[r], want, 1e-12) << r;
+      }
+      EXPECT_TRUE(JacobiansCorrect(*end, blocks, RiddersOptions(1e-3), 1e-8));
+    }
+  }
+  // The hopper has no friction: its lift-off and touchdown leave no rows.
+  for (const auto& [closed, next_closed] :
+       {std::pair(1u, 0u), std::pair(0u, 1u)}) {
+    ShootingIntervalSpec spec;
+    spec.closed = closed;
+    spec.next_closed = next_closed;
+    spec.end = IntervalEnd::kTransition;
+    for (const EndContactRows which :
+         {EndContactRows::kInequalities, EndContactRows::kLiftOffTangential}) {
+      EXPECT_EQ(ShootingEndContacts<Hopper1D>::Rows(spec, which), 0);
+    }
+  }
 }
 
 // The work cost split per RK4 stage and input: its terms sum to the work of
