@@ -387,10 +387,12 @@ bool ResimulateForModel(const ProblemSpec& spec,
       " below the ground" + (deepest.empty() ? "" : " (" + deepest + ")") +
       ", stance feet pull <= " + Number(resimulation->max_pull) +
       (strongest.empty() ? "" : " (" + strongest + ")") +
-      (mu >= 0.0 ? ", outside the friction cone by <= " +
-                       Number(resimulation->max_friction_excess) +
-                       (slipping.empty() ? "" : " (" + slipping + ")")
-                 : std::string());
+      (mu < 0.0 ? std::string()
+       : resimulation->max_friction_excess > 0.0
+           ? ", outside the friction cone by <= " +
+                 Number(resimulation->max_friction_excess) +
+                 (slipping.empty() ? "" : " (" + slipping + ")")
+           : std::string(", inside the friction cone"));
   return true;
 }
 

@@ -778,7 +778,9 @@ TEST(MultipleShootingTest, ResimulationTellsGrazesOfASavedBipedWalk) {
     largest = std::max(largest, phase.friction_excess);
   }
   EXPECT_EQ(resimulation.max_friction_excess, largest);
-  EXPECT_NE(resimulation.summary.find("outside the friction cone by <="),
+  EXPECT_NE(resimulation.summary.find(largest > 0.0
+                                          ? "outside the friction cone by <="
+                                          : "inside the friction cone"),
             std::string::npos)
       << resimulation.summary;
 
