@@ -633,6 +633,27 @@ class ShootingInterval final : public FlowResidual<Model> {
   }
 };
 
+// The inequalities of a closed foot c, g <= 0: -lambda_y and, with
+// friction, the half-planes +-lambda_x - mu lambda_y. Written from g[0];
+// returns the number of rows (ClosedFootRows).
+template <typename Model>
+int ClosedFootRows(int c) {
+  return Model::TangentialForceIndex(c) >= 0 ? 3 : 1;
+}
+template <typename Model, typename T>
+int WriteClosedFootRows(const Vec<T, Model::kNumContactForces>& lambda,
+                        int c,
+                        double mu,
+                        T* g) {
+  const T normal = lambda[Model::NormalForceIndex(c)];
+  g[0] = -normal;
+  const int tangential = Model::TangentialForceIndex(c);
+  if (tangential < 0) return 1;
+  g[1] = lambda[tangential] - T(mu) * normal;
+  g[2] = -lambda[tangential] - T(mu) * normal;
+  return 3;
+}
+
 template <typename Model>
 class ShootingNodeConstraints {
  public:
@@ -645,10 +666,7 @@ class ShootingNodeConstraints {
   int num_residuals() const {
     int rows = 0;
     for (int c = 0; c < kC; ++c) {
-      rows += 1;
-      if ((closed_ >> c & 1u) && Model::TangentialForceIndex(c) >= 0) {
-        rows += 2;
-      }
+      rows += closed_ >> c & 1u ? ClosedFootRows<Model>(c) : 1;
     }
     return rows;
   }
@@ -672,16 +690,10 @@ class ShootingNodeConstraints {
     }
     int row = 0;
     for (int c = 0; c < kC; ++c) {
-      if (!(closed_ >> c & 1u)) {
+      if (closed_ >> c & 1u) {
+        row += WriteClosedFootRows<Model>(lambda, c, mu_, g + row);
+      } else {
         g[row++] = -gaps[c];
-        continue;
-      }
-      const T normal = lambda[Model::NormalForceIndex(c)];
-      g[row++] = -normal;
-      const int tangential = Model::TangentialForceIndex(c);
-      if (tangential >= 0) {
-        g[row++] = lambda[tangential] - T(mu_) * normal;
-        g[row++] = -lambda[tangential] - T(mu_) * normal;
       }
     }
     return true;
@@ -1026,24 +1038,19 @@ class ShootingEndContacts final : public FlowResidual<Model> {
         mu_(mu),
         which_(which) {}
 
-  // The feet that lift off at the end of this interval.
-  static unsigned Leaving(const ShootingIntervalSpec& spec) {
-    if (spec.end != IntervalEnd::kTransition) return 0u;
-    return spec.closed & ~spec.next_closed;
-  }
-
   static int Rows(const ShootingIntervalSpec& spec, EndContactRows which) {
     int rows = 0;
     for (int c = 0; c < kC; ++c) {
-      const bool closed = spec.closed >> c & 1u;
-      const bool leaving = Leaving(spec) >> c & 1u;
-      const bool tangential = Model::TangentialForceIndex(c) >= 0;
-      if (which == EndContactRows::kLiftOffTangential) {
-        rows += leaving && tangential ? 1 : 0;
-      } else if (!closed) {
-        rows += spec.end == IntervalEnd::kContinue ? 1 : 0;
-      } else if (!leaving) {
-        rows += tangential ? 3 : 1;
+      switch (RowsOf(spec, which, c)) {
+        case ContactRows::kNone:
+          break;
+        case ContactRows::kGap:
+        case ContactRows::kTangentialForce:
+          rows += 1;
+          break;
+        case ContactRows::kClosedFoot:
+          rows += ClosedFootRows<Model>(c);
+          break;
       }
     }
     return rows;
@@ -1091,6 +1098,26 @@ class ShootingEndContacts final : public FlowResidual<Model> {
   }
 
  private:
+  // What the block holds for contact c (the cases of the header comment).
+  enum class ContactRows { kNone, kGap, kClosedFoot, kTangentialForce };
+  static ContactRows RowsOf(const ShootingIntervalSpec& spec,
+                            EndContactRows which,
+                            int c) {
+    const bool closed = spec.closed >> c & 1u;
+    const bool leaving = spec.end == IntervalEnd::kTransition && closed &&
+                         !(spec.next_closed >> c & 1u);
+    if (which == EndContactRows::kLiftOffTangential) {
+      return leaving && Model::TangentialForceIndex(c) >= 0
+                 ? ContactRows::kTangentialForce
+                 : ContactRows::kNone;
+    }
+    if (!closed) {
+      return spec.end == IntervalEnd::kContinue ? ContactRows::kGap
+                                                : ContactRows::kNone;
+    }
+    return leaving ? ContactRows::kNone : ContactRows::kClosedFoot;
+  }
+
   // The rows of Rows(spec, which_), in contact order.
   template <typename T>
   void Conditions(const Vec<T, 2 * kN>& end,
@@ -1109,20 +1136,18 @@ class ShootingEndContacts final : public FlowResidual<Model> {
     }
     int row = 0;
     for (int c = 0; c < kC; ++c) {
-      const bool closed = spec.closed >> c & 1u;
-      const bool leaving = Leaving(spec) >> c & 1u;
-      const int tangential = Model::TangentialForceIndex(c);
-      if (which_ == EndContactRows::kLiftOffTangential) {
-        if (leaving && tangential >= 0) g[row++] = lambda[tangential];
-      } else if (!closed) {
-        if (spec.end == IntervalEnd::kContinue) g[row++] = -gaps[c];
-      } else if (!leaving) {
-        const T normal = lambda[Model::NormalForceIndex(c)];
-        g[row++] = -normal;
-        if (tangential >= 0) {
-          g[row++] = lambda[tangential] - T(mu_) * normal;
-          g[row++] = -lambda[tangential] - T(mu_) * normal;
-        }
+      switch (RowsOf(spec, which_, c)) {
+        case ContactRows::kNone:
+          break;
+        case ContactRows::kGap:
+          g[row++] = -gaps[c];
+          break;
+        case ContactRows::kClosedFoot:
+          row += WriteClosedFootRows<Model>(lambda, c, mu_, g + row);
+          break;
+        case ContactRows::kTangentialForce:
+          g[row++] = lambda[Model::TangentialForceIndex(c)];
+          break;
       }
     }
   }

@@ -1160,8 +1160,9 @@ TEST(MultipleShootingTest, SmoothingRestartTriggersOnceOnACreep) {
   // The creep this test needs: on this grid the solve without clearance
   // rows between the nodes, with one work residual per interval, creeps (13
   // outer iterations, the same W to 1e-7); with the rows it settled in 10
-  // without a restart. With the end-state contact rows (the hop's lift-off
-  // and touchdown meet them with equality) it settled in 8.
+  // without a restart. The end-state contact rows are off as well: when
+  // they still repeated the hop's event rows, the hop settled in 8 with
+  // them; they now add no rows to the hop, and the test does not rely on it.
   options.interior_clearance = false;
   options.work_cost_per_stage = false;
   options.end_contact_constraints = false;
