@@ -68,6 +68,7 @@ add_library(ceres_gait
   ceres_gait/speed_sweep_file.cc
   ceres_gait/speed_sweep_reference.cc
   ceres_gait/multi_start.cc
+  ceres_gait/run_in_parallel.cc
   # shooting/: the multiple-shooting reference
   shooting/multiple_shooting.cc
   shooting/node_spacing.cc

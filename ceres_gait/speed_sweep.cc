@@ -1,17 +1,14 @@
 #include "ceres_gait/speed_sweep.h"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <functional>
 #include <memory>
 #include <mutex>
 #include <sstream>
-#include <thread>
 
 #include "ceres_gait/atomic_file.h"
 #include "ceres_gait/gait_analysis.h"
@@ -20,6 +17,7 @@
 #include "ceres_gait/multi_start.h"
 #include "ceres_gait/result_reader.h"
 #include "ceres_gait/result_writer.h"
+#include "ceres_gait/run_in_parallel.h"
 #include "ceres_gait/speed_sweep_file.h"
 #include "nlohmann/json.hpp"
 
@@ -144,33 +142,6 @@ bool ReadOutcome(const std::string& result_dir,
   candidate.cost_of_transport = outcome->details.cost_of_transport;
   candidate.label = outcome->details.label;
   candidate.solve_time_s = outcome->details.solve_time_s;
-  return true;
-}
-
-// Runs `tasks` on `jobs` threads; false with the first error.
-bool RunInParallel(int jobs,
-                   const std::vector<std::function<bool(std::string*)>>& tasks,
-                   std::string* error) {
-  std::atomic<size_t> next{0};
-  std::vector<std::string> errors(tasks.size());
-  std::vector<char> ok(tasks.size(), 1);
-  const auto worker = [&]() {
-    for (size_t i = next++; i < tasks.size(); i = next++) {
-      ok[i] = tasks[i](&errors[i]);
-    }
-  };
-  std::vector<std::thread> threads;
-  const int num_threads =
-      std::max(1, std::min(jobs, static_cast<int>(tasks.size())));
-  for (int j = 1; j < num_threads; ++j) threads.emplace_back(worker);
-  worker();
-  for (std::thread& thread : threads) thread.join();
-  for (size_t i = 0; i < tasks.size(); ++i) {
-    if (!ok[i]) {
-      *error = errors[i];
-      return false;
-    }
-  }
   return true;
 }
 
@@ -380,7 +351,7 @@ bool SpeedSweep::NeighbourPass(int* solved, std::string* error) {
     best_trajectory[i] = best->trajectory;
     usable[i] = best->candidate.usable;
   }
-  std::vector<std::function<bool(std::string*)>> tasks;
+  std::vector<ParallelTask> tasks;
   for (size_t i = 0; i < n; ++i) {
     for (int side : {-1, 1}) {
       if ((side < 0 && i == 0) || (side > 0 && i + 1 == n)) continue;
@@ -441,7 +412,7 @@ bool SpeedSweep::Run(SpeedSweepResult* result, std::string* error) {
                    ? static_cast<int>(n) * options_.partial_trapezoid_starts
                    : 0);
 
-  std::vector<std::function<bool(std::string*)>> tasks;
+  std::vector<ParallelTask> tasks;
   for (size_t i : generic) {
     tasks.push_back([this, i](std::string* task_error) {
       ProblemSpec spec = PointSpec(Scheme::kBackwardEuler, speeds_[i]);

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "ceres_gait/atomic_file.h"
+#include "ceres_gait/run_in_parallel.h"
 #include "ceres_gait/speed_sweep_file.h"
 #include "nlohmann/json.hpp"
 #include "shooting/refine.h"
@@ -288,7 +289,8 @@ bool RefineSpeedSweep(const std::string& sweep_dir,
                       const ShootingOptions& options,
                       SpeedSweepResult* result,
                       std::string* error,
-                      bool progress) {
+                      bool progress,
+                      int jobs) {
   const std::string sweep_file = sweep_dir + "/sweep.json";
   if (!ReadSpeedSweepFile(sweep_file, result, error)) return false;
   std::vector<double> speeds;
@@ -300,7 +302,10 @@ bool RefineSpeedSweep(const std::string& sweep_dir,
     }
   }
   std::sort(speeds.begin(), speeds.end());
+  // Every (speed, gait) in table order. Those with a start and no earlier
+  // result to read back are solved afterwards, `jobs` at a time.
   result->references.clear();
+  std::vector<size_t> to_solve;
   for (double speed : speeds) {
     for (const std::string& gait : ReferenceGaits()) {
       SpeedSweepReference reference;
@@ -321,31 +326,50 @@ bool RefineSpeedSweep(const std::string& sweep_dir,
                                       ? reference.refined
                                       : result->points[source].directory;
         if (!ReadEarlierReference(
-                sweep_dir + "/" + reference.directory, options, &reference) &&
-            !RefineOne(sweep_dir, options, &reference, error)) {
-          return false;
+                sweep_dir + "/" + reference.directory, options, &reference)) {
+          to_solve.push_back(result->references.size());
         }
-      }
-      if (progress) {
-        std::fprintf(stderr,
-                     "[reference] v %.3f %-8s %s COT = %.5f (%.1f s%s, from "
-                     "%s, sequence of %s%s%s)%s%s\n",
-                     speed,
-                     gait.c_str(),
-                     reference.usable ? "usable    " : "NOT usable",
-                     reference.cost_of_transport,
-                     reference.time_s,
-                     reference.reused ? ", reused" : "",
-                     reference.refined.c_str(),
-                     reference.sequence_from.c_str(),
-                     reference.resimulation.empty() ? "" : ", re-simulated: ",
-                     reference.resimulation.c_str(),
-                     reference.usable ? "" : ": ",
-                     reference.usable ? "" : reference.message.c_str());
       }
       result->references.push_back(reference);
     }
   }
+  const auto report = [&](const SpeedSweepReference& reference) {
+    if (!progress) return;
+    // One fprintf per line: lines of parallel refinements do not interleave.
+    std::fprintf(stderr,
+                 "[reference] v %.3f %-8s %s COT = %.5f (%.1f s%s, from "
+                 "%s, sequence of %s%s%s)%s%s\n",
+                 reference.speed,
+                 reference.gait.c_str(),
+                 reference.usable ? "usable    " : "NOT usable",
+                 reference.cost_of_transport,
+                 reference.time_s,
+                 reference.reused ? ", reused" : "",
+                 reference.refined.c_str(),
+                 reference.sequence_from.c_str(),
+                 reference.resimulation.empty() ? "" : ", re-simulated: ",
+                 reference.resimulation.c_str(),
+                 reference.usable ? "" : ": ",
+                 reference.usable ? "" : reference.message.c_str());
+  };
+  for (size_t i = 0; i < result->references.size(); ++i) {
+    if (std::find(to_solve.begin(), to_solve.end(), i) == to_solve.end()) {
+      report(result->references[i]);
+    }
+  }
+  // Each refinement gets an equal share of the threads.
+  ShootingOptions per_job = options;
+  per_job.num_threads = std::max(1, options.num_threads / std::max(1, jobs));
+  std::vector<ParallelTask> tasks;
+  for (size_t i : to_solve) {
+    tasks.push_back([&, i](std::string* task_error) {
+      SpeedSweepReference* reference = &result->references[i];
+      if (!RefineOne(sweep_dir, per_job, reference, task_error)) return false;
+      report(*reference);
+      return true;
+    });
+  }
+  if (!RunInParallel(jobs, tasks, error)) return false;
   CompareWithReferences(result);
   return WriteFileAtomically(sweep_file, SpeedSweepJson(*result), error);
 }

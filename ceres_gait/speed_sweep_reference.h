@@ -74,12 +74,15 @@ void CompareWithReferences(SpeedSweepResult* result);
 // sequence, and writes sweep.json back with the references. False with
 // *error on an unreadable sweep or an I/O failure; a refinement that fails
 // or does not converge is a reference that is not usable. One progress line
-// per refinement on stderr with `progress`.
+// per refinement on stderr with `progress`. `jobs` refinements are solved at
+// a time, each with options.num_threads / jobs Ceres threads (at least one);
+// the results do not depend on `jobs` beyond what the thread count changes.
 bool RefineSpeedSweep(const std::string& sweep_dir,
                       const ShootingOptions& options,
                       SpeedSweepResult* result,
                       std::string* error,
-                      bool progress = true);
+                      bool progress = true,
+                      int jobs = 1);
 
 }  // namespace ceres_gait
 

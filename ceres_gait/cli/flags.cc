@@ -79,7 +79,7 @@ DEFINE_int32(restarts,
 DEFINE_int32(jobs,
              1,
              "Starts solved in parallel (each with num_threads / jobs "
-             "threads).");
+             "threads); refine SWEEP_DIR: refinements solved in parallel.");
 DEFINE_bool(limits,
             true,
             "Keep the problem's coordinate limits (--nolimits drops them).");
@@ -698,7 +698,8 @@ std::string Usage() {
            "grid, or the same grid\n"
            "                                      with other substeps (its "
            "options otherwise)\n"
-           "  ceres_gait refine SWEEP_DIR [--intervals=8] [--substeps=8]\n"
+           "  ceres_gait refine SWEEP_DIR [--intervals=8] [--substeps=8] "
+           "[--jobs=J]\n"
            "                                      every speed of a biped "
            "sweep with the walking, the\n"
            "                                      running and the swap-walking "

@@ -200,11 +200,15 @@ int MergeSweeps(const ParsedCommandLine& command_line) {
 }
 
 // The shooting reference of the speed sweep in sweep_dir: prints the table
-// with the reference rows; the exit code of its references.
-int RefineSweep(const std::string& sweep_dir, const ShootingOptions& options) {
+// with the reference rows; the exit code of its references. `jobs`
+// refinements are solved at a time.
+int RefineSweep(const std::string& sweep_dir,
+                const ShootingOptions& options,
+                int jobs) {
   SpeedSweepResult result;
   std::string error;
-  if (!RefineSpeedSweep(sweep_dir, options, &result, &error)) {
+  if (!RefineSpeedSweep(
+          sweep_dir, options, &result, &error, /*progress=*/true, jobs)) {
     return UsageError("refine: " + error);
   }
   std::cout << SpeedSweepTable(result) << "wrote " << sweep_dir
@@ -262,7 +266,8 @@ int SpeedSweepCommand(const ParsedCommandLine& command_line,
   const int status = UsableExitCode(result.points);
   if (!shooting_reference) return status;
   shooting.verbosity = options.verbosity;
-  const int reference_status = RefineSweep(options.output_dir, shooting);
+  const int reference_status =
+      RefineSweep(options.output_dir, shooting, options.jobs);
   return status == kUsable ? reference_status : status;
 }
 
@@ -482,7 +487,9 @@ int Refine(const ParsedCommandLine& command_line) {
           "--sequence, "
           "--finer_intervals and --output_dir do not apply");
     }
-    return RefineSweep(source, options);
+    int jobs = 1;
+    if (!JobsFlag(&jobs, &error)) return UsageError(error);
+    return RefineSweep(source, options, jobs);
   }
   Refinement refinement;
   if (!RefineCollocationResult(

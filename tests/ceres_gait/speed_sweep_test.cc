@@ -298,7 +298,9 @@ void ExpectShootingReference(const fs::path& directory) {
   // A refinement that records another prescribed sequence, or another
   // iteration budget per inner solve, or none of the end-state contact rows
   // (written before they were the default: solved without them), is solved
-  // again; the others are reused.
+  // again; the others are reused. The three are solved two at a time, each
+  // on one Ceres thread as in the first run, so each must come out as the
+  // first run's serial solve did, to the last bit.
   std::vector<size_t> refined_indices;
   for (size_t i = 0; i < num_references; ++i) {
     if (!refined.references[i].refined.empty()) refined_indices.push_back(i);
@@ -322,14 +324,25 @@ void ExpectShootingReference(const fs::path& directory) {
   changed["shooting"].erase("end_contact_constraints");
   std::ofstream(file_of(without_end_rows)) << changed.dump();
   SpeedSweepResult third;
-  ASSERT_TRUE(RefineSpeedSweep(
-      merged_dir.string(), shooting, &third, &error, /*progress=*/false))
+  ASSERT_TRUE(RefineSpeedSweep(merged_dir.string(),
+                               shooting,
+                               &third,
+                               &error,
+                               /*progress=*/false,
+                               /*jobs=*/2))
       << error;
   ASSERT_EQ(third.references.size(), num_references);
   for (size_t i : refined_indices) {
     const bool changed_here =
         i == other_sequence || i == other_budget || i == without_end_rows;
     EXPECT_EQ(third.references[i].reused, !changed_here)
+        << third.references[i].directory;
+    EXPECT_EQ(third.references[i].speed, refined.references[i].speed);
+    EXPECT_EQ(third.references[i].gait, refined.references[i].gait);
+    EXPECT_EQ(third.references[i].usable, refined.references[i].usable)
+        << third.references[i].directory;
+    EXPECT_EQ(third.references[i].cost_of_transport,
+              refined.references[i].cost_of_transport)
         << third.references[i].directory;
   }
   EXPECT_NE(ReadJson(file_of(other_sequence))["collocation"]["sequence"],
