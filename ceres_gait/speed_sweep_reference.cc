@@ -302,37 +302,6 @@ bool RefineSpeedSweep(const std::string& sweep_dir,
     }
   }
   std::sort(speeds.begin(), speeds.end());
-  // Every (speed, gait) in table order. Those with a start and no earlier
-  // result to read back are solved afterwards, `jobs` at a time.
-  result->references.clear();
-  std::vector<size_t> to_solve;
-  for (double speed : speeds) {
-    for (const std::string& gait : ReferenceGaits()) {
-      SpeedSweepReference reference;
-      reference.speed = speed;
-      reference.gait = gait;
-      reference.directory = ReferenceDirectory(gait, speed);
-      const std::string like = CollocationGait(gait);
-      const RefinementStart start = StartToRefine(result->points, speed, like);
-      const int source = SequenceSource(result->points, like);
-      if (start.directory.empty()) {
-        reference.message = "no usable collocation result to refine";
-      } else if (source < 0 && gait != kSwapWalking) {
-        reference.message = "the sweep has no usable " + like + " gait";
-      } else {
-        reference.refined = start.directory;
-        reference.sequence_from = gait == kSwapWalking ? kSwapWalkingSequence
-                                  : start.label == gait
-                                      ? reference.refined
-                                      : result->points[source].directory;
-        if (!ReadEarlierReference(
-                sweep_dir + "/" + reference.directory, options, &reference)) {
-          to_solve.push_back(result->references.size());
-        }
-      }
-      result->references.push_back(reference);
-    }
-  }
   const auto report = [&](const SpeedSweepReference& reference) {
     if (!progress) return;
     // One fprintf per line: lines of parallel refinements do not interleave.
@@ -352,22 +321,49 @@ bool RefineSpeedSweep(const std::string& sweep_dir,
                  reference.usable ? "" : ": ",
                  reference.usable ? "" : reference.message.c_str());
   };
-  for (size_t i = 0; i < result->references.size(); ++i) {
-    if (std::find(to_solve.begin(), to_solve.end(), i) == to_solve.end()) {
-      report(result->references[i]);
-    }
-  }
   // Each refinement gets an equal share of the threads.
   ShootingOptions per_job = options;
   per_job.num_threads = std::max(1, options.num_threads / std::max(1, jobs));
+  // Every (speed, gait) in table order. Those with a start and no earlier
+  // result to read back become tasks, solved afterwards `jobs` at a time.
+  result->references.clear();
   std::vector<ParallelTask> tasks;
-  for (size_t i : to_solve) {
-    tasks.push_back([&, i](std::string* task_error) {
-      SpeedSweepReference* reference = &result->references[i];
-      if (!RefineOne(sweep_dir, per_job, reference, task_error)) return false;
-      report(*reference);
-      return true;
-    });
+  for (double speed : speeds) {
+    for (const std::string& gait : ReferenceGaits()) {
+      SpeedSweepReference reference;
+      reference.speed = speed;
+      reference.gait = gait;
+      reference.directory = ReferenceDirectory(gait, speed);
+      const std::string like = CollocationGait(gait);
+      const RefinementStart start = StartToRefine(result->points, speed, like);
+      const int source = SequenceSource(result->points, like);
+      bool solve = false;
+      if (start.directory.empty()) {
+        reference.message = "no usable collocation result to refine";
+      } else if (source < 0 && gait != kSwapWalking) {
+        reference.message = "the sweep has no usable " + like + " gait";
+      } else {
+        reference.refined = start.directory;
+        reference.sequence_from = gait == kSwapWalking ? kSwapWalkingSequence
+                                  : start.label == gait
+                                      ? reference.refined
+                                      : result->points[source].directory;
+        solve = !ReadEarlierReference(
+            sweep_dir + "/" + reference.directory, options, &reference);
+      }
+      if (solve) {
+        const size_t i = result->references.size();
+        tasks.push_back([&, i](std::string* task_error) {
+          SpeedSweepReference* solved = &result->references[i];
+          if (!RefineOne(sweep_dir, per_job, solved, task_error)) return false;
+          report(*solved);
+          return true;
+        });
+      } else {
+        report(reference);
+      }
+      result->references.push_back(reference);
+    }
   }
   if (!RunInParallel(jobs, tasks, error)) return false;
   CompareWithReferences(result);
