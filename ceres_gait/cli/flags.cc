@@ -49,7 +49,9 @@ DEFINE_string(output_dir,
               "",
               "Directory for result.json and trajectory.csv "
               "(default: out/<problem>).");
-DEFINE_bool(verbose, false, "Print the homotopy stage log on stderr.");
+DEFINE_bool(verbose,
+            false,
+            "Print the homotopy stage log and Ceres's warnings on stderr.");
 DEFINE_double(initial_relaxation,
               0.0,
               "HomotopyOptions::initial_relaxation (default: the problem's).");

@@ -345,6 +345,37 @@ int Plot(const ParsedCommandLine& command_line) {
   return status;
 }
 
+// One line on stderr for the grid a refinement has just solved: on the
+// biped a finer grid takes hours, and the table comes only at the end.
+void ReportGridSolved(const Refinement& refinement) {
+  const GridLevel& level = refinement.grids.back();
+  std::fprintf(stderr,
+               "[grid] %d intervals per phase, %d RK4 steps: %s %.6g, %s "
+               "(max violation %.1e, %d outer iterations, %.1f s)\n",
+               level.intervals_per_phase,
+               level.substeps,
+               refinement.spec.cost == "cost_of_transport" ? "COT" : "W",
+               level.objective,
+               level.usable ? "usable" : "NOT usable",
+               level.max_violation,
+               level.outer_iterations,
+               level.time_s);
+}
+
+// RefineOnFinerGrids one grid at a time, each reported as it is solved.
+bool RefineGridByGrid(const std::vector<int>& intervals_per_phase,
+                      const ShootingOptions& options,
+                      Refinement* refinement,
+                      std::string* error) {
+  for (int intervals : intervals_per_phase) {
+    if (!RefineOnFinerGrids({intervals}, options, refinement, error)) {
+      return false;
+    }
+    ReportGridSolved(*refinement);
+  }
+  return true;
+}
+
 // Writes a refinement into output_dir and prints its grids, sequence,
 // energetic error and re-simulation. The exit code: usable or not.
 int ReportRefinement(const Refinement& refinement,
@@ -448,7 +479,7 @@ int ContinueRefinement(const ParsedCommandLine& command_line,
         "(a multiple of its " +
         std::to_string(saved_grid) + ") or --finer_intervals=M1,M2,...");
   }
-  if (!RefineOnFinerGrids(grids, options, &refinement, &error)) {
+  if (!RefineGridByGrid(grids, options, &refinement, &error)) {
     return UsageError("refine: " + error);
   }
   // Beside the source by default: RESULT_DIR_m<intervals>_s<substeps>.
@@ -468,6 +499,13 @@ int Refine(const ParsedCommandLine& command_line) {
                       std::to_string(command_line.positional.size()) + ")");
   }
   const std::string& source = command_line.positional[0];
+  const bool is_sweep = std::filesystem::is_regular_file(
+      std::filesystem::path(source) / "sweep.json");
+  if (!is_sweep && command_line.set_flags.count("jobs")) {
+    return UsageError(
+        "--jobs: refine solves one problem for RESULT_DIR; --jobs applies "
+        "to refine SWEEP_DIR only (use --num_threads)");
+  }
   if (IsShootingResult(source)) return ContinueRefinement(command_line, source);
   ShootingOptions options;
   std::vector<int> finer_intervals;
@@ -477,8 +515,7 @@ int Refine(const ParsedCommandLine& command_line) {
     return UsageError(error);
   }
   options.verbosity = Verbose() ? 1 : 0;
-  if (std::filesystem::is_regular_file(std::filesystem::path(source) /
-                                       "sweep.json")) {
+  if (is_sweep) {
     if (!SequenceFlag().empty() || !finer_intervals.empty() ||
         command_line.set_flags.count("output_dir")) {
       return UsageError(
@@ -493,8 +530,11 @@ int Refine(const ParsedCommandLine& command_line) {
   }
   Refinement refinement;
   if (!RefineCollocationResult(
-          source, options, SequenceFlag(), &refinement, &error) ||
-      !RefineOnFinerGrids(finer_intervals, options, &refinement, &error)) {
+          source, options, SequenceFlag(), &refinement, &error)) {
+    return UsageError("refine: " + error);
+  }
+  ReportGridSolved(refinement);
+  if (!RefineGridByGrid(finer_intervals, options, &refinement, &error)) {
     return UsageError("refine: " + error);
   }
   const std::string output_dir =
@@ -590,6 +630,11 @@ int Main(int argc, char** argv) {
     std::cout << Usage();
     return command_line.help ? kUsable : kUsageError;
   }
+  // Ceres logs a warning each time Levenberg-Marquardt's linear solve fails
+  // ("CHOLMOD warning: Matrix not positive definite") and it retries with
+  // more damping: thousands of lines on a biped shooting solve. Only
+  // --verbose shows Ceres's warnings; its errors are always shown.
+  if (!Verbose()) FLAGS_minloglevel = google::GLOG_ERROR;
   if (command_line.command == "solve") return Solve(command_line);
   if (command_line.command == "check") return Check(command_line);
   if (command_line.command == "compare") return Compare(command_line);

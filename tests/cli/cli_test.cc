@@ -321,6 +321,13 @@ TEST_F(CliTest, RefineWritesTheShootingResult) {
                   "grids",
                   &chained);
   EXPECT_NE(chained.output.find("| 8 | "), std::string::npos) << chained.output;
+  // Each grid is reported as it is solved, before the table at the end.
+  const size_t first_grid = chained.output.find("[grid] 4 intervals per phase");
+  const size_t second_grid =
+      chained.output.find("[grid] 8 intervals per phase");
+  EXPECT_NE(first_grid, std::string::npos) << chained.output;
+  EXPECT_NE(second_grid, std::string::npos) << chained.output;
+  EXPECT_LT(first_grid, second_grid) << chained.output;
   ASSERT_EQ(chain["shooting"]["grids"].size(), 2u);
   EXPECT_EQ(chain["shooting"]["grids"][0]["intervals_per_phase"], 4);
   EXPECT_EQ(chain["shooting"]["intervals_per_phase"], 8);
@@ -415,6 +422,10 @@ TEST_F(CliTest, RefineWritesTheShootingResult) {
   ExpectUsageError("refine " + hop + " --num_threads=-1", "--num_threads");
   ExpectUsageError("refine " + hop + "/shooting --num_threads=-2",
                    "--num_threads");
+  // --jobs parallelises the references of a sweep; one result has one.
+  ExpectUsageError("refine " + hop + " --jobs=2", "--jobs");
+  ExpectUsageError("refine " + hop + "/shooting --intervals=8 --jobs=2",
+                   "--jobs");
   ExpectUsageError("refine " + hop + " --finer_intervals=16,x",
                    "--finer_intervals");
   ExpectUsageError("sweep biped --finer_intervals=16", "--finer_intervals");
