@@ -564,7 +564,7 @@ void ReferenceTable(const SpeedSweepResult& result, std::ostringstream* table) {
     std::snprintf(
         line,
         sizeof(line),
-        "%-18s %6.3f %-6s %-9s %9.5f %8s %9s %9s %8.1f  %s%s%s\n",
+        "%-18s %6.3f %-6s %-9s %9.5f %8s %9s %9s %8.1f  %s%s%s%s%s%s\n",
         "multiple_shooting",
         reference.speed,
         reference.usable ? "yes" : "NO",
@@ -586,7 +586,12 @@ void ReferenceTable(const SpeedSweepResult& result, std::ostringstream* table) {
             : " with the sequence of ",
         reference.sequence_from == reference.refined
             ? ""
-            : reference.sequence_from.c_str());
+            : reference.sequence_from.c_str(),
+        reference.phases_at_lower_bound.empty() ? "" : " (",
+        reference.phases_at_lower_bound.c_str(),
+        reference.phases_at_lower_bound.empty()
+            ? ""
+            : " at the lower bound of a phase's duration)");
     *table << line;
   }
   std::vector<double> ratios;

@@ -135,6 +135,10 @@ struct SpeedSweepReference {
   // The re-simulation's verdict (ResimulationVerdict); empty when the
   // solution was not re-simulated.
   std::string resimulation;
+  // The contacts of the phases the solve left at the lower bound of a
+  // phase's duration (PhasesAtLowerBound), e.g. "LR" when a walk's double
+  // support collapsed; empty when none.
+  std::string phases_at_lower_bound;
 };
 
 struct SpeedSweepPoint {

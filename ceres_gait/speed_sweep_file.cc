@@ -67,7 +67,8 @@ json ReferenceJson(const SpeedSweepReference& reference) {
           {"refined", reference.refined},
           {"sequence_from", reference.sequence_from},
           {"reused", reference.reused},
-          {"resimulation", reference.resimulation}};
+          {"resimulation", reference.resimulation},
+          {"phases_at_lower_bound", reference.phases_at_lower_bound}};
 }
 
 json TransitionJson(const GaitTransition& transition) {
@@ -233,6 +234,14 @@ bool ReadReference(const json& value,
   // Absent from sweeps written before the re-simulation.
   if (value.contains("resimulation") &&
       !reader->Get(value, "resimulation", where, &reference->resimulation)) {
+    return false;
+  }
+  // Absent from sweeps written before it was recorded.
+  if (value.contains("phases_at_lower_bound") &&
+      !reader->Get(value,
+                   "phases_at_lower_bound",
+                   where,
+                   &reference->phases_at_lower_bound)) {
     return false;
   }
   for (double* number : {&reference->cost_of_transport, &reference->penalty}) {

@@ -47,6 +47,41 @@ bool EndsWithPath(const std::string& path, const std::string& tail) {
          std::equal(b.rbegin(), b.rend(), a.rbegin());
 }
 
+// The phases at the lower bound of their duration (PhasesAtLowerBound) by
+// their contacts, e.g. "LR", "flight, flight": `names[p]` the contacts of
+// phase p joined, "" for a flight.
+std::string PhasesAtLowerBoundText(const std::vector<ShootingPhase>& phases,
+                                   const std::vector<std::string>& names,
+                                   double min_phase_duration) {
+  std::string text;
+  for (int p : PhasesAtLowerBound(phases, min_phase_duration)) {
+    text += (text.empty() ? "" : ", ") +
+            (names[p].empty() ? std::string("flight") : names[p]);
+  }
+  return text;
+}
+
+// The same of result.json's "phases" (each {"contacts", "duration"}).
+std::string PhasesAtLowerBoundText(const nlohmann::json& written,
+                                   double min_phase_duration) {
+  std::vector<ShootingPhase> phases;
+  std::vector<std::string> names;
+  if (!written.is_array()) return "";
+  for (const nlohmann::json& phase : written) {
+    if (!phase.is_object() || !phase.contains("duration") ||
+        !phase["duration"].is_number()) {
+      return "";
+    }
+    phases.push_back({0u, phase["duration"].get<double>()});
+    names.emplace_back();
+    for (const nlohmann::json& contact :
+         phase.value("contacts", nlohmann::json::array())) {
+      if (contact.is_string()) names.back() += contact.get<std::string>();
+    }
+  }
+  return PhasesAtLowerBoundText(phases, names, min_phase_duration);
+}
+
 // Reads an earlier refinement in `directory` into *reference when it was
 // written by multiple shooting with the same intervals, iterations per inner
 // solve (ShootingOptions::max_iterations_per_solve; solved again when not
@@ -131,6 +166,9 @@ bool ReadEarlierReference(const std::string& directory,
         resimulation.value("reproduced_up_to_grazes", false),
         resimulation.value("max_penetration", 0.0));
   }
+  reference->phases_at_lower_bound = PhasesAtLowerBoundText(
+      result.value("phases", nlohmann::json()),
+      shooting.value("min_phase_duration", options.min_phase_duration));
   reference->reused = true;
   return true;
 }
@@ -169,6 +207,16 @@ bool RefineOne(const std::string& sweep_dir,
     return false;
   }
   const ShootingSolution& shooting = refinement.shooting;
+  std::vector<std::string> names;
+  for (const ShootingPhase& phase : shooting.phases) {
+    names.emplace_back();
+    for (int c = 0; phase.closed >> c != 0; ++c) {
+      if (phase.closed >> c & 1u)
+        names.back() += ContactName(refinement.spec, c);
+    }
+  }
+  reference->phases_at_lower_bound = PhasesAtLowerBoundText(
+      shooting.phases, names, options.min_phase_duration);
   reference->usable = shooting.usable;
   reference->message = shooting.message;
   reference->cost_of_transport = shooting.cost_of_transport;
@@ -307,7 +355,7 @@ bool RefineSpeedSweep(const std::string& sweep_dir,
     // One fprintf per line: lines of parallel refinements do not interleave.
     std::fprintf(stderr,
                  "[reference] v %.3f %-8s %s COT = %.5f (%.1f s%s, from "
-                 "%s, sequence of %s%s%s)%s%s\n",
+                 "%s, sequence of %s%s%s%s%s%s)%s%s\n",
                  reference.speed,
                  reference.gait.c_str(),
                  reference.usable ? "usable    " : "NOT usable",
@@ -318,6 +366,11 @@ bool RefineSpeedSweep(const std::string& sweep_dir,
                  reference.sequence_from.c_str(),
                  reference.resimulation.empty() ? "" : ", re-simulated: ",
                  reference.resimulation.c_str(),
+                 reference.phases_at_lower_bound.empty() ? "" : ", ",
+                 reference.phases_at_lower_bound.c_str(),
+                 reference.phases_at_lower_bound.empty()
+                     ? ""
+                     : " at the lower bound of a phase's duration",
                  reference.usable ? "" : ": ",
                  reference.usable ? "" : reference.message.c_str());
   };

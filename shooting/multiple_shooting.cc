@@ -1139,22 +1139,70 @@ std::string ContactName(const ProblemSpec& spec, int contact) {
   return "foot";
 }
 
+namespace {
+
+// "flight", "stance" (the hopper), or the biped's closed feet ("L", "LR").
+std::string ContactSetName(const ProblemSpec& spec, unsigned closed) {
+  if (closed == 0) return "flight";
+  if (spec.model != PlanarBiped::Name()) return "stance";
+  return std::string((closed & 1u) ? "L" : "") + ((closed & 2u) ? "R" : "");
+}
+
+}  // namespace
+
 std::string DescribeContactSequence(const ProblemSpec& spec,
                                     const std::vector<ShootingPhase>& phases) {
-  const bool biped = spec.model == PlanarBiped::Name();
   std::ostringstream out;
   for (size_t p = 0; p < phases.size(); ++p) {
     if (p > 0) out << " | ";
-    const unsigned closed = phases[p].closed;
-    if (closed == 0) {
-      out << "flight";
-    } else if (!biped) {
-      out << "stance";
-    } else {
-      out << ((closed & 1u) ? "L" : "") << ((closed & 2u) ? "R" : "");
-    }
-    out << " " << phases[p].duration;
+    out << ContactSetName(spec, phases[p].closed) << " " << phases[p].duration;
   }
+  return out.str();
+}
+
+std::vector<int> PhasesAtLowerBound(const std::vector<ShootingPhase>& phases,
+                                    double min_phase_duration) {
+  std::vector<int> at_bound;
+  for (size_t p = 0; p < phases.size(); ++p) {
+    if (phases[p].duration <= 1.01 * min_phase_duration) {
+      at_bound.push_back(static_cast<int>(p));
+    }
+  }
+  return at_bound;
+}
+
+std::string DescribePhasesAtLowerBound(const ProblemSpec& spec,
+                                       const std::vector<ShootingPhase>& phases,
+                                       double min_phase_duration) {
+  const std::vector<int> at_bound =
+      PhasesAtLowerBound(phases, min_phase_duration);
+  if (at_bound.empty()) return "";
+  std::ostringstream out;
+  out << (at_bound.size() == 1 ? "phase " : "phases ");
+  for (size_t i = 0; i < at_bound.size(); ++i) {
+    if (i > 0) out << ", ";
+    out << at_bound[i] << " ("
+        << ContactSetName(spec, phases[at_bound[i]].closed) << ")";
+  }
+  out << " at the lower bound of a phase's duration (" << min_phase_duration
+      << "): the sequence is ";
+  // The phases left, a phase that repeats its predecessor's contacts merged
+  // with it (L | LR | L without LR is one stance of L).
+  std::vector<unsigned> left;
+  for (size_t p = 0; p < phases.size(); ++p) {
+    if (std::find(at_bound.begin(), at_bound.end(), static_cast<int>(p)) !=
+        at_bound.end()) {
+      continue;
+    }
+    if (left.empty() || left.back() != phases[p].closed) {
+      left.push_back(phases[p].closed);
+    }
+  }
+  for (size_t i = 0; i < left.size(); ++i) {
+    out << (i > 0 ? " | " : "") << ContactSetName(spec, left[i]);
+  }
+  if (left.empty()) out << "empty";
+  out << (at_bound.size() == 1 ? " without it" : " without them");
   return out.str();
 }
 

@@ -281,6 +281,20 @@ std::string ContactName(const ProblemSpec& spec, int contact);
 std::string DescribeContactSequence(const ProblemSpec& spec,
                                     const std::vector<ShootingPhase>& phases);
 
+// The phases whose duration is at min_phase_duration (within 1 %): the solve
+// has pushed them to the bound, and the prescribed sequence has degenerated
+// to the one without them. Measured on the biped (DESIGN.md section 7.18): a
+// walk whose double support shrinks to the bound is a swap walk, a run whose
+// flights do is a swap walk with two short flights.
+std::vector<int> PhasesAtLowerBound(const std::vector<ShootingPhase>& phases,
+                                    double min_phase_duration);
+
+// "" when no phase is at the bound; else, e.g., "phase 1 (LR) at the lower
+// bound of a phase's duration (0.001): the sequence is L | R without it".
+std::string DescribePhasesAtLowerBound(const ProblemSpec& spec,
+                                       const std::vector<ShootingPhase>& phases,
+                                       double min_phase_duration);
+
 }  // namespace ceres_gait
 
 #endif  // CERES_GAIT_SHOOTING_MULTIPLE_SHOOTING_H_

@@ -393,8 +393,11 @@ int ReportRefinement(const Refinement& refinement,
       DescribeGridExtrapolation(ExtrapolateGrid(refinement.grids), what);
   if (!extrapolation.empty()) std::cout << extrapolation << "\n";
   std::cout << "contact sequence: "
-            << DescribeContactSequence(refinement.spec, s.phases) << "\n"
-            << s.message << " (" << s.time_s << " s)\n"
+            << DescribeContactSequence(refinement.spec, s.phases) << "\n";
+  const std::string at_bound = DescribePhasesAtLowerBound(
+      refinement.spec, s.phases, options.min_phase_duration);
+  if (!at_bound.empty()) std::cout << at_bound << "\n";
+  std::cout << s.message << " (" << s.time_s << " s)\n"
             << what << " collocation (" << ToString(refinement.spec.scheme)
             << ") " << refinement.collocation_objective << ", " << what
             << " shooting " << s.objective << ": energetic error "

@@ -150,9 +150,13 @@ TEST(SpeedSweepReferenceTest, PenaltiesAndEnergeticErrors) {
 }
 
 TEST(SpeedSweepReferenceTest, TableAndSweepFileRoundTrip) {
-  const SpeedSweepResult result = Compared();
+  SpeedSweepResult result = Compared();
+  result.references[2].phases_at_lower_bound = "LR";  // the walk at 1.0
   const std::string table = SpeedSweepTable(result);
   EXPECT_NE(table.find("multiple_shooting"), std::string::npos) << table;
+  EXPECT_NE(table.find("(LR at the lower bound of a phase's duration)"),
+            std::string::npos)
+      << table;
   // BE 0.25/0.16 - 1 = 56.25 %, PT 0.20/0.16 - 1 = 25 %: the ratio 0.44.
   EXPECT_NE(table.find("energetic error PT / BE at v = 1.000 (running): 0.44"),
             std::string::npos)
@@ -174,6 +178,7 @@ TEST(SpeedSweepReferenceTest, TableAndSweepFileRoundTrip) {
     EXPECT_EQ(a.usable, b.usable);
     EXPECT_EQ(a.directory, b.directory);
     EXPECT_EQ(a.sequence_from, b.sequence_from);
+    EXPECT_EQ(a.phases_at_lower_bound, b.phases_at_lower_bound);
     EXPECT_EQ(std::isnan(a.penalty), std::isnan(b.penalty));
     if (!std::isnan(b.penalty)) {
       EXPECT_DOUBLE_EQ(a.penalty, b.penalty);

@@ -294,7 +294,36 @@ void ExpectShootingReference(const fs::path& directory) {
     if (refined.references[i].refined.empty()) continue;
     EXPECT_TRUE(again.references[i].reused) << again.references[i].directory;
     EXPECT_EQ(again.references[i].usable, refined.references[i].usable);
+    EXPECT_EQ(again.references[i].phases_at_lower_bound,
+              refined.references[i].phases_at_lower_bound);
   }
+  // A reused reference whose phase the solve left at the lower bound of its
+  // duration says so (read from its result.json).
+  bool marked_one = false;
+  for (size_t i = 0; i < num_references && !marked_one; ++i) {
+    if (refined.references[i].refined.empty()) continue;
+    const fs::path file =
+        merged_dir / refined.references[i].directory / "result.json";
+    const nlohmann::json original = ReadJson(file);
+    nlohmann::json collapsed = original;
+    collapsed["phases"][0]["duration"] = shooting.min_phase_duration;
+    const nlohmann::json contacts = collapsed["phases"][0]["contacts"];
+    std::string name;
+    for (const nlohmann::json& contact : contacts) {
+      name += contact.get<std::string>();
+    }
+    std::ofstream(file) << collapsed.dump();
+    SpeedSweepResult marked;
+    ASSERT_TRUE(RefineSpeedSweep(
+        merged_dir.string(), shooting, &marked, &error, /*progress=*/false))
+        << error;
+    EXPECT_TRUE(marked.references[i].reused);
+    EXPECT_EQ(marked.references[i].phases_at_lower_bound,
+              name.empty() ? "flight" : name);
+    std::ofstream(file) << original.dump(1) << "\n";
+    marked_one = true;
+  }
+  EXPECT_TRUE(marked_one);
   // A refinement that records another prescribed sequence, or another
   // iteration budget per inner solve, or none of the end-state contact rows
   // (written before they were the default: solved without them), is solved

@@ -477,6 +477,41 @@ TEST(ContactSequenceTest, RunsOfEqualContactSetsArePhases) {
   EXPECT_NE(error.find("contact state"), std::string::npos) << error;
 }
 
+TEST(ContactSequenceTest, PhasesAtTheLowerBoundOfTheirDuration) {
+  ProblemSpec biped;
+  biped.model = "planar_biped";
+  const double bound = ShootingOptions().min_phase_duration;
+  // A walk whose double support collapsed (1 % above the bound counts).
+  const std::vector<ShootingPhase> walk = {
+      {1u, 0.5}, {3u, 1.01 * bound}, {2u, 0.7}};
+  EXPECT_EQ(PhasesAtLowerBound(walk, bound), std::vector<int>({1}));
+  const std::string walk_text = DescribePhasesAtLowerBound(biped, walk, bound);
+  EXPECT_NE(walk_text.find("phase 1 (LR)"), std::string::npos) << walk_text;
+  EXPECT_NE(walk_text.find("the sequence is L | R without it"),
+            std::string::npos)
+      << walk_text;
+  // A run whose flights collapsed is one stance; the phases left that
+  // repeat a contact set are merged.
+  const std::vector<ShootingPhase> run = {
+      {0u, bound}, {1u, 1.0}, {0u, 0.5 * bound}};
+  EXPECT_EQ(PhasesAtLowerBound(run, bound), std::vector<int>({0, 2}));
+  const std::string run_text = DescribePhasesAtLowerBound(biped, run, bound);
+  EXPECT_NE(run_text.find("phases 0 (flight), 2 (flight)"), std::string::npos)
+      << run_text;
+  EXPECT_NE(run_text.find("the sequence is L without them"), std::string::npos)
+      << run_text;
+  const std::vector<ShootingPhase> stance_split = {
+      {1u, 0.4}, {3u, bound}, {1u, 0.4}};
+  EXPECT_NE(DescribePhasesAtLowerBound(biped, stance_split, bound)
+                .find("the sequence is L without it"),
+            std::string::npos);
+  // 2 % above the bound is a phase of its own.
+  const std::vector<ShootingPhase> short_phase = {{1u, 0.5},
+                                                  {3u, 1.02 * bound}};
+  EXPECT_TRUE(PhasesAtLowerBound(short_phase, bound).empty());
+  EXPECT_EQ(DescribePhasesAtLowerBound(biped, short_phase, bound), "");
+}
+
 TEST(ContactSequenceTest, ParsedFromText) {
   ProblemSpec biped;
   biped.model = "planar_biped";
