@@ -533,8 +533,12 @@ bool RefineOnFinerGrids(const std::vector<int>& intervals_per_phase,
   return true;
 }
 
+const char* ObjectiveName(const Refinement& refinement) {
+  return refinement.spec.cost == "cost_of_transport" ? "COT" : "W";
+}
+
 std::string GridTable(const Refinement& refinement) {
-  const char* what = refinement.spec.cost == "cost_of_transport" ? "COT" : "W";
+  const char* what = ObjectiveName(refinement);
   std::ostringstream table;
   table << "| intervals | RK4 steps | " << what
         << " | change | usable | max violation | stationarity | outer / "

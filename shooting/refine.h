@@ -134,6 +134,10 @@ bool RefineOnFinerGrids(const std::vector<int>& intervals_per_phase,
                         Refinement* refinement,
                         std::string* error);
 
+// How a refinement's objective is named in its reports: "COT" for a cost of
+// transport, else "W" (positive work).
+const char* ObjectiveName(const Refinement& refinement);
+
 // The grids of a refinement as a Markdown table, one row each: the grid and
 // its RK4 steps, the objective and its change against the grid before, usable,
 // the worst violation, the stationarity, iterations and time.

@@ -354,7 +354,7 @@ void ReportGridSolved(const Refinement& refinement) {
                "(max violation %.1e, %d outer iterations, %.1f s)\n",
                level.intervals_per_phase,
                level.substeps,
-               refinement.spec.cost == "cost_of_transport" ? "COT" : "W",
+               ObjectiveName(refinement),
                level.objective,
                level.usable ? "usable" : "NOT usable",
                level.max_violation,
@@ -387,7 +387,7 @@ int ReportRefinement(const Refinement& refinement,
     return kNotUsable;
   }
   const ShootingSolution& s = refinement.shooting;
-  const char* what = refinement.spec.cost == "cost_of_transport" ? "COT" : "W";
+  const char* what = ObjectiveName(refinement);
   if (refinement.grids.size() > 1) std::cout << GridTable(refinement);
   const std::string extrapolation =
       DescribeGridExtrapolation(ExtrapolateGrid(refinement.grids), what);
