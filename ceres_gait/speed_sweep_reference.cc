@@ -48,8 +48,8 @@ bool EndsWithPath(const std::string& path, const std::string& tail) {
 }
 
 // The phases at the lower bound of their duration (PhasesAtLowerBound) by
-// their contacts, e.g. "LR", "flight, flight": `names[p]` the contacts of
-// phase p joined, "" for a flight.
+// their contacts, e.g. "LR", "flight, flight": `names[p]` the name of phase
+// p's closed set (ContactSetName; "" is a flight too).
 std::string PhasesAtLowerBoundText(const std::vector<ShootingPhase>& phases,
                                    const std::vector<std::string>& names,
                                    double min_phase_duration) {
@@ -209,11 +209,7 @@ bool RefineOne(const std::string& sweep_dir,
   const ShootingSolution& shooting = refinement.shooting;
   std::vector<std::string> names;
   for (const ShootingPhase& phase : shooting.phases) {
-    names.emplace_back();
-    for (int c = 0; phase.closed >> c != 0; ++c) {
-      if (phase.closed >> c & 1u)
-        names.back() += ContactName(refinement.spec, c);
-    }
+    names.push_back(ContactSetName(refinement.spec, phase.closed));
   }
   reference->phases_at_lower_bound = PhasesAtLowerBoundText(
       shooting.phases, names, options.min_phase_duration);

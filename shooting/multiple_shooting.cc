@@ -1139,16 +1139,11 @@ std::string ContactName(const ProblemSpec& spec, int contact) {
   return "foot";
 }
 
-namespace {
-
-// "flight", "stance" (the hopper), or the biped's closed feet ("L", "LR").
 std::string ContactSetName(const ProblemSpec& spec, unsigned closed) {
   if (closed == 0) return "flight";
   if (spec.model != PlanarBiped::Name()) return "stance";
   return std::string((closed & 1u) ? "L" : "") + ((closed & 2u) ? "R" : "");
 }
-
-}  // namespace
 
 std::string DescribeContactSequence(const ProblemSpec& spec,
                                     const std::vector<ShootingPhase>& phases) {

@@ -276,6 +276,11 @@ bool SolveMultipleShootingOnFinerGrid(const ProblemSpec& spec,
 // it: "L", "R" for the biped, "foot" for the hopper.
 std::string ContactName(const ProblemSpec& spec, int contact);
 
+// The name of a phase's closed set as sequences are written and parsed
+// (ParseContactSequence): "flight", "stance" (the hopper), or the biped's
+// closed feet ("L", "R", "LR").
+std::string ContactSetName(const ProblemSpec& spec, unsigned closed);
+
 // "flight 0.71 | stance 0.52 | flight 0.71" style description of a sequence,
 // with the contact names of the model ("L", "R" for the biped).
 std::string DescribeContactSequence(const ProblemSpec& spec,
