@@ -92,7 +92,9 @@ std::string PhasesAtLowerBoundText(const nlohmann::json& written,
 // (ShootingOptions::end_contact_constraints; off when not recorded), work
 // cost (ShootingOptions::work_cost_per_stage; one
 // residual per interval when not recorded) and time gauge
-// (ShootingOptions::time_gauge; the legs' crossing when not recorded), from
+// (ShootingOptions::time_gauge; the legs' crossing when not recorded) and
+// lower bound of a phase's duration (ShootingOptions::min_phase_duration;
+// the default when not recorded), from
 // the same collocation result (reference->refined) and with the same
 // prescribed sequence (reference->sequence_from). A refinement that does
 // not record its sequence is solved again.
@@ -125,6 +127,9 @@ bool ReadEarlierReference(const std::string& directory,
           options.work_cost_per_stage ||
       shooting.value("time_gauge", "crossing") !=
           ToString(options.time_gauge) ||
+      shooting.value("min_phase_duration",
+                     ShootingOptions().min_phase_duration) !=
+          options.min_phase_duration ||
       !metrics.contains("cost_of_transport") ||
       !metrics["cost_of_transport"].is_number() || !result.contains("usable") ||
       !result["usable"].is_boolean()) {

@@ -466,6 +466,9 @@ bool ReadRefinement(const std::string& result_path,
         shooting.value("end_contact_constraints", false);
     options->work_cost_per_stage =
         shooting.at("work_cost_per_stage").get<bool>();
+    // Results written before it was recorded were solved with the default.
+    options->min_phase_duration = shooting.value(
+        "min_phase_duration", ShootingOptions().min_phase_duration);
     if (!ParseTimeGauge(shooting.at("time_gauge").get<std::string>(),
                         &options->time_gauge)) {
       return fail("shooting.time_gauge", "must be auto, crossing or middle");

@@ -127,6 +127,13 @@ DEFINE_bool(interior_clearance,
             ceres_gait::ShootingOptions().interior_clearance,
             "refine: open feet above the ground at every RK4 step, not only "
             "at the shooting nodes.");
+DEFINE_double(min_phase_duration,
+              ceres_gait::ShootingOptions().min_phase_duration,
+              "refine: lower bound of every phase's duration [sqrt(l0/g)]. A "
+              "phase that the solve pushes down to it is reported (a walk "
+              "whose double support ends there is a swap walk); raise it to "
+              "hold each phase of the prescribed sequence at least this "
+              "long.");
 DEFINE_bool(end_contact_constraints,
             ceres_gait::ShootingOptions().end_contact_constraints,
             "refine: the contact inequalities of the nodes also at each "
@@ -201,6 +208,7 @@ const std::set<std::string>& KnownFlags() {
                                               "newton_iterations",
                                               "interior_clearance",
                                               "end_contact_constraints",
+                                              "min_phase_duration",
                                               "work_cost_per_stage",
                                               "time_gauge",
                                               "node_spacing",
@@ -556,7 +564,14 @@ bool ShootingFlags(ShootingOptions* options, std::string* error) {
         "--num_threads=" + std::to_string(FLAGS_num_threads) + ": must be >= 1";
     return false;
   }
+  if (!(FLAGS_min_phase_duration > 0.0) ||
+      !std::isfinite(FLAGS_min_phase_duration)) {
+    *error = "--min_phase_duration=" + Show(FLAGS_min_phase_duration) +
+             ": must be a finite duration > 0";
+    return false;
+  }
   if (FLAGS_num_threads > 0) options->num_threads = FLAGS_num_threads;
+  options->min_phase_duration = FLAGS_min_phase_duration;
   options->newton_iterations = FLAGS_newton_iterations;
   options->interior_clearance = FLAGS_interior_clearance;
   options->end_contact_constraints = FLAGS_end_contact_constraints;
@@ -686,7 +701,8 @@ std::string Usage() {
            "[--noend_contact_constraints]\n"
            "        [--time_gauge=auto|crossing|middle] "
            "[--node_spacing=uniform|cosine]\n"
-           "        [--sequence=PHASE[:DURATION],...|@RESULT_DIR]\n"
+           "        [--min_phase_duration=0.001] "
+           "[--sequence=PHASE[:DURATION],...|@RESULT_DIR]\n"
            "                                      multiple shooting with the "
            "result's contact sequence;\n"
            "                                      prints its energetic "

@@ -449,6 +449,9 @@ int ContinueRefinement(const ParsedCommandLine& command_line,
     options.work_cost_per_stage = flags.work_cost_per_stage;
   }
   if (set.count("time_gauge")) options.time_gauge = flags.time_gauge;
+  if (set.count("min_phase_duration")) {
+    options.min_phase_duration = flags.min_phase_duration;
+  }
   if (set.count("num_threads")) options.num_threads = flags.num_threads;
   if (set.count("node_spacing") &&
       flags.node_spacing != refinement.shooting.node_spacing) {

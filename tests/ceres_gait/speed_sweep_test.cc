@@ -326,18 +326,20 @@ void ExpectShootingReference(const fs::path& directory) {
   EXPECT_TRUE(marked_one);
   // A refinement that records another prescribed sequence, or another
   // iteration budget per inner solve, or none of the end-state contact rows
-  // (written before they were the default: solved without them), is solved
-  // again; the others are reused. The three are solved two at a time, each
+  // (written before they were the default: solved without them), or another
+  // lower bound of a phase's duration, is solved again; the others are
+  // reused. The four are solved two at a time, each
   // on one Ceres thread as in the first run, so each must come out as the
   // first run's serial solve did, to the last bit.
   std::vector<size_t> refined_indices;
   for (size_t i = 0; i < num_references; ++i) {
     if (!refined.references[i].refined.empty()) refined_indices.push_back(i);
   }
-  ASSERT_GE(refined_indices.size(), 3u);
+  ASSERT_GE(refined_indices.size(), 4u);
   const size_t other_sequence = refined_indices[0];
   const size_t other_budget = refined_indices[1];
   const size_t without_end_rows = refined_indices[2];
+  const size_t other_bound = refined_indices[3];
   const auto file_of = [&](size_t i) {
     return merged_dir / refined.references[i].directory / "result.json";
   };
@@ -352,6 +354,11 @@ void ExpectShootingReference(const fs::path& directory) {
   ASSERT_EQ(changed["shooting"]["end_contact_constraints"], true);
   changed["shooting"].erase("end_contact_constraints");
   std::ofstream(file_of(without_end_rows)) << changed.dump();
+  changed = ReadJson(file_of(other_bound));
+  ASSERT_EQ(changed["shooting"]["min_phase_duration"],
+            shooting.min_phase_duration);
+  changed["shooting"]["min_phase_duration"] = 2.0 * shooting.min_phase_duration;
+  std::ofstream(file_of(other_bound)) << changed.dump();
   SpeedSweepResult third;
   ASSERT_TRUE(RefineSpeedSweep(merged_dir.string(),
                                shooting,
@@ -362,8 +369,8 @@ void ExpectShootingReference(const fs::path& directory) {
       << error;
   ASSERT_EQ(third.references.size(), num_references);
   for (size_t i : refined_indices) {
-    const bool changed_here =
-        i == other_sequence || i == other_budget || i == without_end_rows;
+    const bool changed_here = i == other_sequence || i == other_budget ||
+                              i == without_end_rows || i == other_bound;
     EXPECT_EQ(third.references[i].reused, !changed_here)
         << third.references[i].directory;
     EXPECT_EQ(third.references[i].speed, refined.references[i].speed);
@@ -381,6 +388,8 @@ void ExpectShootingReference(const fs::path& directory) {
   EXPECT_EQ(ReadJson(file_of(
                 without_end_rows))["shooting"]["end_contact_constraints"],
             true);
+  EXPECT_EQ(ReadJson(file_of(other_bound))["shooting"]["min_phase_duration"],
+            shooting.min_phase_duration);
 }
 
 // One test (one process, one solve of the small sweep) for all the checks.

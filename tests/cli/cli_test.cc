@@ -3,6 +3,7 @@
 // with a one-line message naming the field and write nothing.
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -456,6 +457,85 @@ TEST_F(CliTest, RefineWritesTheShootingResult) {
   EXPECT_EQ(malformed_sweep.exit_code, 2) << malformed_sweep.output;
   EXPECT_NE(malformed_sweep.output.find("parameter"), std::string::npos)
       << malformed_sweep.output;
+}
+
+// --min_phase_duration holds every phase of the prescribed sequence at least
+// that long. Below the hop's phases it changes nothing. Above its flights,
+// whose duration the fixed apex height sets (the fall from the apex to the
+// touchdown), the hop is infeasible: the flights end on the bound, are
+// reported there, and the result is written, marked not usable (exit 1),
+// naming the constraint that failed. A continuation keeps the bound.
+TEST_F(CliTest, RefineHoldsEveryPhaseAboveTheMinimumDuration) {
+  const std::string hop = Path("hop");
+  ASSERT_EQ(RunTool("solve hopper_hop --output_dir=" + hop).exit_code, 0);
+  // `refine HOP --intervals=4 --substeps=4 FLAGS` into `name`: its result.
+  const auto refine_hop = [&](const std::string& flags,
+                              const std::string& name,
+                              int expected_exit,
+                              ToolRun* run) {
+    const std::string directory = Path(name);
+    *run = RunTool("refine " + hop + " --intervals=4 --substeps=4 " + flags +
+                   " --output_dir=" + directory);
+    EXPECT_EQ(run->exit_code, expected_exit) << run->output;
+    return ReadJson(directory + "/result.json");
+  };
+  ToolRun run;
+  const nlohmann::json free = refine_hop("", "free", 0, &run);
+  ASSERT_EQ(free["phases"].size(), 3u);  // flight, stance, flight
+  EXPECT_TRUE(free["shooting"]["phases_at_lower_bound"].empty());
+  double shortest = free["phases"][1]["duration"].get<double>();
+  for (int p : {0, 2}) {
+    shortest = std::min(shortest, free["phases"][p]["duration"].get<double>());
+  }
+
+  const nlohmann::json inactive =
+      refine_hop("--min_phase_duration=" + std::to_string(0.5 * shortest),
+                 "inactive",
+                 0,
+                 &run);
+  EXPECT_NEAR(inactive["metrics"]["positive_work"].get<double>(),
+              free["metrics"]["positive_work"].get<double>(),
+              1e-9 * free["metrics"]["positive_work"].get<double>());
+  EXPECT_TRUE(inactive["shooting"]["phases_at_lower_bound"].empty());
+
+  const double bound = 1.1 * shortest;
+  ASSERT_LT(bound, free["phases"][1]["duration"].get<double>());
+  const nlohmann::json bounded = refine_hop(
+      "--min_phase_duration=" + std::to_string(bound), "bounded", 1, &run);
+  EXPECT_NE(run.output.find("at the lower bound of a phase's"),
+            std::string::npos)
+      << run.output;
+  EXPECT_NE(run.output.find("Not converged"), std::string::npos) << run.output;
+  EXPECT_EQ(bounded["usable"], false);
+  const double recorded = bounded["shooting"]["min_phase_duration"];
+  EXPECT_NEAR(recorded, bound, 1e-6 * bound);
+  for (const nlohmann::json& phase : bounded["phases"]) {
+    EXPECT_GE(phase["duration"].get<double>(), recorded * (1.0 - 1e-9));
+  }
+  EXPECT_EQ(bounded["shooting"]["phases_at_lower_bound"],
+            nlohmann::json::array({0, 2}));
+  EXPECT_GT(bounded["metrics"]["max_violation"].get<double>(), 1e-6);
+
+  // A continuation from the file reads the bound back.
+  const std::string finer_dir = Path("bounded_8");
+  EXPECT_EQ(RunTool("refine " + Path("bounded") + " --finer_intervals=8 " +
+                    "--output_dir=" + finer_dir)
+                .exit_code,
+            1);
+  const nlohmann::json finer = ReadJson(finer_dir + "/result.json");
+  EXPECT_EQ(finer["shooting"]["min_phase_duration"], recorded);
+  EXPECT_EQ(finer["shooting"]["phases_at_lower_bound"],
+            nlohmann::json::array({0, 2}));
+
+  ExpectUsageError("refine " + hop + " --min_phase_duration=0",
+                   "--min_phase_duration");
+  ExpectUsageError("refine " + hop + " --min_phase_duration=-0.1",
+                   "--min_phase_duration");
+  ExpectUsageError("refine " + hop + " --min_phase_duration=nan",
+                   "--min_phase_duration");
+  ExpectUsageError("refine " + Path("bounded") +
+                       " --finer_intervals=8 --min_phase_duration=inf",
+                   "--min_phase_duration");
 }
 
 TEST_F(CliTest, BadProblemFilesExitTwoNamingFileAndField) {
