@@ -97,7 +97,11 @@ DEFINE_string(finer_intervals,
               "grids, M1,M2,... (each a multiple of the previous), started "
               "exactly on the previous solution; refine prints the "
               "objective per grid and its change.");
-DEFINE_int32(substeps, 8, "refine: RK4 steps per shooting interval.");
+DEFINE_int32(substeps,
+             8,
+             "refine: RK4 steps per shooting interval (use 2 or more: with "
+             "one the optimum exploits the single step's error, which does "
+             "not fall with the interval; docs/DESIGN.md section 7.18).");
 DEFINE_int32(iterations_per_solve,
              ceres_gait::ShootingOptions().max_iterations_per_solve,
              "refine: Ceres iterations per inner solve of the shooting "
