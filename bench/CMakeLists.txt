@@ -27,3 +27,12 @@ else()
   message(STATUS "IPOPT not found (pkg-config ipopt): the bench is built "
                  "without the IPOPT peer")
 endif()
+
+# ceres_gait_dynamics_bench: microseconds per evaluation of each model's
+# dynamics, in double and in the shooting's Jets (header of
+# dynamics_bench.cc). Run:
+#   build/bench/ceres_gait_dynamics_bench --model=biped
+add_executable(ceres_gait_dynamics_bench dynamics_bench.cc)
+target_compile_options(ceres_gait_dynamics_bench PRIVATE ${CERES_GAIT_WARNINGS})
+target_link_libraries(ceres_gait_dynamics_bench
+  PRIVATE ceres_gait::ceres_gait gflags)

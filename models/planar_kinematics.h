@@ -29,6 +29,7 @@
 #ifndef CERES_GAIT_MODELS_PLANAR_KINEMATICS_H_
 #define CERES_GAIT_MODELS_PLANAR_KINEMATICS_H_
 
+#include <bitset>
 #include <cmath>
 
 #include "models/eigen_types.h"
@@ -82,11 +83,17 @@ struct AffineFunction {
 
 // A point of a mechanism: its position p(q), Jacobian J_p = dp/dq and bias
 // acceleration J_p' q' (the part of p'' that does not involve q'').
+// `columns` marks the coordinates that p can depend on (the base point's two
+// and those in the length or angle of a radial term): every other column of
+// J_p is exactly zero, and the products below skip it. On the biped a body
+// depends on 2 to 5 of the 11 coordinates, and the dense J_p^T J_p was most
+// of the cost of its dynamics under automatic differentiation.
 template <typename T, int N>
 struct PlanarPoint {
   Vec<T, 2> position;
   Mat<T, 2, N> jacobian;
   Vec<T, 2> bias_acceleration;
+  std::bitset<N> columns;
 };
 
 // The point p = (q[x_index], q[y_index]).
@@ -98,6 +105,8 @@ PlanarPoint<T, N> BasePoint(const Vec<T, N>& q, int x_index, int y_index) {
   point.jacobian(0, x_index) = T(1.0);
   point.jacobian(1, y_index) = T(1.0);
   point.bias_acceleration.setZero();
+  point.columns.set(x_index);
+  point.columns.set(y_index);
   return point;
 }
 
@@ -121,9 +130,11 @@ void AddRadialTerm(const AffineFunction<N>& length,
   for (int k = 0; k < N; ++k) {
     if (length.gradient[k] != 0.0) {
       point->jacobian.col(k) += T(length.gradient[k]) * e;
+      point->columns.set(k);
     }
     if (angle.gradient[k] != 0.0) {
       point->jacobian.col(k) += (T(angle.gradient[k]) * s) * n;
+      point->columns.set(k);
     }
   }
   point->bias_acceleration +=
@@ -138,7 +149,19 @@ void AddBodyMassMatrix(double mass,
                        const PlanarPoint<T, N>& centre,
                        const AffineFunction<N>& angle,
                        Mat<T, N, N>* mass_matrix) {
-  *mass_matrix += T(mass) * (centre.jacobian.transpose() * centre.jacobian);
+  // m (J_p^T J_p)_kl = m (J_0k J_0l + J_1k J_1l) over the structurally
+  // nonzero columns k, l only, each pair once (M is symmetric).
+  const Mat<T, 2, N>& jacobian = centre.jacobian;
+  for (int k = 0; k < N; ++k) {
+    if (!centre.columns[k]) continue;
+    for (int l = 0; l <= k; ++l) {
+      if (!centre.columns[l]) continue;
+      const T entry = T(mass) * (jacobian(0, k) * jacobian(0, l) +
+                                 jacobian(1, k) * jacobian(1, l));
+      (*mass_matrix)(k, l) += entry;
+      if (l != k) (*mass_matrix)(l, k) += entry;
+    }
+  }
   for (int k = 0; k < N; ++k) {
     if (angle.gradient[k] == 0.0) continue;
     for (int l = 0; l < N; ++l) {
@@ -155,8 +178,13 @@ template <typename T, int N>
 void AddBodyCoriolis(double mass,
                      const PlanarPoint<T, N>& centre,
                      Vec<T, N>* coriolis) {
-  *coriolis +=
-      T(mass) * (centre.jacobian.transpose() * centre.bias_acceleration);
+  const Mat<T, 2, N>& jacobian = centre.jacobian;
+  const Vec<T, 2>& bias = centre.bias_acceleration;
+  for (int k = 0; k < N; ++k) {
+    if (!centre.columns[k]) continue;
+    (*coriolis)[k] += (T(mass) * jacobian(0, k)) * bias[0] +
+                      (T(mass) * jacobian(1, k)) * bias[1];
+  }
 }
 
 // *force += m J_p^T (0, -g): the generalised force of gravity on the body,
@@ -166,7 +194,10 @@ void AddBodyGravity(double mass,
                     double gravity,
                     const PlanarPoint<T, N>& centre,
                     Vec<T, N>* force) {
-  *force -= T(mass * gravity) * centre.jacobian.row(1).transpose();
+  for (int k = 0; k < N; ++k) {
+    if (centre.columns[k])
+      (*force)[k] -= T(mass * gravity) * centre.jacobian(1, k);
+  }
 }
 
 }  // namespace ceres_gait

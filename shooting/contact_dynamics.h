@@ -33,6 +33,7 @@
 #include <vector>
 
 #include "models/eigen_types.h"
+#include "shooting/fixed_size_cholesky.h"
 
 namespace ceres_gait {
 
@@ -122,8 +123,7 @@ template <typename Model, typename T>
 ClosedContactJacobian<Model, T> ClosedJacobian(
     const Model& model,
     const Vec<T, Model::kNumCoordinates>& q,
-    const Eigen::LLT<Mat<T, Model::kNumCoordinates, Model::kNumCoordinates>>&
-        factor,
+    const FixedSizeCholesky<T, Model::kNumCoordinates>& factor,
     const std::vector<int>& rows) {
   const auto jacobian_all = model.ContactJacobian(q);
   ClosedContactJacobian<Model, T> closed;
@@ -131,8 +131,12 @@ ClosedContactJacobian<Model, T> ClosedJacobian(
   for (size_t i = 0; i < rows.size(); ++i) {
     closed.jacobian.row(i) = jacobian_all.row(rows[i]);
   }
-  closed.inverse_mass_jt =
-      factor.solve(ClosedColumnsMatrix<Model, T>(closed.jacobian.transpose()));
+  closed.inverse_mass_jt.resize(Model::kNumCoordinates,
+                                static_cast<int>(rows.size()));
+  for (size_t i = 0; i < rows.size(); ++i) {
+    closed.inverse_mass_jt.col(i) = factor.Solve(
+        Vec<T, Model::kNumCoordinates>(closed.jacobian.row(i).transpose()));
+  }
   return closed;
 }
 
@@ -155,11 +159,11 @@ ContactDynamicsResult<Model, T> ConstrainedDynamics(
   ContactDynamicsResult<Model, T> result;
   result.lambda.setZero();
   const Mat<T, kN, kN> mass = model.MassMatrix(q);
-  const Eigen::LLT<Mat<T, kN, kN>> factor(mass);
+  const FixedSizeCholesky<T, kN> factor(mass);
   const Vec<T, kN> forces = model.GeneralizedForces(q, qd, tau);
   const std::vector<int> rows = ClosedForceRows<Model>(closed);
   if (rows.empty()) {
-    result.acceleration = factor.solve(forces);
+    result.acceleration = factor.Solve(forces);
     return result;
   }
   const auto bias_all = ContactBias(model, q, qd);
@@ -169,7 +173,7 @@ ContactDynamicsResult<Model, T> ConstrainedDynamics(
   const auto [jacobian, inverse_mass_jt] =
       ClosedJacobian(model, q, factor, rows);
   const ClosedSquareMatrix<Model, T> delassus = jacobian * inverse_mass_jt;
-  const Vec<T, kN> free_acceleration = factor.solve(forces);
+  const Vec<T, kN> free_acceleration = factor.Solve(forces);
   const DynamicVec lambda =
       delassus.llt().solve(DynamicVec(-(jacobian * free_acceleration) - bias));
   result.acceleration = free_acceleration + inverse_mass_jt * lambda;
@@ -191,7 +195,7 @@ ImpactMap(const Model& model,
       Vec<T, Model::kNumContactForces>::Zero();
   const std::vector<int> rows = ClosedForceRows<Model>(closed);
   if (rows.empty()) return {qd_before, impulse};
-  const Eigen::LLT<Mat<T, kN, kN>> factor(model.MassMatrix(q));
+  const FixedSizeCholesky<T, kN> factor(model.MassMatrix(q));
   const int m = static_cast<int>(rows.size());
   const auto [jacobian, inverse_mass_jt] =
       ClosedJacobian(model, q, factor, rows);

@@ -20,6 +20,7 @@
 #include "residuals/coordinate_limits.h"
 #include "residuals/fixed_values.h"
 #include "shooting/contact_dynamics.h"
+#include "shooting/fixed_size_cholesky.h"
 #include "shooting/newton_minimizer.h"
 #include "shooting/runge_kutta.h"
 #include "shooting/shooting_residuals.h"
@@ -207,7 +208,7 @@ void ProjectOntoContacts(const Model& model,
     Eigen::VectorXd gap(m);
     for (int i = 0; i < m; ++i) gap[i] = gaps[contacts[i]];
     if (gap.cwiseAbs().maxCoeff() < 1e-13) break;
-    const Eigen::LLT<Mat<double, kN, kN>> factor(model.MassMatrix(q));
+    const FixedSizeCholesky<double, kN> factor(model.MassMatrix(q));
     const auto closed_jacobian = ClosedJacobian(model, q, factor, normal_rows);
     const Eigen::MatrixXd delassus =
         closed_jacobian.jacobian * closed_jacobian.inverse_mass_jt;

@@ -51,6 +51,7 @@ ceres_gait_add_test(user_model_test ceres_gait/user_model_test.cc)
 # shooting/
 ceres_gait_add_test(hybrid_simulation_test shooting/hybrid_simulation_test.cc)
 ceres_gait_add_test(multiple_shooting_test shooting/multiple_shooting_test.cc)
+ceres_gait_add_test(fixed_size_cholesky_test shooting/fixed_size_cholesky_test.cc)
 ceres_gait_add_test(node_spacing_test shooting/node_spacing_test.cc)
 ceres_gait_add_test(grid_extrapolation_test shooting/grid_extrapolation_test.cc)
 ceres_gait_add_test(newton_minimizer_test shooting/newton_minimizer_test.cc)
