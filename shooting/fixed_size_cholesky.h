@@ -10,9 +10,10 @@
 // factor the mass matrix with. Templated on the scalar; under automatic
 // differentiation (T a ceres::Jet) Eigen's LLT runs its kernels on
 // dynamic-size blocks, and on the biped's 11 x 11 mass matrix in
-// Jet<double, 31> these loops factor and solve 2.4 times faster (bench:
-// ceres_gait_bench --dynamics). The matrix must be positive definite (a mass
-// matrix is); nothing is checked, and a failing pivot gives NaN.
+// Jet<double, 31> these loops factor and solve about 3 times faster
+// (ceres_gait_dynamics_bench, rows eigen_llt_solve and cholesky_solve). The
+// matrix must be positive definite (a mass matrix is); nothing is checked,
+// and a failing pivot gives NaN.
 #ifndef CERES_GAIT_SHOOTING_FIXED_SIZE_CHOLESKY_H_
 #define CERES_GAIT_SHOOTING_FIXED_SIZE_CHOLESKY_H_
 
