@@ -90,8 +90,9 @@ bool ShootingOptions::IsValid(std::string* error) const {
     return fail("max_iterations_per_solve must be >= 1");
   }
   if (num_threads < 1) return fail("num_threads must be >= 1");
-  if (!(min_phase_duration > 0.0))
-    return fail("min_phase_duration must be > 0");
+  if (!(min_phase_duration > 0.0) || !std::isfinite(min_phase_duration)) {
+    return fail("min_phase_duration must be finite and > 0");
+  }
   return true;
 }
 

@@ -143,7 +143,7 @@ struct ShootingOptions {
   // 0: quiet; 1: the sequence, the initial violations and one line per
   // outer iteration on stderr; 2: also Ceres's iteration log on stdout.
   int verbosity = 0;
-  // Lower bound of every phase duration [sqrt(l0/g)].
+  // Lower bound of every phase duration [sqrt(l0/g)]; finite, > 0.
   double min_phase_duration = 1e-3;
   // Move the interpolated collocation state of every node onto the contact
   // constraints of its phase (closed feet on the ground, at rest) before

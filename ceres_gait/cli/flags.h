@@ -61,8 +61,11 @@ bool ShardFlag(int* index, int* count, std::string* error);
 bool Merge();
 // The value of --restarts (meaningful when it was given).
 int RestartsFlag();
-// --intervals, --substeps and --iterations_per_solve of the shooting
-// reference into *options, checked. False with *error.
+// The shooting reference's flags into *options, checked: --intervals,
+// --substeps, --iterations_per_solve, --newton_iterations, --num_threads,
+// --min_phase_duration, --interior_clearance, --end_contact_constraints,
+// --work_cost_per_stage, --time_gauge and --node_spacing. False with
+// *error.
 bool ShootingFlags(ShootingOptions* options, std::string* error);
 // --finer_intervals (refine RESULT_DIR), parsed: each a multiple of the one
 // before (the first of --intervals); empty when not given. False with *error.

@@ -299,7 +299,9 @@ TEST(ContactDynamicsTest, ImpactMapIsPlastic) {
     }
     EXPECT_LE(biped.KineticEnergy(q, after), biped.KineticEnergy(q, before));
     for (int i = 0; i < 11; ++i) {
-      if (continuous[i]) EXPECT_NEAR(after[i], before[i], 1e-12) << i;
+      if (continuous[i]) {
+        EXPECT_NEAR(after[i], before[i], 1e-12) << i;
+      }
     }
   }
 }

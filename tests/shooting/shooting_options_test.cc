@@ -72,6 +72,12 @@ std::vector<BadOptions> AllBadOptions() {
       {"num_threads", [](ShootingOptions* o) { o->num_threads = 0; }},
       {"min_phase_duration",
        [](ShootingOptions* o) { o->min_phase_duration = 0.0; }},
+      {"min_phase_duration",
+       [](ShootingOptions* o) {
+         o->min_phase_duration = std::numeric_limits<double>::infinity();
+       }},
+      {"min_phase_duration",
+       [](ShootingOptions* o) { o->min_phase_duration = kNaN; }},
   };
 }
 
