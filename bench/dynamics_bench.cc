@@ -10,9 +10,9 @@
 //   cholesky_solve       the same with FixedSizeCholesky (what the shooting
 //                        uses; shooting/fixed_size_cholesky.h)
 //   dynamics C=...       ConstrainedDynamics with the closed contacts C
-//   interval C=... x S   one shooting interval's flow
-//   (IntegrateShootingInterval:
-//                        S RK4 steps of the constrained dynamics and the work)
+//   interval C=... x S   one shooting interval's flow: S RK4 steps of the
+//                        constrained dynamics and the work
+//                        (IntegrateShootingInterval)
 // Each row is the median over --repetitions batches of --evaluations calls,
 // in microseconds per call, so that the rows of one run compare. Inputs are
 // a fixed, seeded random state near the nominal standing configuration; the
@@ -101,7 +101,7 @@ void TimeModel(const Model& model,
   std::mt19937 rng(1);
   std::uniform_real_distribution<double> uniform(-0.1, 0.1);
   // p = (s [2n], tau_start [nu], tau_end [nu], T [1]), as in ShootingFlow.
-  constexpr int kInputs = 2 * kN + 2 * kNu + 1;
+  constexpr int kInputs = ShootingFlow<Model>::kInputs;
   std::array<T, kInputs> p;
   for (int i = 0; i < kInputs; ++i) {
     double value = uniform(rng);
@@ -168,8 +168,7 @@ void TimeBothScalars(const Model& model,
                      const std::string& model_name,
                      const Vec<double, Model::kNumCoordinates>& nominal,
                      const char* const* contact_names) {
-  constexpr int kInputs =
-      2 * Model::kNumCoordinates + 2 * Model::kNumInputs + 1;
+  constexpr int kInputs = ShootingFlow<Model>::kInputs;
   TimeModel<Model, double>(model, model_name, "double", nominal, contact_names);
   TimeModel<Model, ceres::Jet<double, kInputs>>(
       model,

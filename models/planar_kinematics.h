@@ -195,8 +195,9 @@ void AddBodyGravity(double mass,
                     const PlanarPoint<T, N>& centre,
                     Vec<T, N>* force) {
   for (int k = 0; k < N; ++k) {
-    if (centre.columns[k])
+    if (centre.columns[k]) {
       (*force)[k] -= T(mass * gravity) * centre.jacobian(1, k);
+    }
   }
 }
 

@@ -128,14 +128,12 @@ ClosedContactJacobian<Model, T> ClosedJacobian(
   const auto jacobian_all = model.ContactJacobian(q);
   ClosedContactJacobian<Model, T> closed;
   closed.jacobian.resize(static_cast<int>(rows.size()), Model::kNumCoordinates);
-  for (size_t i = 0; i < rows.size(); ++i) {
-    closed.jacobian.row(i) = jacobian_all.row(rows[i]);
-  }
   closed.inverse_mass_jt.resize(Model::kNumCoordinates,
                                 static_cast<int>(rows.size()));
   for (size_t i = 0; i < rows.size(); ++i) {
+    closed.jacobian.row(i) = jacobian_all.row(rows[i]);
     closed.inverse_mass_jt.col(i) = factor.Solve(
-        Vec<T, Model::kNumCoordinates>(closed.jacobian.row(i).transpose()));
+        Vec<T, Model::kNumCoordinates>(jacobian_all.row(rows[i]).transpose()));
   }
   return closed;
 }
