@@ -20,6 +20,7 @@
 #include "ceres_gait/run_in_parallel.h"
 #include "ceres_gait/speed_sweep_file.h"
 #include "nlohmann/json.hpp"
+#include "shooting/grid_extrapolation.h"
 
 namespace ceres_gait {
 namespace {
@@ -540,6 +541,47 @@ std::string PenaltyText(double penalty) {
   return text;
 }
 
+// A reference's grids, coarse to fine, with the change of its last grid and
+// the extrapolation to the grid limit: "grids of v 0.750 swap_walking: 8
+// 0.118107, 16 0.113114, 32 0.111571, 64 0.111193 (last -0.339 %); observed
+// order 2.03 ...".
+std::string ReferenceGridLine(const SpeedSweepReference& reference) {
+  std::vector<GridLevel> levels;
+  std::string text;
+  char item[96];
+  std::snprintf(item,
+                sizeof(item),
+                "grids of v %.3f %s:",
+                reference.speed,
+                reference.gait.c_str());
+  text = item;
+  for (const SweepReferenceGrid& grid : reference.grids) {
+    GridLevel level;
+    level.intervals_per_phase = grid.intervals_per_phase;
+    level.substeps = grid.substeps;
+    level.objective = grid.cost_of_transport;
+    level.usable = grid.usable;
+    levels.push_back(level);
+    std::snprintf(item,
+                  sizeof(item),
+                  "%s %d %.6f%s",
+                  levels.size() > 1 ? "," : "",
+                  grid.intervals_per_phase,
+                  grid.cost_of_transport,
+                  grid.usable ? "" : " (not usable)");
+    text += item;
+  }
+  const double last = levels.back().objective;
+  const double before = levels[levels.size() - 2].objective;
+  std::snprintf(
+      item, sizeof(item), " (last %+.3f %%)", 100.0 * (last - before) / before);
+  text += item;
+  const std::string extrapolation =
+      DescribeGridExtrapolation(ExtrapolateGrid(levels), "COT");
+  if (!extrapolation.empty()) text += "; " + extrapolation;
+  return text + "\n";
+}
+
 // The shooting rows (one per speed and prescribed gait) with the wrong-gait
 // penalty and the energetic error of each scheme's point of that gait, then
 // the ratio of the two schemes' errors at each speed where both exist.
@@ -593,6 +635,9 @@ void ReferenceTable(const SpeedSweepResult& result, std::ostringstream* table) {
             ? ""
             : " at the lower bound of a phase's duration)");
     *table << line;
+  }
+  for (const SpeedSweepReference& reference : result.references) {
+    if (reference.grids.size() > 1) *table << ReferenceGridLine(reference);
   }
   std::vector<double> ratios;
   for (const SpeedSweepPoint& be : result.points) {

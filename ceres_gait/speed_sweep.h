@@ -116,6 +116,15 @@ struct SweepCandidate {
 
 // The multiple-shooting reference at one speed with one prescribed contact
 // sequence (ceres_gait/speed_sweep_reference.h).
+// One grid a reference was solved on (ceres_gait refine SWEEP_DIR
+// --finer_intervals solves several, coarse to fine).
+struct SweepReferenceGrid {
+  int intervals_per_phase = 0;
+  int substeps = 0;  // RK4 steps per interval
+  double cost_of_transport = NAN;
+  bool usable = false;
+};
+
 struct SpeedSweepReference {
   double speed = 0.0;
   // The prescribed sequence: "walking", "running" or "swap_walking"
@@ -127,7 +136,7 @@ struct SpeedSweepReference {
   // cost_of_transport / the lowest usable reference COT at this speed (the
   // wrong-gait penalty; 1 for the better gait); NaN when not usable.
   double penalty = NAN;
-  double time_s = 0.0;
+  double time_s = 0.0;        // all grids
   std::string directory;      // relative to the sweep's directory
   std::string refined;        // the collocation point it started from
   std::string sequence_from;  // the collocation point whose sequence it has
@@ -139,6 +148,9 @@ struct SpeedSweepReference {
   // phase's duration (PhasesAtLowerBound), e.g. "LR" when a walk's double
   // support collapsed; empty when none.
   std::string phases_at_lower_bound;
+  // The grids solved, coarse to fine; the last is the reference's. Empty in
+  // a sweep file written before the grids were recorded.
+  std::vector<SweepReferenceGrid> grids;
 };
 
 struct SpeedSweepPoint {

@@ -55,6 +55,17 @@ json PointJson(const SpeedSweepPoint& point) {
           {"energetic_error", NumberOrNull(point.energetic_error)}};
 }
 
+json GridsJson(const std::vector<SweepReferenceGrid>& grids) {
+  json list = json::array();
+  for (const SweepReferenceGrid& grid : grids) {
+    list.push_back({{"intervals_per_phase", grid.intervals_per_phase},
+                    {"substeps", grid.substeps},
+                    {"cost_of_transport", NumberOrNull(grid.cost_of_transport)},
+                    {"usable", grid.usable}});
+  }
+  return list;
+}
+
 json ReferenceJson(const SpeedSweepReference& reference) {
   return {{"speed", reference.speed},
           {"gait", reference.gait},
@@ -68,7 +79,8 @@ json ReferenceJson(const SpeedSweepReference& reference) {
           {"sequence_from", reference.sequence_from},
           {"reused", reference.reused},
           {"resimulation", reference.resimulation},
-          {"phases_at_lower_bound", reference.phases_at_lower_bound}};
+          {"phases_at_lower_bound", reference.phases_at_lower_bound},
+          {"grids", GridsJson(reference.grids)}};
 }
 
 json TransitionJson(const GaitTransition& transition) {
@@ -246,6 +258,24 @@ bool ReadReference(const json& value,
   }
   for (double* number : {&reference->cost_of_transport, &reference->penalty}) {
     if (!std::isfinite(*number)) *number = NAN;
+  }
+  // Absent from sweeps written before the grids were recorded.
+  if (!value.contains("grids")) return true;
+  const json& grids = value["grids"];
+  if (!grids.is_array()) return reader->Fail(where + "grids", "must be a list");
+  for (size_t i = 0; i < grids.size(); ++i) {
+    const std::string at = where + "grids[" + std::to_string(i) + "].";
+    SweepReferenceGrid grid;
+    if (!(reader->Get(
+              grids[i], "intervals_per_phase", at, &grid.intervals_per_phase) &&
+          reader->Get(grids[i], "substeps", at, &grid.substeps) &&
+          reader->GetOrNull(
+              grids[i], "cost_of_transport", at, &grid.cost_of_transport) &&
+          reader->Get(grids[i], "usable", at, &grid.usable))) {
+      return false;
+    }
+    if (!std::isfinite(grid.cost_of_transport)) grid.cost_of_transport = NAN;
+    reference->grids.push_back(grid);
   }
   return true;
 }

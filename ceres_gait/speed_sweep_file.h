@@ -19,8 +19,11 @@
 //                speed, flight_fraction_below, flight_fraction_above,
 //                abrupt_flight} (ceres_gait/gait_transitions.h)
 //   reference    only in a refined sweep: per speed and gait {speed, gait,
-//                usable, message, cost_of_transport, penalty, time_s,
-//                directory, refined, sequence_from, reused}
+//                usable, message, cost_of_transport, penalty, time_s (all
+//                grids), directory, refined, sequence_from, reused,
+//                resimulation, phases_at_lower_bound, grids [{
+//                intervals_per_phase, substeps, cost_of_transport, usable}]
+//                coarse to fine}
 #ifndef CERES_GAIT_CERES_GAIT_SPEED_SWEEP_FILE_H_
 #define CERES_GAIT_CERES_GAIT_SPEED_SWEEP_FILE_H_
 

@@ -82,8 +82,61 @@ std::string PhasesAtLowerBoundText(const nlohmann::json& written,
   return PhasesAtLowerBoundText(phases, names, min_phase_duration);
 }
 
+// What an earlier refinement in a reference's directory is to this run.
+enum class EarlierReference {
+  kNone,        // none, or solved otherwise: solve it again
+  kComplete,    // solved on every grid asked for: read back
+  kToContinue,  // solved on the first grids asked for: continue it
+};
+
+// The grids (intervals per phase) a refinement's result.json records,
+// coarse to fine; its own grid when it records none.
+std::vector<int> RecordedGrids(const nlohmann::json& shooting) {
+  std::vector<int> grids;
+  for (const nlohmann::json& level :
+       shooting.value("grids", nlohmann::json::array())) {
+    grids.push_back(level.is_object() ? level.value("intervals_per_phase", -1)
+                                      : -1);
+  }
+  if (grids.empty()) grids.push_back(shooting.value("intervals_per_phase", -1));
+  return grids;
+}
+
+// The grids a refinement's result.json records, as the sweep file keeps
+// them.
+std::vector<SweepReferenceGrid> ReferenceGrids(const nlohmann::json& shooting) {
+  std::vector<SweepReferenceGrid> grids;
+  for (const nlohmann::json& level :
+       shooting.value("grids", nlohmann::json::array())) {
+    if (!level.is_object()) continue;
+    SweepReferenceGrid grid;
+    grid.intervals_per_phase = level.value("intervals_per_phase", 0);
+    grid.substeps = level.value("substeps", 0);
+    grid.usable = level.value("usable", false);
+    if (level.contains("objective") && level["objective"].is_number()) {
+      grid.cost_of_transport = level["objective"].get<double>();
+    }
+    grids.push_back(grid);
+  }
+  return grids;
+}
+
+std::vector<SweepReferenceGrid> ReferenceGrids(
+    const std::vector<GridLevel>& levels) {
+  std::vector<SweepReferenceGrid> grids;
+  for (const GridLevel& level : levels) {
+    grids.push_back({level.intervals_per_phase,
+                     level.substeps,
+                     level.objective,
+                     level.usable});
+  }
+  return grids;
+}
+
 // Reads an earlier refinement in `directory` into *reference when it was
-// written by multiple shooting with the same intervals, iterations per inner
+// written by multiple shooting on the grids `chain` (intervals per phase,
+// coarse to fine; kToContinue when on the first of them only), with the
+// same iterations per inner
 // solve (ShootingOptions::max_iterations_per_solve; solved again when not
 // recorded), node spacing (uniform when not recorded), substeps, Newton
 // steps (ShootingOptions::newton_iterations; none when not recorded),
@@ -98,21 +151,25 @@ std::string PhasesAtLowerBoundText(const nlohmann::json& written,
 // the same collocation result (reference->refined) and with the same
 // prescribed sequence (reference->sequence_from). A refinement that does
 // not record its sequence is solved again.
-bool ReadEarlierReference(const std::string& directory,
-                          const ShootingOptions& options,
-                          SpeedSweepReference* reference) {
+EarlierReference ReadEarlierReference(const std::string& directory,
+                                      const ShootingOptions& options,
+                                      const std::vector<int>& chain,
+                                      SpeedSweepReference* reference) {
   std::ifstream file(directory + "/result.json");
-  if (!file) return false;
+  if (!file) return EarlierReference::kNone;
   const nlohmann::json result = nlohmann::json::parse(file, nullptr, false);
   if (result.is_discarded() || !result.is_object() ||
       result.value("method", "") != "multiple_shooting") {
-    return false;
+    return EarlierReference::kNone;
   }
   const nlohmann::json shooting = result.value("shooting", nlohmann::json());
   const nlohmann::json metrics = result.value("metrics", nlohmann::json());
-  if (!shooting.is_object() || !metrics.is_object() ||
-      shooting.value("intervals_per_phase", -1) !=
-          options.intervals_per_phase ||
+  if (!shooting.is_object() || !metrics.is_object()) {
+    return EarlierReference::kNone;
+  }
+  const std::vector<int> recorded = RecordedGrids(shooting);
+  if (recorded.size() > chain.size() ||
+      !std::equal(recorded.begin(), recorded.end(), chain.begin()) ||
       shooting.value("substeps", -1) != options.substeps ||
       shooting.value("iterations_per_solve", -1) !=
           options.max_iterations_per_solve ||
@@ -133,7 +190,7 @@ bool ReadEarlierReference(const std::string& directory,
       !metrics.contains("cost_of_transport") ||
       !metrics["cost_of_transport"].is_number() || !result.contains("usable") ||
       !result["usable"].is_boolean()) {
-    return false;
+    return EarlierReference::kNone;
   }
   const nlohmann::json collocation =
       result.value("collocation", nlohmann::json());
@@ -141,7 +198,7 @@ bool ReadEarlierReference(const std::string& directory,
       !collocation["path"].is_string() ||
       !EndsWithPath(collocation["path"].get<std::string>(),
                     reference->refined + "/result.json")) {
-    return false;
+    return EarlierReference::kNone;
   }
   // The prescribed sequence: its own (null), the swap walk's, or "@" + the
   // source point.
@@ -149,18 +206,27 @@ bool ReadEarlierReference(const std::string& directory,
       collocation.value("sequence", nlohmann::json());
   const bool own = reference->sequence_from == reference->refined;
   if (reference->gait == kSwapWalking) {
-    if (sequence != kSwapWalkingSequence) return false;
+    if (sequence != kSwapWalkingSequence) return EarlierReference::kNone;
   } else if (own ? !sequence.is_null()
                  : !(sequence.is_string() &&
                      sequence.get<std::string>().rfind('@', 0) == 0 &&
                      EndsWithPath(sequence.get<std::string>().substr(1),
                                   reference->sequence_from))) {
-    return false;
+    return EarlierReference::kNone;
   }
+  if (recorded.size() < chain.size()) return EarlierReference::kToContinue;
   reference->usable = result["usable"].get<bool>();
   reference->message = result.value("message", "");
   reference->cost_of_transport = metrics["cost_of_transport"].get<double>();
-  reference->time_s = metrics.value("solve_time_s", 0.0);
+  reference->grids = ReferenceGrids(shooting);
+  reference->time_s = 0.0;
+  for (const nlohmann::json& level :
+       shooting.value("grids", nlohmann::json::array())) {
+    if (level.is_object()) reference->time_s += level.value("time_s", 0.0);
+  }
+  if (reference->grids.empty()) {
+    reference->time_s = metrics.value("solve_time_s", 0.0);
+  }
   const nlohmann::json resimulation =
       result.value("resimulation", nlohmann::json());
   // (A result written before grazes were told apart has no verdict.)
@@ -175,7 +241,7 @@ bool ReadEarlierReference(const std::string& directory,
       result.value("phases", nlohmann::json()),
       shooting.value("min_phase_duration", options.min_phase_duration));
   reference->reused = true;
-  return true;
+  return EarlierReference::kComplete;
 }
 
 // The sequence RefineCollocationResult is given for `reference`: empty for
@@ -190,26 +256,57 @@ std::string SequenceText(const std::string& sweep_dir,
 }
 
 // Refines reference->refined with the sequence of reference->sequence_from
-// (its own when the two are the same) into reference->directory; false only
-// on an I/O failure.
+// (its own when the two are the same) on the grids `chain` (the first is
+// options.intervals_per_phase) into reference->directory, each grid from
+// the one before (RefineOnFinerGrids) and written as soon as it is solved,
+// so that a run stopped in between continues from there; with
+// `continue_saved`, from the result saved there on the first grids of the
+// chain. False only on an I/O failure.
 bool RefineOne(const std::string& sweep_dir,
                const ShootingOptions& options,
+               const std::vector<int>& chain,
+               bool continue_saved,
+               bool progress,
                SpeedSweepReference* reference,
                std::string* error) {
-  const std::string result_path = sweep_dir + "/" + reference->refined;
+  const std::string output_dir = sweep_dir + "/" + reference->directory;
   Refinement refinement;
   std::string refine_error;
-  if (!RefineCollocationResult(result_path,
-                               options,
-                               SequenceText(sweep_dir, *reference),
-                               &refinement,
-                               &refine_error)) {
-    reference->message = refine_error;
-    return true;
+  if (continue_saved) {
+    ShootingOptions saved;
+    if (!ReadRefinement(output_dir, &refinement, &saved, &refine_error)) {
+      reference->message = refine_error;
+      return true;
+    }
+  } else {
+    if (!RefineCollocationResult(sweep_dir + "/" + reference->refined,
+                                 options,
+                                 SequenceText(sweep_dir, *reference),
+                                 &refinement,
+                                 &refine_error)) {
+      reference->message = refine_error;
+      return true;
+    }
+    if (!WriteRefinement(refinement, options, output_dir, error)) return false;
   }
-  if (!WriteRefinement(
-          refinement, options, sweep_dir + "/" + reference->directory, error)) {
-    return false;
+  for (size_t g = refinement.grids.size(); g < chain.size(); ++g) {
+    if (!RefineOnFinerGrids({chain[g]}, options, &refinement, &refine_error)) {
+      reference->message = refine_error;
+      return true;
+    }
+    if (!WriteRefinement(refinement, options, output_dir, error)) return false;
+    if (progress) {
+      const GridLevel& level = refinement.grids.back();
+      std::fprintf(stderr,
+                   "[grid] v %.3f %s: %d intervals per phase, COT %.6f, %s "
+                   "(%.1f s)\n",
+                   reference->speed,
+                   reference->gait.c_str(),
+                   level.intervals_per_phase,
+                   level.objective,
+                   level.usable ? "usable" : "NOT usable",
+                   level.time_s);
+    }
   }
   const ShootingSolution& shooting = refinement.shooting;
   std::vector<std::string> names;
@@ -221,7 +318,11 @@ bool RefineOne(const std::string& sweep_dir,
   reference->usable = shooting.usable;
   reference->message = shooting.message;
   reference->cost_of_transport = shooting.cost_of_transport;
-  reference->time_s = shooting.time_s;
+  reference->grids = ReferenceGrids(refinement.grids);
+  reference->time_s = 0.0;
+  for (const GridLevel& level : refinement.grids) {
+    reference->time_s += level.time_s;
+  }
   reference->resimulation =
       refinement.resimulation_error.empty()
           ? ResimulationVerdict(refinement.resimulation.sequence_reproduced,
@@ -339,7 +440,18 @@ bool RefineSpeedSweep(const std::string& sweep_dir,
                       SpeedSweepResult* result,
                       std::string* error,
                       bool progress,
-                      int jobs) {
+                      int jobs,
+                      const std::vector<int>& finer_intervals) {
+  std::vector<int> chain = {options.intervals_per_phase};
+  for (int intervals : finer_intervals) {
+    if (intervals <= chain.back() || intervals % chain.back() != 0) {
+      *error = "finer grid of " + std::to_string(intervals) +
+               " intervals per phase: not a multiple of the grid before (" +
+               std::to_string(chain.back()) + ") larger than it";
+      return false;
+    }
+    chain.push_back(intervals);
+  }
   const std::string sweep_file = sweep_dir + "/sweep.json";
   if (!ReadSpeedSweepFile(sweep_file, result, error)) return false;
   std::vector<double> speeds;
@@ -392,6 +504,7 @@ bool RefineSpeedSweep(const std::string& sweep_dir,
       const RefinementStart start = StartToRefine(result->points, speed, like);
       const int source = SequenceSource(result->points, like);
       bool solve = false;
+      EarlierReference earlier = EarlierReference::kNone;
       if (start.directory.empty()) {
         reference.message = "no usable collocation result to refine";
       } else if (source < 0 && gait != kSwapWalking) {
@@ -402,14 +515,24 @@ bool RefineSpeedSweep(const std::string& sweep_dir,
                                   : start.label == gait
                                       ? reference.refined
                                       : result->points[source].directory;
-        solve = !ReadEarlierReference(
-            sweep_dir + "/" + reference.directory, options, &reference);
+        earlier = ReadEarlierReference(
+            sweep_dir + "/" + reference.directory, options, chain, &reference);
+        solve = earlier != EarlierReference::kComplete;
       }
       if (solve) {
         const size_t i = result->references.size();
-        tasks.push_back([&, i](std::string* task_error) {
+        const bool continue_saved = earlier == EarlierReference::kToContinue;
+        tasks.push_back([&, i, continue_saved](std::string* task_error) {
           SpeedSweepReference* solved = &result->references[i];
-          if (!RefineOne(sweep_dir, per_job, solved, task_error)) return false;
+          if (!RefineOne(sweep_dir,
+                         per_job,
+                         chain,
+                         continue_saved,
+                         progress,
+                         solved,
+                         task_error)) {
+            return false;
+          }
           report(*solved);
           return true;
         });

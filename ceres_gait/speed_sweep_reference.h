@@ -24,9 +24,19 @@
 // partial-trapezoid point, else the backward-Euler one.
 //
 // Each (speed, gait) is written to shooting_<gait>/v<speed>/. An existing
-// result.json there, written by multiple shooting with the same intervals
-// and substeps from the same collocation result, is read instead of solved
-// (delete it to solve again): a biped refinement takes 10-30 minutes.
+// result.json there, written by multiple shooting on the same grids with
+// the same substeps and options from the same collocation result, is read
+// instead of solved (delete it to solve again): a biped refinement takes
+// 10-30 minutes.
+//
+// Finer grids: with `finer_intervals` every reference is solved on
+// options.intervals_per_phase and then on each finer grid in turn, from the
+// grid before (RefineOnFinerGrids), the convergence check of the reference
+// (DESIGN.md section 7.18: a walk needs 64 cosine intervals for 0.1 %). The
+// result is written after every grid, and a result on the first grids of
+// the chain is continued, not solved again. The table lists each
+// reference's grids with the observed order and the extrapolated limit
+// (shooting/grid_extrapolation.h).
 //
 // Results, in the sweep file (ceres_gait/speed_sweep_file.h): "reference",
 // one entry per speed and gait, with the penalty COT / min over the usable
@@ -74,15 +84,18 @@ void CompareWithReferences(SpeedSweepResult* result);
 // sequence, and writes sweep.json back with the references. False with
 // *error on an unreadable sweep or an I/O failure; a refinement that fails
 // or does not converge is a reference that is not usable. One progress line
-// per refinement on stderr with `progress`. `jobs` refinements are solved at
-// a time, each with options.num_threads / jobs Ceres threads (at least one);
-// the results do not depend on `jobs` beyond what the thread count changes.
+// per refinement (and per finer grid) on stderr with `progress`. `jobs`
+// refinements are solved at a time, each with options.num_threads / jobs
+// Ceres threads (at least one); the results do not depend on `jobs` beyond
+// what the thread count changes. `finer_intervals`: the finer grids, each
+// a multiple of the one before (false with *error otherwise).
 bool RefineSpeedSweep(const std::string& sweep_dir,
                       const ShootingOptions& options,
                       SpeedSweepResult* result,
                       std::string* error,
                       bool progress = true,
-                      int jobs = 1);
+                      int jobs = 1,
+                      const std::vector<int>& finer_intervals = {});
 
 }  // namespace ceres_gait
 

@@ -92,11 +92,11 @@ DEFINE_string(guess,
 DEFINE_int32(intervals, 8, "refine: shooting intervals per contact phase.");
 DEFINE_string(finer_intervals,
               "",
-              "refine RESULT_DIR and sweep hopper_hop --reference=shooting: "
-              "after the solve on --intervals, solve again on each of these "
-              "grids, M1,M2,... (each a multiple of the previous), started "
-              "exactly on the previous solution; refine prints the "
-              "objective per grid and its change.");
+              "refine RESULT_DIR, refine SWEEP_DIR and sweep "
+              "--reference=shooting: after the solve on --intervals, solve "
+              "again on each of these grids, M1,M2,... (each a multiple of "
+              "the previous), started exactly on the previous solution; "
+              "refine prints the objective per grid and its change.");
 DEFINE_int32(substeps,
              8,
              "refine: RK4 steps per shooting interval (use 2 or more: with "
@@ -722,6 +722,8 @@ std::string Usage() {
            "options otherwise)\n"
            "  ceres_gait refine SWEEP_DIR [--intervals=8] [--substeps=8] "
            "[--jobs=J]\n"
+           "        [--finer_intervals=16,32,...] "
+           "[--node_spacing=uniform|cosine]\n"
            "                                      every speed of a biped "
            "sweep with the walking, the\n"
            "                                      running and the swap-walking "

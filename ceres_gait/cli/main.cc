@@ -201,14 +201,20 @@ int MergeSweeps(const ParsedCommandLine& command_line) {
 
 // The shooting reference of the speed sweep in sweep_dir: prints the table
 // with the reference rows; the exit code of its references. `jobs`
-// refinements are solved at a time.
+// refinements are solved at a time, each also on `finer_intervals`.
 int RefineSweep(const std::string& sweep_dir,
                 const ShootingOptions& options,
-                int jobs) {
+                int jobs,
+                const std::vector<int>& finer_intervals) {
   SpeedSweepResult result;
   std::string error;
-  if (!RefineSpeedSweep(
-          sweep_dir, options, &result, &error, /*progress=*/true, jobs)) {
+  if (!RefineSpeedSweep(sweep_dir,
+                        options,
+                        &result,
+                        &error,
+                        /*progress=*/true,
+                        jobs,
+                        finer_intervals)) {
     return UsageError("refine: " + error);
   }
   std::cout << SpeedSweepTable(result) << "wrote " << sweep_dir
@@ -232,14 +238,16 @@ int SpeedSweepCommand(const ParsedCommandLine& command_line,
   }
   bool shooting_reference = false;
   ShootingOptions shooting;
+  std::vector<int> finer_intervals;
   if (!ShootingReferenceFlag(&shooting_reference, &error) ||
-      !ShootingFlags(&shooting, &error)) {
+      !ShootingFlags(&shooting, &error) ||
+      !FinerIntervalsFlag(&finer_intervals, &error)) {
     return UsageError(error);
   }
-  if (command_line.set_flags.count("finer_intervals")) {
+  if (!finer_intervals.empty() && !shooting_reference) {
     return UsageError(
-        "--finer_intervals: the biped sweep's reference solves one grid "
-        "(refine one of its results with --finer_intervals instead)");
+        "--finer_intervals: the grids of the shooting reference; give "
+        "--reference=shooting");
   }
   if (shooting_reference && options.shard_count > 1) {
     return UsageError(
@@ -267,7 +275,7 @@ int SpeedSweepCommand(const ParsedCommandLine& command_line,
   if (!shooting_reference) return status;
   shooting.verbosity = options.verbosity;
   const int reference_status =
-      RefineSweep(options.output_dir, shooting, options.jobs);
+      RefineSweep(options.output_dir, shooting, options.jobs, finer_intervals);
   return status == kUsable ? reference_status : status;
 }
 
@@ -522,17 +530,15 @@ int Refine(const ParsedCommandLine& command_line) {
   }
   options.verbosity = Verbose() ? 1 : 0;
   if (is_sweep) {
-    if (!SequenceFlag().empty() || !finer_intervals.empty() ||
-        command_line.set_flags.count("output_dir")) {
+    if (!SequenceFlag().empty() || command_line.set_flags.count("output_dir")) {
       return UsageError(
           "refine SWEEP_DIR prescribes the sweep's walking and running "
           "sequences and the swap walk's, and writes into SWEEP_DIR: "
-          "--sequence, "
-          "--finer_intervals and --output_dir do not apply");
+          "--sequence and --output_dir do not apply");
     }
     int jobs = 1;
     if (!JobsFlag(&jobs, &error)) return UsageError(error);
-    return RefineSweep(source, options, jobs);
+    return RefineSweep(source, options, jobs, finer_intervals);
   }
   Refinement refinement;
   if (!RefineCollocationResult(

@@ -390,6 +390,65 @@ void ExpectShootingReference(const fs::path& directory) {
             true);
   EXPECT_EQ(ReadJson(file_of(other_bound))["shooting"]["min_phase_duration"],
             shooting.min_phase_duration);
+
+  // Finer grids: each reference saved on the first grid of the chain is
+  // continued from its saved solution (not solved again), so its first grid
+  // is the one read back; a second run reads the whole chain back. A grid
+  // that is not a multiple of the one before is refused.
+  SpeedSweepResult chained;
+  ASSERT_TRUE(RefineSpeedSweep(merged_dir.string(),
+                               shooting,
+                               &chained,
+                               &error,
+                               /*progress=*/false,
+                               /*jobs=*/1,
+                               /*finer_intervals=*/{4}))
+      << error;
+  ASSERT_EQ(chained.references.size(), num_references);
+  for (size_t i : refined_indices) {
+    const SpeedSweepReference& reference = chained.references[i];
+    EXPECT_FALSE(reference.reused) << reference.directory;
+    ASSERT_EQ(reference.grids.size(), 2u) << reference.directory;
+    EXPECT_EQ(reference.grids[0].intervals_per_phase, 2);
+    EXPECT_EQ(reference.grids[1].intervals_per_phase, 4);
+    EXPECT_EQ(reference.grids[0].cost_of_transport,
+              third.references[i].cost_of_transport)
+        << reference.directory;
+    EXPECT_EQ(reference.grids[1].cost_of_transport,
+              reference.cost_of_transport);
+    const nlohmann::json written = ReadJson(file_of(i));
+    EXPECT_EQ(written["shooting"]["intervals_per_phase"], 4);
+    EXPECT_EQ(written["shooting"]["grids"].size(), 2u);
+  }
+  const nlohmann::json chained_sweep = ReadJson(merged_dir / "sweep.json");
+  EXPECT_EQ(chained_sweep["reference"][refined_indices[0]]["grids"].size(), 2u);
+  const std::string table = SpeedSweepTable(chained);
+  EXPECT_NE(table.find("grids of v "), std::string::npos) << table;
+  SpeedSweepResult chained_again;
+  ASSERT_TRUE(RefineSpeedSweep(merged_dir.string(),
+                               shooting,
+                               &chained_again,
+                               &error,
+                               /*progress=*/false,
+                               /*jobs=*/1,
+                               /*finer_intervals=*/{4}))
+      << error;
+  for (size_t i : refined_indices) {
+    EXPECT_TRUE(chained_again.references[i].reused)
+        << chained_again.references[i].directory;
+    EXPECT_EQ(chained_again.references[i].cost_of_transport,
+              chained.references[i].cost_of_transport);
+    EXPECT_EQ(chained_again.references[i].grids.size(), 2u);
+  }
+  SpeedSweepResult refused;
+  EXPECT_FALSE(RefineSpeedSweep(merged_dir.string(),
+                                shooting,
+                                &refused,
+                                &error,
+                                /*progress=*/false,
+                                /*jobs=*/1,
+                                /*finer_intervals=*/{3}));
+  EXPECT_NE(error.find("multiple"), std::string::npos) << error;
 }
 
 // One test (one process, one solve of the small sweep) for all the checks.

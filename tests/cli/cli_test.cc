@@ -453,6 +453,8 @@ TEST_F(CliTest, RefineWritesTheShootingResult) {
   WriteFile("sweep_dir/sweep.json", "{\"problem\": \"biped\"}");
   ExpectUsageError("refine " + Path("sweep_dir") + " --sequence=L",
                    "--sequence");
+  ExpectUsageError("refine " + Path("sweep_dir") + " --finer_intervals=12",
+                   "--finer_intervals");
   const ToolRun malformed_sweep = RunTool("refine " + Path("sweep_dir"));
   EXPECT_EQ(malformed_sweep.exit_code, 2) << malformed_sweep.output;
   EXPECT_NE(malformed_sweep.output.find("parameter"), std::string::npos)
