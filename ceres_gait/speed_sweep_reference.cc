@@ -135,8 +135,9 @@ std::vector<SweepReferenceGrid> ReferenceGrids(
 
 // Reads an earlier refinement in `directory` into *reference when it was
 // written by multiple shooting on the grids `chain` (intervals per phase,
-// coarse to fine; kToContinue when on the first of them only), with the
-// same iterations per inner
+// coarse to fine; kToContinue when on the first of them only; read back as
+// well when solved on finer grids after them), with the same iterations per
+// inner
 // solve (ShootingOptions::max_iterations_per_solve; solved again when not
 // recorded), node spacing (uniform when not recorded), substeps, Newton
 // steps (ShootingOptions::newton_iterations; none when not recorded),
@@ -167,9 +168,11 @@ EarlierReference ReadEarlierReference(const std::string& directory,
   if (!shooting.is_object() || !metrics.is_object()) {
     return EarlierReference::kNone;
   }
+  // One chain must start the other: a result on finer grids than asked for
+  // is read back too (not overwritten by the coarser solve).
   const std::vector<int> recorded = RecordedGrids(shooting);
-  if (recorded.size() > chain.size() ||
-      !std::equal(recorded.begin(), recorded.end(), chain.begin()) ||
+  const size_t common = std::min(recorded.size(), chain.size());
+  if (!std::equal(recorded.begin(), recorded.begin() + common, chain.begin()) ||
       shooting.value("substeps", -1) != options.substeps ||
       shooting.value("iterations_per_solve", -1) !=
           options.max_iterations_per_solve ||

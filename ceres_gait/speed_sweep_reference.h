@@ -34,9 +34,10 @@
 // grid before (RefineOnFinerGrids), the convergence check of the reference
 // (DESIGN.md section 7.18: a walk needs 64 cosine intervals for 0.1 %). The
 // result is written after every grid, and a result on the first grids of
-// the chain is continued, not solved again. The table lists each
-// reference's grids with the observed order and the extrapolated limit
-// (shooting/grid_extrapolation.h).
+// the chain is continued, not solved again; one solved on more grids than
+// asked for (a longer chain with the same start) is read back. The table
+// lists each reference's grids with the observed order and the
+// extrapolated limit (shooting/grid_extrapolation.h).
 //
 // Results, in the sweep file (ceres_gait/speed_sweep_file.h): "reference",
 // one entry per speed and gait, with the penalty COT / min over the usable

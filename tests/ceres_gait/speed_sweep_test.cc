@@ -440,6 +440,17 @@ void ExpectShootingReference(const fs::path& directory) {
               chained.references[i].cost_of_transport);
     EXPECT_EQ(chained_again.references[i].grids.size(), 2u);
   }
+  // Asked for the first grid only, the longer chain is read back, not
+  // overwritten by the coarser solve.
+  SpeedSweepResult coarse_again;
+  ASSERT_TRUE(RefineSpeedSweep(
+      merged_dir.string(), shooting, &coarse_again, &error, /*progress=*/false))
+      << error;
+  for (size_t i : refined_indices) {
+    EXPECT_TRUE(coarse_again.references[i].reused);
+    EXPECT_EQ(coarse_again.references[i].grids.size(), 2u);
+    EXPECT_EQ(ReadJson(file_of(i))["shooting"]["grids"].size(), 2u);
+  }
   SpeedSweepResult refused;
   EXPECT_FALSE(RefineSpeedSweep(merged_dir.string(),
                                 shooting,
