@@ -114,8 +114,6 @@ struct SweepCandidate {
   bool reused = false;  // read from an earlier run
 };
 
-// The multiple-shooting reference at one speed with one prescribed contact
-// sequence (ceres_gait/speed_sweep_reference.h).
 // One grid a reference was solved on (ceres_gait refine SWEEP_DIR
 // --finer_intervals solves several, coarse to fine).
 struct SweepReferenceGrid {
@@ -125,6 +123,8 @@ struct SweepReferenceGrid {
   bool usable = false;
 };
 
+// The multiple-shooting reference at one speed with one prescribed contact
+// sequence (ceres_gait/speed_sweep_reference.h).
 struct SpeedSweepReference {
   double speed = 0.0;
   // The prescribed sequence: "walking", "running" or "swap_walking"

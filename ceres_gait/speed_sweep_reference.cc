@@ -89,38 +89,14 @@ enum class EarlierReference {
   kToContinue,  // solved on the first grids asked for: continue it
 };
 
-// The grids (intervals per phase) a refinement's result.json records,
-// coarse to fine; its own grid when it records none.
-std::vector<int> RecordedGrids(const nlohmann::json& shooting) {
-  std::vector<int> grids;
-  for (const nlohmann::json& level :
-       shooting.value("grids", nlohmann::json::array())) {
-    grids.push_back(level.is_object() ? level.value("intervals_per_phase", -1)
-                                      : -1);
-  }
-  if (grids.empty()) grids.push_back(shooting.value("intervals_per_phase", -1));
-  return grids;
+// The solve time of all the grids.
+double TotalTime(const std::vector<GridLevel>& levels) {
+  double time_s = 0.0;
+  for (const GridLevel& level : levels) time_s += level.time_s;
+  return time_s;
 }
 
-// The grids a refinement's result.json records, as the sweep file keeps
-// them.
-std::vector<SweepReferenceGrid> ReferenceGrids(const nlohmann::json& shooting) {
-  std::vector<SweepReferenceGrid> grids;
-  for (const nlohmann::json& level :
-       shooting.value("grids", nlohmann::json::array())) {
-    if (!level.is_object()) continue;
-    SweepReferenceGrid grid;
-    grid.intervals_per_phase = level.value("intervals_per_phase", 0);
-    grid.substeps = level.value("substeps", 0);
-    grid.usable = level.value("usable", false);
-    if (level.contains("objective") && level["objective"].is_number()) {
-      grid.cost_of_transport = level["objective"].get<double>();
-    }
-    grids.push_back(grid);
-  }
-  return grids;
-}
-
+// The grids of a refinement, as the sweep file keeps them.
 std::vector<SweepReferenceGrid> ReferenceGrids(
     const std::vector<GridLevel>& levels) {
   std::vector<SweepReferenceGrid> grids;
@@ -168,9 +144,20 @@ EarlierReference ReadEarlierReference(const std::string& directory,
   if (!shooting.is_object() || !metrics.is_object()) {
     return EarlierReference::kNone;
   }
-  // One chain must start the other: a result on finer grids than asked for
-  // is read back too (not overwritten by the coarser solve).
-  const std::vector<int> recorded = RecordedGrids(shooting);
+  // The grids solved, coarse to fine (a result that records none: its own
+  // grid). One chain must start the other: a result on finer grids than
+  // asked for is read back too (not overwritten by the coarser solve).
+  std::vector<GridLevel> levels;
+  std::vector<int> recorded;
+  if (!shooting.contains("grids")) {
+    recorded.push_back(shooting.value("intervals_per_phase", -1));
+  } else if (!GridLevelsFromJson(
+                 shooting["grids"], options.substeps, &levels)) {
+    return EarlierReference::kNone;
+  }
+  for (const GridLevel& level : levels) {
+    recorded.push_back(level.intervals_per_phase);
+  }
   const size_t common = std::min(recorded.size(), chain.size());
   if (!std::equal(recorded.begin(), recorded.begin() + common, chain.begin()) ||
       shooting.value("substeps", -1) != options.substeps ||
@@ -221,15 +208,9 @@ EarlierReference ReadEarlierReference(const std::string& directory,
   reference->usable = result["usable"].get<bool>();
   reference->message = result.value("message", "");
   reference->cost_of_transport = metrics["cost_of_transport"].get<double>();
-  reference->grids = ReferenceGrids(shooting);
-  reference->time_s = 0.0;
-  for (const nlohmann::json& level :
-       shooting.value("grids", nlohmann::json::array())) {
-    if (level.is_object()) reference->time_s += level.value("time_s", 0.0);
-  }
-  if (reference->grids.empty()) {
-    reference->time_s = metrics.value("solve_time_s", 0.0);
-  }
+  reference->grids = ReferenceGrids(levels);
+  reference->time_s =
+      levels.empty() ? metrics.value("solve_time_s", 0.0) : TotalTime(levels);
   const nlohmann::json resimulation =
       result.value("resimulation", nlohmann::json());
   // (A result written before grazes were told apart has no verdict.)
@@ -322,10 +303,7 @@ bool RefineOne(const std::string& sweep_dir,
   reference->message = shooting.message;
   reference->cost_of_transport = shooting.cost_of_transport;
   reference->grids = ReferenceGrids(refinement.grids);
-  reference->time_s = 0.0;
-  for (const GridLevel& level : refinement.grids) {
-    reference->time_s += level.time_s;
-  }
+  reference->time_s = TotalTime(refinement.grids);
   reference->resimulation =
       refinement.resimulation_error.empty()
           ? ResimulationVerdict(refinement.resimulation.sequence_reproduced,

@@ -456,6 +456,9 @@ bool ReadRefinement(const std::string& result_path,
     return fail("collocation", "needs path and objective");
   }
   refinement->sequence = s.phases;
+  const char* const kShootingFields =
+      "needs substeps, newton_iterations, interior_clearance, "
+      "work_cost_per_stage, time_gauge and grids";
   try {
     options->substeps = shooting.at("substeps").get<int>();
     options->max_iterations_per_solve = shooting.value(
@@ -473,11 +476,33 @@ bool ReadRefinement(const std::string& result_path,
                         &options->time_gauge)) {
       return fail("shooting.time_gauge", "must be auto, crossing or middle");
     }
-    for (const json& grid : shooting.at("grids")) {
+    // Results written before grids recorded substeps: the file's.
+    if (!GridLevelsFromJson(
+            shooting.at("grids"), options->substeps, &refinement->grids)) {
+      return fail("shooting", kShootingFields);
+    }
+  } catch (const json::exception&) {
+    return fail("shooting", kShootingFields);
+  }
+  options->intervals_per_phase = s.intervals_per_phase;
+  options->node_spacing = s.node_spacing;
+  if (!options->IsValid(error)) {
+    *error = file + ": shooting: " + *error;
+    return false;
+  }
+  return true;
+}
+
+bool GridLevelsFromJson(const json& grids,
+                        int default_substeps,
+                        std::vector<GridLevel>* levels) {
+  levels->clear();
+  if (!grids.is_array()) return false;
+  try {
+    for (const json& grid : grids) {
       GridLevel level;
       level.intervals_per_phase = grid.at("intervals_per_phase").get<int>();
-      // Results written before grids recorded it: the file's substeps.
-      level.substeps = grid.value("substeps", options->substeps);
+      level.substeps = grid.value("substeps", default_substeps);
       const json& objective = grid.at("objective");
       level.objective =
           objective.is_number() ? objective.get<double>() : std::nan("");
@@ -489,17 +514,10 @@ bool ReadRefinement(const std::string& result_path,
       level.outer_iterations = grid.at("outer_iterations").get<int>();
       level.ceres_iterations = grid.at("ceres_iterations").get<int>();
       level.time_s = grid.at("time_s").get<double>();
-      refinement->grids.push_back(level);
+      levels->push_back(level);
     }
   } catch (const json::exception&) {
-    return fail("shooting",
-                "needs substeps, newton_iterations, interior_clearance, "
-                "work_cost_per_stage, time_gauge and grids");
-  }
-  options->intervals_per_phase = s.intervals_per_phase;
-  options->node_spacing = s.node_spacing;
-  if (!options->IsValid(error)) {
-    *error = file + ": shooting: " + *error;
+    levels->clear();
     return false;
   }
   return true;

@@ -47,6 +47,7 @@
 
 #include "ceres_gait/problem_spec.h"
 #include "ceres_gait/trajectory.h"
+#include "nlohmann/json.hpp"
 #include "shooting/multiple_shooting.h"
 #include "shooting/resimulation.h"
 
@@ -104,6 +105,14 @@ struct Refinement {
 // A GridLevel's figures of a solution integrated with `substeps` RK4 steps
 // per interval.
 GridLevel GridLevelOf(const ShootingSolution& solution, int substeps);
+
+// The grids a shooting result.json records (its shooting.grids, as
+// RefinementJson writes them), coarse to fine, into *levels; a grid without
+// substeps (written before they were recorded) gets `default_substeps`.
+// False when the list or one of its grids is malformed.
+bool GridLevelsFromJson(const nlohmann::json& grids,
+                        int default_substeps,
+                        std::vector<GridLevel>* levels);
 
 // Reads RESULT_DIR/result.json (or the .json file itself), takes its
 // contact sequence (or the one `sequence_text` gives when not empty, parsed
