@@ -96,7 +96,8 @@ DEFINE_string(finer_intervals,
               "--reference=shooting: after the solve on --intervals, solve "
               "again on each of these grids, M1,M2,... (each a multiple of "
               "the previous), started exactly on the previous solution; "
-              "refine prints the objective per grid and its change.");
+              "refine writes the result after every grid and prints the "
+              "objective per grid and its change.");
 DEFINE_int32(substeps,
              8,
              "refine: RK4 steps per shooting interval (use 2 or more: with "

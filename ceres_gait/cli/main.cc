@@ -370,16 +370,31 @@ void ReportGridSolved(const Refinement& refinement) {
                level.time_s);
 }
 
-// RefineOnFinerGrids one grid at a time, each reported as it is solved.
+// Writes the refinement into output_dir and reports the grid just solved:
+// a chain stopped between grids (on the biped a grid takes hours) keeps
+// the grids it has solved as a complete result, which `refine
+// SHOOTING_RESULT_DIR` continues.
+bool KeepGridSolved(const Refinement& refinement,
+                    const ShootingOptions& options,
+                    const std::string& output_dir,
+                    std::string* error) {
+  if (!WriteRefinement(refinement, options, output_dir, error)) return false;
+  ReportGridSolved(refinement);
+  return true;
+}
+
+// RefineOnFinerGrids one grid at a time, each written and reported as it is
+// solved (KeepGridSolved).
 bool RefineGridByGrid(const std::vector<int>& intervals_per_phase,
                       const ShootingOptions& options,
+                      const std::string& output_dir,
                       Refinement* refinement,
                       std::string* error) {
   for (int intervals : intervals_per_phase) {
-    if (!RefineOnFinerGrids({intervals}, options, refinement, error)) {
+    if (!RefineOnFinerGrids({intervals}, options, refinement, error) ||
+        !KeepGridSolved(*refinement, options, output_dir, error)) {
       return false;
     }
-    ReportGridSolved(*refinement);
   }
   return true;
 }
@@ -493,9 +508,6 @@ int ContinueRefinement(const ParsedCommandLine& command_line,
         "(a multiple of its " +
         std::to_string(saved_grid) + ") or --finer_intervals=M1,M2,...");
   }
-  if (!RefineGridByGrid(grids, options, &refinement, &error)) {
-    return UsageError("refine: " + error);
-  }
   // Beside the source by default: RESULT_DIR_m<intervals>_s<substeps>.
   std::filesystem::path source_dir = source;
   if (source_dir.extension() == ".json") source_dir = source_dir.parent_path();
@@ -504,6 +516,9 @@ int ContinueRefinement(const ParsedCommandLine& command_line,
                               : source_dir.lexically_normal().string() + "_m" +
                                     std::to_string(grids.back()) + "_s" +
                                     std::to_string(options.substeps);
+  if (!RefineGridByGrid(grids, options, output_dir, &refinement, &error)) {
+    return UsageError("refine: " + error);
+  }
   return ReportRefinement(refinement, options, output_dir);
 }
 
@@ -545,16 +560,17 @@ int Refine(const ParsedCommandLine& command_line) {
           source, options, SequenceFlag(), &refinement, &error)) {
     return UsageError("refine: " + error);
   }
-  ReportGridSolved(refinement);
-  if (!RefineGridByGrid(finer_intervals, options, &refinement, &error)) {
-    return UsageError("refine: " + error);
-  }
   const std::string output_dir =
       command_line.set_flags.count("output_dir")
           ? OutputDirectory(command_line.set_flags, "")
           : (std::filesystem::path(refinement.collocation_path).parent_path() /
              "shooting")
                 .string();
+  if (!KeepGridSolved(refinement, options, output_dir, &error) ||
+      !RefineGridByGrid(
+          finer_intervals, options, output_dir, &refinement, &error)) {
+    return UsageError("refine: " + error);
+  }
   return ReportRefinement(refinement, options, output_dir);
 }
 

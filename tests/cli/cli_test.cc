@@ -335,6 +335,44 @@ TEST_F(CliTest, RefineWritesTheShootingResult) {
   EXPECT_EQ(chain["trajectory"]["q"].size(), 25u);  // 3 x 8 nodes + end
   EXPECT_LE(chain["shooting"]["grids"][1]["objective"].get<double>(),
             1.0001 * chain["shooting"]["grids"][0]["objective"].get<double>());
+  // Each grid is written as soon as it is solved, before its line: when a
+  // chain's first line comes, result.json already holds that grid, so a
+  // chain stopped then keeps it (before, the file came only at the end).
+  const auto expect_written_when_reported = [&](const std::string& arguments,
+                                                const std::string& name,
+                                                int first_grid_intervals) {
+    const std::string directory = Path(name);
+    const std::string command = std::string(std::getenv("CERES_GAIT_BINARY")) +
+                                " refine " + arguments +
+                                " --output_dir=" + directory + " 2>&1";
+    FILE* pipe = popen(command.c_str(), "r");
+    const std::string first_line =
+        "[grid] " + std::to_string(first_grid_intervals) + " intervals";
+    char line[4096];
+    int reported = 0;
+    while (std::fgets(line, sizeof(line), pipe) != nullptr) {
+      if (std::string(line).rfind(first_line, 0) != 0) continue;
+      ++reported;
+      const std::string file = directory + "/result.json";
+      EXPECT_TRUE(fs::exists(file)) << arguments;
+      if (!fs::exists(file)) continue;
+      const nlohmann::json grids = ReadJson(file)["shooting"]["grids"];
+      EXPECT_TRUE(std::any_of(grids.begin(),
+                              grids.end(),
+                              [&](const nlohmann::json& grid) {
+                                return grid["intervals_per_phase"] ==
+                                       first_grid_intervals;
+                              }))
+          << arguments << "\n"
+          << grids;
+    }
+    EXPECT_EQ(pclose(pipe), 0) << arguments;
+    EXPECT_EQ(reported, 1) << arguments;
+  };
+  expect_written_when_reported(
+      hop + " --intervals=4 --substeps=4 --finer_intervals=8", "early", 4);
+  expect_written_when_reported(
+      Path("early") + " --finer_intervals=16,32", "early_continued", 16);
 
   // A saved shooting result continues from its solution, penalty and
   // multipliers with its own options (RK4 4 steps here, not the flag's
