@@ -399,16 +399,12 @@ bool RefineGridByGrid(const std::vector<int>& intervals_per_phase,
   return true;
 }
 
-// Writes a refinement into output_dir and prints its grids, sequence,
-// energetic error and re-simulation. The exit code: usable or not.
+// Prints a refinement's grids, sequence, energetic error and
+// re-simulation; its last grid is already in output_dir (KeepGridSolved).
+// The exit code: usable or not.
 int ReportRefinement(const Refinement& refinement,
                      const ShootingOptions& options,
                      const std::string& output_dir) {
-  std::string error;
-  if (!WriteRefinement(refinement, options, output_dir, &error)) {
-    std::cerr << "ceres_gait: " << error << "\n";
-    return kNotUsable;
-  }
   const ShootingSolution& s = refinement.shooting;
   const char* what = ObjectiveName(refinement);
   if (refinement.grids.size() > 1) std::cout << GridTable(refinement);

@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <string>
 
@@ -25,7 +26,11 @@ struct ToolRun {
   std::string output;  // stdout and stderr
 };
 
-ToolRun RunTool(const std::string& arguments) {
+// Runs the binary; `on_line`, when given, sees each line of its output as
+// it comes (the process still running).
+ToolRun RunTool(
+    const std::string& arguments,
+    const std::function<void(const std::string&)>& on_line = nullptr) {
   const char* binary = std::getenv("CERES_GAIT_BINARY");
   EXPECT_NE(binary, nullptr) << "CERES_GAIT_BINARY is not set";
   ToolRun run;
@@ -33,9 +38,9 @@ ToolRun RunTool(const std::string& arguments) {
   const std::string command = std::string(binary) + " " + arguments + " 2>&1";
   FILE* pipe = popen(command.c_str(), "r");
   char buffer[4096];
-  size_t n;
-  while ((n = fread(buffer, 1, sizeof(buffer), pipe)) > 0) {
-    run.output.append(buffer, n);
+  while (std::fgets(buffer, sizeof(buffer), pipe) != nullptr) {
+    run.output += buffer;
+    if (on_line) on_line(buffer);
   }
   const int status = pclose(pipe);
   run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -341,33 +346,29 @@ TEST_F(CliTest, RefineWritesTheShootingResult) {
   const auto expect_written_when_reported = [&](const std::string& arguments,
                                                 const std::string& name,
                                                 int first_grid_intervals) {
-    const std::string directory = Path(name);
-    const std::string command = std::string(std::getenv("CERES_GAIT_BINARY")) +
-                                " refine " + arguments +
-                                " --output_dir=" + directory + " 2>&1";
-    FILE* pipe = popen(command.c_str(), "r");
+    const std::string file = Path(name) + "/result.json";
     const std::string first_line =
         "[grid] " + std::to_string(first_grid_intervals) + " intervals";
-    char line[4096];
     int reported = 0;
-    while (std::fgets(line, sizeof(line), pipe) != nullptr) {
-      if (std::string(line).rfind(first_line, 0) != 0) continue;
-      ++reported;
-      const std::string file = directory + "/result.json";
-      EXPECT_TRUE(fs::exists(file)) << arguments;
-      if (!fs::exists(file)) continue;
-      const nlohmann::json grids = ReadJson(file)["shooting"]["grids"];
-      EXPECT_TRUE(std::any_of(grids.begin(),
-                              grids.end(),
-                              [&](const nlohmann::json& grid) {
-                                return grid["intervals_per_phase"] ==
-                                       first_grid_intervals;
-                              }))
-          << arguments << "\n"
-          << grids;
-    }
-    EXPECT_EQ(pclose(pipe), 0) << arguments;
-    EXPECT_EQ(reported, 1) << arguments;
+    const ToolRun run = RunTool(
+        "refine " + arguments + " --output_dir=" + Path(name),
+        [&](const std::string& line) {
+          if (line.rfind(first_line, 0) != 0) return;
+          ++reported;
+          EXPECT_TRUE(fs::exists(file)) << arguments;
+          if (!fs::exists(file)) return;
+          const nlohmann::json grids = ReadJson(file)["shooting"]["grids"];
+          EXPECT_TRUE(std::any_of(grids.begin(),
+                                  grids.end(),
+                                  [&](const nlohmann::json& grid) {
+                                    return grid["intervals_per_phase"] ==
+                                           first_grid_intervals;
+                                  }))
+              << arguments << "\n"
+              << grids;
+        });
+    EXPECT_EQ(run.exit_code, 0) << arguments << "\n" << run.output;
+    EXPECT_EQ(reported, 1) << arguments << "\n" << run.output;
   };
   expect_written_when_reported(
       hop + " --intervals=4 --substeps=4 --finer_intervals=8", "early", 4);
