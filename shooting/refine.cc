@@ -1,11 +1,13 @@
 #include "shooting/refine.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <tuple>
 #include <utility>
 
 #include "ceres_gait/atomic_file.h"
@@ -206,16 +208,119 @@ bool ReadCollocationResult(const std::string& result_path,
   return true;
 }
 
+namespace {
+
+// A shooting result as the start of another sequence: its problem, its
+// solution on uniform knots (four per node, at least 41) as the trajectory,
+// and the collocation result it refined (file, objective), against which
+// the new solve's energetic error is measured.
+bool ReadShootingStart(const std::string& result_path,
+                       CollocationResult* start,
+                       std::string* error) {
+  Refinement saved;
+  ShootingOptions saved_options;
+  if (!ReadRefinement(result_path, &saved, &saved_options, error)) {
+    return false;
+  }
+  const std::string file = ResultFile(result_path);
+  const ShootingSolution& s = saved.shooting;
+  ModelDescription model;
+  FindModelDescription(saved.spec.model, &model);
+  for (const auto& [name, rows, width] :
+       {std::tuple<const char*,
+                   const std::vector<std::vector<double>>*,
+                   size_t>{"q", &s.q, model.coordinates.size()},
+        {"qd", &s.qd, model.coordinates.size()},
+        {"tau", &s.tau, model.inputs.size()},
+        {"tau_end", &s.tau_end, model.inputs.size()}}) {
+    for (size_t k = 0; k < rows->size(); ++k) {
+      if ((*rows)[k].size() != width) {
+        *error = file + ": trajectory." + name + "[" + std::to_string(k) +
+                 "]: " + std::to_string((*rows)[k].size()) +
+                 " values, the model has " + std::to_string(width);
+        return false;
+      }
+    }
+  }
+  start->file = saved.collocation_path;
+  start->spec = saved.spec;
+  start->objective = saved.collocation_objective;
+  start->trajectory = ShootingTrajectoryOnKnots(
+      saved.spec, s, std::max(41, 4 * static_cast<int>(s.t.size())));
+  if (!start->trajectory.AllFinite()) {
+    *error = file + ": trajectory: not finite";
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+Trajectory ShootingTrajectoryOnKnots(const ProblemSpec& spec,
+                                     const ShootingSolution& solution,
+                                     int num_knots) {
+  ModelDescription model;
+  FindModelDescription(spec.model, &model);
+  const int nq = static_cast<int>(model.coordinates.size());
+  const int nu = static_cast<int>(model.inputs.size());
+  Trajectory trajectory(
+      num_knots, nq, nu, static_cast<int>(model.contact_forces.size()));
+  const std::vector<double>& t = solution.t;
+  const int last_row = static_cast<int>(t.size()) - 1;
+  const double h = (t.back() - t.front()) / (num_knots - 1);
+  *trajectory.h() = h;
+  // The row i with t_i <= time < t_i+1 (the last interval for the end), and
+  // where time lies in it.
+  const auto locate = [&](double time, int* row, double* fraction) {
+    const auto after = std::upper_bound(t.begin(), t.end(), time);
+    *row = std::clamp(static_cast<int>(after - t.begin()) - 1, 0, last_row - 1);
+    *fraction =
+        std::clamp((time - t[*row]) / (t[*row + 1] - t[*row]), 0.0, 1.0);
+  };
+  for (int k = 0; k < num_knots; ++k) {
+    const double time = t.front() + k * h;
+    int i = 0;
+    double a = 0.0;
+    locate(time, &i, &a);
+    for (int j = 0; j < nq; ++j) {
+      trajectory.q(k)[j] =
+          (1 - a) * solution.q[i][j] + a * solution.q[i + 1][j];
+      trajectory.qd(k)[j] =
+          (1 - a) * solution.qd[i][j] + a * solution.qd[i + 1][j];
+    }
+    // tau(k) is held over (t_k-1, t_k]: the linear torque at its middle.
+    locate(k == 0 ? time : time - 0.5 * h, &i, &a);
+    for (int u = 0; u < nu; ++u) {
+      trajectory.tau(k)[u] =
+          (1 - a) * solution.tau[i][u] + a * solution.tau_end[i][u];
+    }
+  }
+  return trajectory;
+}
+
 bool RefineCollocationResult(const std::string& result_path,
                              const ShootingOptions& options,
                              const std::string& sequence_text,
                              Refinement* refinement,
                              std::string* error) {
+  const bool from_shooting = IsShootingResult(result_path);
+  if (from_shooting && sequence_text.empty()) {
+    *error = ResultFile(result_path) +
+             ": a multiple-shooting result starts another solve only with a "
+             "prescribed sequence (--sequence)";
+    return false;
+  }
   CollocationResult collocation;
-  if (!ReadCollocationResult(result_path, &collocation, error)) return false;
-  const std::string& file = collocation.file;
+  if (from_shooting
+          ? !ReadShootingStart(result_path, &collocation, error)
+          : !ReadCollocationResult(result_path, &collocation, error)) {
+    return false;
+  }
+  const std::string file =
+      from_shooting ? ResultFile(result_path) : collocation.file;
   const ProblemSpec& spec = collocation.spec;
-  refinement->collocation_path = file;
+  refinement->collocation_path = collocation.file;
+  refinement->start_path = from_shooting ? file : std::string();
   refinement->spec = spec;
   refinement->collocation_objective = collocation.objective;
   refinement->sequence_text = sequence_text;
@@ -452,6 +557,9 @@ bool ReadRefinement(const std::string& result_path,
     const json& sequence = collocation.value("sequence", json(nullptr));
     refinement->sequence_text =
         sequence.is_string() ? sequence.get<std::string>() : std::string();
+    const json& start = shooting.value("start", json(nullptr));
+    refinement->start_path =
+        start.is_string() ? start.get<std::string>() : std::string();
   } catch (const json::exception&) {
     return fail("collocation", "needs path and objective");
   }
@@ -736,6 +844,9 @@ std::string RefinementJson(const Refinement& refinement,
       {"time_gauge", ToString(options.time_gauge)},
       {"time_gauge_applied", s.time_gauge},
       {"stationarity", NumberOrNull(s.stationarity)},
+      {"start",
+       refinement.start_path.empty() ? json(nullptr)
+                                     : json(refinement.start_path)},
       {"min_phase_duration", options.min_phase_duration},
       {"phases_at_lower_bound",
        PhasesAtLowerBound(s.phases, options.min_phase_duration)},

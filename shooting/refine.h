@@ -28,11 +28,12 @@
 //               ceres_iterations, the options that change the problem
 //               (newton_iterations, interior_clearance, work_cost_per_stage,
 //               time_gauge and the gauge applied, time_gauge_applied,
-//               iterations_per_solve), stationarity (of the last grid), the
-//               penalty and the multipliers of every constraint block
-//               (group, node, values) the solve ended with, from which
-//               ReadRefinement continues, and
-//               grids: per grid solved (RefineOnFinerGrids), coarse to fine,
+//               iterations_per_solve), stationarity (of the last grid),
+//               start (the shooting result a new sequence started from, or
+//               null: the collocation result), the penalty and the multipliers
+//               of every constraint block (group, node, values) the solve ended
+//               with, from which ReadRefinement continues, and grids: per grid
+//               solved (RefineOnFinerGrids), coarse to fine,
 //               intervals_per_phase, substeps, objective, usable,
 //               max_violation, stationarity, outer_iterations,
 //               ceres_iterations, time_s
@@ -84,6 +85,10 @@ struct GridLevel {
 
 struct Refinement {
   std::string collocation_path;
+  // The shooting result the solve started from (ShootingTrajectoryOnKnots)
+  // when it prescribed another sequence than that result's; empty: it
+  // started from the collocation result.
+  std::string start_path;
   ProblemSpec spec;  // the collocation result's problem
   // The prescribed sequence as given to RefineCollocationResult; empty: the
   // result's own.
@@ -118,6 +123,10 @@ bool GridLevelsFromJson(const nlohmann::json& grids,
 // contact sequence (or the one `sequence_text` gives when not empty, parsed
 // by ParseContactSequence, with durations completed or scaled to the
 // result's stride time as described there) and solves the shooting problem.
+// RESULT_DIR may also hold a shooting result when `sequence_text` is given:
+// its solution on uniform knots (ShootingTrajectoryOnKnots) is then the
+// initial guess of the new sequence, and the energetic error is measured
+// against the collocation result that shooting result refined.
 // False with a one-line *error for an unreadable result or an unsupported
 // sequence; a shooting solve that does not converge returns true with
 // refinement->shooting.usable false.
@@ -175,6 +184,17 @@ bool ReadShootingResult(const std::string& result_path,
                         ProblemSpec* spec,
                         ShootingSolution* solution,
                         std::string* error);
+
+// A shooting solution of `spec` (its nodes are not uniform in time) as a
+// collocation-style trajectory on `num_knots` uniform knots over its
+// duration, the initial guess of another sequence: q and q' interpolated
+// linearly between the nodes (across an impact too: the new solve projects
+// its nodes onto their contacts), tau(k) the interval's linear torque at
+// the middle of (t_k-1, t_k], lambda zero (a prescribed sequence does not
+// read it). num_knots >= 2.
+Trajectory ShootingTrajectoryOnKnots(const ProblemSpec& spec,
+                                     const ShootingSolution& solution,
+                                     int num_knots);
 
 // True when result_path (RESULT_DIR or its result.json) holds a shooting
 // result (method "multiple_shooting").

@@ -151,7 +151,9 @@ DEFINE_string(sequence,
               "PHASE[:DURATION],... with PHASE flight, L, R, LR (biped) or "
               "stance (hopper); phases without a duration share the rest of "
               "the stride time. @RESULT_DIR takes another result's sequence, "
-              "scaled to this stride time.");
+              "scaled to this stride time. Given with a shooting result, it "
+              "starts a new solve of the sequence from that result's "
+              "trajectory.");
 DEFINE_string(reference,
               "none",
               "sweep: 'shooting' refines every apex height (Fig. 5), or "
@@ -720,7 +722,11 @@ std::string Usage() {
            "                                      and multipliers: on a finer "
            "grid, or the same grid\n"
            "                                      with other substeps (its "
-           "options otherwise)\n"
+           "options otherwise);\n"
+           "                                      with --sequence=... a new "
+           "solve of that sequence\n"
+           "                                      from its trajectory, "
+           "options as for RESULT_DIR\n"
            "  ceres_gait refine SWEEP_DIR [--intervals=8] [--substeps=8] "
            "[--jobs=J]\n"
            "        [--finer_intervals=16,32,...] "

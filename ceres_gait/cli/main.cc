@@ -445,11 +445,6 @@ int ContinueRefinement(const ParsedCommandLine& command_line,
   if (!ReadRefinement(source, &refinement, &options, &error)) {
     return UsageError("refine: " + error);
   }
-  if (!SequenceFlag().empty()) {
-    return UsageError(
-        "refine SHOOTING_RESULT_DIR continues the result's own sequence: "
-        "--sequence does not apply");
-  }
   const std::set<std::string>& set = command_line.set_flags;
   if (set.count("substeps")) options.substeps = flags.substeps;
   if (set.count("iterations_per_solve")) {
@@ -531,7 +526,11 @@ int Refine(const ParsedCommandLine& command_line) {
         "--jobs: refine solves one problem for RESULT_DIR; --jobs applies "
         "to refine SWEEP_DIR only (use --num_threads)");
   }
-  if (IsShootingResult(source)) return ContinueRefinement(command_line, source);
+  // A shooting result continues on its own sequence; with --sequence it
+  // starts a new solve of that sequence below, as a collocation result does.
+  if (IsShootingResult(source) && SequenceFlag().empty()) {
+    return ContinueRefinement(command_line, source);
+  }
   ShootingOptions options;
   std::vector<int> finer_intervals;
   std::string error;
@@ -556,11 +555,14 @@ int Refine(const ParsedCommandLine& command_line) {
           source, options, SequenceFlag(), &refinement, &error)) {
     return UsageError("refine: " + error);
   }
+  // RESULT_DIR/shooting by default, for a shooting start too.
+  const std::string& started_from = refinement.start_path.empty()
+                                        ? refinement.collocation_path
+                                        : refinement.start_path;
   const std::string output_dir =
       command_line.set_flags.count("output_dir")
           ? OutputDirectory(command_line.set_flags, "")
-          : (std::filesystem::path(refinement.collocation_path).parent_path() /
-             "shooting")
+          : (std::filesystem::path(started_from).parent_path() / "shooting")
                 .string();
   if (!KeepGridSolved(refinement, options, output_dir, &error) ||
       !RefineGridByGrid(

@@ -413,6 +413,44 @@ TEST_F(CliTest, RefineWritesTheShootingResult) {
               result["metrics"]["objective"].get<double>(),
               1e-2 * result["metrics"]["objective"].get<double>());
   ExpectUsageError("refine " + hop + "/shooting", "--finer_intervals");
+  // With --sequence a shooting result starts a new solve of that sequence
+  // from its trajectory. Its own sequence with its own durations, on its
+  // grid and RK4 steps, is a start on the converged solution (up to the
+  // resampling on uniform knots), so the new solve ends at the same W; the
+  // start and the refined collocation result are recorded.
+  std::string own_sequence;
+  for (const nlohmann::json& phase : result["phases"]) {
+    char duration[64];
+    std::snprintf(
+        duration, sizeof(duration), "%.17g", phase["duration"].get<double>());
+    own_sequence += std::string(own_sequence.empty() ? "" : ",") +
+                    (phase["contacts"].empty() ? "flight" : "stance") + ":" +
+                    duration;
+  }
+  ToolRun restarted_run;
+  const nlohmann::json restarted =
+      refine_into(hop + "/shooting --sequence=" + own_sequence +
+                      " --intervals=4 --substeps=4",
+                  "restarted",
+                  &restarted_run);
+  EXPECT_EQ(restarted["usable"], true);
+  EXPECT_NEAR(restarted["metrics"]["objective"].get<double>(),
+              result["metrics"]["objective"].get<double>(),
+              1e-6 * result["metrics"]["objective"].get<double>());
+  EXPECT_EQ(restarted["shooting"]["start"], hop + "/shooting/result.json");
+  EXPECT_EQ(restarted["collocation"]["path"], result["collocation"]["path"]);
+  EXPECT_EQ(restarted["collocation"]["sequence"], own_sequence);
+  ASSERT_EQ(restarted["shooting"]["grids"].size(), 1u);
+  EXPECT_TRUE(result["shooting"]["start"].is_null());
+  // By default beside the start, in its shooting/ directory.
+  EXPECT_EQ(RunTool("refine " + hop + "/shooting --sequence=" + own_sequence +
+                    " --intervals=4 --substeps=4 --num_threads=1")
+                .exit_code,
+            0);
+  EXPECT_EQ(
+      ReadJson(hop + "/shooting/shooting/result.json")["shooting"]["start"],
+      hop + "/shooting/result.json");
+  ExpectUsageError("refine " + hop + "/shooting --sequence=L", "'L'");
   // A continuation keeps the end-state contact rows as its source had them.
   ToolRun open_end_run;
   const nlohmann::json open_end_fine = refine_into(
@@ -452,9 +490,6 @@ TEST_F(CliTest, RefineWritesTheShootingResult) {
                    "not a multiple");
   ExpectUsageError("refine " + hop + "/shooting --finer_intervals=4",
                    "--finer_intervals");
-  ExpectUsageError(
-      "refine " + hop + "/shooting --intervals=8 --sequence=stance",
-      "--sequence");
   ExpectUsageError("refine " + hop + " --intervals=4 --finer_intervals=6",
                    "--finer_intervals");
   ExpectUsageError("refine " + hop + " --intervals=4 --finer_intervals=4",

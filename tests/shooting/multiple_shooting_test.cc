@@ -477,6 +477,43 @@ TEST(ContactSequenceTest, RunsOfEqualContactSetsArePhases) {
   EXPECT_NE(error.find("contact state"), std::string::npos) << error;
 }
 
+// A shooting solution on non-uniform nodes, resampled on uniform knots as
+// the start of another sequence: node values of functions that are linear
+// between the nodes (a line, and a kink at a node) come back exactly at
+// every knot, and each knot's torque is the interval's linear torque at the
+// middle of the knot's interval (here u(t) = 2 t, plus 5 after a jump at the
+// node t = 0.4).
+TEST(ContactSequenceTest, ShootingSolutionOnUniformKnots) {
+  ProblemSpec spec;
+  spec.model = "hopper1d";
+  ShootingSolution solution;
+  solution.t = {0.0, 0.1, 0.4, 1.0};
+  const auto line = [](double t) { return 0.3 - 1.5 * t; };
+  const auto kink = [](double t) { return std::abs(t - 0.4); };
+  const auto torque = [](double t) { return 2.0 * t + (t >= 0.4 ? 5.0 : 0.0); };
+  for (size_t i = 0; i < solution.t.size(); ++i) {
+    const double t = solution.t[i];
+    solution.q.push_back({line(t), kink(t), 1.0});
+    solution.qd.push_back({-1.5, kink(t), 0.0});
+    solution.tau.push_back({torque(t)});
+    const double next = i + 1 < solution.t.size() ? solution.t[i + 1] : t;
+    solution.tau_end.push_back({2.0 * next + (t >= 0.4 ? 5.0 : 0.0)});
+  }
+  const Trajectory trajectory = ShootingTrajectoryOnKnots(spec, solution, 11);
+  ASSERT_EQ(trajectory.num_knots(), 11);
+  EXPECT_NEAR(trajectory.h_value(), 0.1, 1e-15);
+  for (int k = 0; k < 11; ++k) {
+    const double t = 0.1 * k;
+    EXPECT_NEAR(trajectory.q(k)[0], line(t), 1e-12) << k;
+    EXPECT_NEAR(trajectory.q(k)[1], kink(t), 1e-12) << k;
+    EXPECT_NEAR(trajectory.qd(k)[1], kink(t), 1e-12) << k;
+    EXPECT_EQ(trajectory.q(k)[2], 1.0);
+    EXPECT_NEAR(trajectory.tau(k)[0], k == 0 ? 0.0 : torque(t - 0.05), 1e-12)
+        << k;
+    EXPECT_EQ(trajectory.lambda(k)[0], 0.0);
+  }
+}
+
 TEST(ContactSequenceTest, PhasesAtTheLowerBoundOfTheirDuration) {
   ProblemSpec biped;
   biped.model = "planar_biped";
