@@ -451,6 +451,13 @@ TEST_F(CliTest, RefineWritesTheShootingResult) {
       ReadJson(hop + "/shooting/shooting/result.json")["shooting"]["start"],
       hop + "/shooting/result.json");
   ExpectUsageError("refine " + hop + "/shooting --sequence=L", "'L'");
+  // A saved row of another width than the model's is named, not read.
+  nlohmann::json narrow = result;
+  narrow["trajectory"]["q"][2].erase(narrow["trajectory"]["q"][2].begin());
+  std::filesystem::create_directories(Path("narrow"));
+  std::ofstream(Path("narrow") + "/result.json") << narrow.dump();
+  ExpectUsageError("refine " + Path("narrow") + " --sequence=" + own_sequence,
+                   "trajectory.q[2]");
   // A continuation keeps the end-state contact rows as its source had them.
   ToolRun open_end_run;
   const nlohmann::json open_end_fine = refine_into(
