@@ -75,6 +75,7 @@ add_library(ceres_gait
   shooting/grid_extrapolation.cc
   shooting/refine.cc
   shooting/resimulation.cc
+  shooting/solution_shape.cc
   shooting/newton_minimizer.cc
 )
 add_library(ceres_gait::ceres_gait ALIAS ceres_gait)

@@ -722,10 +722,15 @@ bool SolveForModel(const ProblemSpec& spec,
   }
 
   double penalty = options.initial_penalty;
+  // A checkpoint continued on its own grid: the outer loop goes on from the
+  // state it stopped in (ShootingSolution::loop).
+  const bool resumed = coarse != nullptr && coarse->loop.in_progress &&
+                       coarse->intervals_per_phase == m;
   if (coarse != nullptr) {
-    smoothing = std::clamp(options.finer_grid_smoothing,
-                           options.final_smoothing,
-                           options.initial_smoothing);
+    smoothing = std::clamp(
+        resumed ? coarse->loop.smoothing : options.finer_grid_smoothing,
+        options.final_smoothing,
+        options.initial_smoothing);
     penalty = std::clamp(
         coarse->penalty, options.initial_penalty, options.max_penalty);
     constraints.SetPenalty(penalty);
@@ -812,6 +817,132 @@ bool SolveForModel(const ProblemSpec& spec,
   int creeping = 0;
   double last_change = INFINITY;
   int outer = 0;
+  if (resumed) {
+    previous_violation = coarse->loop.last_violation;
+    previous_objective = coarse->loop.last_objective;
+    creeping = coarse->loop.creeping;
+    outer = coarse->outer_iterations;
+    solution->ceres_iterations = coarse->ceres_iterations;
+    solution->smoothing_restarts = coarse->smoothing_restarts;
+    solution->newton_steps = coarse->newton_steps;
+  }
+  // The solution at the current point after outer_done outer iterations:
+  // done (converged), or not; still_solving: a checkpoint of a solve that
+  // goes on (ShootingOptions::checkpoint).
+  const auto record = [&](bool done, bool still_solving, int outer_done) {
+    solution->outer_iterations = outer_done;
+    solution->loop = {still_solving,
+                      smoothing,
+                      previous_violation,
+                      previous_objective,
+                      creeping};
+    solution->intervals_per_phase = m;
+    solution->node_spacing = options.node_spacing;
+    solution->penalty = penalty;
+    solution->multipliers.clear();
+    for (const ConstraintSet::Block& block : constraints.blocks()) {
+      solution->multipliers.push_back({static_cast<int>(block.group),
+                                       block.knot,
+                                       block.cost->multipliers()});
+    }
+
+    // The solution.
+    solution->phases = phases;
+    for (int p = 0; p < num_phases; ++p)
+      solution->phases[p].duration = durations[p];
+    solution->total_duration = total_duration;
+    solution->t.clear();
+    solution->q.clear();
+    solution->qd.clear();
+    solution->tau.clear();
+    solution->lambda.clear();
+    solution->tau_end.clear();
+    solution->closed.clear();
+    double t = 0.0;
+    const auto add_sample = [&](const std::vector<double>& s,
+                                const std::vector<double>& tau,
+                                const std::vector<double>& tau_end,
+                                unsigned closed) {
+      const Vec<double, kN> q = ConstVecMap<double, kN>(s.data());
+      const Vec<double, kN> qd = ConstVecMap<double, kN>(s.data() + kN);
+      const Vec<double, kNu> torque = ConstVecMap<double, kNu>(tau.data());
+      const auto lambda =
+          ConstrainedDynamics(model, q, qd, torque, closed).lambda;
+      solution->t.push_back(t);
+      solution->q.emplace_back(q.data(), q.data() + kN);
+      solution->qd.emplace_back(qd.data(), qd.data() + kN);
+      solution->tau.push_back(tau);
+      solution->tau_end.push_back(tau_end);
+      solution->lambda.emplace_back(lambda.data(),
+                                    lambda.data() + lambda.size());
+      solution->closed.push_back(closed);
+    };
+    for (int p = 0; p < num_phases; ++p) {
+      for (int j = 0; j < m; ++j) {
+        const int index = p * m + j;
+        add_sample(nodes[index],
+                   torques[p * (m + 1) + j],
+                   torques[p * (m + 1) + j + 1],
+                   phases[p].closed);
+        t += durations[p] * IntervalFraction(options.node_spacing, m, j);
+      }
+    }
+    // The end: node 0 again for a cyclic problem (its mirror for a half
+    // stride, advanced by the distance), else the last node.
+    {
+      std::vector<double> end = nodes[cyclic ? 0 : num_nodes - 1];
+      if constexpr (HasMirror<Model>::value) {
+        if (spec.half_stride) {
+          const Vec<double, kN> q = Model::Mirror(
+              Vec<double, kN>(ConstVecMap<double, kN>(end.data())));
+          const Vec<double, kN> qd = Model::Mirror(
+              Vec<double, kN>(ConstVecMap<double, kN>(end.data() + kN)));
+          for (int i = 0; i < kN; ++i) {
+            end[i] = q[i];
+            end[kN + i] = qd[i];
+          }
+          end[0] += spec.speed * total_duration;
+        }
+      }
+      add_sample(end, torques.back(), torques.back(), phases.back().closed);
+    }
+    solution->positive_work = exact_work();
+    solution->distance = solution->q.back()[0] - solution->q.front()[0];
+    solution->cost_of_transport =
+        solution->distance > 0.0 ? solution->positive_work / solution->distance
+                                 : INFINITY;
+    solution->objective = spec.cost == "cost_of_transport"
+                              ? solution->cost_of_transport
+                              : solution->positive_work;
+    std::string where;
+    solution->max_violation = worst(&where);
+    solution->worst_constraint = where;
+    solution->usable = done;
+    std::ostringstream message;
+    if (done) {
+      message << "Converged: max violation " << solution->max_violation
+              << " after " << outer_done << " outer iterations.";
+    } else if (still_solving) {
+      message << "Checkpoint after outer iteration " << outer_done
+              << ", still solving: max violation " << solution->max_violation
+              << " (" << where << "), smoothing " << smoothing << ".";
+    } else {
+      message << "Not converged after " << outer_done
+              << " outer iterations: max violation " << solution->max_violation
+              << " (" << where << "), smoothing " << smoothing;
+      if (solution->max_violation <= options.tolerance &&
+          smoothing <= options.final_smoothing) {
+        // Feasible: what failed is the settled test.
+        message << "; feasible, but the objective still changed by "
+                << last_change << " (relative) in the last outer iteration";
+      }
+      message << ".";
+    }
+    solution->message = message.str();
+    solution->time_s = std::chrono::duration<double>(
+                           std::chrono::steady_clock::now() - start_time)
+                           .count();
+  };
   for (; outer < options.max_outer_iterations; ++outer) {
     ceres::Solver::Summary summary;
     ceres::Solve(solver, &problem, &summary);
@@ -907,108 +1038,12 @@ bool SolveForModel(const ProblemSpec& spec,
       // point a sharp max(.) lets the solve trade violation for work.
       smoothing = std::max(0.1 * smoothing, options.final_smoothing);
     }
-  }
-  solution->outer_iterations = outer;
-  solution->intervals_per_phase = m;
-  solution->node_spacing = options.node_spacing;
-  solution->penalty = penalty;
-  solution->multipliers.clear();
-  for (const ConstraintSet::Block& block : constraints.blocks()) {
-    solution->multipliers.push_back(
-        {static_cast<int>(block.group), block.knot, block.cost->multipliers()});
-  }
-
-  // The solution.
-  solution->phases = phases;
-  for (int p = 0; p < num_phases; ++p)
-    solution->phases[p].duration = durations[p];
-  solution->total_duration = total_duration;
-  solution->t.clear();
-  solution->q.clear();
-  solution->qd.clear();
-  solution->tau.clear();
-  solution->lambda.clear();
-  solution->tau_end.clear();
-  solution->closed.clear();
-  double t = 0.0;
-  const auto add_sample = [&](const std::vector<double>& s,
-                              const std::vector<double>& tau,
-                              const std::vector<double>& tau_end,
-                              unsigned closed) {
-    const Vec<double, kN> q = ConstVecMap<double, kN>(s.data());
-    const Vec<double, kN> qd = ConstVecMap<double, kN>(s.data() + kN);
-    const Vec<double, kNu> torque = ConstVecMap<double, kNu>(tau.data());
-    const auto lambda =
-        ConstrainedDynamics(model, q, qd, torque, closed).lambda;
-    solution->t.push_back(t);
-    solution->q.emplace_back(q.data(), q.data() + kN);
-    solution->qd.emplace_back(qd.data(), qd.data() + kN);
-    solution->tau.push_back(tau);
-    solution->tau_end.push_back(tau_end);
-    solution->lambda.emplace_back(lambda.data(), lambda.data() + lambda.size());
-    solution->closed.push_back(closed);
-  };
-  for (int p = 0; p < num_phases; ++p) {
-    for (int j = 0; j < m; ++j) {
-      const int index = p * m + j;
-      add_sample(nodes[index],
-                 torques[p * (m + 1) + j],
-                 torques[p * (m + 1) + j + 1],
-                 phases[p].closed);
-      t += durations[p] * IntervalFraction(options.node_spacing, m, j);
+    if (options.checkpoint && outer + 1 < options.max_outer_iterations) {
+      record(false, true, outer + 1);
+      options.checkpoint(*solution);
     }
   }
-  // The end: node 0 again for a cyclic problem (its mirror for a half
-  // stride, advanced by the distance), else the last node.
-  {
-    std::vector<double> end = nodes[cyclic ? 0 : num_nodes - 1];
-    if constexpr (HasMirror<Model>::value) {
-      if (spec.half_stride) {
-        const Vec<double, kN> q =
-            Model::Mirror(Vec<double, kN>(ConstVecMap<double, kN>(end.data())));
-        const Vec<double, kN> qd = Model::Mirror(
-            Vec<double, kN>(ConstVecMap<double, kN>(end.data() + kN)));
-        for (int i = 0; i < kN; ++i) {
-          end[i] = q[i];
-          end[kN + i] = qd[i];
-        }
-        end[0] += spec.speed * total_duration;
-      }
-    }
-    add_sample(end, torques.back(), torques.back(), phases.back().closed);
-  }
-  solution->positive_work = exact_work();
-  solution->distance = solution->q.back()[0] - solution->q.front()[0];
-  solution->cost_of_transport =
-      solution->distance > 0.0 ? solution->positive_work / solution->distance
-                               : INFINITY;
-  solution->objective = spec.cost == "cost_of_transport"
-                            ? solution->cost_of_transport
-                            : solution->positive_work;
-  std::string where;
-  solution->max_violation = worst(&where);
-  solution->worst_constraint = where;
-  solution->usable = converged;
-  std::ostringstream message;
-  if (converged) {
-    message << "Converged: max violation " << solution->max_violation
-            << " after " << outer << " outer iterations.";
-  } else {
-    message << "Not converged after " << outer
-            << " outer iterations: max violation " << solution->max_violation
-            << " (" << where << "), smoothing " << smoothing;
-    if (solution->max_violation <= options.tolerance &&
-        smoothing <= options.final_smoothing) {
-      // Feasible: what failed is the settled test.
-      message << "; feasible, but the objective still changed by "
-              << last_change << " (relative) in the last outer iteration";
-    }
-    message << ".";
-  }
-  solution->message = message.str();
-  solution->time_s = std::chrono::duration<double>(
-                         std::chrono::steady_clock::now() - start_time)
-                         .count();
+  record(converged, false, outer);
   return true;
 }
 

@@ -29,6 +29,8 @@
 #ifndef CERES_GAIT_SHOOTING_MULTIPLE_SHOOTING_H_
 #define CERES_GAIT_SHOOTING_MULTIPLE_SHOOTING_H_
 
+#include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -59,6 +61,8 @@ namespace ceres_gait {
 enum class TimeGauge { kAutomatic, kLegCrossing, kMiddleOfPhase };
 const char* ToString(TimeGauge gauge);  // "auto", "crossing", "middle"
 bool ParseTimeGauge(const std::string& text, TimeGauge* gauge);
+
+struct ShootingSolution;
 
 struct ShootingOptions {
   // Shooting intervals per phase. More intervals: more accurate torques
@@ -149,6 +153,14 @@ struct ShootingOptions {
   // constraints of its phase (closed feet on the ground, at rest) before
   // the solve.
   bool project_initial_guess = true;
+  // Called after every outer iteration that does not end the solve, with
+  // the solution at that point: not usable, its message "Checkpoint after
+  // outer iteration k, still solving: ...", and the penalty, smoothing and
+  // multipliers the next outer iteration starts from. On the biped a grid
+  // of 128 intervals per phase takes hours; a caller that writes each
+  // checkpoint (the CLI's refine: OUTPUT_DIR/checkpoint) leaves a stopped
+  // solve something to continue from. Empty (the default): none.
+  std::function<void(const ShootingSolution&)> checkpoint;
   // Hold x at node 0 of a half stride (the translation gauge).
   bool pin_translation = true;
   // The time gauge of a cyclic sequence that starts inside a phase (its
@@ -227,6 +239,22 @@ struct ShootingSolution {
   NodeSpacing node_spacing = NodeSpacing::kUniform;
   double penalty = 0.0;
   std::vector<BlockMultipliers> multipliers;
+
+  // The outer loop's state when the solve handed this solution over. A
+  // checkpoint (in_progress: ShootingOptions::checkpoint) continued on its
+  // own grid by SolveMultipleShootingOnFinerGrid goes on from it exactly,
+  // counting on from its outer_iterations, ceres_iterations and
+  // smoothing_restarts: the smoothing the next outer iteration starts from,
+  // the violation and objective of the last one (infinite before the first),
+  // and the outer iterations in a row that crept.
+  struct LoopState {
+    bool in_progress = false;
+    double smoothing = 0.0;
+    double last_violation = std::numeric_limits<double>::infinity();
+    double last_objective = std::numeric_limits<double>::infinity();
+    int creeping = 0;
+  };
+  LoopState loop;
 };
 
 // The contact sequence of a collocation trajectory of `spec`: interval
@@ -264,8 +292,10 @@ bool SolveMultipleShooting(const ProblemSpec& spec,
 // coarse interval it lies in where the rows match (not for the new
 // intervals before an event, whose coarse interval has the event rows too),
 // a node's or an event's multipliers from the coarse node or event at the
-// same time, 0 elsewhere. False with *error
-// for a coarse solution of another grid or sequence.
+// same time, 0 elsewhere. A checkpoint (coarse.loop.in_progress) on
+// the same grid continues its outer loop where it stopped (coarse.loop), so
+// that the continued solve ends where the uninterrupted one would have.
+// False with *error for a coarse solution of another grid or sequence.
 bool SolveMultipleShootingOnFinerGrid(const ProblemSpec& spec,
                                       const ShootingSolution& coarse,
                                       const ShootingOptions& options,

@@ -6,8 +6,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
-#include <tuple>
 #include <utility>
 
 #include "ceres_gait/atomic_file.h"
@@ -19,6 +19,7 @@
 #include "models/planar_biped.h"
 #include "nlohmann/json.hpp"
 #include "shooting/grid_extrapolation.h"
+#include "shooting/solution_shape.h"
 
 namespace ceres_gait {
 namespace {
@@ -226,21 +227,12 @@ bool ReadShootingStart(const std::string& result_path,
   const ShootingSolution& s = saved.shooting;
   ModelDescription model;
   FindModelDescription(saved.spec.model, &model);
-  for (const auto& [name, rows, width] :
-       {std::tuple<const char*,
-                   const std::vector<std::vector<double>>*,
-                   size_t>{"q", &s.q, model.coordinates.size()},
-        {"qd", &s.qd, model.coordinates.size()},
-        {"tau", &s.tau, model.inputs.size()},
-        {"tau_end", &s.tau_end, model.inputs.size()}}) {
-    for (size_t k = 0; k < rows->size(); ++k) {
-      if ((*rows)[k].size() != width) {
-        *error = file + ": trajectory." + name + "[" + std::to_string(k) +
-                 "]: " + std::to_string((*rows)[k].size()) +
-                 " values, the model has " + std::to_string(width);
-        return false;
-      }
-    }
+  if (!CheckShootingSolutionShape(s,
+                                  static_cast<int>(model.coordinates.size()),
+                                  static_cast<int>(model.inputs.size()),
+                                  error)) {
+    *error = file + ": trajectory." + *error;
+    return false;
   }
   start->file = saved.collocation_path;
   start->spec = saved.spec;
@@ -499,6 +491,37 @@ bool ParseShootingResult(const std::string& file,
       solution->multipliers.push_back(std::move(parsed));
     }
   }
+  // The outer loop's state of a checkpoint (null for a finished solve).
+  if (shooting.contains("checkpoint") && !shooting["checkpoint"].is_null()) {
+    const json& loop = shooting["checkpoint"];
+    // A null violation or objective: before the first outer iteration.
+    const auto number_or_infinity = [](const json& value) {
+      return value.is_null() ? std::numeric_limits<double>::infinity()
+                             : value.get<double>();
+    };
+    try {
+      solution->loop.smoothing = loop.at("smoothing").get<double>();
+      solution->loop.last_violation =
+          number_or_infinity(loop.at("last_violation"));
+      solution->loop.last_objective =
+          number_or_infinity(loop.at("last_objective"));
+      solution->loop.creeping = loop.at("creeping").get<int>();
+      solution->smoothing_restarts = loop.at("smoothing_restarts").get<int>();
+      solution->newton_steps = loop.at("newton_steps").get<int>();
+      solution->outer_iterations = shooting.at("outer_iterations").get<int>();
+      solution->ceres_iterations = shooting.at("ceres_iterations").get<int>();
+    } catch (const json::exception&) {
+      return fail("shooting.checkpoint",
+                  "needs smoothing, last_violation, last_objective, creeping, "
+                  "smoothing_restarts, newton_steps (numbers) and the "
+                  "shooting's outer and Ceres iterations");
+    }
+    if (!(solution->loop.smoothing > 0.0) || solution->loop.creeping < 0) {
+      return fail("shooting.checkpoint",
+                  "needs smoothing > 0 and creeping >= 0");
+    }
+    solution->loop.in_progress = true;
+  }
   return true;
 }
 
@@ -660,6 +683,19 @@ bool RefineOnFinerGrids(const std::vector<int>& intervals_per_phase,
     AdoptGrid(std::move(finer), grid.substeps, refinement);
   }
   return true;
+}
+
+Refinement CheckpointOf(const Refinement& refinement,
+                        const ShootingSolution& iterate) {
+  Refinement checkpoint = refinement;
+  checkpoint.shooting = iterate;
+  checkpoint.resimulation = Resimulation();
+  checkpoint.energetic_error =
+      std::abs(refinement.collocation_objective - iterate.objective) /
+      std::abs(iterate.objective);
+  checkpoint.resimulation_error =
+      "a checkpoint of a solve in progress: not re-simulated";
+  return checkpoint;
 }
 
 const char* ObjectiveName(const Refinement& refinement) {
@@ -853,7 +889,16 @@ std::string RefinementJson(const Refinement& refinement,
       {"grids", grids},
       {"grid_extrapolation", GridExtrapolationJson(refinement.grids)},
       {"penalty", s.penalty},
-      {"multipliers", multipliers}};
+      {"multipliers", multipliers},
+      {"checkpoint",
+       s.loop.in_progress
+           ? json{{"smoothing", s.loop.smoothing},
+                  {"last_violation", NumberOrNull(s.loop.last_violation)},
+                  {"last_objective", NumberOrNull(s.loop.last_objective)},
+                  {"creeping", s.loop.creeping},
+                  {"smoothing_restarts", s.smoothing_restarts},
+                  {"newton_steps", s.newton_steps}}
+           : json(nullptr)}};
   const std::vector<double> energies = Energies(spec, s);
   root["trajectory"] = {{"t", s.t},
                         {"q", s.q},

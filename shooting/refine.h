@@ -215,6 +215,15 @@ bool ReadRefinement(const std::string& result_path,
                     ShootingOptions* options,
                     std::string* error);
 
+// A checkpoint of the solve `refinement` is running (ShootingOptions::
+// checkpoint): `refinement` (its collocation, sequence and the grids solved
+// before) with `iterate` as its shooting solution and the energetic error
+// of that iterate; not re-simulated (resimulation_error says so). Written
+// with WriteRefinement it is a shooting result, not usable, that
+// ReadRefinement continues from the iterate's penalty and multipliers.
+Refinement CheckpointOf(const Refinement& refinement,
+                        const ShootingSolution& iterate);
+
 // The text of the shooting result.json.
 std::string RefinementJson(const Refinement& refinement,
                            const ShootingOptions& options);

@@ -10,6 +10,7 @@
 #include "models/hopper1d.h"
 #include "models/model_traits.h"
 #include "models/planar_biped.h"
+#include "shooting/solution_shape.h"
 
 namespace ceres_gait {
 namespace {
@@ -45,33 +46,12 @@ bool ResimulateForModel(const ProblemSpec& spec,
   // The friction coefficient of the ground (-1: a model without friction).
   double mu = -1.0;
   if constexpr (HasFriction<Model>::value) mu = parameters.mu;
-  const int num_phases = static_cast<int>(solution.phases.size());
-  const int m = solution.intervals_per_phase;
-  const size_t num_rows = static_cast<size_t>(num_phases * m + 1);
-  if (num_phases == 0 || m < 1 || solution.t.size() < num_rows ||
-      solution.q.size() < num_rows || solution.qd.size() < num_rows ||
-      solution.tau.size() + 1 < num_rows ||
-      solution.tau_end.size() + 1 < num_rows ||
-      solution.q.front().size() != static_cast<size_t>(kN)) {
-    *error = "shooting solution: not a solution of model " + spec.model;
+  if (!CheckShootingSolutionShape(solution, kN, kNu, error)) {
+    *error = "shooting solution of model " + spec.model + ": " + *error;
     return false;
   }
-  // Every node's state, and the torques of every interval (the rows before
-  // the last).
-  for (size_t row = 0; row < num_rows; ++row) {
-    const bool interval = row + 1 < num_rows;
-    if (solution.q[row].size() != static_cast<size_t>(kN) ||
-        solution.qd[row].size() != static_cast<size_t>(kN) ||
-        (interval &&
-         (solution.tau[row].size() != static_cast<size_t>(kNu) ||
-          solution.tau_end[row].size() != static_cast<size_t>(kNu)))) {
-      *error = "shooting solution: row " + std::to_string(row) +
-               " of q, qd, tau or tau_end is not of model " + spec.model +
-               " (" + std::to_string(kN) + " coordinates, " +
-               std::to_string(kNu) + " inputs)";
-      return false;
-    }
-  }
+  const int num_phases = static_cast<int>(solution.phases.size());
+  const int m = solution.intervals_per_phase;
   HybridSimulationOptions simulation;
   simulation.relative_tolerance = options.relative_tolerance;
   simulation.absolute_tolerance = options.absolute_tolerance;

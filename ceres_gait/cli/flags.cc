@@ -97,7 +97,10 @@ DEFINE_string(finer_intervals,
               "again on each of these grids, M1,M2,... (each a multiple of "
               "the previous), started exactly on the previous solution; "
               "refine writes the result after every grid and prints the "
-              "objective per grid and its change.");
+              "objective per grid and its change, and writes every outer "
+              "iteration to OUTPUT_DIR/checkpoint while a grid is solved "
+              "(continue a stopped one with refine OUTPUT_DIR/checkpoint "
+              "--intervals=M).");
 DEFINE_int32(substeps,
              8,
              "refine: RK4 steps per shooting interval (use 2 or more: with "

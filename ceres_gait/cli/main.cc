@@ -370,15 +370,49 @@ void ReportGridSolved(const Refinement& refinement) {
                level.time_s);
 }
 
+// Where the checkpoints of a refinement into output_dir go.
+std::string CheckpointDirectory(const std::string& output_dir) {
+  return (std::filesystem::path(output_dir) / "checkpoint").string();
+}
+
+// `options` with a checkpoint (ShootingOptions::checkpoint) that writes the
+// solve `refinement` is running into output_dir/checkpoint after every outer
+// iteration (CheckpointOf): a grid stopped after hours leaves its last outer
+// iteration, which `refine OUTPUT_DIR/checkpoint --intervals=M
+// --output_dir=OUTPUT_DIR` continues. KeepGridSolved removes it once the
+// grid's result is written. A checkpoint that cannot be written is reported
+// once, and the solve goes on.
+ShootingOptions WithCheckpoints(const ShootingOptions& options,
+                                const Refinement* refinement,
+                                const std::string& output_dir) {
+  ShootingOptions with = options;
+  auto reported = std::make_shared<bool>(false);
+  with.checkpoint = [options, refinement, output_dir, reported](
+                        const ShootingSolution& iterate) {
+    std::string error;
+    if (!WriteRefinement(CheckpointOf(*refinement, iterate),
+                         options,
+                         CheckpointDirectory(output_dir),
+                         &error) &&
+        !*reported) {
+      std::fprintf(stderr, "refine: no checkpoint: %s\n", error.c_str());
+      *reported = true;
+    }
+  };
+  return with;
+}
+
 // Writes the refinement into output_dir and reports the grid just solved:
 // a chain stopped between grids (on the biped a grid takes hours) keeps
 // the grids it has solved as a complete result, which `refine
-// SHOOTING_RESULT_DIR` continues.
+// SHOOTING_RESULT_DIR` continues. The grid's checkpoint is removed.
 bool KeepGridSolved(const Refinement& refinement,
                     const ShootingOptions& options,
                     const std::string& output_dir,
                     std::string* error) {
   if (!WriteRefinement(refinement, options, output_dir, error)) return false;
+  std::error_code ignored;
+  std::filesystem::remove_all(CheckpointDirectory(output_dir), ignored);
   ReportGridSolved(refinement);
   return true;
 }
@@ -390,8 +424,10 @@ bool RefineGridByGrid(const std::vector<int>& intervals_per_phase,
                       const std::string& output_dir,
                       Refinement* refinement,
                       std::string* error) {
+  const ShootingOptions with_checkpoints =
+      WithCheckpoints(options, refinement, output_dir);
   for (int intervals : intervals_per_phase) {
-    if (!RefineOnFinerGrids({intervals}, options, refinement, error) ||
+    if (!RefineOnFinerGrids({intervals}, with_checkpoints, refinement, error) ||
         !KeepGridSolved(*refinement, options, output_dir, error)) {
       return false;
     }
@@ -550,20 +586,22 @@ int Refine(const ParsedCommandLine& command_line) {
     if (!JobsFlag(&jobs, &error)) return UsageError(error);
     return RefineSweep(source, options, jobs, finer_intervals);
   }
-  Refinement refinement;
-  if (!RefineCollocationResult(
-          source, options, SequenceFlag(), &refinement, &error)) {
-    return UsageError("refine: " + error);
-  }
   // RESULT_DIR/shooting by default, for a shooting start too.
-  const std::string& started_from = refinement.start_path.empty()
-                                        ? refinement.collocation_path
-                                        : refinement.start_path;
+  std::filesystem::path source_dir = source;
+  if (source_dir.extension() == ".json") source_dir = source_dir.parent_path();
   const std::string output_dir =
       command_line.set_flags.count("output_dir")
           ? OutputDirectory(command_line.set_flags, "")
-          : (std::filesystem::path(started_from).parent_path() / "shooting")
-                .string();
+          : (source_dir / "shooting").string();
+  Refinement refinement;
+  if (!RefineCollocationResult(
+          source,
+          WithCheckpoints(options, &refinement, output_dir),
+          SequenceFlag(),
+          &refinement,
+          &error)) {
+    return UsageError("refine: " + error);
+  }
   if (!KeepGridSolved(refinement, options, output_dir, &error) ||
       !RefineGridByGrid(
           finer_intervals, options, output_dir, &refinement, &error)) {

@@ -239,6 +239,9 @@ TEST_F(CliTest, RefineWritesTheShootingResult) {
   ASSERT_EQ(run.exit_code, 0) << run.output;
   EXPECT_NE(run.output.find("energetic error"), std::string::npos);
   const nlohmann::json result = ReadJson(hop + "/shooting/result.json");
+  // The checkpoints of the solve (written after every outer iteration) are
+  // gone once its result is written.
+  EXPECT_FALSE(std::filesystem::exists(hop + "/shooting/checkpoint"));
   EXPECT_EQ(result["method"], "multiple_shooting");
   EXPECT_EQ(result["usable"], true);
   EXPECT_EQ(result["phases"].size(), 3u);

@@ -928,7 +928,8 @@ TEST(MultipleShootingTest, ReadShootingResultRefusesBadFiles) {
   Resimulation resimulation;
   EXPECT_FALSE(ResimulateShootingSolution(
       spec, solution, ResimulationOptions(), &resimulation, &error));
-  EXPECT_NE(error.find("row 7"), std::string::npos) << error;
+  EXPECT_NE(error.find("qd[7]: 10 values, the model has 11"), std::string::npos)
+      << error;
 }
 
 // A saved walk without double support (tests/data/biped_swap_shooting.json:
@@ -1079,6 +1080,76 @@ TEST(MultipleShootingTest, FinerGridStartsOnTheCoarseSolution) {
   EXPECT_FALSE(SolveMultipleShootingOnFinerGrid(
       spec, truncated, fine_options, &fine, &error));
   EXPECT_NE(error.find("coarse shooting solution"), std::string::npos) << error;
+}
+
+// Checkpoints (ShootingOptions::checkpoint) on hopper_hop: one after every
+// outer iteration but the last, each not usable and naming its outer
+// iteration, on the solve's grid, with the penalty, multipliers and loop
+// state the next outer iteration starts from. A solve continued on the same
+// grid from a middle checkpoint (what `refine OUTPUT_DIR/checkpoint
+// --intervals=M` does) starts at that checkpoint's W and goes on where the
+// uninterrupted solve went: the same outer iterations and the same W up to
+// rounding (the continued problem is built anew, so its sums run in another
+// order: measured 3e-13 relative here, 4.5e-9 on 32 intervals from the CLI).
+TEST(MultipleShootingTest, CheckpointsContinueToTheSameHop) {
+  ProblemSpec spec;
+  ShootingOptions options;
+  std::vector<ShootingSolution> checkpoints;
+  options.checkpoint = [&checkpoints](const ShootingSolution& iterate) {
+    checkpoints.push_back(iterate);
+  };
+  ShootingSolution solution;
+  double collocation_work = 0.0;
+  SolveHopperHopByShooting(6, &spec, &options, &solution, &collocation_work);
+  if (HasFatalFailure()) return;
+  ASSERT_TRUE(solution.usable) << solution.message;
+  ASSERT_EQ(checkpoints.size(),
+            static_cast<size_t>(solution.outer_iterations - 1));
+  ASSERT_GE(checkpoints.size(), 2u);
+  for (size_t k = 0; k < checkpoints.size(); ++k) {
+    const ShootingSolution& c = checkpoints[k];
+    EXPECT_FALSE(c.usable);
+    EXPECT_EQ(c.outer_iterations, static_cast<int>(k) + 1);
+    EXPECT_EQ(c.message.rfind("Checkpoint after outer iteration " +
+                                  std::to_string(k + 1) + ", still solving",
+                              0),
+              0u)
+        << c.message;
+    EXPECT_EQ(c.q.size(), solution.q.size());
+    EXPECT_EQ(c.intervals_per_phase, solution.intervals_per_phase);
+    EXPECT_EQ(c.multipliers.size(), solution.multipliers.size());
+    EXPECT_GE(c.penalty, options.initial_penalty);
+    EXPECT_LE(c.penalty, solution.penalty);
+    EXPECT_TRUE(c.loop.in_progress);
+    EXPECT_EQ(c.loop.last_objective, c.objective);  // the next one compares
+    EXPECT_EQ(c.loop.last_violation, c.max_violation);
+  }
+  EXPECT_FALSE(solution.loop.in_progress);
+  const ShootingSolution& middle = checkpoints[checkpoints.size() / 2];
+  ShootingOptions same_grid = options;
+  same_grid.checkpoint = nullptr;
+  ShootingSolution continued;
+  std::string error;
+  ASSERT_TRUE(SolveMultipleShootingOnFinerGrid(
+      spec, middle, same_grid, &continued, &error))
+      << error;
+  EXPECT_NEAR(continued.initial_objective,
+              middle.objective,
+              1e-9 * std::abs(middle.objective));
+  EXPECT_TRUE(continued.usable) << continued.message;
+  EXPECT_FALSE(continued.loop.in_progress);
+  EXPECT_EQ(continued.outer_iterations, solution.outer_iterations);
+  EXPECT_NEAR(
+      continued.objective, solution.objective, 1e-9 * solution.objective);
+  std::printf(
+      "%zu checkpoints; continued from outer iteration %d (W %.6f, "
+      "violation %.1e): W %.6f, uninterrupted %.6f\n",
+      checkpoints.size(),
+      middle.outer_iterations,
+      middle.objective,
+      middle.max_violation,
+      continued.objective,
+      solution.objective);
 }
 
 // Cosine node spacing (shooting/node_spacing.h) on hopper_hop: the nodes of
