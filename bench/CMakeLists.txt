@@ -3,10 +3,16 @@
 # ceres_gait_bench: solve time vs the number of knots per problem, speed,
 # scheme and solver (header of ceres_gait_bench.cc). Run:
 #   build/bench/ceres_gait_bench --problem=hopper_hop --knots=40,100
+# A call in a child process under a wall-time limit (--time_limit).
+add_library(ceres_gait_time_limited_call STATIC time_limited_call.cc)
+target_compile_options(ceres_gait_time_limited_call PRIVATE ${CERES_GAIT_WARNINGS})
+target_include_directories(ceres_gait_time_limited_call PUBLIC ${PROJECT_SOURCE_DIR})
+
 add_executable(ceres_gait_bench ceres_gait_bench.cc)
 target_compile_options(ceres_gait_bench PRIVATE ${CERES_GAIT_WARNINGS})
 target_link_libraries(ceres_gait_bench
-  PRIVATE ceres_gait::ceres_gait gflags nlohmann_json::nlohmann_json)
+  PRIVATE ceres_gait::ceres_gait ceres_gait_time_limited_call gflags
+          nlohmann_json::nlohmann_json)
 
 # ceres_gait_ipopt_peer: the same NLP solved with IPOPT (ipopt_gait_solver.h),
 # for comparisons; built when pkg-config finds IPOPT (Debian:

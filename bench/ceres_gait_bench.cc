@@ -49,6 +49,12 @@
 // or one of them stops short of a minimum the other finds.
 // With --seeds, repetition r starts from the default start perturbed with
 // seed r, and rows add the best and the median cost of the usable runs.
+// With --time_limit=S, every solve runs in a child process stopped after S
+// seconds (bench/time_limited_call.h): a case that reaches it is a row
+// marked stopped (its time the limit, a lower bound, left out of the fits),
+// and the larger grids of that solver, scheme and speed are skipped, so that
+// the whole table (hopper N = 40 to 10000, biped N = 40 to 2000, both
+// solvers) runs in bounded time.
 //
 // How to run it: a Release build, on an otherwise idle machine (the threads of
 // --num_threads should have cores of their own):
@@ -70,8 +76,10 @@
 #include <memory>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "bench/time_limited_call.h"
 #include "ceres_gait/builtin_problems.h"
 #include "ceres_gait/gait_problem.h"
 #include "ceres_gait/problem_spec.h"
@@ -183,6 +191,12 @@ DEFINE_double(cross_starts,
               "ipopt<ipopt: the controls), over an epsilon schedule that "
               "begins at this relaxation. Does each solver keep the other's "
               "optimum, or descend from it?");
+DEFINE_double(time_limit,
+              0.0,
+              "> 0: stop each solve after this many seconds of wall time (it "
+              "runs in a child process); the case is reported as stopped and "
+              "the larger grids of its solver, scheme and speed are skipped. "
+              "0: no limit. Not with --cross_starts.");
 DEFINE_string(json,
               "",
               "Optional: also write the rows to this file as a JSON list.");
@@ -218,6 +232,7 @@ const std::vector<std::string>& BenchFlags() {
       "mesh_initial_relaxation",
       "ipopt_hessian",
       "cross_starts",
+      "time_limit",
       "json"};
   return flags;
 }
@@ -466,6 +481,8 @@ struct Figures {
   // --ipopt_hessian=exact, the Hessian); the rest is IPOPT and MUMPS.
   double callbacks_s = NAN;
   std::string message;
+  // Stopped at --time_limit (the wall time is then the limit).
+  bool stopped = false;
 };
 
 struct Run {
@@ -575,7 +592,72 @@ Run SolveOnce(const Case& c) {
   return run;
 }
 
-// Solves the case `repetitions` times.
+// A NaN as JSON null and back (nlohmann writes NaN as null).
+double NumberOrNan(const nlohmann::json& value) {
+  return value.is_number() ? value.get<double>() : NAN;
+}
+
+// SolveOnce under --time_limit, in a child process (CallWithTimeLimit): the
+// figures come back as JSON, without the solution (so no --cross_starts).
+Run SolveWithinTimeLimit(const Case& c) {
+  if (!(FLAGS_time_limit > 0.0)) return SolveOnce(c);
+  const auto figures_json = [&c]() {
+    const Run run = SolveOnce(c);
+    const Figures& f = run.figures;
+    return nlohmann::json{{"wall_s", run.wall_s},
+                          {"usable", f.usable},
+                          {"cost", f.cost},
+                          {"max_violation", f.max_violation},
+                          {"stages", f.stages},
+                          {"iterations", f.iterations},
+                          {"jacobian_evaluations", f.jacobian_evaluations},
+                          {"residual_s", f.residual_s},
+                          {"jacobian_s", f.jacobian_s},
+                          {"linear_solver_s", f.linear_solver_s},
+                          {"preprocessor_s", f.preprocessor_s},
+                          {"callbacks_s", f.callbacks_s},
+                          {"message", f.message}}
+        .dump();
+  };
+  std::string output;
+  double elapsed_s = 0.0;
+  const ceres_gait::TimeLimitedOutcome outcome = ceres_gait::CallWithTimeLimit(
+      figures_json, FLAGS_time_limit, &output, &elapsed_s);
+  Run run;
+  run.wall_s = elapsed_s;
+  Figures& f = run.figures;
+  if (outcome == ceres_gait::TimeLimitedOutcome::kTimedOut) {
+    f.stopped = true;
+    f.message = "stopped at the time limit (" + Show(FLAGS_time_limit) + " s)";
+    return run;
+  }
+  if (outcome == ceres_gait::TimeLimitedOutcome::kFailed) {
+    f.message = "the solve's process failed: " + output;
+    return run;
+  }
+  try {
+    const nlohmann::json j = nlohmann::json::parse(output);
+    run.wall_s = j.at("wall_s").get<double>();
+    f.usable = j.at("usable").get<bool>();
+    f.cost = NumberOrNan(j.at("cost"));
+    f.max_violation = NumberOrNan(j.at("max_violation"));
+    f.stages = j.at("stages").get<int>();
+    f.iterations = j.at("iterations").get<int>();
+    f.jacobian_evaluations = j.at("jacobian_evaluations").get<int>();
+    f.residual_s = NumberOrNan(j.at("residual_s"));
+    f.jacobian_s = NumberOrNan(j.at("jacobian_s"));
+    f.linear_solver_s = NumberOrNan(j.at("linear_solver_s"));
+    f.preprocessor_s = NumberOrNan(j.at("preprocessor_s"));
+    f.callbacks_s = NumberOrNan(j.at("callbacks_s"));
+    f.message = j.at("message").get<std::string>();
+  } catch (const nlohmann::json::exception& e) {
+    f.message = std::string("the solve's figures are unreadable: ") + e.what();
+  }
+  return run;
+}
+
+// Solves the case `repetitions` times (fewer when one is stopped at
+// --time_limit: the others would be too).
 Row Measure(const Case& c, int repetitions) {
   Row row;
   row.solver = c.label.empty() ? c.solver : c.label;
@@ -588,7 +670,7 @@ Row Measure(const Case& c, int repetitions) {
   for (int r = 0; r < repetitions; ++r) {
     Case seeded = c;
     if (FLAGS_seeds && c.start == nullptr) seeded.spec.seed = r;
-    runs.push_back(SolveOnce(seeded));
+    runs.push_back(SolveWithinTimeLimit(seeded));
     const Run& run = runs.back();
     if (run.figures.usable) {
       ++row.num_usable;
@@ -605,6 +687,10 @@ Row Measure(const Case& c, int repetitions) {
                  run.wall_s,
                  run.figures.usable ? "usable" : "NOT usable: ",
                  run.figures.usable ? "" : run.figures.message.c_str());
+    if (run.figures.stopped) {
+      row.repetitions = r + 1;
+      break;
+    }
   }
   std::vector<int> order(runs.size());
   for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
@@ -740,6 +826,10 @@ void PrintRow(const Row& row) {
       SecondsAndPercent(f.linear_solver_s, row.median_s).c_str(),
       SecondsAndPercent(f.preprocessor_s, row.median_s).c_str(),
       row.ms_per_iteration());
+  if (f.stopped) {
+    std::printf("       (stopped at the time limit: more than %s s)\n",
+                Show(FLAGS_time_limit).c_str());
+  }
   if (std::isfinite(f.callbacks_s)) {
     std::printf("       (IPOPT callbacks: %s of the median run)\n",
                 SecondsAndPercent(f.callbacks_s, row.median_s).c_str());
@@ -829,7 +919,7 @@ void PrintFits(const std::vector<Row>& rows) {
     int num_unusable = 0;
     for (const Row& row : rows) {
       if (row.solver != first.solver || row.scheme != first.scheme ||
-          row.speed != first.speed) {
+          row.speed != first.speed || row.median.stopped) {
         continue;
       }
       knots.push_back(row.knots);
@@ -839,6 +929,7 @@ void PrintFits(const std::vector<Row>& rows) {
       if (smallest == nullptr || row.knots < smallest->knots) smallest = &row;
       if (largest == nullptr || row.knots > largest->knots) largest = &row;
     }
+    if (smallest == nullptr) continue;  // every row stopped at --time_limit
     const double growth = (largest->median_s / largest->knots) /
                           (smallest->median_s / smallest->knots);
     std::printf(
@@ -872,7 +963,8 @@ void PrintComparison(const std::vector<Row>& rows) {
         std::printf(
             "\nCeres against IPOPT on the same NLP (time ratio > 1: Ceres "
             "faster; cost difference (ceres - ipopt) / ipopt of the median "
-            "runs, and of the best usable runs):\n");
+            "runs, and of the best usable runs; STOPPED: at --time_limit, "
+            "so its time is a lower bound):\n");
         std::printf("  %-17s %5s %6s %8s %8s %12s %10s %10s %7s %7s\n",
                     "scheme",
                     "speed",
@@ -898,8 +990,12 @@ void PrintComparison(const std::vector<Row>& rows) {
               std::abs(ipopt.median.cost),
           100.0 * (BestCost(ceres) - BestCost(ipopt)) /
               std::abs(BestCost(ipopt)),
-          ceres.usable() ? "usable" : "NOT",
-          ipopt.usable() ? "usable" : "NOT");
+          ceres.median.stopped ? "STOPPED"
+          : ceres.usable()     ? "usable"
+                               : "NOT",
+          ipopt.median.stopped ? "STOPPED"
+          : ipopt.usable()     ? "usable"
+                               : "NOT");
     }
   }
 }
@@ -944,6 +1040,7 @@ bool WriteJson(const std::string& path,
         {"preprocessor_s", Number(f.preprocessor_s)},
         {"callbacks_s", Number(f.callbacks_s)},
         {"usable_costs", row.usable_costs},
+        {"stopped_at_time_limit", f.stopped},
     });
   }
   std::ofstream out(path);
@@ -984,6 +1081,15 @@ int main(int argc, char** argv) {
   }
   if (!FLAGS_knots.empty() && !FLAGS_time_steps.empty()) {
     UsageError("--knots and --time_steps: give one of them");
+  }
+  if (!(FLAGS_time_limit >= 0.0)) {
+    UsageError("--time_limit=" + std::to_string(FLAGS_time_limit) +
+               ": must be >= 0 (0: no limit)");
+  }
+  if (FLAGS_time_limit > 0.0 && FLAGS_cross_starts > 0.0) {
+    UsageError(
+        "--time_limit and --cross_starts: the cross starts need the "
+        "solutions, which a time-limited solve does not bring back");
   }
   const std::vector<std::string> solvers = Solvers();
   const std::vector<ceres_gait::Scheme> schemes = Schemes();
@@ -1034,12 +1140,32 @@ int main(int argc, char** argv) {
         if (!ceres_gait::SetTimeStep(h, &step_spec, &error)) UsageError(error);
         grid.push_back(step_spec);
       }
+      // The solvers stopped at --time_limit on a smaller grid of this
+      // scheme and speed, and where.
+      std::vector<std::pair<std::string, int>> stopped;
       for (const ceres_gait::ProblemSpec& point : grid) {
         const size_t first_row = rows.size();
         for (const std::string& solver : solvers) {
+          const auto earlier = std::find_if(
+              stopped.begin(), stopped.end(), [&solver](const auto& entry) {
+                return entry.first == solver;
+              });
+          if (earlier != stopped.end()) {
+            std::printf("%-11s %-17s %5g %9s %5d skipped: stopped at N = %d\n",
+                        solver.c_str(),
+                        ceres_gait::ToString(scheme),
+                        point.half_stride ? point.speed : 0.0,
+                        "",
+                        point.knots,
+                        earlier->second);
+            continue;
+          }
           rows.push_back(
               Measure({solver, point, "", nullptr}, FLAGS_repetitions));
           PrintRow(rows.back());
+          if (rows.back().median.stopped) {
+            stopped.emplace_back(solver, point.knots);
+          }
         }
         if (FLAGS_cross_starts > 0.0) {
           const std::vector<Row> cross = CrossStarts(point, rows, first_row);

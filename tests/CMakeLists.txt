@@ -66,6 +66,9 @@ if(TARGET ceres_gait_ipopt_peer)
 else()
   set(CERES_GAIT_BENCH_HAS_IPOPT 0)
 endif()
+# bench/: the child process under a wall-time limit of --time_limit
+ceres_gait_add_test(time_limited_call_test bench/time_limited_call_test.cc)
+target_link_libraries(time_limited_call_test PRIVATE ceres_gait_time_limited_call)
 # bench/: ceres_gait_bench's flags, end to end on the passive hopper
 add_test(NAME bench_flags
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_flags_test.sh

@@ -11,8 +11,10 @@ out="$(mktemp -d)"
 trap 'rm -rf "$out"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
 
-for bad in --seeds=maybe --cross_starts=-1 --cross_starts=nan --no_such_flag=1; do
-  "$bench" --problem=hopper_passive --time_steps=0.1 --schemes=backward_euler --repetitions=1 "$bad" \
+for bad in --seeds=maybe --cross_starts=-1 --cross_starts=nan --no_such_flag=1 \
+    --time_limit=-1 --time_limit=nan "--time_limit=5 --cross_starts=1e-8"; do
+  # shellcheck disable=SC2086  # $bad may hold two flags
+  "$bench" --problem=hopper_passive --time_steps=0.1 --schemes=backward_euler --repetitions=1 $bad \
       >"$out/stdout" 2>"$out/stderr"
   rc=$?
   [ "$rc" -eq 2 ] || fail "$bad: exit code $rc, expected 2"
@@ -27,6 +29,31 @@ grep -q "seeds 0-1: 2 usable" "$out/stdout" || fail "no seeds line"
 import json, sys
 rows = json.load(open(sys.argv[1]))
 assert len(rows) == 1 and len(rows[0]["usable_costs"]) == 2, rows
+PY
+
+# --time_limit: a solve inside it is measured as without it (in a child
+# process); one stopped at it is a row marked stopped, and the finer grid of
+# the same solver and scheme is skipped.
+"$bench" --problem=hopper_passive --time_steps=0.1 --schemes=backward_euler --repetitions=1 \
+    --time_limit=60 --json="$out/limited.json" >"$out/stdout" 2>"$out/stderr" ||
+  fail "--time_limit run failed: $(cat "$out/stderr")"
+grep -Eq '^ceres .* yes ' "$out/stdout" || fail "no usable row under --time_limit"
+/usr/bin/python3 - "$out/limited.json" <<'PY' || fail "the time-limited row in the JSON"
+import json, sys
+rows = json.load(open(sys.argv[1]))
+assert len(rows) == 1 and rows[0]["usable"] and rows[0]["iterations"] > 0, rows
+assert rows[0]["stopped_at_time_limit"] is False, rows
+PY
+"$bench" --problem=hopper_passive --time_steps=0.1,0.05 --schemes=backward_euler --repetitions=2 \
+    --time_limit=0.001 --json="$out/stopped.json" >"$out/stdout" 2>"$out/stderr" ||
+  fail "--time_limit=0.001 run failed: $(cat "$out/stderr")"
+grep -q "stopped at the time limit" "$out/stdout" || fail "no stopped row"
+grep -q "skipped: stopped at N = " "$out/stdout" || fail "the finer grid was not skipped"
+/usr/bin/python3 - "$out/stopped.json" <<'PY' || fail "the stopped row in the JSON"
+import json, sys
+rows = json.load(open(sys.argv[1]))
+assert len(rows) == 1 and rows[0]["stopped_at_time_limit"] is True, rows
+assert not rows[0]["usable"], rows
 PY
 
 if [ "$have_ipopt" = 1 ]; then
