@@ -110,6 +110,12 @@ DEFINE_int32(iterations_per_solve,
              ceres_gait::ShootingOptions().max_iterations_per_solve,
              "refine: Ceres iterations per inner solve of the shooting "
              "reference (fewer: more frequent multiplier updates).");
+DEFINE_double(finer_grid_smoothing,
+              ceres_gait::ShootingOptions().finer_grid_smoothing,
+              "refine: the softplus width of the positive power a solve on a "
+              "finer grid starts from (ShootingOptions::finer_grid_smoothing, "
+              "clamped to [1e-6, 1e-2]); the final 1e-6 continues the coarse "
+              "optimum at its own smoothing.");
 DEFINE_int32(newton_iterations,
              ceres_gait::ShootingOptions().newton_iterations,
              "refine: Newton steps with the whole Hessian of the augmented "
@@ -215,6 +221,7 @@ const std::set<std::string>& KnownFlags() {
                                               "finer_intervals",
                                               "substeps",
                                               "iterations_per_solve",
+                                              "finer_grid_smoothing",
                                               "newton_iterations",
                                               "interior_clearance",
                                               "end_contact_constraints",
@@ -564,6 +571,12 @@ bool ShootingFlags(ShootingOptions* options, std::string* error) {
         ": must be >= 1";
     return false;
   }
+  if (!(FLAGS_finer_grid_smoothing > 0.0) ||
+      !std::isfinite(FLAGS_finer_grid_smoothing)) {
+    *error = "--finer_grid_smoothing=" + Show(FLAGS_finer_grid_smoothing) +
+             ": must be a finite width > 0";
+    return false;
+  }
   if (FLAGS_newton_iterations < 0) {
     *error = "--newton_iterations=" + std::to_string(FLAGS_newton_iterations) +
              ": must be >= 0";
@@ -599,6 +612,7 @@ bool ShootingFlags(ShootingOptions* options, std::string* error) {
   options->intervals_per_phase = FLAGS_intervals;
   options->substeps = FLAGS_substeps;
   options->max_iterations_per_solve = FLAGS_iterations_per_solve;
+  options->finer_grid_smoothing = FLAGS_finer_grid_smoothing;
   return true;
 }
 
@@ -707,6 +721,7 @@ std::string Usage() {
            "        [--finer_intervals=16,32,...]\n"
            "        [--iterations_per_solve=1000] [--newton_iterations=0] "
            "[--num_threads=2]\n"
+           "        [--finer_grid_smoothing=0.001]\n"
            "        [--nointerior_clearance] [--nowork_cost_per_stage] "
            "[--noend_contact_constraints]\n"
            "        [--time_gauge=auto|crossing|middle] "
@@ -719,7 +734,8 @@ std::string Usage() {
            "error\n"
            "  ceres_gait refine SHOOTING_RESULT_DIR [--intervals=M] "
            "[--finer_intervals=...]\n"
-           "        [--substeps=S] [--num_threads=2] [--output_dir=DIR]\n"
+           "        [--substeps=S] [--num_threads=2] [--output_dir=DIR] "
+           "[--finer_grid_smoothing=W]\n"
            "                                      continue a saved shooting "
            "result from its solution\n"
            "                                      and multipliers: on a finer "

@@ -489,6 +489,9 @@ int ContinueRefinement(const ParsedCommandLine& command_line,
   if (set.count("newton_iterations")) {
     options.newton_iterations = flags.newton_iterations;
   }
+  if (set.count("finer_grid_smoothing")) {
+    options.finer_grid_smoothing = flags.finer_grid_smoothing;
+  }
   if (set.count("end_contact_constraints")) {
     options.end_contact_constraints = flags.end_contact_constraints;
   }

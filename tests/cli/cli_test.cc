@@ -343,6 +343,21 @@ TEST_F(CliTest, RefineWritesTheShootingResult) {
   EXPECT_EQ(chain["trajectory"]["q"].size(), 25u);  // 3 x 8 nodes + end
   EXPECT_LE(chain["shooting"]["grids"][1]["objective"].get<double>(),
             1.0001 * chain["shooting"]["grids"][0]["objective"].get<double>());
+  EXPECT_EQ(chain["shooting"]["finer_grid_smoothing"], 1e-3);
+  // --finer_grid_smoothing: the finer grid starts at the coarse optimum's
+  // own (final) smoothing; no worse than the coarse grid either.
+  ToolRun unsmoothed_run;
+  const nlohmann::json unsmoothed =
+      refine_into(hop +
+                      " --intervals=4 --substeps=4 --finer_intervals=8 "
+                      "--finer_grid_smoothing=1e-6",
+                  "grids_final_smoothing",
+                  &unsmoothed_run);
+  EXPECT_EQ(unsmoothed["usable"], true);
+  EXPECT_EQ(unsmoothed["shooting"]["finer_grid_smoothing"], 1e-6);
+  EXPECT_LE(
+      unsmoothed["shooting"]["grids"][1]["objective"].get<double>(),
+      1.0001 * unsmoothed["shooting"]["grids"][0]["objective"].get<double>());
   // Each grid is written as soon as it is solved, before its line: when a
   // chain's first line comes, result.json already holds that grid, so a
   // chain stopped then keeps it (before, the file came only at the end).
@@ -529,6 +544,8 @@ TEST_F(CliTest, RefineWritesTheShootingResult) {
                    "--iterations_per_solve");
   ExpectUsageError("refine " + hop + " --newton_iterations=-1",
                    "--newton_iterations");
+  ExpectUsageError("refine " + hop + " --finer_grid_smoothing=0",
+                   "--finer_grid_smoothing");
   const std::string not_result = WriteFile("x.json", "{\"name\": 1}");
   ExpectUsageError("refine " + not_result, "not a collocation result");
   // A directory with a sweep.json is a sweep to refine: it takes neither a
