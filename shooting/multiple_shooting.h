@@ -84,7 +84,11 @@ struct ShootingOptions {
   // (SolveMultipleShootingOnFinerGrid; clamped to [final, initial]). Started
   // at the final 1e-6, where max(P, 0) is nearly a kink, the solve crept
   // (hopper_hop, 8 -> 16 intervals: W -0.06 % in 20 outer iterations, still
-  // falling); from 1e-3 it settled 1.06 % lower in 5.
+  // falling); from 1e-3 it settled 1.06 % lower in 5. On the biped's
+  // v = 0.25 walk (64 -> 128 cosine intervals) it went the other way: from
+  // 1e-3 the solve left the coarse optimum and was 0.45 % above it after 6
+  // outer iterations, from 1e-6 it settled 0.001 % below it in 2 (DESIGN.md
+  // section 7.18). Clamped to [final_smoothing, initial_smoothing].
   double finer_grid_smoothing = 1e-3;
   // A solve that stays feasible at the final smoothing while its objective
   // falls by more than creep_tolerance (relative) per outer iteration, for
