@@ -370,6 +370,13 @@ void ReportGridSolved(const Refinement& refinement) {
                level.time_s);
 }
 
+// The directory of a RESULT_DIR argument, which may also name its
+// result.json: where refine's default output directories go.
+std::filesystem::path ResultDirectory(const std::string& source) {
+  const std::filesystem::path path = source;
+  return path.extension() == ".json" ? path.parent_path() : path;
+}
+
 // Where the checkpoints of a refinement into output_dir go.
 std::string CheckpointDirectory(const std::string& output_dir) {
   return (std::filesystem::path(output_dir) / "checkpoint").string();
@@ -539,8 +546,7 @@ int ContinueRefinement(const ParsedCommandLine& command_line,
         std::to_string(saved_grid) + ") or --finer_intervals=M1,M2,...");
   }
   // Beside the source by default: RESULT_DIR_m<intervals>_s<substeps>.
-  std::filesystem::path source_dir = source;
-  if (source_dir.extension() == ".json") source_dir = source_dir.parent_path();
+  const std::filesystem::path source_dir = ResultDirectory(source);
   const std::string output_dir =
       set.count("output_dir") ? OutputDirectory(set, "")
                               : source_dir.lexically_normal().string() + "_m" +
@@ -590,8 +596,7 @@ int Refine(const ParsedCommandLine& command_line) {
     return RefineSweep(source, options, jobs, finer_intervals);
   }
   // RESULT_DIR/shooting by default, for a shooting start too.
-  std::filesystem::path source_dir = source;
-  if (source_dir.extension() == ".json") source_dir = source_dir.parent_path();
+  const std::filesystem::path source_dir = ResultDirectory(source);
   const std::string output_dir =
       command_line.set_flags.count("output_dir")
           ? OutputDirectory(command_line.set_flags, "")
