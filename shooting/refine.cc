@@ -78,6 +78,11 @@ std::vector<double> Energies(const ProblemSpec& spec,
   return energies;
 }
 
+// |W_collocation - W_shooting| / W_shooting (refine.h).
+double EnergeticError(double collocation, double shooting) {
+  return std::abs(collocation - shooting) / std::abs(shooting);
+}
+
 // Makes `shooting` the refinement's solution: its row in the grids and the
 // energetic error against it.
 void AdoptGrid(ShootingSolution shooting,
@@ -87,8 +92,7 @@ void AdoptGrid(ShootingSolution shooting,
   refinement->grids.push_back(GridLevelOf(refinement->shooting, substeps));
   const double reference = refinement->shooting.objective;
   refinement->energetic_error =
-      std::abs(refinement->collocation_objective - reference) /
-      std::abs(reference);
+      EnergeticError(refinement->collocation_objective, reference);
   refinement->resimulation_error.clear();
   if (!ResimulateShootingSolution(refinement->spec,
                                   refinement->shooting,
@@ -691,8 +695,7 @@ Refinement CheckpointOf(const Refinement& refinement,
   checkpoint.shooting = iterate;
   checkpoint.resimulation = Resimulation();
   checkpoint.energetic_error =
-      std::abs(refinement.collocation_objective - iterate.objective) /
-      std::abs(iterate.objective);
+      EnergeticError(refinement.collocation_objective, iterate.objective);
   checkpoint.resimulation_error =
       "a checkpoint of a solve in progress: not re-simulated";
   return checkpoint;
