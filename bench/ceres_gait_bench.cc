@@ -930,25 +930,58 @@ void PrintFits(const std::vector<Row>& rows) {
       if (largest == nullptr || row.knots > largest->knots) largest = &row;
     }
     if (smallest == nullptr) continue;  // every row stopped at --time_limit
-    const double growth = (largest->median_s / largest->knots) /
-                          (smallest->median_s / smallest->knots);
+    char growth[96] = "time/N: one N only";
+    if (largest->knots > smallest->knots) {
+      std::snprintf(growth,
+                    sizeof(growth),
+                    "time/N grew %.2fx from N = %d to %d",
+                    (largest->median_s / largest->knots) /
+                        (smallest->median_s / smallest->knots),
+                    smallest->knots,
+                    largest->knots);
+    }
     std::printf(
         "  %-11s %-17s v=%-5g time ~ N^%s; time/iteration ~ N^%s; "
-        "time/N grew %.2fx from N = %d to %d  [%zu rows%s]\n",
+        "%s  [%zu rows%s]\n",
         first.solver.c_str(),
         ceres_gait::ToString(first.scheme),
         first.speed,
         ShowFit(FitPowerLaw(knots, time)).c_str(),
         ShowFit(FitPowerLaw(knots, time_per_iteration)).c_str(),
         growth,
-        smallest->knots,
-        largest->knots,
         knots.size(),
         num_unusable > 0 ? (", " + std::to_string(num_unusable) +
                             " of them not usable in every run")
                                .c_str()
                          : "");
   }
+}
+
+// IPOPT's time over Ceres's. A solve stopped at --time_limit took longer than
+// its time, so the ratio is a bound: "> r" when only IPOPT stopped, "< r"
+// when only Ceres did, "-" when both did.
+std::string ShowTimeRatio(const Row& ceres, const Row& ipopt) {
+  if (ceres.median.stopped && ipopt.median.stopped) return "-";
+  char text[32];
+  std::snprintf(text,
+                sizeof(text),
+                "%s%.2f",
+                ipopt.median.stopped   ? "> "
+                : ceres.median.stopped ? "< "
+                                       : "",
+                ipopt.median_s / ceres.median_s);
+  return text;
+}
+
+// (ceres - ipopt) / |ipopt| in percent, or "-" where either has no cost (a
+// stopped or failed solve).
+std::string ShowCostDifference(double ceres_cost, double ipopt_cost) {
+  const double difference =
+      100.0 * (ceres_cost - ipopt_cost) / std::abs(ipopt_cost);
+  if (!std::isfinite(difference)) return "-";
+  char text[32];
+  std::snprintf(text, sizeof(text), "%+.2f%%", difference);
+  return text;
 }
 
 // Where both solvers ran the same case: IPOPT's time over Ceres's, and the
@@ -979,17 +1012,15 @@ void PrintComparison(const std::vector<Row>& rows) {
         printed_header = true;
       }
       std::printf(
-          "  %-17s %5g %6d %8.3f %8.3f %12.2f %+9.2f%% %+9.2f%% %7s %7s\n",
+          "  %-17s %5g %6d %8.3f %8.3f %12s %10s %10s %7s %7s\n",
           ceres_gait::ToString(ceres.scheme),
           ceres.speed,
           ceres.knots,
           ceres.median_s,
           ipopt.median_s,
-          ipopt.median_s / ceres.median_s,
-          100.0 * (ceres.median.cost - ipopt.median.cost) /
-              std::abs(ipopt.median.cost),
-          100.0 * (BestCost(ceres) - BestCost(ipopt)) /
-              std::abs(BestCost(ipopt)),
+          ShowTimeRatio(ceres, ipopt).c_str(),
+          ShowCostDifference(ceres.median.cost, ipopt.median.cost).c_str(),
+          ShowCostDifference(BestCost(ceres), BestCost(ipopt)).c_str(),
           ceres.median.stopped ? "STOPPED"
           : ceres.usable()     ? "usable"
                                : "NOT",

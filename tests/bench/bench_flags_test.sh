@@ -2,7 +2,8 @@
 # End-to-end checks of ceres_gait_bench's flags on the passive hopper (a
 # fraction of a second per solve): bad values are one-line errors with exit
 # code 2; --seeds reports the cost of every usable repetition; with IPOPT,
-# --cross_starts adds the two cross-started rows.
+# --cross_starts adds the two cross-started rows, and the comparison of two
+# solves stopped at --time_limit shows no ratio.
 # Usage: bench_flags_test.sh BENCH_BINARY HAVE_IPOPT(0|1)
 set -u
 bench="$1"
@@ -38,6 +39,7 @@ PY
     --time_limit=60 --json="$out/limited.json" >"$out/stdout" 2>"$out/stderr" ||
   fail "--time_limit run failed: $(cat "$out/stderr")"
 grep -Eq '^ceres .* yes ' "$out/stdout" || fail "no usable row under --time_limit"
+grep -q "time/N: one N only" "$out/stdout" || fail "a growth claimed from one N"
 /usr/bin/python3 - "$out/limited.json" <<'PY' || fail "the time-limited row in the JSON"
 import json, sys
 rows = json.load(open(sys.argv[1]))
@@ -65,5 +67,11 @@ if [ "$have_ipopt" = 1 ]; then
   for row in "ceres<ceres" "ipopt<ipopt"; do
     grep -Eq "^$row .* yes " "$out/stdout" || fail "no usable $row row"
   done
+  # Both stopped: the comparison has no ratio and no cost difference to show.
+  "$bench" --problem=hopper_passive --time_steps=0.1 --schemes=backward_euler --repetitions=1 \
+      --solvers=ceres,ipopt --time_limit=0.001 >"$out/stdout" 2>"$out/stderr" ||
+    fail "--time_limit=0.001 with both solvers failed: $(cat "$out/stderr")"
+  grep -Eq '^  backward_euler .* - +- +- +STOPPED +STOPPED$' "$out/stdout" ||
+    fail "the comparison of two stopped solves: $(grep STOPPED "$out/stdout")"
 fi
 echo "bench flags: ok"
