@@ -762,6 +762,15 @@ std::string SecondsAndPercent(double seconds, double wall) {
   return text;
 }
 
+// `value` in the printf `format`, or "-" where it is NaN (a solve stopped at
+// --time_limit has no cost, violation or time per iteration).
+std::string FormattedOrDash(const char* format, double value) {
+  if (!std::isfinite(value)) return "-";
+  char text[32];
+  std::snprintf(text, sizeof(text), format, value);
+  return text;
+}
+
 // The table is printed row by row as the cases finish, so that an interrupted
 // run keeps the rows it has measured.
 void PrintHeader(int repetitions, int num_threads) {
@@ -805,8 +814,8 @@ void PrintRow(const Row& row) {
                                  : std::to_string(row.num_usable) + "/" +
                                        std::to_string(row.repetitions);
   std::printf(
-      "%-11s %-17s %5g %9.3g %5d %6s %6d %6d %6d %9.3f %9.3f %9.3f %11.5g "
-      "%8.1e %16s %16s %16s %16s %8.3f\n",
+      "%-11s %-17s %5g %9.3g %5d %6s %6d %6d %6d %9.3f %9.3f %9.3f %11s "
+      "%8s %16s %16s %16s %16s %8s\n",
       row.solver.c_str(),
       ceres_gait::ToString(row.scheme),
       row.speed,
@@ -819,13 +828,13 @@ void PrintRow(const Row& row) {
       row.median_s,
       row.min_s,
       row.max_s,
-      f.cost,
-      f.max_violation,
+      FormattedOrDash("%.5g", f.cost).c_str(),
+      FormattedOrDash("%.1e", f.max_violation).c_str(),
       SecondsAndPercent(f.residual_s, row.median_s).c_str(),
       SecondsAndPercent(f.jacobian_s, row.median_s).c_str(),
       SecondsAndPercent(f.linear_solver_s, row.median_s).c_str(),
       SecondsAndPercent(f.preprocessor_s, row.median_s).c_str(),
-      row.ms_per_iteration());
+      FormattedOrDash("%.3f", row.ms_per_iteration()).c_str());
   if (f.stopped) {
     std::printf("       (stopped at the time limit: more than %s s)\n",
                 Show(FLAGS_time_limit).c_str());

@@ -51,6 +51,7 @@ PY
   fail "--time_limit=0.001 run failed: $(cat "$out/stderr")"
 grep -q "stopped at the time limit" "$out/stdout" || fail "no stopped row"
 grep -q "skipped: stopped at N = " "$out/stdout" || fail "the finer grid was not skipped"
+! grep -qi nan "$out/stdout" || fail "nan printed for a stopped solve: $(grep -i nan "$out/stdout")"
 /usr/bin/python3 - "$out/stopped.json" <<'PY' || fail "the stopped row in the JSON"
 import json, sys
 rows = json.load(open(sys.argv[1]))
