@@ -985,12 +985,8 @@ std::string ShowTimeRatio(const Row& ceres, const Row& ipopt) {
 // (ceres - ipopt) / |ipopt| in percent, or "-" where either has no cost (a
 // stopped or failed solve).
 std::string ShowCostDifference(double ceres_cost, double ipopt_cost) {
-  const double difference =
-      100.0 * (ceres_cost - ipopt_cost) / std::abs(ipopt_cost);
-  if (!std::isfinite(difference)) return "-";
-  char text[32];
-  std::snprintf(text, sizeof(text), "%+.2f%%", difference);
-  return text;
+  return FormattedOrDash(
+      "%+.2f%%", 100.0 * (ceres_cost - ipopt_cost) / std::abs(ipopt_cost));
 }
 
 // Where both solvers ran the same case: IPOPT's time over Ceres's, and the
