@@ -88,7 +88,7 @@ struct ShootingOptions {
   // v = 0.25 walk (64 -> 128 cosine intervals) it went the other way: from
   // 1e-3 the solve left the coarse optimum and was 0.45 % above it after 6
   // outer iterations, from 1e-6 it settled 0.001 % below it in 2 (DESIGN.md
-  // section 7.18). Clamped to [final_smoothing, initial_smoothing].
+  // section 7.18).
   double finer_grid_smoothing = 1e-3;
   // A solve that stays feasible at the final smoothing while its objective
   // falls by more than creep_tolerance (relative) per outer iteration, for
