@@ -39,60 +39,65 @@ add_custom_command(
 
 # ---- the library ------------------------------------------------------------
 add_library(ceres_gait
+  # The layers, lowest first: a file includes only from its own layer and
+  # the layers listed before it (tests/check_layers.py checks it).
+  # models/
+  ceres_gait/models/model_catalog.cc
   # residuals/
-  residuals/augmented_lagrangian_cost_function.cc
-  # homotopy/
-  homotopy/homotopy_options.cc
-  homotopy/homotopy_solver.cc
-  # ceres_gait/: problem specification and transcription
-  ceres_gait/scheme.cc
-  ceres_gait/trajectory.cc
-  ceres_gait/model_catalog.cc
-  ceres_gait/problem_spec.cc
-  ceres_gait/builtin_problems.cc
+  ceres_gait/residuals/augmented_lagrangian_cost_function.cc
+  # solvers/
+  ceres_gait/solvers/homotopy_options.cc
+  ceres_gait/solvers/constraint_set.cc
+  ceres_gait/solvers/newton_minimizer.cc
+  # transcription/
+  ceres_gait/transcription/scheme.cc
+  ceres_gait/transcription/trajectory.cc
+  ceres_gait/transcription/problem_spec.cc
+  ceres_gait/transcription/builtin_problems.cc
+  ceres_gait/transcription/loss_functions.cc
+  ceres_gait/transcription/gait_problem.cc
+  ceres_gait/transcription/metrics.cc
   ${CERES_GAIT_BUILTIN_SOURCE}
-  ceres_gait/constraint_set.cc
-  ceres_gait/loss_functions.cc
-  ceres_gait/gait_analysis.cc
-  ceres_gait/gait_problem.cc
-  # ceres_gait/: analysis and output
-  ceres_gait/passive_hopper_analytic.cc
-  ceres_gait/metrics.cc
-  ceres_gait/atomic_file.cc
-  ceres_gait/result_writer.cc
-  ceres_gait/result_reader.cc
-  ceres_gait/passive_comparison.cc
-  ceres_gait/apex_sweep.cc
-  ceres_gait/gait_transitions.cc
-  ceres_gait/speed_sweep.cc
-  ceres_gait/speed_sweep_file.cc
-  ceres_gait/speed_sweep_reference.cc
-  ceres_gait/multi_start.cc
-  ceres_gait/run_in_parallel.cc
-  # shooting/: the multiple-shooting reference
-  shooting/multiple_shooting.cc
-  shooting/node_spacing.cc
-  shooting/grid_extrapolation.cc
-  shooting/refine.cc
-  shooting/resimulation.cc
-  shooting/solution_shape.cc
-  shooting/newton_minimizer.cc
+  # shooting/
+  ceres_gait/shooting/multiple_shooting.cc
+  ceres_gait/shooting/node_spacing.cc
+  ceres_gait/shooting/resimulation.cc
+  ceres_gait/shooting/solution_shape.cc
+  # analysis/
+  ceres_gait/analysis/gait_analysis.cc
+  ceres_gait/analysis/passive_hopper_analytic.cc
+  ceres_gait/analysis/gait_transitions.cc
+  # homotopy/
+  ceres_gait/homotopy/homotopy_solver.cc
+  ceres_gait/homotopy/multi_start.cc
+  # io/
+  ceres_gait/io/atomic_file.cc
+  ceres_gait/io/result_writer.cc
+  ceres_gait/io/result_reader.cc
+  # studies/
+  ceres_gait/studies/passive_comparison.cc
+  ceres_gait/studies/apex_sweep.cc
+  ceres_gait/studies/speed_sweep.cc
+  ceres_gait/studies/speed_sweep_file.cc
+  ceres_gait/studies/speed_sweep_reference.cc
+  ceres_gait/studies/run_in_parallel.cc
+  ceres_gait/studies/grid_extrapolation.cc
+  ceres_gait/studies/refine.cc
 )
 add_library(ceres_gait::ceres_gait ALIAS ceres_gait)
 target_compile_features(ceres_gait PUBLIC cxx_std_17)
 target_compile_options(ceres_gait PRIVATE ${CERES_GAIT_WARNINGS})
 target_include_directories(ceres_gait PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
-  $<INSTALL_INTERFACE:include/ceres_gait>)
+  $<INSTALL_INTERFACE:include>)
 target_link_libraries(ceres_gait
-  PUBLIC Ceres::ceres Eigen3::Eigen
-  PRIVATE nlohmann_json::nlohmann_json)
+  PUBLIC Ceres::ceres Eigen3::Eigen nlohmann_json::nlohmann_json)
 
 # ---- the command-line tool --------------------------------------------------
 add_executable(ceres_gait_cli
-  ceres_gait/cli/main.cc
-  ceres_gait/cli/flags.cc
-  ceres_gait/cli/plot_command.cc
+  apps/ceres_gait/main.cc
+  apps/ceres_gait/flags.cc
+  apps/ceres_gait/plot_command.cc
 )
 target_compile_definitions(ceres_gait_cli PRIVATE
   CERES_GAIT_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
@@ -111,18 +116,16 @@ if(BUILD_TESTING)
 endif()
 
 # ---- install and export -----------------------------------------------------
-# Headers keep their folder under include/ceres_gait/, so that consumers write
-# the same #include "models/hopper1d.h" lines as the project itself.
+# Every public header is included as "ceres_gait/<layer>/<file>.h", in the
+# project and by consumers alike; the command line (apps/) is not a header.
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 install(TARGETS ceres_gait EXPORT ceres_gaitTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS ceres_gait_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-foreach(folder ceres_gait models residuals homotopy shooting)
-  install(DIRECTORY ${folder}/ DESTINATION include/ceres_gait/${folder}
-    FILES_MATCHING PATTERN "*.h" PATTERN "cli" EXCLUDE)
-endforeach()
+install(DIRECTORY ceres_gait/ DESTINATION include/ceres_gait
+  FILES_MATCHING PATTERN "*.h")
 install(EXPORT ceres_gaitTargets NAMESPACE ceres_gait::
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ceres_gait)
 configure_package_config_file(cmake/ceres_gaitConfig.cmake.in

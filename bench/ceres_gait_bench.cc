@@ -80,12 +80,12 @@
 #include <vector>
 
 #include "bench/time_limited_call.h"
-#include "ceres_gait/builtin_problems.h"
-#include "ceres_gait/gait_problem.h"
-#include "ceres_gait/problem_spec.h"
-#include "ceres_gait/scheme.h"
+#include "ceres_gait/homotopy/homotopy_solver.h"
+#include "ceres_gait/transcription/builtin_problems.h"
+#include "ceres_gait/transcription/gait_problem.h"
+#include "ceres_gait/transcription/problem_spec.h"
+#include "ceres_gait/transcription/scheme.h"
 #include "gflags/gflags.h"
-#include "homotopy/homotopy_solver.h"
 #include "nlohmann/json.hpp"
 #ifdef CERES_GAIT_HAVE_IPOPT
 #include "bench/ipopt_gait_solver.h"

@@ -8,7 +8,7 @@
 //   generalized_forces   f(q, q', tau)
 //   eigen_llt_solve      M = L L^T and M^-1 f with Eigen's LLT
 //   cholesky_solve       the same with FixedSizeCholesky (what the shooting
-//                        uses; shooting/fixed_size_cholesky.h)
+//                        uses; ceres_gait/numerics/fixed_size_cholesky.h)
 //   dynamics C=...       ConstrainedDynamics with the closed contacts C
 //   interval C=... x S   one shooting interval's flow: S RK4 steps of the
 //                        constrained dynamics and the work
@@ -31,12 +31,12 @@
 #include <vector>
 
 #include "ceres/jet.h"
+#include "ceres_gait/models/contact_dynamics.h"
+#include "ceres_gait/models/hopper1d.h"
+#include "ceres_gait/models/planar_biped.h"
+#include "ceres_gait/numerics/fixed_size_cholesky.h"
+#include "ceres_gait/residuals/shooting_residuals.h"
 #include "gflags/gflags.h"
-#include "models/hopper1d.h"
-#include "models/planar_biped.h"
-#include "shooting/contact_dynamics.h"
-#include "shooting/fixed_size_cholesky.h"
-#include "shooting/shooting_residuals.h"
 
 DEFINE_string(model, "all", "Model to time: biped, hopper or all.");
 DEFINE_int32(evaluations, 2000, "Calls per timed batch (>= 1).");

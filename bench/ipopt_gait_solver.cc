@@ -51,13 +51,13 @@
 #include "ceres/loss_function.h"
 #include "ceres/manifold.h"
 #include "ceres/problem.h"
-#include "ceres_gait/constraint_set.h"
-#include "ceres_gait/model_parameters.h"
-#include "ceres_gait/problem_spec.h"
-#include "ceres_gait/trajectory.h"
-#include "models/eigen_types.h"
-#include "models/hopper1d.h"
-#include "models/planar_biped.h"
+#include "ceres_gait/models/hopper1d.h"
+#include "ceres_gait/models/model_parameters.h"
+#include "ceres_gait/models/planar_biped.h"
+#include "ceres_gait/numerics/eigen_types.h"
+#include "ceres_gait/solvers/constraint_set.h"
+#include "ceres_gait/transcription/problem_spec.h"
+#include "ceres_gait/transcription/trajectory.h"
 
 namespace ceres_gait {
 namespace {
@@ -219,10 +219,10 @@ struct WorkTerm {
 
 // The work terms of problem's cost, and the parameter blocks of the Ceres
 // cost block of every (interval, input), as BuildGaitProblem adds them
-// (ceres_gait/gait_problem.cc, residual_factories.h): cost positive_work
-// with the displacement quadrature: PositiveWorkCost (q_k, q_k+1, tau_k+1),
-// w = 1; with the trapezoidal power: TrapezoidalPositiveWorkCost (q'_k,
-// q'_k+1, tau_k+1, h) = h/2 (max(P_k, 0) + max(P_k+1, 0)), w = 1;
+// (ceres_gait/transcription/gait_problem.cc, residual_factories.h): cost
+// positive_work with the displacement quadrature: PositiveWorkCost (q_k, q_k+1,
+// tau_k+1), w = 1; with the trapezoidal power: TrapezoidalPositiveWorkCost
+// (q'_k, q'_k+1, tau_k+1, h) = h/2 (max(P_k, 0) + max(P_k+1, 0)), w = 1;
 // cost_of_transport: PositivePowerCost (q'_k, q'_k+1, tau_k+1), w = 1 / (v
 // (N - 1)) times the shares (0, 1) (displacement) or (1/2, 1/2).
 template <typename Model>

@@ -85,7 +85,7 @@
 #include <string>
 #include <vector>
 
-#include "ceres_gait/gait_problem.h"
+#include "ceres_gait/transcription/gait_problem.h"
 
 namespace ceres_gait {
 

@@ -1,8 +1,8 @@
 // hopper_drop: the smallest use of the ceres_gait API.
 //
-// Physics: the passive 1D hopper (models/hopper1d.h) dropped from y = 1.3
-// with its motor locked; no cost, so the optimisation is a forward simulation
-// in which the solver itself finds when the foot touches down.
+// Physics: the passive 1D hopper (ceres_gait/models/hopper1d.h) dropped from y
+// = 1.3 with its motor locked; no cost, so the optimisation is a forward
+// simulation in which the solver itself finds when the foot touches down.
 // Decision variables: q, q', tau, lambda at every knot (h fixed).
 // Residuals: partial-trapezoidal dynamics per interval, relaxed
 // Fischer-Burmeister complementarity per knot, the fixed initial state.
@@ -15,9 +15,9 @@
 #include <memory>
 #include <string>
 
-#include "ceres_gait/builtin_problems.h"
-#include "ceres_gait/gait_problem.h"
-#include "homotopy/homotopy_solver.h"
+#include "ceres_gait/homotopy/homotopy_solver.h"
+#include "ceres_gait/transcription/builtin_problems.h"
+#include "ceres_gait/transcription/gait_problem.h"
 
 using ceres_gait::GaitProblem;
 using ceres_gait::HomotopySummary;

@@ -1,7 +1,7 @@
 // hopper_hop: an optimal periodic hop of the active 1D hopper, found without
 // a prescribed contact sequence (paper section III-B, variation 1).
 //
-// Physics: the hopper of models/hopper1d.h with a damped leg spring
+// Physics: the hopper of ceres_gait/models/hopper1d.h with a damped leg spring
 // (zeta_l = 0.2), apex height y(t0) = 1.3 with the leg at rest length, and a
 // free motor. Decision variables: q, q', tau, lambda at 40 knots and the
 // time step h (free, bounded). Residuals: partial-trapezoidal dynamics,
@@ -16,8 +16,8 @@
 #include <string>
 #include <vector>
 
-#include "ceres_gait/builtin_problems.h"
-#include "ceres_gait/multi_start.h"
+#include "ceres_gait/homotopy/multi_start.h"
+#include "ceres_gait/transcription/builtin_problems.h"
 
 using ceres_gait::MultiStartResult;
 using ceres_gait::ProblemSpec;
@@ -26,8 +26,8 @@ using ceres_gait::Trajectory;
 namespace {
 
 // Positive work per interval k -> k+1, as the partial trapezoidal scheme
-// charges it (ceres_gait/metrics.h): h/2 (max(tau u'_k, 0) + max(tau u'_k+1,
-// 0)), u the motor coordinate.
+// charges it (ceres_gait/transcription/metrics.h): h/2 (max(tau u'_k, 0) +
+// max(tau u'_k+1, 0)), u the motor coordinate.
 double IntervalWork(const Trajectory& trajectory, int k) {
   const double tau = trajectory.tau(k + 1)[0];
   const double h = trajectory.h_value();

@@ -20,7 +20,7 @@ Fig. 6 (OUT_DIR/fig6_stick_figures.png/.svg): one row per result, stick
 figures of the full stride drawn at their x position: the main body (a dot at
 the hip), each leg from the hip to its round foot, left leg blue and right leg
 red, a leg drawn thick on the intervals where its foot carries a normal force
-above 1e-3 (the contact threshold of ceres_gait/gait_analysis.h). Fig. 7
+above 1e-3 (the contact threshold of ceres_gait/analysis/gait_analysis.h). Fig. 7
 (OUT_DIR/fig7_vertical_forces.png/.svg): one panel per result, the vertical
 contact forces lambda_yL and lambda_yR of the full stride against time, each
 row k drawn as a step over the interval (t_{k-1}, t_k] it acts on.

@@ -70,7 +70,7 @@ KNOWN_SCHEMES = (
 # Fig. 3 colours per scheme (the paper's Fig. 3 compares schemes at one h).
 SCHEME_COLOURS = {"backward_euler": "tab:red", "partial_trapezoid": "tab:blue"}
 
-# Hopper1D defaults (models/hopper1d.h), used where result.json omits a value.
+# Hopper1D defaults (ceres_gait/models/hopper1d.h), used where result.json omits a value.
 DEFAULT_PARAMETERS = {
     "m_mb": 0.95, "m3": 0.05, "k_l": 10.0, "zeta_l": 0.2, "r_foot": 0.05,
     "m_r": 2.4, "l0": 1.0, "g": 1.0,

@@ -4,7 +4,7 @@ Figs. 6-9, with an animation of each gait shown.
 
   plot_sweep.py SWEEP_DIR [--out_dir=DIR]
 
-Reads SWEEP_DIR/sweep.json (ceres_gait/speed_sweep_file.h): per point scheme,
+Reads SWEEP_DIR/sweep.json (ceres_gait/studies/speed_sweep_file.h): per point scheme,
 speed, usable, cost_of_transport, stride_time, gait.label,
 gait.double_support_time, gait.flight_time and directory (the winning
 result directory, relative to SWEEP_DIR). Writes under DIR (default
@@ -12,7 +12,7 @@ SWEEP_DIR):
 
   fig8_cost_of_transport.png/.svg   COT against speed, one panel per scheme,
       each point coloured by its gait label, points that are not usable
-      drawn hollow; in a refined sweep (ceres_gait/speed_sweep_reference.h)
+      drawn hollow; in a refined sweep (ceres_gait/studies/speed_sweep_reference.h)
       the multiple-shooting COT of the prescribed walking and running
       sequences as dashed lines in every panel (usable references only);
   fig9_support_and_flight.png/.svg  double-support time and flight time of

@@ -30,31 +30,31 @@ ceres_gait_add_test(cost_and_boundary_residual_test residuals/cost_and_boundary_
 # test oracles
 ceres_gait_add_test(discrete_passive_hopper_test oracles/discrete_passive_hopper_test.cc)
 # ceres_gait/
-ceres_gait_add_test(passive_hopper_analytic_test ceres_gait/passive_hopper_analytic_test.cc)
-ceres_gait_add_test(problem_spec_test ceres_gait/problem_spec_test.cc)
-ceres_gait_add_test(passive_hopper_solve_test ceres_gait/passive_hopper_solve_test.cc)
-ceres_gait_add_test(warm_start_test ceres_gait/warm_start_test.cc)
+ceres_gait_add_test(passive_hopper_analytic_test analysis/passive_hopper_analytic_test.cc)
+ceres_gait_add_test(problem_spec_test transcription/problem_spec_test.cc)
+ceres_gait_add_test(passive_hopper_solve_test homotopy/passive_hopper_solve_test.cc)
+ceres_gait_add_test(warm_start_test transcription/warm_start_test.cc)
 # homotopy/
 ceres_gait_add_test(homotopy_solver_test homotopy/homotopy_solver_test.cc)
 ceres_gait_add_test(homotopy_backoff_test homotopy/homotopy_backoff_test.cc)
 ceres_gait_add_test(mesh_continuation_test homotopy/mesh_continuation_test.cc)
-ceres_gait_add_test(active_hopper_solve_test ceres_gait/active_hopper_solve_test.cc)
-ceres_gait_add_test(gait_analysis_test ceres_gait/gait_analysis_test.cc)
-ceres_gait_add_test(biped_gait_problem_test ceres_gait/biped_gait_problem_test.cc)
-ceres_gait_add_test(gait_transitions_test ceres_gait/gait_transitions_test.cc)
-ceres_gait_add_test(speed_sweep_test ceres_gait/speed_sweep_test.cc)
+ceres_gait_add_test(active_hopper_solve_test homotopy/active_hopper_solve_test.cc)
+ceres_gait_add_test(gait_analysis_test analysis/gait_analysis_test.cc)
+ceres_gait_add_test(biped_gait_problem_test transcription/biped_gait_problem_test.cc)
+ceres_gait_add_test(gait_transitions_test analysis/gait_transitions_test.cc)
+ceres_gait_add_test(speed_sweep_test studies/speed_sweep_test.cc)
 ceres_gait_add_test(speed_sweep_reference_test
-                    ceres_gait/speed_sweep_reference_test.cc)
-ceres_gait_add_test(loss_functions_test ceres_gait/loss_functions_test.cc)
-ceres_gait_add_test(tracking_loss_test ceres_gait/tracking_loss_test.cc)
-ceres_gait_add_test(user_model_test ceres_gait/user_model_test.cc)
+                    studies/speed_sweep_reference_test.cc)
+ceres_gait_add_test(loss_functions_test transcription/loss_functions_test.cc)
+ceres_gait_add_test(tracking_loss_test transcription/tracking_loss_test.cc)
+ceres_gait_add_test(user_model_test transcription/user_model_test.cc)
 # shooting/
 ceres_gait_add_test(hybrid_simulation_test shooting/hybrid_simulation_test.cc)
 ceres_gait_add_test(multiple_shooting_test shooting/multiple_shooting_test.cc)
-ceres_gait_add_test(fixed_size_cholesky_test shooting/fixed_size_cholesky_test.cc)
+ceres_gait_add_test(fixed_size_cholesky_test numerics/fixed_size_cholesky_test.cc)
 ceres_gait_add_test(node_spacing_test shooting/node_spacing_test.cc)
-ceres_gait_add_test(grid_extrapolation_test shooting/grid_extrapolation_test.cc)
-ceres_gait_add_test(newton_minimizer_test shooting/newton_minimizer_test.cc)
+ceres_gait_add_test(grid_extrapolation_test studies/grid_extrapolation_test.cc)
+ceres_gait_add_test(newton_minimizer_test solvers/newton_minimizer_test.cc)
 ceres_gait_add_test(shooting_options_test shooting/shooting_options_test.cc)
 # examples/: the parts of the examples that have an independent oracle
 ceres_gait_add_test(stiffness_dynamics_test examples/stiffness_dynamics_test.cc)
@@ -84,6 +84,13 @@ if(CERES_GAIT_CLANG_FORMAT AND CERES_GAIT_GIT AND EXISTS ${PROJECT_SOURCE_DIR}/.
   add_test(NAME clang_format
     COMMAND sh -c "'${CERES_GAIT_GIT}' ls-files '*.h' '*.cc' | xargs '${CERES_GAIT_CLANG_FORMAT}' --dry-run --Werror"
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endif()
+
+# The library's includes go only downwards through its layers.
+find_program(CERES_GAIT_LAYER_PYTHON python3)
+if(CERES_GAIT_LAYER_PYTHON)
+  add_test(NAME include_layers
+    COMMAND ${CERES_GAIT_LAYER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.py ${PROJECT_SOURCE_DIR})
 endif()
 
 # scripts/: the plotting script on a synthetic comparison directory.

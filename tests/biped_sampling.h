@@ -7,8 +7,8 @@
 #include <random>
 #include <vector>
 
+#include "ceres_gait/models/planar_biped.h"
 #include "gtest/gtest.h"
-#include "models/planar_biped.h"
 
 namespace ceres_gait {
 

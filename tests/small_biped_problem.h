@@ -6,8 +6,8 @@
 
 #include <string>
 
-#include "ceres_gait/builtin_problems.h"
-#include "ceres_gait/problem_spec.h"
+#include "ceres_gait/transcription/builtin_problems.h"
+#include "ceres_gait/transcription/problem_spec.h"
 #include "gtest/gtest.h"
 
 namespace ceres_gait {

@@ -22,7 +22,7 @@
 #include <vector>
 
 #include "ceres_gait/ceres_gait.h"
-#include "ceres_gait/model_parameters.h"
+#include "ceres_gait/models/model_parameters.h"
 
 namespace contact_estimation {
 

@@ -5,7 +5,7 @@
 // the model is a small adapter, HopperWithStiffness<S>, a user model type in
 // the sense of docs/DESIGN.md section 3 whose stiffness has the scalar type S
 // of the evaluation (a ceres::Jet under autodiff): it forwards everything to
-// models/hopper1d.h and replaces the spring force
+// ceres_gait/models/hopper1d.h and replaces the spring force
 //
 //   F = k_l (l0 + u_l - l) + b_l (u_l' - l'),   b_l = 2 zeta_l sqrt(k_l m3)
 //
@@ -16,7 +16,7 @@
 //
 // Parameter blocks, in order: q_k [3], q'_k [3], q_{k+1} [3], q'_{k+1} [3],
 // tau_{k+1} [1], lambda_{k+1} [1], h [1], k_l [1]. Residuals: 6, as those of
-// residuals/backward_euler_dynamics.h.
+// ceres_gait/residuals/backward_euler_dynamics.h.
 #ifndef CERES_GAIT_EXAMPLES_CONTACT_ESTIMATION_STIFFNESS_DYNAMICS_H_
 #define CERES_GAIT_EXAMPLES_CONTACT_ESTIMATION_STIFFNESS_DYNAMICS_H_
 

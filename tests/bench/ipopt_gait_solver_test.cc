@@ -29,10 +29,10 @@
 #include <string>
 
 #include "ceres/manifold.h"
-#include "ceres_gait/builtin_problems.h"
-#include "ceres_gait/gait_problem.h"
+#include "ceres_gait/homotopy/homotopy_solver.h"
+#include "ceres_gait/transcription/builtin_problems.h"
+#include "ceres_gait/transcription/gait_problem.h"
 #include "gtest/gtest.h"
-#include "homotopy/homotopy_solver.h"
 
 namespace ceres_gait {
 namespace {

@@ -1,6 +1,6 @@
-// The back-off of the homotopy driver (homotopy/homotopy_solver.h): a stage
-// whose ceres::Solve ends in FAILURE is retried from the previous point with
-// the relaxation sqrt(previous * failed), at most max_backoffs times in a
+// The back-off of the homotopy driver (ceres_gait/homotopy/homotopy_solver.h):
+// a stage whose ceres::Solve ends in FAILURE is retried from the previous point
+// with the relaxation sqrt(previous * failed), at most max_backoffs times in a
 // row, and the driver keeps the best usable point.
 //
 // Failures are forced by an extra residual block, written here, whose
@@ -32,10 +32,10 @@
 
 #include "ceres/problem.h"
 #include "ceres/sized_cost_function.h"
-#include "ceres_gait/builtin_problems.h"
-#include "ceres_gait/gait_problem.h"
+#include "ceres_gait/homotopy/homotopy_solver.h"
+#include "ceres_gait/transcription/builtin_problems.h"
+#include "ceres_gait/transcription/gait_problem.h"
 #include "gtest/gtest.h"
-#include "homotopy/homotopy_solver.h"
 
 namespace ceres_gait {
 namespace {

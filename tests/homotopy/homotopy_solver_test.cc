@@ -4,14 +4,14 @@
 // a looser intermediate tolerance shortens only the early stages; restarts
 // from the solution keep only improvements; every sparse library the
 // installed Ceres has reaches the same simulation.
-#include "homotopy/homotopy_solver.h"
+#include "ceres_gait/homotopy/homotopy_solver.h"
 
 #include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
 
-#include "ceres_gait/builtin_problems.h"
+#include "ceres_gait/transcription/builtin_problems.h"
 #include "gtest/gtest.h"
 
 namespace ceres_gait {

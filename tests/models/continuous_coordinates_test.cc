@@ -1,6 +1,6 @@
 // Tests of the automatic detection of velocity-continuous coordinates
-// (models/continuous_coordinates.h) and of the forward dynamics
-// (models/forward_dynamics.h). For Hopper1D the impulse direction
+// (ceres_gait/models/continuous_coordinates.h) and of the forward dynamics
+// (ceres_gait/models/forward_dynamics.h). For Hopper1D the impulse direction
 // M^-1 J^T = (0, -1/m3, 0) makes y' and u_l' continuous and l' not, for the
 // default and for other parameter values. Small models defined here check
 // other patterns: a 2-DoF model whose contact moves both coordinates, a 3-DoF
@@ -8,7 +8,7 @@
 // Jacobian depends on the configuration and one with a tiny but nonzero
 // coupling. ForwardDynamics is compared with M^-1 (f + J^T lambda) computed
 // independently (closed form for the hopper, a dense LU solve for the others).
-#include "models/continuous_coordinates.h"
+#include "ceres_gait/models/continuous_coordinates.h"
 
 #include <gtest/gtest.h>
 
@@ -17,8 +17,8 @@
 #include <cmath>
 #include <random>
 
-#include "models/forward_dynamics.h"
-#include "models/hopper1d.h"
+#include "ceres_gait/models/forward_dynamics.h"
+#include "ceres_gait/models/hopper1d.h"
 
 namespace ceres_gait {
 namespace {

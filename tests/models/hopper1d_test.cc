@@ -1,15 +1,15 @@
-// Tests of the one-dimensional hopper model (models/hopper1d.h) against
-// quantities computed by hand from the paper's equations: the mass matrix for
-// the default parameters and its symmetry and positive definiteness, the
-// generalised forces at a given state (including the SEA damping
-// b_l = 2 zeta_l sqrt(k_l m3)), the contact gap and its Jacobian (also against
-// a finite-difference derivative of ContactGaps), the kinetic energy against
-// its closed form, the consistency of the conservative forces with the
-// potential energy (f = -dV/dq for tau = 0 and zeta_l = 0, checked by central
-// differences at random states), the evaluation on ceres::Jet (value parts
-// equal the double evaluation, derivative parts the analytic derivatives),
-// and Hopper1DParameters::IsValid.
-#include "models/hopper1d.h"
+// Tests of the one-dimensional hopper model (ceres_gait/models/hopper1d.h)
+// against quantities computed by hand from the paper's equations: the mass
+// matrix for the default parameters and its symmetry and positive definiteness,
+// the generalised forces at a given state (including the SEA damping b_l = 2
+// zeta_l sqrt(k_l m3)), the contact gap and its Jacobian (also against a
+// finite-difference derivative of ContactGaps), the kinetic energy against its
+// closed form, the consistency of the conservative forces with the potential
+// energy (f = -dV/dq for tau = 0 and zeta_l = 0, checked by central differences
+// at random states), the evaluation on ceres::Jet (value parts equal the double
+// evaluation, derivative parts the analytic derivatives), and
+// Hopper1DParameters::IsValid.
+#include "ceres_gait/models/hopper1d.h"
 
 #include <gtest/gtest.h>
 

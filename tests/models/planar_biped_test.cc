@@ -1,5 +1,6 @@
-// Tests of the planar biped model (models/planar_biped.h) and, through it, of
-// the planar-kinematics helper (models/planar_kinematics.h).
+// Tests of the planar biped model (ceres_gait/models/planar_biped.h) and,
+// through it, of the planar-kinematics helper
+// (ceres_gait/models/planar_kinematics.h).
 //
 // The reference is an independent derivation written here from DESIGN.md
 // section 4.2: the body poses (centre position and angle) are spelled out
@@ -13,7 +14,7 @@
 // RK4, the contact Jacobian against differences of the rolling contact point,
 // Jet evaluation, parameter validation, the detected velocity-continuous
 // coordinates (with the measured rows of M^-1 J^T) and the mirror symmetry.
-#include "models/planar_biped.h"
+#include "ceres_gait/models/planar_biped.h"
 
 #include <gtest/gtest.h>
 
@@ -27,8 +28,8 @@
 #include <string>
 
 #include "ceres/jet.h"
-#include "models/continuous_coordinates.h"
-#include "models/forward_dynamics.h"
+#include "ceres_gait/models/continuous_coordinates.h"
+#include "ceres_gait/models/forward_dynamics.h"
 
 namespace ceres_gait {
 namespace {

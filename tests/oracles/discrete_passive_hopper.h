@@ -1,8 +1,8 @@
 // Test oracle: an exact, step-by-step solver of the discrete (time-stepping)
 // equations of the PASSIVE 1-D hopper, written independently of the library's
 // residual code. Only the Hopper1DParameters struct is taken from
-// models/hopper1d.h; the mass matrix, forces and gap are rebuilt here from the
-// parameters so that this is a separate code path.
+// ceres_gait/models/hopper1d.h; the mass matrix, forces and gap are rebuilt
+// here from the parameters so that this is a separate code path.
 //
 // Passive: the leg motor is locked, u_l = 0 and u_l' = 0 at every knot (the
 // motor row of the dynamics only determines the motor torque and is ignored).
@@ -53,7 +53,7 @@
 #include <cmath>
 #include <vector>
 
-#include "models/hopper1d.h"
+#include "ceres_gait/models/hopper1d.h"
 
 namespace ceres_gait {
 namespace testing {

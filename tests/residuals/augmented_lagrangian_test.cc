@@ -20,7 +20,7 @@
 #include "ceres/autodiff_cost_function.h"
 #include "ceres/problem.h"
 #include "ceres/solver.h"
-#include "residuals/augmented_lagrangian_cost_function.h"
+#include "ceres_gait/residuals/augmented_lagrangian_cost_function.h"
 
 namespace ceres_gait {
 namespace {

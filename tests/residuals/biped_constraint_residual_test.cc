@@ -12,13 +12,13 @@
 #include <random>
 #include <vector>
 
+#include "ceres_gait/models/planar_biped.h"
+#include "ceres_gait/residuals/augmented_lagrangian_cost_function.h"
+#include "ceres_gait/residuals/coordinate_limits.h"
+#include "ceres_gait/residuals/friction_cone.h"
+#include "ceres_gait/residuals/mirrored_periodicity.h"
+#include "ceres_gait/residuals/no_slip.h"
 #include "gtest/gtest.h"
-#include "models/planar_biped.h"
-#include "residuals/augmented_lagrangian_cost_function.h"
-#include "residuals/coordinate_limits.h"
-#include "residuals/friction_cone.h"
-#include "residuals/mirrored_periodicity.h"
-#include "residuals/no_slip.h"
 #include "tests/biped_sampling.h"
 #include "tests/gradient_check.h"
 

@@ -8,15 +8,15 @@
 #include <random>
 #include <vector>
 
+#include "ceres_gait/models/continuous_coordinates.h"
+#include "ceres_gait/models/planar_biped.h"
+#include "ceres_gait/residuals/backward_euler_dynamics.h"
+#include "ceres_gait/residuals/contact_complementarity.h"
+#include "ceres_gait/residuals/partial_trapezoidal_dynamics.h"
+#include "ceres_gait/residuals/positive_power_cost.h"
+#include "ceres_gait/residuals/positive_work_cost.h"
+#include "ceres_gait/residuals/trapezoidal_positive_work_cost.h"
 #include "gtest/gtest.h"
-#include "models/continuous_coordinates.h"
-#include "models/planar_biped.h"
-#include "residuals/backward_euler_dynamics.h"
-#include "residuals/contact_complementarity.h"
-#include "residuals/partial_trapezoidal_dynamics.h"
-#include "residuals/positive_power_cost.h"
-#include "residuals/positive_work_cost.h"
-#include "residuals/trapezoidal_positive_work_cost.h"
 #include "tests/biped_sampling.h"
 #include "tests/gradient_check.h"
 
@@ -93,7 +93,7 @@ TEST_F(BipedResiduals, WorkCostsOfEveryMotor) {
 
 // The cost-of-transport residual: its Jacobians, and its value against the
 // trapezoidal work divided by the distance v (N - 1) h, computed here from
-// the formula of residuals/positive_power_cost.h.
+// the formula of ceres_gait/residuals/positive_power_cost.h.
 TEST_F(BipedResiduals, CostOfTransportOfEveryMotor) {
   double smoothing = 1e-2;
   const double speed = 0.6, h = 0.04, eta = 1e-10;

@@ -8,12 +8,12 @@
 #include <random>
 #include <vector>
 
+#include "ceres_gait/models/continuous_coordinates.h"
+#include "ceres_gait/models/hopper1d.h"
+#include "ceres_gait/models/planar_biped.h"
+#include "ceres_gait/residuals/backward_euler_dynamics.h"
+#include "ceres_gait/residuals/partial_trapezoidal_dynamics.h"
 #include "gtest/gtest.h"
-#include "models/continuous_coordinates.h"
-#include "models/hopper1d.h"
-#include "models/planar_biped.h"
-#include "residuals/backward_euler_dynamics.h"
-#include "residuals/partial_trapezoidal_dynamics.h"
 #include "tests/biped_sampling.h"
 
 namespace ceres_gait {

@@ -28,12 +28,12 @@
 #include <vector>
 
 #include "ceres/jet.h"
-#include "models/continuous_coordinates.h"
-#include "models/hopper1d.h"
-#include "residuals/backward_euler_dynamics.h"
-#include "residuals/contact_complementarity.h"
-#include "residuals/partial_trapezoidal_dynamics.h"
-#include "residuals/smooth_functions.h"
+#include "ceres_gait/models/continuous_coordinates.h"
+#include "ceres_gait/models/hopper1d.h"
+#include "ceres_gait/numerics/smooth_functions.h"
+#include "ceres_gait/residuals/backward_euler_dynamics.h"
+#include "ceres_gait/residuals/contact_complementarity.h"
+#include "ceres_gait/residuals/partial_trapezoidal_dynamics.h"
 
 namespace ceres_gait {
 namespace {

@@ -1,7 +1,7 @@
 // The event-driven hybrid simulation and its parts:
 //   - against the exact event solution of the passive hopper
-//     (ceres_gait/passive_hopper_analytic.h): every event time to 1e-8 and
-//     the state between events;
+//     (ceres_gait/analysis/passive_hopper_analytic.h): every event time to 1e-8
+//     and the state between events;
 //   - energy conservation of the undamped, unactuated biped in flight;
 //   - held contacts: no events, a fall through the ground and a stance foot
 //     that pulls;
@@ -13,7 +13,7 @@
 //     hopper's closed form (y' continuous, l'+ = y'-);
 //   - gradients through the Runge-Kutta integrator of the constrained
 //     dynamics (ceres::GradientChecker on an autodiffed flow map).
-#include "shooting/hybrid_simulation.h"
+#include "ceres_gait/shooting/hybrid_simulation.h"
 
 #include <cmath>
 #include <cstdio>
@@ -22,13 +22,13 @@
 #include <string>
 
 #include "ceres/autodiff_cost_function.h"
-#include "ceres_gait/passive_hopper_analytic.h"
+#include "ceres_gait/analysis/passive_hopper_analytic.h"
+#include "ceres_gait/models/contact_dynamics.h"
+#include "ceres_gait/models/continuous_coordinates.h"
+#include "ceres_gait/models/hopper1d.h"
+#include "ceres_gait/models/planar_biped.h"
+#include "ceres_gait/numerics/runge_kutta.h"
 #include "gtest/gtest.h"
-#include "models/continuous_coordinates.h"
-#include "models/hopper1d.h"
-#include "models/planar_biped.h"
-#include "shooting/contact_dynamics.h"
-#include "shooting/runge_kutta.h"
 #include "tests/gradient_check.h"
 
 namespace ceres_gait {

@@ -8,8 +8,8 @@
 //   - the contact sequence of a collocation trajectory;
 //   - hopper_hop refined end to end at a small size: usable, the hop's
 //     sequence, and the solution re-simulated independently by the
-//     event-driven simulation (shooting/hybrid_simulation.h) with the
-//     solution's torques: the same touchdown and lift-off times, the same
+//     event-driven simulation (ceres_gait/shooting/hybrid_simulation.h) with
+//     the solution's torques: the same touchdown and lift-off times, the same
 //     states at the nodes and the same positive work;
 //   - a finer grid started exactly on a coarse solution;
 //   - the time gauge (ShootingOptions::time_gauge) left out where node 0 is
@@ -18,7 +18,7 @@
 //     whose first phase the dynamics does not end where the sequence says;
 //   - a saved biped walk read back and re-simulated: grazes of its swing
 //     foot told from failures; bad shooting result files refused by field.
-#include "shooting/multiple_shooting.h"
+#include "ceres_gait/shooting/multiple_shooting.h"
 
 #include <algorithm>
 #include <cmath>
@@ -31,18 +31,18 @@
 #include <utility>
 #include <vector>
 
-#include "ceres_gait/builtin_problems.h"
-#include "ceres_gait/model_parameters.h"
-#include "ceres_gait/multi_start.h"
+#include "ceres_gait/homotopy/multi_start.h"
+#include "ceres_gait/models/contact_dynamics.h"
+#include "ceres_gait/models/hopper1d.h"
+#include "ceres_gait/models/model_parameters.h"
+#include "ceres_gait/models/planar_biped.h"
+#include "ceres_gait/residuals/shooting_residuals.h"
+#include "ceres_gait/shooting/hybrid_simulation.h"
+#include "ceres_gait/shooting/resimulation.h"
+#include "ceres_gait/studies/refine.h"
+#include "ceres_gait/transcription/builtin_problems.h"
 #include "gtest/gtest.h"
-#include "models/hopper1d.h"
-#include "models/planar_biped.h"
 #include "nlohmann/json.hpp"
-#include "shooting/contact_dynamics.h"
-#include "shooting/hybrid_simulation.h"
-#include "shooting/refine.h"
-#include "shooting/resimulation.h"
-#include "shooting/shooting_residuals.h"
 #include "tests/gradient_check.h"
 
 namespace ceres_gait {
@@ -686,8 +686,8 @@ TEST(MultipleShootingTest, HopperHopAgreesWithTheEventDrivenSimulation) {
   EXPECT_NEAR(q_end[1], solution.q.back()[1], 1e-3);
 }
 
-// The phase-by-phase re-simulation (shooting/resimulation.h) of the hop:
-// the sequence is reproduced with its events at the phase ends and the
+// The phase-by-phase re-simulation (ceres_gait/shooting/resimulation.h) of the
+// hop: the sequence is reproduced with its events at the phase ends and the
 // nodes on the simulated course. Started higher, the body lands after the
 // first phase's end and beyond the event window; started lower, it lands
 // well before it: both are reported as a sequence not reproduced, naming
@@ -1152,10 +1152,10 @@ TEST(MultipleShootingTest, CheckpointsContinueToTheSameHop) {
       solution.objective);
 }
 
-// Cosine node spacing (shooting/node_spacing.h) on hopper_hop: the nodes of
-// each phase lie at its start plus T_p (1 - cos(pi j / M)) / 2, the solve
-// converges to the hop the uniform grid finds, and a finer grid of the same
-// spacing starts exactly on it (the nodes nest), while one of the other
+// Cosine node spacing (ceres_gait/shooting/node_spacing.h) on hopper_hop: the
+// nodes of each phase lie at its start plus T_p (1 - cos(pi j / M)) / 2, the
+// solve converges to the hop the uniform grid finds, and a finer grid of the
+// same spacing starts exactly on it (the nodes nest), while one of the other
 // spacing is refused.
 TEST(MultipleShootingTest, CosineNodesContinueOnAFinerGrid) {
   ProblemSpec spec;

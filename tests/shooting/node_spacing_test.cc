@@ -1,8 +1,8 @@
-// NodeSpacing (shooting/node_spacing.h): both spacings start at 0, end at 1
-// and increase; the cosine nodes are the Chebyshev-Lobatto points
-// (1 - cos(pi j / M)) / 2, computed here from that formula; both nest under
-// any integer refinement, which the continuation on a finer grid needs.
-#include "shooting/node_spacing.h"
+// NodeSpacing (ceres_gait/shooting/node_spacing.h): both spacings start at 0,
+// end at 1 and increase; the cosine nodes are the Chebyshev-Lobatto points (1 -
+// cos(pi j / M)) / 2, computed here from that formula; both nest under any
+// integer refinement, which the continuation on a finer grid needs.
+#include "ceres_gait/shooting/node_spacing.h"
 
 #include <cmath>
 #include <string>

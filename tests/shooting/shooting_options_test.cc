@@ -8,10 +8,10 @@
 #include <string>
 #include <vector>
 
-#include "ceres_gait/builtin_problems.h"
-#include "ceres_gait/trajectory.h"
+#include "ceres_gait/shooting/multiple_shooting.h"
+#include "ceres_gait/transcription/builtin_problems.h"
+#include "ceres_gait/transcription/trajectory.h"
 #include "gtest/gtest.h"
-#include "shooting/multiple_shooting.h"
 
 namespace ceres_gait {
 namespace {

@@ -1,0 +1,730 @@
+// The ceres_gait command: solve a problem, check a problem file, run the
+// passive-hopper comparison or a sweep, or plot a result directory. See
+// `ceres_gait --help`.
+//
+// Exit codes: 0 usable, 1 solved but not usable (the result is still written
+// and marked usable: false), 2 usage or input error (nothing written).
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <set>
+#include <string>
+
+#include "apps/ceres_gait/flags.h"
+#include "apps/ceres_gait/plot_command.h"
+#include "ceres_gait/analysis/gait_analysis.h"
+#include "ceres_gait/homotopy/homotopy_solver.h"
+#include "ceres_gait/homotopy/multi_start.h"
+#include "ceres_gait/io/result_reader.h"
+#include "ceres_gait/io/result_writer.h"
+#include "ceres_gait/models/planar_biped.h"
+#include "ceres_gait/shooting/resimulation.h"
+#include "ceres_gait/studies/apex_sweep.h"
+#include "ceres_gait/studies/grid_extrapolation.h"
+#include "ceres_gait/studies/passive_comparison.h"
+#include "ceres_gait/studies/refine.h"
+#include "ceres_gait/studies/speed_sweep.h"
+#include "ceres_gait/studies/speed_sweep_reference.h"
+#include "ceres_gait/transcription/builtin_problems.h"
+#include "ceres_gait/transcription/gait_problem.h"
+#include "glog/logging.h"
+#include "nlohmann/json.hpp"
+
+namespace ceres_gait {
+namespace cli {
+namespace {
+
+constexpr int kUsable = 0;
+constexpr int kNotUsable = 1;
+constexpr int kUsageError = 2;
+
+// kUsable when every entry (a sweep point, a comparison run) is usable.
+template <typename Entries>
+int UsableExitCode(const Entries& entries) {
+  for (const auto& entry : entries) {
+    if (!entry.usable) return kNotUsable;
+  }
+  return kUsable;
+}
+
+int UsageError(const std::string& message) {
+  std::cerr << "ceres_gait: " << message << "\n";
+  return kUsageError;
+}
+
+// Loads PROBLEM, applies the flags and validates the result.
+bool LoadSpec(const ParsedCommandLine& command_line,
+              ProblemSpec* spec,
+              std::string* error) {
+  if (command_line.positional.size() != 1) {
+    *error = command_line.command + " takes exactly one PROBLEM (got " +
+             std::to_string(command_line.positional.size()) + ")";
+    return false;
+  }
+  std::string text, source;
+  if (!LoadProblemText(command_line.positional[0], &text, &source, error)) {
+    return false;
+  }
+  nlohmann::json document;
+  try {
+    document = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& parse_error) {
+    *error = source + ": JSON: " + parse_error.what();
+    return false;
+  }
+  if (!document.is_object()) {
+    *error = source + ": must hold a JSON object";
+    return false;
+  }
+  if (!ApplyProblemFlags(command_line.set_flags, &document, error)) {
+    return false;
+  }
+  const std::string label =
+      command_line.set_flags.empty() ? source : source + " with the flags";
+  return ParseProblemSpec(document.dump(), label, spec, error);
+}
+
+int Solve(const ParsedCommandLine& command_line) {
+  ProblemSpec spec;
+  std::string error;
+  if (!LoadSpec(command_line, &spec, &error)) return UsageError(error);
+  std::unique_ptr<Trajectory> initial_guess;
+  if (!InitialGuessPath().empty()) {
+    ModelDescription model;
+    FindModelDescription(spec.model, &model);
+    initial_guess = std::make_unique<Trajectory>();
+    if (!ReadInitialGuess(InitialGuessPath(),
+                          model,
+                          spec.knots,
+                          initial_guess.get(),
+                          &error)) {
+      return UsageError("--initial_guess: " + error);
+    }
+  }
+  int jobs = 1;
+  if (!JobsFlag(&jobs, &error)) return UsageError(error);
+  MultiStartResult solved;
+  if (!SolveFromStarts(spec,
+                       initial_guess.get(),
+                       Verbose() ? 1 : 0,
+                       &solved,
+                       &error,
+                       jobs)) {
+    return UsageError(error);
+  }
+  const GaitProblem* problem = solved.problem.get();
+  const HomotopySummary& summary = solved.summary;
+  const std::string output_dir =
+      OutputDirectory(command_line.set_flags, spec.name);
+  if (!WriteResult(
+          *problem, summary, output_dir, &error, solved.start, solved.starts)) {
+    std::cerr << "ceres_gait: " << error << "\n";
+    return kNotUsable;
+  }
+  std::cout << summary.BriefReport() << " (best start: " << solved.start << "; "
+            << solved.starts.size() << " start(s), "
+            << solved.wall_time_in_seconds << " s wall)\n"
+            << summary.message << "\n";
+  if (spec.half_stride) {
+    const GaitAnalysis gait = AnalyseGait(*problem);
+    std::cout << "gait: " << gait.label << ", cost of transport "
+              << problem->Objective() << ", stride time " << gait.stride_time
+              << ", double support " << gait.double_support_fraction
+              << ", flight " << gait.flight_fraction << ", humps "
+              << gait.max_humps << "\n";
+  }
+  std::cout << "wrote " << output_dir << "/result.json, " << output_dir
+            << "/trajectory.csv\n";
+  return summary.IsSolutionUsable() ? kUsable : kNotUsable;
+}
+
+int Check(const ParsedCommandLine& command_line) {
+  ProblemSpec spec;
+  std::string error;
+  if (!LoadSpec(command_line, &spec, &error)) return UsageError(error);
+  std::cout << command_line.positional[0] << ": ok (problem " << spec.name
+            << ", model " << spec.model << ", " << ToString(spec.scheme) << ", "
+            << spec.knots << " knots, h = " << spec.h
+            << ", duration = " << spec.duration << ")\n";
+  return kUsable;
+}
+
+int Compare(const ParsedCommandLine& command_line) {
+  PassiveComparisonOptions options;
+  std::string error;
+  if (command_line.set_flags.count("h") ||
+      command_line.set_flags.count("knots") ||
+      command_line.set_flags.count("scheme")) {
+    return UsageError(
+        "compare runs its own grid: use --time_steps and --schemes, not "
+        "--h, --knots or --scheme");
+  }
+  if (!LoadSpec(command_line, &options.problem, &error)) {
+    return UsageError(error);
+  }
+  if (!ComparisonTimeSteps(&options.time_steps, &error) ||
+      !SchemesFlag(&options.schemes, &error)) {
+    return UsageError(error);
+  }
+  options.output_dir = OutputDirectory(command_line.set_flags,
+                                       options.problem.name + "_comparison");
+  options.verbosity = Verbose() ? 1 : 0;
+  std::vector<PassiveComparisonRun> runs;
+  if (!RunPassiveComparison(options, &runs, &error)) {
+    return UsageError(error);
+  }
+  std::cout << PassiveComparisonTable(runs, options.energy_report_time)
+            << "wrote " << options.output_dir << "/comparison.json, "
+            << options.output_dir << "/analytic.csv and one result "
+            << "directory per run\n";
+  return UsableExitCode(runs);
+}
+
+// `sweep --merge PART... [--output_dir=DIR]`.
+int MergeSweeps(const ParsedCommandLine& command_line) {
+  if (command_line.positional.empty()) {
+    return UsageError(
+        "sweep --merge: give the parts (sweep files or directories)");
+  }
+  const std::string output_dir =
+      OutputDirectory(command_line.set_flags, "biped_sweep");
+  SpeedSweepResult result;
+  std::string error;
+  if (!MergeSpeedSweeps(command_line.positional, output_dir, &result, &error)) {
+    return UsageError(error);
+  }
+  std::cout << SpeedSweepTable(result) << "wrote " << output_dir
+            << "/sweep.json\n";
+  return UsableExitCode(result.points);
+}
+
+// The shooting reference of the speed sweep in sweep_dir: prints the table
+// with the reference rows; the exit code of its references. `jobs`
+// refinements are solved at a time, each also on `finer_intervals`.
+int RefineSweep(const std::string& sweep_dir,
+                const ShootingOptions& options,
+                int jobs,
+                const std::vector<int>& finer_intervals) {
+  SpeedSweepResult result;
+  std::string error;
+  if (!RefineSpeedSweep(sweep_dir,
+                        options,
+                        &result,
+                        &error,
+                        /*progress=*/true,
+                        jobs,
+                        finer_intervals)) {
+    return UsageError("refine: " + error);
+  }
+  std::cout << SpeedSweepTable(result) << "wrote " << sweep_dir
+            << "/sweep.json and one result directory per reference under "
+            << sweep_dir << "/shooting_<gait>/v<speed>/\n";
+  return UsableExitCode(result.references);
+}
+
+// `sweep` of a half-stride gait over speed.
+int SpeedSweepCommand(const ParsedCommandLine& command_line,
+                      ProblemSpec problem) {
+  SpeedSweepOptions options;
+  std::string error;
+  options.problem = std::move(problem);
+  if (!SweepSpeeds(&options.speeds, &error) ||
+      !SchemesFlag(&options.schemes, &error) ||
+      !DirectionsFlag(&options.upward, &options.downward, &error) ||
+      !ShardFlag(&options.shard_index, &options.shard_count, &error) ||
+      !JobsFlag(&options.jobs, &error)) {
+    return UsageError(error);
+  }
+  bool shooting_reference = false;
+  ShootingOptions shooting;
+  std::vector<int> finer_intervals;
+  if (!ShootingReferenceFlag(&shooting_reference, &error) ||
+      !ShootingFlags(&shooting, &error) ||
+      !FinerIntervalsFlag(&finer_intervals, &error)) {
+    return UsageError(error);
+  }
+  if (!finer_intervals.empty() && !shooting_reference) {
+    return UsageError(
+        "--finer_intervals: the grids of the shooting reference; give "
+        "--reference=shooting");
+  }
+  if (shooting_reference && options.shard_count > 1) {
+    return UsageError(
+        "--reference=shooting: a shard is not the whole sweep; merge the "
+        "shards, then `ceres_gait refine MERGED_DIR`");
+  }
+  if (command_line.set_flags.count("restarts")) {
+    options.restarts = RestartsFlag();
+    if (options.restarts < 0) {
+      return UsageError("--restarts=" + std::to_string(options.restarts) +
+                        ": must be >= 0");
+    }
+  }
+  options.output_dir =
+      OutputDirectory(command_line.set_flags, options.problem.name + "_sweep");
+  options.verbosity = Verbose() ? 1 : 0;
+  SpeedSweepResult result;
+  if (!RunSpeedSweep(options, &result, &error)) return UsageError(error);
+  std::cout << SpeedSweepTable(result) << "wall time " << result.wall_time_s
+            << " s; wrote " << options.output_dir
+            << (options.shard_count > 1 ? "/sweep_shard*.json" : "/sweep.json")
+            << " and one result directory per candidate under "
+            << options.output_dir << "/<scheme>/v<speed>/\n";
+  const int status = UsableExitCode(result.points);
+  if (!shooting_reference) return status;
+  shooting.verbosity = options.verbosity;
+  const int reference_status =
+      RefineSweep(options.output_dir, shooting, options.jobs, finer_intervals);
+  return status == kUsable ? reference_status : status;
+}
+
+int Sweep(const ParsedCommandLine& command_line) {
+  if (Merge()) return MergeSweeps(command_line);
+  ApexSweepOptions options;
+  std::string error;
+  if (command_line.set_flags.count("speed")) {
+    return UsageError("sweep runs its own grid: use --speeds, not --speed");
+  }
+  if (command_line.set_flags.count("scheme") ||
+      command_line.set_flags.count("apex_height")) {
+    return UsageError(
+        "sweep runs its own grid: use --schemes (and --apex_heights or "
+        "--speeds), not --scheme or --apex_height");
+  }
+  // --restarts of a speed sweep is the number of generic starts per speed,
+  // where 0 is allowed (ceres_gait/studies/speed_sweep.h), not the problem's;
+  // for an apex sweep it is the problem's, so the spec is loaded again with it.
+  ParsedCommandLine problem_flags = command_line;
+  problem_flags.set_flags.erase("restarts");
+  if (!LoadSpec(problem_flags, &options.problem, &error)) {
+    return UsageError(error);
+  }
+  if (options.problem.half_stride) {
+    return SpeedSweepCommand(command_line, options.problem);
+  }
+  if (command_line.set_flags.count("restarts") &&
+      !LoadSpec(command_line, &options.problem, &error)) {
+    return UsageError(error);
+  }
+  if (options.problem.initial_q.count("y") == 0) {
+    return UsageError("sweep: " + options.problem.name +
+                      " has no apex height (initial_state.q.y) to sweep");
+  }
+  if (!SweepApexHeights(&options.apex_heights, &error) ||
+      !SchemesFlag(&options.schemes, &error) ||
+      !ShootingReferenceFlag(&options.shooting_reference, &error) ||
+      !ShootingFlags(&options.shooting, &error) ||
+      !FinerIntervalsFlag(&options.finer_intervals, &error)) {
+    return UsageError(error);
+  }
+  options.output_dir =
+      OutputDirectory(command_line.set_flags, options.problem.name + "_sweep");
+  options.verbosity = Verbose() ? 1 : 0;
+  std::vector<ApexSweepPoint> points;
+  std::vector<ApexSweepReference> references;
+  if (!RunApexSweep(options, &points, &error, &references)) {
+    return UsageError(error);
+  }
+  std::cout << ApexSweepTable(points, references) << "wrote "
+            << options.output_dir
+            << "/sweep.json and one result directory per point\n";
+  // A reference that did not converge makes the sweep not usable too.
+  const int status = UsableExitCode(points);
+  return status == kUsable ? UsableExitCode(references) : status;
+}
+
+// `plot DIR`: the figures of a result, sweep or comparison directory.
+int Plot(const ParsedCommandLine& command_line) {
+  if (command_line.positional.size() != 1) {
+    return UsageError("plot takes exactly one DIR (got " +
+                      std::to_string(command_line.positional.size()) + ")");
+  }
+  std::vector<std::string> command;
+  std::string error;
+  if (!PlotCommandFor(command_line.positional[0], &command, &error)) {
+    return UsageError(error);
+  }
+  const int status = RunCommand(command);
+  if (status == 127) {
+    return UsageError("plot: cannot run " + command[0] +
+                      " (run scripts/setup.sh, or set CERES_GAIT_PYTHON)");
+  }
+  return status;
+}
+
+// One line on stderr for the grid a refinement has just solved: on the
+// biped a finer grid takes hours, and the table comes only at the end.
+void ReportGridSolved(const Refinement& refinement) {
+  const GridLevel& level = refinement.grids.back();
+  std::fprintf(stderr,
+               "[grid] %d intervals per phase, %d RK4 steps: %s %.6g, %s "
+               "(max violation %.1e, %d outer iterations, %.1f s)\n",
+               level.intervals_per_phase,
+               level.substeps,
+               ObjectiveName(refinement),
+               level.objective,
+               level.usable ? "usable" : "NOT usable",
+               level.max_violation,
+               level.outer_iterations,
+               level.time_s);
+}
+
+// The directory of a RESULT_DIR argument, which may also name its
+// result.json: where refine's default output directories go.
+std::filesystem::path ResultDirectory(const std::string& source) {
+  const std::filesystem::path path = source;
+  return path.extension() == ".json" ? path.parent_path() : path;
+}
+
+// Where the checkpoints of a refinement into output_dir go.
+std::string CheckpointDirectory(const std::string& output_dir) {
+  return (std::filesystem::path(output_dir) / "checkpoint").string();
+}
+
+// `options` with a checkpoint (ShootingOptions::checkpoint) that writes the
+// solve `refinement` is running into output_dir/checkpoint after every outer
+// iteration (CheckpointOf): a grid stopped after hours leaves its last outer
+// iteration, which `refine OUTPUT_DIR/checkpoint --intervals=M
+// --output_dir=OUTPUT_DIR` continues. KeepGridSolved removes it once the
+// grid's result is written. A checkpoint that cannot be written is reported
+// once, and the solve goes on.
+ShootingOptions WithCheckpoints(const ShootingOptions& options,
+                                const Refinement* refinement,
+                                const std::string& output_dir) {
+  ShootingOptions with = options;
+  auto reported = std::make_shared<bool>(false);
+  with.checkpoint = [options, refinement, output_dir, reported](
+                        const ShootingSolution& iterate) {
+    std::string error;
+    if (!WriteRefinement(CheckpointOf(*refinement, iterate),
+                         options,
+                         CheckpointDirectory(output_dir),
+                         &error) &&
+        !*reported) {
+      std::fprintf(stderr, "refine: no checkpoint: %s\n", error.c_str());
+      *reported = true;
+    }
+  };
+  return with;
+}
+
+// Writes the refinement into output_dir and reports the grid just solved:
+// a chain stopped between grids (on the biped a grid takes hours) keeps
+// the grids it has solved as a complete result, which `refine
+// SHOOTING_RESULT_DIR` continues. The grid's checkpoint is removed.
+bool KeepGridSolved(const Refinement& refinement,
+                    const ShootingOptions& options,
+                    const std::string& output_dir,
+                    std::string* error) {
+  if (!WriteRefinement(refinement, options, output_dir, error)) return false;
+  std::error_code ignored;
+  std::filesystem::remove_all(CheckpointDirectory(output_dir), ignored);
+  ReportGridSolved(refinement);
+  return true;
+}
+
+// RefineOnFinerGrids one grid at a time, each written and reported as it is
+// solved (KeepGridSolved).
+bool RefineGridByGrid(const std::vector<int>& intervals_per_phase,
+                      const ShootingOptions& options,
+                      const std::string& output_dir,
+                      Refinement* refinement,
+                      std::string* error) {
+  const ShootingOptions with_checkpoints =
+      WithCheckpoints(options, refinement, output_dir);
+  for (int intervals : intervals_per_phase) {
+    if (!RefineOnFinerGrids({intervals}, with_checkpoints, refinement, error) ||
+        !KeepGridSolved(*refinement, options, output_dir, error)) {
+      return false;
+    }
+  }
+  return true;
+}
+
+// Prints a refinement's grids, sequence, energetic error and
+// re-simulation; its last grid is already in output_dir (KeepGridSolved).
+// The exit code: usable or not.
+int ReportRefinement(const Refinement& refinement,
+                     const ShootingOptions& options,
+                     const std::string& output_dir) {
+  const ShootingSolution& s = refinement.shooting;
+  const char* what = ObjectiveName(refinement);
+  if (refinement.grids.size() > 1) std::cout << GridTable(refinement);
+  const std::string extrapolation =
+      DescribeGridExtrapolation(ExtrapolateGrid(refinement.grids), what);
+  if (!extrapolation.empty()) std::cout << extrapolation << "\n";
+  std::cout << "contact sequence: "
+            << DescribeContactSequence(refinement.spec, s.phases) << "\n";
+  const std::string at_bound = DescribePhasesAtLowerBound(
+      refinement.spec, s.phases, options.min_phase_duration);
+  if (!at_bound.empty()) std::cout << at_bound << "\n";
+  std::cout << s.message << " (" << s.time_s << " s)\n"
+            << what << " collocation (" << ToString(refinement.spec.scheme)
+            << ") " << refinement.collocation_objective << ", " << what
+            << " shooting " << s.objective << ": energetic error "
+            << 100.0 * refinement.energetic_error << " %\n"
+            << "re-simulated: "
+            << (refinement.resimulation_error.empty()
+                    ? refinement.resimulation.summary
+                    : refinement.resimulation_error)
+            << "\n"
+            << "wrote " << output_dir << "/result.json\n";
+  return s.usable ? kUsable : kNotUsable;
+}
+
+// `refine SHOOTING_RESULT_DIR`: continues a saved shooting result on
+// --intervals (a multiple of its grid, or the same grid with other
+// --substeps: the integrator check) and then on --finer_intervals, from its
+// solution, penalty and multipliers. The options are the saved ones; the
+// shooting flags given override them.
+int ContinueRefinement(const ParsedCommandLine& command_line,
+                       const std::string& source) {
+  Refinement refinement;
+  ShootingOptions options;
+  ShootingOptions flags;
+  std::string error;
+  if (!ShootingFlags(&flags, &error)) return UsageError(error);
+  if (!ReadRefinement(source, &refinement, &options, &error)) {
+    return UsageError("refine: " + error);
+  }
+  const std::set<std::string>& set = command_line.set_flags;
+  if (set.count("substeps")) options.substeps = flags.substeps;
+  if (set.count("iterations_per_solve")) {
+    options.max_iterations_per_solve = flags.max_iterations_per_solve;
+  }
+  if (set.count("newton_iterations")) {
+    options.newton_iterations = flags.newton_iterations;
+  }
+  if (set.count("finer_grid_smoothing")) {
+    options.finer_grid_smoothing = flags.finer_grid_smoothing;
+  }
+  if (set.count("end_contact_constraints")) {
+    options.end_contact_constraints = flags.end_contact_constraints;
+  }
+  if (set.count("interior_clearance")) {
+    options.interior_clearance = flags.interior_clearance;
+  }
+  if (set.count("work_cost_per_stage")) {
+    options.work_cost_per_stage = flags.work_cost_per_stage;
+  }
+  if (set.count("time_gauge")) options.time_gauge = flags.time_gauge;
+  if (set.count("min_phase_duration")) {
+    options.min_phase_duration = flags.min_phase_duration;
+  }
+  if (set.count("num_threads")) options.num_threads = flags.num_threads;
+  if (set.count("node_spacing") &&
+      flags.node_spacing != refinement.shooting.node_spacing) {
+    return UsageError(std::string("refine SHOOTING_RESULT_DIR continues on "
+                                  "the result's own node spacing (") +
+                      ToString(refinement.shooting.node_spacing) +
+                      "): --node_spacing=" + ToString(flags.node_spacing) +
+                      " does not nest with it");
+  }
+  options.verbosity = Verbose() ? 1 : 0;
+  const int saved_grid = refinement.shooting.intervals_per_phase;
+  std::vector<int> grids;
+  if (set.count("intervals")) {
+    if (flags.intervals_per_phase % saved_grid != 0) {
+      return UsageError(
+          "--intervals=" + std::to_string(flags.intervals_per_phase) +
+          ": not a multiple of the result's " + std::to_string(saved_grid) +
+          " intervals per phase");
+    }
+    grids.push_back(flags.intervals_per_phase);
+  }
+  std::vector<int> finer;
+  if (!FinerIntervalsFlag(
+          grids.empty() ? saved_grid : grids.back(), &finer, &error)) {
+    return UsageError(error);
+  }
+  grids.insert(grids.end(), finer.begin(), finer.end());
+  if (grids.empty()) {
+    return UsageError(
+        "refine SHOOTING_RESULT_DIR continues the result: give --intervals=M "
+        "(a multiple of its " +
+        std::to_string(saved_grid) + ") or --finer_intervals=M1,M2,...");
+  }
+  // Beside the source by default: RESULT_DIR_m<intervals>_s<substeps>.
+  const std::filesystem::path source_dir = ResultDirectory(source);
+  const std::string output_dir =
+      set.count("output_dir") ? OutputDirectory(set, "")
+                              : source_dir.lexically_normal().string() + "_m" +
+                                    std::to_string(grids.back()) + "_s" +
+                                    std::to_string(options.substeps);
+  if (!RefineGridByGrid(grids, options, output_dir, &refinement, &error)) {
+    return UsageError("refine: " + error);
+  }
+  return ReportRefinement(refinement, options, output_dir);
+}
+
+int Refine(const ParsedCommandLine& command_line) {
+  if (command_line.positional.size() != 1) {
+    return UsageError("refine takes exactly one RESULT_DIR (got " +
+                      std::to_string(command_line.positional.size()) + ")");
+  }
+  const std::string& source = command_line.positional[0];
+  const bool is_sweep = std::filesystem::is_regular_file(
+      std::filesystem::path(source) / "sweep.json");
+  if (!is_sweep && command_line.set_flags.count("jobs")) {
+    return UsageError(
+        "--jobs: refine solves one problem for RESULT_DIR; --jobs applies "
+        "to refine SWEEP_DIR only (use --num_threads)");
+  }
+  // A shooting result continues on its own sequence; with --sequence it
+  // starts a new solve of that sequence below, as a collocation result does.
+  if (IsShootingResult(source) && SequenceFlag().empty()) {
+    return ContinueRefinement(command_line, source);
+  }
+  ShootingOptions options;
+  std::vector<int> finer_intervals;
+  std::string error;
+  if (!ShootingFlags(&options, &error) ||
+      !FinerIntervalsFlag(&finer_intervals, &error)) {
+    return UsageError(error);
+  }
+  options.verbosity = Verbose() ? 1 : 0;
+  if (is_sweep) {
+    if (!SequenceFlag().empty() || command_line.set_flags.count("output_dir")) {
+      return UsageError(
+          "refine SWEEP_DIR prescribes the sweep's walking and running "
+          "sequences and the swap walk's, and writes into SWEEP_DIR: "
+          "--sequence and --output_dir do not apply");
+    }
+    int jobs = 1;
+    if (!JobsFlag(&jobs, &error)) return UsageError(error);
+    return RefineSweep(source, options, jobs, finer_intervals);
+  }
+  // RESULT_DIR/shooting by default, for a shooting start too.
+  const std::filesystem::path source_dir = ResultDirectory(source);
+  const std::string output_dir =
+      command_line.set_flags.count("output_dir")
+          ? OutputDirectory(command_line.set_flags, "")
+          : (source_dir / "shooting").string();
+  Refinement refinement;
+  if (!RefineCollocationResult(
+          source,
+          WithCheckpoints(options, &refinement, output_dir),
+          SequenceFlag(),
+          &refinement,
+          &error)) {
+    return UsageError("refine: " + error);
+  }
+  if (!KeepGridSolved(refinement, options, output_dir, &error) ||
+      !RefineGridByGrid(
+          finer_intervals, options, output_dir, &refinement, &error)) {
+    return UsageError("refine: " + error);
+  }
+  return ReportRefinement(refinement, options, output_dir);
+}
+
+// Re-simulates a saved shooting result: the summary line and a row per
+// phase. Exit 0 when the sequence is reproduced (up to grazes), 1 when not.
+int Resimulate(const ParsedCommandLine& command_line) {
+  if (command_line.positional.size() != 1) {
+    return UsageError("resimulate takes exactly one RESULT_DIR (got " +
+                      std::to_string(command_line.positional.size()) + ")");
+  }
+  ProblemSpec spec;
+  ShootingSolution solution;
+  Resimulation resimulation;
+  std::string error;
+  if (!ReadShootingResult(
+          command_line.positional[0], &spec, &solution, &error) ||
+      !ResimulateShootingSolution(
+          spec, solution, ResimulationOptions(), &resimulation, &error)) {
+    return UsageError("resimulate: " + error);
+  }
+  const bool biped = spec.model == PlanarBiped::Name();
+  const auto foot = [&spec](int contact) -> std::string {
+    return contact < 0 ? "-" : ContactName(spec, contact);
+  };
+  char line[256];
+  std::cout << "| phase | contacts | duration | deviation | lowest gap (foot, "
+               "t) | lowest normal force (foot, t) | events (t) | verdict |\n"
+               "|---|---|---|---|---|---|---|---|\n";
+  for (size_t p = 0; p < resimulation.phases.size(); ++p) {
+    const ResimulatedPhase& phase = resimulation.phases[p];
+    std::string contacts;
+    for (int c = 0; c < (biped ? 2 : 1); ++c) {
+      if (phase.closed >> c & 1u) contacts += foot(c);
+    }
+    std::string events;
+    for (const HybridEvent& event : phase.events) {
+      std::snprintf(line,
+                    sizeof(line),
+                    "%s%s %s %.4g",
+                    events.empty() ? "" : ", ",
+                    event.kind == HybridEvent::Kind::kTouchdown ? "touchdown"
+                                                                : "lift-off",
+                    foot(event.contact).c_str(),
+                    event.t);
+      events += line;
+    }
+    if (phase.events_at_end > 0) {
+      events += (events.empty() ? "" : ", ") +
+                std::to_string(phase.events_at_end) +
+                " at the end without crossing";
+    }
+    std::snprintf(line,
+                  sizeof(line),
+                  "| %zu | %s | %.4g | %.2g | %.2g (%s, %.4g) | %.3g (%s, "
+                  "%.4g) | ",
+                  p,
+                  contacts.empty() ? "flight" : contacts.c_str(),
+                  phase.duration,
+                  phase.deviation,
+                  phase.lowest_gap,
+                  foot(phase.lowest_gap_contact).c_str(),
+                  phase.lowest_gap_time,
+                  phase.lowest_normal_force,
+                  foot(phase.lowest_normal_force_contact).c_str(),
+                  phase.lowest_normal_force_time);
+    const char* verdict = phase.unexpected_events == 0 &&
+                                  phase.matched_events == phase.expected_events
+                              ? "reproduced"
+                          : phase.grazed ? "grazed"
+                                         : "NOT reproduced";
+    std::cout << line << (events.empty() ? "none" : events) << " | " << verdict
+              << " |\n";
+  }
+  std::cout << "re-simulated: " << resimulation.summary << "\n";
+  return resimulation.reproduced_up_to_grazes ? kUsable : kNotUsable;
+}
+
+int Main(int argc, char** argv) {
+  ParsedCommandLine command_line;
+  std::string error;
+  if (!ParseCommandLine(argc, argv, &command_line, &error)) {
+    return UsageError(error);
+  }
+  if (command_line.help || command_line.command.empty()) {
+    std::cout << Usage();
+    return command_line.help ? kUsable : kUsageError;
+  }
+  // Ceres logs a warning each time Levenberg-Marquardt's linear solve fails
+  // ("CHOLMOD warning: Matrix not positive definite") and it retries with
+  // more damping: thousands of lines on a biped shooting solve. Only
+  // --verbose shows Ceres's warnings; its errors are always shown.
+  if (!Verbose()) FLAGS_minloglevel = google::GLOG_ERROR;
+  if (command_line.command == "solve") return Solve(command_line);
+  if (command_line.command == "check") return Check(command_line);
+  if (command_line.command == "compare") return Compare(command_line);
+  if (command_line.command == "sweep") return Sweep(command_line);
+  if (command_line.command == "plot") return Plot(command_line);
+  if (command_line.command == "refine") return Refine(command_line);
+  if (command_line.command == "resimulate") return Resimulate(command_line);
+  return UsageError("unknown command '" + command_line.command +
+                    "' (expected solve, check, compare, sweep, plot, refine "
+                    "or resimulate; see --help)");
+}
+
+}  // namespace
+}  // namespace cli
+}  // namespace ceres_gait
+
+int main(int argc, char** argv) {
+  google::InitGoogleLogging(argv[0]);
+  FLAGS_logtostderr = true;
+  return ceres_gait::cli::Main(argc, argv);
+}

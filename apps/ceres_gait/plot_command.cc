@@ -1,0 +1,119 @@
+#include "apps/ceres_gait/plot_command.h"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include "nlohmann/json.hpp"
+
+#ifndef CERES_GAIT_SCRIPTS_DIR
+#define CERES_GAIT_SCRIPTS_DIR "scripts"
+#endif
+
+namespace ceres_gait {
+namespace cli {
+namespace {
+
+std::string Environment(const char* name, const std::string& fallback) {
+  const char* value = std::getenv(name);
+  return value != nullptr && *value != '\0' ? value : fallback;
+}
+
+// The parsed JSON file, or false when it does not exist or is malformed.
+bool ReadJson(const std::string& path,
+              nlohmann::json* document,
+              bool* exists,
+              std::string* error) {
+  std::ifstream file(path);
+  *exists = static_cast<bool>(file);
+  if (!*exists) return false;
+  std::stringstream text;
+  text << file.rdbuf();
+  try {
+    *document = nlohmann::json::parse(text.str());
+  } catch (const nlohmann::json::parse_error& parse_error) {
+    *error = path + ": JSON: " + parse_error.what();
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+bool PlotCommandFor(const std::string& directory,
+                    std::vector<std::string>* command,
+                    std::string* error) {
+  const std::string scripts =
+      Environment("CERES_GAIT_SCRIPTS_DIR", CERES_GAIT_SCRIPTS_DIR);
+  const std::string python =
+      Environment("CERES_GAIT_PYTHON", "/usr/bin/python3");
+  nlohmann::json document;
+  bool exists = false;
+  error->clear();
+  if (ReadJson(directory + "/sweep.json", &document, &exists, error)) {
+    if (document.value("parameter", "") == "speed") {
+      *command = {python, scripts + "/plot_sweep.py", directory};
+    } else {
+      *command = {
+          python, scripts + "/plot_active_hopper.py", "sweep", directory};
+    }
+    return true;
+  }
+  if (exists) return false;
+  std::ifstream comparison(directory + "/comparison.json");
+  if (comparison) {
+    *command = {python, scripts + "/plot_passive_hopper.py", directory};
+    return true;
+  }
+  if (ReadJson(directory + "/result.json", &document, &exists, error)) {
+    const bool half_stride = document.contains("problem") &&
+                             document["problem"].is_object() &&
+                             document["problem"].contains("half_stride");
+    if (half_stride) {
+      // Two scripts: a shell runs them in turn and fails with the first.
+      *command = {"/bin/sh",
+                  "-c",
+                  "\"$0\" \"$1\"/plot_biped.py gait \"$2\" \"$2\" && "
+                  "\"$0\" \"$1\"/plot_biped.py animate "
+                  "\"$2\"/animation.gif \"$2\"",
+                  python,
+                  scripts,
+                  directory};
+    } else {
+      *command = {python,
+                  scripts + "/plot_active_hopper.py",
+                  "trajectories",
+                  directory + "/trajectory",
+                  directory};
+    }
+    return true;
+  }
+  if (!exists) {
+    *error = "plot: " + directory +
+             " holds no sweep.json, comparison.json or result.json";
+  }
+  return false;
+}
+
+int RunCommand(const std::vector<std::string>& command) {
+  std::vector<char*> arguments;
+  for (const std::string& argument : command) {
+    arguments.push_back(const_cast<char*>(argument.c_str()));
+  }
+  arguments.push_back(nullptr);
+  const pid_t child = fork();
+  if (child < 0) return 127;
+  if (child == 0) {
+    execv(arguments[0], arguments.data());
+    _exit(127);
+  }
+  int status = 0;
+  if (waitpid(child, &status, 0) < 0) return 127;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+}  // namespace cli
+}  // namespace ceres_gait

@@ -1,0 +1,153 @@
+// The dynamics defect of one interval as a ceres::CostFunction with exact
+// Jacobians assembled from ForwardDynamicsJacobian, for both schemes:
+//
+//   r[0:n]  = (q_{k+1} - q_k) / h - v,  v_i = (q'_{k+1,i} + q'_{k,i}) / 2 for
+//             the trapezoidal coordinates, q'_{k+1,i} for the others
+//                                                                [velocity]
+//   r[n:2n] = (q'_{k+1} - q'_k) / h
+//             - (w1 F(q_{k+1}, q'_{k+1}, tau_{k+1}, lambda_{k+1})
+//                + w0 F(q_k, q'_k, tau_{k+1}, lambda_{k+1}))     [acceleration]
+//
+// Backward Euler (BackwardEulerDynamics, eq. 7): no trapezoidal coordinate,
+// (w1, w0) = (1, 0). Partial trapezoid (PartialTrapezoidalDynamics, eqs. 8
+// and 11): the continuous coordinates q-bar are trapezoidal, (w1, w0) =
+// (1/2, 1/2). The templated functors in backward_euler_dynamics.h and
+// partial_trapezoidal_dynamics.h hold the same formulas for automatic
+// differentiation (and the tests compare the two); their Create() returns
+// this class, whose Jacobian evaluation differentiates the model with Jets of
+// n and n + nu directions instead of one Jet of 4n + nu + nc + 1 (measured on
+// the biped, N = 40: see tests/residuals/dynamics_cost_function_test.cc and
+// DESIGN.md section 7).
+//
+// Parameter blocks, in order:
+//   q_k [n], q'_k [n], q_{k+1} [n], q'_{k+1} [n], tau_{k+1} [kNumInputs],
+//   lambda_{k+1} [kNumContactForces], h [1].
+#ifndef CERES_GAIT_RESIDUALS_DYNAMICS_COST_FUNCTION_H_
+#define CERES_GAIT_RESIDUALS_DYNAMICS_COST_FUNCTION_H_
+
+#include <array>
+
+#include "ceres/sized_cost_function.h"
+#include "ceres_gait/numerics/eigen_types.h"
+#include "ceres_gait/residuals/forward_dynamics_jacobian.h"
+
+namespace ceres_gait {
+
+template <typename Model>
+class DynamicsCostFunction
+    : public ceres::SizedCostFunction<2 * Model::kNumCoordinates,
+                                      Model::kNumCoordinates,
+                                      Model::kNumCoordinates,
+                                      Model::kNumCoordinates,
+                                      Model::kNumCoordinates,
+                                      Model::kNumInputs,
+                                      Model::kNumContactForces,
+                                      1> {
+ public:
+  static constexpr int kN = Model::kNumCoordinates;
+  static constexpr int kNu = Model::kNumInputs;
+  static constexpr int kNc = Model::kNumContactForces;
+
+  // trapezoidal[i]: coordinate i has a trapezoidal position rule;
+  // `start_weight` is w0 (0 for backward Euler, 1/2 for the partial trapezoid);
+  // w1 = 1 - w0.
+  DynamicsCostFunction(const Model& model,
+                       const std::array<bool, kN>& trapezoidal,
+                       double start_weight)
+      : model_(model), start_weight_(start_weight) {
+    for (int i = 0; i < kN; ++i) {
+      end_share_[i] = trapezoidal[i] ? 0.5 : 1.0;
+      start_share_[i] = trapezoidal[i] ? 0.5 : 0.0;
+    }
+  }
+
+  bool Evaluate(double const* const* parameters,
+                double* residuals,
+                double** jacobians) const override {
+    const Vec<double, kN> q0 = ConstVecMap<double, kN>(parameters[0]);
+    const Vec<double, kN> qd0 = ConstVecMap<double, kN>(parameters[1]);
+    const Vec<double, kN> q1 = ConstVecMap<double, kN>(parameters[2]);
+    const Vec<double, kN> qd1 = ConstVecMap<double, kN>(parameters[3]);
+    const Vec<double, kNu> tau = ConstVecMap<double, kNu>(parameters[4]);
+    const Vec<double, kNc> lambda = ConstVecMap<double, kNc>(parameters[5]);
+    const double h = parameters[6][0];
+    const double w0 = start_weight_;
+    const double w1 = 1.0 - start_weight_;
+    const bool with_jacobian = jacobians != nullptr;
+
+    ForwardDynamicsJacobian<Model> end, start;
+    EvaluateForwardDynamics(model_, q1, qd1, tau, lambda, with_jacobian, &end);
+    const bool has_start = w0 != 0.0;
+    if (has_start) {
+      EvaluateForwardDynamics(
+          model_, q0, qd0, tau, lambda, with_jacobian, &start);
+    }
+    const Vec<double, kN>& share1 = end_share_;
+    const Vec<double, kN>& share0 = start_share_;
+    VecMap<double, 2 * kN> r(residuals);
+    r.template head<kN>() =
+        (q1 - q0) / h - share1.cwiseProduct(qd1) - share0.cwiseProduct(qd0);
+    Vec<double, kN> acceleration = w1 * end.acceleration;
+    if (has_start) acceleration += w0 * start.acceleration;
+    r.template tail<kN>() = (qd1 - qd0) / h - acceleration;
+    if (!with_jacobian) return true;
+
+    const auto block = [&](int index, int cols) {
+      return Eigen::Map<
+          Eigen::Matrix<double, 2 * kN, Eigen::Dynamic, Eigen::RowMajor>>(
+          jacobians[index], 2 * kN, cols);
+    };
+    const Mat<double, kN, kN> identity = Mat<double, kN, kN>::Identity();
+    if (jacobians[0] != nullptr) {  // q_k
+      auto j = block(0, kN);
+      j.template topRows<kN>() = -identity / h;
+      j.template bottomRows<kN>().setZero();
+      if (has_start) j.template bottomRows<kN>() = -w0 * start.d_q;
+    }
+    if (jacobians[1] != nullptr) {  // q'_k
+      auto j = block(1, kN);
+      j.template topRows<kN>() = -Mat<double, kN, kN>(share0.asDiagonal());
+      j.template bottomRows<kN>() = -identity / h;
+      if (has_start) j.template bottomRows<kN>() -= w0 * start.d_qd;
+    }
+    if (jacobians[2] != nullptr) {  // q_{k+1}
+      auto j = block(2, kN);
+      j.template topRows<kN>() = identity / h;
+      j.template bottomRows<kN>() = -w1 * end.d_q;
+    }
+    if (jacobians[3] != nullptr) {  // q'_{k+1}
+      auto j = block(3, kN);
+      j.template topRows<kN>() = -Mat<double, kN, kN>(share1.asDiagonal());
+      j.template bottomRows<kN>() = identity / h - w1 * end.d_qd;
+    }
+    if (jacobians[4] != nullptr) {  // tau_{k+1}
+      auto j = block(4, kNu);
+      j.template topRows<kN>().setZero();
+      j.template bottomRows<kN>() = -w1 * end.d_tau;
+      if (has_start) j.template bottomRows<kN>() -= w0 * start.d_tau;
+    }
+    if (jacobians[5] != nullptr) {  // lambda_{k+1}
+      auto j = block(5, kNc);
+      j.template topRows<kN>().setZero();
+      j.template bottomRows<kN>() = -w1 * end.d_lambda;
+      if (has_start) j.template bottomRows<kN>() -= w0 * start.d_lambda;
+    }
+    if (jacobians[6] != nullptr) {  // h
+      VecMap<double, 2 * kN> j(jacobians[6]);
+      j.template head<kN>() = -(q1 - q0) / (h * h);
+      j.template tail<kN>() = -(qd1 - qd0) / (h * h);
+    }
+    return true;
+  }
+
+ private:
+  Model model_;
+  double start_weight_;
+  // d v / d q'_{k+1} and d v / d q'_k per coordinate.
+  Vec<double, kN> end_share_;
+  Vec<double, kN> start_share_;
+};
+
+}  // namespace ceres_gait
+
+#endif  // CERES_GAIT_RESIDUALS_DYNAMICS_COST_FUNCTION_H_
