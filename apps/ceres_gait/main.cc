@@ -18,7 +18,7 @@
 #include "ceres_gait/homotopy/multi_start.h"
 #include "ceres_gait/io/result_reader.h"
 #include "ceres_gait/io/result_writer.h"
-#include "ceres_gait/models/planar_biped.h"
+#include "ceres_gait/models/model_catalog.h"
 #include "ceres_gait/shooting/resimulation.h"
 #include "ceres_gait/studies/apex_sweep.h"
 #include "ceres_gait/studies/grid_extrapolation.h"
@@ -635,7 +635,9 @@ int Resimulate(const ParsedCommandLine& command_line) {
           spec, solution, ResimulationOptions(), &resimulation, &error)) {
     return UsageError("resimulate: " + error);
   }
-  const bool biped = spec.model == PlanarBiped::Name();
+  ModelDescription model;
+  FindModelDescription(spec.model, &model);
+  const int num_contacts = static_cast<int>(model.contacts.size());
   const auto foot = [&spec](int contact) -> std::string {
     return contact < 0 ? "-" : ContactName(spec, contact);
   };
@@ -646,7 +648,7 @@ int Resimulate(const ParsedCommandLine& command_line) {
   for (size_t p = 0; p < resimulation.phases.size(); ++p) {
     const ResimulatedPhase& phase = resimulation.phases[p];
     std::string contacts;
-    for (int c = 0; c < (biped ? 2 : 1); ++c) {
+    for (int c = 0; c < num_contacts; ++c) {
       if (phase.closed >> c & 1u) contacts += foot(c);
     }
     std::string events;

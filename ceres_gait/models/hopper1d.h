@@ -85,6 +85,11 @@ class Hopper1D {
   static std::array<const char*, kNumContactForces> ContactForceNames() {
     return {"lambda_y"};
   }
+  // The name of each contact, in phase names
+  // (ceres_gait/models/model_catalog.h).
+  static std::array<const char*, kNumContacts> ContactNames() {
+    return {"foot"};
+  }
   // Index into lambda of the normal force of contact `foot`.
   static int NormalForceIndex(int /*foot*/) { return 0; }
   // Index into lambda of the tangential force of contact `foot`, or -1 when

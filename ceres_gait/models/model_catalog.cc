@@ -2,10 +2,9 @@
 
 #include <algorithm>
 
-#include "ceres_gait/models/hopper1d.h"
+#include "ceres_gait/models/model_dispatch.h"
 #include "ceres_gait/models/model_parameters.h"
 #include "ceres_gait/models/model_traits.h"
-#include "ceres_gait/models/planar_biped.h"
 
 namespace ceres_gait {
 namespace {
@@ -29,6 +28,7 @@ ModelDescription Describe() {
   for (const char* name : Model::ContactForceNames()) {
     model.contact_forces.push_back(name);
   }
+  for (const char* name : Model::ContactNames()) model.contacts.push_back(name);
   for (int index : Model::MotorCoordinates()) {
     model.motor_coordinates.push_back(index);
   }
@@ -44,8 +44,13 @@ ModelDescription Describe() {
 }
 
 const std::vector<ModelDescription>& Catalog() {
-  static const std::vector<ModelDescription> catalog = {
-      Describe<Hopper1D>(), Describe<PlanarBiped>()};
+  static const std::vector<ModelDescription> catalog = [] {
+    std::vector<ModelDescription> models;
+    ForEachModel([&](auto tag) {
+      models.push_back(Describe<typename decltype(tag)::type>());
+    });
+    return models;
+  }();
   return catalog;
 }
 
@@ -66,6 +71,38 @@ std::string KnownModelNames() {
   for (const ModelDescription& entry : Catalog()) {
     if (!names.empty()) names += ", ";
     names += entry.name;
+  }
+  return names;
+}
+
+std::string ContactSetName(const ModelDescription& model, unsigned closed) {
+  if (closed == 0) return "flight";
+  if (model.contacts.size() == 1) return "stance";
+  std::string name;
+  for (size_t c = 0; c < model.contacts.size(); ++c) {
+    if (closed >> c & 1u) name += model.contacts[c];
+  }
+  return name;
+}
+
+bool ParseContactSet(const ModelDescription& model,
+                     const std::string& name,
+                     unsigned* closed) {
+  const unsigned num_sets = 1u << model.contacts.size();
+  for (unsigned set = 0; set < num_sets; ++set) {
+    if (name == ContactSetName(model, set)) {
+      *closed = set;
+      return true;
+    }
+  }
+  return false;
+}
+
+std::string ContactSetNames(const ModelDescription& model) {
+  std::string names;
+  const unsigned num_sets = 1u << model.contacts.size();
+  for (unsigned set = 0; set < num_sets; ++set) {
+    names += (set > 0 ? ", " : "") + ContactSetName(model, set);
   }
   return names;
 }

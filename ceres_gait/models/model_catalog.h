@@ -15,6 +15,8 @@ struct ModelDescription {
   std::vector<std::string> coordinates;
   std::vector<std::string> inputs;
   std::vector<std::string> contact_forces;
+  // The name of each contact (foot), as phase names spell them.
+  std::vector<std::string> contacts;
   // Index of the motor coordinate driven by each input (for actuator work).
   std::vector<int> motor_coordinates;
   // The model has a left/right mirror (half-stride gaits) and swinging legs
@@ -34,6 +36,18 @@ bool FindModelDescription(const std::string& name, ModelDescription* model);
 
 // "hopper1d, ..." for error messages.
 std::string KnownModelNames();
+
+// The name of a set of closed contacts (bit c of `closed`: contact c is
+// closed), as contact sequences spell phases: "flight" when none is closed;
+// "stance" for the one contact of a one-contact model; otherwise the names of
+// the closed contacts in order ("L", "R", "LR" for the biped).
+std::string ContactSetName(const ModelDescription& model, unsigned closed);
+// The inverse of ContactSetName: false when `name` names no set of `model`.
+bool ParseContactSet(const ModelDescription& model,
+                     const std::string& name,
+                     unsigned* closed);
+// Every phase name of `model`, "flight, L, R, LR", for error messages.
+std::string ContactSetNames(const ModelDescription& model);
 
 // Index of `name` in `names`, or -1.
 int IndexOf(const std::vector<std::string>& names, const std::string& name);

@@ -182,6 +182,11 @@ class PlanarBiped {
   static std::array<const char*, kNumContactForces> ContactForceNames() {
     return {"lambda_xL", "lambda_yL", "lambda_xR", "lambda_yR"};
   }
+  // The name of each contact, in phase names
+  // (ceres_gait/models/model_catalog.h).
+  static std::array<const char*, kNumContacts> ContactNames() {
+    return {"L", "R"};
+  }
   // Index into lambda of the normal force of contact `foot`.
   static int NormalForceIndex(int foot) { return 2 * foot + 1; }
   // Index into lambda of the tangential force of contact `foot`.

@@ -11,11 +11,10 @@
 
 #include "ceres/ceres.h"
 #include "ceres_gait/models/contact_dynamics.h"
-#include "ceres_gait/models/hopper1d.h"
 #include "ceres_gait/models/model_catalog.h"
+#include "ceres_gait/models/model_dispatch.h"
 #include "ceres_gait/models/model_parameters.h"
 #include "ceres_gait/models/model_traits.h"
-#include "ceres_gait/models/planar_biped.h"
 #include "ceres_gait/numerics/fixed_size_cholesky.h"
 #include "ceres_gait/numerics/runge_kutta.h"
 #include "ceres_gait/residuals/augmented_lagrangian_cost_function.h"
@@ -1073,28 +1072,20 @@ bool SolveForNamedModel(const ProblemSpec& spec,
     *error = "initial guess: not a finite trajectory of model " + spec.model;
     return false;
   }
-  if (spec.model == Hopper1D::Name()) {
-    return SolveForModel<Hopper1D>(spec,
-                                   description,
-                                   collocation,
-                                   coarse,
-                                   phases,
-                                   options,
-                                   solution,
-                                   error);
-  }
-  if (spec.model == PlanarBiped::Name()) {
-    return SolveForModel<PlanarBiped>(spec,
-                                      description,
-                                      collocation,
-                                      coarse,
-                                      phases,
-                                      options,
-                                      solution,
-                                      error);
-  }
-  *error = "model.name: '" + spec.model + "' has no shooting reference";
-  return false;
+  return DispatchOnModel(
+      spec.model,
+      [&](auto tag) {
+        using Model = typename decltype(tag)::type;
+        return SolveForModel<Model>(spec,
+                                    description,
+                                    collocation,
+                                    coarse,
+                                    phases,
+                                    options,
+                                    solution,
+                                    error);
+      },
+      error);
 }
 
 }  // namespace
@@ -1104,16 +1095,14 @@ bool ContactSequenceOf(const ProblemSpec& spec,
                        const ShootingOptions& options,
                        std::vector<ShootingPhase>* phases,
                        std::string* error) {
-  if (spec.model == Hopper1D::Name()) {
-    return SequenceForModel<Hopper1D>(
-        spec, collocation, options, phases, error);
-  }
-  if (spec.model == PlanarBiped::Name()) {
-    return SequenceForModel<PlanarBiped>(
-        spec, collocation, options, phases, error);
-  }
-  *error = "model.name: '" + spec.model + "' has no shooting reference";
-  return false;
+  return DispatchOnModel(
+      spec.model,
+      [&](auto tag) {
+        using Model = typename decltype(tag)::type;
+        return SequenceForModel<Model>(
+            spec, collocation, options, phases, error);
+      },
+      error);
 }
 
 bool SolveMultipleShooting(const ProblemSpec& spec,
@@ -1172,14 +1161,17 @@ bool SolveMultipleShootingOnFinerGrid(const ProblemSpec& spec,
 }
 
 std::string ContactName(const ProblemSpec& spec, int contact) {
-  if (spec.model == PlanarBiped::Name()) return contact == 0 ? "L" : "R";
-  return "foot";
+  ModelDescription model;
+  FindModelDescription(spec.model, &model);
+  return 0 <= contact && contact < static_cast<int>(model.contacts.size())
+             ? model.contacts[contact]
+             : "foot";
 }
 
 std::string ContactSetName(const ProblemSpec& spec, unsigned closed) {
-  if (closed == 0) return "flight";
-  if (spec.model != PlanarBiped::Name()) return "stance";
-  return std::string((closed & 1u) ? "L" : "") + ((closed & 2u) ? "R" : "");
+  ModelDescription model;
+  FindModelDescription(spec.model, &model);
+  return ContactSetName(model, closed);
 }
 
 std::string DescribeContactSequence(const ProblemSpec& spec,

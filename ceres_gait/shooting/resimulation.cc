@@ -6,10 +6,9 @@
 #include <cstdio>
 #include <limits>
 
-#include "ceres_gait/models/hopper1d.h"
+#include "ceres_gait/models/model_dispatch.h"
 #include "ceres_gait/models/model_parameters.h"
 #include "ceres_gait/models/model_traits.h"
-#include "ceres_gait/models/planar_biped.h"
 #include "ceres_gait/shooting/solution_shape.h"
 
 namespace ceres_gait {
@@ -391,16 +390,14 @@ bool ResimulateShootingSolution(const ProblemSpec& spec,
                                 const ResimulationOptions& options,
                                 Resimulation* resimulation,
                                 std::string* error) {
-  if (spec.model == Hopper1D::Name()) {
-    return ResimulateForModel<Hopper1D>(
-        spec, solution, options, resimulation, error);
-  }
-  if (spec.model == PlanarBiped::Name()) {
-    return ResimulateForModel<PlanarBiped>(
-        spec, solution, options, resimulation, error);
-  }
-  *error = "model.name: '" + spec.model + "' has no event-driven simulation";
-  return false;
+  return DispatchOnModel(
+      spec.model,
+      [&](auto tag) {
+        using Model = typename decltype(tag)::type;
+        return ResimulateForModel<Model>(
+            spec, solution, options, resimulation, error);
+      },
+      error);
 }
 
 }  // namespace ceres_gait

@@ -12,10 +12,9 @@
 
 #include "ceres_gait/io/atomic_file.h"
 #include "ceres_gait/io/result_reader.h"
-#include "ceres_gait/models/hopper1d.h"
 #include "ceres_gait/models/model_catalog.h"
+#include "ceres_gait/models/model_dispatch.h"
 #include "ceres_gait/models/model_parameters.h"
-#include "ceres_gait/models/planar_biped.h"
 #include "ceres_gait/shooting/solution_shape.h"
 #include "ceres_gait/solvers/constraint_set.h"
 #include "ceres_gait/studies/grid_extrapolation.h"
@@ -66,15 +65,12 @@ std::vector<double> Energies(const ProblemSpec& spec,
       energies.push_back(model.KineticEnergy(q, qd) + model.PotentialEnergy(q));
     }
   };
-  if (spec.model == Hopper1D::Name()) {
-    Hopper1DParameters p;
+  VisitModel(spec.model, [&](auto tag) {
+    using Model = typename decltype(tag)::type;
+    typename Model::Parameters p;
     ApplyParameterMap(spec.model_parameters, &p, &error);
-    compute(Hopper1D(p));
-  } else if (spec.model == PlanarBiped::Name()) {
-    PlanarBipedParameters p;
-    ApplyParameterMap(spec.model_parameters, &p, &error);
-    compute(PlanarBiped(p));
-  }
+    compute(Model(p));
+  });
   return energies;
 }
 
@@ -401,8 +397,8 @@ bool ParseShootingResult(const std::string& file,
       !ParseNodeSpacing(spacing.get<std::string>(), &solution->node_spacing)) {
     return fail("shooting.node_spacing", "must be uniform or cosine");
   }
-  const bool biped = spec->model == PlanarBiped::Name();
-  const int num_contacts = biped ? 2 : 1;
+  ModelDescription model;
+  FindModelDescription(spec->model, &model);
   const json& phases = root.value("phases", json::array());
   if (!phases.is_array() || phases.empty()) return fail("phases", "missing");
   for (size_t p = 0; p < phases.size(); ++p) {
@@ -419,14 +415,14 @@ bool ParseShootingResult(const std::string& file,
     for (const json& contact : phase["contacts"]) {
       const std::string name =
           contact.is_string() ? contact.get<std::string>() : std::string();
-      int found = -1;
-      for (int c = 0; c < num_contacts; ++c) {
-        if (name == ContactName(*spec, c)) found = c;
-      }
+      const int found = IndexOf(model.contacts, name);
       if (found < 0) {
-        return fail(
-            field + ".contacts",
-            "unknown contact '" + name + "'" + (biped ? " (L, R)" : " (foot)"));
+        std::string known;
+        for (const std::string& foot : model.contacts) {
+          known += (known.empty() ? "" : ", ") + foot;
+        }
+        return fail(field + ".contacts",
+                    "unknown contact '" + name + "' (" + known + ")");
       }
       parsed.closed |= 1u << found;
     }
@@ -763,23 +759,17 @@ bool ParseContactSequence(const ProblemSpec& spec,
     for (ShootingPhase& phase : *phases) phase.duration = -phase.duration;
     return true;
   }
-  const bool biped = spec.model == PlanarBiped::Name();
+  ModelDescription model;
+  FindModelDescription(spec.model, &model);
   std::stringstream items(text);
   std::string item;
   while (std::getline(items, item, ',')) {
     const size_t colon = item.find(':');
     const std::string name = item.substr(0, colon);
     ShootingPhase phase;
-    if (name == "flight") {
-      phase.closed = 0;
-    } else if (!biped && name == "stance") {
-      phase.closed = 1;
-    } else if (biped && (name == "L" || name == "R" || name == "LR")) {
-      phase.closed = (name.find('L') != std::string::npos ? 1u : 0u) |
-                     (name.find('R') != std::string::npos ? 2u : 0u);
-    } else {
-      *error = "sequence '" + text + "': unknown phase '" + name +
-               (biped ? "' (flight, L, R, LR)" : "' (flight, stance)");
+    if (!ParseContactSet(model, name, &phase.closed)) {
+      *error = "sequence '" + text + "': unknown phase '" + name + "' (" +
+               ContactSetNames(model) + ")";
       return false;
     }
     if (colon != std::string::npos) {

@@ -8,10 +8,9 @@
 
 #include "ceres/manifold.h"
 #include "ceres_gait/models/continuous_coordinates.h"
-#include "ceres_gait/models/hopper1d.h"
+#include "ceres_gait/models/model_dispatch.h"
 #include "ceres_gait/models/model_parameters.h"
 #include "ceres_gait/models/model_traits.h"
-#include "ceres_gait/models/planar_biped.h"
 #include "ceres_gait/residuals/contact_complementarity.h"
 #include "ceres_gait/residuals/coordinate_limits.h"
 #include "ceres_gait/residuals/fixed_values.h"
@@ -551,16 +550,14 @@ bool BuildGaitProblem(const ProblemSpec& spec,
     *error = "time: the spec needs knots >= 2 and h > 0";
     return false;
   }
-  if (spec.model == Hopper1D::Name()) {
-    return BuildForModel<Hopper1D>(
-        spec, description, initial_guess, problem, error);
-  }
-  if (spec.model == PlanarBiped::Name()) {
-    return BuildForModel<PlanarBiped>(
-        spec, description, initial_guess, problem, error);
-  }
-  *error = "model.name: '" + spec.model + "' cannot be transcribed";
-  return false;
+  return DispatchOnModel(
+      spec.model,
+      [&](auto tag) {
+        using Model = typename decltype(tag)::type;
+        return BuildForModel<Model>(
+            spec, description, initial_guess, problem, error);
+      },
+      error);
 }
 
 }  // namespace ceres_gait
