@@ -14,9 +14,9 @@
 // are soft constraints; scale them with ceres::ScaledLoss, or wrap them in an
 // AugmentedLagrangianCostFunction (residuals/augmented_lagrangian_cost_
 // function.h) for the exact constraints the gait optimiser uses. The
-// inequalities (friction cone, no slip) are g <= 0 and must be wrapped as
-// ConstraintKind::kInequality. Formulas and units are in each residual's
-// header, named below.
+// inequalities (friction cone, no slip, coordinate limits, time-step bounds)
+// are g <= 0 and must be wrapped as ConstraintKind::kInequality. Formulas and
+// units are in each residual's header, named below.
 //
 // Model requirements: MassMatrix, GeneralizedForces, ContactJacobian,
 // ContactGaps, NormalForceIndex and the size constants for dynamics and
@@ -35,6 +35,7 @@
 #include "ceres_gait/models/continuous_coordinates.h"
 #include "ceres_gait/residuals/backward_euler_dynamics.h"
 #include "ceres_gait/residuals/contact_complementarity.h"
+#include "ceres_gait/residuals/coordinate_limits.h"
 #include "ceres_gait/residuals/coordinate_measurement.h"
 #include "ceres_gait/residuals/fixed_values.h"
 #include "ceres_gait/residuals/friction_cone.h"
@@ -44,6 +45,7 @@
 #include "ceres_gait/residuals/periodic_state.h"
 #include "ceres_gait/residuals/positive_power_cost.h"
 #include "ceres_gait/residuals/positive_work_cost.h"
+#include "ceres_gait/residuals/time_step_bounds.h"
 #include "ceres_gait/residuals/trapezoidal_positive_work_cost.h"
 #include "ceres_gait/transcription/metrics.h"
 #include "ceres_gait/transcription/scheme.h"
@@ -184,6 +186,27 @@ ceres::CostFunction* CreateFixedValuesResidual(
     std::vector<std::pair<int, double>> index_and_value) {
   return FixedValues<Model::kNumCoordinates>::Create(
       std::move(index_and_value));
+}
+
+// ---- limits ---------------------------------------------------------------
+
+// Box limits |q[index_j] - center_j| <= limit_j on selected entries of one q
+// block, g <= 0 (ceres_gait/residuals/coordinate_limits.h), 2 rows per
+// limited entry. Blocks: q_k [n].
+template <typename Model>
+ceres::CostFunction* CreateCoordinateLimitsConstraint(
+    std::vector<typename CoordinateLimits<Model::kNumCoordinates>::Limit>
+        limits) {
+  return CoordinateLimits<Model::kNumCoordinates>::Create(std::move(limits));
+}
+
+// Bounds h_min <= h <= h_max on a free time step, g = ((h_min - h) / h_scale,
+// (h - h_max) / h_scale) <= 0 (ceres_gait/residuals/time_step_bounds.h).
+// Blocks: h [1].
+inline ceres::CostFunction* CreateTimeStepBoundsConstraint(double h_min,
+                                                           double h_max,
+                                                           double h_scale) {
+  return TimeStepBounds::Create(h_min, h_max, h_scale);
 }
 
 // ---- tracking -------------------------------------------------------------
