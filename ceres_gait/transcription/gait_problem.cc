@@ -11,18 +11,12 @@
 #include "ceres_gait/models/model_dispatch.h"
 #include "ceres_gait/models/model_parameters.h"
 #include "ceres_gait/models/model_traits.h"
-#include "ceres_gait/residuals/contact_complementarity.h"
 #include "ceres_gait/residuals/coordinate_limits.h"
-#include "ceres_gait/residuals/fixed_values.h"
-#include "ceres_gait/residuals/friction_cone.h"
-#include "ceres_gait/residuals/mirrored_periodicity.h"
-#include "ceres_gait/residuals/no_slip.h"
-#include "ceres_gait/residuals/periodic_state.h"
-#include "ceres_gait/residuals/time_step_bounds.h"
 #include "ceres_gait/transcription/generic_guess.h"
 #include "ceres_gait/transcription/loss_functions.h"
 #include "ceres_gait/transcription/metrics.h"
 #include "ceres_gait/transcription/residual_factories.h"
+#include "ceres_gait/transcription/trajectory_blocks.h"
 #include "glog/logging.h"
 
 namespace ceres_gait {
@@ -175,39 +169,49 @@ class GroupLossFunctions {
   std::map<ResidualGroup, ceres::LossFunction*> created_;
 };
 
-// Adds one augmented-Lagrangian constraint block to the problem and the set,
-// under its group's loss.
-void AddConstraint(ceres::CostFunction* constraint,
-                   ConstraintGroup group,
-                   int knot,
-                   std::vector<double*> parameters,
-                   GroupLossFunctions* losses,
-                   ceres::Problem* problem,
-                   ConstraintSet* constraints,
-                   ConstraintKind kind = ConstraintKind::kEquality) {
-  constraints->AddConstraint(constraint,
-                             group,
-                             knot,
-                             std::move(parameters),
-                             problem,
-                             kind,
-                             losses->For(LossGroupOf(group)));
-}
+// The problem under construction and the per-group losses its blocks share.
+struct GaitProblemAssembly {
+  GaitProblem* problem;
+  GroupLossFunctions* losses;
 
-template <typename Model>
-bool BuildForModel(const ProblemSpec& spec,
-                   const ModelDescription& description,
-                   const Trajectory* initial_guess,
-                   std::unique_ptr<GaitProblem>* out,
-                   std::string* error) {
-  constexpr int kN = Model::kNumCoordinates;
-  typename Model::Parameters parameters;
-  if (!ModelParametersOf(spec.model_parameters, &parameters, error)) {
-    return false;
+  const ProblemSpec& spec() const { return problem->spec(); }
+  const ModelDescription& description() const { return problem->model(); }
+  Trajectory* trajectory() const { return problem->mutable_trajectory(); }
+  ceres::LossFunction* LossFor(ConstraintGroup group) const {
+    return losses->For(LossGroupOf(group));
   }
-  const Model model(parameters);
-  const std::array<bool, kN> continuous = DetectContinuousCoordinates(model);
+  // Adds one augmented-Lagrangian constraint block to the problem and its
+  // constraint set, under its group's loss.
+  void AddConstraint(ceres::CostFunction* constraint,
+                     ConstraintGroup group,
+                     int knot,
+                     std::vector<double*> parameters,
+                     ConstraintKind kind = ConstraintKind::kEquality) const {
+    problem->mutable_constraints()->AddConstraint(constraint,
+                                                  group,
+                                                  knot,
+                                                  std::move(parameters),
+                                                  problem->mutable_problem(),
+                                                  kind,
+                                                  LossFor(group));
+  }
+};
 
+// The coordinates the spec locks and the initial entries it fixes, as
+// indices into q.
+struct InitialStateIndices {
+  std::vector<int> locked;  // ascending
+  // (index, value) of the fixed initial q and q' entries of coordinates that
+  // are not locked (a locked coordinate holds its initial q at every knot).
+  std::vector<std::pair<int, double>> fixed_q;
+  std::vector<std::pair<int, double>> fixed_qd;
+};
+
+// The model functions the GaitProblem evaluates after building, bound to
+// `model`.
+template <typename Model>
+GaitProblem::ModelFunctions BindModelFunctions(const Model& model) {
+  constexpr int kN = Model::kNumCoordinates;
   GaitProblem::ModelFunctions functions;
   functions.contact_gaps = [model](const double* q, double* gaps) {
     const Vec<double, Model::kNumContacts> values =
@@ -237,60 +241,78 @@ bool BuildForModel(const ProblemSpec& spec,
           Forces(ConstVecMap<double, Model::kNumContactForces>(in)));
     };
   }
+  return functions;
+}
 
-  auto problem = std::make_unique<GaitProblem>(
-      spec,
-      description,
-      std::vector<bool>(continuous.begin(), continuous.end()),
-      std::move(functions),
-      spec.knots);
-  Trajectory* trajectory = problem->mutable_trajectory();
-  const int num_knots = spec.knots;
-
+// False with *error when a tracking entry is off the grid or names no
+// coordinate of the model.
+bool CheckTracking(const ProblemSpec& spec,
+                   const ModelDescription& description,
+                   std::string* error) {
   for (size_t i = 0; i < spec.tracking.size(); ++i) {
     const CoordinateMeasurementSpec& measurement = spec.tracking[i];
-    if (measurement.knot < 0 || measurement.knot >= num_knots ||
+    if (measurement.knot < 0 || measurement.knot >= spec.knots ||
         IndexOf(description.coordinates, measurement.coordinate) < 0) {
       *error = "tracking[" + std::to_string(i) +
                "]: " + measurement.coordinate + " at knot " +
                std::to_string(measurement.knot) + " is not on the grid of " +
-               std::to_string(num_knots) + " knots";
+               std::to_string(spec.knots) + " knots";
       return false;
     }
   }
+  return true;
+}
 
-  // Indices of the fixed initial entries and of the locked coordinates.
-  std::vector<int> locked;
+// The locked coordinates and fixed initial entries of `spec`; false with
+// *error when a locked coordinate is given a nonzero initial velocity.
+bool ResolveInitialState(const ProblemSpec& spec,
+                         const ModelDescription& description,
+                         InitialStateIndices* indices,
+                         std::string* error) {
+  std::vector<int>& locked = indices->locked;
   for (const std::string& name : spec.locked_coordinates) {
     locked.push_back(IndexOf(description.coordinates, name));
   }
   std::sort(locked.begin(), locked.end());
-  std::vector<std::pair<int, double>> fixed_q, fixed_qd;
+  const auto is_locked = [&locked](int index) {
+    return std::binary_search(locked.begin(), locked.end(), index);
+  };
   for (const auto& [name, value] : spec.initial_q) {
     const int index = IndexOf(description.coordinates, name);
-    if (!std::binary_search(locked.begin(), locked.end(), index)) {
-      fixed_q.emplace_back(index, value);
-    }
+    if (!is_locked(index)) indices->fixed_q.emplace_back(index, value);
   }
   for (const auto& [name, value] : spec.initial_qd) {
     const int index = IndexOf(description.coordinates, name);
-    if (std::binary_search(locked.begin(), locked.end(), index)) {
-      if (value != 0.0) {
-        *error = "initial_state.qd." + name +
-                 ": a locked coordinate has zero velocity";
-        return false;
-      }
-    } else {
-      fixed_qd.emplace_back(index, value);
+    if (!is_locked(index)) {
+      indices->fixed_qd.emplace_back(index, value);
+    } else if (value != 0.0) {
+      *error = "initial_state.qd." + name +
+               ": a locked coordinate has zero velocity";
+      return false;
     }
   }
+  return true;
+}
 
-  // Initial guess.
+// Writes the initial guess into the problem's trajectory: `initial_guess`
+// when non-null (false with *error unless it has the problem's shape and is
+// finite), otherwise the generic guess of the spec from the nominal
+// configuration with the fixed initial entries; then the seeded perturbation,
+// and the locked coordinates at their initial values at rest.
+template <typename Model>
+bool SetInitialGuess(const Model& model,
+                     const InitialStateIndices& initial_state,
+                     const Trajectory* initial_guess,
+                     GaitProblem* problem,
+                     std::string* error) {
+  constexpr int kN = Model::kNumCoordinates;
+  const ProblemSpec& spec = problem->spec();
+  Trajectory* trajectory = problem->mutable_trajectory();
   if (initial_guess != nullptr) {
     if (!initial_guess->SameShape(*trajectory)) {
       *error = "initial guess: shape differs from the problem (" +
                std::to_string(initial_guess->num_knots()) + " knots, " +
-               std::to_string(num_knots) + " expected)";
+               std::to_string(spec.knots) + " expected)";
       return false;
     }
     if (!initial_guess->AllFinite()) {
@@ -307,29 +329,36 @@ bool BuildForModel(const ProblemSpec& spec,
   if (initial_guess == nullptr) {
     Vec<double, kN> q0 = model.NominalConfiguration();
     Vec<double, kN> qd0 = Vec<double, kN>::Zero();
-    for (const auto& [index, value] : fixed_q) q0[index] = value;
-    for (const auto& [index, value] : fixed_qd) qd0[index] = value;
+    for (const auto& [index, value] : initial_state.fixed_q) q0[index] = value;
+    for (const auto& [index, value] : initial_state.fixed_qd) {
+      qd0[index] = value;
+    }
     FillGenericGuess<Model>(spec, q0, qd0, trajectory);
   }
-  if (spec.seed > 0)
+  if (spec.seed > 0) {
     PerturbReproducibly(spec.seed, spec.seed_perturbation, trajectory);
-  for (int k = 0; k < num_knots; ++k) {
-    for (int index : locked) {
-      trajectory->q(k)[index] =
-          spec.initial_q.at(description.coordinates[index]);
+  }
+  const std::vector<std::string>& coordinates = problem->model().coordinates;
+  for (int k = 0; k < spec.knots; ++k) {
+    for (int index : initial_state.locked) {
+      trajectory->q(k)[index] = spec.initial_q.at(coordinates[index]);
       trajectory->qd(k)[index] = 0.0;
     }
   }
+  return true;
+}
 
+// Adds the parameter blocks in the order the solver sees them: per knot q_k,
+// q'_k, lambda_k (not lambda_0 of a cyclic problem), tau_k (k >= 1); then h,
+// constant unless the spec frees it. The `locked` coordinates are held by a
+// ceres::SubsetManifold on every q and q' block (the whole block constant
+// when every coordinate is locked).
+template <typename Model>
+void AddParameterBlocks(const std::vector<int>& locked, GaitProblem* problem) {
+  constexpr int kN = Model::kNumCoordinates;
   ceres::Problem* ceres_problem = problem->mutable_problem();
-  ConstraintSet* constraints = problem->mutable_constraints();
-  GroupLossFunctions losses(spec.losses);
-  constraints->set_boundary_scale(num_knots - 1);
-  constraints->SetPenalty(spec.homotopy.initial_penalty);
-  problem->SetRelaxation(spec.homotopy.initial_relaxation);
-
-  // Parameter blocks.
-  for (int k = 0; k < num_knots; ++k) {
+  Trajectory* trajectory = problem->mutable_trajectory();
+  for (int k = 0; k < trajectory->num_knots(); ++k) {
     for (double* block : {trajectory->q(k), trajectory->qd(k)}) {
       ceres_problem->AddParameterBlock(block, kN);
       if (static_cast<int>(locked.size()) == kN) {
@@ -348,189 +377,236 @@ bool BuildForModel(const ProblemSpec& spec,
     }
   }
   ceres_problem->AddParameterBlock(trajectory->h(), 1);
-  if (!spec.free_time_step) {
+  if (!problem->spec().free_time_step) {
     ceres_problem->SetParameterBlockConstant(trajectory->h());
   }
+}
 
-  // Dynamics, one block per interval.
-  for (int k = 0; k + 1 < num_knots; ++k) {
-    AddConstraint(CreateDynamicsResidual(model, spec.scheme, continuous),
-                  ConstraintGroup::kDynamics,
-                  k + 1,
-                  trajectory->IntervalBlocks(k),
-                  &losses,
-                  ceres_problem,
-                  constraints);
+// The motion model through the embedding entry AddTrajectoryBlocks, as exact
+// constraints of the problem's set: dynamics per interval, then per knot the
+// contact complementarity (gap scale h0 = the spec's h) and, for models with
+// friction, the friction cone and no slip.
+template <typename Model>
+void AddMotionModel(const Model& model,
+                    const std::array<bool, Model::kNumCoordinates>& continuous,
+                    const GaitProblemAssembly& assembly) {
+  const ProblemSpec& spec = assembly.spec();
+  GaitProblem* problem = assembly.problem;
+  TrajectoryBlocksOptions<Model> options;
+  options.scheme = spec.scheme;
+  options.has_continuous_coordinates = true;
+  options.continuous = continuous;
+  options.relaxation = problem->relaxation_pointer();
+  options.gap_scale = spec.h;
+  // In a cyclic problem knot 0 is knot N-1 (or its mirror), whose block
+  // already holds it; lambda_0 then acts on no interval and is not a variable
+  // (a lone FB residual on it has a vanishing gradient for large lambda and
+  // left knot 0 "in contact" with phi lambda = 9e-4 on hopper_stand).
+  options.first_contact_knot = problem->cyclic() ? 1 : 0;
+  options.dynamics_loss = assembly.LossFor(ConstraintGroup::kDynamics);
+  options.contact_loss = assembly.LossFor(ConstraintGroup::kContact);
+  if constexpr (HasFriction<Model>::value) {
+    // Created only for a model whose friction blocks will own it.
+    options.friction_loss = assembly.LossFor(ConstraintGroup::kFriction);
   }
-  // Contact complementarity, one block per knot. In a cyclic problem knot 0
-  // is knot N-1 (or its mirror), whose block already holds it; lambda_0 then
-  // acts on no interval and is not a variable (a lone FB residual on it has a
-  // vanishing gradient for large lambda and left knot 0 "in contact" with
-  // phi lambda = 9e-4 on hopper_stand).
-  for (int k = problem->cyclic() ? 1 : 0; k < num_knots; ++k) {
-    AddConstraint(ContactComplementarity<Model>::Create(
-                      model, problem->relaxation_pointer(), spec.h),
-                  ConstraintGroup::kContact,
-                  k,
-                  {trajectory->q(k), trajectory->lambda(k)},
-                  &losses,
-                  ceres_problem,
-                  constraints);
-    if constexpr (HasFriction<Model>::value) {
-      AddConstraint(FrictionCone<Model>::Create(model.parameters().mu),
-                    ConstraintGroup::kFriction,
-                    k,
-                    {trajectory->lambda(k)},
-                    &losses,
-                    ceres_problem,
-                    constraints,
-                    ConstraintKind::kInequality);
-      AddConstraint(
-          NoSlip<Model>::Create(
-              model, problem->relaxation_pointer(), spec.no_slip_floor),
-          ConstraintGroup::kFriction,
-          k,
-          {trajectory->q(k), trajectory->qd(k), trajectory->lambda(k)},
-          &losses,
-          ceres_problem,
-          constraints,
-          ConstraintKind::kInequality);
-    }
+  options.no_slip_floor = spec.no_slip_floor;
+  options.constraints = problem->mutable_constraints();
+  TrajectoryBlocks blocks;
+  AddTrajectoryBlocks(model,
+                      options,
+                      problem->mutable_trajectory(),
+                      problem->mutable_problem(),
+                      &blocks);
+}
+
+// The coordinate ranges of the spec as inequalities on every q_k.
+template <typename Model>
+void AddCoordinateLimits(const GaitProblemAssembly& assembly) {
+  const ProblemSpec& spec = assembly.spec();
+  if (spec.coordinate_limits.empty()) return;
+  std::vector<typename CoordinateLimits<Model::kNumCoordinates>::Limit> limits;
+  for (const auto& [name, range] : spec.coordinate_limits) {
+    limits.push_back({IndexOf(assembly.description().coordinates, name),
+                      0.5 * (range.first + range.second),
+                      0.5 * (range.second - range.first)});
   }
-  // Coordinate ranges at every knot.
-  if (!spec.coordinate_limits.empty()) {
-    std::vector<typename CoordinateLimits<kN>::Limit> limits;
-    for (const auto& [name, range] : spec.coordinate_limits) {
-      limits.push_back({IndexOf(description.coordinates, name),
-                        0.5 * (range.first + range.second),
-                        0.5 * (range.second - range.first)});
-    }
-    for (int k = 0; k < num_knots; ++k) {
-      AddConstraint(CoordinateLimits<kN>::Create(limits),
-                    ConstraintGroup::kLimits,
-                    k,
-                    {trajectory->q(k)},
-                    &losses,
-                    ceres_problem,
-                    constraints,
-                    ConstraintKind::kInequality);
-    }
+  Trajectory* trajectory = assembly.trajectory();
+  for (int k = 0; k < spec.knots; ++k) {
+    assembly.AddConstraint(CreateCoordinateLimitsConstraint<Model>(limits),
+                           ConstraintGroup::kLimits,
+                           k,
+                           {trajectory->q(k)},
+                           ConstraintKind::kInequality);
   }
-  // Fixed initial state.
-  if (!fixed_q.empty()) {
-    AddConstraint(FixedValues<kN>::Create(fixed_q),
-                  ConstraintGroup::kBoundary,
-                  0,
-                  {trajectory->q(0)},
-                  &losses,
-                  ceres_problem,
-                  constraints);
+}
+
+// The boundary conditions: the fixed initial q and q' entries on knot 0, the
+// periodicity of a periodic problem and the mirrored periodicity of a half
+// stride (false with *error for a model without a left/right mirror).
+template <typename Model>
+bool AddBoundaryConditions(const InitialStateIndices& initial_state,
+                           const GaitProblemAssembly& assembly,
+                           std::string* error) {
+  const ProblemSpec& spec = assembly.spec();
+  Trajectory* trajectory = assembly.trajectory();
+  const int last = spec.knots - 1;
+  if (!initial_state.fixed_q.empty()) {
+    assembly.AddConstraint(
+        CreateFixedValuesResidual<Model>(initial_state.fixed_q),
+        ConstraintGroup::kBoundary,
+        0,
+        {trajectory->q(0)});
   }
-  if (!fixed_qd.empty()) {
-    AddConstraint(FixedValues<kN>::Create(fixed_qd),
-                  ConstraintGroup::kBoundary,
-                  0,
-                  {trajectory->qd(0)},
-                  &losses,
-                  ceres_problem,
-                  constraints);
+  if (!initial_state.fixed_qd.empty()) {
+    assembly.AddConstraint(
+        CreateFixedValuesResidual<Model>(initial_state.fixed_qd),
+        ConstraintGroup::kBoundary,
+        0,
+        {trajectory->qd(0)});
   }
   if (spec.periodic) {
-    const int last = num_knots - 1;
-    AddConstraint(PeriodicState<Model>::Create(),
-                  ConstraintGroup::kBoundary,
-                  last,
-                  {trajectory->q(0),
-                   trajectory->qd(0),
-                   trajectory->q(last),
-                   trajectory->qd(last)},
-                  &losses,
-                  ceres_problem,
-                  constraints);
+    assembly.AddConstraint(CreatePeriodicResidual<Model>(),
+                           ConstraintGroup::kBoundary,
+                           last,
+                           {trajectory->q(0),
+                            trajectory->qd(0),
+                            trajectory->q(last),
+                            trajectory->qd(last)});
   }
-  if (spec.half_stride) {
-    if constexpr (HasMirror<Model>::value && HasLegs<Model>::value) {
-      const int last = num_knots - 1;
-      AddConstraint(MirroredPeriodicity<Model>::Create(spec.speed,
-                                                       num_knots,
-                                                       Model::AlphaIndex(0),
-                                                       Model::AlphaIndex(1)),
-                    ConstraintGroup::kBoundary,
-                    last,
-                    {trajectory->q(0),
-                     trajectory->qd(0),
-                     trajectory->q(last),
-                     trajectory->qd(last),
-                     trajectory->h()},
-                    &losses,
-                    ceres_problem,
-                    constraints);
-    } else {
-      *error = "half_stride: model " + description.name +
-               " has no left/right mirror";
-      return false;
-    }
+  if (!spec.half_stride) return true;
+  if constexpr (HasMirror<Model>::value && HasLegs<Model>::value) {
+    assembly.AddConstraint(
+        CreateMirroredPeriodicResidual<Model>(
+            spec.speed, spec.knots, Model::AlphaIndex(0), Model::AlphaIndex(1)),
+        ConstraintGroup::kBoundary,
+        last,
+        {trajectory->q(0),
+         trajectory->qd(0),
+         trajectory->q(last),
+         trajectory->qd(last),
+         trajectory->h()});
+    return true;
+  } else {
+    *error = "half_stride: model " + assembly.description().name +
+             " has no left/right mirror";
+    return false;
   }
-  if (spec.free_time_step) {
-    AddConstraint(TimeStepBounds::Create(spec.h_min, spec.h_max, spec.h),
-                  ConstraintGroup::kLimits,
-                  0,
-                  {trajectory->h()},
-                  &losses,
-                  ceres_problem,
-                  constraints,
-                  ConstraintKind::kInequality);
-  }
-  // Cost: positive work (or its cost-of-transport share) per interval and
-  // input, under the cost group's loss.
-  if (spec.cost != "none") {
-    const WorkQuadrature quadrature = ResolvedWorkQuadrature(spec);
-    const bool displacement = quadrature == WorkQuadrature::kDisplacement;
-    for (int k = 0; k + 1 < num_knots; ++k) {
-      for (int i = 0; i < Model::kNumInputs; ++i) {
-        ceres::LossFunction* loss = losses.For(ResidualGroup::kCost);
-        if (spec.cost == "cost_of_transport") {
-          ceres_problem->AddResidualBlock(CreateCostOfTransportResidual<Model>(
-                                              quadrature,
-                                              i,
-                                              spec.speed,
-                                              num_knots,
-                                              problem->smoothing_pointer()),
-                                          loss,
-                                          trajectory->qd(k),
-                                          trajectory->qd(k + 1),
-                                          trajectory->tau(k + 1));
-        } else if (displacement) {
-          ceres_problem->AddResidualBlock(
-              CreatePositiveWorkResidual<Model>(
-                  quadrature, i, 1.0, problem->smoothing_pointer()),
-              loss,
-              trajectory->q(k),
-              trajectory->q(k + 1),
-              trajectory->tau(k + 1));
-        } else {
-          ceres_problem->AddResidualBlock(
-              CreatePositiveWorkResidual<Model>(
-                  quadrature, i, 1.0, problem->smoothing_pointer()),
-              loss,
-              trajectory->qd(k),
-              trajectory->qd(k + 1),
-              trajectory->tau(k + 1),
-              trajectory->h());
-        }
+}
+
+// Bounds h_min <= h <= h_max on a free time step.
+void AddTimeStepBounds(const GaitProblemAssembly& assembly) {
+  const ProblemSpec& spec = assembly.spec();
+  if (!spec.free_time_step) return;
+  assembly.AddConstraint(
+      CreateTimeStepBoundsConstraint(spec.h_min, spec.h_max, spec.h),
+      ConstraintGroup::kLimits,
+      0,
+      {assembly.trajectory()->h()},
+      ConstraintKind::kInequality);
+}
+
+// The cost, plain least-squares terms under the cost group's loss: positive
+// work (or its cost-of-transport share) per interval and input.
+template <typename Model>
+void AddCost(const GaitProblemAssembly& assembly) {
+  const ProblemSpec& spec = assembly.spec();
+  if (spec.cost == "none") return;
+  ceres::Problem* ceres_problem = assembly.problem->mutable_problem();
+  Trajectory* trajectory = assembly.trajectory();
+  const double* smoothing = assembly.problem->smoothing_pointer();
+  const WorkQuadrature quadrature = ResolvedWorkQuadrature(spec);
+  const bool displacement = quadrature == WorkQuadrature::kDisplacement;
+  for (int k = 0; k + 1 < spec.knots; ++k) {
+    for (int i = 0; i < Model::kNumInputs; ++i) {
+      ceres::LossFunction* loss = assembly.losses->For(ResidualGroup::kCost);
+      if (spec.cost == "cost_of_transport") {
+        ceres_problem->AddResidualBlock(
+            CreateCostOfTransportResidual<Model>(
+                quadrature, i, spec.speed, spec.knots, smoothing),
+            loss,
+            trajectory->qd(k),
+            trajectory->qd(k + 1),
+            trajectory->tau(k + 1));
+      } else if (displacement) {
+        ceres_problem->AddResidualBlock(
+            CreatePositiveWorkResidual<Model>(quadrature, i, 1.0, smoothing),
+            loss,
+            trajectory->q(k),
+            trajectory->q(k + 1),
+            trajectory->tau(k + 1));
+      } else {
+        ceres_problem->AddResidualBlock(
+            CreatePositiveWorkResidual<Model>(quadrature, i, 1.0, smoothing),
+            loss,
+            trajectory->qd(k),
+            trajectory->qd(k + 1),
+            trajectory->tau(k + 1),
+            trajectory->h());
       }
     }
   }
-  // Tracking: one measurement residual per entry, under the tracking loss.
-  for (const CoordinateMeasurementSpec& measurement : spec.tracking) {
-    ceres_problem->AddResidualBlock(
+}
+
+// One measurement residual per tracking entry, under the tracking loss.
+template <typename Model>
+void AddTracking(const GaitProblemAssembly& assembly) {
+  for (const CoordinateMeasurementSpec& measurement :
+       assembly.spec().tracking) {
+    assembly.problem->mutable_problem()->AddResidualBlock(
         CreateCoordinateMeasurementResidual<Model>(
-            IndexOf(description.coordinates, measurement.coordinate),
+            IndexOf(assembly.description().coordinates, measurement.coordinate),
             measurement.value,
             measurement.sigma),
-        losses.For(ResidualGroup::kTracking),
-        trajectory->q(measurement.knot));
+        assembly.losses->For(ResidualGroup::kTracking),
+        assembly.trajectory()->q(measurement.knot));
   }
+}
+
+// The problem of `spec` for the model type Model: parameter blocks, motion
+// model, limits, boundary conditions, cost and tracking, added to the
+// ceres::Problem in this order, over the initial guess.
+template <typename Model>
+bool BuildForModel(const ProblemSpec& spec,
+                   const ModelDescription& description,
+                   const Trajectory* initial_guess,
+                   std::unique_ptr<GaitProblem>* out,
+                   std::string* error) {
+  typename Model::Parameters parameters;
+  if (!ModelParametersOf(spec.model_parameters, &parameters, error)) {
+    return false;
+  }
+  const Model model(parameters);
+  const std::array<bool, Model::kNumCoordinates> continuous =
+      DetectContinuousCoordinates(model);
+  auto problem = std::make_unique<GaitProblem>(
+      spec,
+      description,
+      std::vector<bool>(continuous.begin(), continuous.end()),
+      BindModelFunctions(model),
+      spec.knots);
+  InitialStateIndices initial_state;
+  if (!CheckTracking(spec, description, error) ||
+      !ResolveInitialState(spec, description, &initial_state, error) ||
+      !SetInitialGuess(
+          model, initial_state, initial_guess, problem.get(), error)) {
+    return false;
+  }
+
+  ConstraintSet* constraints = problem->mutable_constraints();
+  constraints->set_boundary_scale(spec.knots - 1);
+  constraints->SetPenalty(spec.homotopy.initial_penalty);
+  problem->SetRelaxation(spec.homotopy.initial_relaxation);
+  GroupLossFunctions losses(spec.losses);
+  const GaitProblemAssembly assembly{problem.get(), &losses};
+  AddParameterBlocks<Model>(initial_state.locked, problem.get());
+  AddMotionModel(model, continuous, assembly);
+  AddCoordinateLimits<Model>(assembly);
+  if (!AddBoundaryConditions<Model>(initial_state, assembly, error)) {
+    return false;
+  }
+  AddTimeStepBounds(assembly);
+  AddCost<Model>(assembly);
+  AddTracking<Model>(assembly);
   *out = std::move(problem);
   return true;
 }

@@ -8,25 +8,31 @@
 // Force blocks of different knots never share a residual, so the lambda (and
 // tau) blocks form an independent set that SPARSE_SCHUR can eliminate.
 //
-// Residual blocks, all as augmented-Lagrangian constraints (ConstraintSet):
+// Residual blocks, all as augmented-Lagrangian constraints (ConstraintSet),
+// added in this order:
 //   dynamics  per interval k -> k+1: BackwardEulerDynamics or
 //             PartialTrapezoidalDynamics (the scheme of the spec), blocks
 //             (q_k, q'_k, q_{k+1}, q'_{k+1}, tau_{k+1}, lambda_{k+1}, h);
 //   contact   per knot: ContactComplementarity at the current relaxation,
-//             gap scale h0 = the spec's h, blocks (q_k, lambda_k);
+//             gap scale h0 = the spec's h, blocks (q_k, lambda_k), followed
+//             for feet with a tangential force by the friction inequalities
+//             FrictionCone (lambda_k) and NoSlip (q_k, q'_k, lambda_k);
+//             these three groups through AddTrajectoryBlocks
+//             (ceres_gait/transcription/trajectory_blocks.h), the embedding
+//             entry, with the problem's ConstraintSet;
+//   limits    CoordinateLimits on every q_k (inequalities);
 //   boundary  FixedValues on q_0 and q'_0 for the fixed initial state;
 //             PeriodicState (q_0, q'_0, q_N-1, q'_N-1) for a periodic problem;
 //             MirroredPeriodicity (q_0, q'_0, q_N-1, q'_N-1, h) for a half
 //             stride (mirror, average speed, equal hip angles at the end);
-//   limits    TimeStepBounds on a free h, CoordinateLimits on every q_k
-//             (inequalities);
-//   friction  per knot with contact, for feet with a tangential force:
-//             FrictionCone (lambda_k) and NoSlip (q_k, q'_k, lambda_k).
+//   limits    TimeStepBounds on a free h (inequalities).
 // Cost residual blocks (cost "positive_work", plain least-squares terms): one
 // PositiveWorkCost per interval and input, blocks (q_k, q_{k+1}, tau_{k+1}),
 // smoothed by the current smoothing value; cost "cost_of_transport": one
 // PositivePowerCost per interval and input, blocks (q'_k, q'_{k+1},
-// tau_{k+1}), weight 1 / (v (N - 1)).
+// tau_{k+1}), weight 1 / (v (N - 1)); then one CoordinateMeasurement per
+// tracking entry. Every residual comes from a factory of
+// ceres_gait/transcription/residual_factories.h.
 // Locked coordinates are held exactly by a ceres::SubsetManifold on every q
 // and q' block.
 //
