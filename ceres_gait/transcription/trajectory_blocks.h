@@ -95,33 +95,37 @@ struct TrajectoryBlocks {
 
 namespace trajectory_blocks_internal {
 
-// Adds `residual` (ownership passes to `problem`) over `parameters` under
-// `loss`. With a constraint set: wrapped as an augmented-Lagrangian block of
-// `group` at the set's penalty and recorded at `knot`. Without one: as it is
-// for an equality, wrapped at `penalty` for an inequality.
-inline ceres::ResidualBlockId AddBlock(ceres::CostFunction* residual,
-                                       ConstraintGroup group,
-                                       int knot,
-                                       ConstraintKind kind,
-                                       const double* penalty,
-                                       ceres::LossFunction* loss,
-                                       std::vector<double*> parameters,
-                                       ConstraintSet* constraints,
-                                       ceres::Problem* problem) {
-  if (constraints == nullptr) {
-    ceres::CostFunction* cost =
-        kind == ConstraintKind::kEquality
-            ? residual
-            : new AugmentedLagrangianCostFunction(residual, kind, penalty);
-    return problem->AddResidualBlock(cost, loss, parameters);
+// Where AddTrajectoryBlocks adds its blocks, and in which form.
+struct BlockTarget {
+  ceres::Problem* problem;
+  ConstraintSet* constraints;        // nullptr: soft blocks
+  const double* inequality_penalty;  // rho of the soft inequalities
+
+  // Adds `residual` (ownership passes to the problem) over `parameters` under
+  // `loss`. With a constraint set: wrapped as an augmented-Lagrangian block
+  // of `group` at the set's penalty and recorded at `knot`. Without one: as
+  // it is for an equality, wrapped at inequality_penalty for an inequality.
+  ceres::ResidualBlockId Add(ceres::CostFunction* residual,
+                             ConstraintGroup group,
+                             int knot,
+                             ConstraintKind kind,
+                             ceres::LossFunction* loss,
+                             std::vector<double*> parameters) const {
+    if (constraints == nullptr) {
+      ceres::CostFunction* cost = kind == ConstraintKind::kEquality
+                                      ? residual
+                                      : new AugmentedLagrangianCostFunction(
+                                            residual, kind, inequality_penalty);
+      return problem->AddResidualBlock(cost, loss, parameters);
+    }
+    auto* constraint = new AugmentedLagrangianCostFunction(
+        residual, kind, constraints->penalty(group));
+    const ceres::ResidualBlockId id =
+        problem->AddResidualBlock(constraint, loss, parameters);
+    constraints->Add({group, knot, constraint, std::move(parameters)});
+    return id;
   }
-  auto* constraint = new AugmentedLagrangianCostFunction(
-      residual, kind, constraints->penalty(group));
-  const ceres::ResidualBlockId id =
-      problem->AddResidualBlock(constraint, loss, parameters);
-  constraints->Add({group, knot, constraint, std::move(parameters)});
-  return id;
-}
+};
 
 }  // namespace trajectory_blocks_internal
 
@@ -131,7 +135,6 @@ void AddTrajectoryBlocks(const Model& model,
                          Trajectory* trajectory,
                          ceres::Problem* problem,
                          TrajectoryBlocks* blocks) {
-  using trajectory_blocks_internal::AddBlock;
   constexpr int kN = Model::kNumCoordinates;
   constexpr ConstraintKind kEquality = ConstraintKind::kEquality;
   constexpr ConstraintKind kInequality = ConstraintKind::kInequality;
@@ -148,57 +151,47 @@ void AddTrajectoryBlocks(const Model& model,
               options.scheme == Scheme::kBackwardEuler
           ? options.continuous
           : DetectContinuousCoordinates(model);
-  ConstraintSet* constraints = options.constraints;
+  const trajectory_blocks_internal::BlockTarget target{
+      problem, options.constraints, options.friction_penalty};
 
   *blocks = TrajectoryBlocks();
   for (int k = 0; k + 1 < num_knots; ++k) {
     blocks->dynamics.push_back(
-        AddBlock(CreateDynamicsResidual(model, options.scheme, continuous),
-                 ConstraintGroup::kDynamics,
-                 k + 1,
-                 kEquality,
-                 nullptr,
-                 options.dynamics_loss,
-                 trajectory->IntervalBlocks(k),
-                 constraints,
-                 problem));
+        target.Add(CreateDynamicsResidual(model, options.scheme, continuous),
+                   ConstraintGroup::kDynamics,
+                   k + 1,
+                   kEquality,
+                   options.dynamics_loss,
+                   trajectory->IntervalBlocks(k)));
   }
   for (int k = options.first_contact_knot; k < num_knots; ++k) {
     blocks->contact.push_back(
-        AddBlock(CreateContactResidual(model, options.relaxation, gap_scale),
-                 ConstraintGroup::kContact,
-                 k,
-                 kEquality,
-                 nullptr,
-                 options.contact_loss,
-                 {trajectory->q(k), trajectory->lambda(k)},
-                 constraints,
-                 problem));
+        target.Add(CreateContactResidual(model, options.relaxation, gap_scale),
+                   ConstraintGroup::kContact,
+                   k,
+                   kEquality,
+                   options.contact_loss,
+                   {trajectory->q(k), trajectory->lambda(k)}));
     if constexpr (HasFriction<Model>::value) {
-      if (options.friction_penalty == nullptr && constraints == nullptr) {
+      if (options.friction_penalty == nullptr &&
+          options.constraints == nullptr) {
         continue;
       }
       blocks->friction.push_back(
-          AddBlock(CreateFrictionConeConstraint<Model>(model.parameters().mu),
-                   ConstraintGroup::kFriction,
-                   k,
-                   kInequality,
-                   options.friction_penalty,
-                   options.friction_loss,
-                   {trajectory->lambda(k)},
-                   constraints,
-                   problem));
-      blocks->friction.push_back(
-          AddBlock(CreateNoSlipConstraint(
-                       model, options.relaxation, options.no_slip_floor),
-                   ConstraintGroup::kFriction,
-                   k,
-                   kInequality,
-                   options.friction_penalty,
-                   options.friction_loss,
-                   {trajectory->q(k), trajectory->qd(k), trajectory->lambda(k)},
-                   constraints,
-                   problem));
+          target.Add(CreateFrictionConeConstraint<Model>(model.parameters().mu),
+                     ConstraintGroup::kFriction,
+                     k,
+                     kInequality,
+                     options.friction_loss,
+                     {trajectory->lambda(k)}));
+      blocks->friction.push_back(target.Add(
+          CreateNoSlipConstraint(
+              model, options.relaxation, options.no_slip_floor),
+          ConstraintGroup::kFriction,
+          k,
+          kInequality,
+          options.friction_loss,
+          {trajectory->q(k), trajectory->qd(k), trajectory->lambda(k)}));
     }
   }
 }
