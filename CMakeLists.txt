@@ -98,9 +98,19 @@ add_executable(ceres_gait_cli
   apps/ceres_gait/main.cc
   apps/ceres_gait/flags.cc
   apps/ceres_gait/plot_command.cc
+  apps/ceres_gait/report_command.cc
 )
+# The plotting and report scripts: installed under share/ceres_gait/scripts,
+# found there relative to the installed binary, else in the source tree
+# (apps/ceres_gait/plot_command.h).
+include(GNUInstallDirs)
+set(CERES_GAIT_INSTALL_SCRIPTS_DIR ${CMAKE_INSTALL_DATADIR}/ceres_gait/scripts)
+file(RELATIVE_PATH CERES_GAIT_INSTALLED_SCRIPTS_RELATIVE
+  ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}
+  ${CMAKE_INSTALL_PREFIX}/${CERES_GAIT_INSTALL_SCRIPTS_DIR})
 target_compile_definitions(ceres_gait_cli PRIVATE
-  CERES_GAIT_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
+  CERES_GAIT_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts"
+  CERES_GAIT_INSTALLED_SCRIPTS_DIR="${CERES_GAIT_INSTALLED_SCRIPTS_RELATIVE}")
 set_target_properties(ceres_gait_cli PROPERTIES OUTPUT_NAME ceres_gait)
 target_compile_options(ceres_gait_cli PRIVATE ${CERES_GAIT_WARNINGS})
 target_link_libraries(ceres_gait_cli PRIVATE ceres_gait::ceres_gait gflags nlohmann_json::nlohmann_json)

@@ -144,6 +144,21 @@ def title(gait):
             f"({gait['scheme']}, N = {gait['knots']}{usable})")
 
 
+def foot_position(gait, k, side):
+    """The centre of the foot of leg `side` ("L" or "R") at knot k."""
+    q = gait["q"]
+    theta = q["phi"][k] + q["alpha_" + side][k]
+    length = q["l_" + side][k]
+    return (q["x"][k] + length * math.sin(theta),
+            q["y"][k] - length * math.cos(theta))
+
+
+def leg_loaded(gait, k, leg):
+    """Whether foot `leg` (0 left, 1 right) carries a normal force on the
+    interval ending at knot k (knot 0: the first interval)."""
+    return gait["vertical"][leg][max(k - 1, 0)] > CONTACT_THRESHOLD
+
+
 def draw_posture(axis, gait, k):
     """The stick figure at knot k: hip dot, legs, round feet; a leg is thick
     while its foot carries a normal force. Returns the artists drawn."""
@@ -151,14 +166,8 @@ def draw_posture(axis, gait, k):
     artists = []
     hip = (q["x"][k], q["y"][k])
     for leg, (side, colour) in enumerate(zip(("L", "R"), LEG_COLOURS)):
-        theta = q["phi"][k] + q["alpha_" + side][k]
-        length = q["l_" + side][k]
-        foot = (hip[0] + length * math.sin(theta),
-                hip[1] - length * math.cos(theta))
-        # The force acting on the interval ending at knot k (knot 0: the
-        # first interval).
-        interval = max(k - 1, 0)
-        loaded = gait["vertical"][leg][interval] > CONTACT_THRESHOLD
+        foot = foot_position(gait, k, side)
+        loaded = leg_loaded(gait, k, leg)
         artists += axis.plot([hip[0], foot[0]], [hip[1], foot[1]],
                              color=colour, linewidth=2.5 if loaded else 1.0,
                              alpha=0.9 if loaded else 0.6)

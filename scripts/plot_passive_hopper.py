@@ -526,6 +526,23 @@ def plot_fig3(analytic, runs, duration, directory):
 # ---------------------------------------------------------------------------
 
 
+def plot_comparison(directory, out_dir, lambda_factor=3.0):
+    """Figs. 2 and 3 of the comparison in `directory`, written into out_dir;
+    returns the paths written."""
+    comparison = read_comparison(directory)
+    analytic = read_analytic(comparison["analytic_csv"])
+    runs = [read_run(directory, entry) for entry in comparison["runs"]]
+    duration = comparison["duration"]
+    if duration is None:
+        ends = [analytic["t"][-1]] + [r["t"][-1] for r in runs if r["t"].size]
+        duration = float(max(ends))
+    if not duration > 0:
+        raise InputError("cannot determine a positive duration")
+    written = plot_fig2(analytic, runs, duration, out_dir, lambda_factor)
+    written += plot_fig3(analytic, runs, duration, out_dir)
+    return written
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(
         prog=PROG,
@@ -545,24 +562,9 @@ def main(argv=None):
     if not (math.isfinite(args.lambda_factor) and args.lambda_factor > 0):
         parser.error("--lambda-factor must be a positive number")
 
-    def make_figures():
-        comparison = read_comparison(args.directory)
-        analytic = read_analytic(comparison["analytic_csv"])
-        runs = [read_run(args.directory, entry)
-                for entry in comparison["runs"]]
-        duration = comparison["duration"]
-        if duration is None:
-            ends = [analytic["t"][-1]] + [r["t"][-1] for r in runs
-                                          if r["t"].size]
-            duration = float(max(ends))
-        if not duration > 0:
-            raise InputError("cannot determine a positive duration")
-        written = plot_fig2(analytic, runs, duration, args.directory,
-                            args.lambda_factor)
-        written += plot_fig3(analytic, runs, duration, args.directory)
-        return written
-
-    return run_reporting_errors(PROG, make_figures)
+    return run_reporting_errors(
+        PROG, lambda: plot_comparison(args.directory, args.directory,
+                                      args.lambda_factor))
 
 
 if __name__ == "__main__":

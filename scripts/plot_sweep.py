@@ -200,9 +200,9 @@ def representative_points(points, count=3):
     return sorted(chosen, key=lambda p: p["speed"])
 
 
-def plot_sweep(sweep_dir, out_dir):
-    out_dir = out_dir or sweep_dir
-    schemes = read_sweep(sweep_dir)
+def plot_speed_figures(sweep_dir, out_dir, schemes):
+    """Figs. 8 and 9 of the points `schemes` (read_sweep) into out_dir;
+    returns the paths written."""
     references = read_references(sweep_dir)
     written = per_scheme_figure(
         out_dir, schemes, "fig8_cost_of_transport", "cost of transport",
@@ -210,6 +210,13 @@ def plot_sweep(sweep_dir, out_dir):
     written += per_scheme_figure(out_dir, schemes, "fig9_support_and_flight",
                                  "time per stride [sqrt(l0/g)]",
                                  draw_support_and_flight)
+    return written
+
+
+def plot_sweep(sweep_dir, out_dir):
+    out_dir = out_dir or sweep_dir
+    schemes = read_sweep(sweep_dir)
+    written = plot_speed_figures(sweep_dir, out_dir, schemes)
     last = list(schemes)[-1]
     for scheme, points in schemes.items():
         shown = representative_points(points)

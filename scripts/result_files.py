@@ -32,11 +32,11 @@ class ArgumentParser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message} (see --help)\n")
 
 
-def run_reporting_errors(prog, make_figures):
+def run_reporting_errors(prog, make_figures, what="figures"):
     """Call make_figures(), which returns the paths it wrote, and print them
     one per line: exit status 0. An InputError is reported as
     "PROG: error: ..." on stderr (status 2), an OSError as "PROG: error:
-    cannot write figures: ..." (status 1)."""
+    cannot write WHAT: ..." (status 1)."""
     try:
         written = make_figures()
     except InputError as e:
@@ -45,7 +45,7 @@ def run_reporting_errors(prog, make_figures):
         return 2
     except OSError as e:
         message = " ".join(str(e).split())
-        print(f"{prog}: error: cannot write figures: {message}",
+        print(f"{prog}: error: cannot write {what}: {message}",
               file=sys.stderr)
         return 1
     for path in written:

@@ -11,6 +11,7 @@ packages=(
   nlohmann-json3-dev
   coinor-libipopt-dev  # optional: the IPOPT peer of bench/ (MUMPS)
   python3 python3-matplotlib python3-numpy python3-pil
+  chromium  # optional: the headless browser of the report test (skipped without it)
 )
 
 missing=()

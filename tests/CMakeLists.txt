@@ -105,6 +105,13 @@ if(CERES_GAIT_PYTHON)
     COMMAND ${CERES_GAIT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/plot_biped_test.py)
   add_test(NAME plot_sweep_test
     COMMAND ${CERES_GAIT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/plot_sweep_test.py)
+  # `ceres_gait report` on each kind of directory, loaded in headless
+  # Chromium (skipped, exit 77, without it).
+  add_test(NAME report_browser_test
+    COMMAND ${CERES_GAIT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/report_test.py)
+  set_tests_properties(report_browser_test PROPERTIES
+    ENVIRONMENT "CERES_GAIT_BINARY=$<TARGET_FILE:ceres_gait_cli>"
+    SKIP_RETURN_CODE 77)
 endif()
 
 # The installed package works for a consumer (find_package, link, run).

@@ -717,6 +717,8 @@ std::string Usage() {
            "sweep\n"
            "  ceres_gait plot DIR                 the figures of a result, "
            "sweep or comparison directory\n"
+           "  ceres_gait report DIR               DIR/report.html: one page "
+           "with the tables, figures and animation\n"
            "  ceres_gait refine RESULT_DIR [--intervals=8] [--substeps=8]\n"
            "        [--finer_intervals=16,32,...]\n"
            "        [--iterations_per_solve=1000] [--newton_iterations=0] "

@@ -13,6 +13,7 @@
 
 #include "apps/ceres_gait/flags.h"
 #include "apps/ceres_gait/plot_command.h"
+#include "apps/ceres_gait/report_command.h"
 #include "ceres_gait/analysis/gait_analysis.h"
 #include "ceres_gait/homotopy/homotopy_solver.h"
 #include "ceres_gait/homotopy/multi_start.h"
@@ -714,6 +715,7 @@ int Main(int argc, char** argv) {
   if (command_line.command == "compare") return Compare(command_line);
   if (command_line.command == "sweep") return Sweep(command_line);
   if (command_line.command == "plot") return Plot(command_line);
+  if (command_line.command == "report") return Report(command_line);
   if (command_line.command == "refine") return Refine(command_line);
   if (command_line.command == "resimulate") return Resimulate(command_line);
   return UsageError("unknown command '" + command_line.command +

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -11,6 +12,10 @@
 
 #ifndef CERES_GAIT_SCRIPTS_DIR
 #define CERES_GAIT_SCRIPTS_DIR "scripts"
+#endif
+// The installed scripts relative to the installed binary's directory.
+#ifndef CERES_GAIT_INSTALLED_SCRIPTS_DIR
+#define CERES_GAIT_INSTALLED_SCRIPTS_DIR "../share/ceres_gait/scripts"
 #endif
 
 namespace ceres_gait {
@@ -43,13 +48,32 @@ bool ReadJson(const std::string& path,
 
 }  // namespace
 
+std::string ScriptsDirectory() {
+  const char* value = std::getenv("CERES_GAIT_SCRIPTS_DIR");
+  if (value != nullptr && *value != '\0') return value;
+  std::error_code error;
+  const std::filesystem::path binary =
+      std::filesystem::read_symlink("/proc/self/exe", error);
+  if (!error) {
+    const std::filesystem::path installed =
+        binary.parent_path() / CERES_GAIT_INSTALLED_SCRIPTS_DIR;
+    if (std::filesystem::is_regular_file(installed / "result_files.py",
+                                         error)) {
+      return installed.lexically_normal().string();
+    }
+  }
+  return CERES_GAIT_SCRIPTS_DIR;
+}
+
+std::string PythonInterpreter() {
+  return Environment("CERES_GAIT_PYTHON", "/usr/bin/python3");
+}
+
 bool PlotCommandFor(const std::string& directory,
                     std::vector<std::string>* command,
                     std::string* error) {
-  const std::string scripts =
-      Environment("CERES_GAIT_SCRIPTS_DIR", CERES_GAIT_SCRIPTS_DIR);
-  const std::string python =
-      Environment("CERES_GAIT_PYTHON", "/usr/bin/python3");
+  const std::string scripts = ScriptsDirectory();
+  const std::string python = PythonInterpreter();
   nlohmann::json document;
   bool exists = false;
   error->clear();

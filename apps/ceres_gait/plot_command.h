@@ -8,9 +8,12 @@
 //                                       DIR/animation.gif DIR
 //   DIR/result.json otherwise           plot_active_hopper.py trajectories
 //                                       DIR/trajectory DIR
-// The scripts are found in $CERES_GAIT_SCRIPTS_DIR, else in the source
-// tree's scripts/ (compiled in); the interpreter is $CERES_GAIT_PYTHON, else
-// /usr/bin/python3 (Debian's, which has matplotlib from scripts/setup.sh).
+// The scripts are found in $CERES_GAIT_SCRIPTS_DIR, else in the installed
+// share/ceres_gait/scripts beside the binary's bin/ (as `cmake --install`
+// and the Debian package lay them out), else in the source tree's scripts/
+// (compiled in, for the binary in the build tree); the interpreter is
+// $CERES_GAIT_PYTHON, else /usr/bin/python3 (Debian's, which has matplotlib
+// from scripts/setup.sh).
 #ifndef CERES_GAIT_APPS_CERES_GAIT_PLOT_COMMAND_H_
 #define CERES_GAIT_APPS_CERES_GAIT_PLOT_COMMAND_H_
 
@@ -19,6 +22,12 @@
 
 namespace ceres_gait {
 namespace cli {
+
+// The directory holding the plotting and report scripts (see above).
+std::string ScriptsDirectory();
+
+// The Python interpreter that runs them (see above).
+std::string PythonInterpreter();
 
 // The argument vector (interpreter first) that plots `directory`. False
 // with a one-line *error when the directory holds nothing to plot.
