@@ -134,8 +134,29 @@ install(TARGETS ceres_gait EXPORT ceres_gaitTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS ceres_gait_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY ceres_gait/ DESTINATION include/ceres_gait
+install(DIRECTORY ceres_gait/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ceres_gait
   FILES_MATCHING PATTERN "*.h")
+# What `ceres_gait plot` and `ceres_gait report` run, and the cluster sweep
+# scripts; the built-in problem files as examples of the format.
+install(PROGRAMS
+  scripts/gait_table.py
+  scripts/plot_active_hopper.py
+  scripts/plot_biped.py
+  scripts/plot_passive_hopper.py
+  scripts/plot_sweep.py
+  scripts/report.py
+  DESTINATION ${CERES_GAIT_INSTALL_SCRIPTS_DIR})
+install(FILES scripts/result_files.py DESTINATION ${CERES_GAIT_INSTALL_SCRIPTS_DIR})
+install(FILES ${CERES_GAIT_PROBLEM_FILES}
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/ceres_gait/problems)
+# pkg-config: `pkg-config --cflags --libs ceres_gait`. Debian's Ceres has no
+# .pc file: it is linked by name, its headers are in the default path.
+file(RELATIVE_PATH CERES_GAIT_PC_TO_PREFIX
+  ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_LIBDIR}/pkgconfig ${CMAKE_INSTALL_PREFIX})
+string(REGEX REPLACE "/$" "" CERES_GAIT_PC_TO_PREFIX "${CERES_GAIT_PC_TO_PREFIX}")
+configure_file(cmake/ceres_gait.pc.in ${PROJECT_BINARY_DIR}/ceres_gait.pc @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/ceres_gait.pc
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 install(EXPORT ceres_gaitTargets NAMESPACE ceres_gait::
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ceres_gait)
 configure_package_config_file(cmake/ceres_gaitConfig.cmake.in
@@ -146,3 +167,28 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/ceres_gaitConfigVersion.c
 install(FILES ${PROJECT_BINARY_DIR}/ceres_gaitConfig.cmake
   ${PROJECT_BINARY_DIR}/ceres_gaitConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ceres_gait)
+
+# ---- the Debian package -----------------------------------------------------
+# `cpack -G DEB` in the build tree: ceres-gait_<version>_<arch>.deb with the
+# tool, its scripts, the library, its headers and its CMake and pkg-config
+# files under /usr (tests/install/run_deb_test.sh installs and runs it).
+set(CPACK_PACKAGE_NAME ceres-gait)
+set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
+set(CPACK_PACKAGE_VENDOR "The ceres_gait authors")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
+  "Contact-implicit trajectory optimisation of legged robots on Ceres")
+set(CPACK_PACKAGE_DESCRIPTION
+  "Optimal gaits and motions without a prescribed contact sequence: the ceres_gait command line (solve, sweep, refine, plot, report) and its C++ library.")
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_MAINTAINER "The ceres_gait authors")
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+# The binary links Ceres statically (Debian's CMake package names libceres.a);
+# its shared libraries (glog, gflags, SuiteSparse, BLAS/LAPACK) are found by
+# dpkg-shlibdeps. plot and report run Debian's Python with matplotlib.
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "python3, python3-matplotlib, python3-numpy")
+# The library's consumers compile against Ceres, Eigen and nlohmann-json.
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "libceres-dev, libeigen3-dev, nlohmann-json3-dev")
+set(CPACK_GENERATOR DEB)
+include(CPack)

@@ -118,3 +118,10 @@ endif()
 add_test(NAME install_consumer
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/run_consumer_test.sh
           ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+# The Debian package (cpack -G DEB) installs and runs from its own files.
+find_program(CERES_GAIT_DPKG_DEB dpkg-deb)
+if(CERES_GAIT_DPKG_DEB)
+  add_test(NAME install_deb
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/run_deb_test.sh
+            ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+endif()
