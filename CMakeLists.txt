@@ -139,14 +139,18 @@ install(DIRECTORY ceres_gait/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ceres_gait
 # What `ceres_gait plot` and `ceres_gait report` run, and the cluster sweep
 # scripts; the built-in problem files as examples of the format.
 install(PROGRAMS
+  scripts/compare_sweeps.py
   scripts/gait_table.py
+  scripts/parallel_sweep.sh
   scripts/plot_active_hopper.py
   scripts/plot_biped.py
   scripts/plot_passive_hopper.py
   scripts/plot_sweep.py
   scripts/report.py
+  scripts/slurm_sweep.sh
   DESTINATION ${CERES_GAIT_INSTALL_SCRIPTS_DIR})
-install(FILES scripts/result_files.py DESTINATION ${CERES_GAIT_INSTALL_SCRIPTS_DIR})
+install(FILES scripts/result_files.py scripts/sweep_arguments.sh
+  DESTINATION ${CERES_GAIT_INSTALL_SCRIPTS_DIR})
 install(FILES ${CERES_GAIT_PROBLEM_FILES}
   DESTINATION ${CMAKE_INSTALL_DATADIR}/ceres_gait/problems)
 # pkg-config: `pkg-config --cflags --libs ceres_gait`. Debian's Ceres has no

@@ -101,7 +101,7 @@ def fmt(value):
 def table(headers, rows, css_class=""):
     """An HTML table; each cell is a value (formatted by fmt) or a
     (value, css class) pair."""
-    out = [f'<table class="{esc(css_class)}"><thead><tr>']
+    out = [f'<div class="table"><table class="{esc(css_class)}"><thead><tr>']
     out += [f"<th>{esc(h)}</th>" for h in headers]
     out.append("</tr></thead><tbody>")
     for row in rows:
@@ -112,7 +112,7 @@ def table(headers, rows, css_class=""):
             attribute = f' class="{esc(cell_class)}"' if cell_class else ""
             out.append(f"<td{attribute}>{esc(fmt(value))}</td>")
         out.append("</tr>")
-    out.append("</tbody></table>")
+    out.append("</tbody></table></div>")
     return "".join(out)
 
 
@@ -197,6 +197,9 @@ def optional(make, what):
         return make()
     except InputError as e:
         return f'<p class="note">No {esc(what)}: {esc(e)}</p>'
+    except (KeyError, TypeError, ValueError, IndexError, AttributeError) as e:
+        return (f'<p class="note">No {esc(what)}: malformed input '
+                f"({esc(type(e).__name__)}: {esc(e)})</p>")
 
 
 # ---------------------------------------------------------------------------
@@ -497,6 +500,7 @@ body { font-family: sans-serif; margin: 1.5em auto; max-width: 1100px;
        color: #222; }
 h1 { font-size: 1.5em; margin-bottom: 0.2em; }
 h2 { font-size: 1.2em; border-bottom: 1px solid #ccc; margin-top: 1.6em; }
+div.table { overflow-x: auto; }
 table { border-collapse: collapse; font-size: 0.85em; margin: 0.5em 0; }
 th, td { border: 1px solid #ddd; padding: 2px 8px; text-align: left; }
 th { background: #f0f0f0; }

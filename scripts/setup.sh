@@ -12,6 +12,7 @@ packages=(
   coinor-libipopt-dev  # optional: the IPOPT peer of bench/ (MUMPS)
   python3 python3-matplotlib python3-numpy python3-pil
   chromium  # optional: the headless browser of the report test (skipped without it)
+  parallel  # optional: GNU parallel, for scripts/parallel_sweep.sh (its test is skipped without it)
 )
 
 missing=()

@@ -112,6 +112,16 @@ if(CERES_GAIT_PYTHON)
   set_tests_properties(report_browser_test PROPERTIES
     ENVIRONMENT "CERES_GAIT_BINARY=$<TARGET_FILE:ceres_gait_cli>"
     SKIP_RETURN_CODE 77)
+  # Sweeps on a cluster: the GNU parallel recipe on a 2-shard biped sweep
+  # against the unsharded one (skipped, exit 77, without parallel), and the
+  # Slurm job-array script with a stand-in sbatch.
+  add_test(NAME parallel_sweep_test
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/parallel_sweep_test.sh
+            $<TARGET_FILE:ceres_gait_cli> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(parallel_sweep_test PROPERTIES SKIP_RETURN_CODE 77)
+  add_test(NAME slurm_sweep_test
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/slurm_sweep_test.sh
+            ${PROJECT_SOURCE_DIR})
 endif()
 
 # The installed package works for a consumer (find_package, link, run).
@@ -122,6 +132,5 @@ add_test(NAME install_consumer
 find_program(CERES_GAIT_DPKG_DEB dpkg-deb)
 if(CERES_GAIT_DPKG_DEB)
   add_test(NAME install_deb
-    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/run_deb_test.sh
-            ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/run_deb_test.sh ${PROJECT_BINARY_DIR})
 endif()

@@ -11,10 +11,9 @@
 #   3. installed with dpkg -i and removed with dpkg --purge when running as
 #      root and no ceres-gait package or /usr/bin/ceres_gait is on the
 #      machine (skipped otherwise): the machine is left as it was.
-# Usage: run_deb_test.sh BUILD_DIR SOURCE_DIR
+# Usage: run_deb_test.sh BUILD_DIR
 set -euo pipefail
 build_dir="$(cd "$1" && pwd)"
-source_dir="$(cd "$2" && pwd)"
 work="$(mktemp -d)"
 installed_by_test=0
 cleanup() {
@@ -141,8 +140,9 @@ else
   dpkg --purge ceres-gait >"$work/dpkg.log" 2>&1 ||
     { cat "$work/dpkg.log" >&2; fail "dpkg --purge failed"; }
   installed_by_test=0
-  [ ! -e /usr/bin/ceres_gait ] && [ ! -e /usr/share/ceres_gait ] ||
+  if [ -e /usr/bin/ceres_gait ] || [ -e /usr/share/ceres_gait ]; then
     fail "dpkg --purge left files behind"
+  fi
   ! dpkg-query -W ceres-gait >/dev/null 2>&1 ||
     fail "dpkg --purge left the package registered"
   echo "dpkg -i, run, dpkg --purge: the machine is as it was"
