@@ -432,10 +432,13 @@ def plot_fig4(results, base):
             if row == nrows - 1:
                 ax.set_xlabel(T_LABEL)
         axes[0][col].set_xlim(r["t"][0], r["t"][-1])
-    fig.suptitle("Active 1D hopper: optimal trajectories (grey: contact, "
-                 r"$\lambda_y > 10^{-3}$; $\lambda$, $\tau$ and power are "
-                 "held over (t$_{k-1}$, t$_k$]; filled: positive motor "
-                 "power)", fontsize=11)
+    # One line over three columns or more, three over fewer.
+    fig.suptitle((" " if ncols >= 3 else "\n").join((
+        "Active 1D hopper: optimal trajectories",
+        r"(grey: contact, $\lambda_y > 10^{-3}$; $\lambda$, $\tau$ and "
+        "power are held",
+        "over (t$_{k-1}$, t$_k$]; filled: positive motor power)")),
+        fontsize=11)
     fig.tight_layout()
     return save(fig, base)
 
