@@ -98,9 +98,19 @@ add_executable(ceres_gait_cli
   apps/ceres_gait/main.cc
   apps/ceres_gait/flags.cc
   apps/ceres_gait/plot_command.cc
+  apps/ceres_gait/report_command.cc
 )
+# The plotting and report scripts: installed under share/ceres_gait/scripts,
+# found there relative to the installed binary, else in the source tree
+# (apps/ceres_gait/plot_command.h).
+include(GNUInstallDirs)
+set(CERES_GAIT_INSTALL_SCRIPTS_DIR ${CMAKE_INSTALL_DATADIR}/ceres_gait/scripts)
+file(RELATIVE_PATH CERES_GAIT_INSTALLED_SCRIPTS_RELATIVE
+  ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}
+  ${CMAKE_INSTALL_PREFIX}/${CERES_GAIT_INSTALL_SCRIPTS_DIR})
 target_compile_definitions(ceres_gait_cli PRIVATE
-  CERES_GAIT_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
+  CERES_GAIT_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts"
+  CERES_GAIT_INSTALLED_SCRIPTS_DIR="${CERES_GAIT_INSTALLED_SCRIPTS_RELATIVE}")
 set_target_properties(ceres_gait_cli PROPERTIES OUTPUT_NAME ceres_gait)
 target_compile_options(ceres_gait_cli PRIVATE ${CERES_GAIT_WARNINGS})
 target_link_libraries(ceres_gait_cli PRIVATE ceres_gait::ceres_gait gflags nlohmann_json::nlohmann_json)
@@ -124,8 +134,33 @@ install(TARGETS ceres_gait EXPORT ceres_gaitTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS ceres_gait_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY ceres_gait/ DESTINATION include/ceres_gait
+install(DIRECTORY ceres_gait/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ceres_gait
   FILES_MATCHING PATTERN "*.h")
+# What `ceres_gait plot` and `ceres_gait report` run, and the cluster sweep
+# scripts; the built-in problem files as examples of the format.
+install(PROGRAMS
+  scripts/compare_sweeps.py
+  scripts/gait_table.py
+  scripts/parallel_sweep.sh
+  scripts/plot_active_hopper.py
+  scripts/plot_biped.py
+  scripts/plot_passive_hopper.py
+  scripts/plot_sweep.py
+  scripts/report.py
+  scripts/slurm_sweep.sh
+  DESTINATION ${CERES_GAIT_INSTALL_SCRIPTS_DIR})
+install(FILES scripts/result_files.py scripts/sweep_arguments.sh
+  DESTINATION ${CERES_GAIT_INSTALL_SCRIPTS_DIR})
+install(FILES ${CERES_GAIT_PROBLEM_FILES}
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/ceres_gait/problems)
+# pkg-config: `pkg-config --cflags --libs ceres_gait`. Debian's Ceres has no
+# .pc file: it is linked by name, its headers are in the default path.
+file(RELATIVE_PATH CERES_GAIT_PC_TO_PREFIX
+  ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_LIBDIR}/pkgconfig ${CMAKE_INSTALL_PREFIX})
+string(REGEX REPLACE "/$" "" CERES_GAIT_PC_TO_PREFIX "${CERES_GAIT_PC_TO_PREFIX}")
+configure_file(cmake/ceres_gait.pc.in ${PROJECT_BINARY_DIR}/ceres_gait.pc @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/ceres_gait.pc
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 install(EXPORT ceres_gaitTargets NAMESPACE ceres_gait::
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ceres_gait)
 configure_package_config_file(cmake/ceres_gaitConfig.cmake.in
@@ -136,3 +171,28 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/ceres_gaitConfigVersion.c
 install(FILES ${PROJECT_BINARY_DIR}/ceres_gaitConfig.cmake
   ${PROJECT_BINARY_DIR}/ceres_gaitConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ceres_gait)
+
+# ---- the Debian package -----------------------------------------------------
+# `cpack -G DEB` in the build tree: ceres-gait_<version>_<arch>.deb with the
+# tool, its scripts, the library, its headers and its CMake and pkg-config
+# files under /usr (tests/install/run_deb_test.sh installs and runs it).
+set(CPACK_PACKAGE_NAME ceres-gait)
+set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
+set(CPACK_PACKAGE_VENDOR "The ceres_gait authors")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
+  "Contact-implicit trajectory optimisation of legged robots on Ceres")
+set(CPACK_PACKAGE_DESCRIPTION
+  "Optimal gaits and motions without a prescribed contact sequence: the ceres_gait command line (solve, sweep, refine, plot, report) and its C++ library.")
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_MAINTAINER "The ceres_gait authors")
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+# The binary links Ceres statically (Debian's CMake package names libceres.a);
+# its shared libraries (glog, gflags, SuiteSparse, BLAS/LAPACK) are found by
+# dpkg-shlibdeps. plot and report run Debian's Python with matplotlib.
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "python3, python3-matplotlib, python3-numpy")
+# The library's consumers compile against Ceres, Eigen and nlohmann-json.
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "libceres-dev, libeigen3-dev, nlohmann-json3-dev")
+set(CPACK_GENERATOR DEB)
+include(CPack)
