@@ -98,12 +98,6 @@ struct WorstPlaces {
   std::string slipping;
 };
 
-std::string Where(
-    const ProblemSpec& spec, int p, int contact, double t, double of) {
-  return "phase " + std::to_string(p) + ", " + ContactName(spec, contact) +
-         " at " + Time(t) + " of " + Time(of);
-}
-
 // Adds phase p, re-simulated and its events classified, to *resimulation:
 // its verdict and its share of the maxima, with where they are in *worst.
 void AddPhase(const ProblemSpec& spec,
@@ -141,30 +135,34 @@ void AddPhase(const ProblemSpec& spec,
       std::max(resimulation->max_deviation, phase.deviation);
   resimulation->max_event_offset =
       std::max(resimulation->max_event_offset, phase.max_event_offset);
-  if (-phase.lowest_gap > resimulation->max_penetration) {
-    resimulation->max_penetration = -phase.lowest_gap;
-    worst->deepest = Where(spec,
-                           p,
-                           phase.lowest_gap_contact,
-                           phase.lowest_gap_time,
-                           phase.duration);
-  }
-  if (-phase.lowest_normal_force > resimulation->max_pull) {
-    resimulation->max_pull = -phase.lowest_normal_force;
-    worst->strongest = Where(spec,
-                             p,
-                             phase.lowest_normal_force_contact,
-                             phase.lowest_normal_force_time,
-                             phase.duration);
-  }
-  if (phase.friction_excess > resimulation->max_friction_excess) {
-    resimulation->max_friction_excess = phase.friction_excess;
-    worst->slipping = Where(spec,
-                            p,
-                            phase.friction_excess_contact,
-                            phase.friction_excess_time,
-                            phase.duration);
-  }
+  // Keeps `value` in *largest, and where it is in *where, when it is larger.
+  const auto keep_largest = [&](double value,
+                                int contact,
+                                double t,
+                                double* largest,
+                                std::string* where) {
+    if (value > *largest) {
+      *largest = value;
+      *where = "phase " + std::to_string(p) + ", " +
+               ContactName(spec, contact) + " at " + Time(t) + " of " +
+               Time(phase.duration);
+    }
+  };
+  keep_largest(-phase.lowest_gap,
+               phase.lowest_gap_contact,
+               phase.lowest_gap_time,
+               &resimulation->max_penetration,
+               &worst->deepest);
+  keep_largest(-phase.lowest_normal_force,
+               phase.lowest_normal_force_contact,
+               phase.lowest_normal_force_time,
+               &resimulation->max_pull,
+               &worst->strongest);
+  keep_largest(phase.friction_excess,
+               phase.friction_excess_contact,
+               phase.friction_excess_time,
+               &resimulation->max_friction_excess,
+               &worst->slipping);
   resimulation->extra_events += phase.extra_events;
   resimulation->events_at_end += phase.events_at_end;
   resimulation->phases.push_back(std::move(phase));
@@ -323,31 +321,47 @@ class PhaseResimulator {
     return true;
   }
 
-  // 1. Held: the deviation at the nodes, the lowest gap and force, the
-  // largest friction excess.
-  bool SimulateHeld(int p, const PhaseEnd& end, ResimulatedPhase* phase) {
-    phase->lowest_gap = std::numeric_limits<double>::infinity();
-    phase->lowest_normal_force = std::numeric_limits<double>::infinity();
-    phase->friction_excess = -std::numeric_limits<double>::infinity();
+  // Simulates phase p from its first node with its contacts, interval by
+  // interval with `how`, calling after_interval(j, row, result) after
+  // interval j (the solution's row `row`).
+  template <typename AfterInterval>
+  bool SimulateIntervals(int p,
+                         const HybridSimulationOptions& how,
+                         ResimulatedPhase* phase,
+                         const AfterInterval& after_interval) {
     x_ = NodeState(p * m_);
     closed_ = phase->closed;
     for (int j = 0; j < m_; ++j) {
       const size_t row = static_cast<size_t>(p * m_ + j);
       HybridSimulationResult<Model> result;
       if (!SimulateInterval(
-              p, row, 0.0, IntervalLength(row), held_, phase, &result)) {
+              p, row, 0.0, IntervalLength(row), how, phase, &result)) {
         return false;
       }
-      InspectHeldSamples(row, result, phase);
-      // The node after this interval; at the phase's end it follows the
-      // impact when a foot lands, so only its positions compare.
-      const State node = NodeState(row + 1);
-      const int compared = (j + 1 == m_ && end.closing != 0) ? kN : 2 * kN;
-      for (int i = 0; i < compared; ++i) {
-        phase->deviation =
-            std::max(phase->deviation, std::abs(x_[i] - node[i]));
-      }
+      after_interval(j, row, result);
     }
+    return true;
+  }
+
+  // 1. Held: the deviation at the nodes, the lowest gap and force, the
+  // largest friction excess.
+  bool SimulateHeld(int p, const PhaseEnd& end, ResimulatedPhase* phase) {
+    phase->lowest_gap = std::numeric_limits<double>::infinity();
+    phase->lowest_normal_force = std::numeric_limits<double>::infinity();
+    phase->friction_excess = -std::numeric_limits<double>::infinity();
+    const auto inspect =
+        [&](int j, size_t row, const HybridSimulationResult<Model>& result) {
+          InspectHeldSamples(row, result, phase);
+          // The node after this interval; at the phase's end it follows the
+          // impact when a foot lands, so only its positions compare.
+          const State node = NodeState(row + 1);
+          const int compared = (j + 1 == m_ && end.closing != 0) ? kN : 2 * kN;
+          for (int i = 0; i < compared; ++i) {
+            phase->deviation =
+                std::max(phase->deviation, std::abs(x_[i] - node[i]));
+          }
+        };
+    if (!SimulateIntervals(p, held_, phase, inspect)) return false;
     if (phase->lowest_gap_contact < 0) phase->lowest_gap = 0.0;
     if (phase->lowest_normal_force_contact < 0) {
       phase->lowest_normal_force = 0.0;
@@ -410,16 +424,9 @@ class PhaseResimulator {
                           const PhaseEnd& end,
                           ResimulatedPhase* phase,
                           unsigned* at_end) {
-    x_ = NodeState(p * m_);
-    closed_ = phase->closed;
-    for (int j = 0; j < m_; ++j) {
-      const size_t row = static_cast<size_t>(p * m_ + j);
-      HybridSimulationResult<Model> result;
-      if (!SimulateInterval(
-              p, row, 0.0, IntervalLength(row), simulation_, phase, &result)) {
-        return false;
-      }
-    }
+    const auto nothing = [](int, size_t, const HybridSimulationResult<Model>&) {
+    };
+    if (!SimulateIntervals(p, simulation_, phase, nothing)) return false;
     const size_t last_row = static_cast<size_t>(p * m_ + m_ - 1);
     const Vec<double, kN> q_end = x_.template head<kN>();
     const Vec<double, kN> qd_end = x_.template tail<kN>();
