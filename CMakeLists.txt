@@ -74,6 +74,7 @@ add_library(ceres_gait
   ceres_gait/io/atomic_file.cc
   ceres_gait/io/result_writer.cc
   ceres_gait/io/result_reader.cc
+  ceres_gait/io/shooting_result_reader.cc
   # studies/
   ceres_gait/studies/passive_comparison.cc
   ceres_gait/studies/apex_sweep.cc
@@ -83,6 +84,7 @@ add_library(ceres_gait
   ceres_gait/studies/run_in_parallel.cc
   ceres_gait/studies/grid_extrapolation.cc
   ceres_gait/studies/refine.cc
+  ceres_gait/studies/refinement_file.cc
 )
 add_library(ceres_gait::ceres_gait ALIAS ceres_gait)
 target_compile_features(ceres_gait PUBLIC cxx_std_17)

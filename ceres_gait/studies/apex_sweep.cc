@@ -12,6 +12,7 @@
 #include "ceres_gait/io/atomic_file.h"
 #include "ceres_gait/io/result_writer.h"
 #include "ceres_gait/studies/refine.h"
+#include "ceres_gait/studies/refinement_file.h"
 #include "ceres_gait/transcription/gait_problem.h"
 #include "nlohmann/json.hpp"
 

@@ -22,7 +22,7 @@
 #include <string>
 #include <vector>
 
-#include "ceres_gait/studies/refine.h"
+#include "ceres_gait/studies/refinement.h"
 
 namespace ceres_gait {
 

@@ -9,6 +9,7 @@
 
 #include "ceres_gait/io/atomic_file.h"
 #include "ceres_gait/studies/refine.h"
+#include "ceres_gait/studies/refinement_file.h"
 #include "ceres_gait/studies/run_in_parallel.h"
 #include "ceres_gait/studies/speed_sweep_file.h"
 #include "nlohmann/json.hpp"
