@@ -35,7 +35,8 @@
 #include "ceres_gait/models/hopper1d.h"
 #include "ceres_gait/models/planar_biped.h"
 #include "ceres_gait/numerics/fixed_size_cholesky.h"
-#include "ceres_gait/residuals/shooting_residuals.h"
+#include "ceres_gait/residuals/shooting_interval_flow.h"
+#include "ceres_gait/residuals/shooting_interval_spec.h"
 #include "gflags/gflags.h"
 
 DEFINE_string(model, "all", "Model to time: biped, hopper or all.");

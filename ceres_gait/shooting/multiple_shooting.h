@@ -5,7 +5,8 @@
 // closed contacts, taken from a collocation result (ContactSequenceOf) or
 // given explicitly. Each phase has a free duration and `intervals_per_phase`
 // shooting intervals, integrated by fixed-step RK4 on the contact-
-// constrained dynamics (ceres_gait/residuals/shooting_residuals.h); torques are
+// constrained dynamics (ceres_gait/residuals/shooting_interval_flow.h; the
+// residuals: ceres_gait/residuals/shooting_interval_spec.h); torques are
 // linear over each interval and continuous within a phase. The problem's own
 // conditions apply: its fixed initial values, locked coordinates, coordinate
 // limits, its periodic or mirrored half-stride boundary with the average speed,
