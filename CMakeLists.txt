@@ -62,6 +62,8 @@ add_library(ceres_gait
   ceres_gait/shooting/multiple_shooting.cc
   ceres_gait/shooting/node_spacing.cc
   ceres_gait/shooting/resimulation.cc
+  ceres_gait/shooting/shooting_outer_loop.cc
+  ceres_gait/shooting/shooting_start.cc
   ceres_gait/shooting/solution_shape.cc
   # analysis/
   ceres_gait/analysis/gait_analysis.cc
