@@ -57,6 +57,7 @@ add_library(ceres_gait
   ceres_gait/transcription/loss_functions.cc
   ceres_gait/transcription/gait_problem.cc
   ceres_gait/transcription/metrics.cc
+  ceres_gait/transcription/gait_nlp.cc
   ${CERES_GAIT_BUILTIN_SOURCE}
   # shooting/
   ceres_gait/shooting/multiple_shooting.cc
