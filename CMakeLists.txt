@@ -49,6 +49,8 @@ add_library(ceres_gait
   ceres_gait/solvers/homotopy_options.cc
   ceres_gait/solvers/constraint_set.cc
   ceres_gait/solvers/newton_minimizer.cc
+  ceres_gait/solvers/kkt_system.cc
+  ceres_gait/solvers/interior_point.cc
   # transcription/
   ceres_gait/transcription/scheme.cc
   ceres_gait/transcription/trajectory.cc

@@ -55,6 +55,8 @@ ceres_gait_add_test(fixed_size_cholesky_test numerics/fixed_size_cholesky_test.c
 ceres_gait_add_test(node_spacing_test shooting/node_spacing_test.cc)
 ceres_gait_add_test(grid_extrapolation_test studies/grid_extrapolation_test.cc)
 ceres_gait_add_test(newton_minimizer_test solvers/newton_minimizer_test.cc)
+ceres_gait_add_test(kkt_system_test solvers/kkt_system_test.cc)
+ceres_gait_add_test(interior_point_test solvers/interior_point_test.cc)
 ceres_gait_add_test(shooting_options_test shooting/shooting_options_test.cc)
 # examples/: the parts of the examples that have an independent oracle
 ceres_gait_add_test(stiffness_dynamics_test examples/stiffness_dynamics_test.cc)

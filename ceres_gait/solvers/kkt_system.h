@@ -1,0 +1,112 @@
+// KktSystem: the regularised primal-dual (KKT) matrix of an interior-point
+// step on a fixed sparsity pattern, its sparse LDL^T factorisation and its
+// inertia:
+//
+//       [ W + D + delta_w I        J^T     ]   n_p primal rows
+//   K = [                                  ]
+//       [        J            -delta_c I   ]   n_d dual rows
+//
+// W: the Hessian of the Lagrangian (lower triangle, primal indices), D a
+// diagonal (the barrier's Sigma), J the constraint Jacobian (dual row, primal
+// column). The step is the solution of K u = r.
+//
+// Ordering (computed once, in Analyze): AMD (Eigen's approximate minimum
+// degree) on the primal graph of W + J^T J, and every dual row placed right
+// after the last of its primal columns in that order. A dual pivot is then
+// taken only after all its primal neighbours, so it is the Schur complement
+//   -delta_c - J_i (W + D + delta_w I)^{-1} J_i^T   (restricted)
+// and the factorisation K = P^T L diag(d) L^T P exists without pivoting
+// whenever W + D + delta_w I is positive definite and J has full row rank
+// (or delta_c > 0): the quasi-definite case. Elsewhere it may still exist;
+// its inertia is that of K (Sylvester), read off the signs of d, which is
+// what the interior point's inertia correction needs: (n_p, n_d, 0) exactly
+// when the reduced Hessian is positive definite and J has full row rank.
+// The symbolic analysis (elimination tree, column counts) is done once per
+// pattern (Eigen::SimplicialLDLT with the ordering applied beforehand);
+// Factorize assembles the values into the fixed pattern and factorises.
+#ifndef CERES_GAIT_SOLVERS_KKT_SYSTEM_H_
+#define CERES_GAIT_SOLVERS_KKT_SYSTEM_H_
+
+#include <vector>
+
+#include "Eigen/Core"
+#include "Eigen/SparseCholesky"
+#include "Eigen/SparseCore"
+
+namespace ceres_gait {
+
+class KktSystem {
+ public:
+  // The pattern: the lower-triangle Hessian entries (row >= column, primal
+  // indices; repeats allowed) and the Jacobian entries (dual row, primal
+  // column; repeats allowed). Computes the ordering and the symbolic
+  // factorisation.
+  void Analyze(int num_primal,
+               int num_dual,
+               const std::vector<int>& hessian_rows,
+               const std::vector<int>& hessian_columns,
+               const std::vector<int>& jacobian_rows,
+               const std::vector<int>& jacobian_columns);
+
+  // Assembles K from the values in pattern order (hessian_values null: W =
+  // 0; primal_diagonal [num_primal]) and factorises it. False when a pivot
+  // is zero or not finite; the inertia is then not meaningful.
+  bool Factorize(const double* hessian_values,
+                 const double* jacobian_values,
+                 const double* primal_diagonal,
+                 double delta_w,
+                 double delta_c);
+  int num_positive() const { return num_positive_; }
+  int num_negative() const { return num_negative_; }
+  // True when some pivot is below `relative` times the largest in magnitude:
+  // K is singular to that precision (a rank-deficient J, delta_c = 0).
+  bool NearlySingular(double relative) const {
+    return min_abs_pivot_ < relative * max_abs_pivot_;
+  }
+  // True when the inertia is (num_primal, num_dual, 0).
+  bool InertiaIsCorrect() const {
+    return num_positive_ == num_primal_ && num_negative_ == num_dual_;
+  }
+
+  // Solves K u = rhs (primal entries first, then dual) with the last
+  // factorisation, plus `refinement_steps` steps of iterative refinement on
+  // K itself (u += K^{-1} (rhs - K u)).
+  void Solve(const Eigen::VectorXd& rhs,
+             Eigen::VectorXd* solution,
+             int refinement_steps = 0) const;
+
+  int num_primal() const { return num_primal_; }
+  int num_dual() const { return num_dual_; }
+  // Nonzeros of K's lower triangle and of the factor L.
+  int matrix_nonzeros() const { return static_cast<int>(matrix_.nonZeros()); }
+  int factor_nonzeros() const;
+
+ private:
+  using Matrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
+  using Factorization =
+      Eigen::SimplicialLDLT<Matrix, Eigen::Lower, Eigen::NaturalOrdering<int>>;
+
+  // The elimination position of every primal and dual index.
+  void ComputeOrdering(const std::vector<int>& hessian_rows,
+                       const std::vector<int>& hessian_columns,
+                       const std::vector<int>& jacobian_rows,
+                       const std::vector<int>& jacobian_columns);
+  // The index into matrix_.valuePtr() of the entry (a, b) of K (KKT
+  // indices, either triangle).
+  int ValueIndex(int a, int b) const;
+
+  int num_primal_ = 0;
+  int num_dual_ = 0;
+  // position_[k]: where KKT index k (primal, then dual) is eliminated.
+  std::vector<int> position_;
+  // Where each pattern entry's value goes in matrix_.valuePtr().
+  std::vector<int> hessian_index_, jacobian_index_, diagonal_index_;
+  Matrix matrix_;  // P K P^T, lower triangle
+  Factorization factorization_;
+  int num_positive_ = 0, num_negative_ = 0;
+  double min_abs_pivot_ = 0.0, max_abs_pivot_ = 0.0;
+};
+
+}  // namespace ceres_gait
+
+#endif  // CERES_GAIT_SOLVERS_KKT_SYSTEM_H_
