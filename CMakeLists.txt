@@ -73,6 +73,7 @@ add_library(ceres_gait
   # homotopy/
   ceres_gait/homotopy/homotopy_solver.cc
   ceres_gait/homotopy/multi_start.cc
+  ceres_gait/homotopy/interior_point_homotopy.cc
   # io/
   ceres_gait/io/atomic_file.cc
   ceres_gait/io/result_writer.cc

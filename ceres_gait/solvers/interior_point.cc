@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <utility>
 
@@ -274,7 +275,8 @@ void InteriorPoint::SetupPatterns() {
                hessian_rows_,
                hessian_columns_,
                jacobian_rows_,
-               jacobian_columns_);
+               jacobian_columns_,
+               options_.kkt_ordering);
   summary_->kkt_nonzeros = kkt_.matrix_nonzeros();
 }
 
@@ -664,22 +666,27 @@ void InteriorPoint::UpdateBarrier(const Errors& errors) {
 bool InteriorPoint::FactorizeWithInertiaCorrection() {
   ScopedTimer timer(&summary_->factorization_time_s);
   const VectorXd sigma = Sigma(it_);
-  double delta_c = 0.0;
+  const double static_w = options_.primal_regularization;
+  double delta_c = options_.dual_regularization;
   delta_w_ = 0.0;
-  // Singular: a zero pivot, or (delta_c = 0) one below kSingularPivot
-  // times the largest.
+  // Singular: a zero pivot, or (no dual regularisation) one below
+  // kSingularPivot times the largest.
   const auto factorize = [&]() {
     ++summary_->num_factorizations;
     return kkt_.Factorize(hessian_values_.data(),
                           jacobian_values_.data(),
                           sigma.data(),
-                          delta_w_,
+                          static_w + delta_w_,
                           delta_c) &&
            (delta_c > 0.0 || !kkt_.NearlySingular(kSingularPivot));
   };
+  const auto singular_delta_c = [&]() {
+    return options_.dual_regularization +
+           options_.delta_c_bar * std::pow(mu_, options_.kappa_c);
+  };
   bool regular = factorize();
   if (!regular) {
-    delta_c = options_.delta_c_bar * std::pow(mu_, options_.kappa_c);
+    delta_c = singular_delta_c();
     regular = factorize();
   }
   if (regular && kkt_.InertiaIsCorrect()) return true;
@@ -690,8 +697,8 @@ bool InteriorPoint::FactorizeWithInertiaCorrection() {
                             options_.kappa_w_minus * delta_w_last_);
   while (true) {
     regular = factorize();
-    if (!regular && delta_c == 0.0) {
-      delta_c = options_.delta_c_bar * std::pow(mu_, options_.kappa_c);
+    if (!regular && delta_c <= options_.dual_regularization) {
+      delta_c = singular_delta_c();
       regular = factorize();
     }
     if (regular && kkt_.InertiaIsCorrect()) {
@@ -710,7 +717,11 @@ void InteriorPoint::SolveKkt(const VectorXd& rhs_v,
   ScopedTimer timer(&summary_->factorization_time_s);
   VectorXd rhs(nv_ + m_), solution;
   rhs << rhs_v, rhs_y;
-  kkt_.Solve(rhs, &solution, options_.refinement_steps);
+  kkt_.Solve(rhs,
+             &solution,
+             options_.refinement_steps,
+             options_.primal_regularization,
+             options_.dual_regularization);
   step->v = solution.head(nv_);
   step->y = solution.tail(m_);
 }
@@ -1131,11 +1142,14 @@ std::string InteriorPointSummary::BriefReport() const {
   char line[400];
   std::snprintf(line,
                 sizeof(line),
-                "interior point: %s, %d iterations, f %.8e, violation %.1e, "
-                "KKT error %.1e, mu %.1e, %.3f s (evaluation %.3f, Hessian "
-                "%.3f, factorization %.3f, line search %.3f)",
+                "interior point: %s, %d iterations, %d factorizations, %d "
+                "inertia corrections, f %.8e, violation %.1e, KKT error "
+                "%.1e, mu %.1e, %.3f s (evaluation %.3f, Hessian %.3f, "
+                "factorization %.3f, line search %.3f)",
                 ToString(termination),
                 iterations,
+                num_factorizations,
+                num_inertia_corrections,
                 objective,
                 constraint_violation,
                 kkt_error,

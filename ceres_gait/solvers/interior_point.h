@@ -72,6 +72,7 @@
 #include <string>
 #include <vector>
 
+#include "ceres_gait/solvers/kkt_system.h"
 #include "ceres_gait/solvers/nlp.h"
 
 namespace ceres_gait {
@@ -145,8 +146,18 @@ struct InteriorPointOptions {
   double kappa_w_plus_first = 100.0;
   double delta_c_bar = 1e-8;
   double kappa_c = 0.25;
-  // Iterative refinement steps of every KKT solve.
-  int refinement_steps = 1;
+  // Static regularisation of every factorisation, delta_w += primal_
+  // regularization and delta_c += dual_regularization, so that the KKT
+  // matrix is quasi-definite once W + Sigma is positive definite and factors
+  // in any order (an unbounded variable that enters linearly has a zero
+  // diagonal); iterative refinement against the matrix without it (up to
+  // refinement_steps solves) removes its effect on the step. 0 and 0: the
+  // plain method (IPOPT's), which needs delta_w > 0 whenever a pivot is zero.
+  double primal_regularization = 1e-8;
+  double dual_regularization = 1e-8;
+  int refinement_steps = 10;
+  // The KKT ordering (kkt_system.h).
+  KktOrdering kkt_ordering = KktOrdering::kAmd;
 
   // Print one line per iteration to stdout.
   bool verbose = false;

@@ -8,6 +8,14 @@
 #include "Eigen/OrderingMethods"
 
 namespace ceres_gait {
+namespace {
+
+// A primal column is dense when it is in more than max(kDenseColumnMinRows,
+// kDenseColumnRatio * the average) Jacobian rows.
+constexpr double kDenseColumnMinRows = 50.0;
+constexpr double kDenseColumnRatio = 10.0;
+
+}  // namespace
 
 void KktSystem::ComputeOrdering(const std::vector<int>& hessian_rows,
                                 const std::vector<int>& hessian_columns,
@@ -38,9 +46,21 @@ void KktSystem::ComputeOrdering(const std::vector<int>& hessian_rows,
   Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> order;
   Eigen::AMDOrdering<int>()(graph, order);
   // order.indices()[k]: the primal index eliminated k-th. Each dual row
-  // follows the last of its columns; a row without columns comes first.
+  // follows the last of its sparse columns (a row without columns comes
+  // first); dense columns (a free time step in every dynamics row) are left
+  // out, or every row would wait for them at the end and fill in.
   std::vector<int> rank(np);
   for (int k = 0; k < np; ++k) rank[order.indices()[k]] = k;
+  std::vector<int> rows_of_column(np, 0);
+  for (const std::vector<int>& columns : columns_of_row) {
+    for (int j : columns) ++rows_of_column[j];
+  }
+  const double average =
+      static_cast<double>(jacobian_rows.size()) / std::max(1, np);
+  const auto dense = [&](int j) {
+    return rows_of_column[j] >
+           std::max(kDenseColumnMinRows, kDenseColumnRatio * average);
+  };
   std::vector<std::vector<int>> rows_after(np);
   position_.assign(np + num_dual_, -1);
   int next = 0;
@@ -49,9 +69,15 @@ void KktSystem::ComputeOrdering(const std::vector<int>& hessian_rows,
       position_[np + i] = next++;
       continue;
     }
-    int last = columns_of_row[i][0];
+    int last = -1;
     for (int j : columns_of_row[i]) {
-      if (rank[j] > rank[last]) last = j;
+      if (!dense(j) && (last < 0 || rank[j] > rank[last])) last = j;
+    }
+    if (last < 0) {
+      last = columns_of_row[i][0];
+      for (int j : columns_of_row[i]) {
+        if (rank[j] > rank[last]) last = j;
+      }
     }
     rows_after[last].push_back(i);
   }
@@ -60,6 +86,33 @@ void KktSystem::ComputeOrdering(const std::vector<int>& hessian_rows,
     position_[j] = next++;
     for (int i : rows_after[j]) position_[np + i] = next++;
   }
+}
+
+// AMD on the whole pattern of K (for a quasi-definite K any ordering
+// factorises).
+void KktSystem::ComputeAmdOrdering(const std::vector<int>& hessian_rows,
+                                   const std::vector<int>& hessian_columns,
+                                   const std::vector<int>& jacobian_rows,
+                                   const std::vector<int>& jacobian_columns) {
+  const int size = num_primal_ + num_dual_;
+  std::vector<Eigen::Triplet<double, int>> edges;
+  for (int k = 0; k < size; ++k) edges.emplace_back(k, k, 1.0);
+  for (size_t e = 0; e < hessian_rows.size(); ++e) {
+    edges.emplace_back(hessian_rows[e], hessian_columns[e], 1.0);
+    edges.emplace_back(hessian_columns[e], hessian_rows[e], 1.0);
+  }
+  for (size_t e = 0; e < jacobian_rows.size(); ++e) {
+    edges.emplace_back(
+        num_primal_ + jacobian_rows[e], jacobian_columns[e], 1.0);
+    edges.emplace_back(
+        jacobian_columns[e], num_primal_ + jacobian_rows[e], 1.0);
+  }
+  Matrix graph(size, size);
+  graph.setFromTriplets(edges.begin(), edges.end());
+  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> order;
+  Eigen::AMDOrdering<int>()(graph, order);
+  position_.assign(size, -1);
+  for (int k = 0; k < size; ++k) position_[order.indices()[k]] = k;
 }
 
 int KktSystem::ValueIndex(int a, int b) const {
@@ -77,11 +130,17 @@ void KktSystem::Analyze(int num_primal,
                         const std::vector<int>& hessian_rows,
                         const std::vector<int>& hessian_columns,
                         const std::vector<int>& jacobian_rows,
-                        const std::vector<int>& jacobian_columns) {
+                        const std::vector<int>& jacobian_columns,
+                        KktOrdering ordering) {
   num_primal_ = num_primal;
   num_dual_ = num_dual;
-  ComputeOrdering(
-      hessian_rows, hessian_columns, jacobian_rows, jacobian_columns);
+  if (ordering == KktOrdering::kPrimalFirst) {
+    ComputeOrdering(
+        hessian_rows, hessian_columns, jacobian_rows, jacobian_columns);
+  } else {
+    ComputeAmdOrdering(
+        hessian_rows, hessian_columns, jacobian_rows, jacobian_columns);
+  }
   const int size = num_primal + num_dual;
   std::vector<Eigen::Triplet<double, int>> entries;
   const auto add = [this, &entries](int a, int b) {
@@ -155,14 +214,24 @@ bool KktSystem::Factorize(const double* hessian_values,
 
 void KktSystem::Solve(const Eigen::VectorXd& rhs,
                       Eigen::VectorXd* solution,
-                      int refinement_steps) const {
+                      int refinement_steps,
+                      double remove_delta_w,
+                      double remove_delta_c) const {
   const int size = num_primal_ + num_dual_;
-  Eigen::VectorXd permuted(size);
-  for (int k = 0; k < size; ++k) permuted[position_[k]] = rhs[k];
+  Eigen::VectorXd permuted(size), shift(size);
+  for (int k = 0; k < size; ++k) {
+    permuted[position_[k]] = rhs[k];
+    shift[position_[k]] = k < num_primal_ ? remove_delta_w : -remove_delta_c;
+  }
   Eigen::VectorXd u = factorization_.solve(permuted);
+  const double tolerance =
+      1e-15 * std::max(1.0, permuted.lpNorm<Eigen::Infinity>());
   for (int step = 0; step < refinement_steps; ++step) {
+    // The residual of the system without the removed regularisation.
     const Eigen::VectorXd residual =
-        permuted - matrix_.selfadjointView<Eigen::Lower>() * u;
+        permuted - matrix_.selfadjointView<Eigen::Lower>() * u +
+        shift.cwiseProduct(u);
+    if (residual.lpNorm<Eigen::Infinity>() <= tolerance) break;
     u += factorization_.solve(residual);
   }
   solution->resize(size);

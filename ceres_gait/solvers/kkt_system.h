@@ -12,8 +12,10 @@
 //
 // Ordering (computed once, in Analyze): AMD (Eigen's approximate minimum
 // degree) on the primal graph of W + J^T J, and every dual row placed right
-// after the last of its primal columns in that order. A dual pivot is then
-// taken only after all its primal neighbours, so it is the Schur complement
+// after the last of its primal columns in that order, dense columns (in more
+// than max(50, 10 x the average) rows: a free time step) left out. A dual
+// pivot is then taken only after its (sparse) primal neighbours, so it is the
+// Schur complement
 //   -delta_c - J_i (W + D + delta_w I)^{-1} J_i^T   (restricted)
 // and the factorisation K = P^T L diag(d) L^T P exists without pivoting
 // whenever W + D + delta_w I is positive definite and J has full row rank
@@ -35,6 +37,11 @@
 
 namespace ceres_gait {
 
+enum class KktOrdering {
+  kPrimalFirst,  // AMD on the primal graph, each dual row after its columns
+  kAmd,          // AMD on the whole pattern of K
+};
+
 class KktSystem {
  public:
   // The pattern: the lower-triangle Hessian entries (row >= column, primal
@@ -46,7 +53,8 @@ class KktSystem {
                const std::vector<int>& hessian_rows,
                const std::vector<int>& hessian_columns,
                const std::vector<int>& jacobian_rows,
-               const std::vector<int>& jacobian_columns);
+               const std::vector<int>& jacobian_columns,
+               KktOrdering ordering = KktOrdering::kAmd);
 
   // Assembles K from the values in pattern order (hessian_values null: W =
   // 0; primal_diagonal [num_primal]) and factorises it. False when a pivot
@@ -57,6 +65,8 @@ class KktSystem {
                  double delta_w,
                  double delta_c);
   int num_positive() const { return num_positive_; }
+  double min_abs_pivot() const { return min_abs_pivot_; }
+  double max_abs_pivot() const { return max_abs_pivot_; }
   int num_negative() const { return num_negative_; }
   // True when some pivot is below `relative` times the largest in magnitude:
   // K is singular to that precision (a rank-deficient J, delta_c = 0).
@@ -68,12 +78,16 @@ class KktSystem {
     return num_positive_ == num_primal_ && num_negative_ == num_dual_;
   }
 
-  // Solves K u = rhs (primal entries first, then dual) with the last
-  // factorisation, plus `refinement_steps` steps of iterative refinement on
-  // K itself (u += K^{-1} (rhs - K u)).
+  // Solves K0 u = rhs (primal entries first, then dual) with the last
+  // factorisation of K, plus up to `refinement_steps` steps of iterative
+  // refinement u += K^{-1} (rhs - K0 u) (until the residual is below 1e-15
+  // |rhs|_inf), where K0 = K - remove_delta_w I_p + remove_delta_c I_d is K
+  // without (part of) its regularisation.
   void Solve(const Eigen::VectorXd& rhs,
              Eigen::VectorXd* solution,
-             int refinement_steps = 0) const;
+             int refinement_steps = 0,
+             double remove_delta_w = 0.0,
+             double remove_delta_c = 0.0) const;
 
   int num_primal() const { return num_primal_; }
   int num_dual() const { return num_dual_; }
@@ -91,6 +105,10 @@ class KktSystem {
                        const std::vector<int>& hessian_columns,
                        const std::vector<int>& jacobian_rows,
                        const std::vector<int>& jacobian_columns);
+  void ComputeAmdOrdering(const std::vector<int>& hessian_rows,
+                          const std::vector<int>& hessian_columns,
+                          const std::vector<int>& jacobian_rows,
+                          const std::vector<int>& jacobian_columns);
   // The index into matrix_.valuePtr() of the entry (a, b) of K (KKT
   // indices, either triangle).
   int ValueIndex(int a, int b) const;

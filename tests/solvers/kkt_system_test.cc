@@ -76,14 +76,18 @@ Eigen::MatrixXd Dense(const RandomKkt& kkt, double delta_w, double delta_c) {
   return k;
 }
 
-void ExpectMatchesDense(const RandomKkt& kkt, double delta_w, double delta_c) {
+void ExpectMatchesDense(const RandomKkt& kkt,
+                        double delta_w,
+                        double delta_c,
+                        KktOrdering ordering) {
   KktSystem system;
   system.Analyze(kkt.n,
                  kkt.m,
                  kkt.hessian_rows,
                  kkt.hessian_columns,
                  kkt.jacobian_rows,
-                 kkt.jacobian_columns);
+                 kkt.jacobian_columns,
+                 ordering);
   ASSERT_TRUE(system.Factorize(kkt.hessian.data(),
                                kkt.jacobian.data(),
                                kkt.diagonal.data(),
@@ -106,14 +110,18 @@ TEST(KktSystem, QuasiDefiniteMatchesTheDenseSolveAndHasInertiaNM) {
   for (unsigned seed = 1; seed <= 5; ++seed) {
     SCOPED_TRACE(seed);
     const RandomKkt kkt = MakeRandomKkt(9, 4, 6.0, seed);
-    ExpectMatchesDense(kkt, 0.0, 0.0);
+    // delta_c = 0 needs the primal-first order (AMD may pivot on a dual
+    // zero first); with delta_c > 0 any order factorises.
+    ExpectMatchesDense(kkt, 0.0, 0.0, KktOrdering::kPrimalFirst);
+    ExpectMatchesDense(kkt, 0.0, 1e-8, KktOrdering::kAmd);
     KktSystem system;
     system.Analyze(kkt.n,
                    kkt.m,
                    kkt.hessian_rows,
                    kkt.hessian_columns,
                    kkt.jacobian_rows,
-                   kkt.jacobian_columns);
+                   kkt.jacobian_columns,
+                   KktOrdering::kPrimalFirst);
     ASSERT_TRUE(system.Factorize(kkt.hessian.data(),
                                  kkt.jacobian.data(),
                                  kkt.diagonal.data(),
@@ -127,9 +135,12 @@ TEST(KktSystem, IndefiniteHessianGivesTheDenseInertia) {
   for (unsigned seed = 11; seed <= 15; ++seed) {
     SCOPED_TRACE(seed);
     const RandomKkt kkt = MakeRandomKkt(10, 3, -1.5, seed);
-    ExpectMatchesDense(kkt, 0.0, 1e-3);
-    // A large delta_w makes the (1,1) block definite: inertia (n, m, 0).
-    ExpectMatchesDense(kkt, 50.0, 1e-3);
+    for (KktOrdering ordering :
+         {KktOrdering::kPrimalFirst, KktOrdering::kAmd}) {
+      ExpectMatchesDense(kkt, 0.0, 1e-3, ordering);
+      // A large delta_w makes the (1,1) block definite: inertia (n, m, 0).
+      ExpectMatchesDense(kkt, 50.0, 1e-3, ordering);
+    }
     KktSystem system;
     system.Analyze(kkt.n,
                    kkt.m,
@@ -168,12 +179,39 @@ TEST(KktSystem, RankDeficientJacobianIsSingularWithoutDeltaC) {
                  kkt.hessian_rows,
                  kkt.hessian_columns,
                  kkt.jacobian_rows,
-                 kkt.jacobian_columns);
+                 kkt.jacobian_columns,
+                 KktOrdering::kPrimalFirst);
   const bool regular = system.Factorize(
       kkt.hessian.data(), kkt.jacobian.data(), kkt.diagonal.data(), 0.0, 0.0);
   EXPECT_TRUE(!regular || system.NearlySingular(1e-14) ||
               !system.InertiaIsCorrect());
-  ExpectMatchesDense(kkt, 0.0, 1e-2);
+  ExpectMatchesDense(kkt, 0.0, 1e-2, KktOrdering::kAmd);
+}
+
+// Iterative refinement against K without its regularisation: the solution
+// of the unregularised system from a factorisation with delta_w = delta_c =
+// 1e-6.
+TEST(KktSystem, RefinementRemovesTheRegularisation) {
+  const RandomKkt kkt = MakeRandomKkt(9, 4, 6.0, 21);
+  KktSystem system;
+  system.Analyze(kkt.n,
+                 kkt.m,
+                 kkt.hessian_rows,
+                 kkt.hessian_columns,
+                 kkt.jacobian_rows,
+                 kkt.jacobian_columns);
+  ASSERT_TRUE(system.Factorize(kkt.hessian.data(),
+                               kkt.jacobian.data(),
+                               kkt.diagonal.data(),
+                               1e-6,
+                               1e-6));
+  const Eigen::VectorXd rhs = Eigen::VectorXd::LinSpaced(kkt.n + kkt.m, -1, 2);
+  const Eigen::VectorXd reference = Dense(kkt, 0.0, 0.0).fullPivLu().solve(rhs);
+  Eigen::VectorXd plain, refined;
+  system.Solve(rhs, &plain, 0);
+  system.Solve(rhs, &refined, 10, 1e-6, 1e-6);
+  EXPECT_GT((plain - reference).norm(), 1e-9 * reference.norm());
+  EXPECT_LT((refined - reference).norm(), 1e-12 * reference.norm());
 }
 
 }  // namespace

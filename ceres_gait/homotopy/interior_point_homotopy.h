@@ -1,0 +1,104 @@
+// SolveInteriorPointHomotopy: the relaxation homotopy epsilon -> 0 with the
+// library's interior-point core (solvers/interior_point.h) on the GaitNlp of
+// the problem (transcription/gait_nlp.h: the same residual blocks as the
+// Ceres path, the contact as Scholtes rows (phi / h0) lambda <= epsilon / h0,
+// the positive work as exact slacks).
+//
+// Stages: epsilon_0 = initial_relaxation, epsilon_{s+1} = max(reduction
+// epsilon_s, final_relaxation) (RelaxationSchedule of problem->spec()
+// .homotopy, as the IPOPT peer uses it); each stage one interior-point solve
+// warm-started from the last stage's primal-dual point (x, y, z) with mu_0 =
+// warm_start_mu_init and bound pushes warm_start_bound_push. A free time step
+// is held in stage 0 (as SolveHomotopy does). The problem's relaxation and
+// smoothing are set per stage, so the Ceres-side measures read the stage.
+//
+// Verdict: usable when the final stage ran and converged (or reached the
+// acceptable level), its scaled KKT error is <= InteriorPointOptions::
+// tolerance (acceptable_tolerance when acceptable), and the Ceres-side
+// violations (ConstraintSet::Violations for dynamics, boundary, limits and
+// friction; GaitProblem::ComplementarityViolation) are all <= the spec's
+// homotopy.feasibility_tolerance. The solution is left in
+// problem->trajectory().
+//
+// Usage:
+//   InteriorPointHomotopySummary summary;
+//   SolveInteriorPointHomotopy(InteriorPointHomotopyOptions(), problem.get(),
+//                              &summary);
+//   if (summary.usable) ... problem->trajectory() holds the solution.
+#ifndef CERES_GAIT_HOMOTOPY_INTERIOR_POINT_HOMOTOPY_H_
+#define CERES_GAIT_HOMOTOPY_INTERIOR_POINT_HOMOTOPY_H_
+
+#include <string>
+#include <vector>
+
+#include "ceres_gait/solvers/interior_point.h"
+#include "ceres_gait/transcription/gait_nlp.h"
+#include "ceres_gait/transcription/gait_problem.h"
+
+namespace ceres_gait {
+
+struct InteriorPointHomotopyOptions {
+  // The NLP (cost formulation, slack margin, Hessian step).
+  GaitNlpOptions nlp;
+  // The interior point of every stage; stages after the first override
+  // mu_init, bound_push, bound_frac and mult_bound_push with the warm-start
+  // values below. max_iterations is per stage.
+  InteriorPointOptions interior_point;
+  double warm_start_mu_init = 1e-6;
+  double warm_start_bound_push = 1e-9;
+  double warm_start_mult_bound_push = 1e-9;
+  // Hold a free time step in stage 0 (as SolveHomotopy does).
+  bool hold_time_step_in_first_stage = true;
+  // Print one line per stage to stdout.
+  bool verbose = false;
+};
+
+// What one epsilon stage did.
+struct InteriorPointHomotopyStage {
+  double relaxation = 0.0;
+  InteriorPointTermination termination =
+      InteriorPointTermination::kInvalidInput;
+  int iterations = 0;
+  double objective = 0.0;      // problem->Objective() after the stage
+  double max_violation = 0.0;  // Ceres-side measures after the stage
+  double kkt_error = 0.0;      // scaled KKT error E_0 at the stage's end
+  double time_s = 0.0;
+};
+
+struct InteriorPointHomotopySummary {
+  bool usable = false;
+  std::string message = "SolveInteriorPointHomotopy was not called.";
+  // "complementarity violation 3.1e-04 at knot 17 > 1e-06"; empty when
+  // feasible.
+  std::string failed_constraint;
+  int stages = 0;
+  int iterations = 0;          // summed over stages
+  double objective = 0.0;      // problem->Objective(), exact
+  double max_violation = 0.0;  // worst Ceres-side violation
+  double kkt_error = 0.0;      // final stage's scaled KKT error
+  // Wall time [s] of the whole solve and its split summed over stages
+  // (InteriorPointSummary's: evaluation, Hessian, factorisation, line
+  // search).
+  double time_s = 0.0;
+  double evaluation_time_s = 0.0;
+  double hessian_time_s = 0.0;
+  double factorization_time_s = 0.0;
+  double line_search_time_s = 0.0;
+  int num_inertia_corrections = 0;
+  int num_soft_restoration_steps = 0;
+  // The NLP's size and the KKT matrix's (last stage).
+  int num_variables = 0, num_rows = 0, num_slacks = 0;
+  int kkt_nonzeros = 0, factor_nonzeros = 0;
+  std::vector<InteriorPointHomotopyStage> stage_reports;
+
+  // The stage table, one line per stage, and the verdict.
+  std::string FullReport() const;
+};
+
+void SolveInteriorPointHomotopy(const InteriorPointHomotopyOptions& options,
+                                GaitProblem* problem,
+                                InteriorPointHomotopySummary* summary);
+
+}  // namespace ceres_gait
+
+#endif  // CERES_GAIT_HOMOTOPY_INTERIOR_POINT_HOMOTOPY_H_
