@@ -119,6 +119,8 @@ class InteriorPoint {
   bool InFilter(double theta, double phi) const;
   void Accept(const VectorXd& v, double f, const VectorXd& d, bool f_type);
   bool SoftRestoration(const Step& step, double alpha_max, double alpha_z);
+  double CurvatureAlong(const VectorXd& dv) const;
+  bool PenaltyLineSearch(const Step& step, double alpha_max, double* alpha);
   void PrintIteration(const Errors& errors, double alpha) const;
 
   const InteriorPointOptions& options_;
@@ -155,6 +157,7 @@ class InteriorPoint {
   double delta_w_ = 0.0;
   std::vector<std::pair<double, double>> filter_;
   double theta_max_ = 0.0, theta_min_ = 0.0;
+  double penalty_ = 0.0;  // nu of the l1 merit function
   // The line search's reference values at the current iterate.
   double theta_ = 0.0, phi_ = 0.0, directional_ = 0.0;
   Step accepted_step_;  // the step taken (SOC: the corrected one)
@@ -917,6 +920,63 @@ bool InteriorPoint::TrySecondOrderCorrection(const Step& step,
   return false;
 }
 
+// dv^T (W + Sigma + delta_w I) dv.
+double InteriorPoint::CurvatureAlong(const VectorXd& dv) const {
+  double curvature = 0.0;
+  for (size_t e = 0; e < hessian_values_.size(); ++e) {
+    const int i = hessian_rows_[e], j = hessian_columns_[e];
+    curvature += (i == j ? 1.0 : 2.0) * hessian_values_[e] * dv[i] * dv[j];
+  }
+  const VectorXd sigma = Sigma(it_);
+  return curvature + (sigma.array() + options_.primal_regularization + delta_w_)
+                         .matrix()
+                         .dot(dv.cwiseProduct(dv));
+}
+
+// Backtracking on the l1 merit function M = phi_mu + nu ||d||_1 (Nocedal &
+// Wright, Numerical Optimization, 2nd ed., eq. 18.36): nu >= (grad phi^T dv
+// + 1/2 max(0, dv^T (W + Sigma) dv)) / ((1 - rho) ||d||_1), rho = 0.1, never
+// decreasing, so that the directional derivative D = grad phi^T dv - nu
+// ||d||_1 is negative; Armijo M(v + alpha dv) <= M(v) + eta_phi alpha D.
+// Used when the filter rejects every trial (or always, with
+// penalty_line_search). The filter is reset when it succeeds.
+bool InteriorPoint::PenaltyLineSearch(const Step& step,
+                                      double alpha_max,
+                                      double* alpha_out) {
+  const double theta = m_ > 0 ? d_.lpNorm<1>() : 0.0;
+  const double phi = Barrier(it_.v, f_);
+  const double directional = BarrierGradient(it_.v).dot(step.v);
+  if (theta > 0.0) {
+    const double bound =
+        (directional + 0.5 * std::max(0.0, CurvatureAlong(step.v))) /
+        (0.9 * theta);
+    if (penalty_ < bound) penalty_ = bound + 1e-4 * std::max(1.0, bound);
+  }
+  const double merit = phi + penalty_ * theta;
+  const double derivative = directional - penalty_ * theta;
+  double f_trial = 0.0;
+  VectorXd d_trial;
+  for (double alpha = alpha_max; alpha >= 1e-16 * alpha_max; alpha *= 0.5) {
+    const VectorXd v_trial = it_.v + alpha * step.v;
+    if (!EvaluateValues(v_trial, &f_trial, &d_trial)) continue;
+    const double trial = Barrier(v_trial, f_trial) +
+                         penalty_ * (m_ > 0 ? d_trial.lpNorm<1>() : 0.0);
+    const double slack = 10.0 * kMachineEpsilon * std::abs(merit);
+    if (std::isfinite(trial) &&
+        trial - merit - slack <=
+            options_.eta_phi * alpha * std::min(derivative, 0.0)) {
+      accepted_step_ = step;
+      theta_ = theta;
+      phi_ = phi;
+      Accept(v_trial, f_trial, d_trial, /*f_type=*/true);
+      filter_.clear();
+      *alpha_out = alpha;
+      return true;
+    }
+  }
+  return false;
+}
+
 // IPOPT's soft restoration: the full step when E_mu falls by
 // soft_restoration_reduction. The derivatives are then those of the new
 // point (restored when the step is refused).
@@ -1018,7 +1078,12 @@ void InteriorPoint::Run() {
           Accept(it_.v + alpha * step.v, f_trial, d_trial, true);
         }
       } else {
-        stepped = LineSearch(step, alpha_max, &alpha);
+        stepped = !options_.penalty_line_search &&
+                  LineSearch(step, alpha_max, &alpha);
+        if (!stepped) {
+          if (!options_.penalty_line_search) ++summary_->num_penalty_steps;
+          stepped = PenaltyLineSearch(step, alpha_max, &alpha);
+        }
       }
       summary_->line_search_time_s +=
           Seconds(start) - (summary_->evaluation_time_s - evaluation) -

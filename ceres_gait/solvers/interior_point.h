@@ -41,10 +41,13 @@
 // ||d||_1, with the switching condition (eq. 19), the Armijo condition (eq.
 // 20), the sufficient decrease (eq. 18), the filter augmentation (eq. 22),
 // up to max_soc second-order corrections (section 2.4) at the first trial
-// and alpha_min (eq. 23). When the line search fails, a soft restoration
-// step: the full step is taken if it reduces the primal-dual error E_mu by
-// the factor soft_restoration_reduction (IPOPT's soft restoration phase);
-// otherwise the solve ends (no full restoration phase).
+// and alpha_min (eq. 23). When the filter rejects every trial, a
+// backtracking search on the l1 merit function phi_mu + nu ||d||_1 (nu large
+// enough for descent; see PenaltyLineSearch) replaces IPOPT's restoration
+// phase (option penalty_line_search: that search alone); if it fails too, a
+// soft restoration step: the full step is taken if it reduces the
+// primal-dual error E_mu by the factor soft_restoration_reduction;
+// otherwise the solve ends.
 // After each step z is kept within [mu / (kappa_sigma (v - L)), kappa_sigma
 // mu / (v - L)] (eq. 16).
 // Barrier update (eq. 7): when E_mu <= kappa_epsilon mu,
@@ -132,6 +135,9 @@ struct InteriorPointOptions {
   double alpha_min_frac = 0.05;
   int max_soc = 4;
   double kappa_soc = 0.99;
+  // The l1 merit function instead of the filter (true), or only as the
+  // fallback when the filter rejects every trial (false).
+  bool penalty_line_search = false;
   // Soft restoration: accept the full step when E_mu falls by this factor.
   double soft_restoration_reduction = 0.9999;
   // Consecutive soft restoration steps before the solve ends.
@@ -202,6 +208,7 @@ struct InteriorPointSummary {
   int num_inertia_corrections = 0;  // iterations with delta_w > 0
   int num_second_order_corrections = 0;
   int num_soft_restoration_steps = 0;
+  int num_penalty_steps = 0;         // filter failures taken by the l1 merit
   int num_function_evaluations = 0;  // f and c at trial points
   // Wall time [s]: all, the Nlp's f / grad f / c / J evaluations, its
   // Hessian, the KKT assembly + factorisation + solves, and the line search
