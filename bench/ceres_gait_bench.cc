@@ -5,11 +5,21 @@
 // (speed, scheme, N) of the grid and solved by every solver of --solvers:
 //   ceres  SolveHomotopy, the project's solver (homotopy over the contact
 //          relaxation, augmented-Lagrangian constraints, Ceres LM stages);
+//   ceres_gait  SolveInteriorPointHomotopy
+//          (ceres_gait/homotopy/interior_point_homotopy.h), the library's
+//          interior-point core on the GaitNlp (the NLP IPOPT solves below),
+//          the same epsilon schedule, stopping rule (scaled KKT error 1e-8,
+//          constraint violation 1e-8) and start as IPOPT; Hessian: central
+//          differences of the exact Jacobians per residual block;
 //   ipopt  SolveWithIpopt (bench/ipopt_gait_solver.h): the same NLP (same
 //          model functions, knots, scheme, initial guess, cost, boundary
 //          conditions, epsilon schedule) with the constraints exact and the
 //          complementarity relaxed as phi lambda <= epsilon; built only when
 //          Debian's coinor-libipopt-dev is found.
+// Each row names the Hessian its solver used (column hessian):
+// gauss_newton (ceres: Levenberg-Marquardt on the augmented Lagrangian),
+// exact_fd (central differences of the exact Jacobians, ceres_gait and
+// ipopt with --ipopt_hessian=exact) or limited_memory (IPOPT's L-BFGS).
 // Default grids (--knots and --time_steps empty): hopper_passive at h in
 // {0.1, 0.05, 0.02, 0.01, 0.005, 0.002} (N = T/h + 1 = 61 ... 3001);
 // hopper_hop at N in {40, 100, 400, 1000, 4000, 10000}; biped at N in {40,
@@ -81,6 +91,7 @@
 
 #include "bench/time_limited_call.h"
 #include "ceres_gait/homotopy/homotopy_solver.h"
+#include "ceres_gait/homotopy/interior_point_homotopy.h"
 #include "ceres_gait/transcription/builtin_problems.h"
 #include "ceres_gait/transcription/gait_problem.h"
 #include "ceres_gait/transcription/problem_spec.h"
@@ -113,7 +124,8 @@ DEFINE_string(schemes,
               "Comma-separated schemes: backward_euler, partial_trapezoid.");
 DEFINE_string(solvers,
               "ceres",
-              "Comma-separated solvers: ceres, ipopt (when built with it).");
+              "Comma-separated solvers: ceres, ceres_gait, ipopt (when built "
+              "with it).");
 DEFINE_int32(repetitions, 3, "Solves per case, >= 1.");
 DEFINE_bool(seeds,
             false,
@@ -398,9 +410,9 @@ bool HaveIpopt() {
 std::vector<std::string> Solvers() {
   std::vector<std::string> solvers;
   for (const std::string& item : SplitCommas(FLAGS_solvers)) {
-    if (item != "ceres" && item != "ipopt") {
+    if (item != "ceres" && item != "ceres_gait" && item != "ipopt") {
       UsageError("--solvers=" + FLAGS_solvers + ": '" + item +
-                 "' is not ceres or ipopt");
+                 "' is not ceres, ceres_gait or ipopt");
     }
     if (item == "ipopt" && !HaveIpopt()) {
       UsageError(
@@ -480,6 +492,16 @@ struct Figures {
   // IPOPT only: the time in its callbacks (f, g, their Jacobians and, with
   // --ipopt_hessian=exact, the Hessian); the rest is IPOPT and MUMPS.
   double callbacks_s = NAN;
+  // ceres_gait only: the interior point's split (f, c, J evaluations; the
+  // Hessian; KKT assembly, factorisation and solves; the line search outside
+  // evaluations) and the final scaled KKT error.
+  double evaluation_s = NAN;
+  double hessian_s = NAN;
+  double factorization_s = NAN;
+  double line_search_s = NAN;
+  double kkt_error = NAN;
+  // The Hessian the solver used (see the header).
+  std::string hessian;
   std::string message;
   // Stopped at --time_limit (the wall time is then the limit).
   bool stopped = false;
@@ -542,6 +564,26 @@ Figures CeresFigures(const ceres_gait::HomotopySummary& summary) {
   if (!summary.failed_constraint.empty()) {
     figures.message += ": " + summary.failed_constraint;
   }
+  figures.hessian = "gauss_newton";
+  return figures;
+}
+
+Figures InteriorPointFigures(
+    const ceres_gait::InteriorPointHomotopySummary& summary) {
+  Figures figures;
+  figures.usable = summary.usable;
+  figures.cost = summary.objective;
+  figures.max_violation = summary.max_violation;
+  figures.stages = summary.stages;
+  figures.iterations = summary.iterations;
+  figures.jacobian_evaluations = summary.iterations;  // one per iteration
+  figures.evaluation_s = summary.evaluation_time_s;
+  figures.hessian_s = summary.hessian_time_s;
+  figures.factorization_s = summary.factorization_time_s;
+  figures.line_search_s = summary.line_search_time_s;
+  figures.kkt_error = summary.kkt_error;
+  figures.message = summary.message;
+  figures.hessian = "exact_fd";
   return figures;
 }
 
@@ -571,6 +613,17 @@ Run SolveOnce(const Case& c) {
     run.solution = problem->trajectory();
     return run;
   }
+  if (c.solver == "ceres_gait") {
+    ceres_gait::InteriorPointHomotopySummary summary;
+    ceres_gait::SolveInteriorPointHomotopy(
+        ceres_gait::InteriorPointHomotopyOptions(), problem.get(), &summary);
+    run.wall_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+            .count();
+    run.figures = InteriorPointFigures(summary);
+    run.solution = problem->trajectory();
+    return run;
+  }
 #ifdef CERES_GAIT_HAVE_IPOPT
   ceres_gait::IpoptPeerOptions options;
   options.exact_hessian = FLAGS_ipopt_hessian == "exact";
@@ -587,6 +640,7 @@ Run SolveOnce(const Case& c) {
   run.figures.jacobian_evaluations = summary.jacobian_evaluations;
   run.figures.callbacks_s = summary.evaluation_time_s;
   run.figures.message = summary.message;
+  run.figures.hessian = options.exact_hessian ? "exact_fd" : "limited_memory";
   run.solution = problem->trajectory();
 #endif
   return run;
@@ -616,6 +670,12 @@ Run SolveWithinTimeLimit(const Case& c) {
                           {"linear_solver_s", f.linear_solver_s},
                           {"preprocessor_s", f.preprocessor_s},
                           {"callbacks_s", f.callbacks_s},
+                          {"evaluation_s", f.evaluation_s},
+                          {"hessian_s", f.hessian_s},
+                          {"factorization_s", f.factorization_s},
+                          {"line_search_s", f.line_search_s},
+                          {"kkt_error", f.kkt_error},
+                          {"hessian", f.hessian},
                           {"message", f.message}}
         .dump();
   };
@@ -649,6 +709,12 @@ Run SolveWithinTimeLimit(const Case& c) {
     f.linear_solver_s = NumberOrNan(j.at("linear_solver_s"));
     f.preprocessor_s = NumberOrNan(j.at("preprocessor_s"));
     f.callbacks_s = NumberOrNan(j.at("callbacks_s"));
+    f.evaluation_s = NumberOrNan(j.at("evaluation_s"));
+    f.hessian_s = NumberOrNan(j.at("hessian_s"));
+    f.factorization_s = NumberOrNan(j.at("factorization_s"));
+    f.line_search_s = NumberOrNan(j.at("line_search_s"));
+    f.kkt_error = NumberOrNan(j.at("kkt_error"));
+    f.hessian = j.at("hessian").get<std::string>();
     f.message = j.at("message").get<std::string>();
   } catch (const nlohmann::json::exception& e) {
     f.message = std::string("the solve's figures are unreadable: ") + e.what();
@@ -784,7 +850,7 @@ void PrintHeader(int repetitions, int num_threads) {
       FLAGS_ipopt_hessian.c_str());
   std::printf(
       "%-11s %-17s %5s %9s %5s %6s %6s %6s %6s %9s %9s %9s %11s %8s %16s %16s "
-      "%16s %16s %8s\n",
+      "%16s %16s %8s %14s\n",
       "solver",
       "scheme",
       "speed",
@@ -803,7 +869,8 @@ void PrintHeader(int repetitions, int num_threads) {
       "jacobian",
       "linear_solver",
       "preprocessor",
-      "ms/iter");
+      "ms/iter",
+      "hessian");
   std::fflush(stdout);
 }
 
@@ -815,7 +882,7 @@ void PrintRow(const Row& row) {
                                        std::to_string(row.repetitions);
   std::printf(
       "%-11s %-17s %5g %9.3g %5d %6s %6d %6d %6d %9.3f %9.3f %9.3f %11s "
-      "%8s %16s %16s %16s %16s %8s\n",
+      "%8s %16s %16s %16s %16s %8s %14s\n",
       row.solver.c_str(),
       ceres_gait::ToString(row.scheme),
       row.speed,
@@ -834,7 +901,8 @@ void PrintRow(const Row& row) {
       SecondsAndPercent(f.jacobian_s, row.median_s).c_str(),
       SecondsAndPercent(f.linear_solver_s, row.median_s).c_str(),
       SecondsAndPercent(f.preprocessor_s, row.median_s).c_str(),
-      FormattedOrDash("%.3f", row.ms_per_iteration()).c_str());
+      FormattedOrDash("%.3f", row.ms_per_iteration()).c_str(),
+      f.hessian.empty() ? "-" : f.hessian.c_str());
   if (f.stopped) {
     std::printf("       (stopped at the time limit: more than %s s)\n",
                 Show(FLAGS_time_limit).c_str());
@@ -842,6 +910,16 @@ void PrintRow(const Row& row) {
   if (std::isfinite(f.callbacks_s)) {
     std::printf("       (IPOPT callbacks: %s of the median run)\n",
                 SecondsAndPercent(f.callbacks_s, row.median_s).c_str());
+  }
+  if (std::isfinite(f.hessian_s)) {
+    std::printf(
+        "       (interior point: evaluation %s, Hessian %s, factorization "
+        "%s, line search %s; KKT error %s)\n",
+        SecondsAndPercent(f.evaluation_s, row.median_s).c_str(),
+        SecondsAndPercent(f.hessian_s, row.median_s).c_str(),
+        SecondsAndPercent(f.factorization_s, row.median_s).c_str(),
+        SecondsAndPercent(f.line_search_s, row.median_s).c_str(),
+        FormattedOrDash("%.1e", f.kkt_error).c_str());
   }
   if (FLAGS_seeds && row.repetitions > 1) {
     std::string costs;
@@ -966,19 +1044,20 @@ void PrintFits(const std::vector<Row>& rows) {
   }
 }
 
-// IPOPT's time over Ceres's. A solve stopped at --time_limit took longer than
-// its time, so the ratio is a bound: "> r" when only IPOPT stopped, "< r"
-// when only Ceres did, "-" when both did.
-std::string ShowTimeRatio(const Row& ceres, const Row& ipopt) {
-  if (ceres.median.stopped && ipopt.median.stopped) return "-";
+// The second solver's time over the first's (IPOPT's over Ceres's). A solve
+// stopped at --time_limit took longer than its time, so the ratio is a
+// bound: "> r" when only the second stopped, "< r" when only the first did,
+// "-" when both did.
+std::string ShowTimeRatio(const Row& first, const Row& second) {
+  if (first.median.stopped && second.median.stopped) return "-";
   char text[32];
   std::snprintf(text,
                 sizeof(text),
                 "%s%.2f",
-                ipopt.median.stopped   ? "> "
-                : ceres.median.stopped ? "< "
+                second.median.stopped  ? "> "
+                : first.median.stopped ? "< "
                                        : "",
-                ipopt.median_s / ceres.median_s);
+                second.median_s / first.median_s);
   return text;
 }
 
@@ -989,49 +1068,58 @@ std::string ShowCostDifference(double ceres_cost, double ipopt_cost) {
       "%+.2f%%", 100.0 * (ceres_cost - ipopt_cost) / std::abs(ipopt_cost));
 }
 
-// Where both solvers ran the same case: IPOPT's time over Ceres's, and the
-// cost difference relative to IPOPT's.
-void PrintComparison(const std::vector<Row>& rows) {
+// Where solvers `a` and `b` ran the same case: b's time over a's, and the
+// cost difference relative to b's.
+void PrintComparison(const std::vector<Row>& rows,
+                     const std::string& a,
+                     const std::string& b) {
   bool printed_header = false;
-  for (const Row& ceres : rows) {
-    if (ceres.solver != "ceres") continue;
-    for (const Row& ipopt : rows) {
-      if (ipopt.solver != "ipopt" || !ipopt.SameCaseAs(ceres)) continue;
+  for (const Row& first : rows) {
+    if (first.solver != a) continue;
+    for (const Row& second : rows) {
+      if (second.solver != b || !second.SameCaseAs(first)) continue;
       if (!printed_header) {
         std::printf(
-            "\nCeres against IPOPT on the same NLP (time ratio > 1: Ceres "
-            "faster; cost difference (ceres - ipopt) / ipopt of the median "
-            "runs, and of the best usable runs; STOPPED: at --time_limit, "
-            "so its time is a lower bound):\n");
+            "\n%s against %s on the same case (time ratio > 1: %s faster; "
+            "cost difference (%s - %s) / %s of the median runs, and of the "
+            "best usable runs; STOPPED: at --time_limit, so its time is a "
+            "lower bound):\n",
+            a.c_str(),
+            b.c_str(),
+            a.c_str(),
+            a.c_str(),
+            b.c_str(),
+            b.c_str());
+        const std::string a_s = a + "_s", b_s = b + "_s", ratio = b + "/" + a;
         std::printf("  %-17s %5s %6s %8s %8s %12s %10s %10s %7s %7s\n",
                     "scheme",
                     "speed",
                     "knots",
-                    "ceres_s",
-                    "ipopt_s",
-                    "ipopt/ceres",
+                    a_s.c_str(),
+                    b_s.c_str(),
+                    ratio.c_str(),
                     "cost_diff",
                     "best_diff",
-                    "ceres",
-                    "ipopt");
+                    a.c_str(),
+                    b.c_str());
         printed_header = true;
       }
       std::printf(
           "  %-17s %5g %6d %8.3f %8.3f %12s %10s %10s %7s %7s\n",
-          ceres_gait::ToString(ceres.scheme),
-          ceres.speed,
-          ceres.knots,
-          ceres.median_s,
-          ipopt.median_s,
-          ShowTimeRatio(ceres, ipopt).c_str(),
-          ShowCostDifference(ceres.median.cost, ipopt.median.cost).c_str(),
-          ShowCostDifference(BestCost(ceres), BestCost(ipopt)).c_str(),
-          ceres.median.stopped ? "STOPPED"
-          : ceres.usable()     ? "usable"
+          ceres_gait::ToString(first.scheme),
+          first.speed,
+          first.knots,
+          first.median_s,
+          second.median_s,
+          ShowTimeRatio(first, second).c_str(),
+          ShowCostDifference(first.median.cost, second.median.cost).c_str(),
+          ShowCostDifference(BestCost(first), BestCost(second)).c_str(),
+          first.median.stopped ? "STOPPED"
+          : first.usable()     ? "usable"
                                : "NOT",
-          ipopt.median.stopped ? "STOPPED"
-          : ipopt.usable()     ? "usable"
-                               : "NOT");
+          second.median.stopped ? "STOPPED"
+          : second.usable()     ? "usable"
+                                : "NOT");
     }
   }
 }
@@ -1044,10 +1132,12 @@ nlohmann::json Number(double value) {
 // solver, time_s (median), time_min_s, time_max_s, usable (every
 // repetition), cost, max_violation, stages, iterations,
 // jacobian_evaluations, residual_s, jacobian_s, linear_solver_s,
-// preprocessor_s, callbacks_s, usable_costs (the cost of every usable
+// preprocessor_s, callbacks_s, evaluation_s, hessian_s, factorization_s,
+// line_search_s, kkt_error, hessian, usable_costs (the cost of every usable
 // repetition)}; the figures are those of the median run, the
-// Ceres time split null for IPOPT, callbacks_s (IPOPT's time in its
-// callbacks) null for Ceres.
+// Ceres time split null for the others, callbacks_s (IPOPT's time in its
+// callbacks) null for the others, the interior point's split and KKT error
+// null but for ceres_gait.
 bool WriteJson(const std::string& path,
                const std::vector<Row>& rows,
                std::string* error) {
@@ -1075,6 +1165,12 @@ bool WriteJson(const std::string& path,
         {"linear_solver_s", Number(f.linear_solver_s)},
         {"preprocessor_s", Number(f.preprocessor_s)},
         {"callbacks_s", Number(f.callbacks_s)},
+        {"evaluation_s", Number(f.evaluation_s)},
+        {"hessian_s", Number(f.hessian_s)},
+        {"factorization_s", Number(f.factorization_s)},
+        {"line_search_s", Number(f.line_search_s)},
+        {"kkt_error", Number(f.kkt_error)},
+        {"hessian", f.hessian},
         {"usable_costs", row.usable_costs},
         {"stopped_at_time_limit", f.stopped},
     });
@@ -1214,7 +1310,9 @@ int main(int argc, char** argv) {
     }
   }
   PrintFits(rows);
-  PrintComparison(rows);
+  PrintComparison(rows, "ceres", "ipopt");
+  PrintComparison(rows, "ceres_gait", "ipopt");
+  PrintComparison(rows, "ceres_gait", "ceres");
 
   if (!FLAGS_json.empty()) {
     if (!WriteJson(FLAGS_json, rows, &error)) {
