@@ -73,6 +73,10 @@ struct GaitNlpTerm {
   // first nonzero of its dense lower triangle.
   std::vector<int> variables;
   int first_hessian = 0;
+  // The local indices (into variables) whose Hessian columns are computed
+  // by differences; the others enter the term jointly affinely, so their
+  // block of the Hessian is zero and the rest follows by symmetry.
+  std::vector<int> perturbed;
   // Scratch: one row-major num_residuals x block size Jacobian per block.
   std::vector<std::vector<double>> jacobians;
   std::vector<double*> jacobian_pointers;
@@ -82,6 +86,8 @@ struct GaitNlpTerm {
 namespace {
 
 constexpr double kInfinity = kNlpInfinity;
+// The forward-difference step of the Hessian (about sqrt(machine epsilon)).
+constexpr double kForwardStep = 1.5e-8;
 
 double Seconds(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
@@ -347,6 +353,7 @@ bool GaitNlp::Build(std::string* error) {
   if (!AddConstraintRows(error)) return false;
   if (!AddCostTerms(ceres_blocks, error)) return false;
   BuildHessianStructure();
+  FindPerturbedVariables();
   return true;
 }
 
@@ -898,33 +905,161 @@ bool GaitNlp::HessianValues(const double* x,
   return ok;
 }
 
+// Column j (local) of the term's Hessian times `scale`, by central or
+// forward differences of its gradient; `center` is G(x) (forward only).
+bool GaitNlp::HessianColumn(Term* term,
+                            const double* weights,
+                            double scale,
+                            int j,
+                            const std::vector<double>& center,
+                            std::vector<double>* column) {
+  double* entry = VariablePointer(term->variables[j]);
+  const double saved = *entry;
+  const bool forward = options_.hessian_differences == "forward";
+  const double step = (forward ? kForwardStep : options_.hessian_step) *
+                      std::max(1.0, std::abs(saved));
+  std::vector<double> plus, minus;
+  *entry = saved + step;
+  bool ok = TermGradient(term, weights, &plus);
+  if (!forward) {
+    *entry = saved - step;
+    ok = ok && TermGradient(term, weights, &minus);
+  }
+  *entry = saved;
+  if (!ok) return false;
+  const std::vector<double>& base = forward ? center : minus;
+  const double divisor = forward ? step : 2.0 * step;
+  column->resize(plus.size());
+  for (size_t i = 0; i < plus.size(); ++i) {
+    (*column)[i] = scale * (plus[i] - base[i]) / divisor;
+  }
+  return true;
+}
+
+// The columns of term->perturbed; an entry (a, b) comes from column b when
+// b is perturbed and from column a when a is (their mean when both are),
+// and is zero when neither is.
 bool GaitNlp::TermHessian(Term* term,
                           const double* weights,
                           double scale,
                           double* values) {
   const int size = static_cast<int>(term->variables.size());
-  std::vector<double> plus, minus, hessian(size * size, 0.0);
-  for (int j = 0; j < size; ++j) {
-    double* entry = VariablePointer(term->variables[j]);
-    const double saved = *entry;
-    const double step = options_.hessian_step * std::max(1.0, std::abs(saved));
-    *entry = saved + step;
-    bool ok = TermGradient(term, weights, &plus);
-    *entry = saved - step;
-    ok = ok && TermGradient(term, weights, &minus);
-    *entry = saved;
-    if (!ok) return false;
-    for (int i = 0; i < size; ++i) {
-      hessian[i * size + j] = scale * (plus[i] - minus[i]) / (2.0 * step);
+  std::vector<double> center;
+  if (options_.hessian_differences == "forward" &&
+      !TermGradient(term, weights, &center)) {
+    return false;
+  }
+  std::vector<std::vector<double>> columns(size);
+  for (int j : term->perturbed) {
+    if (!HessianColumn(term, weights, scale, j, center, &columns[j])) {
+      return false;
     }
   }
   int nonzero = term->first_hessian;
   for (int a = 0; a < size; ++a) {
     for (int b = 0; b <= a; ++b) {
-      values[nonzero++] = 0.5 * (hessian[a * size + b] + hessian[b * size + a]);
+      const bool has_a = !columns[a].empty(), has_b = !columns[b].empty();
+      double value = 0.0;
+      if (has_a && has_b) {
+        value = 0.5 * (columns[a][b] + columns[b][a]);
+      } else if (has_a) {
+        value = columns[a][b];
+      } else if (has_b) {
+        value = columns[b][a];
+      }
+      values[nonzero++] = value;
     }
   }
   return true;
+}
+
+// Greedily, variable after variable, the largest set A of a constraint
+// term's variables in which its rows are jointly affine: A grows by a
+// variable when the Jacobian columns of A are unchanged (to 1e-9
+// relative) after moving every variable of A by 0.05 (1 + |x|) and by 0.1
+// (1 + |x|), at a generic point near the current one. The rest are perturbed.
+// Cost terms (1/2 |r|^2 has the curvature J^T J even where r is affine) and
+// exploit_linearity = false: every variable.
+void GaitNlp::FindPerturbedVariables() {
+  for (std::vector<Term>* terms : {&constraints_, &costs_}) {
+    for (Term& term : *terms) {
+      const int size = static_cast<int>(term.variables.size());
+      term.perturbed.clear();
+      if (terms == &costs_ || !options_.exploit_linearity) {
+        for (int j = 0; j < size; ++j) term.perturbed.push_back(j);
+        continue;
+      }
+      std::vector<int> affine;
+      for (int j = 0; j < size; ++j) {
+        affine.push_back(j);
+        if (!JointlyAffine(&term, affine)) {
+          affine.pop_back();
+          term.perturbed.push_back(j);
+        }
+      }
+    }
+  }
+}
+
+// The term's Jacobian columns of the local variables `affine`, flattened.
+bool GaitNlp::AffineColumns(Term* term,
+                            const std::vector<int>& affine,
+                            std::vector<double>* columns) {
+  if (!EvaluateTerm(term, /*with_jacobians=*/true)) return false;
+  columns->clear();
+  const std::vector<int32_t>& sizes = term->function->parameter_block_sizes();
+  const int rows = term->function->num_residuals();
+  for (int local : affine) {
+    const int variable = term->variables[local];
+    for (size_t p = 0; p < term->offsets.size(); ++p) {
+      const int offset = term->offsets[p];
+      if (offset < 0 || variable < offset || variable >= offset + sizes[p]) {
+        continue;
+      }
+      for (int r = 0; r < rows; ++r) {
+        columns->push_back(
+            term->jacobians[p][r * sizes[p] + (variable - offset)]);
+      }
+    }
+  }
+  return true;
+}
+
+// At a generic point (every variable of the term moved by 0.05 (1 + |x|)
+// sin(1.7 + 2.3 j): the start often has zero forces and velocities, where
+// products look affine), the Jacobian columns of `affine` before and after
+// two moves of the variables in it.
+bool GaitNlp::JointlyAffine(Term* term, const std::vector<int>& affine) {
+  const int size = static_cast<int>(term->variables.size());
+  std::vector<double*> entries(size);
+  std::vector<double> saved(size);
+  for (int j = 0; j < size; ++j) {
+    entries[j] = VariablePointer(term->variables[j]);
+    saved[j] = *entries[j];
+    *entries[j] += 0.05 * (1.0 + std::abs(saved[j])) * std::sin(1.7 + 2.3 * j);
+  }
+  std::vector<double> reference, moved;
+  bool ok = AffineColumns(term, affine, &reference);
+  for (int move = 1; move <= 2 && ok; ++move) {
+    std::vector<double> base(affine.size());
+    for (size_t e = 0; e < affine.size(); ++e) {
+      double& value = *entries[affine[e]];
+      base[e] = value;
+      const double sign = (e + move) % 2 == 0 ? 1.0 : -1.0;
+      value += sign * 0.05 * move * (1.0 + std::abs(saved[affine[e]]));
+    }
+    ok = AffineColumns(term, affine, &moved);
+    for (size_t e = 0; e < affine.size(); ++e) *entries[affine[e]] = base[e];
+    double largest = 0.0, difference = 0.0;
+    for (size_t i = 0; ok && i < moved.size(); ++i) {
+      largest = std::max(largest, std::abs(reference[i]));
+      difference = std::max(difference, std::abs(moved[i] - reference[i]));
+    }
+    ok = ok && difference <= 1e-9 * (1.0 + largest);
+  }
+  for (int j = 0; j < size; ++j) *entries[j] = saved[j];
+  evaluation_error_.clear();
+  return ok;
 }
 
 void GaitNlp::FinalizeSolution(const double* x) {

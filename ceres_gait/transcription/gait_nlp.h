@@ -46,9 +46,12 @@
 // G_b = J_b^T w_b (w_b: the rows' multipliers, or rho_b' r_b for a cost):
 //   H_b e_j ~ (G_b(x + d_j e_j) - G_b(x - d_j e_j)) / (2 d_j),
 //   d_j = hessian_step max(1, |x_j|),
-// symmetrised, the dense lower triangle of every block (2 n_b gradient
-// evaluations of a block with n_b free variables; blocks whose weight is
-// zero are skipped).
+// for j in P_b, the block's variables outside the largest set A_b in which
+// its rows are jointly affine (r_b = a(x_P) + B(x_P) x_A, so H_b[A, A] = 0;
+// GaitNlpOptions::exploit_linearity); H_b[i, j] for i in A_b, j in P_b from
+// column j, symmetrised where both are in P_b; the dense lower triangle of
+// every block (2 |P_b| gradient evaluations; blocks whose weight is zero
+// are skipped).
 //
 // Callbacks write x into the problem's parameter memory (the Trajectory) and
 // evaluate the cost functions on the blocks' own pointers, so the problem's
@@ -82,6 +85,16 @@ struct GaitNlpOptions {
   // Not exact to round-off: the error grows like step^2 times the third
   // derivatives (and like step^2 / delta^2 with the cost smoothing delta).
   double hessian_step = 1e-5;
+  // "central": the formula below, 2 |P_b| gradient evaluations per block;
+  // "forward": (G_b(x + d_j e_j) - G_b(x)) / d_j with d_j = 1.5e-8 max(1,
+  // |x_j|), |P_b| + 1 evaluations, error O(d_j).
+  std::string hessian_differences = "central";
+  // Perturb only P_b, the variables outside the largest set in which the
+  // block's rows are jointly affine (found greedily at Build; the rest of
+  // the Hessian block is zero there and follows by symmetry). In the
+  // backward-Euler dynamics q_k, q'_k, tau_{k+1} and lambda_{k+1} enter
+  // affinely given (q_{k+1}, q'_{k+1}, h). false: P_b = every variable.
+  bool exploit_linearity = true;
 };
 
 // Defined in gait_nlp.cc.
@@ -180,6 +193,17 @@ class GaitNlp final : public Nlp {
                    const double* weights,
                    double scale,
                    double* values);
+  bool HessianColumn(Term* term,
+                     const double* weights,
+                     double scale,
+                     int j,
+                     const std::vector<double>& center,
+                     std::vector<double>* column);
+  void FindPerturbedVariables();
+  bool JointlyAffine(Term* term, const std::vector<int>& affine);
+  bool AffineColumns(Term* term,
+                     const std::vector<int>& affine,
+                     std::vector<double>* columns);
   double* VariablePointer(int variable) const;
   // cost_formulation "slack": checks the work terms against the replaced
   // Ceres cost blocks (`replaced`, on `replaced_parameters`) at the current
