@@ -44,6 +44,9 @@
 //               the median run summed over stages, in s and in % of its
 //               wall time (the rest is minimizer and homotopy bookkeeping);
 //   ms/iter     the median run's wall time per iteration;
+//   hessian     the Hessian its solver used (above);
+//   cpu_s       the median run's process CPU time (std::clock: all threads;
+//               on a loaded machine the wall time overstates the solve);
 //   IPOPT rows are followed by the time of IPOPT's callbacks (f, g, their
 //               Jacobians, the Hessian with --ipopt_hessian=exact).
 // Then, per (solver, speed, scheme), the exponent p of time ~ N^p and of
@@ -80,6 +83,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <fstream>
 #include <iostream>
 #include <limits>
@@ -195,6 +199,10 @@ DEFINE_string(ipopt_hessian,
               "The IPOPT peer's Hessian of the Lagrangian: limited_memory "
               "(quasi-Newton) or exact (central differences of the exact "
               "Jacobians, IpoptPeerOptions::exact_hessian).");
+DEFINE_string(ceres_gait_hessian,
+              "central",
+              "The interior-point core's Hessian differences: central or "
+              "forward (GaitNlpOptions::hessian_differences).");
 DEFINE_double(cross_starts,
               0.0,
               "> 0: where both solvers ran a case, also solve it once more "
@@ -243,6 +251,7 @@ const std::vector<std::string>& BenchFlags() {
       "mesh_continuation_knots",
       "mesh_initial_relaxation",
       "ipopt_hessian",
+      "ceres_gait_hessian",
       "cross_starts",
       "time_limit",
       "json"};
@@ -509,6 +518,7 @@ struct Figures {
 
 struct Run {
   double wall_s = 0.0;
+  double cpu_s = 0.0;  // process CPU time of the solve (all threads)
   Figures figures;
   ceres_gait::Trajectory solution;
 };
@@ -531,6 +541,7 @@ struct Row {
   int num_usable = 0;
   int repetitions = 0;
   double median_s = 0.0;
+  double median_cpu_s = 0.0;  // the median run's CPU time
   double min_s = 0.0;
   double max_s = 0.0;
   Figures median;  // the median run's
@@ -583,7 +594,8 @@ Figures InteriorPointFigures(
   figures.line_search_s = summary.line_search_time_s;
   figures.kkt_error = summary.kkt_error;
   figures.message = summary.message;
-  figures.hessian = "exact_fd";
+  figures.hessian =
+      FLAGS_ceres_gait_hessian == "forward" ? "exact_fd_fwd" : "exact_fd";
   return figures;
 }
 
@@ -603,23 +615,30 @@ Run SolveOnce(const Case& c) {
   }
   Run run;
   const auto start = std::chrono::steady_clock::now();
+  const std::clock_t cpu_start = std::clock();
+  const auto cpu_seconds = [cpu_start]() {
+    return static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
+  };
   if (c.solver == "ceres") {
     ceres_gait::HomotopySummary summary;
     ceres_gait::SolveHomotopy(c.spec.homotopy, problem.get(), &summary);
     run.wall_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
             .count();
+    run.cpu_s = cpu_seconds();
     run.figures = CeresFigures(summary);
     run.solution = problem->trajectory();
     return run;
   }
   if (c.solver == "ceres_gait") {
+    ceres_gait::InteriorPointHomotopyOptions options;
+    options.nlp.hessian_differences = FLAGS_ceres_gait_hessian;
     ceres_gait::InteriorPointHomotopySummary summary;
-    ceres_gait::SolveInteriorPointHomotopy(
-        ceres_gait::InteriorPointHomotopyOptions(), problem.get(), &summary);
+    ceres_gait::SolveInteriorPointHomotopy(options, problem.get(), &summary);
     run.wall_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
             .count();
+    run.cpu_s = cpu_seconds();
     run.figures = InteriorPointFigures(summary);
     run.solution = problem->trajectory();
     return run;
@@ -632,6 +651,7 @@ Run SolveOnce(const Case& c) {
   run.wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
           .count();
+  run.cpu_s = cpu_seconds();
   run.figures.usable = summary.usable;
   run.figures.cost = summary.objective;
   run.figures.max_violation = summary.max_violation;
@@ -659,6 +679,7 @@ Run SolveWithinTimeLimit(const Case& c) {
     const Run run = SolveOnce(c);
     const Figures& f = run.figures;
     return nlohmann::json{{"wall_s", run.wall_s},
+                          {"cpu_s", run.cpu_s},
                           {"usable", f.usable},
                           {"cost", f.cost},
                           {"max_violation", f.max_violation},
@@ -698,6 +719,7 @@ Run SolveWithinTimeLimit(const Case& c) {
   try {
     const nlohmann::json j = nlohmann::json::parse(output);
     run.wall_s = j.at("wall_s").get<double>();
+    run.cpu_s = j.at("cpu_s").get<double>();
     f.usable = j.at("usable").get<bool>();
     f.cost = NumberOrNan(j.at("cost"));
     f.max_violation = NumberOrNan(j.at("max_violation"));
@@ -768,6 +790,7 @@ Row Measure(const Case& c, int repetitions) {
   const Run& median = runs[order[(order.size() - 1) / 2]];
   row.median = median.figures;
   row.median_s = median.wall_s;
+  row.median_cpu_s = median.cpu_s;
   row.solution = median.solution;
   return row;
 }
@@ -850,7 +873,7 @@ void PrintHeader(int repetitions, int num_threads) {
       FLAGS_ipopt_hessian.c_str());
   std::printf(
       "%-11s %-17s %5s %9s %5s %6s %6s %6s %6s %9s %9s %9s %11s %8s %16s %16s "
-      "%16s %16s %8s %14s\n",
+      "%16s %16s %8s %14s %8s\n",
       "solver",
       "scheme",
       "speed",
@@ -870,7 +893,8 @@ void PrintHeader(int repetitions, int num_threads) {
       "linear_solver",
       "preprocessor",
       "ms/iter",
-      "hessian");
+      "hessian",
+      "cpu_s");
   std::fflush(stdout);
 }
 
@@ -882,7 +906,7 @@ void PrintRow(const Row& row) {
                                        std::to_string(row.repetitions);
   std::printf(
       "%-11s %-17s %5g %9.3g %5d %6s %6d %6d %6d %9.3f %9.3f %9.3f %11s "
-      "%8s %16s %16s %16s %16s %8s %14s\n",
+      "%8s %16s %16s %16s %16s %8s %14s %8.3f\n",
       row.solver.c_str(),
       ceres_gait::ToString(row.scheme),
       row.speed,
@@ -902,7 +926,8 @@ void PrintRow(const Row& row) {
       SecondsAndPercent(f.linear_solver_s, row.median_s).c_str(),
       SecondsAndPercent(f.preprocessor_s, row.median_s).c_str(),
       FormattedOrDash("%.3f", row.ms_per_iteration()).c_str(),
-      f.hessian.empty() ? "-" : f.hessian.c_str());
+      f.hessian.empty() ? "-" : f.hessian.c_str(),
+      row.median_cpu_s);
   if (f.stopped) {
     std::printf("       (stopped at the time limit: more than %s s)\n",
                 Show(FLAGS_time_limit).c_str());
@@ -1129,7 +1154,8 @@ nlohmann::json Number(double value) {
 }
 
 // The rows as a JSON list of records: {problem, speed, scheme, knots, h,
-// solver, time_s (median), time_min_s, time_max_s, usable (every
+// solver, time_s (median), cpu_s (the median run's CPU time), time_min_s,
+// time_max_s, usable (every
 // repetition), cost, max_violation, stages, iterations,
 // jacobian_evaluations, residual_s, jacobian_s, linear_solver_s,
 // preprocessor_s, callbacks_s, evaluation_s, hessian_s, factorization_s,
@@ -1152,6 +1178,7 @@ bool WriteJson(const std::string& path,
         {"h", row.h},
         {"solver", row.solver},
         {"time_s", row.median_s},
+        {"cpu_s", row.median_cpu_s},
         {"time_min_s", row.min_s},
         {"time_max_s", row.max_s},
         {"usable", row.usable()},
@@ -1206,6 +1233,11 @@ int main(int argc, char** argv) {
       FLAGS_ipopt_hessian != "exact") {
     UsageError("--ipopt_hessian=" + FLAGS_ipopt_hessian +
                ": must be limited_memory or exact");
+  }
+  if (FLAGS_ceres_gait_hessian != "central" &&
+      FLAGS_ceres_gait_hessian != "forward") {
+    UsageError("--ceres_gait_hessian=" + FLAGS_ceres_gait_hessian +
+               ": must be central or forward");
   }
   if (!(FLAGS_cross_starts >= 0.0)) {
     UsageError("--cross_starts=" + std::to_string(FLAGS_cross_starts) +

@@ -86,28 +86,20 @@ TEST_P(InteriorPointPassiveHopper, ReproducesTheExactDiscreteSolution) {
   Hopper1DParameters parameters;
   ASSERT_TRUE(ApplyParameterMap(
       solved.problem->spec().model_parameters, &parameters, &error));
-  std::vector<testing::OracleKnot> oracle;
-  const testing::OracleKnot initial{1.3, 1.0, 0.0, 0.0, 0.0};
-  ASSERT_TRUE(testing::SimulateDiscretePassiveHopper(
-      parameters,
-      c.scheme == Scheme::kBackwardEuler
-          ? testing::OracleScheme::kBackwardEuler
-          : testing::OracleScheme::kPartialTrapezoid,
-      c.h,
-      trajectory.num_knots(),
-      initial,
-      &oracle));
-  ASSERT_EQ(static_cast<int>(oracle.size()), trajectory.num_knots());
-  double height_error = 0.0, length_error = 0.0;
-  for (int k = 0; k < trajectory.num_knots(); ++k) {
-    height_error =
-        std::max(height_error, std::abs(trajectory.q(k)[0] - oracle[k].y));
-    length_error =
-        std::max(length_error, std::abs(trajectory.q(k)[1] - oracle[k].l));
-    EXPECT_EQ(trajectory.q(k)[2], 0.0) << "the motor is locked, knot " << k;
-  }
-  EXPECT_LE(height_error, 1e-5);
-  EXPECT_LE(length_error, 1e-5);
+  std::vector<const double*> q;
+  for (int k = 0; k < trajectory.num_knots(); ++k) q.push_back(trajectory.q(k));
+  const testing::OracleDistance distance =
+      testing::DistanceToDiscretePassiveHopper(
+          parameters,
+          c.scheme == Scheme::kBackwardEuler
+              ? testing::OracleScheme::kBackwardEuler
+              : testing::OracleScheme::kPartialTrapezoid,
+          c.h,
+          q);
+  ASSERT_TRUE(distance.simulated);
+  EXPECT_LE(distance.height, 1e-5);
+  EXPECT_LE(distance.length, 1e-5);
+  EXPECT_TRUE(distance.motor_locked);
 }
 
 INSTANTIATE_TEST_SUITE_P(

@@ -50,6 +50,7 @@
 #define CERES_GAIT_TESTS_ORACLES_DISCRETE_PASSIVE_HOPPER_H_
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -179,6 +180,38 @@ inline bool SimulateDiscretePassiveHopper(const Hopper1DParameters& p,
     knots->push_back(next);
   }
   return true;
+}
+
+// How far a solved passive-hopper trajectory (q = (y, l, u_l) per knot) is
+// from the oracle simulated from (y, l) = (1.3, 1.0) at rest with the same
+// scheme and step: the largest |y - y_oracle| and |l - l_oracle|, and
+// whether u_l = 0 (locked) at every knot. simulated: the oracle ran.
+struct OracleDistance {
+  bool simulated = false;
+  double height = 0.0;
+  double length = 0.0;
+  bool motor_locked = true;
+};
+
+inline OracleDistance DistanceToDiscretePassiveHopper(
+    const Hopper1DParameters& p,
+    OracleScheme scheme,
+    double h,
+    const std::vector<const double*>& q) {
+  OracleDistance distance;
+  std::vector<OracleKnot> oracle;
+  const OracleKnot initial{1.3, 1.0, 0.0, 0.0, 0.0};
+  distance.simulated = SimulateDiscretePassiveHopper(
+      p, scheme, h, static_cast<int>(q.size()), initial, &oracle);
+  if (!distance.simulated || oracle.size() != q.size()) return distance;
+  for (size_t k = 0; k < q.size(); ++k) {
+    distance.height =
+        std::max(distance.height, std::abs(q[k][0] - oracle[k].y));
+    distance.length =
+        std::max(distance.length, std::abs(q[k][1] - oracle[k].l));
+    distance.motor_locked = distance.motor_locked && q[k][2] == 0.0;
+  }
+  return distance;
 }
 
 }  // namespace testing
