@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "Eigen/OrderingMethods"
 
@@ -14,6 +15,10 @@ namespace {
 // kDenseColumnRatio * the average) Jacobian rows.
 constexpr double kDenseColumnMinRows = 50.0;
 constexpr double kDenseColumnRatio = 10.0;
+// Iterative refinement stops below kRefinementTolerance |rhs|_inf, or when a
+// step reduced the residual by less than 1 / kRefinementStall.
+constexpr double kRefinementTolerance = 1e-12;
+constexpr double kRefinementStall = 0.5;
 
 }  // namespace
 
@@ -225,13 +230,16 @@ void KktSystem::Solve(const Eigen::VectorXd& rhs,
   }
   Eigen::VectorXd u = factorization_.solve(permuted);
   const double tolerance =
-      1e-15 * std::max(1.0, permuted.lpNorm<Eigen::Infinity>());
+      kRefinementTolerance * std::max(1.0, permuted.lpNorm<Eigen::Infinity>());
+  double last = std::numeric_limits<double>::infinity();
   for (int step = 0; step < refinement_steps; ++step) {
     // The residual of the system without the removed regularisation.
     const Eigen::VectorXd residual =
         permuted - matrix_.selfadjointView<Eigen::Lower>() * u +
         shift.cwiseProduct(u);
-    if (residual.lpNorm<Eigen::Infinity>() <= tolerance) break;
+    const double norm = residual.lpNorm<Eigen::Infinity>();
+    if (norm <= tolerance || norm > kRefinementStall * last) break;
+    last = norm;
     u += factorization_.solve(residual);
   }
   solution->resize(size);

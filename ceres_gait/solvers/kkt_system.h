@@ -80,9 +80,10 @@ class KktSystem {
 
   // Solves K0 u = rhs (primal entries first, then dual) with the last
   // factorisation of K, plus up to `refinement_steps` steps of iterative
-  // refinement u += K^{-1} (rhs - K0 u) (until the residual is below 1e-15
-  // |rhs|_inf), where K0 = K - remove_delta_w I_p + remove_delta_c I_d is K
-  // without (part of) its regularisation.
+  // refinement u += K^{-1} (rhs - K0 u) (until the residual is below 1e-12
+  // max(1, |rhs|_inf) or falls by less than half in a step), where K0 = K -
+  // remove_delta_w I_p + remove_delta_c I_d is K without (part of) its
+  // regularisation.
   void Solve(const Eigen::VectorXd& rhs,
              Eigen::VectorXd* solution,
              int refinement_steps = 0,
