@@ -111,6 +111,7 @@ class InteriorPoint {
   double FractionToBoundaryZ(const Iterate& it, const Step& step) const;
   void SafeguardZ(Iterate* it) const;
   // ---- the line search ---------------------------------------------------
+  bool SearchStep(const Step& step, double alpha_max, double* alpha);
   bool LineSearch(const Step& step, double alpha_max, double* alpha);
   bool TrySecondOrderCorrection(const Step& step,
                                 double alpha,
@@ -1058,37 +1059,7 @@ void InteriorPoint::Run() {
         FractionToBoundary(it_.v, step.v, lower_, upper_, tau_);
     const double alpha_z = FractionToBoundaryZ(it_, step);
     double alpha = alpha_max;
-    // A tiny step (relative to the point) is taken in full, and mu falls.
-    tiny_step_ = true;
-    for (int k = 0; k < nv_ && tiny_step_; ++k) {
-      tiny_step_ = std::abs(step.v[k]) <=
-                   10.0 * kMachineEpsilon * (1.0 + std::abs(it_.v[k]));
-    }
-    bool stepped = false;
-    {
-      const double evaluation = summary_->evaluation_time_s;
-      const double factorization = summary_->factorization_time_s;
-      const auto start = std::chrono::steady_clock::now();
-      if (tiny_step_) {
-        double f_trial = 0.0;
-        VectorXd d_trial;
-        stepped = EvaluateValues(it_.v + alpha * step.v, &f_trial, &d_trial);
-        if (stepped) {
-          accepted_step_ = step;
-          Accept(it_.v + alpha * step.v, f_trial, d_trial, true);
-        }
-      } else {
-        stepped = !options_.penalty_line_search &&
-                  LineSearch(step, alpha_max, &alpha);
-        if (!stepped) {
-          if (!options_.penalty_line_search) ++summary_->num_penalty_steps;
-          stepped = PenaltyLineSearch(step, alpha_max, &alpha);
-        }
-      }
-      summary_->line_search_time_s +=
-          Seconds(start) - (summary_->evaluation_time_s - evaluation) -
-          (summary_->factorization_time_s - factorization);
-    }
+    bool stepped = SearchStep(step, alpha_max, &alpha);
     ++summary_->iterations;
     if (!stepped) {
       if (!SoftRestoration(step, alpha_max, alpha_z)) {
@@ -1111,6 +1082,46 @@ void InteriorPoint::Run() {
     }
     if (options_.verbose) PrintIteration(errors, alpha);
   }
+}
+
+// The step along `step` from the line search (the filter, then the l1 merit
+// function); a tiny step (relative to the point) is taken in full, and mu
+// falls. The line search's own time (outside evaluations and KKT solves) is
+// added to the summary.
+bool InteriorPoint::SearchStep(const Step& step,
+                               double alpha_max,
+                               double* alpha) {
+  tiny_step_ = true;
+  for (int k = 0; k < nv_ && tiny_step_; ++k) {
+    tiny_step_ = std::abs(step.v[k]) <=
+                 10.0 * kMachineEpsilon * (1.0 + std::abs(it_.v[k]));
+  }
+  const double evaluation = summary_->evaluation_time_s;
+  const double factorization = summary_->factorization_time_s;
+  const auto start = std::chrono::steady_clock::now();
+  bool stepped = false;
+  *alpha = alpha_max;
+  if (tiny_step_) {
+    double f_trial = 0.0;
+    VectorXd d_trial;
+    const VectorXd v_trial = it_.v + alpha_max * step.v;
+    stepped = EvaluateValues(v_trial, &f_trial, &d_trial);
+    if (stepped) {
+      accepted_step_ = step;
+      Accept(v_trial, f_trial, d_trial, true);
+    }
+  } else {
+    stepped =
+        !options_.penalty_line_search && LineSearch(step, alpha_max, alpha);
+    if (!stepped) {
+      if (!options_.penalty_line_search) ++summary_->num_penalty_steps;
+      stepped = PenaltyLineSearch(step, alpha_max, alpha);
+    }
+  }
+  summary_->line_search_time_s +=
+      Seconds(start) - (summary_->evaluation_time_s - evaluation) -
+      (summary_->factorization_time_s - factorization);
+  return stepped;
 }
 
 void InteriorPoint::PrintIteration(const Errors& errors, double alpha) const {
