@@ -162,8 +162,12 @@ struct InteriorPointOptions {
   double primal_regularization = 1e-8;
   double dual_regularization = 1e-8;
   int refinement_steps = 10;
-  // The KKT ordering (kkt_system.h).
-  KktOrdering kkt_ordering = KktOrdering::kAmd;
+  // The KKT ordering (kkt_system.h). Measured on the biped (N = 40, v =
+  // 0.3, backward Euler): kPrimalFirst 270 iterations, COT 0.03945, factor
+  // nonzeros 374k; kAmd (3x less fill) 428 iterations and another local
+  // optimum, COT 0.05578: its dual-first pivots (-delta_c) lose accuracy
+  // the refinement does not recover.
+  KktOrdering kkt_ordering = KktOrdering::kPrimalFirst;
 
   // Print one line per iteration to stdout.
   bool verbose = false;

@@ -1,17 +1,11 @@
 // SolveInteriorPointHomotopy (ceres_gait/homotopy/interior_point_homotopy.h)
 // end to end on the built-in problems, checked as the Ceres path is checked:
-//   - the passive hopper (both schemes at h = 0.1, backward Euler at h =
-//     0.05) reproduces the exact discrete solution of the same scheme
-//     (tests/oracles/, the independent complementarity solver) to 1e-5 in y
-//     and l, with the motor held locked. The partial trapezoid at h = 0.05
-//     (121 knots) is DISABLED: from the generic start the first stage
-//     (epsilon = 1e-2) ends at max_iterations (3000) with the dynamics
-//     defect at 15, its steps cut to alpha ~ 1e-3 by the fraction to the
-//     boundary of the gap-force rows; IPOPT needs 705 iterations there (its
-//     restoration phase), and this core converged on it with other
-//     settings (forward-difference Hessian 1503 iterations, no linearity
-//     1493, primal-first ordering without regularisation 816). Run it with
-//     --gtest_also_run_disabled_tests;
+//   - the passive hopper (both schemes, h = 0.1 and 0.05) reproduces the
+//     exact discrete solution of the same scheme (tests/oracles/, the
+//     independent complementarity solver) to 1e-5 in y and l, with the
+//     motor held locked (the partial trapezoid at h = 0.05, 121 knots, is
+//     the hard one: IPOPT needs 705 iterations; with the KKT's AMD ordering
+//     this core stalled in the first stage at 3000 iterations);
 //   - hopper_stand (both schemes) stands still: usable, W <= 1e-4, foot on
 //     the ground (gap <= 1e-6), l = 1.25 and u_l = 0.345 within 0.01
 //     (README; tests/homotopy/active_hopper_solve_test.cc);
