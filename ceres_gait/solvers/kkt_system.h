@@ -10,8 +10,13 @@
 // diagonal (the barrier's Sigma), J the constraint Jacobian (dual row, primal
 // column). The step is the solution of K u = r.
 //
-// Ordering (computed once, in Analyze): AMD (Eigen's approximate minimum
-// degree) on the primal graph of W + J^T J, and every dual row placed right
+// Orderings (computed once, in Analyze). kAmd: AMD (Eigen's approximate
+// minimum degree) on the whole pattern of K; it factorises a quasi-definite
+// K (delta_c > 0 and W + D + delta_w I positive definite) in any order, but
+// a dual row eliminated before its columns has the pivot -delta_c, and the
+// growth (1 / delta_c) costs accuracy. kPrimalFirst (the default of the
+// interior point): AMD on the primal graph of W + J^T J, and every dual row
+// placed right
 // after the last of its primal columns in that order, dense columns (in more
 // than max(50, 10 x the average) rows: a free time step) left out. A dual
 // pivot is then taken only after its (sparse) primal neighbours, so it is the
@@ -23,6 +28,8 @@
 // its inertia is that of K (Sylvester), read off the signs of d, which is
 // what the interior point's inertia correction needs: (n_p, n_d, 0) exactly
 // when the reduced Hessian is positive definite and J has full row rank.
+// Measured fill (biped, N = 40: K has 115k nonzeros in its lower triangle):
+// kAmd 131k in L, kPrimalFirst 374k.
 // The symbolic analysis (elimination tree, column counts) is done once per
 // pattern (Eigen::SimplicialLDLT with the ordering applied beforehand);
 // Factorize assembles the values into the fixed pattern and factorises.
