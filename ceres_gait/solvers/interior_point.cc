@@ -98,6 +98,7 @@ class InteriorPoint {
   double UnscaledViolation(const VectorXd& v, const VectorXd& d) const;
   void PushIntoBounds(double push, double frac, VectorXd* v) const;
   bool InitializeMultipliers(const PrimalDualPoint* warm_start);
+  void LeastSquaresMultipliers(VectorXd* y);
   void UpdateBarrier(const Errors& errors);
   // ---- the step ----------------------------------------------------------
   bool FactorizeWithInertiaCorrection();
@@ -112,6 +113,7 @@ class InteriorPoint {
   void SafeguardZ(Iterate* it) const;
   // ---- the line search ---------------------------------------------------
   bool SearchStep(const Step& step, double alpha_max, double* alpha);
+  void ResetMultipliersAfterShortSteps(double alpha);
   bool LineSearch(const Step& step, double alpha_max, double* alpha);
   bool TrySecondOrderCorrection(const Step& step,
                                 double alpha,
@@ -164,6 +166,7 @@ class InteriorPoint {
   Step accepted_step_;  // the step taken (SOC: the corrected one)
   int acceptable_count_ = 0;
   int soft_restoration_count_ = 0;
+  int short_steps_ = 0;  // consecutive steps with alpha < reset_alpha
   bool tiny_step_ = false;
 };
 
@@ -622,25 +625,32 @@ bool InteriorPoint::InitializeMultipliers(const PrimalDualPoint* warm_start) {
     if (has_lower_[k]) it_.z_lower[k] = options_.bound_mult_init;
     if (has_upper_[k]) it_.z_upper[k] = options_.bound_mult_init;
   }
-  if (m_ == 0) return true;
+  if (m_ > 0) LeastSquaresMultipliers(&it_.y);
+  return true;
+}
+
+// y of [I J^T; J 0] [w; y] = [-(grad f - z_L + z_U); 0] at the current point;
+// *y is left as it is when the system is singular or ||y||_inf exceeds
+// constraint_multiplier_init_max.
+void InteriorPoint::LeastSquaresMultipliers(VectorXd* y) {
   bool factorized = false;
   {
     ScopedTimer timer(&summary_->factorization_time_s);
     const VectorXd ones = VectorXd::Ones(nv_);
     ++summary_->num_factorizations;
-    factorized =
-        kkt_.Factorize(nullptr, jacobian_values_.data(), ones.data(), 0.0, 0.0);
+    factorized = kkt_.Factorize(nullptr,
+                                jacobian_values_.data(),
+                                ones.data(),
+                                options_.primal_regularization,
+                                options_.dual_regularization);
   }
-  if (factorized) {
-    Step step;
-    SolveKkt(
-        -(gradient_ - it_.z_lower + it_.z_upper), VectorXd::Zero(m_), &step);
-    if (Finite(step.y) && step.y.lpNorm<Eigen::Infinity>() <=
-                              options_.constraint_multiplier_init_max) {
-      it_.y = step.y;
-    }
+  if (!factorized) return;
+  Step step;
+  SolveKkt(-(gradient_ - it_.z_lower + it_.z_upper), VectorXd::Zero(m_), &step);
+  if (Finite(step.y) && step.y.lpNorm<Eigen::Infinity>() <=
+                            options_.constraint_multiplier_init_max) {
+    *y = step.y;
   }
-  return true;
 }
 
 // Eq. (7): while E_mu <= kappa_epsilon mu, decrease mu and reset the filter.
@@ -1080,8 +1090,26 @@ void InteriorPoint::Run() {
       summary_->termination = Termination::kEvaluationFailed;
       break;
     }
+    ResetMultipliersAfterShortSteps(alpha);
     if (options_.verbose) PrintIteration(errors, alpha);
   }
+}
+
+// After multiplier_reset_iterations consecutive steps with alpha <
+// multiplier_reset_alpha, y is reset to the least-squares multipliers at the
+// current point (or to 0 when those exceed constraint_multiplier_init_max)
+// and the filter is cleared: short steps with growing y (and a delta_w
+// growing with it) is how the first stage stalls from a poor start.
+void InteriorPoint::ResetMultipliersAfterShortSteps(double alpha) {
+  if (options_.multiplier_reset_iterations <= 0 || m_ == 0) return;
+  short_steps_ = alpha < options_.multiplier_reset_alpha ? short_steps_ + 1 : 0;
+  if (short_steps_ < options_.multiplier_reset_iterations) return;
+  short_steps_ = 0;
+  ++summary_->num_multiplier_resets;
+  VectorXd y = VectorXd::Zero(m_);
+  LeastSquaresMultipliers(&y);
+  it_.y = y;
+  filter_.clear();
 }
 
 // The step along `step` from the line search (the filter, then the l1 merit

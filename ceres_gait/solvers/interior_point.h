@@ -48,6 +48,9 @@
 // soft restoration step: the full step is taken if it reduces the
 // primal-dual error E_mu by the factor soft_restoration_reduction;
 // otherwise the solve ends.
+// After multiplier_reset_iterations consecutive steps shorter than
+// multiplier_reset_alpha, y is reset to the least-squares multipliers and the
+// filter cleared (a heuristic in place of a restoration phase's exit).
 // After each step z is kept within [mu / (kappa_sigma (v - L)), kappa_sigma
 // mu / (v - L)] (eq. 16).
 // Barrier update (eq. 7): when E_mu <= kappa_epsilon mu,
@@ -142,6 +145,12 @@ struct InteriorPointOptions {
   double soft_restoration_reduction = 0.9999;
   // Consecutive soft restoration steps before the solve ends.
   int max_soft_restoration_steps = 10;
+  // After multiplier_reset_iterations consecutive steps with alpha <
+  // multiplier_reset_alpha, y is reset to the least-squares multipliers (0
+  // when they exceed constraint_multiplier_init_max) and the filter cleared
+  // (0: never).
+  int multiplier_reset_iterations = 5;
+  double multiplier_reset_alpha = 1e-2;
 
   // Inertia correction (section 3.1) ---------------------------------------
   double delta_w_first = 1e-4;
@@ -212,7 +221,8 @@ struct InteriorPointSummary {
   int num_inertia_corrections = 0;  // iterations with delta_w > 0
   int num_second_order_corrections = 0;
   int num_soft_restoration_steps = 0;
-  int num_penalty_steps = 0;         // filter failures taken by the l1 merit
+  int num_penalty_steps = 0;  // filter failures taken by the l1 merit
+  int num_multiplier_resets = 0;
   int num_function_evaluations = 0;  // f and c at trial points
   // Wall time [s]: all, the Nlp's f / grad f / c / J evaluations, its
   // Hessian, the KKT assembly + factorisation + solves, and the line search

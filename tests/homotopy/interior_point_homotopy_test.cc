@@ -101,14 +101,9 @@ INSTANTIATE_TEST_SUITE_P(
     InteriorPointPassiveHopper,
     ::testing::Values(PassiveCase{Scheme::kBackwardEuler, 0.1},
                       PassiveCase{Scheme::kBackwardEuler, 0.05},
-                      PassiveCase{Scheme::kPartialTrapezoid, 0.1}),
+                      PassiveCase{Scheme::kPartialTrapezoid, 0.1},
+                      PassiveCase{Scheme::kPartialTrapezoid, 0.05}),
     PassiveCaseName);
-
-INSTANTIATE_TEST_SUITE_P(DISABLED_FineTrapezoid,
-                         InteriorPointPassiveHopper,
-                         ::testing::Values(PassiveCase{
-                             Scheme::kPartialTrapezoid, 0.05}),
-                         PassiveCaseName);
 
 class InteriorPointStand : public ::testing::TestWithParam<Scheme> {};
 
