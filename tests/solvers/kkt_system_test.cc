@@ -58,6 +58,16 @@ RandomKkt MakeRandomKkt(int n, int m, double w_shift, unsigned seed) {
   return kkt;
 }
 
+void Analyze(const RandomKkt& kkt, KktOrdering ordering, KktSystem* system) {
+  system->Analyze(kkt.n,
+                  kkt.m,
+                  kkt.hessian_rows,
+                  kkt.hessian_columns,
+                  kkt.jacobian_rows,
+                  kkt.jacobian_columns,
+                  ordering);
+}
+
 Eigen::MatrixXd Dense(const RandomKkt& kkt, double delta_w, double delta_c) {
   const int size = kkt.n + kkt.m;
   Eigen::MatrixXd k = Eigen::MatrixXd::Zero(size, size);
@@ -81,13 +91,7 @@ void ExpectMatchesDense(const RandomKkt& kkt,
                         double delta_c,
                         KktOrdering ordering) {
   KktSystem system;
-  system.Analyze(kkt.n,
-                 kkt.m,
-                 kkt.hessian_rows,
-                 kkt.hessian_columns,
-                 kkt.jacobian_rows,
-                 kkt.jacobian_columns,
-                 ordering);
+  Analyze(kkt, ordering, &system);
   ASSERT_TRUE(system.Factorize(kkt.hessian.data(),
                                kkt.jacobian.data(),
                                kkt.diagonal.data(),
@@ -115,13 +119,7 @@ TEST(KktSystem, QuasiDefiniteMatchesTheDenseSolveAndHasInertiaNM) {
     ExpectMatchesDense(kkt, 0.0, 0.0, KktOrdering::kPrimalFirst);
     ExpectMatchesDense(kkt, 0.0, 1e-8, KktOrdering::kAmd);
     KktSystem system;
-    system.Analyze(kkt.n,
-                   kkt.m,
-                   kkt.hessian_rows,
-                   kkt.hessian_columns,
-                   kkt.jacobian_rows,
-                   kkt.jacobian_columns,
-                   KktOrdering::kPrimalFirst);
+    Analyze(kkt, KktOrdering::kPrimalFirst, &system);
     ASSERT_TRUE(system.Factorize(kkt.hessian.data(),
                                  kkt.jacobian.data(),
                                  kkt.diagonal.data(),
@@ -142,12 +140,7 @@ TEST(KktSystem, IndefiniteHessianGivesTheDenseInertia) {
       ExpectMatchesDense(kkt, 50.0, 1e-3, ordering);
     }
     KktSystem system;
-    system.Analyze(kkt.n,
-                   kkt.m,
-                   kkt.hessian_rows,
-                   kkt.hessian_columns,
-                   kkt.jacobian_rows,
-                   kkt.jacobian_columns);
+    Analyze(kkt, KktOrdering::kAmd, &system);
     ASSERT_TRUE(system.Factorize(kkt.hessian.data(),
                                  kkt.jacobian.data(),
                                  kkt.diagonal.data(),
@@ -174,13 +167,7 @@ TEST(KktSystem, RankDeficientJacobianIsSingularWithoutDeltaC) {
   kkt.jacobian_columns = columns;
   kkt.jacobian = values;
   KktSystem system;
-  system.Analyze(kkt.n,
-                 kkt.m,
-                 kkt.hessian_rows,
-                 kkt.hessian_columns,
-                 kkt.jacobian_rows,
-                 kkt.jacobian_columns,
-                 KktOrdering::kPrimalFirst);
+  Analyze(kkt, KktOrdering::kPrimalFirst, &system);
   const bool regular = system.Factorize(
       kkt.hessian.data(), kkt.jacobian.data(), kkt.diagonal.data(), 0.0, 0.0);
   EXPECT_TRUE(!regular || system.NearlySingular(1e-14) ||
@@ -194,12 +181,7 @@ TEST(KktSystem, RankDeficientJacobianIsSingularWithoutDeltaC) {
 TEST(KktSystem, RefinementRemovesTheRegularisation) {
   const RandomKkt kkt = MakeRandomKkt(9, 4, 6.0, 21);
   KktSystem system;
-  system.Analyze(kkt.n,
-                 kkt.m,
-                 kkt.hessian_rows,
-                 kkt.hessian_columns,
-                 kkt.jacobian_rows,
-                 kkt.jacobian_columns);
+  Analyze(kkt, KktOrdering::kAmd, &system);
   ASSERT_TRUE(system.Factorize(kkt.hessian.data(),
                                kkt.jacobian.data(),
                                kkt.diagonal.data(),
