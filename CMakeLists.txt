@@ -49,6 +49,8 @@ add_library(ceres_gait
   ceres_gait/solvers/homotopy_options.cc
   ceres_gait/solvers/constraint_set.cc
   ceres_gait/solvers/newton_minimizer.cc
+  ceres_gait/solvers/kkt_system.cc
+  ceres_gait/solvers/interior_point.cc
   # transcription/
   ceres_gait/transcription/scheme.cc
   ceres_gait/transcription/trajectory.cc
@@ -57,6 +59,7 @@ add_library(ceres_gait
   ceres_gait/transcription/loss_functions.cc
   ceres_gait/transcription/gait_problem.cc
   ceres_gait/transcription/metrics.cc
+  ceres_gait/transcription/gait_nlp.cc
   ${CERES_GAIT_BUILTIN_SOURCE}
   # shooting/
   ceres_gait/shooting/multiple_shooting.cc
@@ -72,6 +75,7 @@ add_library(ceres_gait
   # homotopy/
   ceres_gait/homotopy/homotopy_solver.cc
   ceres_gait/homotopy/multi_start.cc
+  ceres_gait/homotopy/interior_point_homotopy.cc
   # io/
   ceres_gait/io/atomic_file.cc
   ceres_gait/io/result_writer.cc
