@@ -35,9 +35,8 @@
 #include "ceres/autodiff_cost_function.h"
 #include "ceres/manifold.h"
 #include "ceres/problem.h"
-#include "ceres_gait/models/hopper1d.h"
+#include "ceres_gait/models/model_dispatch.h"
 #include "ceres_gait/models/model_parameters.h"
-#include "ceres_gait/models/planar_biped.h"
 #include "ceres_gait/numerics/eigen_types.h"
 #include "ceres_gait/solvers/constraint_set.h"
 #include "ceres_gait/transcription/problem_spec.h"
@@ -159,14 +158,13 @@ bool CreateContactRowsForModel(const ProblemSpec& spec,
 bool CreateContactRows(const ProblemSpec& spec,
                        std::unique_ptr<ceres::CostFunction>* rows,
                        std::string* error) {
-  if (spec.model == Hopper1D::Name()) {
-    return CreateContactRowsForModel<Hopper1D>(spec, rows, error);
-  }
-  if (spec.model == PlanarBiped::Name()) {
-    return CreateContactRowsForModel<PlanarBiped>(spec, rows, error);
-  }
-  *error = "model '" + spec.model + "' has no contact rows in GaitNlp";
-  return false;
+  return DispatchOnModel(
+      spec.model,
+      [&](auto tag) {
+        using Model = typename decltype(tag)::type;
+        return CreateContactRowsForModel<Model>(spec, rows, error);
+      },
+      error);
 }
 
 // The work of one slack row, for input i with motor coordinate u_i:
@@ -312,16 +310,14 @@ bool CreateWorkTerms(GaitProblem* problem,
     *error = "cost '" + spec.cost + "' has no slack formulation";
     return false;
   }
-  if (spec.model == Hopper1D::Name()) {
-    CreateWorkTermsForModel<Hopper1D>(problem, terms, ceres_blocks);
-    return true;
-  }
-  if (spec.model == PlanarBiped::Name()) {
-    CreateWorkTermsForModel<PlanarBiped>(problem, terms, ceres_blocks);
-    return true;
-  }
-  *error = "model '" + spec.model + "' has no work rows in GaitNlp";
-  return false;
+  return DispatchOnModel(
+      spec.model,
+      [&](auto tag) {
+        using Model = typename decltype(tag)::type;
+        CreateWorkTermsForModel<Model>(problem, terms, ceres_blocks);
+        return true;
+      },
+      error);
 }
 
 }  // namespace
