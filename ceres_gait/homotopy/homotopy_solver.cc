@@ -129,6 +129,8 @@ const char* ToString(HomotopyTermination termination) {
       return "NOT_CONVERGED";
     case HomotopyTermination::kFailure:
       return "FAILURE";
+    case HomotopyTermination::kInterrupted:
+      return "INTERRUPTED";
   }
   return "UNKNOWN";
 }
@@ -227,162 +229,216 @@ void Measure(const GaitProblem& problem, HomotopyStage* stage) {
   stage->complementarity = problem.ComplementarityViolation();
 }
 
-// The homotopy on the problem's own grid, from its current point.
-void SolveOnGrid(const HomotopyOptions& options,
-                 GaitProblem* problem,
-                 HomotopySummary* summary) {
-  const auto start = std::chrono::steady_clock::now();
-  ConstraintSet* constraints = problem->mutable_constraints();
-  const ceres::Solver::Options solver_options =
-      StageSolverOptions(options, problem->trajectory().num_knots());
+bool StopRequested(const HomotopyOptions& options) {
+  return options.stop_requested != nullptr && options.stop_requested->load();
+}
 
-  double penalty = options.initial_penalty;
-  constraints->SetPenalty(penalty);
+// Aborts a Ceres solve once HomotopyOptions::stop_requested is set.
+class StopWhenRequested : public ceres::IterationCallback {
+ public:
+  explicit StopWhenRequested(const HomotopyOptions& options)
+      : options_(options) {}
+  ceres::CallbackReturnType operator()(
+      const ceres::IterationSummary& /*summary*/) override {
+    return StopRequested(options_) ? ceres::SOLVER_ABORT
+                                   : ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  const HomotopyOptions& options_;
+};
+
+// Tells HomotopyOptions::progress about `stage`, solved on `num_knots`.
+void ReportProgress(const HomotopyOptions& options,
+                    int num_knots,
+                    const HomotopyStage& stage) {
+  if (options.verbosity > 0) {
+    std::cerr << stage.Report() << (stage.backed_off ? "  back-off" : "")
+              << std::endl;
+  }
+  if (!options.progress) return;
+  HomotopyProgress progress;
+  progress.label = options.progress_label;
+  progress.num_knots = num_knots;
+  progress.stage = stage.index;
+  progress.relaxation = stage.relaxation;
+  progress.ceres_iterations = stage.ceres_iterations;
+  progress.objective = stage.objective;
+  progress.worst_violation = stage.WorstViolation();
+  progress.time_in_seconds = stage.time_in_seconds;
+  progress.backed_off = stage.backed_off;
+  options.progress(progress);
+}
+
+// The state of the stage loop of one grid (SolveOnGrid).
+struct GridLoop {
+  double penalty = 0.0;
   // The relaxation of the last successful stage (a virtual one before stage
   // 0), the point it left, and the relaxation to try next.
-  double previous_relaxation =
-      options.initial_relaxation / options.relaxation_reduction;
-  Snapshot previous_point = Save(*problem, penalty);
-  double relaxation = options.initial_relaxation;
+  double previous_relaxation = 0.0;
+  Snapshot previous_point;
+  double relaxation = 0.0;
   int consecutive_backoffs = 0;
   int final_stages = 0;
   bool failed = false;
+  bool interrupted = false;
   // The best usable point seen: feasible at the final relaxation in two
   // consecutive stages with a settled objective.
   std::unique_ptr<Snapshot> best_usable;
   HomotopyStage best_usable_stage;
   // Copies, not pointers into summary->stages (which reallocates).
   std::unique_ptr<HomotopyStage> last_good;
+};
 
-  for (int index = 0;; ++index) {
-    const auto stage_start = std::chrono::steady_clock::now();
-    problem->SetRelaxation(relaxation);
-    problem->SetSmoothing(std::max(relaxation, options.smoothing_floor));
-    // A free h is held until the first stage has succeeded (a retried first
-    // stage holds it too).
-    problem->HoldTimeStep(last_good == nullptr);
-    ceres::Solver::Options stage_options = solver_options;
-    if (relaxation > options.final_relaxation) {
-      stage_options.function_tolerance =
-          std::max(options.stage_function_tolerance,
-                   options.intermediate_function_tolerance);
-    }
-    if (stage_options.linear_solver_type == ceres::SPARSE_SCHUR) {
-      stage_options.linear_solver_ordering = ForceEliminationOrdering(problem);
-    }
-    ceres::Solver::Summary ceres_summary;
-    ceres::Solve(stage_options, problem->mutable_problem(), &ceres_summary);
-
-    HomotopyStage stage;
-    stage.index = index;
-    stage.relaxation = relaxation;
-    stage.penalty = penalty;
-    // Both counts are -1 when Ceres failed before its first iteration.
-    stage.ceres_iterations = std::max(0, ceres_summary.num_successful_steps) +
-                             std::max(0, ceres_summary.num_unsuccessful_steps);
-    stage.ceres_termination =
-        ceres::TerminationTypeToString(ceres_summary.termination_type);
-    if (!ceres_summary.iterations.empty()) {
-      stage.gradient_max_norm =
-          ceres_summary.iterations.back().gradient_max_norm;
-    }
-    Measure(*problem, &stage);
-    summary->total_ceres_iterations += stage.ceres_iterations;
-    summary->total_residual_evaluations +=
-        std::max(0, ceres_summary.num_residual_evaluations);
-    summary->total_jacobian_evaluations +=
-        std::max(0, ceres_summary.num_jacobian_evaluations);
-    summary->residual_evaluation_time_in_seconds +=
-        ceres_summary.residual_evaluation_time_in_seconds;
-    summary->jacobian_evaluation_time_in_seconds +=
-        ceres_summary.jacobian_evaluation_time_in_seconds;
-    summary->linear_solver_time_in_seconds +=
-        ceres_summary.linear_solver_time_in_seconds;
-    summary->preprocessor_time_in_seconds +=
-        ceres_summary.preprocessor_time_in_seconds;
-
-    const bool stage_failed =
-        ceres_summary.termination_type == ceres::FAILURE ||
-        !problem->trajectory().AllFinite() ||
-        !constraints->UpdateMultipliers() || !constraints->MultipliersFinite();
-    if (stage_failed) {
-      stage.backed_off = consecutive_backoffs < options.max_backoffs;
-      stage.time_in_seconds = Seconds(stage_start);
-      summary->stages.push_back(stage);
-      if (options.verbosity > 0) {
-        std::cerr << stage.Report() << (stage.backed_off ? "  back-off" : "")
-                  << std::endl;
-      }
-      Restore(previous_point, problem);
-      penalty = previous_point.penalty;
-      if (!stage.backed_off) {
-        failed = true;
-        summary->message = "stage " + std::to_string(index) + " failed " +
-                           std::to_string(consecutive_backoffs + 1) +
-                           " times in a row: " + ceres_summary.message;
-        break;
-      }
-      ++consecutive_backoffs;
-      ++summary->num_backoffs;
-      relaxation = std::sqrt(previous_relaxation * relaxation);
-      continue;
-    }
-    consecutive_backoffs = 0;
-    stage.time_in_seconds = Seconds(stage_start);
-    summary->stages.push_back(stage);
-    if (options.verbosity > 0) std::cerr << stage.Report() << std::endl;
-    const std::unique_ptr<HomotopyStage> previous = std::move(last_good);
-    last_good = std::make_unique<HomotopyStage>(stage);
-    previous_relaxation = relaxation;
-    previous_point = Save(*problem, penalty);
-
-    if (relaxation > options.final_relaxation) {
-      relaxation = std::max(relaxation * options.relaxation_reduction,
-                            options.final_relaxation);
-      continue;
-    }
-    ++final_stages;
-    const bool previous_final =
-        previous != nullptr && previous->relaxation <= options.final_relaxation;
-    if (previous_final) {
-      summary->final_objective_change =
-          RelativeChange(previous->objective, stage.objective);
-      const bool usable =
-          Feasible(stage, options.feasibility_tolerance) &&
-          Feasible(*previous, options.feasibility_tolerance) &&
-          summary->final_objective_change <= options.cost_change_tolerance;
-      if (usable && (best_usable == nullptr ||
-                     stage.objective <= best_usable_stage.objective)) {
-        best_usable = std::make_unique<Snapshot>(previous_point);
-        best_usable_stage = stage;
-      }
-      if (usable) break;
-      // Raise rho only for feasibility: a feasible point whose objective
-      // still drifts needs iterations, not a stiffer penalty (at rho = 1e6
-      // the biped's cost crept by 1e-4 per 1000 iterations).
-      if (!Feasible(stage, options.feasibility_tolerance) &&
-          stage.WorstViolation() >
-              options.stall_ratio * previous->WorstViolation()) {
-        penalty =
-            std::min(penalty * options.penalty_growth, options.max_penalty);
-        constraints->SetPenalty(penalty);
-      }
-    }
-    if (final_stages >= options.max_polish_stages + 1) break;
+// Sets the relaxation and smoothing of the loop's next stage and runs its
+// Ceres solve.
+void SolveStage(const HomotopyOptions& options,
+                const ceres::Solver::Options& solver_options,
+                const GridLoop& loop,
+                GaitProblem* problem,
+                ceres::Solver::Summary* ceres_summary) {
+  problem->SetRelaxation(loop.relaxation);
+  problem->SetSmoothing(std::max(loop.relaxation, options.smoothing_floor));
+  // A free h is held until the first stage has succeeded (a retried first
+  // stage holds it too).
+  problem->HoldTimeStep(loop.last_good == nullptr);
+  ceres::Solver::Options stage_options = solver_options;
+  if (loop.relaxation > options.final_relaxation) {
+    stage_options.function_tolerance =
+        std::max(options.stage_function_tolerance,
+                 options.intermediate_function_tolerance);
   }
-  problem->HoldTimeStep(false);
-
-  // The returned point: the last one, unless an earlier usable point is
-  // better (or the last one is not usable).
-  summary->final_point = last_good != nullptr ? *last_good : HomotopyStage();
-  const bool last_is_best = best_usable != nullptr && last_good != nullptr &&
-                            last_good->index == best_usable_stage.index;
-  if (best_usable != nullptr && !last_is_best) {
-    Restore(*best_usable, problem);
-    summary->final_point = best_usable_stage;
+  if (stage_options.linear_solver_type == ceres::SPARSE_SCHUR) {
+    stage_options.linear_solver_ordering = ForceEliminationOrdering(problem);
   }
-  if (last_good == nullptr) Measure(*problem, &summary->final_point);
-  summary->usable = best_usable != nullptr;
+  ceres::Solve(stage_options, problem->mutable_problem(), ceres_summary);
+}
+
+// The record of a stage just solved, its effort added to *summary.
+HomotopyStage RecordStage(int index,
+                          const GridLoop& loop,
+                          const ceres::Solver::Summary& ceres_summary,
+                          const GaitProblem& problem,
+                          HomotopySummary* summary) {
+  HomotopyStage stage;
+  stage.index = index;
+  stage.relaxation = loop.relaxation;
+  stage.penalty = loop.penalty;
+  // Both counts are -1 when Ceres failed before its first iteration.
+  stage.ceres_iterations = std::max(0, ceres_summary.num_successful_steps) +
+                           std::max(0, ceres_summary.num_unsuccessful_steps);
+  stage.ceres_termination =
+      ceres::TerminationTypeToString(ceres_summary.termination_type);
+  if (!ceres_summary.iterations.empty()) {
+    stage.gradient_max_norm = ceres_summary.iterations.back().gradient_max_norm;
+  }
+  Measure(problem, &stage);
+  summary->total_ceres_iterations += stage.ceres_iterations;
+  summary->total_residual_evaluations +=
+      std::max(0, ceres_summary.num_residual_evaluations);
+  summary->total_jacobian_evaluations +=
+      std::max(0, ceres_summary.num_jacobian_evaluations);
+  summary->residual_evaluation_time_in_seconds +=
+      ceres_summary.residual_evaluation_time_in_seconds;
+  summary->jacobian_evaluation_time_in_seconds +=
+      ceres_summary.jacobian_evaluation_time_in_seconds;
+  summary->linear_solver_time_in_seconds +=
+      ceres_summary.linear_solver_time_in_seconds;
+  summary->preprocessor_time_in_seconds +=
+      ceres_summary.preprocessor_time_in_seconds;
+  return stage;
+}
+
+// A failed stage: back to the previous point, and either a smaller
+// relaxation step next or, after max_backoffs in a row, the end of the loop
+// (true).
+bool BackOff(const HomotopyOptions& options,
+             const std::string& ceres_message,
+             HomotopyStage* stage,
+             GridLoop* loop,
+             GaitProblem* problem,
+             HomotopySummary* summary) {
+  stage->backed_off = loop->consecutive_backoffs < options.max_backoffs;
+  summary->stages.push_back(*stage);
+  ReportProgress(options, problem->trajectory().num_knots(), *stage);
+  Restore(loop->previous_point, problem);
+  loop->penalty = loop->previous_point.penalty;
+  if (!stage->backed_off) {
+    loop->failed = true;
+    summary->message = "stage " + std::to_string(stage->index) + " failed " +
+                       std::to_string(loop->consecutive_backoffs + 1) +
+                       " times in a row: " + ceres_message;
+    return true;
+  }
+  ++loop->consecutive_backoffs;
+  ++summary->num_backoffs;
+  loop->relaxation = std::sqrt(loop->previous_relaxation * loop->relaxation);
+  return false;
+}
+
+// After a successful stage: the next relaxation, or at the final one the
+// usable test and the penalty update. True when the loop ends.
+bool Advance(const HomotopyOptions& options,
+             const HomotopyStage& stage,
+             GridLoop* loop,
+             GaitProblem* problem,
+             HomotopySummary* summary) {
+  const std::unique_ptr<HomotopyStage> previous = std::move(loop->last_good);
+  loop->last_good = std::make_unique<HomotopyStage>(stage);
+  loop->previous_relaxation = loop->relaxation;
+  loop->previous_point = Save(*problem, loop->penalty);
+  if (loop->relaxation > options.final_relaxation) {
+    loop->relaxation = std::max(loop->relaxation * options.relaxation_reduction,
+                                options.final_relaxation);
+    return false;
+  }
+  ++loop->final_stages;
+  const bool previous_final =
+      previous != nullptr && previous->relaxation <= options.final_relaxation;
+  if (previous_final) {
+    summary->final_objective_change =
+        RelativeChange(previous->objective, stage.objective);
+    const bool usable =
+        Feasible(stage, options.feasibility_tolerance) &&
+        Feasible(*previous, options.feasibility_tolerance) &&
+        summary->final_objective_change <= options.cost_change_tolerance;
+    if (usable && (loop->best_usable == nullptr ||
+                   stage.objective <= loop->best_usable_stage.objective)) {
+      loop->best_usable = std::make_unique<Snapshot>(loop->previous_point);
+      loop->best_usable_stage = stage;
+    }
+    if (usable) return true;
+    // Raise rho only for feasibility: a feasible point whose objective
+    // still drifts needs iterations, not a stiffer penalty (at rho = 1e6
+    // the biped's cost crept by 1e-4 per 1000 iterations).
+    if (!Feasible(stage, options.feasibility_tolerance) &&
+        stage.WorstViolation() >
+            options.stall_ratio * previous->WorstViolation()) {
+      loop->penalty =
+          std::min(loop->penalty * options.penalty_growth, options.max_penalty);
+      problem->mutable_constraints()->SetPenalty(loop->penalty);
+    }
+  }
+  return loop->final_stages >= options.max_polish_stages + 1;
+}
+
+// The returned point (the last one, unless an earlier usable point is
+// better, or the last one is not usable) and the verdict.
+void FinishGrid(const HomotopyOptions& options,
+                const GridLoop& loop,
+                GaitProblem* problem,
+                HomotopySummary* summary) {
+  summary->final_point =
+      loop.last_good != nullptr ? *loop.last_good : HomotopyStage();
+  const bool last_is_best =
+      loop.best_usable != nullptr && loop.last_good != nullptr &&
+      loop.last_good->index == loop.best_usable_stage.index;
+  if (loop.best_usable != nullptr && !last_is_best) {
+    Restore(*loop.best_usable, problem);
+    summary->final_point = loop.best_usable_stage;
+  }
+  if (loop.last_good == nullptr) Measure(*problem, &summary->final_point);
+  summary->usable = loop.best_usable != nullptr;
   summary->failed_constraint =
       FailedConstraint(summary->final_point, options.feasibility_tolerance);
   if (summary->usable) {
@@ -390,8 +446,8 @@ void SolveOnGrid(const HomotopyOptions& options,
     summary->message =
         last_is_best ? "Converged: feasible at the final relaxation."
                      : "Converged: returned the best usable point (stage " +
-                           std::to_string(best_usable_stage.index) + ").";
-  } else if (failed) {
+                           std::to_string(loop.best_usable_stage.index) + ").";
+  } else if (loop.failed) {
     summary->termination = HomotopyTermination::kFailure;
   } else {
     summary->termination = HomotopyTermination::kNotConverged;
@@ -403,6 +459,66 @@ void SolveOnGrid(const HomotopyOptions& options,
                          " over the last stage";
     }
   }
+}
+
+// The homotopy on the problem's own grid, from its current point.
+void SolveOnGrid(const HomotopyOptions& options,
+                 GaitProblem* problem,
+                 HomotopySummary* summary) {
+  const auto start = std::chrono::steady_clock::now();
+  const int num_knots = problem->trajectory().num_knots();
+  ceres::Solver::Options solver_options =
+      StageSolverOptions(options, num_knots);
+  StopWhenRequested stop_when_requested(options);
+  if (options.stop_requested != nullptr) {
+    solver_options.callbacks.push_back(&stop_when_requested);
+  }
+  GridLoop loop;
+  loop.penalty = options.initial_penalty;
+  problem->mutable_constraints()->SetPenalty(loop.penalty);
+  loop.previous_relaxation =
+      options.initial_relaxation / options.relaxation_reduction;
+  loop.previous_point = Save(*problem, loop.penalty);
+  loop.relaxation = options.initial_relaxation;
+
+  for (int index = 0;; ++index) {
+    if (StopRequested(options)) break;
+    const auto stage_start = std::chrono::steady_clock::now();
+    ceres::Solver::Summary ceres_summary;
+    SolveStage(options, solver_options, loop, problem, &ceres_summary);
+    HomotopyStage stage =
+        RecordStage(index, loop, ceres_summary, *problem, summary);
+    stage.time_in_seconds = Seconds(stage_start);
+    if (StopRequested(options)) {
+      // The aborted stage is logged; the point of the last completed one
+      // is returned.
+      summary->stages.push_back(stage);
+      Restore(loop.previous_point, problem);
+      break;
+    }
+    const bool stage_failed =
+        ceres_summary.termination_type == ceres::FAILURE ||
+        !problem->trajectory().AllFinite() ||
+        !problem->mutable_constraints()->UpdateMultipliers() ||
+        !problem->constraints().MultipliersFinite();
+    if (stage_failed) {
+      if (BackOff(options,
+                  ceres_summary.message,
+                  &stage,
+                  &loop,
+                  problem,
+                  summary)) {
+        break;
+      }
+      continue;
+    }
+    loop.consecutive_backoffs = 0;
+    summary->stages.push_back(stage);
+    ReportProgress(options, num_knots, stage);
+    if (Advance(options, stage, &loop, problem, summary)) break;
+  }
+  problem->HoldTimeStep(false);
+  FinishGrid(options, loop, problem, summary);
   summary->total_time_in_seconds = Seconds(start);
 }
 
@@ -441,6 +557,8 @@ void RestartFromSolution(const HomotopyOptions& options,
     constraints->SetMultipliers(
         std::vector<double>(kept.multipliers.size(), 0.0));
     HomotopySummary restart;
+    restart_options.progress_label =
+        options.progress_label + " restart " + std::to_string(r + 1);
     SolveOnGrid(restart_options, problem, &restart);
     ++summary->num_restarts;
     AddEffort(restart, summary);
@@ -561,6 +679,11 @@ void SolveHomotopy(const HomotopyOptions& options,
     summary->num_coarse_stages =
         coarse.num_coarse_stages + static_cast<int>(coarse.stages.size());
     AddEffort(coarse, summary);
+  }
+  if (StopRequested(options)) {
+    summary->termination = HomotopyTermination::kInterrupted;
+    summary->usable = false;
+    summary->message = "interrupted";
   }
   summary->total_time_in_seconds = Seconds(start);
 }

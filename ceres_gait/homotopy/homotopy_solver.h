@@ -39,6 +39,7 @@ enum class HomotopyTermination {
   kConverged,       // feasible and settled at the final relaxation
   kNotConverged,    // ran out of stages; the last iterate is not usable
   kFailure,         // a Ceres solve failed (e.g. a non-finite evaluation)
+  kInterrupted,     // HomotopyOptions::stop_requested; the point is not usable
 };
 const char* ToString(HomotopyTermination termination);
 

@@ -43,6 +43,7 @@ bool SolveStart(const ProblemSpec& spec,
   ProblemSpec backward_euler = spec;
   backward_euler.scheme = Scheme::kBackwardEuler;
   backward_euler.work_quadrature = "auto";
+  backward_euler.homotopy.progress_label += " backward Euler";
   MultiStartResult first;
   if (!SolveOnce(backward_euler, initial_guess, verbosity, &first, error)) {
     return false;
@@ -51,7 +52,11 @@ bool SolveStart(const ProblemSpec& spec,
   const bool direct =
       !spec.continuation_only || !first.summary.IsSolutionUsable();
   if (direct) {
-    if (!SolveOnce(spec, initial_guess, verbosity, result, error)) return false;
+    ProblemSpec direct_spec = spec;
+    direct_spec.homotopy.progress_label += " direct";
+    if (!SolveOnce(direct_spec, initial_guess, verbosity, result, error)) {
+      return false;
+    }
     result->start = "direct";
     total += result->total_time_in_seconds;
   }
@@ -60,6 +65,7 @@ bool SolveStart(const ProblemSpec& spec,
       std::cerr << "partial trapezoid from the backward-Euler solution\n";
     }
     ProblemSpec continuation = spec;
+    continuation.homotopy.progress_label += " from backward Euler";
     if (spec.continuation_relaxation > 0.0) {
       continuation.homotopy.initial_relaxation =
           std::clamp(spec.continuation_relaxation,
@@ -145,6 +151,9 @@ bool SolveFromStarts(const ProblemSpec& spec,
     specs[i] = initial_guess != nullptr ? spec : GenericStartSpec(spec, i);
     specs[i].homotopy.num_threads =
         std::max(1, spec.homotopy.num_threads / jobs);
+    if (num_starts > 1) {
+      specs[i].homotopy.progress_label += "start " + std::to_string(i);
+    }
   }
   std::atomic<int> next{0};
   std::mutex log_mutex;

@@ -9,11 +9,27 @@
 #ifndef CERES_GAIT_SOLVERS_HOMOTOPY_OPTIONS_H_
 #define CERES_GAIT_SOLVERS_HOMOTOPY_OPTIONS_H_
 
+#include <atomic>
+#include <functional>
 #include <string>
 
 #include "ceres/types.h"
 
 namespace ceres_gait {
+
+// What HomotopyOptions::progress is told after each stage: which solve it
+// belongs to and what the stage reached.
+struct HomotopyProgress {
+  std::string label;  // HomotopyOptions::progress_label
+  int num_knots = 0;  // the grid of the stage (coarser under mesh continuation)
+  int stage = 0;      // the stage's index on its grid
+  double relaxation = 0.0;
+  int ceres_iterations = 0;
+  double objective = 0.0;
+  double worst_violation = 0.0;  // HomotopyStage::WorstViolation
+  double time_in_seconds = 0.0;  // of the stage
+  bool backed_off = false;
+};
 
 struct HomotopyOptions {
   // ---- relaxation schedule ------------------------------------------------
@@ -154,6 +170,21 @@ struct HomotopyOptions {
   std::string trust_region_strategy = "dogleg";
   // Print one log line per stage (and Ceres's progress when > 1).
   int verbosity = 0;
+
+  // ---- progress and interruption --------------------------------------------
+  // Called after every stage (on every grid of mesh continuation and in
+  // every restart), from the thread that solves; a caller that solves
+  // several problems at once must make it thread-safe. It only observes:
+  // the solve is the same with or without it. Empty (the default): none.
+  std::function<void(const HomotopyProgress&)> progress;
+  // HomotopyProgress::label of this solve, e.g. "start 2" (default: empty).
+  std::string progress_label;
+  // When it points to a flag that becomes true (a signal handler's), the
+  // running Ceres solve is aborted at its next iteration, no further stage
+  // starts, the point of the last completed stage is kept and the summary
+  // says kInterrupted, not usable, message "interrupted". The flag is only
+  // read. Null (the default): never interrupted.
+  const std::atomic<bool>* stop_requested = nullptr;
 
   bool IsValid(std::string* error) const;
 };
