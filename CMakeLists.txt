@@ -17,6 +17,39 @@ find_package(gflags REQUIRED)
 
 set(CERES_GAIT_WARNINGS -Wall -Wextra -Wpedantic)
 
+# ---- the version and the commit, recorded in every file written ------------
+# (ceres_gait/io/provenance.h). The commit is the one checked out at
+# configure time; a commit or a checkout re-runs the configuration.
+set(CERES_GAIT_GIT_COMMIT unknown)
+find_package(Git QUIET)
+# Re-configures when the git file `ref` (HEAD, refs/heads/main, ...) changes.
+function(ceres_gait_watch_git_file ref)
+  execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --git-path ${ref}
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+    OUTPUT_VARIABLE path OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  get_filename_component(path "${path}" ABSOLUTE BASE_DIR ${PROJECT_SOURCE_DIR})
+  if(EXISTS "${path}" AND NOT IS_DIRECTORY "${path}")
+    set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${path}")
+  endif()
+endfunction()
+if(GIT_FOUND)
+  execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse HEAD
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+    RESULT_VARIABLE CERES_GAIT_GIT_RESULT
+    OUTPUT_VARIABLE CERES_GAIT_GIT_HEAD
+    OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  if(CERES_GAIT_GIT_RESULT EQUAL 0)
+    set(CERES_GAIT_GIT_COMMIT ${CERES_GAIT_GIT_HEAD})
+    execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --symbolic-full-name HEAD
+      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+      OUTPUT_VARIABLE CERES_GAIT_GIT_BRANCH
+      OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+    foreach(ref HEAD packed-refs ${CERES_GAIT_GIT_BRANCH})
+      ceres_gait_watch_git_file(${ref})
+    endforeach()
+  endif()
+endif()
+
 # ---- built-in problem files, compiled into the library -----------------------
 set(CERES_GAIT_PROBLEM_FILES
   ${PROJECT_SOURCE_DIR}/problems/biped.json
@@ -72,6 +105,7 @@ add_library(ceres_gait
   ceres_gait/homotopy/multi_start.cc
   # io/
   ceres_gait/io/atomic_file.cc
+  ceres_gait/io/provenance.cc
   ceres_gait/io/result_writer.cc
   ceres_gait/io/result_reader.cc
   # studies/
@@ -92,6 +126,10 @@ target_include_directories(ceres_gait PUBLIC
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(ceres_gait
   PUBLIC Ceres::ceres Eigen3::Eigen nlohmann_json::nlohmann_json)
+set_property(SOURCE ceres_gait/io/provenance.cc APPEND PROPERTY
+  COMPILE_DEFINITIONS
+    CERES_GAIT_VERSION="${PROJECT_VERSION}"
+    CERES_GAIT_GIT_COMMIT="${CERES_GAIT_GIT_COMMIT}")
 
 # ---- the command-line tool --------------------------------------------------
 add_executable(ceres_gait_cli

@@ -30,6 +30,7 @@
 #include "ceres_gait/analysis/gait_analysis.h"
 #include "ceres_gait/homotopy/homotopy_solver.h"
 #include "ceres_gait/homotopy/multi_start.h"
+#include "ceres_gait/io/provenance.h"
 #include "ceres_gait/io/result_reader.h"
 #include "ceres_gait/io/result_writer.h"
 #include "ceres_gait/models/continuous_coordinates.h"

@@ -2,17 +2,24 @@
 
 #include <unistd.h>
 
+#include <atomic>
 #include <cstdio>
 #include <filesystem>
 #include <system_error>
 
 namespace ceres_gait {
+namespace {
+
+std::atomic<int> num_failed_writes{0};
+
+}  // namespace
 
 bool MakeDirectories(const std::string& directory, std::string* error) {
   std::error_code code;
   std::filesystem::create_directories(directory, code);
   if (code) {
     *error = directory + ": cannot create directory (" + code.message() + ")";
+    ++num_failed_writes;
     return false;
   }
   return true;
@@ -26,6 +33,7 @@ bool WriteFileAtomically(const std::string& path,
   std::FILE* file = std::fopen(temporary.c_str(), "wb");
   if (file == nullptr) {
     *error = path + ": cannot be written";
+    ++num_failed_writes;
     return false;
   }
   const bool written =
@@ -35,9 +43,12 @@ bool WriteFileAtomically(const std::string& path,
   if (!written || !closed || std::rename(temporary.c_str(), path.c_str())) {
     std::remove(temporary.c_str());
     *error = path + ": writing failed";
+    ++num_failed_writes;
     return false;
   }
   return true;
 }
+
+int NumFailedWrites() { return num_failed_writes.load(); }
 
 }  // namespace ceres_gait

@@ -16,6 +16,11 @@ bool WriteFileAtomically(const std::string& path,
                          const std::string& text,
                          std::string* error);
 
+// How many MakeDirectories and WriteFileAtomically calls of this process
+// have failed: a command whose study returned an error tells a failed write
+// (a runtime failure) from bad input by it.
+int NumFailedWrites();
+
 }  // namespace ceres_gait
 
 #endif  // CERES_GAIT_IO_ATOMIC_FILE_H_

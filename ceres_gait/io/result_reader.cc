@@ -4,6 +4,7 @@
 #include <fstream>
 #include <vector>
 
+#include "ceres_gait/io/provenance.h"
 #include "nlohmann/json.hpp"
 
 namespace ceres_gait {
@@ -79,6 +80,7 @@ bool ReadInitialGuess(const std::string& path,
     *error = source + ": JSON: " + parse_error.what();
     return false;
   }
+  if (!CheckFormatVersion(root, source, error)) return false;
   if (!root.is_object() || !root.contains("model") ||
       !root.contains("trajectory") || !root.contains("h")) {
     *error = source + ": not a result.json (model, h, trajectory needed)";

@@ -6,6 +6,7 @@
 
 #include "ceres_gait/analysis/gait_analysis.h"
 #include "ceres_gait/io/atomic_file.h"
+#include "ceres_gait/io/provenance.h"
 #include "ceres_gait/transcription/metrics.h"
 #include "nlohmann/json.hpp"
 
@@ -83,6 +84,7 @@ std::string ResultJson(const GaitProblem& problem,
   const ModelDescription& model = problem.model();
   const ProblemSpec& spec = problem.spec();
   json root;
+  AddProvenance(&root);
   root["problem"] = json::parse(ProblemSpecToJson(spec));
   json parameters = model.default_parameters;
   for (const auto& [name, value] : spec.model_parameters) {

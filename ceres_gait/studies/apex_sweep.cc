@@ -10,6 +10,7 @@
 #include "ceres_gait/homotopy/homotopy_solver.h"
 #include "ceres_gait/homotopy/multi_start.h"
 #include "ceres_gait/io/atomic_file.h"
+#include "ceres_gait/io/provenance.h"
 #include "ceres_gait/io/result_writer.h"
 #include "ceres_gait/studies/refine.h"
 #include "ceres_gait/transcription/gait_problem.h"
@@ -235,6 +236,7 @@ bool RunApexSweep(const ApexSweepOptions& options,
     sweep["reference"] = reference;
     if (references != nullptr) *references = refined;
   }
+  AddProvenance(&sweep);
   return WriteFileAtomically(
       options.output_dir + "/sweep.json", sweep.dump(1) + "\n", error);
 }

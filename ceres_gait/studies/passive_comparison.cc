@@ -10,6 +10,7 @@
 #include "ceres_gait/analysis/passive_hopper_analytic.h"
 #include "ceres_gait/homotopy/homotopy_solver.h"
 #include "ceres_gait/io/atomic_file.h"
+#include "ceres_gait/io/provenance.h"
 #include "ceres_gait/io/result_writer.h"
 #include "ceres_gait/models/model_parameters.h"
 #include "ceres_gait/transcription/gait_problem.h"
@@ -162,6 +163,7 @@ bool RunPassiveComparison(const PassiveComparisonOptions& options,
                                {"duration", base.duration},
                                {"analytic_csv", "analytic.csv"},
                                {"runs", entries}};
+  AddProvenance(&comparison);
   return WriteFileAtomically(options.output_dir + "/analytic.csv",
                              AnalyticCsv(analytic, options.analytic_spacing),
                              error) &&

@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "ceres_gait/io/atomic_file.h"
+#include "ceres_gait/io/provenance.h"
 #include "ceres_gait/io/result_reader.h"
 #include "ceres_gait/models/model_catalog.h"
 #include "ceres_gait/models/model_dispatch.h"
@@ -45,7 +46,7 @@ bool ReadJsonFile(const std::string& file, json* result, std::string* error) {
     *error = file + ": JSON: " + parse_error.what();
     return false;
   }
-  return true;
+  return CheckFormatVersion(*result, file, error);
 }
 
 json NumberOrNull(double value) {
@@ -797,6 +798,7 @@ std::string RefinementJson(const Refinement& refinement,
   ModelDescription model;
   FindModelDescription(spec.model, &model);
   json root;
+  AddProvenance(&root);
   root["method"] = "multiple_shooting";
   root["problem"] = json::parse(ProblemSpecToJson(spec));
   root["model"] = {{"name", spec.model},

@@ -4,6 +4,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "ceres_gait/io/provenance.h"
 #include "nlohmann/json.hpp"
 
 namespace ceres_gait {
@@ -300,6 +301,7 @@ std::string SpeedSweepJson(const SpeedSweepResult& result) {
                 {"wall_time_s", result.wall_time_s},
                 {"points", points},
                 {"transitions", transitions}};
+  AddProvenance(&sweep);
   if (!result.references.empty()) {
     json references = json::array();
     for (const SpeedSweepReference& reference : result.references) {
@@ -328,6 +330,7 @@ bool ReadSpeedSweepFile(const std::string& path,
     *error = path + ": JSON: " + parse_error.what();
     return false;
   }
+  if (!CheckFormatVersion(sweep, path, error)) return false;
   Reader reader(path, error);
   std::string parameter;
   *result = SpeedSweepResult();
