@@ -14,6 +14,7 @@ find_package(Ceres 2.1 REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(gflags REQUIRED)
+find_package(yaml-cpp REQUIRED)
 
 set(CERES_GAIT_WARNINGS -Wall -Wextra -Wpedantic)
 
@@ -85,6 +86,7 @@ add_library(ceres_gait
   # transcription/
   ceres_gait/transcription/scheme.cc
   ceres_gait/transcription/trajectory.cc
+  ceres_gait/transcription/problem_document.cc
   ceres_gait/transcription/problem_spec.cc
   ceres_gait/transcription/builtin_problems.cc
   ceres_gait/transcription/loss_functions.cc
@@ -125,7 +127,8 @@ target_include_directories(ceres_gait PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(ceres_gait
-  PUBLIC Ceres::ceres Eigen3::Eigen nlohmann_json::nlohmann_json)
+  PUBLIC Ceres::ceres Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE yaml-cpp)
 set_property(SOURCE ceres_gait/io/provenance.cc APPEND PROPERTY
   COMPILE_DEFINITIONS
     CERES_GAIT_VERSION="${PROJECT_VERSION}"

@@ -8,7 +8,7 @@ packages=(
   build-essential cmake pkg-config git clang-format
   libceres-dev libeigen3-dev libsuitesparse-dev
   libgoogle-glog-dev libgflags-dev libgtest-dev
-  nlohmann-json3-dev
+  nlohmann-json3-dev libyaml-cpp-dev
   coinor-libipopt-dev  # optional: the IPOPT peer of bench/ (MUMPS)
   python3 python3-matplotlib python3-numpy python3-pil
 )

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "ceres_gait/models/model_catalog.h"
+#include "ceres_gait/transcription/problem_document.h"
 #include "nlohmann/json.hpp"
 
 namespace ceres_gait {
@@ -474,43 +475,48 @@ bool ParseTime(const json& object, ProblemSpec* spec, ErrorSink* errors) {
   return true;
 }
 
-bool ParseDocument(const json& root, ProblemSpec* spec, ErrorSink* errors) {
-  if (!CheckKeys(root,
-                 "",
-                 {"name",
-                  "description",
-                  "model",
-                  "scheme",
-                  "time",
-                  "initial_state",
-                  "locked_coordinates",
-                  "periodic",
-                  "cost",
-                  "half_stride",
-                  "coordinate_limits",
-                  "contact",
-                  "initial_guess",
-                  "restarts",
-                  "work_quadrature",
-                  "scheme_continuation",
-                  "continuation_relaxation",
-                  "seed",
-                  "seed_perturbation",
-                  "homotopy",
-                  "tracking",
-                  "losses"},
-                 errors)) {
-    return false;
-  }
+// The top-level keys of a problem file.
+const std::set<std::string>& DocumentKeys() {
+  static const std::set<std::string> keys = {"name",
+                                             "description",
+                                             "model",
+                                             "scheme",
+                                             "time",
+                                             "initial_state",
+                                             "locked_coordinates",
+                                             "periodic",
+                                             "cost",
+                                             "half_stride",
+                                             "coordinate_limits",
+                                             "contact",
+                                             "initial_guess",
+                                             "restarts",
+                                             "work_quadrature",
+                                             "scheme_continuation",
+                                             "continuation_relaxation",
+                                             "seed",
+                                             "seed_perturbation",
+                                             "homotopy",
+                                             "tracking",
+                                             "losses"};
+  return keys;
+}
+
+bool ParseName(const json& root, ProblemSpec* spec, ErrorSink* errors) {
   if (!root.contains("name")) return errors->Fail("name", "missing");
   if (!ReadString(root["name"], "name", &spec->name, errors)) return false;
   if (spec->name.empty()) return errors->Fail("name", "must not be empty");
-  if (root.contains("description") &&
-      !ReadString(
-          root["description"], "description", &spec->description, errors)) {
-    return false;
-  }
+  return !root.contains("description") ||
+         ReadString(
+             root["description"], "description", &spec->description, errors);
+}
 
+// "model": its name (a known model) into spec->model and *model, and its
+// parameter overrides, validated with the defaults.
+bool ParseModel(const json& root,
+                ProblemSpec* spec,
+                ModelDescription* model,
+                ErrorSink* errors) {
   if (!root.contains("model")) return errors->Fail("model", "missing");
   const json& model_object = root["model"];
   if (!CheckKeys(model_object, "model", {"name", "parameters"}, errors)) {
@@ -522,13 +528,12 @@ bool ParseDocument(const json& root, ProblemSpec* spec, ErrorSink* errors) {
   if (!ReadString(model_object["name"], "model.name", &spec->model, errors)) {
     return false;
   }
-  ModelDescription model;
-  if (!FindModelDescription(spec->model, &model)) {
+  if (!FindModelDescription(spec->model, model)) {
     return errors->Fail("model.name",
                         "'" + spec->model + "' is not a known model (" +
                             KnownModelNames() + ")");
   }
-  std::map<std::string, double> parameters = model.default_parameters;
+  std::map<std::string, double> parameters = model->default_parameters;
   if (model_object.contains("parameters")) {
     const json& values = model_object["parameters"];
     if (!values.is_object()) {
@@ -536,8 +541,8 @@ bool ParseDocument(const json& root, ProblemSpec* spec, ErrorSink* errors) {
     }
     for (const auto& item : values.items()) {
       const std::string field = "model.parameters." + item.key();
-      if (model.default_parameters.count(item.key()) == 0) {
-        return errors->Fail(field, "not a parameter of model " + model.name);
+      if (model->default_parameters.count(item.key()) == 0) {
+        return errors->Fail(field, "not a parameter of model " + model->name);
       }
       double value = 0.0;
       if (!ReadNumber(item.value(), field, &value, errors)) return false;
@@ -546,23 +551,30 @@ bool ParseDocument(const json& root, ProblemSpec* spec, ErrorSink* errors) {
     }
   }
   std::string why;
-  if (!model.validate_parameters(parameters, &why)) {
+  if (!model->validate_parameters(parameters, &why)) {
     return errors->Fail("model.parameters", why);
   }
+  return true;
+}
 
-  if (root.contains("scheme")) {
-    std::string scheme;
-    if (!ReadString(root["scheme"], "scheme", &scheme, errors)) return false;
-    if (!SchemeFromString(scheme, &spec->scheme)) {
-      return errors->Fail("scheme",
-                          "'" + scheme +
-                              "' (expected backward_euler or "
-                              "partial_trapezoid)");
-    }
+bool ParseScheme(const json& root, ProblemSpec* spec, ErrorSink* errors) {
+  if (!root.contains("scheme")) return true;
+  std::string scheme;
+  if (!ReadString(root["scheme"], "scheme", &scheme, errors)) return false;
+  if (!SchemeFromString(scheme, &spec->scheme)) {
+    return errors->Fail("scheme",
+                        "'" + scheme +
+                            "' (expected backward_euler or "
+                            "partial_trapezoid)");
   }
-  if (!root.contains("time")) return errors->Fail("time", "missing");
-  if (!ParseTime(root["time"], spec, errors)) return false;
+  return true;
+}
 
+// "initial_state" and "locked_coordinates" (which need a value in it).
+bool ParseInitialState(const json& root,
+                       const ModelDescription& model,
+                       ProblemSpec* spec,
+                       ErrorSink* errors) {
   if (root.contains("initial_state")) {
     const json& state = root["initial_state"];
     if (!CheckKeys(state, "initial_state", {"q", "qd"}, errors)) return false;
@@ -579,29 +591,33 @@ bool ParseDocument(const json& root, ProblemSpec* spec, ErrorSink* errors) {
       return false;
     }
   }
-  if (root.contains("locked_coordinates")) {
-    const json& locked = root["locked_coordinates"];
-    if (!locked.is_array()) {
-      return errors->Fail("locked_coordinates", "must be a list of names");
-    }
-    for (const json& entry : locked) {
-      std::string name;
-      if (!ReadString(entry, "locked_coordinates", &name, errors)) return false;
-      if (IndexOf(model.coordinates, name) < 0) {
-        return errors->Fail(
-            "locked_coordinates",
-            "'" + name + "' is not a coordinate of model " + model.name);
-      }
-      if (spec->initial_q.count(name) == 0) {
-        return errors->Fail("locked_coordinates",
-                            "'" + name + "' needs a value in initial_state.q");
-      }
-      if (IndexOf(spec->locked_coordinates, name) >= 0) {
-        return errors->Fail("locked_coordinates", "'" + name + "' twice");
-      }
-      spec->locked_coordinates.push_back(name);
-    }
+  if (!root.contains("locked_coordinates")) return true;
+  const json& locked = root["locked_coordinates"];
+  if (!locked.is_array()) {
+    return errors->Fail("locked_coordinates", "must be a list of names");
   }
+  for (const json& entry : locked) {
+    std::string name;
+    if (!ReadString(entry, "locked_coordinates", &name, errors)) return false;
+    if (IndexOf(model.coordinates, name) < 0) {
+      return errors->Fail(
+          "locked_coordinates",
+          "'" + name + "' is not a coordinate of model " + model.name);
+    }
+    if (spec->initial_q.count(name) == 0) {
+      return errors->Fail("locked_coordinates",
+                          "'" + name + "' needs a value in initial_state.q");
+    }
+    if (IndexOf(spec->locked_coordinates, name) >= 0) {
+      return errors->Fail("locked_coordinates", "'" + name + "' twice");
+    }
+    spec->locked_coordinates.push_back(name);
+  }
+  return true;
+}
+
+// "periodic" and "cost".
+bool ParseObjective(const json& root, ProblemSpec* spec, ErrorSink* errors) {
   if (root.contains("periodic")) {
     if (!root["periodic"].is_boolean()) {
       return errors->Fail("periodic", "must be true or false");
@@ -618,7 +634,14 @@ bool ParseDocument(const json& root, ProblemSpec* spec, ErrorSink* errors) {
                               "cost_of_transport)");
     }
   }
-  if (!ParseGaitFields(root, model, spec, errors)) return false;
+  return true;
+}
+
+// "work_quadrature", "scheme_continuation", "continuation_relaxation",
+// "seed" and "seed_perturbation".
+bool ParseSolveSettings(const json& root,
+                        ProblemSpec* spec,
+                        ErrorSink* errors) {
   if (root.contains("work_quadrature")) {
     if (!ReadString(root["work_quadrature"],
                     "work_quadrature",
@@ -677,6 +700,25 @@ bool ParseDocument(const json& root, ProblemSpec* spec, ErrorSink* errors) {
       return errors->Fail("seed_perturbation", "must be >= 0");
     }
   }
+  return true;
+}
+
+bool ParseDocument(const json& root, ProblemSpec* spec, ErrorSink* errors) {
+  if (!CheckKeys(root, "", DocumentKeys(), errors)) return false;
+  ModelDescription model;
+  if (!ParseName(root, spec, errors) ||
+      !ParseModel(root, spec, &model, errors) ||
+      !ParseScheme(root, spec, errors)) {
+    return false;
+  }
+  if (!root.contains("time")) return errors->Fail("time", "missing");
+  if (!ParseTime(root["time"], spec, errors) ||
+      !ParseInitialState(root, model, spec, errors) ||
+      !ParseObjective(root, spec, errors) ||
+      !ParseGaitFields(root, model, spec, errors) ||
+      !ParseSolveSettings(root, spec, errors)) {
+    return false;
+  }
   if (root.contains("homotopy") &&
       !ParseHomotopy(root["homotopy"], &spec->homotopy, errors)) {
     return false;
@@ -685,10 +727,7 @@ bool ParseDocument(const json& root, ProblemSpec* spec, ErrorSink* errors) {
       !ParseTracking(root["tracking"], model, spec, errors)) {
     return false;
   }
-  if (root.contains("losses") && !ParseLosses(root["losses"], spec, errors)) {
-    return false;
-  }
-  return true;
+  return !root.contains("losses") || ParseLosses(root["losses"], spec, errors);
 }
 
 }  // namespace
@@ -732,13 +771,7 @@ bool ParseProblemSpec(const std::string& text,
                       std::string* error) {
   ErrorSink errors(source);
   json root;
-  try {
-    root = json::parse(text);
-  } catch (const json::parse_error& parse_error) {
-    errors.Fail("JSON", parse_error.what());
-    *error = errors.message();
-    return false;
-  }
+  if (!ParseProblemDocument(text, source, &root, error)) return false;
   ProblemSpec parsed;
   if (!ParseDocument(root, &parsed, &errors)) {
     *error = errors.message();

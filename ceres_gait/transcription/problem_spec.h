@@ -1,5 +1,5 @@
 // ProblemSpec: every setting of a gait or motion problem, read from a problem
-// file (JSON) and validated.
+// file (JSON, or YAML with the same keys: problem_document.h) and validated.
 //
 // Problem file format (all keys optional unless noted; unknown keys are
 // errors):
