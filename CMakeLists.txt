@@ -137,8 +137,11 @@ set_property(SOURCE ceres_gait/io/provenance.cc APPEND PROPERTY
 # ---- the command-line tool --------------------------------------------------
 add_executable(ceres_gait_cli
   apps/ceres_gait/main.cc
+  apps/ceres_gait/commands.cc
   apps/ceres_gait/flags.cc
+  apps/ceres_gait/interrupt.cc
   apps/ceres_gait/plot_command.cc
+  apps/ceres_gait/progress.cc
 )
 target_compile_definitions(ceres_gait_cli PRIVATE
   CERES_GAIT_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")

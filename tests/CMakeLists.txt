@@ -76,6 +76,8 @@ add_test(NAME bench_flags
 # cli: end-to-end runs of the ceres_gait binary
 ceres_gait_add_test(cli_test cli/cli_test.cc)
 add_dependencies(cli_test ceres_gait_cli)
+ceres_gait_add_test(cli_interface_test cli/cli_interface_test.cc)
+add_dependencies(cli_interface_test ceres_gait_cli)
 
 # The sources follow .clang-format (checked where clang-format and git exist).
 find_program(CERES_GAIT_CLANG_FORMAT clang-format)

@@ -4,7 +4,7 @@
 #include <cstdlib>
 #include <sstream>
 
-#include "ceres_gait/transcription/builtin_problems.h"
+#include "apps/ceres_gait/commands.h"
 #include "ceres_gait/transcription/loss_functions.h"
 #include "ceres_gait/transcription/scheme.h"
 #include "gflags/gflags.h"
@@ -49,9 +49,16 @@ DEFINE_string(output_dir,
               "",
               "Directory for result.json and trajectory.csv "
               "(default: out/<problem>).");
-DEFINE_bool(verbose,
+DEFINE_int32(verbose,
+             0,
+             "On stderr, besides the progress: 1 the stage log (and "
+             "refine's outer iterations), 2 also Ceres's iteration log (on "
+             "stdout), 3 also Ceres's warnings (counted otherwise); "
+             "--verbose alone is 1.");
+DEFINE_bool(quiet,
             false,
-            "Print the homotopy stage log and Ceres's warnings on stderr.");
+            "No progress on stderr (errors and the final report still "
+            "print).");
 DEFINE_double(initial_relaxation,
               0.0,
               "HomotopyOptions::initial_relaxation (default: the problem's).");
@@ -188,55 +195,15 @@ namespace ceres_gait {
 namespace cli {
 namespace {
 
-const std::set<std::string>& KnownFlags() {
-  static const std::set<std::string> flags = {"scheme",
-                                              "h",
-                                              "duration",
-                                              "knots",
-                                              "seed",
-                                              "initial_guess",
-                                              "apex_heights",
-                                              "apex_height",
-                                              "output_dir",
-                                              "verbose",
-                                              "initial_relaxation",
-                                              "final_relaxation",
-                                              "max_iterations_per_stage",
-                                              "stage_iterations_per_knot",
-                                              "num_threads",
-                                              "time_steps",
-                                              "schemes",
-                                              "speed",
-                                              "restarts",
-                                              "jobs",
-                                              "limits",
-                                              "guess",
-                                              "speeds",
-                                              "directions",
-                                              "shard",
-                                              "merge",
-                                              "loss",
-                                              "reference",
-                                              "intervals",
-                                              "finer_intervals",
-                                              "substeps",
-                                              "iterations_per_solve",
-                                              "finer_grid_smoothing",
-                                              "newton_iterations",
-                                              "interior_clearance",
-                                              "end_contact_constraints",
-                                              "min_phase_duration",
-                                              "work_cost_per_stage",
-                                              "time_gauge",
-                                              "node_spacing",
-                                              "sequence"};
-  return flags;
+bool IsBoolFlag(const std::string& name) {
+  gflags::CommandLineFlagInfo info;
+  return gflags::GetCommandLineFlagInfo(name.c_str(), &info) &&
+         info.type == "bool";
 }
 
-bool IsBoolFlag(const std::string& name) {
-  return name == "verbose" || name == "limits" || name == "merge" ||
-         name == "interior_clearance" || name == "work_cost_per_stage" ||
-         name == "end_contact_constraints";
+// --verbose alone means --verbose=1.
+const char* ImpliedValue(const std::string& name) {
+  return name == "verbose" ? "1" : nullptr;
 }
 
 std::vector<std::string> SplitCommas(const std::string& text) {
@@ -253,6 +220,36 @@ std::string Show(double value) {
   return out.str();
 }
 
+// Splits --name[=value] (or --noname for a bool) into the flag's name and
+// value. False with *error for a flag of no command or a missing value.
+bool SplitFlag(const std::string& arg,
+               std::string* name,
+               std::string* value,
+               std::string* error) {
+  const std::string body = arg.substr(2);
+  const size_t equals = body.find('=');
+  *name = body.substr(0, equals);
+  if (equals != std::string::npos) {
+    *value = body.substr(equals + 1);
+  } else if (IsBoolFlag(*name) && AllFlagNames().count(*name)) {
+    *value = "true";
+  } else if (name->rfind("no", 0) == 0 && IsBoolFlag(name->substr(2)) &&
+             AllFlagNames().count(name->substr(2))) {
+    *name = name->substr(2);
+    *value = "false";
+  } else if (ImpliedValue(*name) != nullptr) {
+    *value = ImpliedValue(*name);
+  } else if (AllFlagNames().count(*name)) {
+    *error = "--" + *name + " needs a value (--" + *name + "=...)";
+    return false;
+  }
+  if (AllFlagNames().count(*name) == 0) {
+    *error = "unknown flag --" + *name + " (see ceres_gait help)";
+    return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 bool ParseCommandLine(int argc,
@@ -261,44 +258,30 @@ bool ParseCommandLine(int argc,
                       std::string* error) {
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
-    if (arg == "--help" || arg == "-h" || arg == "help") {
+    if (arg == "--help" || arg == "-h") {
       parsed->help = true;
-      continue;
-    }
-    if (arg.rfind("--", 0) != 0) {
+    } else if (arg == "--version") {
+      parsed->version = true;
+    } else if (arg.rfind("--", 0) != 0) {
       if (parsed->command.empty()) {
         parsed->command = arg;
       } else {
         parsed->positional.push_back(arg);
       }
-      continue;
-    }
-    const std::string body = arg.substr(2);
-    const size_t equals = body.find('=');
-    std::string name = body.substr(0, equals);
-    std::string value;
-    if (equals == std::string::npos) {
-      if (IsBoolFlag(name)) {
-        value = "true";
-      } else if (name.rfind("no", 0) == 0 && IsBoolFlag(name.substr(2))) {
-        name = name.substr(2);
-        value = "false";
-      } else if (KnownFlags().count(name)) {
-        *error = "--" + name + " needs a value (--" + name + "=...)";
+    } else {
+      std::string name, value;
+      if (!SplitFlag(arg, &name, &value, error)) return false;
+      if (gflags::SetCommandLineOption(name.c_str(), value.c_str()).empty()) {
+        *error = "--" + name + "=" + value + ": not a valid value";
         return false;
       }
-    } else {
-      value = body.substr(equals + 1);
+      parsed->set_flags.insert(name);
     }
-    if (KnownFlags().count(name) == 0) {
-      *error = "unknown flag --" + name + " (see ceres_gait --help)";
-      return false;
-    }
-    if (gflags::SetCommandLineOption(name.c_str(), value.c_str()).empty()) {
-      *error = "--" + name + "=" + value + ": not a valid value";
-      return false;
-    }
-    parsed->set_flags.insert(name);
+  }
+  const Command* command = FindCommand(parsed->command);
+  if (command != nullptr && !parsed->help) {
+    *error = ForeignFlagError(*command, parsed->set_flags);
+    if (!error->empty()) return false;
   }
   return true;
 }
@@ -447,7 +430,9 @@ std::string OutputDirectory(const std::set<std::string>& set_flags,
   return "out/" + problem_name;
 }
 
-bool Verbose() { return FLAGS_verbose; }
+int Verbosity() { return FLAGS_verbose; }
+
+bool Quiet() { return FLAGS_quiet; }
 
 bool JobsFlag(int* jobs, std::string* error) {
   if (FLAGS_jobs < 1 || FLAGS_jobs > 64) {
@@ -686,93 +671,6 @@ bool SchemesFlag(std::vector<Scheme>* schemes, std::string* error) {
     return false;
   }
   return true;
-}
-
-std::string Usage() {
-  std::ostringstream usage;
-  usage << "ceres_gait: optimal gaits and motions without a prescribed "
-           "contact sequence.\n\n"
-           "Usage:\n"
-           "  ceres_gait solve PROBLEM [flags]    solve, write "
-           "OUTPUT_DIR/result.json and trajectory.csv\n"
-           "  ceres_gait check FILE               validate a problem file\n"
-           "  ceres_gait compare hopper_passive [flags]\n"
-           "                                      both schemes at several "
-           "h against the analytic solution\n"
-           "  ceres_gait sweep hopper_hop [--apex_heights=1.1:1.5:0.05] "
-           "[--schemes=...]\n"
-           "        [--reference=shooting] [--intervals=8] [--substeps=8]\n"
-           "        [--finer_intervals=16,32,...]\n"
-           "                                      W vs apex height, each "
-           "point warm-started from its neighbour (and refined by multiple "
-           "shooting)\n"
-           "  ceres_gait sweep biped [--speeds=0.1:1.3:0.05] [--schemes=...] "
-           "[--directions=up,down]\n"
-           "        [--restarts=K] [--jobs=J] [--shard=I/N] "
-           "[--reference=shooting]\n"
-           "                                      the optimal gait and COT vs "
-           "speed, continued up and down\n"
-           "  ceres_gait sweep --merge PART... --output_dir=DIR\n"
-           "                                      join the parts of a sharded "
-           "sweep\n"
-           "  ceres_gait plot DIR                 the figures of a result, "
-           "sweep or comparison directory\n"
-           "  ceres_gait refine RESULT_DIR [--intervals=8] [--substeps=8]\n"
-           "        [--finer_intervals=16,32,...]\n"
-           "        [--iterations_per_solve=1000] [--newton_iterations=0] "
-           "[--num_threads=2]\n"
-           "        [--finer_grid_smoothing=0.001]\n"
-           "        [--nointerior_clearance] [--nowork_cost_per_stage] "
-           "[--noend_contact_constraints]\n"
-           "        [--time_gauge=auto|crossing|middle] "
-           "[--node_spacing=uniform|cosine]\n"
-           "        [--min_phase_duration=0.001] "
-           "[--sequence=PHASE[:DURATION],...|@RESULT_DIR]\n"
-           "                                      multiple shooting with the "
-           "result's contact sequence;\n"
-           "                                      prints its energetic "
-           "error\n"
-           "  ceres_gait refine SHOOTING_RESULT_DIR [--intervals=M] "
-           "[--finer_intervals=...]\n"
-           "        [--substeps=S] [--num_threads=2] [--output_dir=DIR] "
-           "[--finer_grid_smoothing=W]\n"
-           "                                      continue a saved shooting "
-           "result from its solution\n"
-           "                                      and multipliers: on a finer "
-           "grid, or the same grid\n"
-           "                                      with other substeps (its "
-           "options otherwise);\n"
-           "                                      with --sequence=... a new "
-           "solve of that sequence\n"
-           "                                      from its trajectory, "
-           "options as for RESULT_DIR\n"
-           "  ceres_gait refine SWEEP_DIR [--intervals=8] [--substeps=8] "
-           "[--jobs=J]\n"
-           "        [--finer_intervals=16,32,...] "
-           "[--node_spacing=uniform|cosine]\n"
-           "                                      every speed of a biped "
-           "sweep with the walking, the\n"
-           "                                      running and the swap-walking "
-           "sequence (Fig. 8's reference)\n"
-           "  ceres_gait resimulate RESULT_DIR    re-simulate a shooting "
-           "result with the event-driven\n"
-           "                                      dynamics: does it do what "
-           "its sequence says?\n"
-           "  ceres_gait --help\n\n"
-           "PROBLEM is a built-in name ("
-        << BuiltinProblemNames()
-        << ") or a path to a problem file (JSON, see "
-           "ceres_gait/transcription/problem_spec.h).\n\n"
-           "Flags (each overrides the problem file's setting of that name):\n";
-  for (const std::string& name : KnownFlags()) {
-    gflags::CommandLineFlagInfo info;
-    gflags::GetCommandLineFlagInfo(name.c_str(), &info);
-    usage << "  --" << name << "  " << info.description << "\n";
-  }
-  usage << "\nExit codes: 0 usable, 1 solved but not usable (result still "
-           "written, marked usable: false), 2 usage or input error (nothing "
-           "written).\n";
-  return usage.str();
 }
 
 }  // namespace cli

@@ -2,9 +2,10 @@
 // problem file: every flag overrides the setting of the same name.
 //
 // gflags holds the values; ParseCommandLine checks each argument against the
-// flags defined here (anything else, including gflags's own flags, is an
-// unknown flag) and reports bad values as one-line errors instead of exiting,
-// so that the tool controls its exit codes.
+// flags of the commands (commands.h: anything else, including gflags's own
+// flags, is an unknown flag, and a flag of another command is refused) and
+// reports bad values as one-line errors instead of exiting, so that the tool
+// controls its exit codes.
 #ifndef CERES_GAIT_APPS_CERES_GAIT_FLAGS_H_
 #define CERES_GAIT_APPS_CERES_GAIT_FLAGS_H_
 
@@ -20,14 +21,16 @@ namespace ceres_gait {
 namespace cli {
 
 struct ParsedCommandLine {
-  std::string command;                  // solve, check, compare, help
+  std::string command;                  // solve, check, ..., help
   std::vector<std::string> positional;  // e.g. the PROBLEM
   std::set<std::string> set_flags;      // names of the flags given
-  bool help = false;
+  bool help = false;                    // --help or -h
+  bool version = false;                 // --version
 };
 
 // Parses argv (argv[0] is the program). False with a one-line *error for an
-// unknown flag, a malformed value or a flag without a value.
+// unknown flag, a flag that does not belong to the command (commands.h), a
+// malformed value or a flag without a value.
 bool ParseCommandLine(int argc,
                       char** argv,
                       ParsedCommandLine* parsed,
@@ -43,7 +46,10 @@ bool ApplyProblemFlags(const std::set<std::string>& set_flags,
 // The value of --output_dir, or out/<problem name> when not given.
 std::string OutputDirectory(const std::set<std::string>& set_flags,
                             const std::string& problem_name);
-bool Verbose();
+// --verbose=N (0 when not given; --verbose alone is 1).
+int Verbosity();
+// --quiet: no progress on stderr.
+bool Quiet();
 // --jobs, checked. False with *error.
 bool JobsFlag(int* jobs, std::string* error);
 // --initial_guess (empty when not given).
@@ -82,9 +88,6 @@ bool ShootingReferenceFlag(bool* shooting_reference, std::string* error);
 bool ComparisonTimeSteps(std::vector<double>* steps, std::string* error);
 // --schemes of `compare` and `sweep`, parsed. False with *error.
 bool SchemesFlag(std::vector<Scheme>* schemes, std::string* error);
-
-// The usage text of --help.
-std::string Usage();
 
 }  // namespace cli
 }  // namespace ceres_gait

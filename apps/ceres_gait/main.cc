@@ -2,8 +2,12 @@
 // passive-hopper comparison or a sweep, or plot a result directory. See
 // `ceres_gait --help`.
 //
-// Exit codes: 0 usable, 1 solved but not usable (the result is still written
-// and marked usable: false), 2 usage or input error (nothing written).
+// Exit codes: 0 usable; 1 solved but not usable (the result is still
+// written and marked usable: false); 2 usage or input error (nothing
+// written); 3 runtime failure: a write failed, or SIGINT / SIGTERM stopped
+// the command (interrupt.h: what was solved is written, the interrupted
+// solve marked usable: false with message "interrupted").
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -11,11 +15,16 @@
 #include <set>
 #include <string>
 
+#include "apps/ceres_gait/commands.h"
 #include "apps/ceres_gait/flags.h"
+#include "apps/ceres_gait/interrupt.h"
 #include "apps/ceres_gait/plot_command.h"
+#include "apps/ceres_gait/progress.h"
 #include "ceres_gait/analysis/gait_analysis.h"
 #include "ceres_gait/homotopy/homotopy_solver.h"
 #include "ceres_gait/homotopy/multi_start.h"
+#include "ceres_gait/io/atomic_file.h"
+#include "ceres_gait/io/provenance.h"
 #include "ceres_gait/io/result_reader.h"
 #include "ceres_gait/io/result_writer.h"
 #include "ceres_gait/models/model_catalog.h"
@@ -28,6 +37,7 @@
 #include "ceres_gait/studies/speed_sweep_reference.h"
 #include "ceres_gait/transcription/builtin_problems.h"
 #include "ceres_gait/transcription/gait_problem.h"
+#include "ceres_gait/transcription/problem_document.h"
 #include "glog/logging.h"
 #include "nlohmann/json.hpp"
 
@@ -38,6 +48,7 @@ namespace {
 constexpr int kUsable = 0;
 constexpr int kNotUsable = 1;
 constexpr int kUsageError = 2;
+constexpr int kRuntimeFailure = 3;
 
 // kUsable when every entry (a sweep point, a comparison run) is usable.
 template <typename Entries>
@@ -53,7 +64,31 @@ int UsageError(const std::string& message) {
   return kUsageError;
 }
 
-// Loads PROBLEM, applies the flags and validates the result.
+// A study (solve, sweep, refine, comparison) that returned an error: a
+// runtime failure when a write failed or a signal stopped it, bad input
+// otherwise.
+int StudyError(const std::string& message) {
+  std::cerr << "ceres_gait: " << message << "\n";
+  return NumFailedWrites() > 0 || StopRequested() ? kRuntimeFailure
+                                                  : kUsageError;
+}
+
+// The exit code of a study that ran to its end with `status`, or
+// kRuntimeFailure when a signal stopped it (its results are written, not
+// usable).
+int Finished(int status) {
+  if (!StopRequested()) return status;
+  std::cerr << "ceres_gait: interrupted; what was solved is written, the "
+               "interrupted solve marked usable: false\n";
+  return kRuntimeFailure;
+}
+
+// The verbosity of the library's own logs: --verbose=3 only adds Ceres's
+// warnings (SetUpLogging).
+int LibraryVerbosity() { return std::min(Verbosity(), 2); }
+
+// Loads PROBLEM, applies the flags and validates the result; the solves of
+// the spec stop on a signal and report their stages (unless --quiet).
 bool LoadSpec(const ParsedCommandLine& command_line,
               ProblemSpec* spec,
               std::string* error) {
@@ -67,14 +102,9 @@ bool LoadSpec(const ParsedCommandLine& command_line,
     return false;
   }
   nlohmann::json document;
-  try {
-    document = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& parse_error) {
-    *error = source + ": JSON: " + parse_error.what();
-    return false;
-  }
+  if (!ParseProblemDocument(text, source, &document, error)) return false;
   if (!document.is_object()) {
-    *error = source + ": must hold a JSON object";
+    *error = source + ": must hold an object (keys and values)";
     return false;
   }
   if (!ApplyProblemFlags(command_line.set_flags, &document, error)) {
@@ -82,7 +112,10 @@ bool LoadSpec(const ParsedCommandLine& command_line,
   }
   const std::string label =
       command_line.set_flags.empty() ? source : source + " with the flags";
-  return ParseProblemSpec(document.dump(), label, spec, error);
+  if (!ParseProblemSpec(document.dump(), label, spec, error)) return false;
+  spec->homotopy.stop_requested = StopFlag();
+  if (!Quiet()) spec->homotopy.progress = StageProgressToStderr();
+  return true;
 }
 
 int Solve(const ParsedCommandLine& command_line) {
@@ -104,14 +137,15 @@ int Solve(const ParsedCommandLine& command_line) {
   }
   int jobs = 1;
   if (!JobsFlag(&jobs, &error)) return UsageError(error);
+  SetProvenanceThreads(spec.homotopy.num_threads);
   MultiStartResult solved;
   if (!SolveFromStarts(spec,
                        initial_guess.get(),
-                       Verbose() ? 1 : 0,
+                       LibraryVerbosity(),
                        &solved,
                        &error,
                        jobs)) {
-    return UsageError(error);
+    return StudyError(error);
   }
   const GaitProblem* problem = solved.problem.get();
   const HomotopySummary& summary = solved.summary;
@@ -120,7 +154,7 @@ int Solve(const ParsedCommandLine& command_line) {
   if (!WriteResult(
           *problem, summary, output_dir, &error, solved.start, solved.starts)) {
     std::cerr << "ceres_gait: " << error << "\n";
-    return kNotUsable;
+    return kRuntimeFailure;
   }
   std::cout << summary.BriefReport() << " (best start: " << solved.start << "; "
             << solved.starts.size() << " start(s), "
@@ -136,7 +170,7 @@ int Solve(const ParsedCommandLine& command_line) {
   }
   std::cout << "wrote " << output_dir << "/result.json, " << output_dir
             << "/trajectory.csv\n";
-  return summary.IsSolutionUsable() ? kUsable : kNotUsable;
+  return Finished(summary.IsSolutionUsable() ? kUsable : kNotUsable);
 }
 
 int Check(const ParsedCommandLine& command_line) {
@@ -153,13 +187,6 @@ int Check(const ParsedCommandLine& command_line) {
 int Compare(const ParsedCommandLine& command_line) {
   PassiveComparisonOptions options;
   std::string error;
-  if (command_line.set_flags.count("h") ||
-      command_line.set_flags.count("knots") ||
-      command_line.set_flags.count("scheme")) {
-    return UsageError(
-        "compare runs its own grid: use --time_steps and --schemes, not "
-        "--h, --knots or --scheme");
-  }
   if (!LoadSpec(command_line, &options.problem, &error)) {
     return UsageError(error);
   }
@@ -169,16 +196,17 @@ int Compare(const ParsedCommandLine& command_line) {
   }
   options.output_dir = OutputDirectory(command_line.set_flags,
                                        options.problem.name + "_comparison");
-  options.verbosity = Verbose() ? 1 : 0;
+  options.verbosity = LibraryVerbosity();
+  SetProvenanceThreads(options.problem.homotopy.num_threads);
   std::vector<PassiveComparisonRun> runs;
   if (!RunPassiveComparison(options, &runs, &error)) {
-    return UsageError(error);
+    return StudyError(error);
   }
   std::cout << PassiveComparisonTable(runs, options.energy_report_time)
             << "wrote " << options.output_dir << "/comparison.json, "
             << options.output_dir << "/analytic.csv and one result "
             << "directory per run\n";
-  return UsableExitCode(runs);
+  return Finished(UsableExitCode(runs));
 }
 
 // `sweep --merge PART... [--output_dir=DIR]`.
@@ -192,7 +220,7 @@ int MergeSweeps(const ParsedCommandLine& command_line) {
   SpeedSweepResult result;
   std::string error;
   if (!MergeSpeedSweeps(command_line.positional, output_dir, &result, &error)) {
-    return UsageError(error);
+    return StudyError(error);
   }
   std::cout << SpeedSweepTable(result) << "wrote " << output_dir
             << "/sweep.json\n";
@@ -215,7 +243,7 @@ int RefineSweep(const std::string& sweep_dir,
                         /*progress=*/true,
                         jobs,
                         finer_intervals)) {
-    return UsageError("refine: " + error);
+    return StudyError("refine: " + error);
   }
   std::cout << SpeedSweepTable(result) << "wrote " << sweep_dir
             << "/sweep.json and one result directory per reference under "
@@ -263,35 +291,26 @@ int SpeedSweepCommand(const ParsedCommandLine& command_line,
   }
   options.output_dir =
       OutputDirectory(command_line.set_flags, options.problem.name + "_sweep");
-  options.verbosity = Verbose() ? 1 : 0;
+  options.verbosity = LibraryVerbosity();
   SpeedSweepResult result;
-  if (!RunSpeedSweep(options, &result, &error)) return UsageError(error);
+  if (!RunSpeedSweep(options, &result, &error)) return StudyError(error);
   std::cout << SpeedSweepTable(result) << "wall time " << result.wall_time_s
             << " s; wrote " << options.output_dir
             << (options.shard_count > 1 ? "/sweep_shard*.json" : "/sweep.json")
             << " and one result directory per candidate under "
             << options.output_dir << "/<scheme>/v<speed>/\n";
   const int status = UsableExitCode(result.points);
-  if (!shooting_reference) return status;
+  if (!shooting_reference || StopRequested()) return Finished(status);
   shooting.verbosity = options.verbosity;
   const int reference_status =
       RefineSweep(options.output_dir, shooting, options.jobs, finer_intervals);
-  return status == kUsable ? reference_status : status;
+  return Finished(status == kUsable ? reference_status : status);
 }
 
 int Sweep(const ParsedCommandLine& command_line) {
   if (Merge()) return MergeSweeps(command_line);
   ApexSweepOptions options;
   std::string error;
-  if (command_line.set_flags.count("speed")) {
-    return UsageError("sweep runs its own grid: use --speeds, not --speed");
-  }
-  if (command_line.set_flags.count("scheme") ||
-      command_line.set_flags.count("apex_height")) {
-    return UsageError(
-        "sweep runs its own grid: use --schemes (and --apex_heights or "
-        "--speeds), not --scheme or --apex_height");
-  }
   // --restarts of a speed sweep is the number of generic starts per speed,
   // where 0 is allowed (ceres_gait/studies/speed_sweep.h), not the problem's;
   // for an apex sweep it is the problem's, so the spec is loaded again with it.
@@ -300,6 +319,7 @@ int Sweep(const ParsedCommandLine& command_line) {
   if (!LoadSpec(problem_flags, &options.problem, &error)) {
     return UsageError(error);
   }
+  SetProvenanceThreads(options.problem.homotopy.num_threads);
   if (options.problem.half_stride) {
     return SpeedSweepCommand(command_line, options.problem);
   }
@@ -320,18 +340,18 @@ int Sweep(const ParsedCommandLine& command_line) {
   }
   options.output_dir =
       OutputDirectory(command_line.set_flags, options.problem.name + "_sweep");
-  options.verbosity = Verbose() ? 1 : 0;
+  options.verbosity = LibraryVerbosity();
   std::vector<ApexSweepPoint> points;
   std::vector<ApexSweepReference> references;
   if (!RunApexSweep(options, &points, &error, &references)) {
-    return UsageError(error);
+    return StudyError(error);
   }
   std::cout << ApexSweepTable(points, references) << "wrote "
             << options.output_dir
             << "/sweep.json and one result directory per point\n";
   // A reference that did not converge makes the sweep not usable too.
   const int status = UsableExitCode(points);
-  return status == kUsable ? UsableExitCode(references) : status;
+  return Finished(status == kUsable ? UsableExitCode(references) : status);
 }
 
 // `plot DIR`: the figures of a result, sweep or comparison directory.
@@ -405,6 +425,10 @@ ShootingOptions WithCheckpoints(const ShootingOptions& options,
       std::fprintf(stderr, "refine: no checkpoint: %s\n", error.c_str());
       *reported = true;
     }
+    if (!Quiet()) PrintOuterIteration(iterate);
+    // The shooting solve has no stop hook of its own: it ends here, with
+    // its last outer iteration in the checkpoint just written.
+    if (StopRequested()) throw Interrupted();
   };
   return with;
 }
@@ -420,7 +444,7 @@ bool KeepGridSolved(const Refinement& refinement,
   if (!WriteRefinement(refinement, options, output_dir, error)) return false;
   std::error_code ignored;
   std::filesystem::remove_all(CheckpointDirectory(output_dir), ignored);
-  ReportGridSolved(refinement);
+  if (!Quiet()) ReportGridSolved(refinement);
   return true;
 }
 
@@ -470,7 +494,7 @@ int ReportRefinement(const Refinement& refinement,
                     : refinement.resimulation_error)
             << "\n"
             << "wrote " << output_dir << "/result.json\n";
-  return s.usable ? kUsable : kNotUsable;
+  return Finished(s.usable ? kUsable : kNotUsable);
 }
 
 // `refine SHOOTING_RESULT_DIR`: continues a saved shooting result on
@@ -521,7 +545,8 @@ int ContinueRefinement(const ParsedCommandLine& command_line,
                       "): --node_spacing=" + ToString(flags.node_spacing) +
                       " does not nest with it");
   }
-  options.verbosity = Verbose() ? 1 : 0;
+  options.verbosity = LibraryVerbosity();
+  SetProvenanceThreads(options.num_threads);
   const int saved_grid = refinement.shooting.intervals_per_phase;
   std::vector<int> grids;
   if (set.count("intervals")) {
@@ -553,7 +578,7 @@ int ContinueRefinement(const ParsedCommandLine& command_line,
                                     std::to_string(grids.back()) + "_s" +
                                     std::to_string(options.substeps);
   if (!RefineGridByGrid(grids, options, output_dir, &refinement, &error)) {
-    return UsageError("refine: " + error);
+    return StudyError("refine: " + error);
   }
   return ReportRefinement(refinement, options, output_dir);
 }
@@ -583,7 +608,8 @@ int Refine(const ParsedCommandLine& command_line) {
       !FinerIntervalsFlag(&finer_intervals, &error)) {
     return UsageError(error);
   }
-  options.verbosity = Verbose() ? 1 : 0;
+  options.verbosity = LibraryVerbosity();
+  SetProvenanceThreads(options.num_threads);
   if (is_sweep) {
     if (!SequenceFlag().empty() || command_line.set_flags.count("output_dir")) {
       return UsageError(
@@ -608,12 +634,12 @@ int Refine(const ParsedCommandLine& command_line) {
           SequenceFlag(),
           &refinement,
           &error)) {
-    return UsageError("refine: " + error);
+    return StudyError("refine: " + error);
   }
   if (!KeepGridSolved(refinement, options, output_dir, &error) ||
       !RefineGridByGrid(
           finer_intervals, options, output_dir, &refinement, &error)) {
-    return UsageError("refine: " + error);
+    return StudyError("refine: " + error);
   }
   return ReportRefinement(refinement, options, output_dir);
 }
@@ -694,31 +720,73 @@ int Resimulate(const ParsedCommandLine& command_line) {
   return resimulation.reproduced_up_to_grazes ? kUsable : kNotUsable;
 }
 
+// Runs the command named on the command line.
+int Dispatch(const ParsedCommandLine& command_line) {
+  const std::string& command = command_line.command;
+  if (command == "solve") return Solve(command_line);
+  if (command == "check") return Check(command_line);
+  if (command == "compare") return Compare(command_line);
+  if (command == "sweep") return Sweep(command_line);
+  if (command == "plot") return Plot(command_line);
+  if (command == "refine") return Refine(command_line);
+  if (command == "resimulate") return Resimulate(command_line);
+  return UsageError("unknown command '" + command +
+                    "' (expected solve, check, compare, sweep, plot, refine "
+                    "or resimulate; see --help)");
+}
+
+// `ceres_gait help [COMMAND]`, `--help`, `COMMAND --help`.
+int Help(const ParsedCommandLine& command_line) {
+  const bool help_command = command_line.command == "help";
+  const std::string topic =
+      help_command
+          ? (command_line.positional.empty() ? "" : command_line.positional[0])
+          : command_line.command;
+  if (topic.empty()) {
+    std::cout << GeneralHelp();
+    return kUsable;
+  }
+  const Command* command = FindCommand(topic);
+  if (command == nullptr) {
+    return UsageError("help: unknown command '" + topic +
+                      "' (see ceres_gait help)");
+  }
+  std::cout << CommandHelp(*command);
+  return kUsable;
+}
+
 int Main(int argc, char** argv) {
+  SetProvenanceCommandLine(argc, argv);
   ParsedCommandLine command_line;
   std::string error;
   if (!ParseCommandLine(argc, argv, &command_line, &error)) {
     return UsageError(error);
   }
-  if (command_line.help || command_line.command.empty()) {
-    std::cout << Usage();
-    return command_line.help ? kUsable : kUsageError;
+  if (command_line.version) {
+    std::cout << VersionReport();
+    return kUsable;
   }
-  // Ceres logs a warning each time Levenberg-Marquardt's linear solve fails
-  // ("CHOLMOD warning: Matrix not positive definite") and it retries with
-  // more damping: thousands of lines on a biped shooting solve. Only
-  // --verbose shows Ceres's warnings; its errors are always shown.
-  if (!Verbose()) FLAGS_minloglevel = google::GLOG_ERROR;
-  if (command_line.command == "solve") return Solve(command_line);
-  if (command_line.command == "check") return Check(command_line);
-  if (command_line.command == "compare") return Compare(command_line);
-  if (command_line.command == "sweep") return Sweep(command_line);
-  if (command_line.command == "plot") return Plot(command_line);
-  if (command_line.command == "refine") return Refine(command_line);
-  if (command_line.command == "resimulate") return Resimulate(command_line);
-  return UsageError("unknown command '" + command_line.command +
-                    "' (expected solve, check, compare, sweep, plot, refine "
-                    "or resimulate; see --help)");
+  if (command_line.help || command_line.command == "help") {
+    return Help(command_line);
+  }
+  if (command_line.command.empty()) {
+    std::cerr << GeneralHelp();
+    return kUsageError;
+  }
+  SetUpLogging(/*show_warnings=*/Verbosity() >= 3);
+  InstallStopHandlers();
+  int status = kRuntimeFailure;
+  try {
+    status = Dispatch(command_line);
+  } catch (const Interrupted&) {
+    std::cerr << "ceres_gait: interrupted; the last outer iteration is in "
+                 "OUTPUT_DIR/checkpoint (refine it to continue)\n";
+  }
+  if (NumHiddenWarnings() > 0) {
+    std::cout << NumHiddenWarnings()
+              << " warnings of Ceres not shown (--verbose=3 shows them)\n";
+  }
+  return status;
 }
 
 }  // namespace
@@ -727,6 +795,5 @@ int Main(int argc, char** argv) {
 
 int main(int argc, char** argv) {
   google::InitGoogleLogging(argv[0]);
-  FLAGS_logtostderr = true;
   return ceres_gait::cli::Main(argc, argv);
 }

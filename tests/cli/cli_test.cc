@@ -1,6 +1,8 @@
 // End-to-end tests of the ceres_gait binary: exit codes, the result format
 // contract (result.json keys, trajectory.csv), and bad input that must exit 2
-// with a one-line message naming the field and write nothing.
+// with a one-line message naming the field and write nothing. The interface
+// itself (help, provenance, interrupts, progress, YAML) is in
+// cli_interface_test.cc.
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -66,11 +68,16 @@ class CliTest : public ::testing::Test {
     std::ofstream(Path(name)) << text;
     return Path(name);
   }
-  // Runs a command that must fail with a usage error and write nothing.
+  // Runs a command that must fail with a usage error and write nothing
+  // (into --output_dir, for the commands that take it).
   void ExpectUsageError(const std::string& arguments,
                         const std::string& expected_in_message) {
     const std::string output_dir = Path("must_not_exist");
-    const ToolRun run = RunTool(arguments + " --output_dir=" + output_dir);
+    const std::string command = arguments.substr(0, arguments.find(' '));
+    const bool writes =
+        command != "check" && command != "plot" && command != "resimulate";
+    const ToolRun run =
+        RunTool(arguments + (writes ? " --output_dir=" + output_dir : ""));
     EXPECT_EQ(run.exit_code, 2) << arguments << "\n" << run.output;
     EXPECT_NE(run.output.find(expected_in_message), std::string::npos)
         << arguments << "\n"

@@ -1,0 +1,363 @@
+// End-to-end tests of the ceres_gait binary's interface: --version and the
+// provenance of the files written, per-command help and the refusal of
+// foreign flags, the exit codes (a failed write, an interrupt), the live
+// progress on stderr, and problem files in YAML.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "gtest/gtest.h"
+#include "nlohmann/json.hpp"
+
+namespace ceres_gait {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Binary() {
+  const char* binary = std::getenv("CERES_GAIT_BINARY");
+  return binary == nullptr ? "" : binary;
+}
+
+std::string ReadText(const std::string& path) {
+  std::ifstream file(path);
+  std::stringstream text;
+  text << file.rdbuf();
+  return text.str();
+}
+
+struct ToolOutput {
+  int exit_code = -1;
+  std::string out;  // stdout
+  std::string err;  // stderr
+};
+
+class CliInterfaceTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ASSERT_FALSE(Binary().empty()) << "CERES_GAIT_BINARY is not set";
+    directory_ =
+        fs::temp_directory_path() /
+        ("ceres_gait_cli_interface_test_" + std::to_string(getpid()) + "_" +
+         ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(directory_);
+    fs::create_directories(directory_);
+  }
+  void TearDown() override { fs::remove_all(directory_); }
+
+  std::string Path(const std::string& name) const {
+    return (directory_ / name).string();
+  }
+  std::string WriteFile(const std::string& name, const std::string& text) {
+    std::ofstream(Path(name)) << text;
+    return Path(name);
+  }
+  // Runs the binary with stdout and stderr apart.
+  ToolOutput Tool(const std::string& arguments) {
+    const std::string command = Binary() + " " + arguments + " >" +
+                                Path("stdout") + " 2>" + Path("stderr");
+    ToolOutput run;
+    const int status = std::system(command.c_str());
+    run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    run.out = ReadText(Path("stdout"));
+    run.err = ReadText(Path("stderr"));
+    return run;
+  }
+
+  fs::path directory_;
+};
+
+bool Contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+TEST_F(CliInterfaceTest, VersionNamesToolCommitAndLibraries) {
+  const ToolOutput run = Tool("--version");
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_TRUE(Contains(run.out, "ceres_gait 0.")) << run.out;
+  EXPECT_TRUE(Contains(run.out, "git commit ")) << run.out;
+  EXPECT_TRUE(Contains(run.out, "Ceres 2.")) << run.out;
+  EXPECT_TRUE(Contains(run.out, "Eigen 3.")) << run.out;
+  EXPECT_TRUE(Contains(run.out, "SuiteSparse ")) << run.out;
+}
+
+TEST_F(CliInterfaceTest, HelpListsOnlyTheCommandsFlagsWithDefaults) {
+  const ToolOutput help = Tool("help solve");
+  EXPECT_EQ(help.exit_code, 0) << help.err;
+  EXPECT_TRUE(Contains(help.out, "Usage: ceres_gait solve PROBLEM"))
+      << help.out;
+  EXPECT_TRUE(Contains(help.out, "--knots=INTEGER\n")) << help.out;
+  EXPECT_TRUE(Contains(help.out, "(default: the problem's)")) << help.out;
+  EXPECT_TRUE(Contains(help.out, "--jobs=INTEGER (default: 1)")) << help.out;
+  EXPECT_TRUE(Contains(help.out, "--quiet")) << help.out;
+  EXPECT_FALSE(Contains(help.out, "--intervals")) << help.out;
+  EXPECT_FALSE(Contains(help.out, "--speeds")) << help.out;
+  // The same text as `solve --help`.
+  EXPECT_EQ(Tool("solve --help").out, help.out);
+
+  const ToolOutput refine = Tool("help refine");
+  EXPECT_EQ(refine.exit_code, 0);
+  EXPECT_TRUE(Contains(refine.out, "--intervals=INTEGER (default: 8)"))
+      << refine.out;
+  EXPECT_TRUE(Contains(refine.out, "--interior_clearance (default: on"))
+      << refine.out;
+  EXPECT_FALSE(Contains(refine.out, "--knots")) << refine.out;
+
+  const ToolOutput general = Tool("--help");
+  EXPECT_EQ(general.exit_code, 0);
+  EXPECT_TRUE(Contains(general.out, "ceres_gait help COMMAND"));
+  EXPECT_TRUE(Contains(general.out, "runtime failure"));
+  EXPECT_FALSE(Contains(general.out, "--finer_grid_smoothing"));
+
+  const ToolOutput unknown = Tool("help frobnicate");
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_TRUE(Contains(unknown.err, "frobnicate")) << unknown.err;
+}
+
+TEST_F(CliInterfaceTest, AFlagOfAnotherCommandIsRefusedByName) {
+  const std::string out = Path("hop");
+  const ToolOutput run =
+      Tool("solve hopper_hop --intervals=16 --output_dir=" + out);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_TRUE(Contains(run.err, "--intervals does not apply to solve"))
+      << run.err;
+  EXPECT_FALSE(fs::exists(out));
+  const ToolOutput sweep = Tool("sweep biped --speed=0.5 --output_dir=" + out);
+  EXPECT_EQ(sweep.exit_code, 2);
+  EXPECT_TRUE(Contains(sweep.err, "use --speeds")) << sweep.err;
+  const ToolOutput check = Tool("check hopper_hop --output_dir=" + out);
+  EXPECT_EQ(check.exit_code, 2);
+  EXPECT_TRUE(Contains(check.err, "--output_dir does not apply to check"))
+      << check.err;
+  EXPECT_EQ(Tool("plot " + out + " --jobs=2").exit_code, 2);
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST_F(CliInterfaceTest, ResultRecordsProvenanceAndNewerFormatsAreRefused) {
+  const std::string out = Path("passive");
+  const ToolOutput run = Tool(
+      "solve hopper_passive --h=0.5 --scheme=backward_euler --output_dir=" +
+      out);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  nlohmann::json result = nlohmann::json::parse(ReadText(out + "/result.json"));
+  EXPECT_EQ(result["format_version"], 1);
+  const nlohmann::json& provenance = result["provenance"];
+  for (const char* key : {"tool_version",
+                          "git_commit",
+                          "ceres_version",
+                          "eigen_version",
+                          "suitesparse_version",
+                          "date"}) {
+    ASSERT_TRUE(provenance.contains(key)) << key;
+    EXPECT_FALSE(provenance[key].get<std::string>().empty()) << key;
+  }
+  EXPECT_EQ(provenance["num_threads"], 1);  // hopper_passive.json's
+  EXPECT_TRUE(Contains(provenance["command_line"].get<std::string>(),
+                       "solve hopper_passive --h=0.5"))
+      << provenance;
+
+  // A result of a newer format is refused by every reader, naming it.
+  result["format_version"] = 99;
+  std::ofstream(out + "/result.json") << result.dump();
+  const ToolOutput warm =
+      Tool("solve hopper_passive --h=0.5 --initial_guess=" + out +
+           " --output_dir=" + Path("warm"));
+  EXPECT_EQ(warm.exit_code, 2);
+  EXPECT_TRUE(Contains(warm.err, "format_version 99 is newer")) << warm.err;
+  EXPECT_FALSE(fs::exists(Path("warm")));
+  const ToolOutput refine =
+      Tool("refine " + out + " --output_dir=" + Path("shoot"));
+  EXPECT_EQ(refine.exit_code, 2);
+  EXPECT_TRUE(Contains(refine.err, "format_version 99")) << refine.err;
+
+  const std::string sweep_dir = Path("sweep");
+  fs::create_directories(sweep_dir);
+  WriteFile("sweep/sweep.json",
+            R"({"format_version": 7, "problem": "biped", "parameter": "speed",
+                "wall_time_s": 1, "points": []})");
+  const ToolOutput merge =
+      Tool("sweep --merge " + sweep_dir + " --output_dir=" + Path("merged"));
+  EXPECT_EQ(merge.exit_code, 2);
+  EXPECT_TRUE(Contains(merge.err, "format_version 7 is newer")) << merge.err;
+}
+
+TEST_F(CliInterfaceTest, AFailedWriteIsARuntimeFailure) {
+  const std::string file = WriteFile("a_file", "not a directory");
+  const ToolOutput run =
+      Tool("solve hopper_passive --h=0.5 --output_dir=" + file + "/result_dir");
+  EXPECT_EQ(run.exit_code, 3) << run.err;
+  EXPECT_TRUE(Contains(run.err, "result_dir")) << run.err;
+}
+
+// Starts `solve biped` with SIGINT ignored, as a script's background job
+// inherits it, sends `signal` after two seconds and waits for the exit.
+int InterruptBipedSolve(int signal_number,
+                        const std::string& output_dir,
+                        const std::string& log) {
+  const pid_t child = fork();
+  if (child == 0) {
+    std::signal(SIGINT, SIG_IGN);
+    std::freopen(log.c_str(), "w", stdout);
+    std::freopen(log.c_str(), "a", stderr);
+    const std::string output_flag = "--output_dir=" + output_dir;
+    execl(Binary().c_str(),
+          "ceres_gait",
+          "solve",
+          "biped",
+          output_flag.c_str(),
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  std::this_thread::sleep_for(std::chrono::seconds(2));
+  kill(child, signal_number);
+  int status = 0;
+  for (int waited = 0; waited < 600; ++waited) {
+    if (waitpid(child, &status, WNOHANG) == child) {
+      return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  kill(child, SIGKILL);
+  waitpid(child, &status, 0);
+  return -2;  // it did not stop within a minute
+}
+
+void ExpectInterruptedResult(const std::string& output_dir) {
+  ASSERT_TRUE(fs::exists(output_dir + "/result.json"));
+  const nlohmann::json result =
+      nlohmann::json::parse(ReadText(output_dir + "/result.json"));
+  EXPECT_EQ(result["usable"], false);
+  EXPECT_EQ(result["message"], "interrupted");
+  EXPECT_EQ(result["trajectory"]["q"].size(), result["knots"].get<size_t>());
+  EXPECT_TRUE(fs::exists(output_dir + "/trajectory.csv"));
+  for (const auto& entry : fs::directory_iterator(output_dir)) {
+    EXPECT_FALSE(Contains(entry.path().filename().string(), ".tmp"))
+        << entry.path();
+  }
+}
+
+TEST_F(CliInterfaceTest, SigintStopsASolveInTheBackgroundOfAScript) {
+  const std::string out = Path("biped");
+  EXPECT_EQ(InterruptBipedSolve(SIGINT, out, Path("log")), 3)
+      << ReadText(Path("log"));
+  ExpectInterruptedResult(out);
+  EXPECT_TRUE(Contains(ReadText(Path("log")), "interrupted"));
+}
+
+TEST_F(CliInterfaceTest, SigtermStopsASolve) {
+  const std::string out = Path("biped");
+  EXPECT_EQ(InterruptBipedSolve(SIGTERM, out, Path("log")), 3)
+      << ReadText(Path("log"));
+  ExpectInterruptedResult(out);
+}
+
+TEST_F(CliInterfaceTest, ProgressGoesToStderrUnlessQuiet) {
+  const std::string arguments =
+      "solve hopper_passive --h=0.5 --scheme=backward_euler --output_dir=" +
+      Path("passive");
+  const ToolOutput run = Tool(arguments);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_TRUE(Contains(run.err, "knots stage  epsilon iters")) << run.err;
+  // One line per stage under the header: the stage count of the summary.
+  const nlohmann::json result =
+      nlohmann::json::parse(ReadText(Path("passive") + "/result.json"));
+  size_t lines = 0;
+  std::istringstream stream(run.err);
+  for (std::string line; std::getline(stream, line);) ++lines;
+  EXPECT_EQ(lines, result["stages"].size() + 1) << run.err;
+  EXPECT_FALSE(Contains(run.out, "knots stage")) << "progress on stdout";
+
+  const ToolOutput quiet = Tool(arguments + " --quiet");
+  EXPECT_EQ(quiet.exit_code, 0);
+  EXPECT_EQ(quiet.err, "");
+  EXPECT_TRUE(Contains(quiet.out, "Homotopy: CONVERGED")) << quiet.out;
+
+  // --verbose=2 adds Ceres's iteration log.
+  const ToolOutput verbose = Tool(arguments + " --verbose=2");
+  EXPECT_EQ(verbose.exit_code, 0);
+  EXPECT_TRUE(Contains(verbose.out + verbose.err, "iter      cost"))
+      << verbose.out;
+  EXPECT_FALSE(Contains(run.out + run.err, "iter      cost"));
+}
+
+TEST_F(CliInterfaceTest, TheExampleYamlFilesPassCheckLikeTheirJson) {
+  const fs::path examples =
+      fs::path(CERES_GAIT_SOURCE_DIR) / "problems" / "examples";
+  int checked = 0;
+  for (const auto& entry : fs::directory_iterator(examples)) {
+    if (entry.path().extension() != ".yaml") continue;
+    const ToolOutput run = Tool("check " + entry.path().string());
+    EXPECT_EQ(run.exit_code, 0) << entry.path() << "\n" << run.err;
+    EXPECT_TRUE(Contains(run.out, ": ok (problem ")) << run.out;
+    ++checked;
+  }
+  EXPECT_GE(checked, 2);
+  // The YAML form of hopper_passive is the same problem as the JSON one.
+  const std::string yaml_check =
+      Tool("check " + (examples / "hopper_passive.yaml").string()).out;
+  const std::string json_check = Tool("check hopper_passive").out;
+  EXPECT_EQ(yaml_check.substr(yaml_check.find(": ok")),
+            json_check.substr(json_check.find(": ok")));
+}
+
+TEST_F(CliInterfaceTest, BadYamlExitsTwoNamingTheField) {
+  const std::string duplicate = WriteFile("duplicate.yaml",
+                                          "name: x\n"
+                                          "model: {name: hopper1d}\n"
+                                          "time: {h: 0.1, knots: 5}\n"
+                                          "time: {h: 0.2, knots: 5}\n");
+  ToolOutput run = Tool("check " + duplicate);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_TRUE(Contains(run.err, "duplicate.yaml: YAML: line 4")) << run.err;
+  EXPECT_TRUE(Contains(run.err, "time: given twice")) << run.err;
+
+  const std::string unknown = WriteFile("unknown.yaml",
+                                        "# a comment\n"
+                                        "name: x\n"
+                                        "model: {name: hopper1d}\n"
+                                        "time: {h: 0.1, knots: 5}\n"
+                                        "colour: red\n");
+  run = Tool("check " + unknown);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_TRUE(Contains(run.err, "colour: unknown field")) << run.err;
+
+  const std::string negative =
+      WriteFile("negative.yaml",
+                "name: x\n"
+                "model: {name: hopper1d, parameters: {m3: -0.05}}\n"
+                "time: {h: 0.1, knots: 5}\n");
+  run = Tool("solve " + negative + " --output_dir=" + Path("never"));
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_TRUE(Contains(run.err, "m3")) << run.err;
+  EXPECT_FALSE(fs::exists(Path("never")));
+
+  const std::string quoted = WriteFile("quoted.yaml",
+                                       "name: x\n"
+                                       "model: {name: hopper1d}\n"
+                                       "time: {h: '0.1', knots: 5}\n");
+  run = Tool("check " + quoted);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_TRUE(Contains(run.err, "time.h")) << run.err;
+
+  const std::string broken =
+      WriteFile("broken.yaml", "name: x\nmodel: {name: hopper1d\n");
+  run = Tool("check " + broken);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_TRUE(Contains(run.err, "broken.yaml: YAML: line")) << run.err;
+  EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 1) << run.err;
+}
+
+}  // namespace
+}  // namespace ceres_gait
