@@ -13,6 +13,7 @@
 
 #include <atomic>
 #include <stdexcept>
+#include <string>
 
 namespace ceres_gait {
 namespace cli {
@@ -28,9 +29,11 @@ bool StopRequested();
 
 // Thrown by a callback that ends a solve without a stop hook of its own
 // (refine's checkpoint, after the checkpoint is written).
+// Its message says what was kept.
 class Interrupted : public std::runtime_error {
  public:
-  Interrupted() : std::runtime_error("interrupted") {}
+  explicit Interrupted(const std::string& message)
+      : std::runtime_error(message) {}
 };
 
 }  // namespace cli

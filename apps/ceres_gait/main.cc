@@ -428,7 +428,11 @@ ShootingOptions WithCheckpoints(const ShootingOptions& options,
     if (!Quiet()) PrintOuterIteration(iterate);
     // The shooting solve has no stop hook of its own: it ends here, with
     // its last outer iteration in the checkpoint just written.
-    if (StopRequested()) throw Interrupted();
+    if (StopRequested()) {
+      throw Interrupted("interrupted; the last outer iteration is in " +
+                        CheckpointDirectory(output_dir) +
+                        " (refine it with --intervals=M to continue)");
+    }
   };
   return with;
 }
@@ -778,9 +782,8 @@ int Main(int argc, char** argv) {
   int status = kRuntimeFailure;
   try {
     status = Dispatch(command_line);
-  } catch (const Interrupted&) {
-    std::cerr << "ceres_gait: interrupted; the last outer iteration is in "
-                 "OUTPUT_DIR/checkpoint (refine it to continue)\n";
+  } catch (const Interrupted& interrupted) {
+    std::cerr << "ceres_gait: " << interrupted.what() << "\n";
   }
   if (NumHiddenWarnings() > 0) {
     std::cout << NumHiddenWarnings()

@@ -20,6 +20,7 @@
 
 #include "gtest/gtest.h"
 #include "nlohmann/json.hpp"
+#include "tests/cli/scratch_directory_test.h"
 
 namespace ceres_gait {
 namespace {
@@ -44,26 +45,13 @@ struct ToolOutput {
   std::string err;  // stderr
 };
 
-class CliInterfaceTest : public ::testing::Test {
+class CliInterfaceTest : public ScratchDirectoryTest {
  protected:
   void SetUp() override {
     ASSERT_FALSE(Binary().empty()) << "CERES_GAIT_BINARY is not set";
-    directory_ =
-        fs::temp_directory_path() /
-        ("ceres_gait_cli_interface_test_" + std::to_string(getpid()) + "_" +
-         ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(directory_);
-    fs::create_directories(directory_);
+    ScratchDirectoryTest::SetUp();
   }
-  void TearDown() override { fs::remove_all(directory_); }
 
-  std::string Path(const std::string& name) const {
-    return (directory_ / name).string();
-  }
-  std::string WriteFile(const std::string& name, const std::string& text) {
-    std::ofstream(Path(name)) << text;
-    return Path(name);
-  }
   // Runs the binary with stdout and stderr apart.
   ToolOutput Tool(const std::string& arguments) {
     const std::string command = Binary() + " " + arguments + " >" +
@@ -76,7 +64,25 @@ class CliInterfaceTest : public ::testing::Test {
     return run;
   }
 
-  fs::path directory_;
+  // Expects `command` of the problem file `text` to exit 2 with a one-line
+  // message holding every one of `expected`, and to write nothing.
+  void ExpectBadFile(const std::string& command,
+                     const std::string& name,
+                     const std::string& text,
+                     const std::vector<std::string>& expected) {
+    const std::string output = Path("never");
+    const bool writes = command == "solve";
+    const ToolOutput run = Tool(command + " " + WriteFile(name, text) +
+                                (writes ? " --output_dir=" + output : ""));
+    EXPECT_EQ(run.exit_code, 2) << name << "\n" << run.err;
+    for (const std::string& part : expected) {
+      EXPECT_NE(run.err.find(part), std::string::npos)
+          << name << ": " << part << "\n"
+          << run.err;
+    }
+    EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 1) << run.err;
+    EXPECT_FALSE(fs::exists(output)) << name;
+  }
 };
 
 bool Contains(const std::string& text, const std::string& part) {
@@ -201,26 +207,27 @@ TEST_F(CliInterfaceTest, AFailedWriteIsARuntimeFailure) {
   EXPECT_TRUE(Contains(run.err, "result_dir")) << run.err;
 }
 
-// Starts `solve biped` with SIGINT ignored, as a script's background job
-// inherits it, sends `signal` after two seconds and waits for the exit.
-int InterruptBipedSolve(int signal_number,
-                        const std::string& output_dir,
-                        const std::string& log) {
+// Starts the binary with `arguments` and SIGINT ignored, as a script's
+// background job inherits it, sends `signal_number` after `seconds` and
+// waits for the exit: its code, or -2 when it did not stop within a minute.
+int InterruptAfter(const std::vector<std::string>& arguments,
+                   int seconds,
+                   int signal_number,
+                   const std::string& log) {
   const pid_t child = fork();
   if (child == 0) {
     std::signal(SIGINT, SIG_IGN);
     std::freopen(log.c_str(), "w", stdout);
     std::freopen(log.c_str(), "a", stderr);
-    const std::string output_flag = "--output_dir=" + output_dir;
-    execl(Binary().c_str(),
-          "ceres_gait",
-          "solve",
-          "biped",
-          output_flag.c_str(),
-          static_cast<char*>(nullptr));
+    std::vector<char*> argv = {const_cast<char*>("ceres_gait")};
+    for (const std::string& argument : arguments) {
+      argv.push_back(const_cast<char*>(argument.c_str()));
+    }
+    argv.push_back(nullptr);
+    execv(Binary().c_str(), argv.data());
     _exit(127);
   }
-  std::this_thread::sleep_for(std::chrono::seconds(2));
+  std::this_thread::sleep_for(std::chrono::seconds(seconds));
   kill(child, signal_number);
   int status = 0;
   for (int waited = 0; waited < 600; ++waited) {
@@ -231,7 +238,14 @@ int InterruptBipedSolve(int signal_number,
   }
   kill(child, SIGKILL);
   waitpid(child, &status, 0);
-  return -2;  // it did not stop within a minute
+  return -2;
+}
+
+int InterruptBipedSolve(int signal_number,
+                        const std::string& output_dir,
+                        const std::string& log) {
+  return InterruptAfter(
+      {"solve", "biped", "--output_dir=" + output_dir}, 2, signal_number, log);
 }
 
 void ExpectInterruptedResult(const std::string& output_dir) {
@@ -261,6 +275,27 @@ TEST_F(CliInterfaceTest, SigtermStopsASolve) {
   EXPECT_EQ(InterruptBipedSolve(SIGTERM, out, Path("log")), 3)
       << ReadText(Path("log"));
   ExpectInterruptedResult(out);
+}
+
+TEST_F(CliInterfaceTest, SigintStopsARefineAtItsNextCheckpoint) {
+  const std::string hop = Path("hop");
+  ASSERT_EQ(Tool("solve hopper_hop --quiet --output_dir=" + hop).exit_code, 0);
+  const std::string out = Path("refined");
+  EXPECT_EQ(InterruptAfter({"refine",
+                            hop,
+                            "--intervals=8",
+                            "--finer_intervals=16,32,64",
+                            "--output_dir=" + out},
+                           4,
+                           SIGINT,
+                           Path("log")),
+            3)
+      << ReadText(Path("log"));
+  EXPECT_TRUE(Contains(ReadText(Path("log")), "interrupted; the last outer"))
+      << ReadText(Path("log"));
+  const nlohmann::json checkpoint =
+      nlohmann::json::parse(ReadText(out + "/checkpoint/result.json"));
+  EXPECT_EQ(checkpoint["usable"], false);
 }
 
 TEST_F(CliInterfaceTest, ProgressGoesToStderrUnlessQuiet) {
@@ -313,50 +348,38 @@ TEST_F(CliInterfaceTest, TheExampleYamlFilesPassCheckLikeTheirJson) {
 }
 
 TEST_F(CliInterfaceTest, BadYamlExitsTwoNamingTheField) {
-  const std::string duplicate = WriteFile("duplicate.yaml",
-                                          "name: x\n"
-                                          "model: {name: hopper1d}\n"
-                                          "time: {h: 0.1, knots: 5}\n"
-                                          "time: {h: 0.2, knots: 5}\n");
-  ToolOutput run = Tool("check " + duplicate);
-  EXPECT_EQ(run.exit_code, 2);
-  EXPECT_TRUE(Contains(run.err, "duplicate.yaml: YAML: line 4")) << run.err;
-  EXPECT_TRUE(Contains(run.err, "time: given twice")) << run.err;
-
-  const std::string unknown = WriteFile("unknown.yaml",
-                                        "# a comment\n"
-                                        "name: x\n"
-                                        "model: {name: hopper1d}\n"
-                                        "time: {h: 0.1, knots: 5}\n"
-                                        "colour: red\n");
-  run = Tool("check " + unknown);
-  EXPECT_EQ(run.exit_code, 2);
-  EXPECT_TRUE(Contains(run.err, "colour: unknown field")) << run.err;
-
-  const std::string negative =
-      WriteFile("negative.yaml",
+  ExpectBadFile("check",
+                "duplicate.yaml",
+                "name: x\n"
+                "model: {name: hopper1d}\n"
+                "time: {h: 0.1, knots: 5}\n"
+                "time: {h: 0.2, knots: 5}\n",
+                {"duplicate.yaml: YAML: line 4", "time: given twice"});
+  ExpectBadFile("check",
+                "unknown.yaml",
+                "# a comment\n"
+                "name: x\n"
+                "model: {name: hopper1d}\n"
+                "time: {h: 0.1, knots: 5}\n"
+                "colour: red\n",
+                {"unknown.yaml: colour: unknown field"});
+  ExpectBadFile("solve",
+                "negative.yaml",
                 "name: x\n"
                 "model: {name: hopper1d, parameters: {m3: -0.05}}\n"
-                "time: {h: 0.1, knots: 5}\n");
-  run = Tool("solve " + negative + " --output_dir=" + Path("never"));
-  EXPECT_EQ(run.exit_code, 2);
-  EXPECT_TRUE(Contains(run.err, "m3")) << run.err;
-  EXPECT_FALSE(fs::exists(Path("never")));
-
-  const std::string quoted = WriteFile("quoted.yaml",
-                                       "name: x\n"
-                                       "model: {name: hopper1d}\n"
-                                       "time: {h: '0.1', knots: 5}\n");
-  run = Tool("check " + quoted);
-  EXPECT_EQ(run.exit_code, 2);
-  EXPECT_TRUE(Contains(run.err, "time.h")) << run.err;
-
-  const std::string broken =
-      WriteFile("broken.yaml", "name: x\nmodel: {name: hopper1d\n");
-  run = Tool("check " + broken);
-  EXPECT_EQ(run.exit_code, 2);
-  EXPECT_TRUE(Contains(run.err, "broken.yaml: YAML: line")) << run.err;
-  EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 1) << run.err;
+                "time: {h: 0.1, knots: 5}\n",
+                {"m3"});
+  // A quoted scalar is a string, not a number.
+  ExpectBadFile("check",
+                "quoted.yaml",
+                "name: x\n"
+                "model: {name: hopper1d}\n"
+                "time: {h: '0.1', knots: 5}\n",
+                {"time.h"});
+  ExpectBadFile("check",
+                "broken.yaml",
+                "name: x\nmodel: {name: hopper1d\n",
+                {"broken.yaml: YAML: line"});
 }
 
 }  // namespace

@@ -17,6 +17,7 @@
 
 #include "gtest/gtest.h"
 #include "nlohmann/json.hpp"
+#include "tests/cli/scratch_directory_test.h"
 
 namespace ceres_gait {
 namespace {
@@ -49,25 +50,8 @@ ToolRun RunTool(
   return run;
 }
 
-class CliTest : public ::testing::Test {
+class CliTest : public ScratchDirectoryTest {
  protected:
-  void SetUp() override {
-    directory_ =
-        fs::temp_directory_path() /
-        ("ceres_gait_cli_test_" + std::to_string(getpid()) + "_" +
-         ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(directory_);
-    fs::create_directories(directory_);
-  }
-  void TearDown() override { fs::remove_all(directory_); }
-
-  std::string Path(const std::string& name) const {
-    return (directory_ / name).string();
-  }
-  std::string WriteFile(const std::string& name, const std::string& text) {
-    std::ofstream(Path(name)) << text;
-    return Path(name);
-  }
   // Runs a command that must fail with a usage error and write nothing
   // (into --output_dir, for the commands that take it).
   void ExpectUsageError(const std::string& arguments,
