@@ -51,9 +51,9 @@ DEFINE_string(output_dir,
               "(default: out/<problem>).");
 DEFINE_int32(verbose,
              0,
-             "On stderr, besides the progress: 1 the stage log (and "
-             "refine's outer iterations), 2 also Ceres's iteration log (on "
-             "stdout), 3 also Ceres's warnings (counted otherwise); "
+             "Besides the progress: 1 the detailed stage log and the "
+             "shooting solve's own log on stderr, 2 also Ceres's iteration "
+             "log (on stdout), 3 also Ceres's warnings (counted otherwise); "
              "--verbose alone is 1.");
 DEFINE_bool(quiet,
             false,
