@@ -6,6 +6,7 @@
 #include <utility>
 #include <vector>
 
+#include "ceres_gait/io/provenance.h"
 #include "ceres_gait/models/model_catalog.h"
 #include "ceres_gait/shooting/node_spacing.h"
 #include "ceres_gait/solvers/constraint_set.h"
@@ -206,7 +207,7 @@ bool ReadJsonFile(const std::string& file, json* result, std::string* error) {
     *error = file + ": JSON: " + parse_error.what();
     return false;
   }
-  return true;
+  return CheckFormatVersion(*result, file, error);
 }
 
 bool ParseShootingResult(const std::string& file,

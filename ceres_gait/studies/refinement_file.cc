@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "ceres_gait/io/atomic_file.h"
+#include "ceres_gait/io/provenance.h"
 #include "ceres_gait/io/result_reader.h"
 #include "ceres_gait/models/model_catalog.h"
 #include "ceres_gait/models/model_dispatch.h"
@@ -352,6 +353,7 @@ std::string RefinementJson(const Refinement& refinement,
   ModelDescription model;
   FindModelDescription(spec.model, &model);
   json root;
+  AddProvenance(&root);
   root["method"] = "multiple_shooting";
   root["problem"] = json::parse(ProblemSpecToJson(spec));
   root["model"] = {{"name", spec.model},

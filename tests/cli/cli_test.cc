@@ -1,6 +1,8 @@
 // End-to-end tests of the ceres_gait binary: exit codes, the result format
 // contract (result.json keys, trajectory.csv), and bad input that must exit 2
-// with a one-line message naming the field and write nothing.
+// with a one-line message naming the field and write nothing. The interface
+// itself (help, provenance, interrupts, progress, YAML) is in
+// cli_interface_test.cc.
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -15,6 +17,7 @@
 
 #include "gtest/gtest.h"
 #include "nlohmann/json.hpp"
+#include "tests/cli/scratch_directory_test.h"
 
 namespace ceres_gait {
 namespace {
@@ -47,30 +50,18 @@ ToolRun RunTool(
   return run;
 }
 
-class CliTest : public ::testing::Test {
+class CliTest : public ScratchDirectoryTest {
  protected:
-  void SetUp() override {
-    directory_ =
-        fs::temp_directory_path() /
-        ("ceres_gait_cli_test_" + std::to_string(getpid()) + "_" +
-         ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(directory_);
-    fs::create_directories(directory_);
-  }
-  void TearDown() override { fs::remove_all(directory_); }
-
-  std::string Path(const std::string& name) const {
-    return (directory_ / name).string();
-  }
-  std::string WriteFile(const std::string& name, const std::string& text) {
-    std::ofstream(Path(name)) << text;
-    return Path(name);
-  }
-  // Runs a command that must fail with a usage error and write nothing.
+  // Runs a command that must fail with a usage error and write nothing
+  // (into --output_dir, for the commands that take it).
   void ExpectUsageError(const std::string& arguments,
                         const std::string& expected_in_message) {
     const std::string output_dir = Path("must_not_exist");
-    const ToolRun run = RunTool(arguments + " --output_dir=" + output_dir);
+    const std::string command = arguments.substr(0, arguments.find(' '));
+    const bool writes =
+        command != "check" && command != "plot" && command != "resimulate";
+    const ToolRun run =
+        RunTool(arguments + (writes ? " --output_dir=" + output_dir : ""));
     EXPECT_EQ(run.exit_code, 2) << arguments << "\n" << run.output;
     EXPECT_NE(run.output.find(expected_in_message), std::string::npos)
         << arguments << "\n"
