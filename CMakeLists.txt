@@ -244,7 +244,9 @@ set(CPACK_DEBIAN_PACKAGE_SECTION science)
 # dpkg-shlibdeps. plot and report run Debian's Python with matplotlib.
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "python3, python3-matplotlib, python3-numpy")
-# The library's consumers compile against Ceres, Eigen and nlohmann-json.
-set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "libceres-dev, libeigen3-dev, nlohmann-json3-dev")
+# The library's consumers compile against Ceres, Eigen, nlohmann-json and
+# yaml-cpp.
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS
+  "libceres-dev, libeigen3-dev, nlohmann-json3-dev, libyaml-cpp-dev")
 set(CPACK_GENERATOR DEB)
 include(CPack)

@@ -164,7 +164,9 @@ const std::vector<Command>& Commands() {
        "(the shooting flags apply). --merge joins the sweep files of a "
        "sharded sweep.",
        Join({kProblemFlags,
-             {"apex_heights",
+             {"h",
+              "knots",
+              "apex_heights",
               "speeds",
               "directions",
               "schemes",
