@@ -2,7 +2,7 @@
 //
 //   Models          ceres_gait/models/hopper1d.h,
 //   ceres_gait/models/planar_biped.h (and the model
-//                   contract of docs/DESIGN.md section 3 for your own),
+//                   contract of docs/embedding.md, "User models" for your own),
 //                   ceres_gait/models/continuous_coordinates.h
 //   Residuals       ceres_gait/transcription/residual_factories.h: a
 //   ceres::CostFunction per

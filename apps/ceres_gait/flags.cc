@@ -112,7 +112,8 @@ DEFINE_int32(substeps,
              8,
              "refine: RK4 steps per shooting interval (use 2 or more: with "
              "one the optimum exploits the single step's error, which does "
-             "not fall with the interval; docs/DESIGN.md section 7.18).");
+             "not fall with the interval; docs/experiments/shooting_grids.md, "
+             "RK4 steps per interval).");
 DEFINE_int32(iterations_per_solve,
              ceres_gait::ShootingOptions().max_iterations_per_solve,
              "refine: Ceres iterations per inner solve of the shooting "

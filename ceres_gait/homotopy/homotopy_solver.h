@@ -1,6 +1,6 @@
 // SolveHomotopy: the outer loop that drives the contact relaxation epsilon to
 // its final value while the equality constraints are enforced by
-// augmented-Lagrangian penalties and multipliers (DESIGN.md section 5.5).
+// augmented-Lagrangian penalties and multipliers (docs/method.md section 4).
 //
 // Each stage is one warm-started ceres::Solve on the same Problem; epsilon,
 // the penalties and the multipliers change only between stages:

@@ -1,7 +1,8 @@
 // Solving a problem from several starts and keeping the best usable result.
 //
 // Local minima are the rule in contact-implicit optimisation (hopper: a few
-// percent apart; biped: 3x apart, DESIGN.md section 5.5). The starts tried:
+// percent apart; biped: 3x apart, docs/method.md, "Local minima and starts").
+// The starts tried:
 //   - with an initial guess: that guess only;
 //   - otherwise ProblemSpec::restarts generic starts (GenericStartSpec): start
 //     i cycles through the guess kinds (for legged models legs_crossing,

@@ -1,5 +1,5 @@
 // PlanarBiped: the paper's planar biped with four series elastic actuators
-// (DESIGN.md section 4.2).
+// (docs/method.md section 2.2).
 //
 // Generalised coordinates (11)
 //   q = (x, y, phi, alpha_L, l_L, alpha_R, l_R, u_alphaL, u_lL, u_alphaR,

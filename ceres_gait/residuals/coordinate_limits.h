@@ -1,7 +1,7 @@
 // Box limits |x[index_j] - center_j| <= limit_j on selected entries of one
 // block (e.g. the actuator ranges |u_alpha| <= pi/4 [rad], |u_l| <= 0.15
 // [l0] on a q_k block), as inequality constraints g <= 0 for the
-// augmented-Lagrangian wrapper (not Ceres bounds, DESIGN.md section 5.5):
+// augmented-Lagrangian wrapper (not Ceres bounds, docs/method.md section 4):
 //
 //   g[2j]     =  x[index_j] - center_j - limit_j
 //   g[2j + 1] =  center_j - x[index_j] - limit_j,   j = 0 .. m-1

@@ -17,7 +17,7 @@
 // this class, whose Jacobian evaluation differentiates the model with Jets of
 // n and n + nu directions instead of one Jet of 4n + nu + nc + 1 (measured on
 // the biped, N = 40: see tests/residuals/dynamics_cost_function_test.cc and
-// DESIGN.md section 7).
+// docs/experiments/collocation.md, "Exact Jacobians of the dynamics").
 //
 // Parameter blocks, in order:
 //   q_k [n], q'_k [n], q_{k+1} [n], q'_{k+1} [n], tau_{k+1} [kNumInputs],

@@ -1,6 +1,6 @@
 // Linearised friction cone of one knot: condition (4) of the paper,
 // (mu lambda_y)^2 - lambda_x^2 >= 0, written as its two linear half-planes
-// (DESIGN.md section 5.2), as inequality constraints g <= 0 for the
+// (docs/method.md section 3.3), as inequality constraints g <= 0 for the
 // augmented-Lagrangian wrapper:
 //
 //   g[2j]     =  lambda_x,i - mu lambda_y,i     [force]

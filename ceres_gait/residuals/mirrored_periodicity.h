@@ -1,4 +1,4 @@
-// Half-stride boundary of a gait (DESIGN.md section 5.4): at the last knot
+// Half-stride boundary of a gait (docs/method.md section 3.5): at the last knot
 // every state except x equals the left/right mirror of the first knot, the
 // body has advanced at the average speed v, and the stride ends with equal
 // hip angles. As equality constraints c = 0:

@@ -1,6 +1,6 @@
 // No slip of a loaded foot: condition (6) of the paper, Psi_x,i lambda_y,i =
-// 0, relaxed to the band -b <= Psi_x,i lambda_y,i <= b (DESIGN.md section
-// 5.2) and written as two inequality constraints g <= 0 per contact for the
+// 0, relaxed to the band -b <= Psi_x,i lambda_y,i <= b (docs/method.md section
+// 3.3) and written as two inequality constraints g <= 0 per contact for the
 // augmented-Lagrangian wrapper:
 //
 //   g[2i]     =  Psi_x,i lambda_y,i - b     [velocity * force]

@@ -1,5 +1,5 @@
-// Periodicity of the state between the first and the last knot (DESIGN.md
-// section 5.4):
+// Periodicity of the state between the first and the last knot (docs/method.md
+// section 3.5):
 //
 //   r[0:n]  = q_last  - q_first     [length]
 //   r[n:2n] = q'_last - q'_first    [velocity]

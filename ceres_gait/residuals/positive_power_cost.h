@@ -1,6 +1,6 @@
 // Cost of transport of one interval and one actuator, charged through the
-// positive motor power (eq. 15 with the per-interval work of DESIGN.md
-// section 5.3):
+// positive motor power (eq. 15 with the per-interval work of docs/method.md
+// section 3.4):
 //
 //   COT_k,i = work+_k,i / (x_N - x_1),   x_N - x_1 = v (N - 1) h
 //

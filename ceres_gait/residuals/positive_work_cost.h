@@ -1,5 +1,5 @@
 // Positive actuator work of one interval and one actuator, as a Ceres
-// residual (DESIGN.md section 5.3, the paper's eqs. 12, 14 and 18).
+// residual (docs/method.md section 3.4, the paper's eqs. 12, 14 and 18).
 //
 // With the input tau_{k+1,i} held over (t_k, t_{k+1}] and u_i the motor
 // coordinate of input i, the work the discrete motor does is

@@ -43,12 +43,12 @@ namespace ceres_gait {
 // The nodes hold the node constraints with each interval's start torque, but
 // a phase's end state is no node of that phase (the node there is the next
 // phase's start, after the impact), so without this block a stance foot may
-// leave its friction cone at its last instant (DESIGN.md section 7.18).
-// Left out, because other rows hold them exactly: an open foot's gap (the
-// positions do not jump, so it is the next node's gap, or the touchdown
-// event phi_y = 0), and a leaving foot's -lambda_y (the lift-off event
-// lambda_y = 0 at the same state and torque). With lambda_y = 0 the cone
-// leaves only lambda_x = 0, one equality instead of two opposed
+// leave its friction cone at its last instant
+// (docs/experiments/shooting_grids.md). Left out, because other rows hold them
+// exactly: an open foot's gap (the positions do not jump, so it is the next
+// node's gap, or the touchdown event phi_y = 0), and a leaving foot's -lambda_y
+// (the lift-off event lambda_y = 0 at the same state and torque). With lambda_y
+// = 0 the cone leaves only lambda_x = 0, one equality instead of two opposed
 // inequalities. Rows repeated, or three rows in a plane of two, make the
 // active constraints' Jacobian rank-deficient at the solution.
 // dg/dp = dg/dx dx_e/dp + dg/dtau_end dtau_end/dp, the first factors by

@@ -1,6 +1,6 @@
 // Bounds on a free time step, as two inequality constraints g(h) <= 0 for the
 // augmented-Lagrangian wrapper (a Ceres bound on h doubled the cost of an
-// iteration through the projected line search, DESIGN.md section 5.5):
+// iteration through the projected line search, docs/method.md section 4):
 //
 //   g[0] = (h_min - h) / h_scale,   g[1] = (h - h_max) / h_scale
 //

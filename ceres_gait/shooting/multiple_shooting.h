@@ -52,13 +52,14 @@ namespace ceres_gait {
 //                   half stride of a run taken from a collocation that
 //                   crosses in flight) or the problem has no crossing row,
 //                   the crossing otherwise.
-// Measured on the biped (8 intervals, RK4 4; DESIGN.md section 7.18): with
-// the crossing gauge, the running sequence flight, L, flight pushed its
-// first flight to min_phase_duration and stopped infeasible on the crossing
-// row at v = 0.25 and 0.5, and settled at COT 0.097179 at v = 1.0; held in
-// the middle of the flight, all three converged (v = 1.0: 0.082955). The
-// v = 0.25 walk (L, LR, R) converged with the crossing gauge (0.016924)
-// and still crept after 40 outer iterations in the middle one (0.01737).
+// Measured on the biped (8 intervals, RK4 4;
+// docs/experiments/shooting_optimality.md and shooting_grids.md): with the
+// crossing gauge, the running sequence flight, L, flight pushed its first
+// flight to min_phase_duration and stopped infeasible on the crossing row at v
+// = 0.25 and 0.5, and settled at COT 0.097179 at v = 1.0; held in the middle of
+// the flight, all three converged (v = 1.0: 0.082955). The v = 0.25 walk (L,
+// LR, R) converged with the crossing gauge (0.016924) and still crept after 40
+// outer iterations in the middle one (0.01737).
 enum class TimeGauge { kAutomatic, kLegCrossing, kMiddleOfPhase };
 const char* ToString(TimeGauge gauge);  // "auto", "crossing", "middle"
 bool ParseTimeGauge(const std::string& text, TimeGauge* gauge);
@@ -88,8 +89,8 @@ struct ShootingOptions {
   // falling); from 1e-3 it settled 1.06 % lower in 5. On the biped's
   // v = 0.25 walk (64 -> 128 cosine intervals) it went the other way: from
   // 1e-3 the solve left the coarse optimum and was 0.45 % above it after 6
-  // outer iterations, from 1e-6 it settled 0.001 % below it in 2 (DESIGN.md
-  // section 7.18).
+  // outer iterations, from 1e-6 it settled 0.001 % below it in 2
+  // (docs/experiments/shooting_reference.md, "Nested start on a finer grid").
   double finer_grid_smoothing = 1e-3;
   // A solve that stays feasible at the final smoothing while its objective
   // falls by more than creep_tolerance (relative) per outer iteration, for
@@ -122,8 +123,8 @@ struct ShootingOptions {
   // Gauss-Newton only. Where the work rate is smooth they end the inner
   // solve at a gradient of 1e-9 to 1e-7 where Gauss-Newton stopped at 1e-6
   // to 1e-3; at smoothing 1e-4 and below (the kink of max(P, 0)) they do
-  // not converge and change W by less than 1e-4 (hopper_hop, DESIGN.md
-  // section 7.18).
+  // not converge and change W by less than 1e-4 (hopper_hop,
+  // docs/experiments/shooting_optimality.md, "Newton steps").
   int newton_iterations = 0;
   // Open contacts above the ground after every RK4 step inside an interval,
   // not only at the nodes (ShootingIntervalInterior): without it a swing foot
@@ -135,7 +136,8 @@ struct ShootingOptions {
   // stay inside their friction cones; a foot that lifts off has no
   // tangential force left. Without them a leaving stance foot is free at its
   // last instant: every walk and run reference solved without them leaves
-  // its friction cone there by 0.025-0.038 (DESIGN.md section 7.18). On by
+  // its friction cone there by 0.025-0.038
+  // (docs/experiments/shooting_optimality.md and shooting_grids.md). On by
   // default; results that do not record it were solved without it.
   bool end_contact_constraints = true;
   // The work cost as one residual per RK4 stage and input (the square root
@@ -146,7 +148,7 @@ struct ShootingOptions {
   // 1e-2 and the biped's walk crept for 40 outer iterations; per stage they
   // end on the function tolerance at 1e-5 to 1e-7 while the power is smooth,
   // the walk settles in 11 outer iterations and the run at v = 1.0 lands
-  // 23 % lower (DESIGN.md section 7.18).
+  // 23 % lower (docs/experiments/shooting_optimality.md and shooting_grids.md).
   bool work_cost_per_stage = true;
   int num_threads = 2;
   // 0: quiet; 1: the sequence, the initial violations and one line per
@@ -323,9 +325,10 @@ std::string DescribeContactSequence(const ProblemSpec& spec,
 
 // The phases whose duration is at min_phase_duration (within 1 %): the solve
 // has pushed them to the bound, and the prescribed sequence has degenerated
-// to the one without them. Measured on the biped (DESIGN.md section 7.18): a
-// walk whose double support shrinks to the bound is a swap walk, a run whose
-// flights do is a swap walk with two short flights.
+// to the one without them. Measured on the biped
+// (docs/experiments/shooting_optimality.md and shooting_grids.md): a walk whose
+// double support shrinks to the bound is a swap walk, a run whose flights do is
+// a swap walk with two short flights.
 std::vector<int> PhasesAtLowerBound(const std::vector<ShootingPhase>& phases,
                                     double min_phase_duration);
 

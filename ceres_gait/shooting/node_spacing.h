@@ -16,12 +16,12 @@
 // leaves the ground: a ramp over the phase's first interval with the same
 // area, 0.26, on 8, 16 and 32 intervals) costs in proportion to that
 // interval's length, which cosine nodes make O(1 / M^2). Measured on that
-// walk (v = 0.75, RK4 4; DESIGN.md section 7.18) it is not what limits the
-// grid convergence: COT 0.116335 on 8 cosine intervals against 0.114532
-// uniform, 0.111533 on 16 against 0.111527. The first-order convergence
-// comes from a torque cut inside the stance, at full positive power, that
-// a fixed spacing resolves only once its intervals are shorter than the cut.
-// Uniform stays the default.
+// walk (v = 0.75, RK4 4; docs/experiments/shooting_grids.md) it is not what
+// limits the grid convergence: COT 0.116335 on 8 cosine intervals against
+// 0.114532 uniform, 0.111533 on 16 against 0.111527. The first-order
+// convergence comes from a torque cut inside the stance, at full positive
+// power, that a fixed spacing resolves only once its intervals are shorter than
+// the cut. Uniform stays the default.
 #ifndef CERES_GAIT_SHOOTING_NODE_SPACING_H_
 #define CERES_GAIT_SHOOTING_NODE_SPACING_H_
 

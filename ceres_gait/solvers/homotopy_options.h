@@ -1,5 +1,5 @@
 // HomotopyOptions: the settings of the outer relaxation / augmented-Lagrangian
-// loop (DESIGN.md section 5.5), in the style of ceres::Solver::Options.
+// loop (docs/method.md section 4), in the style of ceres::Solver::Options.
 //
 // Tuning guide. The defaults solve the hopper problems. If a solve ends
 // "not usable" with the complementarity violation stuck near epsilon, lower
@@ -85,7 +85,7 @@ struct HomotopyOptions {
   // test judges feasibility and the settled objective across stages. 1e-8
   // against the former 1e-14 (bench/, hopper_hop N = 40 / 100): 37 % / 55 %
   // fewer iterations with backward Euler, 16 % / 11 % with the partial
-  // trapezoid, W the same to five digits; DESIGN.md section 7.19.
+  // trapezoid, W the same to five digits; docs/experiments/benchmarks.md.
   double stage_function_tolerance = 1e-8;
   // Ceres's function_tolerance of the stages above the final epsilon, when
   // larger than stage_function_tolerance (0: the same). Those stages only
@@ -107,8 +107,8 @@ struct HomotopyOptions {
   // 3001). hopper_hop.json sets 100 and biped.json 40: hopper_hop with the
   // partial trapezoid went from not usable (629 s) to usable in 48 s at
   // N = 4000, the biped at N = 100 from COT 0.45-0.57 to 0.03-0.18
-  // (DESIGN.md section 7.19). Problems with tracking measurements (which name
-  // knots) are never coarsened.
+  // (docs/experiments/benchmarks.md). Problems with tracking measurements
+  // (which name knots) are never coarsened.
   int mesh_continuation_knots = 0;
   double mesh_coarsening = 0.25;
   double mesh_initial_relaxation = 1e-9;
@@ -126,7 +126,7 @@ struct HomotopyOptions {
   // N = 40, from the default start) five restarts lowered the COT from 0.2472
   // to 0.2236 at 3x the iterations, and IPOPT started from such a point
   // (seed 1, COT 0.2530) reached 0.2045; on hopper_hop no restart found a lower
-  // W (DESIGN.md section 7.19). 0 (the default) turns them off.
+  // W (docs/experiments/benchmarks.md). 0 (the default) turns them off.
   int max_restarts = 0;
   double restart_relaxation = 1e-8;
   double restart_gain = 1e-3;
@@ -145,7 +145,8 @@ struct HomotopyOptions {
   // problem files set 1: their residual blocks are so cheap that a second
   // thread slowed every hopper grid up to N = 1000 by 10-50 % (hopper_hop BE
   // N = 40: 0.065 s with 1, 0.086 s with 2) and broke even at N = 4000; on the
-  // biped two threads save 20-35 % per iteration (DESIGN.md section 7.19).
+  // biped two threads save 20-35 % per iteration
+  // (docs/experiments/benchmarks.md).
   int num_threads = 2;
   // Sparse library of the SPARSE_NORMAL_CHOLESKY linear solver:
   // "suite_sparse" (CHOLMOD), "eigen_sparse" (Eigen's simplicial Cholesky;
@@ -153,20 +154,20 @@ struct HomotopyOptions {
   // in half CHOLMOD's time, though on 2026-12-21 the two were equal) or
   // "cx_sparse" (CXSparse, where the installed Ceres has it: 5-15 % fewer
   // instructions per iteration than CHOLMOD on hopper_hop at N <= 100;
-  // Ceres 2.2 removes it). DESIGN.md section 7.19.
+  // Ceres 2.2 removes it). docs/experiments/benchmarks.md.
   std::string sparse_linear_algebra = "suite_sparse";
   // Linear solver of the trust-region step: "sparse_normal_cholesky" (J^T J
   // factorised whole) or "sparse_schur" (the per-knot contact-force blocks
   // lambda_k eliminated first, then the reduced camera-style system;
-  // DESIGN.md section 7 has the measured comparison).
+  // docs/experiments/benchmarks.md has the measured comparison).
   std::string linear_solver = "sparse_normal_cholesky";
   // Trust-region strategy of every stage: "dogleg" (Powell's dogleg) or
   // "levenberg_marquardt". Measured with bench/ (hopper_hop, N = 40): the
   // partial trapezoid reached W = 0.1395 with dogleg and 0.1488 with
   // Levenberg-Marquardt, whose optimality phase creeps and passes the settled
   // test early; IPOPT on the same NLP converged to 0.1393. Backward Euler:
-  // the same W (0.46687) in 481 instead of 776 iterations. DESIGN.md section
-  // 7.19.
+  // the same W (0.46687) in 481 instead of 776 iterations.
+  // docs/experiments/benchmarks.md, "Why dogleg".
   std::string trust_region_strategy = "dogleg";
   // Print one log line per stage (and Ceres's progress when > 1).
   int verbosity = 0;

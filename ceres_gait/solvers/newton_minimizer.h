@@ -6,8 +6,9 @@
 // model drops the curvature of the constraints weighted by their multipliers,
 // sum_k lambda_k nabla^2 c_k, which is the only curvature along the
 // constraint manifold besides the cost's few residuals: the steps there are
-// first order, and the objective creeps (DESIGN.md section 7.18). This
-// minimiser uses the whole Hessian,
+// first order, and the objective creeps
+// (docs/experiments/shooting_optimality.md, "Newton steps"). This minimiser
+// uses the whole Hessian,
 //
 //   H = J^T J + sum_k r_k nabla^2 r_k,
 //
@@ -35,7 +36,8 @@
 // Near a kink the steps do not converge: on the softplus of the shooting's
 // positive power at delta <= 1e-4 the quadratic model holds only over steps
 // that change the power by less than delta, whatever the difference step
-// (1e-5 and 1e-8 measured, DESIGN.md section 7.18).
+// (1e-5 and 1e-8 measured, docs/experiments/shooting_optimality.md, "Newton
+// steps").
 #ifndef CERES_GAIT_SOLVERS_NEWTON_MINIMIZER_H_
 #define CERES_GAIT_SOLVERS_NEWTON_MINIMIZER_H_
 

@@ -14,8 +14,8 @@
 // changes alone overstates how converged the finest grid is. It holds only
 // in the asymptotic range: from 8, 16, 32 intervals that walk gave order
 // 1.10 and a limit 0.6 % low; from 16, 32, 64, where the cut spans two
-// intervals, order 1.83 (DESIGN.md section 7.18). Compare the orders of
-// two successive triples.
+// intervals, order 1.83 (docs/experiments/shooting_grids.md, "Grid
+// extrapolation"). Compare the orders of two successive triples.
 #ifndef CERES_GAIT_STUDIES_GRID_EXTRAPOLATION_H_
 #define CERES_GAIT_STUDIES_GRID_EXTRAPOLATION_H_
 

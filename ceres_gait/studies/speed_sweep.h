@@ -26,8 +26,9 @@
 // Euler is solved first; the partial trapezoidal scheme is then solved at each
 // speed from the best partial_trapezoid_starts backward-Euler candidates of
 // that speed (starts "from_<start>"), beginning at the problem's
-// continuation_relaxation (DESIGN.md section 7). Each point keeps the usable
-// candidate of lowest cost of transport.
+// continuation_relaxation (docs/experiments/biped_gaits.md, "Starts of the
+// speed sweep"). Each point keeps the usable candidate of lowest cost of
+// transport.
 //
 // Why two warm starts: the biped's landscape is rugged, and which first
 // relaxation wins changes from speed to speed. Measured (BE, N = 40, 300

@@ -4,10 +4,10 @@
 // running and the swap-walking contact sequence prescribed. The swap walk (L,
 // R: one foot lands as the other leaves) is the limit of a walk whose double
 // support shrinks to nothing; from v = 0.75 on it was the cheaper walk
-// (DESIGN.md section 7.18), where the L, LR, R walk did not converge. The
-// figure then shows what each prescribed gait costs with accurate dynamics (the
-// wrong-gait penalty), and how far each collocation scheme's COT is from it
-// (the energetic error).
+// (docs/experiments/fig8_reference.md), where the L, LR, R walk did not
+// converge. The figure then shows what each prescribed gait costs with accurate
+// dynamics (the wrong-gait penalty), and how far each collocation scheme's COT
+// is from it (the energetic error).
 //
 // Sequences: the walking sequence is that of the sweep's usable point
 // labelled "walking" at the lowest speed, the running sequence that of the
@@ -32,9 +32,9 @@
 // Finer grids: with `finer_intervals` every reference is solved on
 // options.intervals_per_phase and then on each finer grid in turn, from the
 // grid before (RefineOnFinerGrids), the convergence check of the reference
-// (DESIGN.md section 7.18: a walk needs 64 cosine intervals for 0.1 %). The
-// result is written after every grid, and a result on the first grids of
-// the chain is continued, not solved again; one solved on more grids than
+// (docs/experiments/fig8_reference.md: a walk needs 64 cosine intervals for 0.1
+// %). The result is written after every grid, and a result on the first grids
+// of the chain is continued, not solved again; one solved on more grids than
 // asked for (a longer chain with the same start) is read back. The table
 // lists each reference's grids with the observed order and the
 // extrapolated limit (ceres_gait/studies/grid_extrapolation.h).

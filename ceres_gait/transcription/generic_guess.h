@@ -1,6 +1,7 @@
 // Generic initial guesses: trajectories that carry no contact schedule and no
 // force profile, so that the gait found is an outcome of the optimisation
-// (DESIGN.md section 5.5). Every guess has tau = 0 and lambda = 0.
+// (docs/method.md, "Local minima and starts"). Every guess has tau = 0 and
+// lambda = 0.
 //
 // Kinds (ProblemSpec::initial_guess), t = t_k - t_0, T = (N - 1) h:
 //   hold           q_k = q0, q'_k = q'0 at every knot (q0: the model's

@@ -92,7 +92,7 @@ struct ProblemSpec {
   std::vector<std::string> locked_coordinates;
   // q and q' of the last knot equal those of the first.
   bool periodic = false;
-  // Half-stride gait boundary (DESIGN.md section 5.4, models with Mirror):
+  // Half-stride gait boundary (docs/method.md section 3.5, models with Mirror):
   // the last knot is the left/right mirror of the first with x advanced by
   // speed * (t_end - t_0), and the hip angles are equal at the end. Excludes
   // `periodic`.

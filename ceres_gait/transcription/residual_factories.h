@@ -1,8 +1,8 @@
 // The public residual API: one factory per residual of the method, for any
 // model (Hopper1D, PlanarBiped, or a user's own type with the model functions
-// of docs/DESIGN.md section 3), each returning a new ceres::CostFunction that
-// the caller adds to a ceres::Problem of its own, with the parameter memory
-// it owns and any ceres::LossFunction it chooses:
+// of docs/embedding.md, "User models"), each returning a new
+// ceres::CostFunction that the caller adds to a ceres::Problem of its own, with
+// the parameter memory it owns and any ceres::LossFunction it chooses:
 //
 //   problem.AddResidualBlock(CreateDynamicsResidual(model, scheme), loss,
 //                            q0, qd0, q1, qd1, tau1, lambda1, &h);

@@ -1,4 +1,4 @@
-// The discretisation schemes of the dynamics (DESIGN.md section 5.1).
+// The discretisation schemes of the dynamics (docs/method.md section 3.2).
 #ifndef CERES_GAIT_TRANSCRIPTION_SCHEME_H_
 #define CERES_GAIT_TRANSCRIPTION_SCHEME_H_
 

@@ -3,9 +3,9 @@
 //
 // The library's dynamics residuals take a model with fixed parameters. Here
 // the model is a small adapter, HopperWithStiffness<S>, a user model type in
-// the sense of docs/DESIGN.md section 3 whose stiffness has the scalar type S
-// of the evaluation (a ceres::Jet under autodiff): it forwards everything to
-// ceres_gait/models/hopper1d.h and replaces the spring force
+// the sense of docs/embedding.md, "User models" whose stiffness has the scalar
+// type S of the evaluation (a ceres::Jet under autodiff): it forwards
+// everything to ceres_gait/models/hopper1d.h and replaces the spring force
 //
 //   F = k_l (l0 + u_l - l) + b_l (u_l' - l'),   b_l = 2 zeta_l sqrt(k_l m3)
 //

@@ -1,7 +1,7 @@
 // End-to-end solves of the active hopper (paper section III-B, Fig. 4;
-// DESIGN.md section 6 item 2) through the built-in problem files, the
-// transcription and the homotopy, for both schemes (backward Euler and
-// partial trapezoidal) at the files' N = 40:
+// docs/results.md, "Active hopper (Fig. 4)") through the built-in problem
+// files, the transcription and the homotopy, for both schemes (backward Euler
+// and partial trapezoidal) at the files' N = 40:
 //   - hopper_stand (variation 2: only y(t0) = 1.3 and y'(t0) = 0 fixed,
 //     periodic, minimal positive work W) must stand still: usable, W <= 1e-4,
 //     the foot on the ground at every knot (gap <= 1e-6), l = 1.25 and

@@ -2,8 +2,8 @@
 // through it, of the planar-kinematics helper
 // (ceres_gait/models/planar_kinematics.h).
 //
-// The reference is an independent derivation written here from DESIGN.md
-// section 4.2: the body poses (centre position and angle) are spelled out
+// The reference is an independent derivation written here from docs/method.md
+// section 2.2: the body poses (centre position and angle) are spelled out
 // directly, their Jacobians are taken by central differences, the mass
 // matrix is assembled from them, and the conservative generalised forces
 // follow from the Euler-Lagrange equations of L = T - V with finite-
@@ -45,7 +45,8 @@ const Vec4 kZeroInputs = Vec4::Zero();
 const VecN kZeroVelocities = VecN::Zero();
 
 // ---------------------------------------------------------------------------
-// Independent reference, written from DESIGN.md 4.2 without the helper.
+// Independent reference, written from docs/method.md section 2.2 without the
+// helper.
 
 struct ReferenceBody {
   double mass;
@@ -540,9 +541,9 @@ TEST(PlanarBipedTest, IsValidNamesEveryPositiveField) {
   }
 }
 
-// Expected (DESIGN.md 4.3): phi and the four motors. The hips sit at the
-// main-body centre, so a foot impulse reaches the main body only as a force
-// through its centre and cannot change phi'; the motors are decoupled and
+// Expected (docs/method.md section 2.3): phi and the four motors. The hips sit
+// at the main-body centre, so a foot impulse reaches the main body only as a
+// force through its centre and cannot change phi'; the motors are decoupled and
 // have zero columns in J.
 TEST(PlanarBipedTest, ContinuousCoordinatesArePhiAndMotors) {
   std::mt19937 rng(9);

@@ -66,7 +66,8 @@ TEST(GridExtrapolationTest, RecoversOrderAndLimitOfAPowerLaw) {
 
 // Four grids of one power law: both triples give its order, so it is
 // steady. Four grids whose order grows (the swap walk's COT on 8 to 64
-// intervals, DESIGN.md section 7.18: orders 1.10 then 1.83) are not.
+// intervals, docs/experiments/shooting_grids.md: orders 1.10 then 1.83) are
+// not.
 TEST(GridExtrapolationTest, FourGridsTellWhetherTheOrderHasSettled) {
   const GridExtrapolation power =
       ExtrapolateGrid(PowerLaw(8, 2, 2.0, 0.1088, 0.05, /*count=*/4));

@@ -1,4 +1,4 @@
-// The biped gait problem (built-in "biped", DESIGN.md section 5.4): the
+// The biped gait problem (built-in "biped", docs/method.md section 3.5): the
 // transcription's blocks, the generic guesses against the half-stride
 // boundary, the objective W / distance against a computation from the
 // trajectory written here, the mirrored inputs of knot 0, and an end-to-end

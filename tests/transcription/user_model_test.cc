@@ -1,6 +1,7 @@
 // A user's own model type used with the public residual API, without
 // touching the library: a point mass on the ground with a decoupled motor
-// rotor, defined here with the model functions of docs/DESIGN.md section 3.
+// rotor, defined here with the model functions of docs/embedding.md, "User
+// models".
 //
 //   q = (y, u): height of the point mass, rotor angle; tau = rotor torque
 //   M = diag(m, j),  f = (-m g, tau),  phi_y = y - r,  J = (1, 0)
