@@ -69,7 +69,7 @@ bool LoadSpec(const ParsedCommandLine& command_line,
   nlohmann::json document;
   try {
     document = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& parse_error) {
+  } catch (const nlohmann::json::exception& parse_error) {
     *error = source + ": JSON: " + parse_error.what();
     return false;
   }
