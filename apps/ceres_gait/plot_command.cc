@@ -34,7 +34,7 @@ bool ReadJson(const std::string& path,
   text << file.rdbuf();
   try {
     *document = nlohmann::json::parse(text.str());
-  } catch (const nlohmann::json::parse_error& parse_error) {
+  } catch (const nlohmann::json::exception& parse_error) {
     *error = path + ": JSON: " + parse_error.what();
     return false;
   }
