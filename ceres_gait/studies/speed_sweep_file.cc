@@ -324,7 +324,7 @@ bool ReadSpeedSweepFile(const std::string& path,
   json sweep;
   try {
     sweep = json::parse(text.str());
-  } catch (const json::parse_error& parse_error) {
+  } catch (const json::exception& parse_error) {
     *error = path + ": JSON: " + parse_error.what();
     return false;
   }
