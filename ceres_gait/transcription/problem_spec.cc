@@ -734,7 +734,7 @@ bool ParseProblemSpec(const std::string& text,
   json root;
   try {
     root = json::parse(text);
-  } catch (const json::parse_error& parse_error) {
+  } catch (const json::exception& parse_error) {
     errors.Fail("JSON", parse_error.what());
     *error = errors.message();
     return false;
