@@ -3,6 +3,7 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <set>
 #include <sstream>
 
@@ -68,6 +69,11 @@ bool ReadInteger(const json& value,
                  ErrorSink* errors) {
   if (!value.is_number_integer()) {
     return errors->Fail(path, "must be an integer");
+  }
+  const double wide = value.get<double>();
+  if (wide < std::numeric_limits<int>::min() ||
+      wide > std::numeric_limits<int>::max()) {
+    return errors->Fail(path, Show(wide) + ": out of range of an integer");
   }
   *out = value.get<int>();
   return true;
