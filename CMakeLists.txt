@@ -74,6 +74,7 @@ add_library(ceres_gait
   ceres_gait/io/atomic_file.cc
   ceres_gait/io/result_writer.cc
   ceres_gait/io/result_reader.cc
+  ceres_gait/io/input_limits.cc
   # studies/
   ceres_gait/studies/passive_comparison.cc
   ceres_gait/studies/apex_sweep.cc
@@ -98,6 +99,7 @@ add_executable(ceres_gait_cli
   apps/ceres_gait/main.cc
   apps/ceres_gait/flags.cc
   apps/ceres_gait/plot_command.cc
+  apps/ceres_gait/last_resort.cc
 )
 target_compile_definitions(ceres_gait_cli PRIVATE
   CERES_GAIT_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
