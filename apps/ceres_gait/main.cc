@@ -3,7 +3,8 @@
 // `ceres_gait --help`.
 //
 // Exit codes: 0 usable, 1 solved but not usable (the result is still written
-// and marked usable: false), 2 usage or input error (nothing written).
+// and marked usable: false), 2 usage or input error (nothing written), 3
+// runtime failure (a result that cannot be written, anything unexpected).
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -12,10 +13,12 @@
 #include <string>
 
 #include "apps/ceres_gait/flags.h"
+#include "apps/ceres_gait/last_resort.h"
 #include "apps/ceres_gait/plot_command.h"
 #include "ceres_gait/analysis/gait_analysis.h"
 #include "ceres_gait/homotopy/homotopy_solver.h"
 #include "ceres_gait/homotopy/multi_start.h"
+#include "ceres_gait/io/input_limits.h"
 #include "ceres_gait/io/result_reader.h"
 #include "ceres_gait/io/result_writer.h"
 #include "ceres_gait/models/model_catalog.h"
@@ -82,13 +85,19 @@ bool LoadSpec(const ParsedCommandLine& command_line,
   }
   const std::string label =
       command_line.set_flags.empty() ? source : source + " with the flags";
-  return ParseProblemSpec(document.dump(), label, spec, error);
+  return ParseProblemSpec(document.dump(), label, spec, error) &&
+         CheckProblemSize(*spec, /*solves_at_once=*/1, error);
 }
 
 int Solve(const ParsedCommandLine& command_line) {
   ProblemSpec spec;
   std::string error;
   if (!LoadSpec(command_line, &spec, &error)) return UsageError(error);
+  const std::string output_dir =
+      OutputDirectory(command_line.set_flags, spec.name);
+  if (!CheckOutputDirectory(output_dir, "--output_dir", &error)) {
+    return UsageError(error);
+  }
   std::unique_ptr<Trajectory> initial_guess;
   if (!InitialGuessPath().empty()) {
     ModelDescription model;
@@ -115,12 +124,10 @@ int Solve(const ParsedCommandLine& command_line) {
   }
   const GaitProblem* problem = solved.problem.get();
   const HomotopySummary& summary = solved.summary;
-  const std::string output_dir =
-      OutputDirectory(command_line.set_flags, spec.name);
   if (!WriteResult(
           *problem, summary, output_dir, &error, solved.start, solved.starts)) {
     std::cerr << "ceres_gait: " << error << "\n";
-    return kNotUsable;
+    return kRuntimeFailure;
   }
   std::cout << summary.BriefReport() << " (best start: " << solved.start << "; "
             << solved.starts.size() << " start(s), "
@@ -709,6 +716,12 @@ int Main(int argc, char** argv) {
   // more damping: thousands of lines on a biped shooting solve. Only
   // --verbose shows Ceres's warnings; its errors are always shown.
   if (!Verbose()) FLAGS_minloglevel = google::GLOG_ERROR;
+  if (command_line.set_flags.count("output_dir") &&
+      !CheckOutputDirectory(OutputDirectory(command_line.set_flags, ""),
+                            "--output_dir",
+                            &error)) {
+    return UsageError(error);
+  }
   if (command_line.command == "solve") return Solve(command_line);
   if (command_line.command == "check") return Check(command_line);
   if (command_line.command == "compare") return Compare(command_line);
@@ -726,7 +739,9 @@ int Main(int argc, char** argv) {
 }  // namespace ceres_gait
 
 int main(int argc, char** argv) {
-  google::InitGoogleLogging(argv[0]);
-  FLAGS_logtostderr = true;
-  return ceres_gait::cli::Main(argc, argv);
+  return ceres_gait::cli::RunWithLastResort([argc, argv] {
+    google::InitGoogleLogging(argv[0]);
+    FLAGS_logtostderr = true;
+    return ceres_gait::cli::Main(argc, argv);
+  });
 }
