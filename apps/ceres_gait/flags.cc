@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <sstream>
 
+#include "ceres_gait/io/input_limits.h"
 #include "ceres_gait/transcription/builtin_problems.h"
 #include "ceres_gait/transcription/loss_functions.h"
 #include "ceres_gait/transcription/scheme.h"
@@ -565,6 +566,7 @@ bool ShootingFlags(ShootingOptions* options, std::string* error) {
     *error = "--substeps=" + std::to_string(FLAGS_substeps) + ": must be >= 1";
     return false;
   }
+  if (!CheckShootingGrid(FLAGS_intervals, FLAGS_substeps, error)) return false;
   if (FLAGS_iterations_per_solve < 1) {
     *error =
         "--iterations_per_solve=" + std::to_string(FLAGS_iterations_per_solve) +
