@@ -85,7 +85,8 @@ bool ReadInitialGuess(const std::string& path,
     return false;
   }
   const json& result_model = root["model"];
-  if (result_model.value("name", "") != model.name ||
+  if (!result_model.is_object() ||
+      result_model.value("name", json()) != json(model.name) ||
       result_model.value("coordinates", json()) != json(model.coordinates) ||
       result_model.value("inputs", json()) != json(model.inputs) ||
       result_model.value("contact_forces", json()) !=
