@@ -2,11 +2,46 @@
 
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <system_error>
 
 namespace ceres_gait {
+namespace {
+
+std::string TemporaryPath(const std::string& path) {
+  return path + ".tmp." + std::to_string(static_cast<long>(getpid()));
+}
+
+// Writes `text` to `temporary` and syncs it. False with *error naming `path`
+// and the system's reason (e.g. "No space left on device"); the temporary is
+// removed then.
+bool WriteTemporary(const std::string& path,
+                    const std::string& temporary,
+                    const std::string& text,
+                    std::string* error) {
+  std::FILE* file = std::fopen(temporary.c_str(), "wb");
+  if (file == nullptr) {
+    *error = path + ": cannot be written (" + std::strerror(errno) + ")";
+    return false;
+  }
+  bool written =
+      std::fwrite(text.data(), 1, text.size(), file) == text.size() &&
+      std::fflush(file) == 0 && fsync(fileno(file)) == 0;
+  const int write_errno = errno;
+  written = std::fclose(file) == 0 && written;
+  if (!written) {
+    std::remove(temporary.c_str());
+    *error = path + ": writing failed (" +
+             std::strerror(write_errno != 0 ? write_errno : errno) + ")";
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
 
 bool MakeDirectories(const std::string& directory, std::string* error) {
   std::error_code code;
@@ -18,26 +53,38 @@ bool MakeDirectories(const std::string& directory, std::string* error) {
   return true;
 }
 
+bool WriteFilesAtomically(const std::vector<FileText>& files,
+                          std::string* error) {
+  std::vector<std::string> temporaries;
+  const auto remove_temporaries = [&temporaries] {
+    for (const std::string& temporary : temporaries) {
+      std::remove(temporary.c_str());
+    }
+  };
+  for (const FileText& file : files) {
+    errno = 0;
+    if (!WriteTemporary(
+            file.path, TemporaryPath(file.path), file.text, error)) {
+      remove_temporaries();
+      return false;
+    }
+    temporaries.push_back(TemporaryPath(file.path));
+  }
+  for (size_t i = 0; i < files.size(); ++i) {
+    if (std::rename(temporaries[i].c_str(), files[i].path.c_str()) != 0) {
+      *error =
+          files[i].path + ": writing failed (" + std::strerror(errno) + ")";
+      remove_temporaries();
+      return false;
+    }
+  }
+  return true;
+}
+
 bool WriteFileAtomically(const std::string& path,
                          const std::string& text,
                          std::string* error) {
-  const std::string temporary =
-      path + ".tmp." + std::to_string(static_cast<long>(getpid()));
-  std::FILE* file = std::fopen(temporary.c_str(), "wb");
-  if (file == nullptr) {
-    *error = path + ": cannot be written";
-    return false;
-  }
-  const bool written =
-      std::fwrite(text.data(), 1, text.size(), file) == text.size() &&
-      std::fflush(file) == 0 && fsync(fileno(file)) == 0;
-  const bool closed = std::fclose(file) == 0;
-  if (!written || !closed || std::rename(temporary.c_str(), path.c_str())) {
-    std::remove(temporary.c_str());
-    *error = path + ": writing failed";
-    return false;
-  }
-  return true;
+  return WriteFilesAtomically({{path, text}}, error);
 }
 
 }  // namespace ceres_gait

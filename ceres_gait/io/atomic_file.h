@@ -1,10 +1,12 @@
 // Writing output files atomically: the text goes to a temporary file in the
 // same directory, which is then renamed over the target, so a reader never
-// sees a half-written result.json or trajectory.csv.
+// sees a half-written result.json or trajectory.csv. A write that fails (a
+// full disk, a file-size limit) leaves the previous file as it was.
 #ifndef CERES_GAIT_IO_ATOMIC_FILE_H_
 #define CERES_GAIT_IO_ATOMIC_FILE_H_
 
 #include <string>
+#include <vector>
 
 namespace ceres_gait {
 
@@ -15,6 +17,18 @@ bool MakeDirectories(const std::string& directory, std::string* error);
 bool WriteFileAtomically(const std::string& path,
                          const std::string& text,
                          std::string* error);
+
+// A file's path and its whole text.
+struct FileText {
+  std::string path;
+  std::string text;
+};
+
+// Writes every file to its temporary first and renames them over their
+// targets only when all were written: a full disk changes none of them
+// (rather than the first of a pair). False with *error.
+bool WriteFilesAtomically(const std::vector<FileText>& files,
+                          std::string* error);
 
 }  // namespace ceres_gait
 
