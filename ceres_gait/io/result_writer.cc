@@ -264,9 +264,10 @@ bool WriteResult(const GaitProblem& problem,
   // Render both files before touching the disk.
   const std::string result = ResultJson(problem, summary, start, starts);
   const std::string csv = TrajectoryCsv(problem);
-  return MakeDirectories(output_dir, error) &&
-         WriteFileAtomically(output_dir + "/trajectory.csv", csv, error) &&
-         WriteFileAtomically(output_dir + "/result.json", result, error);
+  if (!MakeDirectories(output_dir, error)) return false;
+  const std::vector<FileText> files = {{output_dir + "/trajectory.csv", csv},
+                                       {output_dir + "/result.json", result}};
+  return WriteFilesAtomically(files, error);
 }
 
 }  // namespace ceres_gait
