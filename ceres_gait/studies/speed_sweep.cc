@@ -775,7 +775,6 @@ bool MergeSpeedSweeps(const std::vector<std::string>& parts,
     *error = "sweep --merge: give the parts (sweep files or directories)";
     return false;
   }
-  if (!MakeDirectories(output_dir, error)) return false;
   const fs::path output = fs::absolute(output_dir).lexically_normal();
   *result = SpeedSweepResult();
   std::map<std::pair<Scheme, long long>, SpeedSweepPoint> merged;
@@ -813,8 +812,9 @@ bool MergeSpeedSweeps(const std::vector<std::string>& parts,
   }
   for (const auto& [key, point] : merged) result->points.push_back(point);
   FindSweepTransitions(result);
-  return WriteFileAtomically(
-      output_dir + "/sweep.json", SpeedSweepJson(*result), error);
+  return MakeDirectories(output_dir, error) &&
+         WriteFileAtomically(
+             output_dir + "/sweep.json", SpeedSweepJson(*result), error);
 }
 
 std::string SpeedSweepTable(const SpeedSweepResult& result) {
