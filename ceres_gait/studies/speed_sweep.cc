@@ -189,8 +189,8 @@ ProblemSpec SpeedSweep::PointSpec(Scheme scheme, double speed) const {
   spec.scheme = scheme;
   spec.speed = speed;
   spec.scheme_continuation = false;  // the sweep continues PT from BE
-  spec.homotopy.num_threads =
-      std::max(1, options_.problem.homotopy.num_threads / options_.jobs);
+  // Every solve keeps the problem's threads, whatever options_.jobs: Ceres's
+  // sums with another thread count change the points.
   return spec;
 }
 

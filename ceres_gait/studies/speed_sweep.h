@@ -91,8 +91,9 @@ struct SpeedSweepOptions {
   int neighbour_passes = 2;
   // Backward-Euler candidates each partial trapezoidal point starts from.
   int partial_trapezoid_starts = 2;
-  // Solves run at a time (threads); each solve gets
-  // max(1, problem.homotopy.num_threads / jobs) Ceres threads.
+  // Solves run at a time (threads); each solve keeps
+  // problem.homotopy.num_threads Ceres threads, so that the points do not
+  // depend on jobs.
   int jobs = 1;
   // Shard shard_index of shard_count (1-based).
   int shard_index = 1;
