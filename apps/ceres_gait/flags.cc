@@ -81,7 +81,7 @@ DEFINE_int32(restarts,
              "is kept (default: the problem's).");
 DEFINE_int32(jobs,
              1,
-             "Starts solved in parallel (each with num_threads / jobs "
+             "Starts solved in parallel (each with num_threads "
              "threads); refine SWEEP_DIR: refinements solved in parallel.");
 DEFINE_bool(limits,
             true,

@@ -143,8 +143,6 @@ bool SolveFromStarts(const ProblemSpec& spec,
   std::vector<char> built(num_starts, 0);
   for (int i = 0; i < num_starts; ++i) {
     specs[i] = initial_guess != nullptr ? spec : GenericStartSpec(spec, i);
-    specs[i].homotopy.num_threads =
-        std::max(1, spec.homotopy.num_threads / jobs);
   }
   std::atomic<int> next{0};
   std::mutex log_mutex;

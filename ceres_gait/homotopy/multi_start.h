@@ -16,8 +16,9 @@
 //     scheme settled on a hop with W = 0.058; from the backward-Euler
 //     solution it stands still with W ~ 1e-9.
 // Starts are independent and run `jobs` at a time on threads, each solve
-// with max(1, num_threads / jobs) Ceres threads. The result does not depend
-// on `jobs`: starts are ranked by IsBetterResult, ties by start number.
+// with the problem's num_threads Ceres threads (a share of them changed the
+// result: Ceres sums in another order). The result does not depend on
+// `jobs`: starts are ranked by IsBetterResult, ties by start number.
 #ifndef CERES_GAIT_HOMOTOPY_MULTI_START_H_
 #define CERES_GAIT_HOMOTOPY_MULTI_START_H_
 
