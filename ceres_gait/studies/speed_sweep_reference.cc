@@ -468,9 +468,9 @@ bool RefineSpeedSweep(const std::string& sweep_dir,
                  reference.usable ? "" : ": ",
                  reference.usable ? "" : reference.message.c_str());
   };
-  // Each refinement gets an equal share of the threads.
-  ShootingOptions per_job = options;
-  per_job.num_threads = std::max(1, options.num_threads / std::max(1, jobs));
+  // Each refinement keeps options.num_threads, whatever `jobs`: a share of
+  // them changes the results (Ceres sums in another order).
+  const ShootingOptions& per_job = options;
   // Every (speed, gait) in table order. Those with a start and no earlier
   // result to read back become tasks, solved afterwards `jobs` at a time.
   result->references.clear();

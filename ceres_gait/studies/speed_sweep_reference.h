@@ -86,10 +86,9 @@ void CompareWithReferences(SpeedSweepResult* result);
 // *error on an unreadable sweep or an I/O failure; a refinement that fails
 // or does not converge is a reference that is not usable. One progress line
 // per refinement (and per finer grid) on stderr with `progress`. `jobs`
-// refinements are solved at a time, each with options.num_threads / jobs
-// Ceres threads (at least one); the results do not depend on `jobs` beyond
-// what the thread count changes. `finer_intervals`: the finer grids, each
-// a multiple of the one before (false with *error otherwise).
+// refinements are solved at a time, each with options.num_threads Ceres
+// threads; the results do not depend on `jobs`. `finer_intervals`: the finer
+// grids, each a multiple of the one before (false with *error otherwise).
 bool RefineSpeedSweep(const std::string& sweep_dir,
                       const ShootingOptions& options,
                       SpeedSweepResult* result,
