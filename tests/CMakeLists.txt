@@ -77,6 +77,12 @@ add_test(NAME bench_flags
 # cli: end-to-end runs of the ceres_gait binary
 ceres_gait_add_test(cli_test cli/cli_test.cc)
 add_dependencies(cli_test ceres_gait_cli)
+# cli: reliability (bad input, kill and resume, file-size limit, NaN,
+# determinism) and the last-resort handler
+ceres_gait_add_test(reliability_test cli/reliability_test.cc)
+add_dependencies(reliability_test ceres_gait_cli)
+ceres_gait_add_test(last_resort_test cli/last_resort_test.cc
+                    ${PROJECT_SOURCE_DIR}/apps/ceres_gait/last_resort.cc)
 
 # The sources follow .clang-format (checked where clang-format and git exist).
 find_program(CERES_GAIT_CLANG_FORMAT clang-format)
