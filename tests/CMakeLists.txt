@@ -77,6 +77,8 @@ add_test(NAME bench_flags
 # cli: end-to-end runs of the ceres_gait binary
 ceres_gait_add_test(cli_test cli/cli_test.cc)
 add_dependencies(cli_test ceres_gait_cli)
+# io/
+ceres_gait_add_test(input_limits_test io/input_limits_test.cc)
 # cli: reliability (bad input, kill and resume, file-size limit, NaN,
 # determinism) and the last-resort handler
 ceres_gait_add_test(reliability_test cli/reliability_test.cc)
