@@ -15,6 +15,7 @@
 
 #include "gtest/gtest.h"
 #include "nlohmann/json.hpp"
+#include "tests/cli/test_directory.h"
 
 namespace ceres_gait {
 namespace {
@@ -47,25 +48,8 @@ ToolRun RunTool(
   return run;
 }
 
-class CliTest : public ::testing::Test {
+class CliTest : public TestDirectory {
  protected:
-  void SetUp() override {
-    directory_ =
-        fs::temp_directory_path() /
-        ("ceres_gait_cli_test_" + std::to_string(getpid()) + "_" +
-         ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(directory_);
-    fs::create_directories(directory_);
-  }
-  void TearDown() override { fs::remove_all(directory_); }
-
-  std::string Path(const std::string& name) const {
-    return (directory_ / name).string();
-  }
-  std::string WriteFile(const std::string& name, const std::string& text) {
-    std::ofstream(Path(name)) << text;
-    return Path(name);
-  }
   // Runs a command that must fail with a usage error and write nothing.
   void ExpectUsageError(const std::string& arguments,
                         const std::string& expected_in_message) {
@@ -79,8 +63,6 @@ class CliTest : public ::testing::Test {
         << "one line: " << run.output;
     EXPECT_FALSE(fs::exists(output_dir)) << arguments;
   }
-
-  fs::path directory_;
 };
 
 nlohmann::json ReadJson(const std::string& path) {

@@ -22,6 +22,7 @@
 
 #include "gtest/gtest.h"
 #include "nlohmann/json.hpp"
+#include "tests/cli/test_directory.h"
 #include "tests/cli/tool_process.h"
 
 namespace ceres_gait {
@@ -30,25 +31,11 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-class ReliabilityTest : public ::testing::Test {
+class ReliabilityTest : public TestDirectory {
  protected:
   void SetUp() override {
     ASSERT_FALSE(ToolBinary().empty()) << "CERES_GAIT_BINARY is not set";
-    directory_ =
-        fs::temp_directory_path() /
-        ("ceres_gait_reliability_" + std::to_string(getpid()) + "_" +
-         ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(directory_);
-    fs::create_directories(directory_);
-  }
-  void TearDown() override { fs::remove_all(directory_); }
-
-  std::string Path(const std::string& name) const {
-    return (directory_ / name).string();
-  }
-  std::string WriteFile(const std::string& name, const std::string& text) {
-    std::ofstream(Path(name)) << text;
-    return Path(name);
+    TestDirectory::SetUp();
   }
   ToolResult Run(const std::string& arguments,
                  const std::string& shell_prefix = "") {
@@ -56,7 +43,6 @@ class ReliabilityTest : public ::testing::Test {
         arguments, Path("log_" + std::to_string(runs_++)), shell_prefix);
   }
 
-  fs::path directory_;
   int runs_ = 0;
 };
 
