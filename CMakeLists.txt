@@ -8,6 +8,8 @@ endif()
 
 option(CERES_GAIT_BUILD_EXAMPLES "Build the examples" ON)
 option(CERES_GAIT_BUILD_BENCHMARKS "Build bench/" ON)
+# libFuzzer harnesses of the parsers, tests/fuzz/ (clang; scripts/fuzz.sh).
+option(CERES_GAIT_BUILD_FUZZERS "Build the fuzz harnesses (clang)" OFF)
 include(CTest)
 
 find_package(Ceres 2.1 REQUIRED)
@@ -115,6 +117,9 @@ if(CERES_GAIT_BUILD_BENCHMARKS)
 endif()
 if(BUILD_TESTING)
   add_subdirectory(tests)
+endif()
+if(CERES_GAIT_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
 endif()
 
 # ---- install and export -----------------------------------------------------
