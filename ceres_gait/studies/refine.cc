@@ -182,7 +182,7 @@ bool ReadCollocationResult(const std::string& result_path,
     *error = file + ": not a collocation result (problem, knots missing)";
     return false;
   }
-  if (root.value("method", "") == "multiple_shooting") {
+  if (root.value("method", json()) == "multiple_shooting") {
     *error = file + ": a multiple-shooting result, not a collocation result";
     return false;
   }
@@ -367,7 +367,8 @@ bool ParseShootingResult(const std::string& file,
                          ProblemSpec* spec,
                          ShootingSolution* solution,
                          std::string* error) {
-  if (!root.is_object() || root.value("method", "") != "multiple_shooting") {
+  if (!root.is_object() ||
+      root.value("method", json()) != "multiple_shooting") {
     *error = file + ": not a multiple-shooting result (method)";
     return false;
   }
@@ -541,7 +542,8 @@ bool IsShootingResult(const std::string& result_path) {
   json root;
   std::string error;
   return ReadJsonFile(ResultFile(result_path), &root, &error) &&
-         root.is_object() && root.value("method", "") == "multiple_shooting";
+         root.is_object() &&
+         root.value("method", json()) == "multiple_shooting";
 }
 
 bool ReadRefinement(const std::string& result_path,
