@@ -2,8 +2,6 @@
 // all-or-nothing write of a result's files (ceres_gait/io/atomic_file.h).
 #include "ceres_gait/io/input_limits.h"
 
-#include <unistd.h>
-
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -12,6 +10,7 @@
 #include "ceres_gait/io/atomic_file.h"
 #include "ceres_gait/transcription/builtin_problems.h"
 #include "gtest/gtest.h"
+#include "tests/cli/test_directory.h"
 
 namespace ceres_gait {
 namespace {
@@ -25,17 +24,8 @@ std::string ReadText(const std::string& path) {
   return text.str();
 }
 
-class InputLimitsTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    directory_ = fs::temp_directory_path() /
-                 ("ceres_gait_input_limits_" + std::to_string(getpid()));
-    fs::remove_all(directory_);
-    fs::create_directories(directory_);
-  }
-  void TearDown() override { fs::remove_all(directory_); }
-  fs::path directory_;
-};
+// A fresh directory_ per test.
+using InputLimitsTest = TestDirectory;
 
 TEST_F(InputLimitsTest, TheEstimateGrowsWithTheKnotsAndTheModel) {
   ProblemSpec hopper, biped;
