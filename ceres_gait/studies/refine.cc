@@ -41,7 +41,7 @@ bool ReadJsonFile(const std::string& file, json* result, std::string* error) {
   }
   try {
     *result = json::parse(stream);
-  } catch (const json::exception& parse_error) {
+  } catch (const std::exception& parse_error) {
     *error = file + ": JSON: " + parse_error.what();
     return false;
   }
