@@ -75,7 +75,7 @@ bool ReadInitialGuess(const std::string& path,
   json root;
   try {
     root = json::parse(file);
-  } catch (const json::exception& parse_error) {
+  } catch (const std::exception& parse_error) {
     *error = source + ": JSON: " + parse_error.what();
     return false;
   }
