@@ -85,7 +85,10 @@ bool LoadSpec(const ParsedCommandLine& command_line,
   }
   const std::string label =
       command_line.set_flags.empty() ? source : source + " with the flags";
-  return ParseProblemSpec(document.dump(), label, spec, error) &&
+  // A flag's bytes that are not UTF-8 are replaced, not an exception.
+  const std::string text_with_flags =
+      document.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  return ParseProblemSpec(text_with_flags, label, spec, error) &&
          CheckProblemSize(*spec, /*solves_at_once=*/1, error);
 }
 
