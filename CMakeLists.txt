@@ -8,6 +8,8 @@ endif()
 
 option(CERES_GAIT_BUILD_EXAMPLES "Build the examples" ON)
 option(CERES_GAIT_BUILD_BENCHMARKS "Build bench/" ON)
+# libFuzzer harnesses of the parsers, tests/fuzz/ (clang; scripts/fuzz.sh).
+option(CERES_GAIT_BUILD_FUZZERS "Build the fuzz harnesses (clang)" OFF)
 include(CTest)
 
 find_package(Ceres 2.1 REQUIRED)
@@ -117,6 +119,7 @@ add_library(ceres_gait
   ceres_gait/io/result_writer.cc
   ceres_gait/io/result_reader.cc
   ceres_gait/io/shooting_result_reader.cc
+  ceres_gait/io/input_limits.cc
   # studies/
   ceres_gait/studies/passive_comparison.cc
   ceres_gait/studies/apex_sweep.cc
@@ -151,6 +154,7 @@ add_executable(ceres_gait_cli
   apps/ceres_gait/plot_command.cc
   apps/ceres_gait/report_command.cc
   apps/ceres_gait/progress.cc
+  apps/ceres_gait/last_resort.cc
 )
 # The plotting and report scripts: installed under share/ceres_gait/scripts,
 # found there relative to the installed binary, else in the source tree
@@ -175,6 +179,9 @@ if(CERES_GAIT_BUILD_BENCHMARKS)
 endif()
 if(BUILD_TESTING)
   add_subdirectory(tests)
+endif()
+if(CERES_GAIT_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
 endif()
 
 # ---- install and export -----------------------------------------------------

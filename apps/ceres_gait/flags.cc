@@ -5,6 +5,8 @@
 #include <sstream>
 
 #include "apps/ceres_gait/commands.h"
+#include "ceres_gait/io/input_limits.h"
+#include "ceres_gait/transcription/builtin_problems.h"
 #include "ceres_gait/transcription/loss_functions.h"
 #include "ceres_gait/transcription/scheme.h"
 #include "gflags/gflags.h"
@@ -87,7 +89,7 @@ DEFINE_int32(restarts,
              "is kept (default: the problem's).");
 DEFINE_int32(jobs,
              1,
-             "Starts solved in parallel (each with num_threads / jobs "
+             "Starts solved in parallel (each with num_threads "
              "threads); refine SWEEP_DIR: refinements solved in parallel.");
 DEFINE_bool(limits,
             true,
@@ -551,6 +553,7 @@ bool ShootingFlags(ShootingOptions* options, std::string* error) {
     *error = "--substeps=" + std::to_string(FLAGS_substeps) + ": must be >= 1";
     return false;
   }
+  if (!CheckShootingGrid(FLAGS_intervals, FLAGS_substeps, error)) return false;
   if (FLAGS_iterations_per_solve < 1) {
     *error =
         "--iterations_per_solve=" + std::to_string(FLAGS_iterations_per_solve) +

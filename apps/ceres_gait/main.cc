@@ -4,9 +4,10 @@
 //
 // Exit codes: 0 usable; 1 solved but not usable (the result is still
 // written and marked usable: false); 2 usage or input error (nothing
-// written); 3 runtime failure: a write failed, or SIGINT / SIGTERM stopped
+// written); 3 runtime failure: a write failed, SIGINT / SIGTERM stopped
 // the command (interrupt.h: what was solved is written, the interrupted
-// solve marked usable: false with message "interrupted").
+// solve marked usable: false with message "interrupted"), or anything
+// unexpected (last_resort.h).
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -18,6 +19,7 @@
 #include "apps/ceres_gait/commands.h"
 #include "apps/ceres_gait/flags.h"
 #include "apps/ceres_gait/interrupt.h"
+#include "apps/ceres_gait/last_resort.h"
 #include "apps/ceres_gait/plot_command.h"
 #include "apps/ceres_gait/progress.h"
 #include "apps/ceres_gait/report_command.h"
@@ -25,6 +27,7 @@
 #include "ceres_gait/homotopy/homotopy_solver.h"
 #include "ceres_gait/homotopy/multi_start.h"
 #include "ceres_gait/io/atomic_file.h"
+#include "ceres_gait/io/input_limits.h"
 #include "ceres_gait/io/provenance.h"
 #include "ceres_gait/io/result_reader.h"
 #include "ceres_gait/io/result_writer.h"
@@ -113,7 +116,13 @@ bool LoadSpec(const ParsedCommandLine& command_line,
   }
   const std::string label =
       command_line.set_flags.empty() ? source : source + " with the flags";
-  if (!ParseProblemSpec(document.dump(), label, spec, error)) return false;
+  // A flag's bytes that are not UTF-8 are replaced, not an exception.
+  const std::string text_with_flags =
+      document.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  if (!ParseProblemSpec(text_with_flags, label, spec, error) ||
+      !CheckProblemSize(*spec, /*solves_at_once=*/1, error)) {
+    return false;
+  }
   spec->homotopy.stop_requested = StopFlag();
   if (!Quiet()) spec->homotopy.progress = StageProgressToStderr();
   return true;
@@ -123,6 +132,11 @@ int Solve(const ParsedCommandLine& command_line) {
   ProblemSpec spec;
   std::string error;
   if (!LoadSpec(command_line, &spec, &error)) return UsageError(error);
+  const std::string output_dir =
+      OutputDirectory(command_line.set_flags, spec.name);
+  if (!CheckOutputDirectory(output_dir, "--output_dir", &error)) {
+    return UsageError(error);
+  }
   std::unique_ptr<Trajectory> initial_guess;
   if (!InitialGuessPath().empty()) {
     ModelDescription model;
@@ -150,8 +164,6 @@ int Solve(const ParsedCommandLine& command_line) {
   }
   const GaitProblem* problem = solved.problem.get();
   const HomotopySummary& summary = solved.summary;
-  const std::string output_dir =
-      OutputDirectory(command_line.set_flags, spec.name);
   if (!WriteResult(
           *problem, summary, output_dir, &error, solved.start, solved.starts)) {
     std::cerr << "ceres_gait: " << error << "\n";
@@ -779,6 +791,12 @@ int Main(int argc, char** argv) {
     std::cerr << GeneralHelp();
     return kUsageError;
   }
+  if (command_line.set_flags.count("output_dir") &&
+      !CheckOutputDirectory(OutputDirectory(command_line.set_flags, ""),
+                            "--output_dir",
+                            &error)) {
+    return UsageError(error);
+  }
   SetUpLogging(/*show_warnings=*/Verbosity() >= 3);
   InstallStopHandlers();
   int status = kRuntimeFailure;
@@ -799,6 +817,9 @@ int Main(int argc, char** argv) {
 }  // namespace ceres_gait
 
 int main(int argc, char** argv) {
-  google::InitGoogleLogging(argv[0]);
-  return ceres_gait::cli::Main(argc, argv);
+  return ceres_gait::cli::RunWithLastResort([argc, argv] {
+    google::InitGoogleLogging(argv[0]);
+    FLAGS_logtostderr = true;
+    return ceres_gait::cli::Main(argc, argv);
+  });
 }

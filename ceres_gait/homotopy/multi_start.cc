@@ -149,8 +149,6 @@ bool SolveFromStarts(const ProblemSpec& spec,
   std::vector<char> built(num_starts, 0);
   for (int i = 0; i < num_starts; ++i) {
     specs[i] = initial_guess != nullptr ? spec : GenericStartSpec(spec, i);
-    specs[i].homotopy.num_threads =
-        std::max(1, spec.homotopy.num_threads / jobs);
     if (num_starts > 1) {
       specs[i].homotopy.progress_label += "start " + std::to_string(i);
     }

@@ -76,7 +76,7 @@ bool ReadInitialGuess(const std::string& path,
   json root;
   try {
     root = json::parse(file);
-  } catch (const json::parse_error& parse_error) {
+  } catch (const std::exception& parse_error) {
     *error = source + ": JSON: " + parse_error.what();
     return false;
   }
@@ -87,7 +87,8 @@ bool ReadInitialGuess(const std::string& path,
     return false;
   }
   const json& result_model = root["model"];
-  if (result_model.value("name", "") != model.name ||
+  if (!result_model.is_object() ||
+      result_model.value("name", json()) != json(model.name) ||
       result_model.value("coordinates", json()) != json(model.coordinates) ||
       result_model.value("inputs", json()) != json(model.inputs) ||
       result_model.value("contact_forces", json()) !=

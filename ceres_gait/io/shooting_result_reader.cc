@@ -203,7 +203,7 @@ bool ReadJsonFile(const std::string& file, json* result, std::string* error) {
   }
   try {
     *result = json::parse(stream);
-  } catch (const json::parse_error& parse_error) {
+  } catch (const std::exception& parse_error) {
     *error = file + ": JSON: " + parse_error.what();
     return false;
   }
@@ -215,7 +215,8 @@ bool ParseShootingResult(const std::string& file,
                          ProblemSpec* spec,
                          ShootingSolution* solution,
                          std::string* error) {
-  if (!root.is_object() || root.value("method", "") != "multiple_shooting") {
+  if (!root.is_object() ||
+      root.value("method", json()) != "multiple_shooting") {
     *error = file + ": not a multiple-shooting result (method)";
     return false;
   }
@@ -253,7 +254,8 @@ bool IsShootingResult(const std::string& result_path) {
   json root;
   std::string error;
   return ReadJsonFile(ResultJsonFile(result_path), &root, &error) &&
-         root.is_object() && root.value("method", "") == "multiple_shooting";
+         root.is_object() &&
+         root.value("method", json()) == "multiple_shooting";
 }
 
 }  // namespace ceres_gait

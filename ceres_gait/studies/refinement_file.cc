@@ -130,7 +130,7 @@ bool ReadCollocationResult(const std::string& result_path,
     *error = file + ": not a collocation result (problem, knots missing)";
     return false;
   }
-  if (root.value("method", "") == "multiple_shooting") {
+  if (root.value("method", json()) == "multiple_shooting") {
     *error = file + ": a multiple-shooting result, not a collocation result";
     return false;
   }

@@ -189,8 +189,8 @@ ProblemSpec SpeedSweep::PointSpec(Scheme scheme, double speed) const {
   spec.scheme = scheme;
   spec.speed = speed;
   spec.scheme_continuation = false;  // the sweep continues PT from BE
-  spec.homotopy.num_threads =
-      std::max(1, options_.problem.homotopy.num_threads / options_.jobs);
+  // Every solve keeps the problem's threads, whatever options_.jobs: Ceres's
+  // sums with another thread count change the points.
   return spec;
 }
 
@@ -775,7 +775,6 @@ bool MergeSpeedSweeps(const std::vector<std::string>& parts,
     *error = "sweep --merge: give the parts (sweep files or directories)";
     return false;
   }
-  if (!MakeDirectories(output_dir, error)) return false;
   const fs::path output = fs::absolute(output_dir).lexically_normal();
   *result = SpeedSweepResult();
   std::map<std::pair<Scheme, long long>, SpeedSweepPoint> merged;
@@ -813,8 +812,9 @@ bool MergeSpeedSweeps(const std::vector<std::string>& parts,
   }
   for (const auto& [key, point] : merged) result->points.push_back(point);
   FindSweepTransitions(result);
-  return WriteFileAtomically(
-      output_dir + "/sweep.json", SpeedSweepJson(*result), error);
+  return MakeDirectories(output_dir, error) &&
+         WriteFileAtomically(
+             output_dir + "/sweep.json", SpeedSweepJson(*result), error);
 }
 
 std::string SpeedSweepTable(const SpeedSweepResult& result) {

@@ -121,7 +121,7 @@ bool ParseProblemDocument(const std::string& text,
   if (!LooksLikeJson(text)) return ParseYaml(text, source, document, error);
   try {
     *document = json::parse(text);
-  } catch (const json::parse_error& parse_error) {
+  } catch (const json::exception& parse_error) {
     *error = source + ": JSON: " + parse_error.what();
     return false;
   }

@@ -199,11 +199,15 @@ TEST_F(CliInterfaceTest, ResultRecordsProvenanceAndNewerFormatsAreRefused) {
   EXPECT_TRUE(Contains(merge.err, "format_version 7 is newer")) << merge.err;
 }
 
-TEST_F(CliInterfaceTest, AFailedWriteIsARuntimeFailure) {
+// An output directory that cannot be made is refused before any work (exit
+// 2, ReliabilityTest); a write that fails during the run (a full disk, a
+// file-size limit) is a runtime failure, exit 3:
+// ReliabilityTest.FileSizeLimitKeepsThePreviousResult.
+TEST_F(CliInterfaceTest, AnUnwritableOutputDirectoryIsRefusedBeforeWork) {
   const std::string file = WriteFile("a_file", "not a directory");
   const ToolOutput run =
       Tool("solve hopper_passive --h=0.5 --output_dir=" + file + "/result_dir");
-  EXPECT_EQ(run.exit_code, 3) << run.err;
+  EXPECT_EQ(run.exit_code, 2) << run.err;
   EXPECT_TRUE(Contains(run.err, "result_dir")) << run.err;
 }
 

@@ -70,8 +70,6 @@ class CliTest : public ScratchDirectoryTest {
         << "one line: " << run.output;
     EXPECT_FALSE(fs::exists(output_dir)) << arguments;
   }
-
-  fs::path directory_;
 };
 
 nlohmann::json ReadJson(const std::string& path) {
