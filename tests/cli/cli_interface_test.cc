@@ -20,7 +20,7 @@
 
 #include "gtest/gtest.h"
 #include "nlohmann/json.hpp"
-#include "tests/cli/scratch_directory_test.h"
+#include "tests/cli/test_directory.h"
 
 namespace ceres_gait {
 namespace {
@@ -45,11 +45,11 @@ struct ToolOutput {
   std::string err;  // stderr
 };
 
-class CliInterfaceTest : public ScratchDirectoryTest {
+class CliInterfaceTest : public TestDirectory {
  protected:
   void SetUp() override {
     ASSERT_FALSE(Binary().empty()) << "CERES_GAIT_BINARY is not set";
-    ScratchDirectoryTest::SetUp();
+    TestDirectory::SetUp();
   }
 
   // Runs the binary with stdout and stderr apart.

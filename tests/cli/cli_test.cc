@@ -17,7 +17,7 @@
 
 #include "gtest/gtest.h"
 #include "nlohmann/json.hpp"
-#include "tests/cli/scratch_directory_test.h"
+#include "tests/cli/test_directory.h"
 
 namespace ceres_gait {
 namespace {
@@ -50,7 +50,7 @@ ToolRun RunTool(
   return run;
 }
 
-class CliTest : public ScratchDirectoryTest {
+class CliTest : public TestDirectory {
  protected:
   // Runs a command that must fail with a usage error and write nothing
   // (into --output_dir, for the commands that take it).

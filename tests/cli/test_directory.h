@@ -26,9 +26,11 @@ class TestDirectory : public ::testing::Test {
   }
   void TearDown() override { std::filesystem::remove_all(directory_); }
 
+  // The path of `name` in the test's directory.
   std::string Path(const std::string& name) const {
     return (directory_ / name).string();
   }
+  // Writes `text` to Path(name) and returns that path.
   std::string WriteFile(const std::string& name, const std::string& text) {
     std::ofstream(Path(name)) << text;
     return Path(name);
