@@ -50,6 +50,7 @@ ceres_gait_add_test(speed_sweep_reference_test
 ceres_gait_add_test(loss_functions_test transcription/loss_functions_test.cc)
 ceres_gait_add_test(tracking_loss_test transcription/tracking_loss_test.cc)
 ceres_gait_add_test(user_model_test transcription/user_model_test.cc)
+ceres_gait_add_test(trajectory_blocks_test transcription/trajectory_blocks_test.cc)
 ceres_gait_add_test(gait_nlp_test transcription/gait_nlp_test.cc)
 # shooting/
 ceres_gait_add_test(hybrid_simulation_test shooting/hybrid_simulation_test.cc)
