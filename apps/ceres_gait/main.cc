@@ -817,6 +817,11 @@ int Main(int argc, char** argv) {
 }  // namespace ceres_gait
 
 int main(int argc, char** argv) {
+  // Progress goes to stderr while tables and verdicts go to stdout; line
+  // buffering keeps their lines whole when both go to one pipe or log file
+  // (`> log 2>&1`), where stdout would otherwise be flushed in 4 KiB blocks
+  // that cut lines.
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);
   return ceres_gait::cli::RunWithLastResort([argc, argv] {
     google::InitGoogleLogging(argv[0]);
     FLAGS_logtostderr = true;
