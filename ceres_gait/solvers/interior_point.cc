@@ -157,6 +157,7 @@ class InteriorPoint {
   VectorXd d_, gradient_;  // d(v), grad f (v-space)
   double mu_ = 0.1, tau_ = 0.99;
   double delta_w_last_ = 0.0;
+  bool last_iteration_corrected_ = false;
   double delta_w_ = 0.0;
   std::vector<std::pair<double, double>> filter_;
   double theta_max_ = 0.0, theta_min_ = 0.0;
@@ -698,13 +699,23 @@ bool InteriorPoint::FactorizeWithInertiaCorrection() {
     return options_.dual_regularization +
            options_.delta_c_bar * std::pow(mu_, options_.kappa_c);
   };
-  bool regular = factorize();
-  if (!regular) {
-    delta_c = singular_delta_c();
-    regular = factorize();
+  // With inertia_memory, an iteration after one that needed delta_w > 0
+  // starts at kappa_w_minus times it (no try at delta_w = 0).
+  const bool start_corrected =
+      options_.inertia_memory && last_iteration_corrected_ &&
+      options_.kappa_w_minus * delta_w_last_ >= options_.delta_w_min;
+  last_iteration_corrected_ = false;
+  if (!start_corrected) {
+    bool regular = factorize();
+    if (!regular) {
+      delta_c = singular_delta_c();
+      regular = factorize();
+    }
+    if (regular && kkt_.InertiaIsCorrect()) return true;
   }
-  if (regular && kkt_.InertiaIsCorrect()) return true;
   ++summary_->num_inertia_corrections;
+  last_iteration_corrected_ = true;
+  bool regular = false;
   delta_w_ = delta_w_last_ == 0.0
                  ? options_.delta_w_first
                  : std::max(options_.delta_w_min,

@@ -160,6 +160,11 @@ struct InteriorPointOptions {
   double kappa_w_plus = 8.0;
   double kappa_w_plus_first = 100.0;
   double delta_c_bar = 1e-8;
+  // After an iteration that needed delta_w > 0, start the next one's
+  // correction at kappa_w_minus times that delta_w instead of trying
+  // delta_w = 0 first (IPOPT tries 0 every iteration). Saves a
+  // factorisation per iteration where the Hessian stays indefinite.
+  bool inertia_memory = true;
   double kappa_c = 0.25;
   // Static regularisation of every factorisation, delta_w += primal_
   // regularization and delta_c += dual_regularization, so that the KKT
@@ -173,9 +178,9 @@ struct InteriorPointOptions {
   int refinement_steps = 10;
   // The KKT ordering (kkt_system.h). Measured on the biped (N = 40, v =
   // 0.3, backward Euler): kPrimalFirst 270 iterations, COT 0.03945, factor
-  // nonzeros 374k; kAmd (3x less fill) 428 iterations and another local
-  // optimum, COT 0.05578: its dual-first pivots (-delta_c) lose accuracy
-  // the refinement does not recover.
+  // nonzeros 374k (232k since the slack rows go first); kAmd (131k) 428
+  // iterations and another local optimum, COT 0.05578: its dual-first
+  // pivots (-delta_c) lose accuracy the refinement does not recover.
   KktOrdering kkt_ordering = KktOrdering::kPrimalFirst;
 
   // Print one line per iteration to stdout.

@@ -27,23 +27,50 @@ void KktSystem::ComputeOrdering(const std::vector<int>& hessian_rows,
                                 const std::vector<int>& jacobian_rows,
                                 const std::vector<int>& jacobian_columns) {
   const int np = num_primal_;
-  // The primal graph: W's pattern, the diagonal and every pair of columns
-  // that share a Jacobian row.
   std::vector<std::vector<int>> columns_of_row(num_dual_);
   for (size_t e = 0; e < jacobian_rows.size(); ++e) {
     columns_of_row[jacobian_rows[e]].push_back(jacobian_columns[e]);
   }
+  for (std::vector<int>& columns : columns_of_row) {
+    std::sort(columns.begin(), columns.end());
+    columns.erase(std::unique(columns.begin(), columns.end()), columns.end());
+  }
+  // Private columns: in one Jacobian row and without an off-diagonal
+  // Hessian entry (a slack). Such a row (its private columns first) is
+  // eliminated first.
+  std::vector<int> rows_of_column(np, 0);
+  for (const std::vector<int>& columns : columns_of_row) {
+    for (int j : columns) ++rows_of_column[j];
+  }
+  std::vector<bool> coupled(np, false);
+  for (size_t e = 0; e < hessian_rows.size(); ++e) {
+    if (hessian_rows[e] != hessian_columns[e]) {
+      coupled[hessian_rows[e]] = coupled[hessian_columns[e]] = true;
+    }
+  }
+  const auto is_private = [&](int j) {
+    return rows_of_column[j] == 1 && !coupled[j];
+  };
+  std::vector<bool> private_row(num_dual_, false);
+  for (int i = 0; i < num_dual_; ++i) {
+    for (int j : columns_of_row[i]) {
+      if (is_private(j)) private_row[i] = true;
+    }
+  }
+  // The primal graph: W's pattern, the diagonal and every pair of columns
+  // that share a Jacobian row, private columns left out.
   std::vector<Eigen::Triplet<double, int>> edges;
   for (int j = 0; j < np; ++j) edges.emplace_back(j, j, 1.0);
   for (size_t e = 0; e < hessian_rows.size(); ++e) {
     edges.emplace_back(hessian_rows[e], hessian_columns[e], 1.0);
     edges.emplace_back(hessian_columns[e], hessian_rows[e], 1.0);
   }
-  for (std::vector<int>& columns : columns_of_row) {
-    std::sort(columns.begin(), columns.end());
-    columns.erase(std::unique(columns.begin(), columns.end()), columns.end());
+  for (const std::vector<int>& columns : columns_of_row) {
     for (int a : columns) {
-      for (int b : columns) edges.emplace_back(a, b, 1.0);
+      if (is_private(a)) continue;
+      for (int b : columns) {
+        if (!is_private(b)) edges.emplace_back(a, b, 1.0);
+      }
     }
   }
   Matrix graph(np, np);
@@ -56,10 +83,6 @@ void KktSystem::ComputeOrdering(const std::vector<int>& hessian_rows,
   // out, or every row would wait for them at the end and fill in.
   std::vector<int> rank(np);
   for (int k = 0; k < np; ++k) rank[order.indices()[k]] = k;
-  std::vector<int> rows_of_column(np, 0);
-  for (const std::vector<int>& columns : columns_of_row) {
-    for (int j : columns) ++rows_of_column[j];
-  }
   const double average =
       static_cast<double>(jacobian_rows.size()) / std::max(1, np);
   const auto dense = [&](int j) {
@@ -70,6 +93,14 @@ void KktSystem::ComputeOrdering(const std::vector<int>& hessian_rows,
   position_.assign(np + num_dual_, -1);
   int next = 0;
   for (int i = 0; i < num_dual_; ++i) {
+    if (!private_row[i]) continue;
+    for (int j : columns_of_row[i]) {
+      if (is_private(j)) position_[j] = next++;
+    }
+    position_[np + i] = next++;
+  }
+  for (int i = 0; i < num_dual_; ++i) {
+    if (private_row[i]) continue;
     if (columns_of_row[i].empty()) {
       position_[np + i] = next++;
       continue;
@@ -88,6 +119,7 @@ void KktSystem::ComputeOrdering(const std::vector<int>& hessian_rows,
   }
   for (int k = 0; k < np; ++k) {
     const int j = order.indices()[k];
+    if (position_[j] >= 0) continue;  // private, placed already
     position_[j] = next++;
     for (int i : rows_after[j]) position_[np + i] = next++;
   }

@@ -15,10 +15,15 @@
 // K (delta_c > 0 and W + D + delta_w I positive definite) in any order, but
 // a dual row eliminated before its columns has the pivot -delta_c, and the
 // growth (1 / delta_c) costs accuracy. kPrimalFirst (the default of the
-// interior point): AMD on the primal graph of W + J^T J, and every dual row
-// placed right
-// after the last of its primal columns in that order, dense columns (in more
-// than max(50, 10 x the average) rows: a free time step) left out. A dual
+// interior point): first every row that has a private column (one in that
+// row alone, without off-diagonal Hessian entries: an inequality's slack s
+// with the diagonal Sigma_s > 0), its private columns then the row, so the
+// pivots are Sigma_s and -delta_c - 1 / Sigma_s (< 0 without any delta_c),
+// and the row's other columns get J_r^T J_r / (1 / Sigma_s + delta_c), the
+// pattern of J^T J (no fill beyond it); then AMD on the primal graph of
+// W + J^T J (private columns left out), and every other dual row placed
+// right after the last of its primal columns in that order, dense columns
+// (in more than max(50, 10 x the average) rows: a free time step) left out. A dual
 // pivot is then taken only after its (sparse) primal neighbours, so it is the
 // Schur complement
 //   -delta_c - J_i (W + D + delta_w I)^{-1} J_i^T   (restricted)
@@ -28,8 +33,10 @@
 // its inertia is that of K (Sylvester), read off the signs of d, which is
 // what the interior point's inertia correction needs: (n_p, n_d, 0) exactly
 // when the reduced Hessian is positive definite and J has full row rank.
-// Measured fill (biped, N = 40: K has 115k nonzeros in its lower triangle):
-// kAmd 131k in L, kPrimalFirst 374k.
+// Measured fill (biped, N = 40, backward Euler: K has 115k nonzeros in its
+// lower triangle): kAmd 131k in L; kPrimalFirst 374k with the inequality
+// rows placed like the others, 232k with them first (the same iterations
+// and optimum, 3.2 times less factorisation time).
 // The symbolic analysis (elimination tree, column counts) is done once per
 // pattern (Eigen::SimplicialLDLT with the ordering applied beforehand);
 // Factorize assembles the values into the fixed pattern and factorises.

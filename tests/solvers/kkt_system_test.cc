@@ -175,6 +175,47 @@ TEST(KktSystem, RankDeficientJacobianIsSingularWithoutDeltaC) {
   ExpectMatchesDense(kkt, 0.0, 1e-2, KktOrdering::kAmd);
 }
 
+// An inequality row's slack: a column in that row alone (coefficient -1)
+// with only a diagonal Hessian entry (the barrier's Sigma). The primal-first
+// order eliminates such a row and its slack before everything else; the
+// solve and the inertia still match the dense reference, with delta_c = 0 and
+// for an indefinite W.
+RandomKkt WithSlackRows(RandomKkt kkt, int slack_rows) {
+  const int first = kkt.n;
+  for (int r = 0; r < slack_rows; ++r) {
+    const int column = first + r;
+    kkt.jacobian_rows.push_back(kkt.m - 1 - r);
+    kkt.jacobian_columns.push_back(column);
+    kkt.jacobian.push_back(-1.0);
+    kkt.hessian_rows.push_back(column);
+    kkt.hessian_columns.push_back(column);
+    kkt.hessian.push_back(0.0);
+    kkt.diagonal.push_back(r % 2 == 0 ? 1e3 : 1e-3);  // active and inactive
+  }
+  kkt.n += slack_rows;
+  return kkt;
+}
+
+TEST(KktSystem, SlackRowsFirstMatchTheDenseSolveAndInertia) {
+  for (unsigned seed = 31; seed <= 35; ++seed) {
+    SCOPED_TRACE(seed);
+    const RandomKkt definite = WithSlackRows(MakeRandomKkt(9, 5, 6.0, seed), 3);
+    ExpectMatchesDense(definite, 0.0, 0.0, KktOrdering::kPrimalFirst);
+    KktSystem system;
+    Analyze(definite, KktOrdering::kPrimalFirst, &system);
+    ASSERT_TRUE(system.Factorize(definite.hessian.data(),
+                                 definite.jacobian.data(),
+                                 definite.diagonal.data(),
+                                 0.0,
+                                 0.0));
+    EXPECT_TRUE(system.InertiaIsCorrect());
+    const RandomKkt indefinite =
+        WithSlackRows(MakeRandomKkt(10, 4, -1.5, seed), 2);
+    ExpectMatchesDense(indefinite, 0.0, 1e-3, KktOrdering::kPrimalFirst);
+    ExpectMatchesDense(indefinite, 50.0, 1e-3, KktOrdering::kPrimalFirst);
+  }
+}
+
 // Iterative refinement against K without its regularisation: the solution
 // of the unregularised system from a factorisation with delta_w = delta_c =
 // 1e-6.
