@@ -199,10 +199,11 @@ DEFINE_string(ipopt_hessian,
               "The IPOPT peer's Hessian of the Lagrangian: limited_memory "
               "(quasi-Newton) or exact (central differences of the exact "
               "Jacobians, IpoptPeerOptions::exact_hessian).");
-DEFINE_string(ceres_gait_hessian,
-              "central",
-              "The interior-point core's Hessian differences: central or "
-              "forward (GaitNlpOptions::hessian_differences).");
+DEFINE_string(hessian_differences,
+              "forward",
+              "The exact Hessian's differences of the exact Jacobians, for "
+              "the interior-point core and IPOPT's exact Hessian alike: "
+              "forward or central (GaitNlpOptions::hessian_differences).");
 DEFINE_double(cross_starts,
               0.0,
               "> 0: where both solvers ran a case, also solve it once more "
@@ -251,7 +252,7 @@ const std::vector<std::string>& BenchFlags() {
       "mesh_continuation_knots",
       "mesh_initial_relaxation",
       "ipopt_hessian",
-      "ceres_gait_hessian",
+      "hessian_differences",
       "cross_starts",
       "time_limit",
       "json"};
@@ -595,7 +596,7 @@ Figures InteriorPointFigures(
   figures.kkt_error = summary.kkt_error;
   figures.message = summary.message;
   figures.hessian =
-      FLAGS_ceres_gait_hessian == "forward" ? "exact_fd_fwd" : "exact_fd";
+      FLAGS_hessian_differences == "forward" ? "exact_fd_fwd" : "exact_fd";
   return figures;
 }
 
@@ -632,7 +633,7 @@ Run SolveOnce(const Case& c) {
   }
   if (c.solver == "ceres_gait") {
     ceres_gait::InteriorPointHomotopyOptions options;
-    options.nlp.hessian_differences = FLAGS_ceres_gait_hessian;
+    options.nlp.hessian_differences = FLAGS_hessian_differences;
     ceres_gait::InteriorPointHomotopySummary summary;
     ceres_gait::SolveInteriorPointHomotopy(options, problem.get(), &summary);
     run.wall_s =
@@ -646,6 +647,7 @@ Run SolveOnce(const Case& c) {
 #ifdef CERES_GAIT_HAVE_IPOPT
   ceres_gait::IpoptPeerOptions options;
   options.exact_hessian = FLAGS_ipopt_hessian == "exact";
+  options.hessian_differences = FLAGS_hessian_differences;
   ceres_gait::IpoptPeerSummary summary;
   ceres_gait::SolveWithIpopt(options, problem.get(), &summary);
   run.wall_s =
@@ -660,7 +662,10 @@ Run SolveOnce(const Case& c) {
   run.figures.jacobian_evaluations = summary.jacobian_evaluations;
   run.figures.callbacks_s = summary.evaluation_time_s;
   run.figures.message = summary.message;
-  run.figures.hessian = options.exact_hessian ? "exact_fd" : "limited_memory";
+  run.figures.hessian =
+      !options.exact_hessian                     ? "limited_memory"
+      : options.hessian_differences == "forward" ? "exact_fd_fwd"
+                                                 : "exact_fd";
   run.solution = problem->trajectory();
 #endif
   return run;
@@ -1234,9 +1239,9 @@ int main(int argc, char** argv) {
     UsageError("--ipopt_hessian=" + FLAGS_ipopt_hessian +
                ": must be limited_memory or exact");
   }
-  if (FLAGS_ceres_gait_hessian != "central" &&
-      FLAGS_ceres_gait_hessian != "forward") {
-    UsageError("--ceres_gait_hessian=" + FLAGS_ceres_gait_hessian +
+  if (FLAGS_hessian_differences != "central" &&
+      FLAGS_hessian_differences != "forward") {
+    UsageError("--hessian_differences=" + FLAGS_hessian_differences +
                ": must be central or forward");
   }
   if (!(FLAGS_cross_starts >= 0.0)) {

@@ -36,6 +36,7 @@ GaitNlpOptions NlpOptionsOf(const IpoptPeerOptions& options) {
   nlp.cost_formulation = options.cost_formulation;
   nlp.slack_margin = options.slack_margin;
   nlp.hessian_step = options.hessian_step;
+  nlp.hessian_differences = options.hessian_differences;
   return nlp;
 }
 

@@ -85,6 +85,7 @@
 #include <string>
 #include <vector>
 
+#include "ceres_gait/transcription/gait_nlp.h"
 #include "ceres_gait/transcription/gait_problem.h"
 
 namespace ceres_gait {
@@ -105,14 +106,17 @@ struct IpoptPeerOptions {
   double tolerance = 1e-8;
   double constraint_violation_tolerance = 1e-8;
   // false: hessian_approximation limited-memory. true: the Hessian of the
-  // Lagrangian by central differences of the exact Jacobians, per residual
-  // block over its own variables (2 n_b Jacobian evaluations of a block with
-  // n_b variables per Hessian), step hessian_step * max(1, |x_j|). Not exact
+  // Lagrangian by differences of the exact Jacobians, per residual block over
+  // its own variables, the GaitNlp's (hessian_differences, as the library's
+  // core uses it: forward by default, n_b + 1 Jacobian evaluations of a
+  // block with n_b variables; central: 2 n_b, step hessian_step * max(1,
+  // |x_j|)). Not exact
   // to round-off: IPOPT's derivative_test second-order found no entry off by
   // more than 1e-5 (relative) at the hopper_hop start, but the error grows
   // like step^2 / delta^2 with the cost smoothing delta. Measured: fewer
   // iterations on the passive hopper (124 vs 158), no help on hopper_hop.
   bool exact_hessian = false;
+  std::string hessian_differences = GaitNlpOptions().hessian_differences;
   double hessian_step = 1e-5;
   // IPOPT print_level (0: silent).
   int print_level = 0;

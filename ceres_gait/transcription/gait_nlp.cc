@@ -26,10 +26,13 @@
 #include "ceres_gait/transcription/gait_nlp.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <mutex>
+#include <thread>
 #include <unordered_set>
 
 #include "ceres/autodiff_cost_function.h"
@@ -85,6 +88,9 @@ struct GaitNlpTerm {
 namespace {
 
 constexpr double kInfinity = kNlpInfinity;
+// The Hessian's terms are differenced on GaitNlpOptions::num_threads threads
+// from this many terms on (below it the threads cost more than they save).
+constexpr int kParallelHessianTerms = 32;
 // The forward-difference step of the Hessian (about sqrt(machine epsilon)).
 constexpr double kForwardStep = 1.5e-8;
 
@@ -652,9 +658,11 @@ void GaitNlp::Scatter(const double* x) {
   }
 }
 
-bool GaitNlp::EvaluateTerm(Term* term, bool with_jacobians) {
+bool GaitNlp::EvaluateTerm(Term* term,
+                           bool with_jacobians,
+                           const double* const* parameters) {
   const bool ok = term->function->Evaluate(
-      term->parameters.data(),
+      parameters != nullptr ? parameters : term->parameters.data(),
       term->values.data(),
       with_jacobians ? term->jacobian_pointers.data() : nullptr);
   bool finite = ok && AllFinite(term->values.data(),
@@ -666,6 +674,7 @@ bool GaitNlp::EvaluateTerm(Term* term, bool with_jacobians) {
     }
   }
   if (!finite) {
+    std::lock_guard<std::mutex> lock(error_mutex_);
     evaluation_error_ = ok ? "non-finite residual or Jacobian value"
                            : "a cost function's Evaluate returned false";
   }
@@ -674,8 +683,9 @@ bool GaitNlp::EvaluateTerm(Term* term, bool with_jacobians) {
 
 bool GaitNlp::TermGradient(Term* term,
                            const double* weights,
-                           std::vector<double>* gradient) {
-  if (!EvaluateTerm(term, /*with_jacobians=*/true)) return false;
+                           std::vector<double>* gradient,
+                           const double* const* parameters) {
+  if (!EvaluateTerm(term, /*with_jacobians=*/true, parameters)) return false;
   const int rows = static_cast<int>(term->values.size());
   // Row weights: the constraint multipliers, or rho'(|r|^2) r for a cost.
   std::vector<double> row_weights(rows);
@@ -881,20 +891,47 @@ bool GaitNlp::HessianValues(const double* x,
   ++hessian_evaluations_;
   Scatter(x);
   std::fill(values, values + num_hessian_nonzeros_, 0.0);
-  bool ok = true;
+  struct Task {
+    Term* term;
+    const double* weights;  // null: a cost term
+    double scale;
+  };
+  std::vector<Task> tasks;
   for (Term& term : constraints_) {
     const double* weights = y + term.first_row;
     const int rows = term.function->num_residuals();
     if (std::all_of(weights, weights + rows, [](double w) { return w == 0; })) {
       continue;
     }
-    ok = ok && TermHessian(&term, weights, 1.0, values);
+    tasks.push_back({&term, weights, 1.0});
   }
   if (sigma != 0.0) {
-    for (Term& term : costs_) {
-      ok = ok && TermHessian(&term, nullptr, sigma, values);
-    }
+    for (Term& term : costs_) tasks.push_back({&term, nullptr, sigma});
   }
+  // Each term writes its own segment of values and differences a private
+  // copy of its parameters, so the terms are independent.
+  const int count = static_cast<int>(tasks.size());
+  const int threads =
+      count >= kParallelHessianTerms
+          ? std::max(1,
+                     options_.num_threads > 0
+                         ? options_.num_threads
+                         : problem_->spec().homotopy.num_threads)
+          : 1;
+  std::atomic<int> next(0);
+  std::atomic<bool> ok(true);
+  const auto work = [&]() {
+    for (int t = next++; t < count && ok; t = next++) {
+      if (!TermHessian(
+              tasks[t].term, tasks[t].weights, tasks[t].scale, values)) {
+        ok = false;
+      }
+    }
+  };
+  std::vector<std::thread> helpers;
+  for (int i = 1; i < threads; ++i) helpers.emplace_back(work);
+  work();
+  for (std::thread& helper : helpers) helper.join();
   const double seconds = Seconds(start);
   evaluation_time_ += seconds;
   hessian_time_ += seconds;
@@ -908,18 +945,19 @@ bool GaitNlp::HessianColumn(Term* term,
                             double scale,
                             int j,
                             const std::vector<double>& center,
+                            TermPoint* point,
                             std::vector<double>* column) {
-  double* entry = VariablePointer(term->variables[j]);
+  double* entry = point->entries[j];
   const double saved = *entry;
   const bool forward = options_.hessian_differences == "forward";
   const double step = (forward ? kForwardStep : options_.hessian_step) *
                       std::max(1.0, std::abs(saved));
   std::vector<double> plus, minus;
   *entry = saved + step;
-  bool ok = TermGradient(term, weights, &plus);
+  bool ok = TermGradient(term, weights, &plus, point->pointers.data());
   if (!forward) {
     *entry = saved - step;
-    ok = ok && TermGradient(term, weights, &minus);
+    ok = ok && TermGradient(term, weights, &minus, point->pointers.data());
   }
   *entry = saved;
   if (!ok) return false;
@@ -932,22 +970,46 @@ bool GaitNlp::HessianColumn(Term* term,
   return true;
 }
 
+// A copy of the term's parameter values (constant blocks included) and a
+// pointer to the copy of each of its local variables.
+void GaitNlp::CopyTermPoint(const Term& term, TermPoint* point) const {
+  const std::vector<int32_t>& sizes = term.function->parameter_block_sizes();
+  point->values.resize(term.parameters.size());
+  point->pointers.resize(term.parameters.size());
+  point->entries.clear();
+  for (size_t p = 0; p < term.parameters.size(); ++p) {
+    point->values[p].assign(term.parameters[p],
+                            term.parameters[p] + sizes[p]);
+    point->pointers[p] = point->values[p].data();
+    if (term.offsets[p] < 0) continue;
+    for (int j = 0; j < sizes[p]; ++j) {
+      if (!held_[term.offsets[p] + j]) {
+        point->entries.push_back(&point->values[p][j]);
+      }
+    }
+  }
+}
+
 // The columns of term->perturbed; an entry (a, b) comes from column b when
 // b is perturbed and from column a when a is (their mean when both are),
-// and is zero when neither is.
+// and is zero when neither is. The differences move a private copy of the
+// term's parameters (TermPoint), never the problem's memory.
 bool GaitNlp::TermHessian(Term* term,
                           const double* weights,
                           double scale,
                           double* values) {
   const int size = static_cast<int>(term->variables.size());
+  TermPoint point;
+  CopyTermPoint(*term, &point);
   std::vector<double> center;
   if (options_.hessian_differences == "forward" &&
-      !TermGradient(term, weights, &center)) {
+      !TermGradient(term, weights, &center, point.pointers.data())) {
     return false;
   }
   std::vector<std::vector<double>> columns(size);
   for (int j : term->perturbed) {
-    if (!HessianColumn(term, weights, scale, j, center, &columns[j])) {
+    if (!HessianColumn(
+            term, weights, scale, j, center, &point, &columns[j])) {
       return false;
     }
   }

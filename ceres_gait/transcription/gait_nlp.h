@@ -60,6 +60,7 @@
 #define CERES_GAIT_TRANSCRIPTION_GAIT_NLP_H_
 
 #include <memory>
+#include <mutex>
 #include <string>
 #include <unordered_map>
 #include <utility>
@@ -85,16 +86,24 @@ struct GaitNlpOptions {
   // Not exact to round-off: the error grows like step^2 times the third
   // derivatives (and like step^2 / delta^2 with the cost smoothing delta).
   double hessian_step = 1e-5;
-  // "central": the formula below, 2 |P_b| gradient evaluations per block;
-  // "forward": (G_b(x + d_j e_j) - G_b(x)) / d_j with d_j = 1.5e-8 max(1,
-  // |x_j|), |P_b| + 1 evaluations, error O(d_j).
-  std::string hessian_differences = "central";
+  // "forward" (the default): (G_b(x + d_j e_j) - G_b(x)) / d_j with d_j =
+  // 1.5e-8 max(1, |x_j|), |P_b| + 1 evaluations per block, error O(d_j)
+  // relative; "central": the formula below, 2 |P_b| evaluations, error
+  // O(hessian_step^2). Measured (biped N = 40, v = 0.3 and 1.0, both
+  // schemes; hopper_hop): forward takes half the Hessian time and reached
+  // the same optimum (or, biped PT v = 0.3, a cheaper one) in as many or
+  // fewer iterations; docs/experiments/interior_point.md.
+  std::string hessian_differences = "forward";
   // Perturb only P_b, the variables outside the largest set in which the
   // block's rows are jointly affine (found greedily at Build; the rest of
   // the Hessian block is zero there and follows by symmetry). In the
   // backward-Euler dynamics q_k, q'_k, tau_{k+1} and lambda_{k+1} enter
   // affinely given (q_{k+1}, q'_{k+1}, h). false: P_b = every variable.
   bool exploit_linearity = true;
+  // Threads of the Hessian's differences (over residual blocks, from 32
+  // blocks on); 0: the problem's homotopy.num_threads, the threads the
+  // Ceres path uses.
+  int num_threads = 0;
 };
 
 // Defined in gait_nlp.cc.
@@ -158,6 +167,12 @@ class GaitNlp final : public Nlp {
   using Term = GaitNlpTerm;
   using WorkTerm = GaitNlpWorkTerm;
   using RowKind = GaitNlpRowKind;
+  // A private copy of one term's parameter values (TermHessian).
+  struct TermPoint {
+    std::vector<std::vector<double>> values;
+    std::vector<const double*> pointers;
+    std::vector<double*> entries;  // entries[j]: local variable j's copy
+  };
   struct VariableBlock {
     double* values;
     int size;
@@ -181,13 +196,16 @@ class GaitNlp final : public Nlp {
   // Evaluates `term` at the parameter blocks' current values into
   // term->values (and its Jacobians when asked). False on a failed or
   // non-finite evaluation (recorded in evaluation_error_).
-  bool EvaluateTerm(Term* term, bool with_jacobians);
+  bool EvaluateTerm(Term* term,
+                    bool with_jacobians,
+                    const double* const* parameters = nullptr);
   // The gradient of the term's scalar w^T values (constraint rows, weights
   // `weights`) or of 1/2 rho(|r|^2) (cost terms, weights null), over
   // term.variables, into `gradient`.
   bool TermGradient(Term* term,
                     const double* weights,
-                    std::vector<double>* gradient);
+                    std::vector<double>* gradient,
+                    const double* const* parameters = nullptr);
   // The term's Hessian block (times `scale`) into values + first_hessian.
   bool TermHessian(Term* term,
                    const double* weights,
@@ -198,7 +216,9 @@ class GaitNlp final : public Nlp {
                      double scale,
                      int j,
                      const std::vector<double>& center,
+                     TermPoint* point,
                      std::vector<double>* column);
+  void CopyTermPoint(const Term& term, TermPoint* point) const;
   void FindPerturbedVariables();
   bool JointlyAffine(Term* term, const std::vector<int>& affine);
   bool AffineColumns(Term* term,
@@ -247,6 +267,7 @@ class GaitNlp final : public Nlp {
   double evaluation_time_ = 0.0;
   double hessian_time_ = 0.0;
   std::string evaluation_error_;
+  std::mutex error_mutex_;  // evaluation_error_ under the parallel Hessian
 };
 
 // The (epsilon, smoothing delta) of every relaxation stage. epsilon:
