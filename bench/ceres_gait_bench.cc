@@ -662,10 +662,10 @@ Run SolveOnce(const Case& c) {
   run.figures.jacobian_evaluations = summary.jacobian_evaluations;
   run.figures.callbacks_s = summary.evaluation_time_s;
   run.figures.message = summary.message;
-  run.figures.hessian =
-      !options.exact_hessian                     ? "limited_memory"
-      : options.hessian_differences == "forward" ? "exact_fd_fwd"
-                                                 : "exact_fd";
+  run.figures.hessian = !options.exact_hessian ? "limited_memory"
+                        : options.hessian_differences == "forward"
+                            ? "exact_fd_fwd"
+                            : "exact_fd";
   run.solution = problem->trajectory();
 #endif
   return run;

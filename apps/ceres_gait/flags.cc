@@ -61,6 +61,10 @@ DEFINE_bool(quiet,
             false,
             "No progress on stderr (errors and the final report still "
             "print).");
+DEFINE_string(method,
+              "",
+              "HomotopyOptions::method: interior_point (the default of every "
+              "problem) or augmented_lagrangian (default: the problem's).");
 DEFINE_double(initial_relaxation,
               0.0,
               "HomotopyOptions::initial_relaxation (default: the problem's).");
@@ -409,6 +413,7 @@ bool ApplyProblemFlags(const std::set<std::string>& set_flags,
   if (given("guess")) (*problem)["initial_guess"]["kind"] = FLAGS_guess;
   nlohmann::json& homotopy = (*problem)["homotopy"];
   if (!homotopy.is_object()) homotopy = nlohmann::json::object();
+  if (given("method")) homotopy["method"] = FLAGS_method;
   if (given("initial_relaxation")) {
     homotopy["initial_relaxation"] = FLAGS_initial_relaxation;
   }

@@ -11,6 +11,7 @@
 
 #include "ceres/ordered_groups.h"
 #include "ceres/solver.h"
+#include "ceres_gait/homotopy/interior_point_homotopy.h"
 
 namespace ceres_gait {
 namespace {
@@ -172,7 +173,8 @@ std::string HomotopySummary::BriefReport() const {
   char line[256];
   std::snprintf(line,
                 sizeof(line),
-                "Homotopy: %s, %zu stages, %d Ceres iterations, %.3f s, %s",
+                "Homotopy (%s): %s, %zu stages, %d iterations, %.3f s, %s",
+                method.empty() ? "not run" : method.c_str(),
                 ToString(termination),
                 stages.size(),
                 total_ceres_iterations,
@@ -194,6 +196,9 @@ std::string HomotopySummary::FullReport() const {
   std::ostringstream report;
   for (const HomotopyStage& stage : stages) report << stage.Report() << "\n";
   report << BriefReport() << "\n" << message << "\n";
+  if (!method_fallback.empty()) {
+    report << "interior point not used: " << method_fallback << "\n";
+  }
   return report.str();
 }
 
@@ -461,10 +466,103 @@ void FinishGrid(const HomotopyOptions& options,
   }
 }
 
+// HomotopyStage of an interior-point stage just solved (the problem holds
+// its point).
+HomotopyStage InteriorPointStage(int index,
+                                 const InteriorPointHomotopyStage& solved,
+                                 const GaitProblem& problem) {
+  HomotopyStage stage;
+  stage.index = index;
+  stage.relaxation = solved.relaxation;
+  stage.ceres_iterations = solved.iterations;
+  stage.ceres_termination = ToString(solved.termination);
+  stage.gradient_max_norm = solved.kkt_error;
+  Measure(problem, &stage);
+  stage.time_in_seconds = solved.time_s;
+  return stage;
+}
+
+// The verdict of an interior-point grid from its summary.
+void FinishInteriorPointGrid(const InteriorPointHomotopySummary& solved,
+                             HomotopySummary* summary) {
+  summary->usable = solved.usable;
+  summary->failed_constraint = solved.failed_constraint;
+  summary->total_ceres_iterations += solved.iterations;
+  summary->total_jacobian_evaluations += solved.iterations;
+  summary->residual_evaluation_time_in_seconds += solved.evaluation_time_s;
+  summary->linear_solver_time_in_seconds += solved.factorization_time_s;
+  summary->hessian_time_in_seconds += solved.hessian_time_s;
+  const size_t count = summary->stages.size();
+  if (count > 0) summary->final_point = summary->stages.back();
+  if (count > 1) {
+    summary->final_objective_change = RelativeChange(
+        summary->stages[count - 2].objective, summary->final_point.objective);
+  }
+  if (solved.usable) {
+    summary->termination = HomotopyTermination::kConverged;
+    summary->message = "Converged: a KKT point at the final relaxation (" +
+                       solved.message + ").";
+  } else {
+    summary->termination =
+        solved.message.find("no finite point") != std::string::npos
+            ? HomotopyTermination::kFailure
+            : HomotopyTermination::kNotConverged;
+    summary->message = "Not usable: " + solved.message;
+  }
+}
+
+// HomotopyOptions::method "interior_point" on the problem's own grid, from
+// its current point: SolveInteriorPointHomotopy over options' schedule,
+// each stage recorded and reported as a HomotopyStage. False (nothing
+// solved, *reason set) when the NLP cannot take the problem (a loss on a
+// constraint group, a manifold other than SubsetManifold).
+bool SolveOnGridWithInteriorPoint(const HomotopyOptions& options,
+                                  GaitProblem* problem,
+                                  HomotopySummary* summary,
+                                  std::string* reason) {
+  const auto start = std::chrono::steady_clock::now();
+  const int num_knots = problem->trajectory().num_knots();
+  InteriorPointHomotopyOptions interior_point;
+  interior_point.interior_point.stop_requested = options.stop_requested;
+  // verbosity >= 2: the interior point's iteration log (as Ceres's for the
+  // augmented Lagrangian), on stdout.
+  interior_point.interior_point.verbose = options.verbosity >= 2;
+  interior_point.on_stage = [&](const InteriorPointHomotopyStage& solved) {
+    const HomotopyStage stage = InteriorPointStage(
+        static_cast<int>(summary->stages.size()), solved, *problem);
+    summary->stages.push_back(stage);
+    ReportProgress(options, num_knots, stage);
+    return !StopRequested(options);
+  };
+  InteriorPointHomotopySummary solved;
+  SolveInteriorPointHomotopy(interior_point, options, problem, &solved);
+  problem->HoldTimeStep(false);
+  if (solved.stages == 0 && solved.message.rfind(kCannotBuildTheNlp, 0) == 0) {
+    *reason = solved.message;
+    return false;
+  }
+  FinishInteriorPointGrid(solved, summary);
+  summary->total_time_in_seconds = Seconds(start);
+  return true;
+}
+
 // The homotopy on the problem's own grid, from its current point.
 void SolveOnGrid(const HomotopyOptions& options,
                  GaitProblem* problem,
                  HomotopySummary* summary) {
+  summary->method = options.method;
+  if (options.method == "interior_point") {
+    std::string reason;
+    if (SolveOnGridWithInteriorPoint(options, problem, summary, &reason)) {
+      return;
+    }
+    summary->method = "augmented_lagrangian";
+    summary->method_fallback = reason;
+    if (options.verbosity > 0) {
+      std::cerr << "interior point: " << reason
+                << "; solving with augmented_lagrangian" << std::endl;
+    }
+  }
   const auto start = std::chrono::steady_clock::now();
   const int num_knots = problem->trajectory().num_knots();
   ceres::Solver::Options solver_options =
@@ -533,6 +631,7 @@ void AddEffort(const HomotopySummary& other, HomotopySummary* summary) {
   summary->jacobian_evaluation_time_in_seconds +=
       other.jacobian_evaluation_time_in_seconds;
   summary->linear_solver_time_in_seconds += other.linear_solver_time_in_seconds;
+  summary->hessian_time_in_seconds += other.hessian_time_in_seconds;
   summary->preprocessor_time_in_seconds += other.preprocessor_time_in_seconds;
   summary->num_backoffs += other.num_backoffs;
 }

@@ -1,7 +1,16 @@
 // SolveHomotopy: the outer loop that drives the contact relaxation epsilon to
-// its final value while the equality constraints are enforced by
-// augmented-Lagrangian penalties and multipliers (docs/method.md section 4).
+// its final value, on the problem's grid after the coarser grids of mesh
+// continuation, with the restarts from the solution, for either method of
+// HomotopyOptions::method (docs/method.md section 4).
 //
+// "interior_point" (the default): the stages of SolveInteriorPointHomotopy
+// (homotopy/interior_point_homotopy.h), each recorded as a HomotopyStage
+// (iterations, termination, the scaled KKT error in gradient_max_norm, the
+// same violation measures); usable when the final stage is a KKT point
+// within every feasibility tolerance.
+//
+// "augmented_lagrangian": the equality constraints are enforced by
+// augmented-Lagrangian penalties and multipliers.
 // Each stage is one warm-started ceres::Solve on the same Problem; epsilon,
 // the penalties and the multipliers change only between stages:
 //   stage s: epsilon_s = max(initial * reduction^s, final); Solve; measure the
@@ -51,9 +60,10 @@ struct HomotopyStage {
   int ceres_iterations = -1;
   std::string ceres_termination;
   double objective = -1.0;
-  // Ceres's max norm of the (projected) gradient of the stage's
-  // augmented-Lagrangian objective at its last iterate: how far the stage's
-  // inner solve is from stationary. -1 when Ceres ran no iteration.
+  // How far the stage's inner solve is from stationary: Ceres's max norm of
+  // the (projected) gradient of the stage's augmented-Lagrangian objective
+  // at its last iterate (-1 when Ceres ran no iteration), or the interior
+  // point's scaled KKT error.
   double gradient_max_norm = -1.0;
   // Worst violations after the stage (see GaitProblem and ConstraintSet).
   GroupViolation dynamics;
@@ -75,6 +85,11 @@ struct HomotopyStage {
 };
 
 struct HomotopySummary {
+  // The method that solved: HomotopyOptions::method, or augmented_lagrangian
+  // when the interior point cannot take the problem (a Ceres loss on a
+  // constraint group: the NLP treats constraints as hard), and then why.
+  std::string method;
+  std::string method_fallback;
   HomotopyTermination termination = HomotopyTermination::kNotRun;
   std::string message = "SolveHomotopy was not called.";
   // Which constraint keeps the solution from being usable, and where
@@ -105,6 +120,10 @@ struct HomotopySummary {
   double jacobian_evaluation_time_in_seconds = 0.0;
   double linear_solver_time_in_seconds = 0.0;
   double preprocessor_time_in_seconds = 0.0;
+  // interior_point: the residual-evaluation time above is the NLP's f, c and
+  // Jacobian evaluations, the linear-solver time the KKT factorisations and
+  // solves, and this the Hessian's differences.
+  double hessian_time_in_seconds = 0.0;
   // Relative change of the objective over the last stage.
   double final_objective_change = -1.0;
   bool usable = false;

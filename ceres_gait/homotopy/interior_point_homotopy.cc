@@ -46,10 +46,10 @@ void AddTimes(const InteriorPointSummary& stage,
 
 // The stages; returns the last stage's interior-point summary.
 InteriorPointSummary RunStages(const InteriorPointHomotopyOptions& options,
+                               const HomotopyOptions& homotopy,
                                GaitNlp* nlp,
                                GaitProblem* problem,
                                InteriorPointHomotopySummary* summary) {
-  const HomotopyOptions& homotopy = problem->spec().homotopy;
   const std::vector<std::pair<double, double>> schedule =
       RelaxationSchedule(homotopy, 0.0);
   PrimalDualPoint point;
@@ -87,6 +87,12 @@ InteriorPointSummary RunStages(const InteriorPointHomotopyOptions& options,
                          stage_summary.message + " (no finite point; stopped)";
       break;
     }
+    if ((options.on_stage && !options.on_stage(stage)) ||
+        stage_summary.termination == InteriorPointTermination::kInterrupted) {
+      summary->message =
+          "interrupted after stage " + std::to_string(index) + " (stopped)";
+      break;
+    }
     point = std::move(next);
   }
   return stage_summary;
@@ -97,9 +103,16 @@ InteriorPointSummary RunStages(const InteriorPointHomotopyOptions& options,
 void SolveInteriorPointHomotopy(const InteriorPointHomotopyOptions& options,
                                 GaitProblem* problem,
                                 InteriorPointHomotopySummary* summary) {
+  SolveInteriorPointHomotopy(
+      options, problem->spec().homotopy, problem, summary);
+}
+
+void SolveInteriorPointHomotopy(const InteriorPointHomotopyOptions& options,
+                                const HomotopyOptions& homotopy,
+                                GaitProblem* problem,
+                                InteriorPointHomotopySummary* summary) {
   const auto start = std::chrono::steady_clock::now();
   *summary = InteriorPointHomotopySummary();
-  const HomotopyOptions& homotopy = problem->spec().homotopy;
   if (!(homotopy.initial_relaxation > 0.0) ||
       !(homotopy.final_relaxation > 0.0) ||
       !(homotopy.relaxation_reduction > 0.0 &&
@@ -107,15 +120,19 @@ void SolveInteriorPointHomotopy(const InteriorPointHomotopyOptions& options,
     summary->message = "the spec's relaxation schedule is not valid";
     return;
   }
-  GaitNlp nlp(options.nlp, problem);
+  GaitNlpOptions nlp_options = options.nlp;
+  if (nlp_options.num_threads <= 0)
+    nlp_options.num_threads = homotopy.num_threads;
+  GaitNlp nlp(nlp_options, problem);
   std::string error;
   if (!nlp.Build(&error)) {
-    summary->message = "cannot build the NLP: " + error;
+    summary->message = kCannotBuildTheNlp + error;
     return;
   }
   summary->num_variables = nlp.num_variables();
   summary->num_rows = nlp.num_rows();
-  const InteriorPointSummary last = RunStages(options, &nlp, problem, summary);
+  const InteriorPointSummary last =
+      RunStages(options, homotopy, &nlp, problem, summary);
   summary->objective = problem->Objective();
   summary->max_violation = MeasureViolation(
       *problem, homotopy.feasibility_tolerance, &summary->failed_constraint);

@@ -28,6 +28,7 @@
 #ifndef CERES_GAIT_HOMOTOPY_INTERIOR_POINT_HOMOTOPY_H_
 #define CERES_GAIT_HOMOTOPY_INTERIOR_POINT_HOMOTOPY_H_
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,8 @@
 #include "ceres_gait/transcription/gait_problem.h"
 
 namespace ceres_gait {
+
+struct InteriorPointHomotopyStage;
 
 struct InteriorPointHomotopyOptions {
   // The NLP (cost formulation, slack margin, Hessian step).
@@ -51,6 +54,9 @@ struct InteriorPointHomotopyOptions {
   bool hold_time_step_in_first_stage = true;
   // Print one line per stage to stdout.
   bool verbose = false;
+  // Called after every stage (the problem holds the stage's point); false
+  // stops the homotopy there. May be empty.
+  std::function<bool(const InteriorPointHomotopyStage&)> on_stage;
 };
 
 // What one epsilon stage did.
@@ -95,6 +101,16 @@ struct InteriorPointHomotopySummary {
   std::string FullReport() const;
 };
 
+// The start of InteriorPointHomotopySummary::message when the NLP cannot be
+// built from the problem (nothing was solved).
+inline constexpr char kCannotBuildTheNlp[] = "cannot build the NLP: ";
+
+// The schedule, the feasibility tolerance and the threads from `homotopy`
+// (the overload without it: problem->spec().homotopy).
+void SolveInteriorPointHomotopy(const InteriorPointHomotopyOptions& options,
+                                const HomotopyOptions& homotopy,
+                                GaitProblem* problem,
+                                InteriorPointHomotopySummary* summary);
 void SolveInteriorPointHomotopy(const InteriorPointHomotopyOptions& options,
                                 GaitProblem* problem,
                                 InteriorPointHomotopySummary* summary);

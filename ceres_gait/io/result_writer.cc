@@ -170,6 +170,10 @@ std::string ResultJson(const GaitProblem& problem,
       measured(point.complementarity.max_violation);
   metrics["solve_time_s"] = summary.total_time_in_seconds;
   metrics["ceres_iterations"] = summary.total_ceres_iterations;
+  metrics["method"] = summary.method;
+  if (!summary.method_fallback.empty()) {
+    metrics["method_fallback"] = summary.method_fallback;
+  }
   metrics["homotopy_stages"] = summary.stages.size();
   metrics["backoffs"] = summary.num_backoffs;
   metrics["final_relaxation"] = measured(point.relaxation);

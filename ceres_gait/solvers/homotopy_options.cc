@@ -24,6 +24,11 @@ bool Fail(const char* field,
 }  // namespace
 
 bool HomotopyOptions::IsValid(std::string* error) const {
+  if (method != "interior_point" && method != "augmented_lagrangian") {
+    *error = "method = '" + method +
+             "': expected interior_point or augmented_lagrangian";
+    return false;
+  }
   ceres::SparseLinearAlgebraLibraryType library;
   if (!ParseSparseLinearAlgebra(sparse_linear_algebra, &library)) {
     *error = "sparse_linear_algebra = '" + sparse_linear_algebra +

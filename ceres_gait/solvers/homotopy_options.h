@@ -32,6 +32,22 @@ struct HomotopyProgress {
 };
 
 struct HomotopyOptions {
+  // ---- the method of every stage --------------------------------------------
+  // "interior_point" (the default): each relaxation stage is one solve of the
+  // constrained NLP read off the same residual blocks (transcription/
+  // gait_nlp.h: dynamics, boundary, limits and friction as constraints, the
+  // contact as Scholtes rows (phi / h0) lambda <= epsilon / h0, the positive
+  // work as exact slacks) by the primal-dual interior point (solvers/
+  // interior_point.h), warm-started from the last stage's primal-dual point
+  // (homotopy/interior_point_homotopy.h). Usable: the final stage is a KKT
+  // point (scaled KKT error <= 1e-8) and every violation below is <=
+  // feasibility_tolerance. The penalty, back-off, Ceres linear-solver and
+  // function-tolerance options do not apply to it.
+  // "augmented_lagrangian": each stage one ceres::Solve of the least-squares
+  // problem with augmented-Lagrangian penalties and multipliers (Gauss-Newton
+  // steps; the contact as a smoothed Fischer-Burmeister equality). Measured
+  // (biped, N = 40, default start): docs/experiments/interior_point.md.
+  std::string method = "interior_point";
   // ---- relaxation schedule ------------------------------------------------
   // epsilon of stage 0 (complementarity phi * lambda = epsilon). Larger
   // values smooth the first stage more; lower it when warm-starting from a

@@ -1063,6 +1063,10 @@ void InteriorPoint::Run() {
       acceptable_count_ = 0;
     }
     if (iteration >= options_.max_iterations) break;
+    if (options_.stop_requested != nullptr && options_.stop_requested->load()) {
+      summary_->termination = Termination::kInterrupted;
+      break;
+    }
     UpdateBarrier(ComputeErrors(it_, gradient_, d_, mu_));
     if (!EvaluateHessian(it_.v, it_.y)) {
       summary_->termination = Termination::kEvaluationFailed;
@@ -1247,6 +1251,8 @@ const char* ToString(InteriorPointTermination termination) {
       return "FACTORIZATION_FAILED";
     case InteriorPointTermination::kEvaluationFailed:
       return "EVALUATION_FAILED";
+    case InteriorPointTermination::kInterrupted:
+      return "INTERRUPTED";
     case InteriorPointTermination::kInvalidInput:
       break;
   }

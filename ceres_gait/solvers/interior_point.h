@@ -75,6 +75,7 @@
 #ifndef CERES_GAIT_SOLVERS_INTERIOR_POINT_H_
 #define CERES_GAIT_SOLVERS_INTERIOR_POINT_H_
 
+#include <atomic>
 #include <string>
 #include <vector>
 
@@ -185,6 +186,9 @@ struct InteriorPointOptions {
 
   // Print one line per iteration to stdout.
   bool verbose = false;
+  // When set (read before every iteration), the solve stops with
+  // kInterrupted at its current point. Not owned.
+  const std::atomic<bool>* stop_requested = nullptr;
 
   bool IsValid(std::string* error) const;
 };
@@ -204,6 +208,7 @@ enum class InteriorPointTermination {
   kLineSearchFailed,     // no acceptable step, soft restoration failed
   kFactorizationFailed,  // delta_w beyond delta_w_max
   kEvaluationFailed,     // the Nlp failed at the start or a multiplier step
+  kInterrupted,          // InteriorPointOptions::stop_requested was set
   kInvalidInput,         // options, sizes or bounds
 };
 const char* ToString(InteriorPointTermination termination);

@@ -23,9 +23,9 @@
 // pattern of J^T J (no fill beyond it); then AMD on the primal graph of
 // W + J^T J (private columns left out), and every other dual row placed
 // right after the last of its primal columns in that order, dense columns
-// (in more than max(50, 10 x the average) rows: a free time step) left out. A dual
-// pivot is then taken only after its (sparse) primal neighbours, so it is the
-// Schur complement
+// (in more than max(50, 10 x the average) rows: a free time step) left out. A
+// dual pivot is then taken only after its (sparse) primal neighbours, so it is
+// the Schur complement
 //   -delta_c - J_i (W + D + delta_w I)^{-1} J_i^T   (restricted)
 // and the factorisation K = P^T L diag(d) L^T P exists without pivoting
 // whenever W + D + delta_w I is positive definite and J has full row rank

@@ -359,13 +359,40 @@ bool GaitNlp::Build(std::string* error) {
   return true;
 }
 
+namespace {
+
+// The parameter blocks in the order the residual blocks first use them (the
+// order they were added), then any others. Not GetParameterBlocks' order,
+// which follows the blocks' addresses: a second solve in the same process
+// would number the variables differently and round differently.
+std::vector<double*> ParameterBlocksInResidualOrder(
+    const ceres::Problem& problem) {
+  std::vector<ceres::ResidualBlockId> residual_blocks;
+  problem.GetResidualBlocks(&residual_blocks);
+  std::vector<double*> ordered;
+  std::unordered_set<const double*> seen;
+  for (ceres::ResidualBlockId id : residual_blocks) {
+    std::vector<double*> blocks;
+    problem.GetParameterBlocksForResidualBlock(id, &blocks);
+    for (double* block : blocks) {
+      if (seen.insert(block).second) ordered.push_back(block);
+    }
+  }
+  std::vector<double*> all;
+  problem.GetParameterBlocks(&all);
+  for (double* block : all) {
+    if (seen.insert(block).second) ordered.push_back(block);
+  }
+  return ordered;
+}
+
+}  // namespace
+
 // The ambient entries of every non-constant parameter block; held: the zero
 // rows of d Plus(x, delta) / d delta of a SubsetManifold.
 bool GaitNlp::AddVariables(std::string* error) {
   ceres::Problem* ceres_problem = problem_->mutable_problem();
-  std::vector<double*> parameter_blocks;
-  ceres_problem->GetParameterBlocks(&parameter_blocks);
-  for (double* values : parameter_blocks) {
+  for (double* values : ParameterBlocksInResidualOrder(*ceres_problem)) {
     if (ceres_problem->IsParameterBlockConstant(values)) continue;
     const int size = ceres_problem->ParameterBlockSize(values);
     const int offset = static_cast<int>(x_.size());
@@ -978,8 +1005,7 @@ void GaitNlp::CopyTermPoint(const Term& term, TermPoint* point) const {
   point->pointers.resize(term.parameters.size());
   point->entries.clear();
   for (size_t p = 0; p < term.parameters.size(); ++p) {
-    point->values[p].assign(term.parameters[p],
-                            term.parameters[p] + sizes[p]);
+    point->values[p].assign(term.parameters[p], term.parameters[p] + sizes[p]);
     point->pointers[p] = point->values[p].data();
     if (term.offsets[p] < 0) continue;
     for (int j = 0; j < sizes[p]; ++j) {
@@ -1008,8 +1034,7 @@ bool GaitNlp::TermHessian(Term* term,
   }
   std::vector<std::vector<double>> columns(size);
   for (int j : term->perturbed) {
-    if (!HessianColumn(
-            term, weights, scale, j, center, &point, &columns[j])) {
+    if (!HessianColumn(term, weights, scale, j, center, &point, &columns[j])) {
       return false;
     }
   }

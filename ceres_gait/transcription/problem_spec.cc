@@ -129,6 +129,7 @@ const std::vector<HomotopyField>& HomotopyFields() {
       {"sparse_linear_algebra", nullptr, nullptr, &H::sparse_linear_algebra},
       {"linear_solver", nullptr, nullptr, &H::linear_solver},
       {"trust_region_strategy", nullptr, nullptr, &H::trust_region_strategy},
+      {"method", nullptr, nullptr, &H::method},
   };
   return fields;
 }

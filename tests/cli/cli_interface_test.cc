@@ -321,13 +321,21 @@ TEST_F(CliInterfaceTest, ProgressGoesToStderrUnlessQuiet) {
   const ToolOutput quiet = Tool(arguments + " --quiet");
   EXPECT_EQ(quiet.exit_code, 0);
   EXPECT_EQ(quiet.err, "");
-  EXPECT_TRUE(Contains(quiet.out, "Homotopy: CONVERGED")) << quiet.out;
+  EXPECT_TRUE(Contains(quiet.out, "Homotopy (interior_point): CONVERGED"))
+      << quiet.out;
 
-  // --verbose=2 adds Ceres's iteration log.
+  // --verbose=2 adds the interior point's iteration log, and with
+  // --method=augmented_lagrangian Ceres's.
   const ToolOutput verbose = Tool(arguments + " --verbose=2");
   EXPECT_EQ(verbose.exit_code, 0);
-  EXPECT_TRUE(Contains(verbose.out + verbose.err, "iter      cost"))
-      << verbose.out;
+  EXPECT_TRUE(Contains(verbose.out + verbose.err, "  theta ")) << verbose.out;
+  EXPECT_FALSE(Contains(run.out + run.err, "  theta "));
+  const ToolOutput ceres =
+      Tool(arguments + " --verbose=2 --method=augmented_lagrangian");
+  EXPECT_EQ(ceres.exit_code, 0);
+  EXPECT_TRUE(Contains(ceres.out + ceres.err, "iter      cost")) << ceres.out;
+  EXPECT_TRUE(Contains(ceres.out, "Homotopy (augmented_lagrangian)"))
+      << ceres.out;
   EXPECT_FALSE(Contains(run.out + run.err, "iter      cost"));
 }
 

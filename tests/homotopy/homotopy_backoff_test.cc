@@ -1,7 +1,8 @@
 // The back-off of the homotopy driver (ceres_gait/homotopy/homotopy_solver.h):
 // a stage whose ceres::Solve ends in FAILURE is retried from the previous point
 // with the relaxation sqrt(previous * failed), at most max_backoffs times in a
-// row, and the driver keeps the best usable point.
+// row, and the driver keeps the best usable point (method
+// augmented_lagrangian).
 //
 // Failures are forced by an extra residual block, written here, whose
 // Evaluate returns false for its first K calls (counted in a shared counter)
@@ -39,6 +40,13 @@
 
 namespace ceres_gait {
 namespace {
+
+// The back-off belongs to the augmented-Lagrangian method (a failed Ceres
+// solve); the interior point has no stage retry.
+HomotopyOptions AugmentedLagrangian(HomotopyOptions options) {
+  options.method = "augmented_lagrangian";
+  return options;
+}
 
 // Fails the evaluations number first_failure .. first_failure +
 // num_failures - 1 (all from first_failure on when num_failures < 0) and
@@ -128,7 +136,7 @@ bool SameValues(const Trajectory& a, const Trajectory& b) {
 TEST(HomotopyBackoff, FailedFirstStageIsRetriedWithALargerRelaxation) {
   // The clean solve.
   auto clean = PassiveProblem();
-  const HomotopyOptions options = clean->spec().homotopy;
+  const HomotopyOptions options = AugmentedLagrangian(clean->spec().homotopy);
   HomotopySummary clean_summary;
   SolveHomotopy(options, clean.get(), &clean_summary);
   ASSERT_TRUE(clean_summary.IsSolutionUsable()) << clean_summary.FullReport();
@@ -177,7 +185,7 @@ TEST(HomotopyBackoff, FailedFirstStageIsRetriedWithALargerRelaxation) {
 
 TEST(HomotopyBackoff, ConsecutiveFailuresKeepThePreviousRelaxation) {
   auto problem = PassiveProblem();
-  const HomotopyOptions options = problem->spec().homotopy;
+  const HomotopyOptions options = AugmentedLagrangian(problem->spec().homotopy);
   ASSERT_GE(options.max_backoffs, 2);
   std::atomic<int> calls(0);
   AddFailingResidualOnTimeStep(problem.get(), &calls, 2);
@@ -201,7 +209,7 @@ TEST(HomotopyBackoff, GivesUpAfterMaxBackoffsPlusOneAttempts) {
   for (int max_backoffs : {0, 2, 4}) {
     auto problem = PassiveProblem();
     const Trajectory initial = problem->trajectory();
-    HomotopyOptions options = problem->spec().homotopy;
+    HomotopyOptions options = AugmentedLagrangian(problem->spec().homotopy);
     options.max_backoffs = max_backoffs;
     std::atomic<int> calls(0);
     AddFailingResidualOnTimeStep(problem.get(), &calls, -1);
@@ -267,7 +275,7 @@ std::vector<const HomotopyStage*> UsableStages(const HomotopySummary& summary,
 
 TEST(HomotopyBackoff, NeverReturnsAWorsePointThanTheBestUsableOne) {
   auto problem = BuildProblem("hopper_stand", -1.0);
-  HomotopyOptions options = problem->spec().homotopy;
+  HomotopyOptions options = AugmentedLagrangian(problem->spec().homotopy);
   options.max_polish_stages = 20;
   // A constant block of the test's own carries the failing residual; fail
   // the Solve of the first final-relaxation stage (one evaluation per

@@ -58,31 +58,38 @@ TEST(HomotopySolver, InvalidOptionsSolveNothing) {
   EXPECT_EQ(problem->trajectory().q(3)[0], before.q(3)[0]);
 }
 
+// Both methods: the schedule's stages in order; the augmented Lagrangian
+// adds at least one more at the final relaxation to confirm convergence.
 TEST(HomotopySolver, ScheduleReachesTheFinalRelaxation) {
-  auto problem = PassiveProblem(0.2);
-  HomotopyOptions options = problem->spec().homotopy;
-  options.initial_relaxation = 1e-2;
-  options.final_relaxation = 1e-9;
-  options.relaxation_reduction = 0.1;
-  HomotopySummary summary;
-  SolveHomotopy(options, problem.get(), &summary);
-  ASSERT_TRUE(summary.IsSolutionUsable()) << summary.FullReport();
-  // ceil(log(final/initial) / log(reduction)) + 1 schedule stages, then at
-  // least one more at the final relaxation to confirm convergence.
-  const int schedule = static_cast<int>(std::ceil(
-                           std::log(1e-9 / 1e-2) / std::log(0.1) - 1e-9)) +
-                       1;
-  ASSERT_GE(static_cast<int>(summary.stages.size()), schedule + 1);
-  for (int s = 0; s < schedule; ++s) {
-    EXPECT_NEAR(summary.stages[s].relaxation,
-                1e-2 * std::pow(0.1, s),
-                1e-12 * std::pow(0.1, s));
+  for (const char* method : {"interior_point", "augmented_lagrangian"}) {
+    SCOPED_TRACE(method);
+    auto problem = PassiveProblem(0.2);
+    HomotopyOptions options = problem->spec().homotopy;
+    options.method = method;
+    options.initial_relaxation = 1e-2;
+    options.final_relaxation = 1e-9;
+    options.relaxation_reduction = 0.1;
+    HomotopySummary summary;
+    SolveHomotopy(options, problem.get(), &summary);
+    ASSERT_TRUE(summary.IsSolutionUsable()) << summary.FullReport();
+    EXPECT_EQ(summary.method, method);
+    // ceil(log(final/initial) / log(reduction)) + 1 schedule stages.
+    const int schedule = static_cast<int>(std::ceil(
+                             std::log(1e-9 / 1e-2) / std::log(0.1) - 1e-9)) +
+                         1;
+    const int confirming = options.method == "augmented_lagrangian" ? 1 : 0;
+    ASSERT_GE(static_cast<int>(summary.stages.size()), schedule + confirming);
+    for (int s = 0; s < schedule; ++s) {
+      EXPECT_NEAR(summary.stages[s].relaxation,
+                  1e-2 * std::pow(0.1, s),
+                  1e-12 * std::pow(0.1, s));
+    }
+    EXPECT_LE(summary.stages.back().relaxation, 1e-9);
+    EXPECT_LE(summary.stages.back().complementarity.max_violation, 1e-6);
+    EXPECT_EQ(summary.termination, HomotopyTermination::kConverged);
+    EXPECT_EQ(summary.failed_constraint, "");
+    EXPECT_NE(summary.FullReport().find("stage  0"), std::string::npos);
   }
-  EXPECT_LE(summary.stages.back().relaxation, 1e-9);
-  EXPECT_LE(summary.stages.back().complementarity.max_violation, 1e-6);
-  EXPECT_EQ(summary.termination, HomotopyTermination::kConverged);
-  EXPECT_EQ(summary.failed_constraint, "");
-  EXPECT_NE(summary.FullReport().find("stage  0"), std::string::npos);
 }
 
 TEST(HomotopyOptions, SparseLibrariesAreCeresNamesInLowerCase) {
@@ -182,13 +189,16 @@ std::unique_ptr<GaitProblem> HoppingProblem() {
 // N = 40: 0.46687 either way; 1e-4 allows for the settled test's own
 // tolerance).
 TEST(HomotopySolver, IntermediateToleranceShortensOnlyTheEarlyStages) {
+  // A Ceres stage tolerance: the augmented-Lagrangian method's.
   auto tight = HoppingProblem();
+  HomotopyOptions tight_options = tight->spec().homotopy;
+  tight_options.method = "augmented_lagrangian";
   HomotopySummary tight_summary;
-  SolveHomotopy(tight->spec().homotopy, tight.get(), &tight_summary);
+  SolveHomotopy(tight_options, tight.get(), &tight_summary);
   ASSERT_TRUE(tight_summary.IsSolutionUsable()) << tight_summary.message;
 
   auto loose = HoppingProblem();
-  HomotopyOptions options = loose->spec().homotopy;
+  HomotopyOptions options = tight_options;
   options.intermediate_function_tolerance = 1e-5;
   HomotopySummary loose_summary;
   SolveHomotopy(options, loose.get(), &loose_summary);

@@ -37,6 +37,11 @@ Solved SolvePassive(Scheme scheme, double h) {
   Solved solved;
   EXPECT_TRUE(BuildGaitProblem(spec, nullptr, &solved.problem, &error))
       << error;
+  // The augmented-Lagrangian method against the oracle (the interior point's
+  // own oracle test, interior_point_homotopy_test.cc, leaves out h = 0.5,
+  // where the final barrier parameter's sqrt(mu) perturbation of the grazing
+  // contact exceeds 1e-5).
+  spec.homotopy.method = "augmented_lagrangian";
   SolveHomotopy(spec.homotopy, solved.problem.get(), &solved.summary);
   return solved;
 }
