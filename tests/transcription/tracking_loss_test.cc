@@ -27,7 +27,9 @@ struct Fit {
   double v0 = 0.0;
 };
 
-Fit SolveWithTrackingLoss(const ProblemSpec& file_spec, const LossSpec* loss) {
+Fit SolveWithTrackingLoss(const ProblemSpec& file_spec,
+                          const LossSpec* loss,
+                          HomotopySummary* solved = nullptr) {
   ProblemSpec spec = file_spec;
   if (loss != nullptr) spec.losses[ResidualGroup::kTracking] = *loss;
   std::unique_ptr<GaitProblem> problem;
@@ -37,6 +39,7 @@ Fit SolveWithTrackingLoss(const ProblemSpec& file_spec, const LossSpec* loss) {
   HomotopySummary summary;
   SolveHomotopy(spec.homotopy, problem.get(), &summary);
   EXPECT_TRUE(summary.IsSolutionUsable()) << summary.BriefReport();
+  if (solved != nullptr) *solved = summary;
   return {problem->trajectory().q(0)[0], problem->trajectory().qd(0)[0]};
 }
 
@@ -91,11 +94,20 @@ TEST_F(TrackingLossTest, TrivialLossIsLeastSquaresAndCauchyRejectsTheOutlier) {
 TEST_F(TrackingLossTest, ALossOnAnotherGroupLeavesTheTrackingFitAlone) {
   // The dynamics are satisfied exactly at the solution, so a robust loss on
   // them (scale far above the converged residuals) changes nothing visible.
-  const Fit plain = SolveWithTrackingLoss(spec_, nullptr);
+  // The interior point treats constraints as hard and cannot take a loss on
+  // one: that solve falls back to the augmented Lagrangian and says why.
+  HomotopySummary plain_summary, loss_summary;
+  const Fit plain = SolveWithTrackingLoss(spec_, nullptr, &plain_summary);
+  EXPECT_EQ(plain_summary.method, "interior_point");
   ProblemSpec spec = spec_;
   spec.losses[ResidualGroup::kDynamics] = LossSpec{"huber", 10.0};
-  const Fit fit = SolveWithTrackingLoss(spec, nullptr);
+  const Fit fit = SolveWithTrackingLoss(spec, nullptr, &loss_summary);
   EXPECT_NEAR(fit.y0, plain.y0, 1e-6);
+  EXPECT_EQ(loss_summary.method, "augmented_lagrangian");
+  EXPECT_NE(loss_summary.method_fallback.find("loss"), std::string::npos)
+      << loss_summary.method_fallback;
+  EXPECT_NE(loss_summary.FullReport().find("interior point not used"),
+            std::string::npos);
 }
 
 TEST(TrackingSpecTest, RoundTripsAndNamesBadFields) {
