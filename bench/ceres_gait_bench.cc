@@ -3,23 +3,28 @@
 //
 // What it measures. A built-in problem (--problem) is transcribed for every
 // (speed, scheme, N) of the grid and solved by every solver of --solvers:
-//   ceres  SolveHomotopy, the project's solver (homotopy over the contact
-//          relaxation, augmented-Lagrangian constraints, Ceres LM stages);
-//   ceres_gait  SolveInteriorPointHomotopy
-//          (ceres_gait/homotopy/interior_point_homotopy.h), the library's
-//          interior-point core on the GaitNlp (the NLP IPOPT solves below),
-//          the same epsilon schedule, stopping rule (scaled KKT error 1e-8,
-//          constraint violation 1e-8) and start as IPOPT; Hessian: central
-//          differences of the exact Jacobians per residual block;
+//   ceres_gait  SolveHomotopy with HomotopyOptions::method interior_point,
+//          the library's default: the interior-point core on the GaitNlp
+//          (the NLP IPOPT solves below), the same epsilon schedule, stopping
+//          rule (scaled KKT error 1e-8, constraint violation 1e-8), start,
+//          threads and Hessian (forward differences of the exact Jacobians
+//          per residual block, --hessian_differences) as IPOPT;
+//   augmented_lagrangian  SolveHomotopy with method augmented_lagrangian
+//          (augmented-Lagrangian constraints, Ceres trust-region stages,
+//          the contact as a smoothed Fischer-Burmeister equality);
 //   ipopt  SolveWithIpopt (bench/ipopt_gait_solver.h): the same NLP (same
 //          model functions, knots, scheme, initial guess, cost, boundary
 //          conditions, epsilon schedule) with the constraints exact and the
 //          complementarity relaxed as phi lambda <= epsilon; built only when
 //          Debian's coinor-libipopt-dev is found.
 // Each row names the Hessian its solver used (column hessian):
-// gauss_newton (ceres: Levenberg-Marquardt on the augmented Lagrangian),
-// exact_fd (central differences of the exact Jacobians, ceres_gait and
-// ipopt with --ipopt_hessian=exact) or limited_memory (IPOPT's L-BFGS).
+// gauss_newton (augmented_lagrangian), exact_fd_fwd or exact_fd (forward or
+// central differences of the exact Jacobians: ceres_gait, and ipopt with
+// --ipopt_hessian=exact) or limited_memory (IPOPT's L-BFGS), and its
+// continuation (column cont): mesh (SolveHomotopy's mesh continuation,
+// HomotopyOptions::mesh_continuation_knots) or none. IPOPT has no mesh
+// continuation, so when it is among the solvers every solver runs without
+// (mesh_continuation_knots = 0), and the header says so.
 // Default grids (--knots and --time_steps empty): hopper_passive at h in
 // {0.1, 0.05, 0.02, 0.01, 0.005, 0.002} (N = T/h + 1 = 61 ... 3001);
 // hopper_hop at N in {40, 100, 400, 1000, 4000, 10000}; biped at N in {40,
@@ -56,18 +61,18 @@
 // difference. Progress lines go to stderr. With --json=FILE the rows are
 // also written as a JSON list of records (see WriteJson below).
 // With --cross_starts=EPSILON (and both solvers), every case is solved once
-// more by each solver from the other's solution (rows ceres<ipopt and
-// ipopt<ceres, epsilon from EPSILON down) and, as controls, from its own
-// (ceres<ceres, ipopt<ipopt): whether the two reach different local minima,
-// or one of them stops short of a minimum the other finds.
-// With --seeds, repetition r starts from the default start perturbed with
-// seed r, and rows add the best and the median cost of the usable runs.
-// With --time_limit=S, every solve runs in a child process stopped after S
-// seconds (bench/time_limited_call.h): a case that reaches it is a row
-// marked stopped (its time the limit, a lower bound, left out of the fits),
-// and the larger grids of that solver, scheme and speed are skipped, so that
-// the whole table (hopper N = 40 to 10000, biped N = 40 to 2000, both
-// solvers) runs in bounded time.
+// more by each solver from the other's solution (rows ceres_gait<ipopt and
+// ipopt<ceres_gait, epsilon from EPSILON down) and, as controls, from its own
+// (ceres_gait<ceres_gait, ipopt<ipopt): whether the two reach different local
+// minima, or one of them stops short of a minimum the other finds. With
+// --seeds, repetition r starts from the default start perturbed with seed r,
+// and rows add the best and the median cost of the usable runs. With
+// --time_limit=S, every solve runs in a child process stopped after S seconds
+// (bench/time_limited_call.h): a case that reaches it is a row marked stopped
+// (its time the limit, a lower bound, left out of the fits), and the larger
+// grids of that solver, scheme and speed are skipped, so that the whole table
+// (hopper N = 40 to 10000, biped N = 40 to 2000, both solvers) runs in bounded
+// time.
 //
 // How to run it: a Release build, on an otherwise idle machine (the threads of
 // --num_threads should have cores of their own):
@@ -127,9 +132,9 @@ DEFINE_string(schemes,
               "backward_euler,partial_trapezoid",
               "Comma-separated schemes: backward_euler, partial_trapezoid.");
 DEFINE_string(solvers,
-              "ceres",
-              "Comma-separated solvers: ceres, ceres_gait, ipopt (when built "
-              "with it).");
+              "ceres_gait",
+              "Comma-separated solvers: ceres_gait (the library's default "
+              "method), augmented_lagrangian, ipopt (when built with it).");
 DEFINE_int32(repetitions, 3, "Solves per case, >= 1.");
 DEFINE_bool(seeds,
             false,
@@ -208,7 +213,8 @@ DEFINE_double(cross_starts,
               0.0,
               "> 0: where both solvers ran a case, also solve it once more "
               "with each solver started from the other's solution (rows "
-              "ceres<ipopt and ipopt<ceres) and from its own (ceres<ceres, "
+              "ceres_gait<ipopt and ipopt<ceres_gait) and from its own "
+              "(ceres_gait<ceres_gait, "
               "ipopt<ipopt: the controls), over an epsilon schedule that "
               "begins at this relaxation. Does each solver keep the other's "
               "optimum, or descend from it?");
@@ -420,9 +426,10 @@ bool HaveIpopt() {
 std::vector<std::string> Solvers() {
   std::vector<std::string> solvers;
   for (const std::string& item : SplitCommas(FLAGS_solvers)) {
-    if (item != "ceres" && item != "ceres_gait" && item != "ipopt") {
+    if (item != "augmented_lagrangian" && item != "ceres_gait" &&
+        item != "ipopt") {
       UsageError("--solvers=" + FLAGS_solvers + ": '" + item +
-                 "' is not ceres, ceres_gait or ipopt");
+                 "' is not ceres_gait, augmented_lagrangian or ipopt");
     }
     if (item == "ipopt" && !HaveIpopt()) {
       UsageError(
@@ -510,8 +517,9 @@ struct Figures {
   double factorization_s = NAN;
   double line_search_s = NAN;
   double kkt_error = NAN;
-  // The Hessian the solver used (see the header).
+  // The Hessian and the continuation the solver used (see the header).
   std::string hessian;
+  std::string continuation = "none";
   std::string message;
   // Stopped at --time_limit (the wall time is then the limit).
   bool stopped = false;
@@ -527,7 +535,7 @@ struct Run {
 struct Case {
   std::string solver;
   ceres_gait::ProblemSpec spec;
-  // Cross starts: the row's label ("ceres<ipopt") and the point the solve
+  // Cross starts: the row's label ("ceres_gait<ipopt") and the point the solve
   // starts from instead of the problem's initial guess.
   std::string label;
   const ceres_gait::Trajectory* start = nullptr;
@@ -560,7 +568,8 @@ struct Row {
   }
 };
 
-Figures CeresFigures(const ceres_gait::HomotopySummary& summary) {
+// The figures of a SolveHomotopy run of either method.
+Figures HomotopyFigures(const ceres_gait::HomotopySummary& summary) {
   Figures figures;
   figures.usable = summary.IsSolutionUsable();
   figures.cost = summary.final_point.objective;
@@ -568,35 +577,25 @@ Figures CeresFigures(const ceres_gait::HomotopySummary& summary) {
   figures.stages = static_cast<int>(summary.stages.size());
   figures.iterations = summary.total_ceres_iterations;
   figures.jacobian_evaluations = summary.total_jacobian_evaluations;
-  figures.residual_s = summary.residual_evaluation_time_in_seconds;
-  figures.jacobian_s = summary.jacobian_evaluation_time_in_seconds;
-  figures.linear_solver_s = summary.linear_solver_time_in_seconds;
-  figures.preprocessor_s = summary.preprocessor_time_in_seconds;
   figures.message = summary.BriefReport();
   if (!summary.failed_constraint.empty()) {
     figures.message += ": " + summary.failed_constraint;
   }
+  figures.continuation = summary.coarse_knots.empty() ? "none" : "mesh";
+  if (summary.method == "interior_point") {
+    figures.evaluation_s = summary.residual_evaluation_time_in_seconds;
+    figures.hessian_s = summary.hessian_time_in_seconds;
+    figures.factorization_s = summary.linear_solver_time_in_seconds;
+    figures.kkt_error = summary.final_point.gradient_max_norm;
+    figures.hessian =
+        FLAGS_hessian_differences == "forward" ? "exact_fd_fwd" : "exact_fd";
+    return figures;
+  }
+  figures.residual_s = summary.residual_evaluation_time_in_seconds;
+  figures.jacobian_s = summary.jacobian_evaluation_time_in_seconds;
+  figures.linear_solver_s = summary.linear_solver_time_in_seconds;
+  figures.preprocessor_s = summary.preprocessor_time_in_seconds;
   figures.hessian = "gauss_newton";
-  return figures;
-}
-
-Figures InteriorPointFigures(
-    const ceres_gait::InteriorPointHomotopySummary& summary) {
-  Figures figures;
-  figures.usable = summary.usable;
-  figures.cost = summary.objective;
-  figures.max_violation = summary.max_violation;
-  figures.stages = summary.stages;
-  figures.iterations = summary.iterations;
-  figures.jacobian_evaluations = summary.iterations;  // one per iteration
-  figures.evaluation_s = summary.evaluation_time_s;
-  figures.hessian_s = summary.hessian_time_s;
-  figures.factorization_s = summary.factorization_time_s;
-  figures.line_search_s = summary.line_search_time_s;
-  figures.kkt_error = summary.kkt_error;
-  figures.message = summary.message;
-  figures.hessian =
-      FLAGS_hessian_differences == "forward" ? "exact_fd_fwd" : "exact_fd";
   return figures;
 }
 
@@ -620,27 +619,17 @@ Run SolveOnce(const Case& c) {
   const auto cpu_seconds = [cpu_start]() {
     return static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   };
-  if (c.solver == "ceres") {
+  if (c.solver == "ceres_gait" || c.solver == "augmented_lagrangian") {
+    ceres_gait::HomotopyOptions options = c.spec.homotopy;
+    options.method =
+        c.solver == "ceres_gait" ? "interior_point" : "augmented_lagrangian";
     ceres_gait::HomotopySummary summary;
-    ceres_gait::SolveHomotopy(c.spec.homotopy, problem.get(), &summary);
+    ceres_gait::SolveHomotopy(options, problem.get(), &summary);
     run.wall_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
             .count();
     run.cpu_s = cpu_seconds();
-    run.figures = CeresFigures(summary);
-    run.solution = problem->trajectory();
-    return run;
-  }
-  if (c.solver == "ceres_gait") {
-    ceres_gait::InteriorPointHomotopyOptions options;
-    options.nlp.hessian_differences = FLAGS_hessian_differences;
-    ceres_gait::InteriorPointHomotopySummary summary;
-    ceres_gait::SolveInteriorPointHomotopy(options, problem.get(), &summary);
-    run.wall_s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-            .count();
-    run.cpu_s = cpu_seconds();
-    run.figures = InteriorPointFigures(summary);
+    run.figures = HomotopyFigures(summary);
     run.solution = problem->trajectory();
     return run;
   }
@@ -702,6 +691,8 @@ Run SolveWithinTimeLimit(const Case& c) {
                           {"line_search_s", f.line_search_s},
                           {"kkt_error", f.kkt_error},
                           {"hessian", f.hessian},
+                          {"continuation", f.continuation},
+                          {"continuation", f.continuation},
                           {"message", f.message}}
         .dump();
   };
@@ -742,6 +733,7 @@ Run SolveWithinTimeLimit(const Case& c) {
     f.line_search_s = NumberOrNan(j.at("line_search_s"));
     f.kkt_error = NumberOrNan(j.at("kkt_error"));
     f.hessian = j.at("hessian").get<std::string>();
+    f.continuation = j.at("continuation").get<std::string>();
     f.message = j.at("message").get<std::string>();
   } catch (const nlohmann::json::exception& e) {
     f.message = std::string("the solve's figures are unreadable: ") + e.what();
@@ -770,7 +762,7 @@ Row Measure(const Case& c, int repetitions) {
       row.usable_costs.push_back(run.figures.cost);
     }
     std::fprintf(stderr,
-                 "  %-11s %-17s v=%-5g N=%-5d run %d/%d: %8.3f s, %s%s\n",
+                 "  %-20s %-17s v=%-5g N=%-5d run %d/%d: %8.3f s, %s%s\n",
                  row.solver.c_str(),
                  ceres_gait::ToString(row.scheme),
                  row.speed,
@@ -810,7 +802,7 @@ std::vector<Row> CrossStarts(const ceres_gait::ProblemSpec& point,
   const Row* ceres = nullptr;
   const Row* ipopt = nullptr;
   for (size_t i = first_row; i < rows.size(); ++i) {
-    if (rows[i].solver == "ceres") ceres = &rows[i];
+    if (rows[i].solver == "ceres_gait") ceres = &rows[i];
     if (rows[i].solver == "ipopt") ipopt = &rows[i];
   }
   std::vector<Row> cross;
@@ -822,9 +814,9 @@ std::vector<Row> CrossStarts(const ceres_gait::ProblemSpec& point,
   // The restarts from the solver's own solution are the controls: they show
   // how far a restart alone moves a point that the solver already accepted.
   const std::vector<Case> cases = {
-      {"ceres", spec, "ceres<ipopt", &ipopt->solution},
-      {"ipopt", spec, "ipopt<ceres", &ceres->solution},
-      {"ceres", spec, "ceres<ceres", &ceres->solution},
+      {"ceres_gait", spec, "ceres_gait<ipopt", &ipopt->solution},
+      {"ipopt", spec, "ipopt<ceres_gait", &ceres->solution},
+      {"ceres_gait", spec, "ceres_gait<ceres_gait", &ceres->solution},
       {"ipopt", spec, "ipopt<ipopt", &ipopt->solution},
   };
   for (const Case& c : cases) cross.push_back(Measure(c, 1));
@@ -869,16 +861,17 @@ std::string FormattedOrDash(const char* format, double value) {
 // run keeps the rows it has measured.
 void PrintHeader(int repetitions, int num_threads) {
   std::printf(
-      "\n%s: wall time of the solve over %d repetition(s), %d Ceres "
-      "thread(s), IPOPT Hessian %s; time split of the median run [s (%% of "
-      "its wall time)]\n\n",
+      "\n%s: wall time of the solve over %d repetition(s), %d thread(s) "
+      "(Ceres, and the NLP's Hessian for ceres_gait and ipopt alike), IPOPT "
+      "Hessian %s; time split of the median run [s (%% of its wall "
+      "time)]\n\n",
       FLAGS_problem.c_str(),
       repetitions,
       num_threads,
       FLAGS_ipopt_hessian.c_str());
   std::printf(
-      "%-11s %-17s %5s %9s %5s %6s %6s %6s %6s %9s %9s %9s %11s %8s %16s %16s "
-      "%16s %16s %8s %14s %8s\n",
+      "%-20s %-17s %5s %9s %5s %6s %6s %6s %6s %9s %9s %9s %11s %8s %16s %16s "
+      "%16s %16s %8s %14s %5s %8s\n",
       "solver",
       "scheme",
       "speed",
@@ -899,6 +892,7 @@ void PrintHeader(int repetitions, int num_threads) {
       "preprocessor",
       "ms/iter",
       "hessian",
+      "cont",
       "cpu_s");
   std::fflush(stdout);
 }
@@ -910,8 +904,8 @@ void PrintRow(const Row& row) {
                                  : std::to_string(row.num_usable) + "/" +
                                        std::to_string(row.repetitions);
   std::printf(
-      "%-11s %-17s %5g %9.3g %5d %6s %6d %6d %6d %9.3f %9.3f %9.3f %11s "
-      "%8s %16s %16s %16s %16s %8s %14s %8.3f\n",
+      "%-20s %-17s %5g %9.3g %5d %6s %6d %6d %6d %9.3f %9.3f %9.3f %11s "
+      "%8s %16s %16s %16s %16s %8s %14s %5s %8.3f\n",
       row.solver.c_str(),
       ceres_gait::ToString(row.scheme),
       row.speed,
@@ -932,6 +926,7 @@ void PrintRow(const Row& row) {
       SecondsAndPercent(f.preprocessor_s, row.median_s).c_str(),
       FormattedOrDash("%.3f", row.ms_per_iteration()).c_str(),
       f.hessian.empty() ? "-" : f.hessian.c_str(),
+      f.continuation.c_str(),
       row.median_cpu_s);
   if (f.stopped) {
     std::printf("       (stopped at the time limit: more than %s s)\n",
@@ -1058,7 +1053,7 @@ void PrintFits(const std::vector<Row>& rows) {
                     largest->knots);
     }
     std::printf(
-        "  %-11s %-17s v=%-5g time ~ N^%s; time/iteration ~ N^%s; "
+        "  %-20s %-17s v=%-5g time ~ N^%s; time/iteration ~ N^%s; "
         "%s  [%zu rows%s]\n",
         first.solver.c_str(),
         ceres_gait::ToString(first.scheme),
@@ -1270,6 +1265,14 @@ int main(int argc, char** argv) {
     return 1;
   }
   ApplySolverFlags(&spec.homotopy);
+  if (std::find(solvers.begin(), solvers.end(), "ipopt") != solvers.end() &&
+      spec.homotopy.mesh_continuation_knots > 0) {
+    // Every solver gets the same continuation, and IPOPT has none.
+    spec.homotopy.mesh_continuation_knots = 0;
+    std::printf(
+        "(IPOPT is among the solvers: every solver runs without mesh "
+        "continuation)\n");
+  }
 
   std::vector<double> speeds = {spec.speed};
   if (!FLAGS_speeds.empty()) {
@@ -1320,7 +1323,7 @@ int main(int argc, char** argv) {
                 return entry.first == solver;
               });
           if (earlier != stopped.end()) {
-            std::printf("%-11s %-17s %5g %9s %5d skipped: stopped at N = %d\n",
+            std::printf("%-20s %-17s %5g %9s %5d skipped: stopped at N = %d\n",
                         solver.c_str(),
                         ceres_gait::ToString(scheme),
                         point.half_stride ? point.speed : 0.0,
@@ -1347,9 +1350,9 @@ int main(int argc, char** argv) {
     }
   }
   PrintFits(rows);
-  PrintComparison(rows, "ceres", "ipopt");
+  PrintComparison(rows, "augmented_lagrangian", "ipopt");
   PrintComparison(rows, "ceres_gait", "ipopt");
-  PrintComparison(rows, "ceres_gait", "ceres");
+  PrintComparison(rows, "ceres_gait", "augmented_lagrangian");
 
   if (!FLAGS_json.empty()) {
     if (!WriteJson(FLAGS_json, rows, &error)) {

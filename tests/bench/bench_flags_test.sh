@@ -38,7 +38,7 @@ PY
 "$bench" --problem=hopper_passive --time_steps=0.1 --schemes=backward_euler --repetitions=1 \
     --time_limit=60 --json="$out/limited.json" >"$out/stdout" 2>"$out/stderr" ||
   fail "--time_limit run failed: $(cat "$out/stderr")"
-grep -Eq '^ceres .* yes ' "$out/stdout" || fail "no usable row under --time_limit"
+grep -Eq '^ceres_gait .* yes ' "$out/stdout" || fail "no usable row under --time_limit"
 grep -q "time/N: one N only" "$out/stdout" || fail "a growth claimed from one N"
 /usr/bin/python3 - "$out/limited.json" <<'PY' || fail "the time-limited row in the JSON"
 import json, sys
@@ -61,16 +61,16 @@ PY
 
 if [ "$have_ipopt" = 1 ]; then
   "$bench" --problem=hopper_passive --time_steps=0.1 --schemes=backward_euler --repetitions=1 \
-      --solvers=ceres,ipopt --cross_starts=1e-8 >"$out/stdout" 2>"$out/stderr" ||
+      --solvers=ceres_gait,ipopt --cross_starts=1e-8 >"$out/stdout" 2>"$out/stderr" ||
     fail "--cross_starts run failed: $(cat "$out/stderr")"
-  grep -Eq '^ceres<ipopt .* yes ' "$out/stdout" || fail "no usable ceres<ipopt row"
-  grep -Eq '^ipopt<ceres .* yes ' "$out/stdout" || fail "no usable ipopt<ceres row"
-  for row in "ceres<ceres" "ipopt<ipopt"; do
+  grep -Eq '^ceres_gait<ipopt .* yes ' "$out/stdout" || fail "no usable ceres_gait<ipopt row"
+  grep -Eq '^ipopt<ceres_gait .* yes ' "$out/stdout" || fail "no usable ipopt<ceres_gait row"
+  for row in "ceres_gait<ceres_gait" "ipopt<ipopt"; do
     grep -Eq "^$row .* yes " "$out/stdout" || fail "no usable $row row"
   done
   # Both stopped: the comparison has no ratio and no cost difference to show.
   "$bench" --problem=hopper_passive --time_steps=0.1 --schemes=backward_euler --repetitions=1 \
-      --solvers=ceres,ipopt --time_limit=0.001 >"$out/stdout" 2>"$out/stderr" ||
+      --solvers=ceres_gait,ipopt --time_limit=0.001 >"$out/stdout" 2>"$out/stderr" ||
     fail "--time_limit=0.001 with both solvers failed: $(cat "$out/stderr")"
   grep -Eq '^  backward_euler .* - +- +- +STOPPED +STOPPED$' "$out/stdout" ||
     fail "the comparison of two stopped solves: $(grep STOPPED "$out/stdout")"
