@@ -546,11 +546,38 @@ bool SolveOnGridWithInteriorPoint(const HomotopyOptions& options,
   return true;
 }
 
+void SolveOnGrid(const HomotopyOptions& options,
+                 GaitProblem* problem,
+                 HomotopySummary* summary);
+void AddEffort(const HomotopySummary& other, HomotopySummary* summary);
+
+// HomotopyOptions::first_stage "augmented_lagrangian": stage 0 by the
+// augmented Lagrangian (epsilon_0 as the final relaxation, one polishing
+// stage), its stages and effort added to *summary; the problem keeps the
+// point it reached, usable or not.
+void SolveFirstStageWithAugmentedLagrangian(const HomotopyOptions& options,
+                                            GaitProblem* problem,
+                                            HomotopySummary* summary) {
+  HomotopyOptions first = options;
+  first.method = "augmented_lagrangian";
+  first.final_relaxation = options.initial_relaxation;
+  first.max_polish_stages = 1;
+  first.max_restarts = 0;
+  HomotopySummary stage;
+  SolveOnGrid(first, problem, &stage);
+  summary->stages = stage.stages;
+  AddEffort(stage, summary);
+}
+
 // The homotopy on the problem's own grid, from its current point.
 void SolveOnGrid(const HomotopyOptions& options,
                  GaitProblem* problem,
                  HomotopySummary* summary) {
   summary->method = options.method;
+  if (options.method == "interior_point" &&
+      options.first_stage == "augmented_lagrangian") {
+    SolveFirstStageWithAugmentedLagrangian(options, problem, summary);
+  }
   if (options.method == "interior_point") {
     std::string reason;
     if (SolveOnGridWithInteriorPoint(options, problem, summary, &reason)) {

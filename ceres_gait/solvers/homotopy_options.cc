@@ -29,6 +29,12 @@ bool HomotopyOptions::IsValid(std::string* error) const {
              "': expected interior_point or augmented_lagrangian";
     return false;
   }
+  if (first_stage != "interior_point" &&
+      first_stage != "augmented_lagrangian") {
+    *error = "first_stage = '" + first_stage +
+             "': expected interior_point or augmented_lagrangian";
+    return false;
+  }
   ceres::SparseLinearAlgebraLibraryType library;
   if (!ParseSparseLinearAlgebra(sparse_linear_algebra, &library)) {
     *error = "sparse_linear_algebra = '" + sparse_linear_algebra +

@@ -48,6 +48,15 @@ struct HomotopyOptions {
   // steps; the contact as a smoothed Fischer-Burmeister equality). Measured
   // (biped, N = 40, default start): docs/experiments/interior_point.md.
   std::string method = "interior_point";
+  // interior_point only: "augmented_lagrangian" solves stage 0 (epsilon_0, h
+  // held) by the augmented Lagrangian first (two Ceres solves at epsilon_0,
+  // its soft constraints free to leave the start's contact pattern), then
+  // the whole schedule by the interior point from that point. Measured on
+  // the biped (backward Euler, N = 40, default start): v = 0.25 walking COT
+  // 0.0334 instead of a hop at 0.434, but v = 1.0 a run at 0.271 instead of
+  // 0.149 (docs/experiments/interior_point.md); the sweep tries both.
+  // "interior_point" (the default): every stage by the interior point.
+  std::string first_stage = "interior_point";
   // ---- relaxation schedule ------------------------------------------------
   // epsilon of stage 0 (complementarity phi * lambda = epsilon). Larger
   // values smooth the first stage more; lower it when warm-starting from a

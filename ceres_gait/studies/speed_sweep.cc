@@ -25,6 +25,9 @@
 namespace ceres_gait {
 namespace {
 
+// The generic start whose stage 0 is solved by the augmented Lagrangian.
+constexpr char kAlFirst[] = "generic_al_first";
+
 using Clock = std::chrono::steady_clock;
 
 double SecondsSince(Clock::time_point start) {
@@ -302,7 +305,8 @@ bool SpeedSweep::Chain(bool upward, std::string* error) {
       std::lock_guard<std::mutex> lock(mutex_);
       const auto& here = outcomes_.at(scheme)[previous];
       const Outcome* best = nullptr;
-      for (const std::string& start : {name, relaxed, std::string("generic")}) {
+      for (const std::string& start :
+           {name, relaxed, std::string("generic"), std::string(kAlFirst)}) {
         const auto found = here.find(start);
         if (found != here.end() && IsBetter(found->second, best)) {
           best = &found->second;
@@ -407,7 +411,9 @@ bool SpeedSweep::Run(SpeedSweepResult* result, std::string* error) {
   const int per_chain_point = options_.relaxed_warm_start ? 2 : 1;
   const int chain_points = (options_.upward ? static_cast<int>(n) - 1 : 0) +
                            (options_.downward ? static_cast<int>(n) - 1 : 0);
-  expected_ = static_cast<int>(generic.size()) +
+  const bool al_first = options_.penalty_first_stage_starts &&
+                        options_.problem.homotopy.method == "interior_point";
+  expected_ = static_cast<int>(generic.size()) * (al_first ? 2 : 1) +
               per_chain_point * chain_points +
               (want_partial_trapezoid
                    ? static_cast<int>(n) * options_.partial_trapezoid_starts
@@ -419,6 +425,13 @@ bool SpeedSweep::Run(SpeedSweepResult* result, std::string* error) {
       ProblemSpec spec = PointSpec(Scheme::kBackwardEuler, speeds_[i]);
       if (options_.restarts > 0) spec.restarts = options_.restarts;
       return Candidate(spec, nullptr, "generic", task_error);
+    });
+    if (!al_first) continue;
+    tasks.push_back([this, i](std::string* task_error) {
+      ProblemSpec spec = PointSpec(Scheme::kBackwardEuler, speeds_[i]);
+      if (options_.restarts > 0) spec.restarts = options_.restarts;
+      spec.homotopy.first_stage = "augmented_lagrangian";
+      return Candidate(spec, nullptr, kAlFirst, task_error);
     });
   }
   if (!RunInParallel(options_.jobs, tasks, error)) return false;

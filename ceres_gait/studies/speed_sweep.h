@@ -13,6 +13,12 @@
 //               (ceres_gait/homotopy/multi_start.h): `restarts` of them at
 //               every speed, or with restarts = 0 only where a chain begins
 //               (the lowest speed for up, the highest for down).
+//   generic_al_first  the same generic starts with HomotopyOptions::
+//               first_stage "augmented_lagrangian" (with the interior point
+//               and penalty_first_stage_starts): stage 0 by the augmented
+//               Lagrangian, whose soft constraints reach other contact
+//               patterns (the biped at v = 0.25: a walk at COT 0.033 where
+//               the interior point alone hopped at 0.43);
 //   lower_<s>, upper_<s>  neighbour passes: warm starts from the best
 //               solution (start <s>) at the next lower or higher speed,
 //               when no chain started from it (neighbour_passes).
@@ -78,6 +84,8 @@ struct SpeedSweepOptions {
   // Generic starts at every speed (0: only where a chain begins, with the
   // problem's restarts).
   int restarts = 1;
+  // With the interior point, also the generic starts "generic_al_first".
+  bool penalty_first_stage_starts = true;
   // First relaxation of the warm starts "up" and "down", and Ceres
   // iterations per stage of every sweep solve (generic ones included).
   double warm_start_relaxation = 1e-6;

@@ -130,6 +130,7 @@ const std::vector<HomotopyField>& HomotopyFields() {
       {"linear_solver", nullptr, nullptr, &H::linear_solver},
       {"trust_region_strategy", nullptr, nullptr, &H::trust_region_strategy},
       {"method", nullptr, nullptr, &H::method},
+      {"first_stage", nullptr, nullptr, &H::first_stage},
   };
   return fields;
 }

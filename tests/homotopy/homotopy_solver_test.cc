@@ -219,6 +219,55 @@ TEST(HomotopySolver, IntermediateToleranceShortensOnlyTheEarlyStages) {
       loose->Objective(), tight->Objective(), 1e-4 * tight->Objective());
 }
 
+// The default method is the interior point, and its usable result is a KKT
+// point: the final stage's scaled KKT error is below the interior point's
+// tolerance (1e-8), and a restart from the result at the final relaxation
+// (a full solve, mu from 1e-6) moves the objective by less than 0.1 %.
+TEST(HomotopySolver, TheDefaultUsableResultIsAKktPoint) {
+  auto problem = HoppingProblem();
+  HomotopyOptions options = problem->spec().homotopy;
+  ASSERT_EQ(options.method, "interior_point");
+  HomotopySummary summary;
+  SolveHomotopy(options, problem.get(), &summary);
+  ASSERT_TRUE(summary.IsSolutionUsable()) << summary.FullReport();
+  EXPECT_EQ(summary.method, "interior_point");
+  EXPECT_LE(summary.final_point.gradient_max_norm, 1e-8);
+  EXPECT_EQ(summary.final_point.penalty, -1.0);
+  const double objective = problem->Objective();
+
+  HomotopyOptions restart = options;
+  restart.initial_relaxation = options.final_relaxation;
+  HomotopySummary again;
+  SolveHomotopy(restart, problem.get(), &again);
+  ASSERT_TRUE(again.IsSolutionUsable()) << again.FullReport();
+  EXPECT_LT(std::abs(problem->Objective() - objective),
+            1e-3 * std::abs(objective));
+}
+
+// first_stage "augmented_lagrangian": the first stages are the augmented
+// Lagrangian's at epsilon_0 (a penalty, Ceres terminations), the rest the
+// interior point's over the whole schedule, and the result is a KKT point;
+// an unknown first stage is refused by name.
+TEST(HomotopySolver, AnAugmentedLagrangianFirstStageThenTheInteriorPoint) {
+  auto problem = HoppingProblem();
+  HomotopyOptions options = problem->spec().homotopy;
+  options.first_stage = "augmented_lagrangian";
+  HomotopySummary summary;
+  SolveHomotopy(options, problem.get(), &summary);
+  ASSERT_TRUE(summary.IsSolutionUsable()) << summary.FullReport();
+  ASSERT_GE(summary.stages.size(), 3u);
+  EXPECT_GT(summary.stages.front().penalty, 0.0);
+  EXPECT_EQ(summary.stages.front().relaxation, options.initial_relaxation);
+  EXPECT_EQ(summary.final_point.penalty, -1.0);
+  EXPECT_LE(summary.final_point.gradient_max_norm, 1e-8);
+  EXPECT_LE(summary.final_point.relaxation, options.final_relaxation);
+
+  options.first_stage = "penalty";
+  std::string error;
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_NE(error.find("first_stage"), std::string::npos) << error;
+}
+
 // Restarts from the solution never return a worse point than the solve they
 // start from: a kept restart lowered the objective by more than
 // restart_gain, a rejected one leaves the point exactly as it was.

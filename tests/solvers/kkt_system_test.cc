@@ -110,6 +110,15 @@ void ExpectMatchesDense(const RandomKkt& kkt,
   EXPECT_LT((solution - reference).norm(), 1e-10 * reference.norm());
 }
 
+// Primal-first, without regularisation: the inertia is (n, m, 0).
+void ExpectInertiaNM(const RandomKkt& kkt) {
+  KktSystem system;
+  Analyze(kkt, KktOrdering::kPrimalFirst, &system);
+  ASSERT_TRUE(system.Factorize(
+      kkt.hessian.data(), kkt.jacobian.data(), kkt.diagonal.data(), 0.0, 0.0));
+  EXPECT_TRUE(system.InertiaIsCorrect());
+}
+
 TEST(KktSystem, QuasiDefiniteMatchesTheDenseSolveAndHasInertiaNM) {
   for (unsigned seed = 1; seed <= 5; ++seed) {
     SCOPED_TRACE(seed);
@@ -118,14 +127,7 @@ TEST(KktSystem, QuasiDefiniteMatchesTheDenseSolveAndHasInertiaNM) {
     // zero first); with delta_c > 0 any order factorises.
     ExpectMatchesDense(kkt, 0.0, 0.0, KktOrdering::kPrimalFirst);
     ExpectMatchesDense(kkt, 0.0, 1e-8, KktOrdering::kAmd);
-    KktSystem system;
-    Analyze(kkt, KktOrdering::kPrimalFirst, &system);
-    ASSERT_TRUE(system.Factorize(kkt.hessian.data(),
-                                 kkt.jacobian.data(),
-                                 kkt.diagonal.data(),
-                                 0.0,
-                                 0.0));
-    EXPECT_TRUE(system.InertiaIsCorrect());
+    ExpectInertiaNM(kkt);
   }
 }
 
@@ -201,14 +203,7 @@ TEST(KktSystem, SlackRowsFirstMatchTheDenseSolveAndInertia) {
     SCOPED_TRACE(seed);
     const RandomKkt definite = WithSlackRows(MakeRandomKkt(9, 5, 6.0, seed), 3);
     ExpectMatchesDense(definite, 0.0, 0.0, KktOrdering::kPrimalFirst);
-    KktSystem system;
-    Analyze(definite, KktOrdering::kPrimalFirst, &system);
-    ASSERT_TRUE(system.Factorize(definite.hessian.data(),
-                                 definite.jacobian.data(),
-                                 definite.diagonal.data(),
-                                 0.0,
-                                 0.0));
-    EXPECT_TRUE(system.InertiaIsCorrect());
+    ExpectInertiaNM(definite);
     const RandomKkt indefinite =
         WithSlackRows(MakeRandomKkt(10, 4, -1.5, seed), 2);
     ExpectMatchesDense(indefinite, 0.0, 1e-3, KktOrdering::kPrimalFirst);

@@ -67,8 +67,9 @@ void ExpectCandidatesAndBest(const fs::path& directory,
   EXPECT_DOUBLE_EQ(points[1].speed, 0.5);
   EXPECT_EQ(points[2].scheme, Scheme::kPartialTrapezoid);
   // The upward chain begins at 0.4 and continues to 0.5, the downward one
-  // the other way round; both begin from a generic start. A neighbour pass
-  // may add a start from the other speed's best solution (lower_<start> at
+  // the other way round; both begin from a generic start, solved by the
+  // interior point alone and with an augmented-Lagrangian stage 0. A neighbour
+  // pass may add a start from the other speed's best solution (lower_<start> at
   // 0.5, upper_<start> at 0.4) when that was not the chain's own.
   const auto expect_starts = [](const SpeedSweepPoint& point,
                                 std::set<std::string> chain,
@@ -80,8 +81,8 @@ void ExpectCandidatesAndBest(const fs::path& directory,
     }
     EXPECT_TRUE(chain.empty()) << "missing: " << *chain.begin();
   };
-  expect_starts(points[0], {"generic", "down"}, "upper_");
-  expect_starts(points[1], {"generic", "up"}, "lower_");
+  expect_starts(points[0], {"generic", "generic_al_first", "down"}, "upper_");
+  expect_starts(points[1], {"generic", "generic_al_first", "up"}, "lower_");
   for (size_t i = 0; i < 2; ++i) {
     // The partial trapezoidal point starts from the best backward-Euler one.
     EXPECT_EQ(Starts(points[2 + i]),
