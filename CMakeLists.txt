@@ -97,6 +97,7 @@ add_library(ceres_gait
   ceres_gait/transcription/gait_problem.cc
   ceres_gait/transcription/metrics.cc
   ceres_gait/transcription/gait_nlp.cc
+  ceres_gait/transcription/gait_nlp_hessian.cc
   ${CERES_GAIT_BUILTIN_SOURCE}
   # shooting/
   ceres_gait/shooting/multiple_shooting.cc
