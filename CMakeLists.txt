@@ -87,6 +87,7 @@ add_library(ceres_gait
   ceres_gait/solvers/newton_minimizer.cc
   ceres_gait/solvers/kkt_system.cc
   ceres_gait/solvers/interior_point.cc
+  ceres_gait/solvers/interior_point_line_search.cc
   # transcription/
   ceres_gait/transcription/scheme.cc
   ceres_gait/transcription/trajectory.cc
