@@ -7,9 +7,10 @@
 # the merged sweep.json with both speeds, every point usable with its result
 # directory, the same schemes and speeds as the unsharded sweep, and the
 # measured difference's bound: each shard has one speed and so runs only its
-# generic start, which the unsharded sweep also runs (the same solve, bit
-# for bit), so no merged point is better than the unsharded one, and a point
-# whose unsharded winner is the generic start is the same. Skipped (exit 77)
+# generic starts (generic and generic_al_first), which the unsharded sweep
+# also runs (the same solves, bit for bit), so no merged point is better than
+# the unsharded one, and a point whose unsharded winner is a generic start is
+# the same. Skipped (exit 77)
 # without GNU parallel.
 # Usage: parallel_sweep_test.sh CERES_GAIT SOURCE_DIR
 set -euo pipefail
@@ -67,11 +68,14 @@ for point in merged:
                                        "result.json")), point["directory"]
     full = by_key[key(point)]
     assert full["usable"], full
-    # The shard's only candidate is a candidate of the unsharded sweep.
-    assert [c["start"] for c in point["candidates"]] == ["generic"], point
+    # The shard's only candidates, its generic starts (the interior point's
+    # and the one with an augmented-Lagrangian stage 0), are candidates of
+    # the unsharded sweep.
+    generic_starts = ["generic", "generic_al_first"]
+    assert [c["start"] for c in point["candidates"]] == generic_starts, point
     assert full["cost_of_transport"] <= point["cost_of_transport"] * (
         1 + 1e-9), (full["cost_of_transport"], point["cost_of_transport"])
-    if full["start"] == "generic":
+    if full["start"] in generic_starts:
         assert full["cost_of_transport"] == point["cost_of_transport"], (
             "the same generic solve differs", full, point)
 print("parallel_sweep_test: passed")
