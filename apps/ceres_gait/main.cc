@@ -78,9 +78,20 @@ int StudyError(const std::string& message) {
 }
 
 // The exit code of a study that ran to its end with `status`, or
-// kRuntimeFailure when a signal stopped it (its results are written, not
-// usable).
+// kRuntimeFailure when a write failed on the way (a candidate's or a
+// point's file: the study went on and wrote the rest) or a signal stopped it
+// (its results are written, not usable).
 int Finished(int status) {
+  if (NumFailedWrites() > 0) {
+    static bool reported = false;  // a sweep's refine finishes twice
+    if (!reported) {
+      std::cerr << "ceres_gait: " << NumFailedWrites()
+                << " file(s) could not be written (the errors above); the "
+                   "rest is written\n";
+    }
+    reported = true;
+    return kRuntimeFailure;
+  }
   if (!StopRequested()) return status;
   std::cerr << "ceres_gait: interrupted; what was solved is written, the "
                "interrupted solve marked usable: false\n";
@@ -237,7 +248,7 @@ int MergeSweeps(const ParsedCommandLine& command_line) {
   }
   std::cout << SpeedSweepTable(result) << "wrote " << output_dir
             << "/sweep.json\n";
-  return UsableExitCode(result.points);
+  return Finished(UsableExitCode(result.points));
 }
 
 // The shooting reference of the speed sweep in sweep_dir: prints the table
@@ -261,7 +272,7 @@ int RefineSweep(const std::string& sweep_dir,
   std::cout << SpeedSweepTable(result) << "wrote " << sweep_dir
             << "/sweep.json and one result directory per reference under "
             << sweep_dir << "/shooting_<gait>/v<speed>/\n";
-  return UsableExitCode(result.references);
+  return Finished(UsableExitCode(result.references));
 }
 
 // `sweep` of a half-stride gait over speed.
@@ -734,7 +745,7 @@ int Resimulate(const ParsedCommandLine& command_line) {
               << " |\n";
   }
   std::cout << "re-simulated: " << resimulation.summary << "\n";
-  return resimulation.reproduced_up_to_grazes ? kUsable : kNotUsable;
+  return Finished(resimulation.reproduced_up_to_grazes ? kUsable : kNotUsable);
 }
 
 // Runs the command named on the command line.

@@ -205,6 +205,27 @@ TEST_F(ReliabilityTest,
   }
 }
 
+// A failed write in a study (compare: a result per run, then
+// comparison.json; sweep: a result per point, then sweep.json) exits 3 and
+// names the file and the reason (which file fails first depends on the
+// sizes: a 13-knot result.json fits in 8 kB where a 40-knot one does not).
+TEST_F(ReliabilityTest, AFailedWriteInACompareOrASweepExitsThree) {
+  for (const std::string& study :
+       {std::string("compare hopper_passive --time_steps=0.5 "
+                    "--schemes=backward_euler"),
+        std::string("sweep hopper_hop --apex_heights=1.3:1.3:0.1 "
+                    "--schemes=backward_euler")}) {
+    SCOPED_TRACE(study);
+    const ToolResult run =
+        Run(study + " --output_dir=" + Path("study"), "ulimit -f 8;");
+    EXPECT_EQ(run.exit_code, 3) << run.output;
+    EXPECT_NE(run.output.find("File too large"), std::string::npos)
+        << run.output;
+    EXPECT_NE(run.output.find("writing failed"), std::string::npos)
+        << run.output;
+  }
+}
+
 // ulimit -f: the write fails with "File too large" (SIGXFSZ is ignored),
 // the run exits 3, and the previous result is left byte for byte.
 TEST_F(ReliabilityTest, FileSizeLimitKeepsThePreviousResult) {

@@ -21,7 +21,8 @@ ceres_gait_add_fuzzer(result_reader_fuzzer result_reader_fuzzer.cc)
 ceres_gait_add_fuzzer(sweep_file_fuzzer sweep_file_fuzzer.cc)
 ceres_gait_add_fuzzer(contact_sequence_fuzzer contact_sequence_fuzzer.cc)
 ceres_gait_add_fuzzer(flags_fuzzer flags_fuzzer.cc
-                      ${PROJECT_SOURCE_DIR}/apps/ceres_gait/flags.cc)
+                      ${PROJECT_SOURCE_DIR}/apps/ceres_gait/flags.cc
+                      ${PROJECT_SOURCE_DIR}/apps/ceres_gait/commands.cc)
 target_link_libraries(flags_fuzzer PRIVATE gflags nlohmann_json::nlohmann_json)
 
 add_custom_target(ceres_gait_fuzzers DEPENDS
