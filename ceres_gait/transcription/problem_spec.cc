@@ -872,7 +872,9 @@ std::string ProblemSpecToJson(const ProblemSpec& spec) {
     losses[ToString(group)] = {{"name", loss.name}, {"scale", loss.scale}};
   }
   root["losses"] = losses;
-  return root.dump(2);
+  // A string of the spec that is not UTF-8 (a YAML file may hold one) is
+  // written with U+FFFD for its bad bytes: dump() would throw.
+  return root.dump(2, ' ', false, json::error_handler_t::replace);
 }
 
 }  // namespace ceres_gait

@@ -49,7 +49,11 @@ void ReadEveryFlag(const ParsedCommandLine& command_line) {
       continue;
     }
     ProblemSpec spec;
-    if (ParseProblemSpec(document.dump(), source, &spec, &error)) {
+    // As the command line's LoadSpec: a flag's bytes that are not UTF-8
+    // are replaced (a plain dump() throws on them).
+    const std::string with_flags =
+        document.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+    if (ParseProblemSpec(with_flags, source, &spec, &error)) {
       CheckProblemSize(spec, /*solves_at_once=*/1, &error);
     }
   }

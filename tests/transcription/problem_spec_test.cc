@@ -243,5 +243,20 @@ TEST(ProblemSpec, RoundTripThroughJson) {
   }
 }
 
+// A YAML file may hold bytes that are not UTF-8 in a string (found by
+// fuzzing: the description); the spec's JSON (what every result.json
+// carries) replaces them instead of throwing, and parses again.
+TEST(ProblemSpec, AStringThatIsNotUtf8IsWrittenReplaced) {
+  ProblemSpec spec;
+  std::string error;
+  ASSERT_TRUE(LoadProblem("hopper_passive", &spec, &error)) << error;
+  spec.description = "bad byte \x8e here";
+  std::string text;
+  ASSERT_NO_THROW(text = ProblemSpecToJson(spec));
+  EXPECT_NE(text.find("bad byte \xEF\xBF\xBD here"), std::string::npos) << text;
+  ProblemSpec again;
+  EXPECT_TRUE(ParseProblemSpec(text, "round trip", &again, &error)) << error;
+}
+
 }  // namespace
 }  // namespace ceres_gait
