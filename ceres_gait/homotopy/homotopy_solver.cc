@@ -503,10 +503,9 @@ void FinishInteriorPointGrid(const InteriorPointHomotopySummary& solved,
     summary->message = "Converged: a KKT point at the final relaxation (" +
                        solved.message + ").";
   } else {
-    summary->termination =
-        solved.message.find("no finite point") != std::string::npos
-            ? HomotopyTermination::kFailure
-            : HomotopyTermination::kNotConverged;
+    summary->termination = solved.no_finite_point
+                               ? HomotopyTermination::kFailure
+                               : HomotopyTermination::kNotConverged;
     summary->message = "Not usable: " + solved.message;
   }
 }
@@ -537,7 +536,7 @@ bool SolveOnGridWithInteriorPoint(const HomotopyOptions& options,
   InteriorPointHomotopySummary solved;
   SolveInteriorPointHomotopy(interior_point, options, problem, &solved);
   problem->HoldTimeStep(false);
-  if (solved.stages == 0 && solved.message.rfind(kCannotBuildTheNlp, 0) == 0) {
+  if (solved.nlp_unsupported) {
     *reason = solved.message;
     return false;
   }

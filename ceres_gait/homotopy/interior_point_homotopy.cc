@@ -83,12 +83,14 @@ InteriorPointSummary RunStages(const InteriorPointHomotopyOptions& options,
     if (options.verbose)
       std::printf("%s\n", stage_summary.BriefReport().c_str());
     if (next.x.empty() || !problem->trajectory().AllFinite()) {
+      summary->no_finite_point = true;
       summary->message = "stage " + std::to_string(index) + ": " +
                          stage_summary.message + " (no finite point; stopped)";
       break;
     }
     if ((options.on_stage && !options.on_stage(stage)) ||
         stage_summary.termination == InteriorPointTermination::kInterrupted) {
+      summary->interrupted = true;
       summary->message =
           "interrupted after stage " + std::to_string(index) + " (stopped)";
       break;
@@ -126,7 +128,8 @@ void SolveInteriorPointHomotopy(const InteriorPointHomotopyOptions& options,
   GaitNlp nlp(nlp_options, problem);
   std::string error;
   if (!nlp.Build(&error)) {
-    summary->message = kCannotBuildTheNlp + error;
+    summary->nlp_unsupported = true;
+    summary->message = "cannot build the NLP: " + error;
     return;
   }
   summary->num_variables = nlp.num_variables();
@@ -148,7 +151,7 @@ void SolveInteriorPointHomotopy(const InteriorPointHomotopyOptions& options,
                     last.kkt_error <= kkt_tolerance &&
                     summary->failed_constraint.empty() &&
                     problem->trajectory().AllFinite();
-  if (summary->message.find("stopped") == std::string::npos) {
+  if (!summary->no_finite_point && !summary->interrupted) {
     char line[160];
     std::snprintf(line,
                   sizeof(line),

@@ -77,6 +77,12 @@ struct InteriorPointHomotopySummary {
   // "complementarity violation 3.1e-04 at knot 17 > 1e-06"; empty when
   // feasible.
   std::string failed_constraint;
+  // Why the stages ended before the schedule's last, if they did: the NLP
+  // cannot take the problem (nothing was solved; message says why), a stage
+  // left no finite point, or on_stage or stop_requested stopped them.
+  bool nlp_unsupported = false;
+  bool no_finite_point = false;
+  bool interrupted = false;
   int stages = 0;
   int iterations = 0;          // summed over stages
   double objective = 0.0;      // problem->Objective(), exact
@@ -100,10 +106,6 @@ struct InteriorPointHomotopySummary {
   // The stage table, one line per stage, and the verdict.
   std::string FullReport() const;
 };
-
-// The start of InteriorPointHomotopySummary::message when the NLP cannot be
-// built from the problem (nothing was solved).
-inline constexpr char kCannotBuildTheNlp[] = "cannot build the NLP: ";
 
 // The schedule, the feasibility tolerance and the threads from `homotopy`
 // (the overload without it: problem->spec().homotopy).

@@ -420,19 +420,23 @@ bool SpeedSweep::Run(SpeedSweepResult* result, std::string* error) {
                    : 0);
 
   std::vector<ParallelTask> tasks;
+  // The generic start of speed i, its stage 0 by first_stage.
+  const auto generic_start = [this](size_t i,
+                                    const std::string& first_stage,
+                                    const std::string& name) {
+    return [this, i, first_stage, name](std::string* task_error) {
+      ProblemSpec spec = PointSpec(Scheme::kBackwardEuler, speeds_[i]);
+      if (options_.restarts > 0) spec.restarts = options_.restarts;
+      spec.homotopy.first_stage = first_stage;
+      return Candidate(spec, nullptr, name, task_error);
+    };
+  };
+  const std::string own_first_stage = options_.problem.homotopy.first_stage;
   for (size_t i : generic) {
-    tasks.push_back([this, i](std::string* task_error) {
-      ProblemSpec spec = PointSpec(Scheme::kBackwardEuler, speeds_[i]);
-      if (options_.restarts > 0) spec.restarts = options_.restarts;
-      return Candidate(spec, nullptr, "generic", task_error);
-    });
-    if (!al_first) continue;
-    tasks.push_back([this, i](std::string* task_error) {
-      ProblemSpec spec = PointSpec(Scheme::kBackwardEuler, speeds_[i]);
-      if (options_.restarts > 0) spec.restarts = options_.restarts;
-      spec.homotopy.first_stage = "augmented_lagrangian";
-      return Candidate(spec, nullptr, kAlFirst, task_error);
-    });
+    tasks.push_back(generic_start(i, own_first_stage, "generic"));
+    if (al_first) {
+      tasks.push_back(generic_start(i, "augmented_lagrangian", kAlFirst));
+    }
   }
   if (!RunInParallel(options_.jobs, tasks, error)) return false;
 
