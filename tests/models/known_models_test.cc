@@ -50,7 +50,7 @@ class KnownModelTest : public ::testing::Test {
     return std::vector<double>(v.data(), v.data() + kN);
   }
 
-  const Model model_;
+  const Model model_{};
   std::mt19937 rng_{20141001};
   std::uniform_real_distribution<double> uniform_{-1.0, 1.0};
 };
