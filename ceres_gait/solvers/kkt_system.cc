@@ -233,6 +233,9 @@ bool KktSystem::Factorize(const double* hessian_values,
   factorization_.factorize(matrix_);
   num_positive_ = num_negative_ = 0;
   if (factorization_.info() != Eigen::Success) return false;
+  // Read only after a factorisation that succeeded (Eigen asserts it).
+  factor_nonzeros_ =
+      static_cast<int>(factorization_.matrixL().nestedExpression().nonZeros());
   const Eigen::VectorXd& d = factorization_.vectorD();
   min_abs_pivot_ = d.size() > 0 ? std::abs(d[0]) : 0.0;
   max_abs_pivot_ = 0.0;
@@ -276,11 +279,6 @@ void KktSystem::Solve(const Eigen::VectorXd& rhs,
   }
   solution->resize(size);
   for (int k = 0; k < size; ++k) (*solution)[k] = u[position_[k]];
-}
-
-int KktSystem::factor_nonzeros() const {
-  return static_cast<int>(
-      factorization_.matrixL().nestedExpression().nonZeros());
 }
 
 }  // namespace ceres_gait

@@ -106,9 +106,10 @@ class KktSystem {
 
   int num_primal() const { return num_primal_; }
   int num_dual() const { return num_dual_; }
-  // Nonzeros of K's lower triangle and of the factor L.
+  // Nonzeros of K's lower triangle, and of the factor L of the last
+  // factorisation that succeeded (0 before one has).
   int matrix_nonzeros() const { return static_cast<int>(matrix_.nonZeros()); }
-  int factor_nonzeros() const;
+  int factor_nonzeros() const { return factor_nonzeros_; }
 
  private:
   using Matrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
@@ -138,6 +139,7 @@ class KktSystem {
   Factorization factorization_;
   int num_positive_ = 0, num_negative_ = 0;
   double min_abs_pivot_ = 0.0, max_abs_pivot_ = 0.0;
+  int factor_nonzeros_ = 0;
 };
 
 }  // namespace ceres_gait
