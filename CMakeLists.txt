@@ -104,6 +104,7 @@ add_library(ceres_gait
   ceres_gait/shooting/multiple_shooting.cc
   ceres_gait/shooting/node_spacing.cc
   ceres_gait/shooting/resimulation.cc
+  ceres_gait/shooting/shooting_interior_point.cc
   ceres_gait/shooting/shooting_outer_loop.cc
   ceres_gait/shooting/shooting_start.cc
   ceres_gait/shooting/solution_shape.cc

@@ -130,6 +130,13 @@ DEFINE_double(finer_grid_smoothing,
               "finer grid starts from (ShootingOptions::finer_grid_smoothing, "
               "clamped to [1e-6, 1e-2]); the final 1e-6 continues the coarse "
               "optimum at its own smoothing.");
+DEFINE_string(shooting_method,
+              ceres_gait::ShootingOptions().method,
+              "refine: the optimiser of the shooting reference "
+              "(ShootingOptions::method): augmented_lagrangian (the outer "
+              "loop of multipliers and penalties over Gauss-Newton solves) "
+              "or interior_point (every condition a hard row, one "
+              "interior-point solve per softplus width).");
 DEFINE_int32(newton_iterations,
              ceres_gait::ShootingOptions().newton_iterations,
              "refine: Newton steps with the whole Hessian of the augmented "
@@ -587,6 +594,13 @@ bool ShootingFlags(ShootingOptions* options, std::string* error) {
              ": must be a finite duration > 0";
     return false;
   }
+  if (FLAGS_shooting_method != "augmented_lagrangian" &&
+      FLAGS_shooting_method != "interior_point") {
+    *error = "--shooting_method=" + FLAGS_shooting_method +
+             ": must be augmented_lagrangian or interior_point";
+    return false;
+  }
+  options->method = FLAGS_shooting_method;
   if (FLAGS_num_threads > 0) options->num_threads = FLAGS_num_threads;
   options->min_phase_duration = FLAGS_min_phase_duration;
   options->newton_iterations = FLAGS_newton_iterations;

@@ -548,6 +548,7 @@ int ContinueRefinement(const ParsedCommandLine& command_line,
   if (set.count("newton_iterations")) {
     options.newton_iterations = flags.newton_iterations;
   }
+  if (set.count("shooting_method")) options.method = flags.method;
   if (set.count("finer_grid_smoothing")) {
     options.finer_grid_smoothing = flags.finer_grid_smoothing;
   }

@@ -19,6 +19,8 @@
 
 #include <algorithm>
 #include <array>
+#include <iterator>
+#include <list>
 #include <mutex>
 #include <vector>
 
@@ -38,7 +40,8 @@ namespace ceres_gait {
 // gaps the spec asks for are appended to it (NumInteriorGaps). With
 // `work_terms`, the terms of W's quadrature are appended to it, per step i,
 // stage k and input m: (h / 6) b_k power_m(stage k of step i), b = (1, 2, 2,
-// 1), whose sum is W (NumWorkTerms).
+// 1), whose sum is W (NumWorkTerms); with spec.raw_work_terms the same
+// terms of the raw power tau_m u_m' (which may be negative).
 template <typename Model, typename T>
 Vec<T, 2 * Model::kNumCoordinates + 1> IntegrateShootingInterval(
     const Model& model,
@@ -70,7 +73,9 @@ Vec<T, 2 * Model::kNumCoordinates + 1> IntegrateShootingInterval(
       const T motor_power = tau[i] * qd[motors[i]];
       const T positive =
           exact_power ? max(motor_power, T(0.0)) : SoftPlus(motor_power, delta);
-      if (work_terms != nullptr) work_terms->push_back(positive);
+      if (work_terms != nullptr) {
+        work_terms->push_back(spec.raw_work_terms ? motor_power : positive);
+      }
       power += positive;
     }
     dx[2 * kN] = power;
@@ -107,10 +112,13 @@ Vec<T, 2 * Model::kNumCoordinates + 1> IntegrateShootingInterval(
 // T_p [1]), and the outputs the spec asks for with theirs: the interior gaps
 // (NumInteriorGaps), then the work terms (NumWorkTerms;
 // IntegrateShootingInterval). Shared by the
-// residuals of an interval: the last evaluation, with and without
-// derivatives, is kept, keyed by p and delta, so that the blocks integrate
-// the interval once per evaluation of the problem. Thread-safe (Ceres may
-// evaluate the blocks on different threads: the second waits and reuses).
+// residuals of an interval: the last evaluation without derivatives and the
+// last jacobian_cache_size() with them are kept, keyed by p and delta, so
+// that the blocks integrate the interval once per evaluation of the problem
+// (and, with a larger cache, once per point of a Hessian's differences, which
+// visit the same perturbed points for every block of the interval).
+// Thread-safe (Ceres may evaluate the blocks on different threads: the
+// second waits and reuses).
 template <typename Model>
 class ShootingFlow {
  public:
@@ -130,6 +138,16 @@ class ShootingFlow {
 
   const ShootingIntervalSpec& spec() const { return spec_; }
   const Model& model() const { return model_; }
+
+  // How many evaluations with derivatives are kept (least recently used
+  // first out); 1 by default. Each holds (2n + 2 + outputs) x kInputs
+  // doubles.
+  int jacobian_cache_size() const { return cache_size_; }
+  void set_jacobian_cache_size(int size) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    cache_size_ = std::max(1, size);
+    while (static_cast<int>(cache_.size()) > cache_size_) cache_.pop_back();
+  }
 
   // x = (q_e, q'_e, W) at p; with `jacobian`, also dx/dp; with `outputs`
   // (and `output_jacobian`), the interior gaps and the work terms (and their
@@ -164,7 +182,40 @@ class ShootingFlow {
       if (outputs != nullptr) *outputs = values_outputs_;
       return;
     }
-    if (!(cached_ && key == key_)) {
+    const CachedJacobian& entry = FindOrIntegrate(key);
+    *x = entry.value;
+    *jacobian = entry.jacobian;
+    if (outputs != nullptr) *outputs = entry.outputs;
+    if (output_jacobian != nullptr) *output_jacobian = entry.output_jacobian;
+  }
+
+ private:
+  using Key = std::array<double, kInputs + 1>;
+  struct CachedJacobian {
+    Key key;
+    Vec<double, kStates> value;
+    Jacobian jacobian;
+    Eigen::VectorXd outputs;
+    OutputJacobian output_jacobian;
+  };
+
+  // The cached evaluation with derivatives at `key` (moved to the front),
+  // or a new one integrated there (the least recently used dropped). Called
+  // under mutex_.
+  const CachedJacobian& FindOrIntegrate(const Key& key) {
+    for (auto it = cache_.begin(); it != cache_.end(); ++it) {
+      if (it->key == key) {
+        if (it != cache_.begin()) cache_.splice(cache_.begin(), cache_, it);
+        return cache_.front();
+      }
+    }
+    if (static_cast<int>(cache_.size()) >= cache_size_) {
+      cache_.splice(cache_.begin(), cache_, std::prev(cache_.end()));
+    } else {
+      cache_.emplace_front();
+    }
+    CachedJacobian& entry = cache_.front();
+    {
       using J = ceres::Jet<double, kInputs>;
       std::array<J, kInputs> p;
       for (int i = 0; i < kInputs; ++i) p[i] = J(key[i], i);
@@ -173,29 +224,22 @@ class ShootingFlow {
                                                 p.data() + 2 * kN,
                                                 p.data() + 2 * kN + kNu,
                                                 p[kInputs - 1],
-                                                J(delta),
+                                                J(key[kInputs]),
                                                 &recorded);
       for (int i = 0; i < kStates; ++i) {
-        value_[i] = flow[i].a;
-        jacobian_.row(i) = flow[i].v.transpose();
+        entry.value[i] = flow[i].a;
+        entry.jacobian.row(i) = flow[i].v.transpose();
       }
-      outputs_.resize(num_outputs_);
-      output_jacobian_.resize(num_outputs_, kInputs);
+      entry.outputs.resize(num_outputs_);
+      entry.output_jacobian.resize(num_outputs_, kInputs);
       for (int i = 0; i < num_outputs_; ++i) {
-        outputs_[i] = recorded[i].a;
-        output_jacobian_.row(i) = recorded[i].v.transpose();
+        entry.outputs[i] = recorded[i].a;
+        entry.output_jacobian.row(i) = recorded[i].v.transpose();
       }
-      key_ = key;
-      cached_ = true;
+      entry.key = key;
     }
-    *x = value_;
-    *jacobian = jacobian_;
-    if (outputs != nullptr) *outputs = outputs_;
-    if (output_jacobian != nullptr) *output_jacobian = output_jacobian_;
+    return entry;
   }
-
- private:
-  using Key = std::array<double, kInputs + 1>;
 
   // The flow, with the outputs (gaps, then work terms) in *recorded.
   template <typename T>
@@ -227,13 +271,9 @@ class ShootingFlow {
   int num_gaps_;
   int num_outputs_;
   std::mutex mutex_;
-  // The last evaluation with derivatives.
-  bool cached_ = false;
-  Key key_;
-  Vec<double, kStates> value_;
-  Jacobian jacobian_;
-  Eigen::VectorXd outputs_;
-  OutputJacobian output_jacobian_;
+  // The last cache_size_ evaluations with derivatives, most recent first.
+  int cache_size_ = 1;
+  std::list<CachedJacobian> cache_;
   // The last evaluation without.
   bool values_cached_ = false;
   Key values_key_;

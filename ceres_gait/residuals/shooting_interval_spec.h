@@ -18,6 +18,7 @@
 //   ceres_gait/residuals/shooting_flow_residual.h      their common base
 //   ceres_gait/residuals/shooting_interval.h           continuity, events
 //   ceres_gait/residuals/shooting_work_cost.h          the positive work
+//   ceres_gait/residuals/shooting_work_slack_rows.h    the same, exact
 //   ceres_gait/residuals/shooting_impact_impulse.h     impulses at touchdown
 //   ceres_gait/residuals/shooting_interval_interior.h  clearance in between
 //   ceres_gait/residuals/shooting_end_contacts.h       a phase's end state
@@ -42,6 +43,9 @@ struct ShootingIntervalSpec {
   // Whether the flow also records the terms of W's RK4 quadrature
   // (NumWorkTerms), and the work cost has one residual per term.
   bool work_terms = false;
+  // Whether those terms are the raw powers (h / 6) b_k tau_m u_m' instead of
+  // their softplus (the rows of the work slacks, ShootingWorkSlackRows).
+  bool raw_work_terms = false;
   IntervalEnd end = IntervalEnd::kContinue;
   unsigned next_closed = 0;  // C_p+1 (transition)
   double speed = 0.0;        // v (mirrored)

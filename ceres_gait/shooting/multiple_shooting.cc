@@ -17,6 +17,7 @@
 #include "ceres_gait/residuals/shooting_interval_flow.h"
 #include "ceres_gait/residuals/shooting_interval_spec.h"
 #include "ceres_gait/shooting/node_spacing.h"
+#include "ceres_gait/shooting/shooting_interior_point.h"
 #include "ceres_gait/shooting/shooting_outer_loop.h"
 #include "ceres_gait/shooting/shooting_start.h"
 #include "ceres_gait/shooting/shooting_transcription.h"
@@ -53,6 +54,10 @@ bool ShootingOptions::IsValid(std::string* error) const {
     *error = "shooting options: " + what;
     return false;
   };
+  if (method != "augmented_lagrangian" && method != "interior_point") {
+    return fail("method '" + method +
+                "' (expected augmented_lagrangian or interior_point)");
+  }
   if (intervals_per_phase < 1) return fail("intervals_per_phase must be >= 1");
   if (substeps < 1) return fail("substeps must be >= 1");
   if (!(contact_threshold > 0.0)) return fail("contact_threshold must be > 0");
@@ -99,6 +104,7 @@ using internal::AdvanceOuterLoop;
 using internal::AppliedTimeGauge;
 using internal::BuildShootingProblem;
 using internal::InnerSolverOptions;
+using internal::InteriorPointShootingResult;
 using internal::MirrorClosedSet;
 using internal::OuterLoopMessage;
 using internal::OuterLoopState;
@@ -107,6 +113,7 @@ using internal::PrintStart;
 using internal::ResumesCheckpoint;
 using internal::ShootingTranscription;
 using internal::SolveInner;
+using internal::SolveShootingWithInteriorPoint;
 using internal::StartCounters;
 using internal::StartFromCoarse;
 using internal::StartOnCoarseSolution;
@@ -355,6 +362,35 @@ void RecordSolution(const ShootingTranscription<Model>& t,
                          .count();
 }
 
+// ShootingOptions::method "interior_point": one interior-point solve of the
+// built problem (SolveShootingWithInteriorPoint), then the solution. A
+// checkpoint of the augmented-Lagrangian loop it continues starts it from
+// that checkpoint's point.
+template <typename Model>
+void RunInteriorPoint(std::chrono::steady_clock::time_point start_time,
+                      ShootingTranscription<Model>* t,
+                      OuterLoopState* loop,
+                      ShootingSolution* solution) {
+  const InteriorPointShootingResult result = SolveShootingWithInteriorPoint(
+      t->options, &t->problem, t->constraints, solution);
+  loop->converged = result.converged;
+  loop->smoothing = t->options.final_smoothing;
+  ++loop->outer;
+  RecordSolution(
+      *t, *loop, result.converged, false, loop->outer, start_time, solution);
+  std::ostringstream message;
+  if (result.converged) {
+    message << "Converged (interior point): max violation "
+            << solution->max_violation << ".";
+  } else {
+    message << "Not converged (interior point): "
+            << (result.message.empty() ? "infeasible" : result.message)
+            << "; max violation " << solution->max_violation << " ("
+            << solution->worst_constraint << ").";
+  }
+  solution->message = message.str();
+}
+
 // The augmented-Lagrangian outer loop on the built problem, from the start
 // or from where the checkpoint `coarse` stopped (ResumesCheckpoint), until
 // it converges or reaches options.max_outer_iterations; records the
@@ -371,7 +407,6 @@ void RunOuterLoop(const ShootingSolution* coarse,
     StartFromCoarse(*coarse, options, resumed, &t->constraints, loop);
     TransferMultipliers(*coarse, t->m, &t->constraints);
   }
-  const ceres::Solver::Options solver = InnerSolverOptions(options);
   {
     std::string where;
     solution->initial_violation = WorstViolation(t->constraints, &where);
@@ -380,6 +415,12 @@ void RunOuterLoop(const ShootingSolution* coarse,
   PrintStart(
       t->spec, t->phases, options, solution->initial_objective, t->constraints);
   StartCounters(coarse, resumed, loop, solution);
+  solution->method = options.method;
+  if (options.method == "interior_point") {
+    RunInteriorPoint(start_time, t, loop, solution);
+    return;
+  }
+  const ceres::Solver::Options solver = InnerSolverOptions(options);
   for (; loop->outer < options.max_outer_iterations; ++loop->outer) {
     const ceres::Solver::Summary summary =
         SolveInner(options, solver, &t->problem, solution);

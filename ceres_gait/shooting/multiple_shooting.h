@@ -67,6 +67,18 @@ bool ParseTimeGauge(const std::string& text, TimeGauge* gauge);
 struct ShootingSolution;
 
 struct ShootingOptions {
+  // The optimiser. "augmented_lagrangian" (the default): the outer loop
+  // described above, with Gauss-Newton inner solves. "interior_point": the
+  // work in exact epigraph form (a slack per term of its RK4 quadrature, no
+  // softplus) and every condition a hard row of the NLP read off the same
+  // residual blocks (transcription/gait_nlp.h), solved by one run of the
+  // primal-dual interior point (solvers/interior_point.h;
+  // shooting/shooting_interior_point.h). Converged: a KKT point (scaled
+  // error <= 1e-8) with the worst violation <= tolerance. The penalty,
+  // smoothing, creep, Newton and checkpoint options do not apply to it;
+  // max_iterations_per_solve caps its iterations. Measured in
+  // docs/experiments/shooting_interior_point.md.
+  std::string method = "augmented_lagrangian";
   // Shooting intervals per phase. More intervals: more accurate torques
   // (piecewise constant) and easier convergence, larger problems.
   int intervals_per_phase = 8;
@@ -208,12 +220,17 @@ struct ShootingSolution {
   // The worst constraint violation of the solution, and where.
   double max_violation = 0.0;
   std::string worst_constraint;
+  // The optimiser that produced it (ShootingOptions::method).
+  std::string method = "augmented_lagrangian";
+  // Outer iterations (interior_point: smoothing stages) and the inner
+  // iterations over all of them (Ceres's, or the interior point's).
   int outer_iterations = 0;
   int ceres_iterations = 0;
   double time_s = 0.0;
   // The largest gradient entry of the last inner solve's objective at its
   // end: with the multipliers updated from that point, the stationarity of
-  // the Lagrangian. On the kink of max(P, 0) smoothed to 1e-6 it stays at a
+  // the Lagrangian (interior_point: the scaled KKT error of the last
+  // stage). On the kink of max(P, 0) smoothed to 1e-6 it stays at a
   // few 1e-3 at a settled optimum (measured on every grid of hopper_hop and
   // the biped), so it is reported, not tested: the settled objective is the
   // convergence test.

@@ -41,6 +41,7 @@
 #include "ceres_gait/residuals/shooting_interval_spec.h"
 #include "ceres_gait/residuals/shooting_node_constraints.h"
 #include "ceres_gait/residuals/shooting_work_cost.h"
+#include "ceres_gait/residuals/shooting_work_slack_rows.h"
 #include "ceres_gait/residuals/total_duration.h"
 #include "ceres_gait/shooting/multiple_shooting.h"
 #include "ceres_gait/shooting/node_spacing.h"
@@ -169,7 +170,8 @@ struct ShootingTranscription {
         torques(num_phases * (m + 1), std::vector<double>(kNu)),
         durations(num_phases),
         locked(LockedNodeEntries<Model>(spec, description)),
-        smoothing(smoothing) {
+        smoothing(smoothing),
+        exact_work(options.method == "interior_point") {
     for (int p = 0; p < num_phases; ++p) {
       durations[p] = std::max(phases[p].duration, options.min_phase_duration);
       total_duration += durations[p];
@@ -209,6 +211,11 @@ struct ShootingTranscription {
   double total_duration = 0.0;
   const std::vector<int> locked;  // LockedNodeEntries
   const double* smoothing;
+  // With exact_work (the interior point): the work slacks p [L] of every
+  // interval, sized by BuildShootingProblem before any block takes their
+  // memory (ShootingWorkSlackRows).
+  bool exact_work = false;
+  std::vector<std::vector<double>> work_slacks;
   ceres::Problem problem;
   ConstraintSet constraints;
 };
@@ -264,7 +271,8 @@ ShootingIntervalSpec IntervalSpecOf(const ShootingTranscription<Model>& t,
   interval.fraction = IntervalFraction(options.node_spacing, m, j);
   interval.substeps = options.substeps;
   interval.interior_gaps = options.interior_clearance;
-  interval.work_terms = options.work_cost_per_stage;
+  interval.work_terms = options.work_cost_per_stage || t.exact_work;
+  interval.raw_work_terms = t.exact_work;
   *next = p * m + j + 1;
   if (j + 1 < m) {
     interval.end = IntervalEnd::kContinue;
@@ -337,6 +345,49 @@ void AddFlowConstraints(const ShootingIntervalSpec& interval,
   }
 }
 
+// The exact work of interval j of phase p (ShootingWorkSlackRows): its
+// slacks p [L] >= 0, started at max(scale w_l, 0) at the current point; the
+// rows scale w_l - p_l <= 0; the cost sum_l p_l.
+template <typename Model>
+void AddWorkSlacks(const ShootingIntervalSpec& interval,
+                   const std::shared_ptr<ShootingFlow<Model>>& flow,
+                   int p,
+                   int j,
+                   ShootingTranscription<Model>* t) {
+  const int index = p * t->m + j;
+  std::vector<double>& slacks = t->work_slacks[index];
+  slacks.assign(NumWorkTerms<Model>(interval), 0.0);
+  const int size = static_cast<int>(slacks.size());
+  t->problem.AddParameterBlock(slacks.data(), size);
+  for (int l = 0; l < size; ++l) {
+    t->problem.SetParameterLowerBound(slacks.data(), l, 0.0);
+  }
+  const std::vector<double*> blocks = {t->nodes[index].data(),
+                                       t->torque(p, j),
+                                       t->torque(p, j + 1),
+                                       &t->durations[p],
+                                       &t->total_duration,
+                                       slacks.data()};
+  ceres::CostFunction* rows = ShootingWorkSlackRows<Model>::Create(
+      t->model,
+      interval,
+      t->smoothing,
+      t->spec.cost == "cost_of_transport" ? t->spec.speed : 0.0,
+      flow);
+  // At p = 0 the rows are the scaled work terms.
+  std::vector<double> works(size, 0.0);
+  if (rows->Evaluate(blocks.data(), works.data(), nullptr)) {
+    for (int l = 0; l < size; ++l) slacks[l] = std::max(works[l], 0.0);
+  }
+  t->constraints.AddConstraint(rows,
+                               ConstraintGroup::kWork,
+                               index,
+                               blocks,
+                               &t->problem,
+                               ConstraintKind::kInequality);
+  t->problem.AddResidualBlock(new SlackSumCost(size), nullptr, {slacks.data()});
+}
+
 // The blocks of interval j of phase p: its end's rows, its start node's
 // contact inequalities, the constraints on its flow and its work cost
 // (unless the spec's cost is "none"), in that order.
@@ -347,6 +398,11 @@ void AddInterval(int p, int j, ShootingTranscription<Model>* t) {
   const ShootingIntervalSpec interval = IntervalSpecOf(*t, p, j, &next);
   // The constraint and the work cost share one integration.
   const auto flow = std::make_shared<ShootingFlow<Model>>(t->model, interval);
+  // The interior point's Hessian differences every block of the interval at
+  // the same perturbed points of the flow's inputs: keep them all.
+  if (t->exact_work) {
+    flow->set_jacobian_cache_size(2 * ShootingFlow<Model>::kInputs + 2);
+  }
   t->constraints.AddConstraint(
       ShootingInterval<Model>::Create(t->model, interval, t->smoothing, flow),
       ConstraintGroup::kDynamics,
@@ -366,7 +422,9 @@ void AddInterval(int p, int j, ShootingTranscription<Model>* t) {
                                &t->problem,
                                ConstraintKind::kInequality);
   AddFlowConstraints(interval, flow, p, j, t);
-  if (t->spec.cost != "none") {
+  if (t->spec.cost != "none" && t->exact_work) {
+    AddWorkSlacks(interval, flow, p, j, t);
+  } else if (t->spec.cost != "none") {
     t->problem.AddResidualBlock(
         ShootingWorkCost<Model>::Create(
             t->model,
@@ -473,6 +531,7 @@ void AddCoordinateLimits(ShootingTranscription<Model>* t) {
 template <typename Model>
 void BuildShootingProblem(ShootingTranscription<Model>* t) {
   AddParameterBlocks(t);
+  if (t->exact_work) t->work_slacks.resize(t->num_phases * t->m);
   for (int p = 0; p < t->num_phases; ++p) {
     for (int j = 0; j < t->m; ++j) AddInterval(p, j, t);
   }

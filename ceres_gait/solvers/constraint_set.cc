@@ -24,6 +24,8 @@ const char* ToString(ConstraintGroup group) {
       return "interior";
     case ConstraintGroup::kEndContact:
       return "end_contact";
+    case ConstraintGroup::kWork:
+      return "work";
   }
   return "unknown";
 }

@@ -1,6 +1,6 @@
 // ConstraintSet: the constraint residual blocks of a transcribed problem,
 // grouped (dynamics, contact, boundary, limits, friction; the shooting adds
-// interior and end_contact), each an
+// interior, end_contact and work), each an
 // augmented-Lagrangian cost function with its knot and parameter blocks, so
 // that the homotopy driver can measure violations, update multipliers and set
 // penalties between ceres::Solve calls without knowing the model.
@@ -27,8 +27,11 @@ enum class ConstraintGroup {
   kEndContact = 6,  // contact conditions at a shooting phase's end state,
                     // up to two blocks per phase (at its last interval's
                     // index: the inequalities, a lift-off's lambda_x = 0)
+  kWork = 7,        // the epigraph rows of an exact positive work, slack >=
+                    // work term (a shooting solved by the interior point),
+                    // one block per interval
 };
-constexpr int kNumConstraintGroups = 7;
+constexpr int kNumConstraintGroups = 8;
 const char* ToString(ConstraintGroup group);
 
 // The worst violation within one group, and where it is.

@@ -205,6 +205,9 @@ bool ReadRefinement(const std::string& result_path,
     options->max_iterations_per_solve = shooting.value(
         "iterations_per_solve", options->max_iterations_per_solve);
     options->newton_iterations = shooting.at("newton_iterations").get<int>();
+    // Results written before it was recorded were solved by the default.
+    options->method =
+        shooting.value("optimizer", std::string("augmented_lagrangian"));
     options->interior_clearance = shooting.at("interior_clearance").get<bool>();
     options->end_contact_constraints =
         shooting.value("end_contact_constraints", false);
@@ -315,6 +318,7 @@ json ShootingJson(const Refinement& refinement,
           {"finer_grid_smoothing", options.finer_grid_smoothing},
           {"outer_iterations", s.outer_iterations},
           {"ceres_iterations", s.ceres_iterations},
+          {"optimizer", options.method},
           {"newton_iterations", options.newton_iterations},
           {"newton_steps", s.newton_steps},
           {"interior_clearance", options.interior_clearance},

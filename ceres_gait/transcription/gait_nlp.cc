@@ -285,7 +285,17 @@ bool CreateWorkTerms(GaitProblem* problem,
 }  // namespace
 
 GaitNlp::GaitNlp(const GaitNlpOptions& options, GaitProblem* problem)
-    : options_(options), problem_(problem) {}
+    : options_(options),
+      problem_(problem),
+      ceres_problem_(problem->mutable_problem()),
+      constraint_set_(&problem->constraints()) {}
+
+GaitNlp::GaitNlp(const GaitNlpOptions& options,
+                 ceres::Problem* problem,
+                 const ConstraintSet* constraints)
+    : options_(options),
+      ceres_problem_(problem),
+      constraint_set_(constraints) {}
 
 GaitNlp::~GaitNlp() = default;
 
@@ -294,15 +304,25 @@ int GaitNlp::num_held() const {
 }
 
 bool GaitNlp::Build(std::string* error) {
-  if (!CreateContactRows(problem_->spec(), &contact_rows_, error)) return false;
-  gap_scale_ = problem_->spec().h;
-  if (!AddVariables(error)) return false;
   if (options_.cost_formulation != "slack" &&
       options_.cost_formulation != "smoothed") {
     *error = "cost_formulation '" + options_.cost_formulation +
              "' (expected slack or smoothed)";
     return false;
   }
+  if (problem_ == nullptr && options_.cost_formulation == "slack") {
+    *error =
+        "cost_formulation slack needs a GaitProblem (its work terms); a "
+        "transcription without one takes smoothed";
+    return false;
+  }
+  if (problem_ != nullptr) {
+    if (!CreateContactRows(problem_->spec(), &contact_rows_, error)) {
+      return false;
+    }
+    gap_scale_ = problem_->spec().h;
+  }
+  if (!AddVariables(error)) return false;
   std::vector<std::vector<double*>> ceres_blocks;
   if (options_.cost_formulation == "slack" &&
       !AddSlackVariables(&ceres_blocks, error)) {
@@ -347,7 +367,7 @@ std::vector<double*> ParameterBlocksInResidualOrder(
 // The ambient entries of every non-constant parameter block; held: the zero
 // rows of d Plus(x, delta) / d delta of a SubsetManifold.
 bool GaitNlp::AddVariables(std::string* error) {
-  ceres::Problem* ceres_problem = problem_->mutable_problem();
+  ceres::Problem* ceres_problem = ceres_problem_;
   for (double* values : ParameterBlocksInResidualOrder(*ceres_problem)) {
     if (ceres_problem->IsParameterBlockConstant(values)) continue;
     const int size = ceres_problem->ParameterBlockSize(values);
@@ -387,7 +407,7 @@ bool GaitNlp::AddVariables(std::string* error) {
     offset_of_[values] = offset;
     blocks_.push_back({values, size, offset});
   }
-  if (problem_->spec().free_time_step) {
+  if (problem_ != nullptr && problem_->spec().free_time_step) {
     const auto found = offset_of_.find(problem_->mutable_trajectory()->h());
     if (found != offset_of_.end()) time_step_variable_ = found->second;
   }
@@ -473,8 +493,11 @@ bool GaitNlp::AddContactRows(const std::vector<double*>& parameters,
 // Block after block of the ConstraintSet, then the work rows p_j - work_j >=
 // 0 and the objective sum w_j p_j.
 bool GaitNlp::AddConstraintRows(std::string* error) {
-  for (const ConstraintSet::Block& block : problem_->constraints().blocks()) {
-    if (block.group == ConstraintGroup::kContact) {
+  for (const ConstraintSet::Block& block : constraint_set_->blocks()) {
+    // The collocation's contact blocks are its complementarity, read as
+    // Scholtes rows; another transcription's (the shooting's event and
+    // node conditions) are rows of their kind.
+    if (block.group == ConstraintGroup::kContact && problem_ != nullptr) {
       if (!AddContactRows(block.parameters, error)) return false;
       continue;
     }
@@ -500,9 +523,9 @@ bool GaitNlp::AddConstraintRows(std::string* error) {
 // inputs of one interval share them).
 bool GaitNlp::AddCostTerms(
     const std::vector<std::vector<double*>>& ceres_blocks, std::string* error) {
-  ceres::Problem* ceres_problem = problem_->mutable_problem();
+  ceres::Problem* ceres_problem = ceres_problem_;
   std::unordered_set<const ceres::CostFunction*> constraint_functions;
-  for (const ConstraintSet::Block& block : problem_->constraints().blocks()) {
+  for (const ConstraintSet::Block& block : constraint_set_->blocks()) {
     constraint_functions.insert(block.cost);
   }
   std::map<std::vector<double*>, int> work_blocks;

@@ -53,6 +53,11 @@
 // every block (2 |P_b| gradient evaluations; blocks whose weight is zero
 // are skipped).
 //
+// Built from a ceres::Problem and its ConstraintSet alone (the second
+// constructor; the multiple shooting's interior point), the NLP has no
+// Scholtes rows and no work slacks of its own: every block of the set is a
+// row of its kind and every other residual block a cost term.
+//
 // Callbacks write x into the problem's parameter memory (the Trajectory) and
 // evaluate the cost functions on the blocks' own pointers, so the problem's
 // relaxation and smoothing pointers apply as in a ceres::Solve.
@@ -114,11 +119,21 @@ enum class GaitNlpRowKind;
 class GaitNlp final : public Nlp {
  public:
   GaitNlp(const GaitNlpOptions& options, GaitProblem* problem);
+  // The NLP of a transcription that is only a ceres::Problem and its
+  // ConstraintSet (the multiple shooting): every block of the set is a row,
+  // equality or inequality as its kind (contact blocks too), every other
+  // residual block a cost term; cost_formulation must be "smoothed" (the
+  // work slacks need a GaitProblem) and nothing is held at SetStage. The
+  // Hessian runs on options.num_threads threads (0: one).
+  GaitNlp(const GaitNlpOptions& options,
+          ceres::Problem* problem,
+          const ConstraintSet* constraints);
   ~GaitNlp() override;
 
   // Reads the NLP off the problem. False with *error when it has a part the
   // NLP cannot take (a manifold other than SubsetManifold, a loss on a
-  // constraint, an unknown model or cost).
+  // constraint, an unknown model or cost, the slack formulation without a
+  // GaitProblem).
   bool Build(std::string* error);
 
   // The relaxation epsilon of the next solve and whether the time step is
@@ -234,7 +249,9 @@ class GaitNlp final : public Nlp {
       std::string* error);
 
   GaitNlpOptions options_;
-  GaitProblem* problem_;
+  GaitProblem* problem_ = nullptr;  // null: a problem and a ConstraintSet
+  ceres::Problem* ceres_problem_;
+  const ConstraintSet* constraint_set_;
   std::unique_ptr<ceres::CostFunction> contact_rows_;
   double gap_scale_ = 1.0;
 

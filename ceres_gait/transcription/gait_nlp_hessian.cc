@@ -98,9 +98,10 @@ bool GaitNlp::HessianValues(const double* x,
   const int threads =
       count >= kParallelHessianTerms
           ? std::max(1,
-                     options_.num_threads > 0
-                         ? options_.num_threads
-                         : problem_->spec().homotopy.num_threads)
+                     options_.num_threads > 0 ? options_.num_threads
+                     : problem_ != nullptr
+                         ? problem_->spec().homotopy.num_threads
+                         : 1)
           : 1;
   std::atomic<int> next(0);
   std::atomic<bool> ok(true);

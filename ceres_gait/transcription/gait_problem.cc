@@ -144,6 +144,8 @@ ResidualGroup LossGroupOf(ConstraintGroup group) {
     case ConstraintGroup::kInterior:  // (multiple shooting only)
     case ConstraintGroup::kEndContact:
       return ResidualGroup::kContact;
+    case ConstraintGroup::kWork:  // (multiple shooting only)
+      return ResidualGroup::kCost;
   }
   return ResidualGroup::kDynamics;
 }

@@ -531,6 +531,8 @@ TEST_F(CliTest, RefineWritesTheShootingResult) {
   ExpectUsageError("refine " + hop + " --time_gauge=start", "--time_gauge");
   ExpectUsageError("refine " + hop + " --iterations_per_solve=0",
                    "--iterations_per_solve");
+  ExpectUsageError("refine " + hop + " --shooting_method=newton",
+                   "--shooting_method");
   ExpectUsageError("refine " + hop + " --newton_iterations=-1",
                    "--newton_iterations");
   ExpectUsageError("refine " + hop + " --finer_grid_smoothing=0",

@@ -45,6 +45,7 @@
 #include "ceres_gait/residuals/shooting_interval_spec.h"
 #include "ceres_gait/residuals/shooting_node_constraints.h"
 #include "ceres_gait/residuals/shooting_work_cost.h"
+#include "ceres_gait/residuals/shooting_work_slack_rows.h"
 #include "ceres_gait/shooting/hybrid_simulation.h"
 #include "ceres_gait/shooting/resimulation.h"
 #include "ceres_gait/studies/refine.h"
@@ -457,6 +458,121 @@ TEST(ShootingResidualTest, WorkCostPerStageSumsToTheIntervalWork) {
                                {blocks[0], blocks[1], blocks[2], blocks[3]},
                                RiddersOptions(1e-3),
                                1e-8));
+}
+
+// The slack rows' raw terms are the RK4 quadrature of the power: at p = 0
+// the rows are scale w_l, and sum_l max(w_l, 0) is the flow's W integrated
+// with the exact max(P, 0) (IntegrateShootingInterval, exact_power), an
+// independent sum of the same stages.
+TEST(ShootingResidualTest, WorkSlackRowsAreTheExactWorkQuadrature) {
+  const PlanarBiped biped;
+  const double smoothing = 1e-2;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  Eigen::VectorXd s(22);
+  s << biped.NominalConfiguration(), Eigen::VectorXd::Zero(11);
+  for (int i = 0; i < 22; ++i) s[i] += 0.3 * unit(rng);
+  ShootingIntervalSpec spec;
+  spec.closed = 1u;
+  spec.fraction = 0.5;
+  spec.substeps = 3;
+  spec.interior_gaps = true;  // the work terms follow the two gaps
+  spec.work_terms = true;
+  spec.raw_work_terms = true;
+  const int terms = NumWorkTerms<PlanarBiped>(spec);
+  ASSERT_EQ(terms, 48);
+  const double speed = 0.4, total = 1.7, duration = 0.4;
+  const Vec<double, 4> tau_start(0.4, -0.6, 0.3, 0.5);
+  const Vec<double, 4> tau_end(0.5, -0.3, -0.2, 0.45);
+  Blocks blocks = {Values(s),
+                   {0.4, -0.6, 0.3, 0.5},
+                   {0.5, -0.3, -0.2, 0.45},
+                   {duration},
+                   {total},
+                   std::vector<double>(terms, 0.0)};
+  std::vector<const double*> parameters;
+  for (const auto& block : blocks) parameters.push_back(block.data());
+  std::unique_ptr<ceres::CostFunction> rows(
+      ShootingWorkSlackRows<PlanarBiped>::Create(
+          biped, spec, &smoothing, speed));
+  ASSERT_EQ(rows->num_residuals(), terms);
+  std::vector<double> g(terms);
+  ASSERT_TRUE(rows->Evaluate(parameters.data(), g.data(), nullptr));
+  double positive = 0.0;
+  int negative = 0;
+  for (double value : g) {
+    positive += std::max(value, 0.0);
+    negative += value < 0.0;
+  }
+  const Vec<double, 2 * 11 + 1> exact = IntegrateShootingInterval(
+      biped, spec, smoothing, s.data(), tau_start, tau_end, duration, true);
+  const double scaled = exact[22] / (speed * total);
+  ASSERT_GT(scaled, 1e-3);
+  EXPECT_NEAR(positive, scaled, 1e-12 * scaled);
+  // Some stage powers are negative: the rows, not a softplus, hold max(., 0).
+  EXPECT_GT(negative, 0);
+  for (int l = 0; l < terms; ++l) blocks[5][l] = 0.01 * (l % 5);
+  EXPECT_TRUE(JacobiansCorrect(*rows, blocks, RiddersOptions(1e-3), 1e-8));
+  SlackSumCost sum(terms);
+  double r = 0.0;
+  const double* slack_block[] = {blocks[5].data()};
+  ASSERT_TRUE(sum.Evaluate(slack_block, &r, nullptr));
+  double slack_total = 0.0;
+  for (double p : blocks[5]) slack_total += p;
+  EXPECT_NEAR(0.5 * r * r, slack_total + 0.5, 1e-12);
+  EXPECT_TRUE(JacobiansCorrect(sum, {blocks[5]}, RiddersOptions(1e-3), 1e-8));
+}
+
+// A flow that keeps several evaluations with derivatives returns, at every
+// point, what a flow that keeps one integrates anew.
+TEST(ShootingResidualTest, LargerJacobianCacheGivesTheSameFlow) {
+  const PlanarBiped biped;
+  ShootingIntervalSpec spec;
+  spec.closed = 1u;
+  spec.substeps = 2;
+  spec.work_terms = true;
+  ShootingFlow<PlanarBiped> single(biped, spec), cached(biped, spec);
+  cached.set_jacobian_cache_size(3);
+  EXPECT_EQ(cached.jacobian_cache_size(), 3);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  std::vector<Eigen::VectorXd> points;
+  for (int k = 0; k < 4; ++k) {
+    Eigen::VectorXd s(22);
+    s << biped.NominalConfiguration(), Eigen::VectorXd::Zero(11);
+    for (int i = 0; i < 22; ++i) s[i] += 0.2 * unit(rng);
+    points.push_back(s);
+  }
+  const double tau[4] = {0.3, -0.2, 0.1, 0.4};
+  // Revisit the points in an order that hits and evicts cache entries.
+  for (int k : {0, 1, 2, 0, 3, 1, 2, 2, 0}) {
+    Vec<double, ShootingFlow<PlanarBiped>::kStates> x_single, x_cached;
+    ShootingFlow<PlanarBiped>::Jacobian j_single, j_cached;
+    Eigen::VectorXd o_single, o_cached;
+    ShootingFlow<PlanarBiped>::OutputJacobian oj_single, oj_cached;
+    single.Evaluate(points[k].data(),
+                    tau,
+                    tau,
+                    0.3,
+                    1e-3,
+                    &x_single,
+                    &j_single,
+                    &o_single,
+                    &oj_single);
+    cached.Evaluate(points[k].data(),
+                    tau,
+                    tau,
+                    0.3,
+                    1e-3,
+                    &x_cached,
+                    &j_cached,
+                    &o_cached,
+                    &oj_cached);
+    EXPECT_EQ(x_single, x_cached) << "point " << k;
+    EXPECT_EQ(j_single, j_cached) << "point " << k;
+    EXPECT_EQ(o_single, o_cached) << "point " << k;
+    EXPECT_EQ(oj_single, oj_cached) << "point " << k;
+  }
 }
 
 TEST(ContactSequenceTest, RunsOfEqualContactSetsArePhases) {
@@ -1382,6 +1498,27 @@ TEST(MultipleShootingTest, SmoothingRestartTriggersOnceOnACreep) {
       restarted.usable);
 }
 
+// The shooting solve of `spec` from its collocation (solved anew) and the
+// collocation's contact sequence, with `options`.
+void SolveAgainFromTheCollocation(const ProblemSpec& spec,
+                                  const ShootingOptions& options,
+                                  ShootingSolution* solution) {
+  std::string error;
+  MultiStartResult collocation;
+  ASSERT_TRUE(SolveFromStarts(spec, nullptr, 0, &collocation, &error)) << error;
+  std::vector<ShootingPhase> phases;
+  ASSERT_TRUE(ContactSequenceOf(
+      spec, collocation.problem->trajectory(), options, &phases, &error))
+      << error;
+  ASSERT_TRUE(SolveMultipleShooting(spec,
+                                    collocation.problem->trajectory(),
+                                    phases,
+                                    options,
+                                    solution,
+                                    &error))
+      << error;
+}
+
 // Newton steps after every inner solve (ShootingOptions::newton_iterations):
 // the same hop, usable, with W within 1e-4 of the Gauss-Newton solve's.
 TEST(MultipleShootingTest, NewtonStepsReachTheSameHop) {
@@ -1394,22 +1531,10 @@ TEST(MultipleShootingTest, NewtonStepsReachTheSameHop) {
   if (HasFatalFailure()) return;
   ASSERT_TRUE(gauss_newton.usable) << gauss_newton.message;
   EXPECT_EQ(gauss_newton.newton_steps, 0);
-  std::string error;
-  MultiStartResult collocation;
-  ASSERT_TRUE(SolveFromStarts(spec, nullptr, 0, &collocation, &error)) << error;
-  std::vector<ShootingPhase> phases;
-  ASSERT_TRUE(ContactSequenceOf(
-      spec, collocation.problem->trajectory(), options, &phases, &error))
-      << error;
   options.newton_iterations = 4;
   ShootingSolution newton;
-  ASSERT_TRUE(SolveMultipleShooting(spec,
-                                    collocation.problem->trajectory(),
-                                    phases,
-                                    options,
-                                    &newton,
-                                    &error))
-      << error;
+  SolveAgainFromTheCollocation(spec, options, &newton);
+  if (HasFatalFailure()) return;
   EXPECT_TRUE(newton.usable) << newton.message;
   EXPECT_GT(newton.newton_steps, 0);
   EXPECT_NEAR(
@@ -1418,6 +1543,44 @@ TEST(MultipleShootingTest, NewtonStepsReachTheSameHop) {
               gauss_newton.objective,
               newton.newton_steps,
               newton.objective);
+}
+
+// The interior point on the exact work reaches the hop the augmented
+// Lagrangian reaches on the smoothed one, from the same collocation start:
+// the same sequence and W within 1e-3 (the two optimise W's quadrature with
+// max(P, 0) exact and smoothed to 1e-6), and its own KKT point.
+TEST(MultipleShootingTest, InteriorPointReachesTheSameHop) {
+  ProblemSpec spec;
+  ShootingOptions options;
+  ShootingSolution augmented_lagrangian;
+  double collocation_work = 0.0;
+  SolveHopperHopByShooting(
+      6, &spec, &options, &augmented_lagrangian, &collocation_work);
+  if (HasFatalFailure()) return;
+  ASSERT_TRUE(augmented_lagrangian.usable) << augmented_lagrangian.message;
+  options.method = "interior_point";
+  ShootingSolution interior_point;
+  SolveAgainFromTheCollocation(spec, options, &interior_point);
+  if (HasFatalFailure()) return;
+  EXPECT_TRUE(interior_point.usable) << interior_point.message;
+  EXPECT_EQ(interior_point.method, "interior_point");
+  EXPECT_LE(interior_point.max_violation, options.tolerance);
+  EXPECT_LE(interior_point.stationarity, 1e-6);
+  ASSERT_EQ(interior_point.phases.size(), augmented_lagrangian.phases.size());
+  EXPECT_NEAR(interior_point.objective,
+              augmented_lagrangian.objective,
+              1e-3 * augmented_lagrangian.objective);
+  std::printf(
+      "augmented Lagrangian W %.7f (%d iterations); interior point "
+      "W %.7f (%d iterations)\n",
+      augmented_lagrangian.objective,
+      augmented_lagrangian.ceres_iterations,
+      interior_point.objective,
+      interior_point.ceres_iterations);
+  options.method = "newton";
+  std::string error;
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_NE(error.find("method"), std::string::npos) << error;
 }
 
 }  // namespace
