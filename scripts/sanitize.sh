@@ -3,7 +3,7 @@
 # UndefinedBehaviorSanitizer (clang; scripts/sanitizer_build.sh, into
 # build-sanitize/ unless BUILD_DIR is set) and runs the suite there; any
 # sanitizer report fails its test. Runs at the lowest priority, one job at a
-# time.
+# time unless SANITIZE_JOBS is set.
 #
 #   scripts/sanitize.sh [CTEST_ARGS...]
 #
@@ -22,5 +22,5 @@ build_sanitizer_targets all
 cd "$build_dir"
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
-nice -n 19 ctest -j1 --timeout 1800 --output-on-failure \
+nice -n 19 ctest -j"${SANITIZE_JOBS:-1}" --timeout 1800 --output-on-failure \
   ${exclude:+-E "$exclude"} "$@"

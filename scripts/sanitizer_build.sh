@@ -11,7 +11,8 @@
 # GradientChecker's results, the sparse Cholesky) show as a
 # heap-buffer-overflow in Eigen's aligned free.
 #
-# Builds and runs at the lowest priority, one job at a time.
+# Builds and runs at the lowest priority, one job at a time (SANITIZE_JOBS=N:
+# N at a time; a full run with 2 takes about 35 minutes on 2 cores).
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build_dir="${BUILD_DIR:-$root/build-sanitize}"
 sanitizer_flags="-O1 -g -fno-omit-frame-pointer \
@@ -33,5 +34,5 @@ configure_sanitizer_build() {
 
 # build_sanitizer_targets TARGET...
 build_sanitizer_targets() {
-  nice -n 19 cmake --build "$build_dir" -j1 --target "$@"
+  nice -n 19 cmake --build "$build_dir" -j"${SANITIZE_JOBS:-1}" --target "$@"
 }
