@@ -10,7 +10,8 @@
 // node s [2n] per interval (and a last one for a motion that is not cyclic),
 // M + 1 torque nodes [nu] per phase (interval (p, j) runs from torque
 // p (M + 1) + j to the next), the phase durations T_p [1] and the total
-// duration D [1].
+// duration D [1]; under the interior point (ShootingOptions::method) also
+// the work slacks p [L] of every interval (AddWorkSlacks).
 //
 // Internal to the shooting: not part of the public API.
 #ifndef CERES_GAIT_SHOOTING_SHOOTING_TRANSCRIPTION_H_
