@@ -28,6 +28,19 @@
 namespace ceres_gait {
 namespace {
 
+// Whether this build runs under AddressSanitizer (scripts/sanitize.sh).
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kAddressSanitizer = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kAddressSanitizer = true;
+#else
+constexpr bool kAddressSanitizer = false;
+#endif
+#else
+constexpr bool kAddressSanitizer = false;
+#endif
+
 namespace fs = std::filesystem;
 using nlohmann::json;
 
@@ -171,6 +184,9 @@ TEST_F(ReliabilityTest,
   };
   for (const BadInput& input : inputs) {
     SCOPED_TRACE(input.arguments);
+    // AddressSanitizer reserves terabytes of shadow memory at start-up,
+    // which a ulimit -v refuses before main runs.
+    if (kAddressSanitizer && !input.shell_prefix.empty()) continue;
     // check writes nothing and takes no --output_dir.
     const std::string output_dir = Path("must_not_exist");
     const bool writes = input.arguments.rfind("check ", 0) != 0;
