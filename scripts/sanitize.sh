@@ -15,7 +15,7 @@
 set -euo pipefail
 source "$(dirname "$0")/sanitizer_build.sh"
 exclude="${CERES_GAIT_SANITIZE_EXCLUDE-\
-SpeedSweep|Sweep|Biped.*Solve|Refine|Compare|MeshContinuation|Homotopy|\
+SpeedSweep|[Ss]weep|Biped.*Solve|Refine|Compare|MeshContinuation|Homotopy|\
 ActiveHopper|IpoptGaitSolver|bench_flags|install|Clang|format}"
 configure_sanitizer_build -DBUILD_TESTING=ON
 build_sanitizer_targets all
