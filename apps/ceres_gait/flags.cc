@@ -135,8 +135,8 @@ DEFINE_string(shooting_method,
               "refine: the optimiser of the shooting reference "
               "(ShootingOptions::method): augmented_lagrangian (the outer "
               "loop of multipliers and penalties over Gauss-Newton solves) "
-              "or interior_point (every condition a hard row, one "
-              "interior-point solve per softplus width).");
+              "or interior_point (the work exact on slack rows, every "
+              "condition a hard row, one interior-point solve).");
 DEFINE_int32(newton_iterations,
              ceres_gait::ShootingOptions().newton_iterations,
              "refine: Newton steps with the whole Hessian of the augmented "

@@ -26,7 +26,6 @@
 #include <utility>
 
 #include "ceres/cost_function.h"
-#include "ceres/sized_cost_function.h"
 #include "ceres_gait/numerics/eigen_types.h"
 #include "ceres_gait/residuals/shooting_flow_residual.h"
 #include "ceres_gait/residuals/shooting_interval_flow.h"

@@ -403,10 +403,6 @@ void RunOuterLoop(const ShootingSolution* coarse,
                   ShootingSolution* solution) {
   const ShootingOptions& options = t->options;
   const bool resumed = ResumesCheckpoint(coarse, t->m);
-  if (coarse != nullptr) {
-    StartFromCoarse(*coarse, options, resumed, &t->constraints, loop);
-    TransferMultipliers(*coarse, t->m, &t->constraints);
-  }
   {
     std::string where;
     solution->initial_violation = WorstViolation(t->constraints, &where);
@@ -419,6 +415,11 @@ void RunOuterLoop(const ShootingSolution* coarse,
   if (options.method == "interior_point") {
     RunInteriorPoint(start_time, t, loop, solution);
     return;
+  }
+  // The penalty, smoothing and multipliers the loop goes on from.
+  if (coarse != nullptr) {
+    StartFromCoarse(*coarse, options, resumed, &t->constraints, loop);
+    TransferMultipliers(*coarse, t->m, &t->constraints);
   }
   const ceres::Solver::Options solver = InnerSolverOptions(options);
   for (; loop->outer < options.max_outer_iterations; ++loop->outer) {

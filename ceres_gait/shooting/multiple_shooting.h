@@ -222,18 +222,17 @@ struct ShootingSolution {
   std::string worst_constraint;
   // The optimiser that produced it (ShootingOptions::method).
   std::string method = "augmented_lagrangian";
-  // Outer iterations (interior_point: smoothing stages) and the inner
+  // Outer iterations (interior_point: 1, its one solve) and the inner
   // iterations over all of them (Ceres's, or the interior point's).
   int outer_iterations = 0;
   int ceres_iterations = 0;
   double time_s = 0.0;
   // The largest gradient entry of the last inner solve's objective at its
   // end: with the multipliers updated from that point, the stationarity of
-  // the Lagrangian (interior_point: the scaled KKT error of the last
-  // stage). On the kink of max(P, 0) smoothed to 1e-6 it stays at a
-  // few 1e-3 at a settled optimum (measured on every grid of hopper_hop and
-  // the biped), so it is reported, not tested: the settled objective is the
-  // convergence test.
+  // the Lagrangian (interior_point: the scaled KKT error at its end). On the
+  // kink of max(P, 0) smoothed to 1e-6 it stays at a few 1e-3 at a settled
+  // optimum (measured on every grid of hopper_hop and the biped), so it is
+  // reported, not tested: the settled objective is the convergence test.
   double stationarity = 0.0;
   // The objective (exact positive work) and the worst violation of the
   // start, before the first inner solve.

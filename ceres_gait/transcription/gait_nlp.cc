@@ -288,14 +288,19 @@ GaitNlp::GaitNlp(const GaitNlpOptions& options, GaitProblem* problem)
     : options_(options),
       problem_(problem),
       ceres_problem_(problem->mutable_problem()),
-      constraint_set_(&problem->constraints()) {}
+      constraint_set_(&problem->constraints()),
+      hessian_threads_(std::max(1,
+                                options.num_threads > 0
+                                    ? options.num_threads
+                                    : problem->spec().homotopy.num_threads)) {}
 
 GaitNlp::GaitNlp(const GaitNlpOptions& options,
                  ceres::Problem* problem,
                  const ConstraintSet* constraints)
     : options_(options),
       ceres_problem_(problem),
-      constraint_set_(constraints) {}
+      constraint_set_(constraints),
+      hessian_threads_(std::max(1, options.num_threads)) {}
 
 GaitNlp::~GaitNlp() = default;
 

@@ -252,6 +252,7 @@ class GaitNlp final : public Nlp {
   GaitProblem* problem_ = nullptr;  // null: a problem and a ConstraintSet
   ceres::Problem* ceres_problem_;
   const ConstraintSet* constraint_set_;
+  int hessian_threads_;  // GaitNlpOptions::num_threads, resolved
   std::unique_ptr<ceres::CostFunction> contact_rows_;
   double gap_scale_ = 1.0;
 

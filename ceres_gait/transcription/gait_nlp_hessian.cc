@@ -95,14 +95,7 @@ bool GaitNlp::HessianValues(const double* x,
   // Each term writes its own segment of values and differences a private
   // copy of its parameters, so the terms are independent.
   const int count = static_cast<int>(tasks.size());
-  const int threads =
-      count >= kParallelHessianTerms
-          ? std::max(1,
-                     options_.num_threads > 0 ? options_.num_threads
-                     : problem_ != nullptr
-                         ? problem_->spec().homotopy.num_threads
-                         : 1)
-          : 1;
+  const int threads = count >= kParallelHessianTerms ? hessian_threads_ : 1;
   std::atomic<int> next(0);
   std::atomic<bool> ok(true);
   const auto work = [&]() {
