@@ -189,6 +189,11 @@ DEFINE_double(mesh_initial_relaxation,
               -1.0,
               "HomotopyOptions::mesh_initial_relaxation (default: the "
               "problem's).");
+DEFINE_double(relaxation_per_barrier,
+              -1.0,
+              "HomotopyOptions::relaxation_per_barrier (0: one interior-point "
+              "solve per epsilon, as the IPOPT peer; default: the "
+              "problem's).");
 DEFINE_int32(max_restarts,
              -1,
              "HomotopyOptions::max_restarts (default: the problem's).");
@@ -257,6 +262,7 @@ const std::vector<std::string>& BenchFlags() {
       "intermediate_function_tolerance",
       "mesh_continuation_knots",
       "mesh_initial_relaxation",
+      "relaxation_per_barrier",
       "ipopt_hessian",
       "hessian_differences",
       "cross_starts",
@@ -482,6 +488,9 @@ void ApplySolverFlags(ceres_gait::HomotopyOptions* options) {
   }
   if (FLAGS_max_restarts >= 0) {
     options->max_restarts = FLAGS_max_restarts;
+  }
+  if (FLAGS_relaxation_per_barrier >= 0.0) {
+    options->relaxation_per_barrier = FLAGS_relaxation_per_barrier;
   }
   if (FLAGS_cost_change_tolerance >= 0.0) {
     options->cost_change_tolerance = FLAGS_cost_change_tolerance;

@@ -522,6 +522,7 @@ bool SolveOnGridWithInteriorPoint(const HomotopyOptions& options,
   const auto start = std::chrono::steady_clock::now();
   const int num_knots = problem->trajectory().num_knots();
   InteriorPointHomotopyOptions interior_point;
+  interior_point.relaxation_per_barrier = options.relaxation_per_barrier;
   interior_point.interior_point.stop_requested = options.stop_requested;
   // verbosity >= 2: the interior point's iteration log (as Ceres's for the
   // augmented Lagrangian), on stdout.

@@ -17,8 +17,57 @@ double Seconds(std::chrono::steady_clock::time_point start) {
       .count();
 }
 
-// The interior-point options of stage `index`.
+// One interior-point solve of the homotopy: its relaxation (the largest, when
+// it follows the barrier), smoothing, whether epsilon follows mu down to
+// `lowest`, whether the time step is held, and the barrier target at which
+// the solve hands over to the next stage (0: none).
+struct StagePlan {
+  double relaxation = 0.0;
+  double smoothing = 0.0;
+  bool follows_barrier = false;
+  double lowest = 0.0;
+  bool hold_time_step = false;
+  double barrier_target = 0.0;
+};
+
+// The stages: the schedule's; or, with relaxation_per_barrier kappa > 0, the
+// first epsilon until mu = epsilon_0 / kappa, one stage in which epsilon
+// follows mu from epsilon_0 down, and one at the schedule's last epsilon (no
+// iterations when the barrier's stage reached it).
+std::vector<StagePlan> PlanStages(const InteriorPointHomotopyOptions& options,
+                                  const HomotopyOptions& homotopy) {
+  const std::vector<std::pair<double, double>> schedule =
+      RelaxationSchedule(homotopy, 0.0);
+  std::vector<StagePlan> plan;
+  for (size_t index = 0; index < schedule.size(); ++index) {
+    StagePlan stage;
+    stage.relaxation = schedule[index].first;
+    stage.smoothing = schedule[index].second;
+    stage.hold_time_step = index == 0 && options.hold_time_step_in_first_stage;
+    plan.push_back(stage);
+  }
+  const double ratio = options.relaxation_per_barrier;
+  if (!(ratio > 0.0) || schedule.size() < 2) return plan;
+  plan.resize(1);
+  plan[0].barrier_target = plan[0].relaxation / ratio;
+  StagePlan follow;
+  follow.relaxation = plan[0].relaxation;
+  follow.smoothing = schedule.back().second;
+  follow.follows_barrier = true;
+  follow.lowest = schedule.back().first;
+  plan.push_back(follow);
+  StagePlan last;
+  last.relaxation = schedule.back().first;
+  last.smoothing = schedule.back().second;
+  plan.push_back(last);
+  return plan;
+}
+
+// The interior-point options of stage `index`: warm stages start at
+// warm_start_mu_init, a stage that follows the barrier at relaxation /
+// relaxation_per_barrier.
 InteriorPointOptions StageOptions(const InteriorPointHomotopyOptions& options,
+                                  const StagePlan& plan,
                                   int index) {
   InteriorPointOptions stage = options.interior_point;
   if (index > 0) {
@@ -27,6 +76,10 @@ InteriorPointOptions StageOptions(const InteriorPointHomotopyOptions& options,
     stage.bound_frac = options.warm_start_bound_push;
     stage.mult_bound_push = options.warm_start_mult_bound_push;
   }
+  if (plan.follows_barrier) {
+    stage.mu_init = plan.relaxation / options.relaxation_per_barrier;
+  }
+  stage.barrier_target = plan.barrier_target;
   return stage;
 }
 
@@ -50,26 +103,28 @@ InteriorPointSummary RunStages(const InteriorPointHomotopyOptions& options,
                                GaitNlp* nlp,
                                GaitProblem* problem,
                                InteriorPointHomotopySummary* summary) {
-  const std::vector<std::pair<double, double>> schedule =
-      RelaxationSchedule(homotopy, 0.0);
+  const std::vector<StagePlan> plan = PlanStages(options, homotopy);
   PrimalDualPoint point;
   InteriorPointSummary stage_summary;
-  for (size_t index = 0; index < schedule.size(); ++index) {
+  for (size_t index = 0; index < plan.size(); ++index) {
     const auto start = std::chrono::steady_clock::now();
-    const double relaxation = schedule[index].first;
-    problem->SetRelaxation(relaxation);
-    problem->SetSmoothing(schedule[index].second);
-    nlp->SetStage(relaxation,
-                  index == 0 && options.hold_time_step_in_first_stage);
+    problem->SetRelaxation(plan[index].relaxation);
+    problem->SetSmoothing(plan[index].smoothing);
+    nlp->SetStage(plan[index].relaxation, plan[index].hold_time_step);
+    if (plan[index].follows_barrier) {
+      nlp->RelaxWithBarrier(options.relaxation_per_barrier, plan[index].lowest);
+    }
     PrimalDualPoint next;
-    SolveInteriorPoint(StageOptions(options, static_cast<int>(index)),
-                       nlp,
-                       index == 0 ? nullptr : &point,
-                       &next,
-                       &stage_summary);
+    SolveInteriorPoint(
+        StageOptions(options, plan[index], static_cast<int>(index)),
+        nlp,
+        index == 0 ? nullptr : &point,
+        &next,
+        &stage_summary);
     AddTimes(stage_summary, summary);
     InteriorPointHomotopyStage stage;
-    stage.relaxation = relaxation;
+    stage.relaxation = nlp->relaxation();
+    stage.follows_barrier = plan[index].follows_barrier;
     stage.termination = stage_summary.termination;
     stage.iterations = stage_summary.iterations;
     stage.objective = problem->Objective();
@@ -140,9 +195,8 @@ void SolveInteriorPointHomotopy(const InteriorPointHomotopyOptions& options,
   summary->max_violation = MeasureViolation(
       *problem, homotopy.feasibility_tolerance, &summary->failed_constraint);
   summary->kkt_error = last.kkt_error;
-  const int num_stages =
-      static_cast<int>(RelaxationSchedule(homotopy, 0.0).size());
-  const bool final_stage = summary->stages == num_stages;
+  const bool final_stage =
+      summary->stages == static_cast<int>(PlanStages(options, homotopy).size());
   const double kkt_tolerance =
       last.termination == InteriorPointTermination::kAcceptable
           ? options.interior_point.acceptable_tolerance

@@ -8,7 +8,9 @@
 // epsilon_s, final_relaxation) (RelaxationSchedule of problem->spec()
 // .homotopy, as the IPOPT peer uses it); each stage one interior-point solve
 // warm-started from the last stage's primal-dual point (x, y, z) with mu_0 =
-// warm_start_mu_init and bound pushes warm_start_bound_push. A free time step
+// warm_start_mu_init and bound pushes warm_start_bound_push. With
+// relaxation_per_barrier (the default) epsilon instead follows the barrier
+// parameter after stage 0: three solves in all (below). A free time step
 // is held in stage 0 (as SolveHomotopy does). The problem's relaxation and
 // smoothing are set per stage, so the Ceres-side measures read the stage.
 //
@@ -50,6 +52,15 @@ struct InteriorPointHomotopyOptions {
   double warm_start_mu_init = 1e-6;
   double warm_start_bound_push = 1e-9;
   double warm_start_mult_bound_push = 1e-9;
+  // kappa > 0: stage 0 (epsilon_0, h held) ends once its barrier problem at
+  // mu = epsilon_0 / kappa is solved (InteriorPointOptions::barrier_target);
+  // then one interior-point solve from mu_0 = epsilon_0 / kappa in which
+  // epsilon = max(final, min(epsilon_0, kappa mu)) follows mu down
+  // (GaitNlp::RelaxWithBarrier); then one stage at the final epsilon (the
+  // barrier's floor, tolerance / 10, leaves the first at kappa times it).
+  // 0: one solve per epsilon of the schedule. HomotopyOptions::
+  // relaxation_per_barrier has the measurement.
+  double relaxation_per_barrier = 30.0;
   // Hold a free time step in stage 0 (as SolveHomotopy does).
   bool hold_time_step_in_first_stage = true;
   // Print one line per stage to stdout.
@@ -61,7 +72,8 @@ struct InteriorPointHomotopyOptions {
 
 // What one epsilon stage did.
 struct InteriorPointHomotopyStage {
-  double relaxation = 0.0;
+  double relaxation = 0.0;       // at the stage's end
+  bool follows_barrier = false;  // epsilon followed mu down to `relaxation`
   InteriorPointTermination termination =
       InteriorPointTermination::kInvalidInput;
   int iterations = 0;

@@ -67,6 +67,13 @@ bool HomotopyOptions::IsValid(std::string* error) const {
                 "0 < final_relaxation <= initial_relaxation",
                 error);
   }
+  if (!(std::isfinite(relaxation_per_barrier) &&
+        relaxation_per_barrier >= 0.0)) {
+    return Fail("relaxation_per_barrier",
+                relaxation_per_barrier,
+                "0 <= relaxation_per_barrier",
+                error);
+  }
   if (!(relaxation_reduction > 0.0 && relaxation_reduction < 1.0)) {
     return Fail("relaxation_reduction",
                 relaxation_reduction,

@@ -57,6 +57,17 @@ struct HomotopyOptions {
   // 0.149 (docs/experiments/interior_point.md); the sweep tries both.
   // "interior_point" (the default): every stage by the interior point.
   std::string first_stage = "interior_point";
+  // interior_point only: kappa > 0 ties the relaxation to the barrier
+  // parameter mu after stage 0: stage 0 (epsilon_0, h held) runs until mu =
+  // epsilon_0 / kappa, then one interior-point solve lets epsilon =
+  // max(final_relaxation, min(epsilon_0, kappa mu)) follow mu down, then
+  // one stage at final_relaxation (homotopy/interior_point_homotopy.h). 0:
+  // one interior-point solve per epsilon of the schedule. Measured (biped,
+  // N = 40, v = 0.3 and 1.0, both schemes, default start; hopper_hop): 2-3.4
+  // times fewer iterations than one solve per epsilon, the same or a lower
+  // cost; kappa = 10 and 100 gave higher costs in two of the four biped
+  // cases (docs/experiments/interior_point.md).
+  double relaxation_per_barrier = 30.0;
   // ---- relaxation schedule ------------------------------------------------
   // epsilon of stage 0 (complementarity phi * lambda = epsilon). Larger
   // values smooth the first stage more; lower it when warm-starting from a

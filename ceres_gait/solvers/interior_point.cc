@@ -167,20 +167,53 @@ bool InteriorPoint::ComputeScaling(std::string* error) {
       if (row_max[r] > g_max) row_scale_[r] = g_max / row_max[r];
     }
   }
+  const double relax = options_.bound_relax_factor;
+  for (int k = 0; k < nx_; ++k) {
+    if (has_lower_[k]) lower_[k] -= relax * std::max(1.0, std::abs(lower_[k]));
+    if (has_upper_[k]) upper_[k] += relax * std::max(1.0, std::abs(upper_[k]));
+  }
+  ScaleSlackBounds();
+  return true;
+}
+
+// The rows' offsets (equalities: row_scale l) and the slacks' bounds, the
+// rows' bounds scaled and relaxed, from row_lower_, row_upper_.
+void InteriorPoint::ScaleSlackBounds() {
   row_offset_ = VectorXd::Zero(m_);
   for (int r = 0; r < m_; ++r) {
     if (slack_of_row_[r] < 0) row_offset_[r] = row_scale_[r] * row_lower_[r];
   }
-  for (int k = 0; k < ns_; ++k) {
-    const double scale = row_scale_[slack_row_[k]];
-    if (has_lower_[nx_ + k]) lower_[nx_ + k] *= scale;
-    if (has_upper_[nx_ + k]) upper_[nx_ + k] *= scale;
-  }
   const double relax = options_.bound_relax_factor;
-  for (int k = 0; k < nv_; ++k) {
-    if (has_lower_[k]) lower_[k] -= relax * std::max(1.0, std::abs(lower_[k]));
-    if (has_upper_[k]) upper_[k] += relax * std::max(1.0, std::abs(upper_[k]));
+  for (int k = 0; k < ns_; ++k) {
+    const int r = slack_row_[k];
+    double& lower = lower_[nx_ + k];
+    double& upper = upper_[nx_ + k];
+    if (has_lower_[nx_ + k]) {
+      lower = row_scale_[r] * row_lower_[r];
+      lower -= relax * std::max(1.0, std::abs(lower));
+    }
+    if (has_upper_[nx_ + k]) {
+      upper = row_scale_[r] * row_upper_[r];
+      upper += relax * std::max(1.0, std::abs(upper));
+    }
   }
+}
+
+// Nlp::BarrierChanged at the current mu; when the row bounds moved, the
+// slacks' bounds follow, the slacks are pushed into them and d is
+// re-evaluated. False when the Nlp cannot be evaluated there.
+bool InteriorPoint::FollowBarrier() {
+  if (!nlp_->BarrierChanged(mu_)) return true;
+  std::vector<double> x_lower(n_), x_upper(n_);
+  nlp_->Bounds(
+      x_lower.data(), x_upper.data(), row_lower_.data(), row_upper_.data());
+  ScaleSlackBounds();
+  VectorXd slacks = it_.v;
+  PushIntoBounds(options_.bound_push, options_.bound_frac, &slacks);
+  it_.v.tail(ns_) = slacks.tail(ns_);
+  if (!EvaluateValues(it_.v, &f_, &d_)) return false;
+  theta_ = m_ > 0 ? d_.lpNorm<1>() : 0.0;
+  theta_max_ = std::max(theta_max_, 1e4 * std::max(1.0, theta_));
   return true;
 }
 
@@ -408,6 +441,11 @@ bool InteriorPoint::Initialize(const PrimalDualPoint* warm_start,
   } else {
     nlp_->StartingPoint(x0.data());
   }
+  if (nlp_->BarrierChanged(options_.mu_init)) {
+    std::vector<double> x_lower(n_), x_upper(n_);
+    nlp_->Bounds(
+        x_lower.data(), x_upper.data(), row_lower_.data(), row_upper_.data());
+  }
   it_.v = VectorXd::Zero(nv_);
   for (int k = 0; k < nx_; ++k) it_.v[k] = x0[free_[k]];
   // The x part first (unscaled bounds), so that the scaling is computed at
@@ -505,12 +543,19 @@ void InteriorPoint::LeastSquaresMultipliers(VectorXd* y) {
   }
 }
 
-// Eq. (7): while E_mu <= kappa_epsilon mu, decrease mu and reset the filter.
-void InteriorPoint::UpdateBarrier(const Errors& errors) {
+// Eq. (7): while E_mu <= kappa_epsilon mu, decrease mu and reset the filter;
+// row bounds that follow mu (Nlp::BarrierChanged) move with it. False when
+// the Nlp cannot be evaluated at the moved slacks.
+bool InteriorPoint::UpdateBarrier(const Errors& errors) {
   const double mu_min = options_.tolerance / 10.0;
   Errors current = errors;
   while ((current.scaled <= options_.kappa_epsilon * mu_ || tiny_step_) &&
          mu_ > mu_min) {
+    if (mu_ <= options_.barrier_target &&
+        current.scaled <= options_.kappa_epsilon * mu_) {
+      barrier_target_reached_ = true;
+      return true;
+    }
     const double mu = std::max(
         mu_min,
         std::min(options_.kappa_mu * mu_, std::pow(mu_, options_.theta_mu)));
@@ -519,8 +564,10 @@ void InteriorPoint::UpdateBarrier(const Errors& errors) {
     mu_ = mu;
     tau_ = std::max(options_.tau_min, 1.0 - mu_);
     filter_.clear();
+    if (!FollowBarrier()) return false;
     current = ComputeErrors(it_, gradient_, d_, mu_);
   }
+  return true;
 }
 
 // ---- The step ---------------------------------------------------------------
@@ -654,7 +701,14 @@ void InteriorPoint::Run() {
       summary_->termination = Termination::kInterrupted;
       break;
     }
-    UpdateBarrier(ComputeErrors(it_, gradient_, d_, mu_));
+    if (!UpdateBarrier(ComputeErrors(it_, gradient_, d_, mu_))) {
+      summary_->termination = Termination::kEvaluationFailed;
+      break;
+    }
+    if (barrier_target_reached_) {
+      summary_->termination = Termination::kBarrierTargetReached;
+      break;
+    }
     if (!EvaluateHessian(it_.v, it_.y)) {
       summary_->termination = Termination::kEvaluationFailed;
       break;
@@ -750,6 +804,7 @@ bool InteriorPointOptions::IsValid(std::string* error) const {
   }
   if (max_iterations < 0) return fail("max_iterations must be >= 0");
   if (!(mu_init > 0.0)) return fail("mu_init must be > 0");
+  if (!(barrier_target >= 0.0)) return fail("barrier_target must be >= 0");
   if (!(kappa_mu > 0.0 && kappa_mu < 1.0)) {
     return fail("kappa_mu must be in (0, 1)");
   }
@@ -783,6 +838,8 @@ const char* ToString(InteriorPointTermination termination) {
       return "EVALUATION_FAILED";
     case InteriorPointTermination::kInterrupted:
       return "INTERRUPTED";
+    case InteriorPointTermination::kBarrierTargetReached:
+      return "BARRIER_TARGET_REACHED";
     case InteriorPointTermination::kInvalidInput:
       break;
   }

@@ -55,7 +55,9 @@
 // mu / (v - L)] (eq. 16).
 // Barrier update (eq. 7): when E_mu <= kappa_epsilon mu,
 //   mu <- max(tolerance / 10, min(kappa_mu mu, mu^theta_mu)),
-// the filter is reset.
+// the filter is reset (or, with barrier_target >= mu, the solve ends there);
+// an Nlp whose row bounds follow mu (Nlp::BarrierChanged, e.g. a relaxation
+// tied to the barrier) moves them, and the slacks are pushed into them.
 // Convergence (eq. 5-6): the scaled error
 //   E_0 = max(||grad f + J^T y - z||_inf / s_d, ||d||_inf,
 //             ||Z (V - L) e||_inf / s_c) <= tolerance,
@@ -106,6 +108,11 @@ struct InteriorPointOptions {
   // mu of the first iteration (IPOPT mu_init; warm-started stages use a
   // small value, e.g. 1e-6).
   double mu_init = 0.1;
+  // > 0: the solve ends (kBarrierTargetReached) once it has solved the
+  // barrier problem of a mu <= barrier_target (E_mu <= kappa_epsilon mu)
+  // instead of driving mu to tolerance / 10 (IPOPT mu_target is another
+  // idea: it keeps mu there). 0: off.
+  double barrier_target = 0.0;
   double kappa_epsilon = 10.0;
   double kappa_mu = 0.2;
   double theta_mu = 1.5;
@@ -202,14 +209,15 @@ struct PrimalDualPoint {
 };
 
 enum class InteriorPointTermination {
-  kConverged,            // E_0 and the unscaled tests below tolerance
-  kAcceptable,           // the acceptable tolerances held long enough
-  kMaxIterations,        //
-  kLineSearchFailed,     // no acceptable step, soft restoration failed
-  kFactorizationFailed,  // delta_w beyond delta_w_max
-  kEvaluationFailed,     // the Nlp failed at the start or a multiplier step
-  kInterrupted,          // InteriorPointOptions::stop_requested was set
-  kInvalidInput,         // options, sizes or bounds
+  kConverged,             // E_0 and the unscaled tests below tolerance
+  kAcceptable,            // the acceptable tolerances held long enough
+  kMaxIterations,         //
+  kLineSearchFailed,      // no acceptable step, soft restoration failed
+  kFactorizationFailed,   // delta_w beyond delta_w_max
+  kEvaluationFailed,      // the Nlp failed at the start or a multiplier step
+  kInterrupted,           // InteriorPointOptions::stop_requested was set
+  kBarrierTargetReached,  // the barrier problem at barrier_target solved
+  kInvalidInput,          // options, sizes or bounds
 };
 const char* ToString(InteriorPointTermination termination);
 

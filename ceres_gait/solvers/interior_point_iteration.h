@@ -80,6 +80,8 @@ class InteriorPoint {
   void SetupVariables();
   void SetupPatterns();
   bool ComputeScaling(std::string* error);
+  void ScaleSlackBounds();
+  bool FollowBarrier();
   void ScatterX(const VectorXd& v);
   bool EvaluateValues(const VectorXd& v, double* f, VectorXd* d);
   bool EvaluateDerivatives(const VectorXd& v);
@@ -101,7 +103,7 @@ class InteriorPoint {
   void PushIntoBounds(double push, double frac, VectorXd* v) const;
   bool InitializeMultipliers(const PrimalDualPoint* warm_start);
   void LeastSquaresMultipliers(VectorXd* y);
-  void UpdateBarrier(const Errors& errors);
+  bool UpdateBarrier(const Errors& errors);
   // ---- the step ----------------------------------------------------------
   bool FactorizeWithInertiaCorrection();
   void SolveKkt(const VectorXd& rhs_v, const VectorXd& rhs_y, Step* step);
@@ -171,6 +173,7 @@ class InteriorPoint {
   int soft_restoration_count_ = 0;
   int short_steps_ = 0;  // consecutive steps with alpha < reset_alpha
   bool tiny_step_ = false;
+  bool barrier_target_reached_ = false;
 };
 
 }  // namespace interior_point_internal

@@ -55,6 +55,12 @@ class Nlp {
                              const double* y,
                              double* values) = 0;
 
+  // Called by a barrier method with its barrier parameter mu at the start
+  // and whenever mu decreases. True when the finite row bounds of Bounds()
+  // have changed with it (which bounds are finite must not change); the
+  // default: the bounds do not follow mu.
+  virtual bool BarrierChanged(double /*mu*/) { return false; }
+
   // The solver's final point (called once per solve); the default keeps
   // nothing.
   virtual void FinalizeSolution(const double* /*x*/) {}

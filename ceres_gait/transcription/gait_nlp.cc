@@ -742,6 +742,17 @@ void GaitNlp::Bounds(double* x_lower,
   }
 }
 
+bool GaitNlp::BarrierChanged(double mu) {
+  if (!(relaxation_per_barrier_ > 0.0)) return false;
+  const double relaxation =
+      std::min(stage_relaxation_,
+               std::max(lowest_relaxation_, relaxation_per_barrier_ * mu));
+  if (relaxation == relaxation_) return false;
+  relaxation_ = relaxation;
+  if (problem_ != nullptr) problem_->SetRelaxation(relaxation_);
+  return true;
+}
+
 void GaitNlp::StartingPoint(double* x) const {
   std::copy(x_.begin(), x_.end(), x);
 }

@@ -139,9 +139,20 @@ class GaitNlp final : public Nlp {
   // The relaxation epsilon of the next solve and whether the time step is
   // held (x_L = x_U = its current value).
   void SetStage(double relaxation, bool hold_time_step) {
-    relaxation_ = relaxation;
+    relaxation_ = stage_relaxation_ = relaxation;
     hold_time_step_ = hold_time_step;
+    relaxation_per_barrier_ = 0.0;
   }
+  // Ties epsilon of the next solve to the barrier parameter mu of the
+  // solver (BarrierChanged): epsilon = min(the stage's, max(lowest,
+  // ratio mu)), the problem's relaxation with it (ratio 0: epsilon is the
+  // stage's). Call after SetStage.
+  void RelaxWithBarrier(double ratio, double lowest) {
+    relaxation_per_barrier_ = ratio;
+    lowest_relaxation_ = lowest;
+  }
+  // The relaxation of the last evaluation's rows.
+  double relaxation() const { return relaxation_; }
 
   int num_held() const;
   int num_work_slacks() const { return static_cast<int>(slacks_.size()); }
@@ -177,6 +188,7 @@ class GaitNlp final : public Nlp {
                      double* values) override;
   // Keeps x as the current point and writes it into the parameter blocks.
   void FinalizeSolution(const double* x) override;
+  bool BarrierChanged(double mu) override;
 
  private:
   using Term = GaitNlpTerm;
@@ -275,6 +287,9 @@ class GaitNlp final : public Nlp {
   int num_hessian_nonzeros_ = 0;
 
   double relaxation_ = 1.0;
+  double stage_relaxation_ = 1.0;
+  double relaxation_per_barrier_ = 0.0;
+  double lowest_relaxation_ = 0.0;
   bool hold_time_step_ = false;
   // The current point: the initial guess, then each solve's.
   std::vector<double> x_;

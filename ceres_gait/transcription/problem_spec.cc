@@ -103,6 +103,7 @@ const std::vector<HomotopyField>& HomotopyFields() {
       {"initial_relaxation", &H::initial_relaxation, nullptr},
       {"final_relaxation", &H::final_relaxation, nullptr},
       {"relaxation_reduction", &H::relaxation_reduction, nullptr},
+      {"relaxation_per_barrier", &H::relaxation_per_barrier, nullptr},
       {"initial_penalty", &H::initial_penalty, nullptr},
       {"penalty_growth", &H::penalty_growth, nullptr},
       {"stall_ratio", &H::stall_ratio, nullptr},

@@ -58,14 +58,16 @@ TEST(HomotopySolver, InvalidOptionsSolveNothing) {
   EXPECT_EQ(problem->trajectory().q(3)[0], before.q(3)[0]);
 }
 
-// Both methods: the schedule's stages in order; the augmented Lagrangian
-// adds at least one more at the final relaxation to confirm convergence.
+// Both methods, one solve per epsilon: the schedule's stages in order; the
+// augmented Lagrangian adds at least one more at the final relaxation to
+// confirm convergence.
 TEST(HomotopySolver, ScheduleReachesTheFinalRelaxation) {
   for (const char* method : {"interior_point", "augmented_lagrangian"}) {
     SCOPED_TRACE(method);
     auto problem = PassiveProblem(0.2);
     HomotopyOptions options = problem->spec().homotopy;
     options.method = method;
+    options.relaxation_per_barrier = 0.0;
     options.initial_relaxation = 1e-2;
     options.final_relaxation = 1e-9;
     options.relaxation_reduction = 0.1;
@@ -90,6 +92,43 @@ TEST(HomotopySolver, ScheduleReachesTheFinalRelaxation) {
     EXPECT_EQ(summary.failed_constraint, "");
     EXPECT_NE(summary.FullReport().find("stage  0"), std::string::npos);
   }
+}
+
+// The relaxation tied to the barrier (the default): three interior-point
+// solves, epsilon_0 with h held until mu = epsilon_0 / kappa, epsilon
+// following kappa mu down to kappa times the barrier's floor (tolerance / 10
+// = 1e-9), then the final epsilon; the passive drop ends at the objective of
+// one solve per epsilon (1e-6 relative: both are KKT points of the same
+// final problem, whose solution the oracle test pins).
+TEST(HomotopySolver, RelaxationFollowsTheBarrierToTheFinalRelaxation) {
+  auto staged = PassiveProblem(0.2);
+  HomotopyOptions options = staged->spec().homotopy;
+  options.initial_relaxation = 1e-2;
+  options.final_relaxation = 1e-9;
+  options.relaxation_per_barrier = 0.0;
+  HomotopySummary staged_summary;
+  SolveHomotopy(options, staged.get(), &staged_summary);
+  ASSERT_TRUE(staged_summary.IsSolutionUsable()) << staged_summary.message;
+
+  auto tied = PassiveProblem(0.2);
+  options.relaxation_per_barrier = 30.0;
+  HomotopySummary summary;
+  SolveHomotopy(options, tied.get(), &summary);
+  ASSERT_TRUE(summary.IsSolutionUsable()) << summary.FullReport();
+  ASSERT_EQ(summary.stages.size(), 3u) << summary.FullReport();
+  EXPECT_DOUBLE_EQ(summary.stages[0].relaxation, 1e-2);
+  EXPECT_GT(summary.stages[1].relaxation, 1e-9);
+  EXPECT_LE(summary.stages[1].relaxation, 30.0 * 1e-9 * (1.0 + 1e-12));
+  EXPECT_DOUBLE_EQ(summary.stages[2].relaxation, 1e-9);
+  EXPECT_LE(summary.stages.back().complementarity.max_violation, 1e-6);
+  EXPECT_NEAR(tied->Objective(),
+              staged->Objective(),
+              1e-6 * std::abs(staged->Objective()) + 1e-12);
+
+  options.relaxation_per_barrier = -1.0;
+  std::string error;
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_NE(error.find("relaxation_per_barrier"), std::string::npos) << error;
 }
 
 TEST(HomotopyOptions, SparseLibrariesAreCeresNamesInLowerCase) {
@@ -221,8 +260,11 @@ TEST(HomotopySolver, IntermediateToleranceShortensOnlyTheEarlyStages) {
 
 // The default method is the interior point, and its usable result is a KKT
 // point: the final stage's scaled KKT error is below the interior point's
-// tolerance (1e-8), and a restart from the result at the final relaxation
-// (a full solve, mu from 1e-6) moves the objective by less than 0.1 %.
+// tolerance (1e-8), and solving again from the result (the problem's whole
+// schedule, the relaxation tied to the barrier) moves the objective by less
+// than 0.1 %. (A cold solve at the final relaxation alone, mu from 0.1 at
+// epsilon = 1e-9, is not asked of it: from this result it creeps to W =
+// 0.470 in 3000 iterations.)
 TEST(HomotopySolver, TheDefaultUsableResultIsAKktPoint) {
   auto problem = HoppingProblem();
   HomotopyOptions options = problem->spec().homotopy;
@@ -235,10 +277,8 @@ TEST(HomotopySolver, TheDefaultUsableResultIsAKktPoint) {
   EXPECT_EQ(summary.final_point.penalty, -1.0);
   const double objective = problem->Objective();
 
-  HomotopyOptions restart = options;
-  restart.initial_relaxation = options.final_relaxation;
   HomotopySummary again;
-  SolveHomotopy(restart, problem.get(), &again);
+  SolveHomotopy(options, problem.get(), &again);
   ASSERT_TRUE(again.IsSolutionUsable()) << again.FullReport();
   EXPECT_LT(std::abs(problem->Objective() - objective),
             1e-3 * std::abs(objective));

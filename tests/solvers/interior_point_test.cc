@@ -9,9 +9,15 @@
 //     1: x* = (1, 0) with z_upper,1 = -df/dx1 = 2 and z_lower,2 = df/dx2 =
 //     2.1 at x*;
 //   - a warm start from the solution with mu_init = 1e-9 converges in a few
-//     iterations to the same point.
+//     iterations to the same point;
+//   - a relaxed complementarity min (x1 - 1)^2 + (x2 - 1/2)^2 s.t. x >= 0,
+//     x1 x2 <= epsilon, with epsilon following the barrier (Nlp::
+//     BarrierChanged) down to its floor: x* -> (1, 0) (f* = 1/4, the better
+//     of the two branches from a start on that side), and the barrier target
+//     that ends a solve early.
 #include "ceres_gait/solvers/interior_point.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <functional>
@@ -287,6 +293,96 @@ TEST(InteriorPoint, ActiveBoundsAndTheirMultipliers) {
   EXPECT_NEAR(solution.z_upper[0], 2.0, 1e-6);
   EXPECT_NEAR(solution.z_lower[1], 2.1, 1e-6);
   EXPECT_NEAR(summary.objective, 1.0 + 1.0, 1e-7);
+}
+
+// min (x1 - 1)^2 + (x2 - 1/2)^2 s.t. x >= 0, x1 x2 <= epsilon(mu) =
+// max(lowest, ratio mu): the row bound follows the barrier parameter.
+class RelaxedComplementarity : public DenseNlp {
+ public:
+  double ratio = 10.0, lowest = 1e-8;
+  std::vector<double> barriers;  // every mu BarrierChanged was called with
+
+  RelaxedComplementarity() {
+    n = 2;
+    m = 1;
+    x_lower = {0.0, 0.0};
+    x_upper = {kNlpInfinity, kNlpInfinity};
+    row_lower = {-kNlpInfinity};
+    row_upper = {1.0};
+    start = {1.0, 0.4};
+    f = [](const double* x) {
+      return (x[0] - 1) * (x[0] - 1) + (x[1] - 0.5) * (x[1] - 0.5);
+    };
+    gradient = [](const double* x, double* g) {
+      g[0] = 2 * (x[0] - 1);
+      g[1] = 2 * (x[1] - 0.5);
+    };
+    rows = [](const double* x, double* c) { c[0] = x[0] * x[1]; };
+    jacobian = [](const double* x, double* j) {
+      j[0] = x[1];
+      j[1] = x[0];
+    };
+    hessian = [](const double*, double s, const double* y, double* h) {
+      h[0] = h[3] = 2 * s;
+      h[1] = h[2] = y[0];
+    };
+  }
+  bool BarrierChanged(double mu) override {
+    barriers.push_back(mu);
+    const double bound = std::max(lowest, ratio * mu);
+    if (bound == row_upper[0]) return false;
+    row_upper[0] = bound;
+    return true;
+  }
+};
+
+TEST(InteriorPoint, RowBoundsFollowTheBarrierToTheirFloor) {
+  RelaxedComplementarity nlp;
+  InteriorPointOptions options;
+  PrimalDualPoint solution;
+  InteriorPointSummary summary;
+  SolveInteriorPoint(options, &nlp, nullptr, &solution, &summary);
+  ASSERT_EQ(summary.termination, InteriorPointTermination::kConverged)
+      << summary.BriefReport();
+  // Called at the start and at every decrease of mu, which only falls.
+  ASSERT_GE(nlp.barriers.size(), 3u);
+  EXPECT_DOUBLE_EQ(nlp.barriers.front(), options.mu_init);
+  for (size_t i = 1; i < nlp.barriers.size(); ++i) {
+    EXPECT_LT(nlp.barriers[i], nlp.barriers[i - 1]);
+  }
+  // The bound reached its floor (the row within the solver's relaxation of
+  // bounds and its violation tolerance); the solution is on the x2 = 0
+  // branch.
+  EXPECT_DOUBLE_EQ(nlp.row_upper[0], nlp.lowest);
+  EXPECT_LE(solution.x[0] * solution.x[1],
+            nlp.lowest + options.bound_relax_factor +
+                options.constraint_violation_tolerance);
+  EXPECT_NEAR(solution.x[0], 1.0, 1e-6);
+  EXPECT_NEAR(solution.x[1], 0.0, 1e-6);
+  EXPECT_NEAR(summary.objective, 0.25, 1e-6);
+}
+
+TEST(InteriorPoint, BarrierTargetEndsTheSolveEarly) {
+  RelaxedComplementarity nlp;
+  nlp.ratio = 0.0;  // epsilon = lowest throughout
+  InteriorPointOptions options;
+  options.barrier_target = 1e-3;
+  PrimalDualPoint solution;
+  InteriorPointSummary summary;
+  SolveInteriorPoint(options, &nlp, nullptr, &solution, &summary);
+  ASSERT_EQ(summary.termination,
+            InteriorPointTermination::kBarrierTargetReached)
+      << summary.BriefReport();
+  EXPECT_FALSE(summary.IsSolutionUsable());
+  EXPECT_LE(summary.mu, 1e-3);
+  EXPECT_GT(summary.mu, options.tolerance);
+  // Near the central path at that mu: within sqrt(mu) of the solution.
+  EXPECT_NEAR(solution.x[0], 1.0, std::sqrt(1e-3));
+
+  options.barrier_target = -1.0;
+  SolveInteriorPoint(options, &nlp, nullptr, &solution, &summary);
+  EXPECT_EQ(summary.termination, InteriorPointTermination::kInvalidInput);
+  EXPECT_NE(summary.message.find("barrier_target"), std::string::npos);
 }
 
 TEST(InteriorPoint, InvalidOptionsAreReported) {
