@@ -2,6 +2,7 @@
 // the epsilon-stage loop over the interior-point core.
 #include "ceres_gait/homotopy/interior_point_homotopy.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <sstream>
@@ -30,10 +31,11 @@ struct StagePlan {
   double barrier_target = 0.0;
 };
 
-// The stages: the schedule's; or, with relaxation_per_barrier kappa > 0, the
-// first epsilon until mu = epsilon_0 / kappa, one stage in which epsilon
-// follows mu from epsilon_0 down, and one at the schedule's last epsilon (no
-// iterations when the barrier's stage reached it).
+// The stages: the schedule's; or, with relaxation_per_barrier kappa > 0 and
+// epsilon_0 / kappa above the barrier's floor, the first epsilon until mu =
+// epsilon_0 / kappa, one stage in which epsilon follows mu from epsilon_0
+// down, and one at the schedule's last epsilon (no iterations when the
+// barrier's stage reached it).
 std::vector<StagePlan> PlanStages(const InteriorPointHomotopyOptions& options,
                                   const HomotopyOptions& homotopy) {
   const std::vector<std::pair<double, double>> schedule =
@@ -46,8 +48,15 @@ std::vector<StagePlan> PlanStages(const InteriorPointHomotopyOptions& options,
     stage.hold_time_step = index == 0 && options.hold_time_step_in_first_stage;
     plan.push_back(stage);
   }
+  // epsilon follows mu only where mu has room to fall: from epsilon_0 /
+  // kappa above the barrier's floor (tolerance / 10); a schedule that starts
+  // lower (a restart or continuation from epsilon = 1e-8) keeps its stages.
   const double ratio = options.relaxation_per_barrier;
-  if (!(ratio > 0.0) || schedule.size() < 2) return plan;
+  const double floor = options.interior_point.tolerance / 10.0;
+  if (!(ratio > 0.0) || schedule.size() < 2 ||
+      !(plan[0].relaxation / ratio > floor)) {
+    return plan;
+  }
   plan.resize(1);
   plan[0].barrier_target = plan[0].relaxation / ratio;
   StagePlan follow;
@@ -63,7 +72,8 @@ std::vector<StagePlan> PlanStages(const InteriorPointHomotopyOptions& options,
   return plan;
 }
 
-// The interior-point options of stage `index`: warm stages start at
+// The interior-point options of stage `index`: stage 0 at most at
+// first_stage_mu_per_relaxation epsilon_0, warm stages at
 // warm_start_mu_init, a stage that follows the barrier at relaxation /
 // relaxation_per_barrier.
 InteriorPointOptions StageOptions(const InteriorPointHomotopyOptions& options,
@@ -80,6 +90,10 @@ InteriorPointOptions StageOptions(const InteriorPointHomotopyOptions& options,
     stage.mu_init = plan.relaxation / options.relaxation_per_barrier;
   }
   stage.barrier_target = plan.barrier_target;
+  if (index == 0 && options.first_stage_mu_per_relaxation > 0.0) {
+    stage.mu_init = std::min(
+        stage.mu_init, options.first_stage_mu_per_relaxation * plan.relaxation);
+  }
   return stage;
 }
 

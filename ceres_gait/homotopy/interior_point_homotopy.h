@@ -50,6 +50,15 @@ struct InteriorPointHomotopyOptions {
   // values below. max_iterations is per stage.
   InteriorPointOptions interior_point;
   double warm_start_mu_init = 1e-6;
+  // Stage 0 starts at mu = min(interior_point.mu_init, this times epsilon_0)
+  // (0: interior_point.mu_init). A schedule that begins at a small epsilon
+  // (a warm start from 1e-6, a restart or continuation from 1e-8, a fine
+  // grid from 1e-9) begins near complementarity, which a barrier far above
+  // epsilon pushes away from. Measured (biped PT v = 0.3 and 1.0 from the
+  // backward-Euler solution at epsilon_0 = 1e-8): 92 and 499 iterations
+  // instead of 1197 and 1723, COT 0.02779 and 0.11452 instead of 0.04400
+  // and 0.11717; an epsilon_0 of 1e-2 keeps mu_0 = 0.1.
+  double first_stage_mu_per_relaxation = 10.0;
   double warm_start_bound_push = 1e-9;
   double warm_start_mult_bound_push = 1e-9;
   // kappa > 0: stage 0 (epsilon_0, h held) ends once its barrier problem at
@@ -58,7 +67,8 @@ struct InteriorPointHomotopyOptions {
   // epsilon = max(final, min(epsilon_0, kappa mu)) follows mu down
   // (GaitNlp::RelaxWithBarrier); then one stage at the final epsilon (the
   // barrier's floor, tolerance / 10, leaves the first at kappa times it).
-  // 0: one solve per epsilon of the schedule. HomotopyOptions::
+  // 0, or epsilon_0 / kappa at or below the barrier's floor (a schedule
+  // from 1e-8): one solve per epsilon of the schedule. HomotopyOptions::
   // relaxation_per_barrier has the measurement.
   double relaxation_per_barrier = 30.0;
   // Hold a free time step in stage 0 (as SolveHomotopy does).

@@ -61,7 +61,8 @@ struct HomotopyOptions {
   // parameter mu after stage 0: stage 0 (epsilon_0, h held) runs until mu =
   // epsilon_0 / kappa, then one interior-point solve lets epsilon =
   // max(final_relaxation, min(epsilon_0, kappa mu)) follow mu down, then
-  // one stage at final_relaxation (homotopy/interior_point_homotopy.h). 0:
+  // one stage at final_relaxation (homotopy/interior_point_homotopy.h). 0
+  // (or initial_relaxation / kappa at or below 1e-9, the barrier's floor):
   // one interior-point solve per epsilon of the schedule. Measured (biped,
   // N = 40, v = 0.3 and 1.0, both schemes, default start; hopper_hop): 2-3.4
   // times fewer iterations than one solve per epsilon, the same or a lower

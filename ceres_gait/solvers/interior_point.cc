@@ -199,14 +199,19 @@ void InteriorPoint::ScaleSlackBounds() {
   }
 }
 
+// row_lower_, row_upper_ from the Nlp (its variable bounds stay as read).
+void InteriorPoint::ReadRowBounds() {
+  std::vector<double> x_lower(n_), x_upper(n_);
+  nlp_->Bounds(
+      x_lower.data(), x_upper.data(), row_lower_.data(), row_upper_.data());
+}
+
 // Nlp::BarrierChanged at the current mu; when the row bounds moved, the
 // slacks' bounds follow, the slacks are pushed into them and d is
 // re-evaluated. False when the Nlp cannot be evaluated there.
 bool InteriorPoint::FollowBarrier() {
   if (!nlp_->BarrierChanged(mu_)) return true;
-  std::vector<double> x_lower(n_), x_upper(n_);
-  nlp_->Bounds(
-      x_lower.data(), x_upper.data(), row_lower_.data(), row_upper_.data());
+  ReadRowBounds();
   ScaleSlackBounds();
   VectorXd slacks = it_.v;
   PushIntoBounds(options_.bound_push, options_.bound_frac, &slacks);
@@ -441,11 +446,7 @@ bool InteriorPoint::Initialize(const PrimalDualPoint* warm_start,
   } else {
     nlp_->StartingPoint(x0.data());
   }
-  if (nlp_->BarrierChanged(options_.mu_init)) {
-    std::vector<double> x_lower(n_), x_upper(n_);
-    nlp_->Bounds(
-        x_lower.data(), x_upper.data(), row_lower_.data(), row_upper_.data());
-  }
+  if (nlp_->BarrierChanged(options_.mu_init)) ReadRowBounds();
   it_.v = VectorXd::Zero(nv_);
   for (int k = 0; k < nx_; ++k) it_.v[k] = x0[free_[k]];
   // The x part first (unscaled bounds), so that the scaling is computed at

@@ -80,6 +80,7 @@ class InteriorPoint {
   void SetupVariables();
   void SetupPatterns();
   bool ComputeScaling(std::string* error);
+  void ReadRowBounds();
   void ScaleSlackBounds();
   bool FollowBarrier();
   void ScatterX(const VectorXd& v);
