@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <sstream>
 #include <utility>
@@ -91,8 +92,11 @@ InteriorPointOptions StageOptions(const InteriorPointHomotopyOptions& options,
   }
   stage.barrier_target = plan.barrier_target;
   if (index == 0 && options.first_stage_mu_per_relaxation > 0.0) {
-    stage.mu_init = std::min(
-        stage.mu_init, options.first_stage_mu_per_relaxation * plan.relaxation);
+    // Not below the barrier's floor, where mu would never be updated.
+    stage.mu_init = std::max(
+        stage.tolerance / 10.0,
+        std::min(stage.mu_init,
+                 options.first_stage_mu_per_relaxation * plan.relaxation));
   }
   return stage;
 }
@@ -189,6 +193,15 @@ void SolveInteriorPointHomotopy(const InteriorPointHomotopyOptions& options,
       !(homotopy.relaxation_reduction > 0.0 &&
         homotopy.relaxation_reduction < 1.0)) {
     summary->message = "the spec's relaxation schedule is not valid";
+    return;
+  }
+  if (!(std::isfinite(options.relaxation_per_barrier) &&
+        options.relaxation_per_barrier >= 0.0) ||
+      !(std::isfinite(options.first_stage_mu_per_relaxation) &&
+        options.first_stage_mu_per_relaxation >= 0.0)) {
+    summary->message =
+        "relaxation_per_barrier and first_stage_mu_per_relaxation must be "
+        "finite and >= 0";
     return;
   }
   GaitNlpOptions nlp_options = options.nlp;

@@ -47,11 +47,15 @@ struct InteriorPointHomotopyOptions {
   GaitNlpOptions nlp;
   // The interior point of every stage; stages after the first override
   // mu_init, bound_push, bound_frac and mult_bound_push with the warm-start
-  // values below. max_iterations is per stage.
+  // values below, stage 0's mu_init is capped by
+  // first_stage_mu_per_relaxation, the stage that follows the barrier starts
+  // at epsilon_0 / relaxation_per_barrier, and barrier_target is set per
+  // stage (a caller's value is not used). max_iterations is per stage.
   InteriorPointOptions interior_point;
   double warm_start_mu_init = 1e-6;
   // Stage 0 starts at mu = min(interior_point.mu_init, this times epsilon_0)
-  // (0: interior_point.mu_init). A schedule that begins at a small epsilon
+  // (0: interior_point.mu_init), and at least the barrier's floor
+  // (tolerance / 10). A schedule that begins at a small epsilon
   // (a warm start from 1e-6, a restart or continuation from 1e-8, a fine
   // grid from 1e-9) begins near complementarity, which a barrier far above
   // epsilon pushes away from. Measured (biped PT v = 0.3 and 1.0 from the

@@ -57,8 +57,10 @@ class Nlp {
 
   // Called by a barrier method with its barrier parameter mu at the start
   // and whenever mu decreases. True when the finite row bounds of Bounds()
-  // have changed with it (which bounds are finite must not change); the
-  // default: the bounds do not follow mu.
+  // have changed with it; which bounds are finite, and which rows are
+  // equalities, must not change, and l <= u must hold (not re-checked). The
+  // row values may shift by a constant at the same time (the solver
+  // re-evaluates them, not the Jacobian). The default: nothing follows mu.
   virtual bool BarrierChanged(double /*mu*/) { return false; }
 
   // The solver's final point (called once per solve); the default keeps

@@ -260,11 +260,9 @@ TEST(HomotopySolver, IntermediateToleranceShortensOnlyTheEarlyStages) {
 
 // The default method is the interior point, and its usable result is a KKT
 // point: the final stage's scaled KKT error is below the interior point's
-// tolerance (1e-8), and solving again from the result (the problem's whole
-// schedule, the relaxation tied to the barrier) moves the objective by less
-// than 0.1 %. (A cold solve at the final relaxation alone, mu from 0.1 at
-// epsilon = 1e-9, is not asked of it: from this result it creeps to W =
-// 0.470 in 3000 iterations.)
+// tolerance (1e-8), and a restart from the result at the final relaxation
+// alone (stage 0 from mu = 10 epsilon = 1e-8) and a solve again with the
+// problem's whole schedule each move the objective by less than 0.1 %.
 TEST(HomotopySolver, TheDefaultUsableResultIsAKktPoint) {
   auto problem = HoppingProblem();
   HomotopyOptions options = problem->spec().homotopy;
@@ -277,9 +275,17 @@ TEST(HomotopySolver, TheDefaultUsableResultIsAKktPoint) {
   EXPECT_EQ(summary.final_point.penalty, -1.0);
   const double objective = problem->Objective();
 
+  HomotopyOptions restart = options;
+  restart.initial_relaxation = options.final_relaxation;
   HomotopySummary again;
-  SolveHomotopy(options, problem.get(), &again);
+  SolveHomotopy(restart, problem.get(), &again);
   ASSERT_TRUE(again.IsSolutionUsable()) << again.FullReport();
+  EXPECT_LT(std::abs(problem->Objective() - objective),
+            1e-3 * std::abs(objective));
+
+  HomotopySummary whole;
+  SolveHomotopy(options, problem.get(), &whole);
+  ASSERT_TRUE(whole.IsSolutionUsable()) << whole.FullReport();
   EXPECT_LT(std::abs(problem->Objective() - objective),
             1e-3 * std::abs(objective));
 }
