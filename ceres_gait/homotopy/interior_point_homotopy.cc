@@ -115,13 +115,13 @@ void AddTimes(const InteriorPointSummary& stage,
   summary->factor_nonzeros = stage.factor_nonzeros;
 }
 
-// The stages; returns the last stage's interior-point summary.
+// The stages of `plan`; returns the last stage's interior-point summary.
 InteriorPointSummary RunStages(const InteriorPointHomotopyOptions& options,
                                const HomotopyOptions& homotopy,
+                               const std::vector<StagePlan>& plan,
                                GaitNlp* nlp,
                                GaitProblem* problem,
                                InteriorPointHomotopySummary* summary) {
-  const std::vector<StagePlan> plan = PlanStages(options, homotopy);
   PrimalDualPoint point;
   InteriorPointSummary stage_summary;
   for (size_t index = 0; index < plan.size(); ++index) {
@@ -216,14 +216,14 @@ void SolveInteriorPointHomotopy(const InteriorPointHomotopyOptions& options,
   }
   summary->num_variables = nlp.num_variables();
   summary->num_rows = nlp.num_rows();
+  const std::vector<StagePlan> plan = PlanStages(options, homotopy);
   const InteriorPointSummary last =
-      RunStages(options, homotopy, &nlp, problem, summary);
+      RunStages(options, homotopy, plan, &nlp, problem, summary);
   summary->objective = problem->Objective();
   summary->max_violation = MeasureViolation(
       *problem, homotopy.feasibility_tolerance, &summary->failed_constraint);
   summary->kkt_error = last.kkt_error;
-  const bool final_stage =
-      summary->stages == static_cast<int>(PlanStages(options, homotopy).size());
+  const bool final_stage = summary->stages == static_cast<int>(plan.size());
   const double kkt_tolerance =
       last.termination == InteriorPointTermination::kAcceptable
           ? options.interior_point.acceptable_tolerance

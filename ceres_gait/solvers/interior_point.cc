@@ -167,10 +167,9 @@ bool InteriorPoint::ComputeScaling(std::string* error) {
       if (row_max[r] > g_max) row_scale_[r] = g_max / row_max[r];
     }
   }
-  const double relax = options_.bound_relax_factor;
   for (int k = 0; k < nx_; ++k) {
-    if (has_lower_[k]) lower_[k] -= relax * std::max(1.0, std::abs(lower_[k]));
-    if (has_upper_[k]) upper_[k] += relax * std::max(1.0, std::abs(upper_[k]));
+    if (has_lower_[k]) lower_[k] = RelaxedBound(lower_[k], -1.0);
+    if (has_upper_[k]) upper_[k] = RelaxedBound(upper_[k], 1.0);
   }
   ScaleSlackBounds();
   return true;
@@ -183,20 +182,22 @@ void InteriorPoint::ScaleSlackBounds() {
   for (int r = 0; r < m_; ++r) {
     if (slack_of_row_[r] < 0) row_offset_[r] = row_scale_[r] * row_lower_[r];
   }
-  const double relax = options_.bound_relax_factor;
   for (int k = 0; k < ns_; ++k) {
     const int r = slack_row_[k];
-    double& lower = lower_[nx_ + k];
-    double& upper = upper_[nx_ + k];
     if (has_lower_[nx_ + k]) {
-      lower = row_scale_[r] * row_lower_[r];
-      lower -= relax * std::max(1.0, std::abs(lower));
+      lower_[nx_ + k] = RelaxedBound(row_scale_[r] * row_lower_[r], -1.0);
     }
     if (has_upper_[nx_ + k]) {
-      upper = row_scale_[r] * row_upper_[r];
-      upper += relax * std::max(1.0, std::abs(upper));
+      upper_[nx_ + k] = RelaxedBound(row_scale_[r] * row_upper_[r], 1.0);
     }
   }
+}
+
+// A bound moved outwards (direction -1 for a lower, +1 for an upper bound)
+// by bound_relax_factor max(1, |bound|).
+double InteriorPoint::RelaxedBound(double bound, double direction) const {
+  return bound + direction * options_.bound_relax_factor *
+                     std::max(1.0, std::abs(bound));
 }
 
 // row_lower_, row_upper_ from the Nlp (its variable bounds stay as read).

@@ -82,6 +82,7 @@ class InteriorPoint {
   bool ComputeScaling(std::string* error);
   void ReadRowBounds();
   void ScaleSlackBounds();
+  double RelaxedBound(double bound, double direction) const;
   bool FollowBarrier();
   void ScatterX(const VectorXd& v);
   bool EvaluateValues(const VectorXd& v, double* f, VectorXd* d);
