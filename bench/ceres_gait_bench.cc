@@ -194,6 +194,10 @@ DEFINE_double(relaxation_per_barrier,
               "HomotopyOptions::relaxation_per_barrier (0: one interior-point "
               "solve per epsilon, as the IPOPT peer; default: the "
               "problem's).");
+DEFINE_string(kkt_ordering,
+              "",
+              "HomotopyOptions::kkt_ordering: primal_first, matched_pairs or "
+              "amd (default: the problem's).");
 DEFINE_int32(max_restarts,
              -1,
              "HomotopyOptions::max_restarts (default: the problem's).");
@@ -263,6 +267,7 @@ const std::vector<std::string>& BenchFlags() {
       "mesh_continuation_knots",
       "mesh_initial_relaxation",
       "relaxation_per_barrier",
+      "kkt_ordering",
       "ipopt_hessian",
       "hessian_differences",
       "cross_starts",
@@ -492,6 +497,9 @@ void ApplySolverFlags(ceres_gait::HomotopyOptions* options) {
   if (FLAGS_relaxation_per_barrier >= 0.0) {
     options->relaxation_per_barrier = FLAGS_relaxation_per_barrier;
   }
+  if (!FLAGS_kkt_ordering.empty()) {
+    options->kkt_ordering = FLAGS_kkt_ordering;
+  }
   if (FLAGS_cost_change_tolerance >= 0.0) {
     options->cost_change_tolerance = FLAGS_cost_change_tolerance;
   }
@@ -526,6 +534,7 @@ struct Figures {
   double factorization_s = NAN;
   double line_search_s = NAN;
   double kkt_error = NAN;
+  int factorizations = 0;
   // The Hessian and the continuation the solver used (see the header).
   std::string hessian;
   std::string continuation = "none";
@@ -596,6 +605,7 @@ Figures HomotopyFigures(const ceres_gait::HomotopySummary& summary) {
     figures.hessian_s = summary.hessian_time_in_seconds;
     figures.factorization_s = summary.linear_solver_time_in_seconds;
     figures.kkt_error = summary.final_point.gradient_max_norm;
+    figures.factorizations = summary.num_factorizations;
     figures.hessian =
         FLAGS_hessian_differences == "forward" ? "exact_fd_fwd" : "exact_fd";
     return figures;
@@ -699,6 +709,7 @@ Run SolveWithinTimeLimit(const Case& c) {
                           {"factorization_s", f.factorization_s},
                           {"line_search_s", f.line_search_s},
                           {"kkt_error", f.kkt_error},
+                          {"factorizations", f.factorizations},
                           {"hessian", f.hessian},
                           {"continuation", f.continuation},
                           {"continuation", f.continuation},
@@ -741,6 +752,7 @@ Run SolveWithinTimeLimit(const Case& c) {
     f.factorization_s = NumberOrNan(j.at("factorization_s"));
     f.line_search_s = NumberOrNan(j.at("line_search_s"));
     f.kkt_error = NumberOrNan(j.at("kkt_error"));
+    f.factorizations = j.at("factorizations").get<int>();
     f.hessian = j.at("hessian").get<std::string>();
     f.continuation = j.at("continuation").get<std::string>();
     f.message = j.at("message").get<std::string>();
@@ -948,10 +960,12 @@ void PrintRow(const Row& row) {
   if (std::isfinite(f.hessian_s)) {
     std::printf(
         "       (interior point: evaluation %s, Hessian %s, factorization "
-        "%s, line search %s; KKT error %s)\n",
+        "%s in %d (%.2f ms each), line search %s; KKT error %s)\n",
         SecondsAndPercent(f.evaluation_s, row.median_s).c_str(),
         SecondsAndPercent(f.hessian_s, row.median_s).c_str(),
         SecondsAndPercent(f.factorization_s, row.median_s).c_str(),
+        f.factorizations,
+        f.factorizations > 0 ? 1e3 * f.factorization_s / f.factorizations : 0.0,
         SecondsAndPercent(f.line_search_s, row.median_s).c_str(),
         FormattedOrDash("%.1e", f.kkt_error).c_str());
   }
@@ -1206,6 +1220,7 @@ bool WriteJson(const std::string& path,
         {"factorization_s", Number(f.factorization_s)},
         {"line_search_s", Number(f.line_search_s)},
         {"kkt_error", Number(f.kkt_error)},
+        {"factorizations", f.factorizations},
         {"hessian", f.hessian},
         {"usable_costs", row.usable_costs},
         {"stopped_at_time_limit", f.stopped},

@@ -492,6 +492,7 @@ void FinishInteriorPointGrid(const InteriorPointHomotopySummary& solved,
   summary->residual_evaluation_time_in_seconds += solved.evaluation_time_s;
   summary->linear_solver_time_in_seconds += solved.factorization_time_s;
   summary->hessian_time_in_seconds += solved.hessian_time_s;
+  summary->num_factorizations += solved.num_factorizations;
   const size_t count = summary->stages.size();
   if (count > 0) summary->final_point = summary->stages.back();
   if (count > 1) {
@@ -523,6 +524,10 @@ bool SolveOnGridWithInteriorPoint(const HomotopyOptions& options,
   const int num_knots = problem->trajectory().num_knots();
   InteriorPointHomotopyOptions interior_point;
   interior_point.relaxation_per_barrier = options.relaxation_per_barrier;
+  interior_point.interior_point.kkt_ordering =
+      options.kkt_ordering == "matched_pairs" ? KktOrdering::kMatchedPairs
+      : options.kkt_ordering == "amd"         ? KktOrdering::kAmd
+                                              : KktOrdering::kPrimalFirst;
   interior_point.interior_point.stop_requested = options.stop_requested;
   // verbosity >= 2: the interior point's iteration log (as Ceres's for the
   // augmented Lagrangian), on stdout.
@@ -659,6 +664,7 @@ void AddEffort(const HomotopySummary& other, HomotopySummary* summary) {
       other.jacobian_evaluation_time_in_seconds;
   summary->linear_solver_time_in_seconds += other.linear_solver_time_in_seconds;
   summary->hessian_time_in_seconds += other.hessian_time_in_seconds;
+  summary->num_factorizations += other.num_factorizations;
   summary->preprocessor_time_in_seconds += other.preprocessor_time_in_seconds;
   summary->num_backoffs += other.num_backoffs;
 }

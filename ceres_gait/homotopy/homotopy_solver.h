@@ -124,6 +124,9 @@ struct HomotopySummary {
   // Jacobian evaluations, the linear-solver time the KKT factorisations and
   // solves, and this the Hessian's differences.
   double hessian_time_in_seconds = 0.0;
+  // interior_point: KKT factorisations (with the inertia corrections' extra
+  // ones), summed over stages.
+  int num_factorizations = 0;
   // Relative change of the objective over the last stage.
   double final_objective_change = -1.0;
   bool usable = false;

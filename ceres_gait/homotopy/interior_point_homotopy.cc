@@ -108,6 +108,7 @@ void AddTimes(const InteriorPointSummary& stage,
   summary->hessian_time_s += stage.hessian_time_s;
   summary->factorization_time_s += stage.factorization_time_s;
   summary->line_search_time_s += stage.line_search_time_s;
+  summary->num_factorizations += stage.num_factorizations;
   summary->num_inertia_corrections += stage.num_inertia_corrections;
   summary->num_soft_restoration_steps += stage.num_soft_restoration_steps;
   summary->num_slacks = stage.num_slacks;

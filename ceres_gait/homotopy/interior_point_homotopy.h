@@ -122,6 +122,7 @@ struct InteriorPointHomotopySummary {
   double hessian_time_s = 0.0;
   double factorization_time_s = 0.0;
   double line_search_time_s = 0.0;
+  int num_factorizations = 0;
   int num_inertia_corrections = 0;
   int num_soft_restoration_steps = 0;
   // The NLP's size and the KKT matrix's (last stage).

@@ -67,6 +67,12 @@ bool HomotopyOptions::IsValid(std::string* error) const {
                 "0 < final_relaxation <= initial_relaxation",
                 error);
   }
+  if (kkt_ordering != "primal_first" && kkt_ordering != "matched_pairs" &&
+      kkt_ordering != "amd") {
+    *error = "kkt_ordering = '" + kkt_ordering +
+             "': expected primal_first, matched_pairs or amd";
+    return false;
+  }
   if (!(std::isfinite(relaxation_per_barrier) &&
         relaxation_per_barrier >= 0.0)) {
     return Fail("relaxation_per_barrier",

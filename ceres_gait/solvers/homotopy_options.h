@@ -69,6 +69,14 @@ struct HomotopyOptions {
   // cost; kappa = 10 and 100 gave higher costs in two of the four biped
   // cases (docs/experiments/interior_point.md).
   double relaxation_per_barrier = 30.0;
+  // interior_point only: the elimination order of the KKT matrix
+  // (solvers/kkt_system.h). "primal_first" (the default): AMD on the
+  // variables, each constraint row after its last variable; "matched_pairs":
+  // each row paired with one of its variables, AMD on the pairs (2 times
+  // faster factorisations on the biped, less accurate solves, costlier
+  // optima in 6 of the main job's 8 sweep points); "amd": AMD on the whole
+  // matrix (least fill, least accurate). docs/experiments/interior_point.md.
+  std::string kkt_ordering = "primal_first";
   // ---- relaxation schedule ------------------------------------------------
   // epsilon of stage 0 (complementarity phi * lambda = epsilon). Larger
   // values smooth the first stage more; lower it when warm-starting from a

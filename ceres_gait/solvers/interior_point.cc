@@ -129,13 +129,16 @@ void InteriorPoint::SetupPatterns() {
   jacobian_values_.assign(jacobian_rows_.size(), -1.0);  // slacks: -1
   hessian_values_.resize(hessian_rows_.size());
   ScopedTimer timer(&summary_->factorization_time_s);
+  std::vector<bool> bounded(nv_);
+  for (int k = 0; k < nv_; ++k) bounded[k] = has_lower_[k] || has_upper_[k];
   kkt_.Analyze(nv_,
                m_,
                hessian_rows_,
                hessian_columns_,
                jacobian_rows_,
                jacobian_columns_,
-               options_.kkt_ordering);
+               options_.kkt_ordering,
+               bounded);
   summary_->kkt_nonzeros = kkt_.matrix_nonzeros();
 }
 

@@ -189,6 +189,12 @@ struct InteriorPointOptions {
   // nonzeros 374k (232k since the slack rows go first); kAmd (131k) 428
   // iterations and another local optimum, COT 0.05578: its dual-first
   // pivots (-delta_c) lose accuracy the refinement does not recover.
+  // kMatchedPairs factorises 2 times faster (biped, 6.0 against 12.0 ms,
+  // the same iterations and optimum at v = 0.3) but its solves are less
+  // accurate (unrefined residual 12 times larger, a few refinements stall
+  // above 1e-8), and elsewhere it reached costlier optima: the main job's
+  // sweep 1.5 times faster, 6 of its 8 optima costlier
+  // (docs/experiments/interior_point.md).
   KktOrdering kkt_ordering = KktOrdering::kPrimalFirst;
 
   // Print one line per iteration to stdout.

@@ -20,27 +20,53 @@ constexpr double kDenseColumnRatio = 10.0;
 constexpr double kRefinementTolerance = 1e-12;
 constexpr double kRefinementStall = 0.5;
 
+// The last of a row's sparse columns in `rank` (the last of all its columns
+// when every one is dense).
+int LastColumn(const std::vector<int>& columns,
+               const std::vector<bool>& dense_column,
+               const std::vector<int>& rank) {
+  int last = -1;
+  for (int j : columns) {
+    if (!dense_column[j] && (last < 0 || rank[j] > rank[last])) last = j;
+  }
+  if (last >= 0) return last;
+  for (int j : columns) {
+    if (last < 0 || rank[j] > rank[last]) last = j;
+  }
+  return last;
+}
+
 }  // namespace
 
-void KktSystem::ComputeOrdering(const std::vector<int>& hessian_rows,
-                                const std::vector<int>& hessian_columns,
-                                const std::vector<int>& jacobian_rows,
-                                const std::vector<int>& jacobian_columns) {
+// The pattern facts both constrained orderings need: each row's columns,
+// each column's row count, which columns are private (in one row alone and
+// without an off-diagonal Hessian entry: a slack) and dense (in more than
+// max(kDenseColumnMinRows, kDenseColumnRatio x the average) rows: a free
+// time step), and which rows have a private column.
+struct KktSystem::Pattern {
+  std::vector<std::vector<int>> columns_of_row;
+  std::vector<int> rows_of_column;
+  std::vector<bool> private_column, dense_column, private_row;
+};
+
+KktSystem::Pattern KktSystem::AnalyzePattern(
+    const std::vector<int>& hessian_rows,
+    const std::vector<int>& hessian_columns,
+    const std::vector<int>& jacobian_rows,
+    const std::vector<int>& jacobian_columns) const {
   const int np = num_primal_;
-  std::vector<std::vector<int>> columns_of_row(num_dual_);
+  Pattern pattern;
+  pattern.columns_of_row.resize(num_dual_);
   for (size_t e = 0; e < jacobian_rows.size(); ++e) {
-    columns_of_row[jacobian_rows[e]].push_back(jacobian_columns[e]);
+    pattern.columns_of_row[jacobian_rows[e]].push_back(jacobian_columns[e]);
   }
-  for (std::vector<int>& columns : columns_of_row) {
+  for (std::vector<int>& columns : pattern.columns_of_row) {
     std::sort(columns.begin(), columns.end());
     columns.erase(std::unique(columns.begin(), columns.end()), columns.end());
   }
-  // Private columns: in one Jacobian row and without an off-diagonal
-  // Hessian entry (a slack). Such a row (its private columns first) is
-  // eliminated first.
-  std::vector<int> rows_of_column(np, 0);
-  for (const std::vector<int>& columns : columns_of_row) {
-    for (int j : columns) ++rows_of_column[j];
+  pattern.rows_of_column.assign(np, 0);
+  for (const std::vector<int>& columns : pattern.columns_of_row) {
+    for (int j : columns) ++pattern.rows_of_column[j];
   }
   std::vector<bool> coupled(np, false);
   for (size_t e = 0; e < hessian_rows.size(); ++e) {
@@ -48,15 +74,80 @@ void KktSystem::ComputeOrdering(const std::vector<int>& hessian_rows,
       coupled[hessian_rows[e]] = coupled[hessian_columns[e]] = true;
     }
   }
-  const auto is_private = [&](int j) {
-    return rows_of_column[j] == 1 && !coupled[j];
-  };
-  std::vector<bool> private_row(num_dual_, false);
+  const double average =
+      static_cast<double>(jacobian_rows.size()) / std::max(1, np);
+  const double dense_rows =
+      std::max(kDenseColumnMinRows, kDenseColumnRatio * average);
+  pattern.private_column.resize(np);
+  pattern.dense_column.resize(np);
+  for (int j = 0; j < np; ++j) {
+    pattern.private_column[j] = pattern.rows_of_column[j] == 1 && !coupled[j];
+    pattern.dense_column[j] = pattern.rows_of_column[j] > dense_rows;
+  }
+  pattern.private_row.assign(num_dual_, false);
   for (int i = 0; i < num_dual_; ++i) {
-    for (int j : columns_of_row[i]) {
-      if (is_private(j)) private_row[i] = true;
+    for (int j : pattern.columns_of_row[i]) {
+      if (pattern.private_column[j]) pattern.private_row[i] = true;
     }
   }
+  return pattern;
+}
+
+// Every row with a private column first: its private columns, then the row.
+int KktSystem::PlacePrivateRows(const Pattern& pattern) {
+  const int np = num_primal_;
+  position_.assign(np + num_dual_, -1);
+  int next = 0;
+  for (int i = 0; i < num_dual_; ++i) {
+    if (!pattern.private_row[i]) continue;
+    for (int j : pattern.columns_of_row[i]) {
+      if (pattern.private_column[j]) position_[j] = next++;
+    }
+    position_[np + i] = next++;
+  }
+  return next;
+}
+
+// Places the primal columns in `order` (AMD's: order.indices()[k] is the
+// column eliminated k-th; private ones, placed already, skipped), each
+// followed by its matched row (pair_row, -1: none) and then by the unmatched
+// rows whose last sparse column it is; from position `next` on.
+void KktSystem::PlaceColumnsAndRows(const Pattern& pattern,
+                                    const Permutation& order,
+                                    const std::vector<int>& pair_row,
+                                    int next) {
+  const int np = num_primal_;
+  std::vector<int> rank(np);
+  for (int k = 0; k < np; ++k) rank[order.indices()[k]] = k;
+  std::vector<std::vector<int>> rows_after(np);
+  std::vector<bool> paired(num_dual_, false);
+  for (int j = 0; j < np; ++j) {
+    if (pair_row[j] >= 0) paired[pair_row[j]] = true;
+  }
+  for (int i = 0; i < num_dual_; ++i) {
+    if (pattern.private_row[i] || paired[i]) continue;
+    if (pattern.columns_of_row[i].empty()) {
+      position_[np + i] = next++;
+      continue;
+    }
+    rows_after[LastColumn(
+                   pattern.columns_of_row[i], pattern.dense_column, rank)]
+        .push_back(i);
+  }
+  for (int k = 0; k < np; ++k) {
+    const int j = order.indices()[k];
+    if (position_[j] >= 0) continue;  // private, placed already
+    position_[j] = next++;
+    if (pair_row[j] >= 0) position_[np + pair_row[j]] = next++;
+    for (int i : rows_after[j]) position_[np + i] = next++;
+  }
+}
+
+void KktSystem::ComputePrimalFirstOrdering(
+    const Pattern& pattern,
+    const std::vector<int>& hessian_rows,
+    const std::vector<int>& hessian_columns) {
+  const int np = num_primal_;
   // The primal graph: W's pattern, the diagonal and every pair of columns
   // that share a Jacobian row, private columns left out.
   std::vector<Eigen::Triplet<double, int>> edges;
@@ -65,64 +156,85 @@ void KktSystem::ComputeOrdering(const std::vector<int>& hessian_rows,
     edges.emplace_back(hessian_rows[e], hessian_columns[e], 1.0);
     edges.emplace_back(hessian_columns[e], hessian_rows[e], 1.0);
   }
-  for (const std::vector<int>& columns : columns_of_row) {
+  for (const std::vector<int>& columns : pattern.columns_of_row) {
     for (int a : columns) {
-      if (is_private(a)) continue;
+      if (pattern.private_column[a]) continue;
       for (int b : columns) {
-        if (!is_private(b)) edges.emplace_back(a, b, 1.0);
+        if (!pattern.private_column[b]) edges.emplace_back(a, b, 1.0);
       }
     }
   }
   Matrix graph(np, np);
   graph.setFromTriplets(edges.begin(), edges.end());
-  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> order;
+  Permutation order;
   Eigen::AMDOrdering<int>()(graph, order);
-  // order.indices()[k]: the primal index eliminated k-th. Each dual row
-  // follows the last of its sparse columns (a row without columns comes
-  // first); dense columns (a free time step in every dynamics row) are left
-  // out, or every row would wait for them at the end and fill in.
-  std::vector<int> rank(np);
-  for (int k = 0; k < np; ++k) rank[order.indices()[k]] = k;
-  const double average =
-      static_cast<double>(jacobian_rows.size()) / std::max(1, np);
-  const auto dense = [&](int j) {
-    return rows_of_column[j] >
-           std::max(kDenseColumnMinRows, kDenseColumnRatio * average);
+  const int next = PlacePrivateRows(pattern);
+  PlaceColumnsAndRows(pattern, order, std::vector<int>(np, -1), next);
+}
+
+void KktSystem::ComputeMatchedPairOrdering(
+    const Pattern& pattern,
+    const std::vector<int>& hessian_rows,
+    const std::vector<int>& hessian_columns,
+    const std::vector<bool>& bounded_columns) {
+  const int np = num_primal_;
+  // The matching: rows of fewer columns choose first; each takes, of its
+  // free, sparse, not private columns, a bounded one (a barrier term on its
+  // pivot) before others, and then the one in the fewest rows (the first
+  // such).
+  std::vector<int> rows;
+  for (int i = 0; i < num_dual_; ++i) {
+    if (!pattern.private_row[i]) rows.push_back(i);
+  }
+  std::stable_sort(rows.begin(), rows.end(), [&](int a, int b) {
+    return pattern.columns_of_row[a].size() < pattern.columns_of_row[b].size();
+  });
+  const auto bounded = [&](int j) {
+    return j < static_cast<int>(bounded_columns.size()) && bounded_columns[j];
   };
-  std::vector<std::vector<int>> rows_after(np);
-  position_.assign(np + num_dual_, -1);
-  int next = 0;
-  for (int i = 0; i < num_dual_; ++i) {
-    if (!private_row[i]) continue;
-    for (int j : columns_of_row[i]) {
-      if (is_private(j)) position_[j] = next++;
-    }
-    position_[np + i] = next++;
-  }
-  for (int i = 0; i < num_dual_; ++i) {
-    if (private_row[i]) continue;
-    if (columns_of_row[i].empty()) {
-      position_[np + i] = next++;
-      continue;
-    }
-    int last = -1;
-    for (int j : columns_of_row[i]) {
-      if (!dense(j) && (last < 0 || rank[j] > rank[last])) last = j;
-    }
-    if (last < 0) {
-      last = columns_of_row[i][0];
-      for (int j : columns_of_row[i]) {
-        if (rank[j] > rank[last]) last = j;
+  const auto preferred = [&](int a, int b) {
+    if (bounded(a) != bounded(b)) return bounded(a);
+    return pattern.rows_of_column[a] < pattern.rows_of_column[b];
+  };
+  std::vector<int> pair_row(np, -1);
+  for (int i : rows) {
+    int best = -1;
+    for (int j : pattern.columns_of_row[i]) {
+      if (pair_row[j] >= 0 || pattern.private_column[j] ||
+          pattern.dense_column[j]) {
+        continue;
       }
+      if (best < 0 || preferred(j, best)) best = j;
     }
-    rows_after[last].push_back(i);
+    if (best >= 0) pair_row[best] = i;
   }
-  for (int k = 0; k < np; ++k) {
-    const int j = order.indices()[k];
-    if (position_[j] >= 0) continue;  // private, placed already
-    position_[j] = next++;
-    for (int i : rows_after[j]) position_[np + i] = next++;
+  // The quotient graph: one node per primal column, a matched row merged
+  // into its column's node; W's pattern and J's entries as edges (an
+  // unmatched row's entries are left out: it follows its last column).
+  std::vector<int> node_of_row(num_dual_, -1);
+  for (int j = 0; j < np; ++j) {
+    if (pair_row[j] >= 0) node_of_row[pair_row[j]] = j;
   }
+  std::vector<Eigen::Triplet<double, int>> edges;
+  for (int j = 0; j < np; ++j) edges.emplace_back(j, j, 1.0);
+  for (size_t e = 0; e < hessian_rows.size(); ++e) {
+    edges.emplace_back(hessian_rows[e], hessian_columns[e], 1.0);
+    edges.emplace_back(hessian_columns[e], hessian_rows[e], 1.0);
+  }
+  for (int i = 0; i < num_dual_; ++i) {
+    const int node = node_of_row[i];
+    if (node < 0) continue;
+    for (int j : pattern.columns_of_row[i]) {
+      edges.emplace_back(node, j, 1.0);
+      edges.emplace_back(j, node, 1.0);
+    }
+  }
+  Matrix graph(np, np);
+  graph.setFromTriplets(edges.begin(), edges.end());
+  Permutation order;
+  Eigen::AMDOrdering<int>()(graph, order);
+  const int next = PlacePrivateRows(pattern);
+  PlaceColumnsAndRows(pattern, order, pair_row, next);
 }
 
 // AMD on the whole pattern of K (for a quasi-definite K any ordering
@@ -146,7 +258,7 @@ void KktSystem::ComputeAmdOrdering(const std::vector<int>& hessian_rows,
   }
   Matrix graph(size, size);
   graph.setFromTriplets(edges.begin(), edges.end());
-  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> order;
+  Permutation order;
   Eigen::AMDOrdering<int>()(graph, order);
   position_.assign(size, -1);
   for (int k = 0; k < size; ++k) position_[order.indices()[k]] = k;
@@ -168,15 +280,22 @@ void KktSystem::Analyze(int num_primal,
                         const std::vector<int>& hessian_columns,
                         const std::vector<int>& jacobian_rows,
                         const std::vector<int>& jacobian_columns,
-                        KktOrdering ordering) {
+                        KktOrdering ordering,
+                        const std::vector<bool>& bounded_columns) {
   num_primal_ = num_primal;
   num_dual_ = num_dual;
-  if (ordering == KktOrdering::kPrimalFirst) {
-    ComputeOrdering(
-        hessian_rows, hessian_columns, jacobian_rows, jacobian_columns);
-  } else {
+  if (ordering == KktOrdering::kAmd) {
     ComputeAmdOrdering(
         hessian_rows, hessian_columns, jacobian_rows, jacobian_columns);
+  } else {
+    const Pattern pattern = AnalyzePattern(
+        hessian_rows, hessian_columns, jacobian_rows, jacobian_columns);
+    if (ordering == KktOrdering::kPrimalFirst) {
+      ComputePrimalFirstOrdering(pattern, hessian_rows, hessian_columns);
+    } else {
+      ComputeMatchedPairOrdering(
+          pattern, hessian_rows, hessian_columns, bounded_columns);
+    }
   }
   const int size = num_primal + num_dual;
   std::vector<Eigen::Triplet<double, int>> entries;

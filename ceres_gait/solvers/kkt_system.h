@@ -33,10 +33,27 @@
 // its inertia is that of K (Sylvester), read off the signs of d, which is
 // what the interior point's inertia correction needs: (n_p, n_d, 0) exactly
 // when the reduced Hessian is positive definite and J has full row rank.
-// Measured fill (biped, N = 40, backward Euler: K has 115k nonzeros in its
-// lower triangle): kAmd 131k in L; kPrimalFirst 374k with the inequality
-// rows placed like the others, 232k with them first (the same iterations
-// and optimum, 3.2 times less factorisation time).
+// kMatchedPairs: the rows with a private column first, as above; then every
+// other dual row is matched with one of its columns (rows of fewer columns
+// choose first; each takes, of its free, sparse, not private columns, a
+// bounded one (bounded_columns: a barrier term on the diagonal) before the
+// others, and then the one in the fewest rows), and AMD orders the quotient
+// graph in which a matched row and its column are one node (W's pattern and
+// J's entries its edges); each column is followed by its matched row, so the
+// row's pivot is -delta_c - J_ij^2 / d_j after its column's d_j, never
+// -delta_c alone. A row left unmatched follows its last sparse column, as in
+// kPrimalFirst. The inertia is read off d as before; a small d_j (a column
+// whose W + D is near zero) makes the row's pivot large and costs accuracy,
+// which the iterative refinement of Solve recovers only in part.
+// Measured (biped, N = 40, backward Euler, one KKT matrix of a solve: K has
+// 115k nonzeros in its lower triangle, n_p = 2295, n_d = 1827; nonzeros of L,
+// flops sum_j |L_j|^2, relative residual after two refinement steps): kAmd
+// 131k, 6.4e6, 2e-6; kPrimalFirst 374k with the inequality rows placed like
+// the others, 232k, 2.3e7 and 1e-12 with them first; kMatchedPairs (without
+// the bounded preference) 154k, 9.4e6, 2e-9. Over whole solves
+// (docs/experiments/interior_point.md): kMatchedPairs factorises 2 times
+// faster than kPrimalFirst, its unrefined solves are 12 times less accurate
+// (median), and it reached costlier optima on most biped speeds.
 // The symbolic analysis (elimination tree, column counts) is done once per
 // pattern (Eigen::SimplicialLDLT with the ordering applied beforehand);
 // Factorize assembles the values into the fixed pattern and factorises.
@@ -52,8 +69,9 @@
 namespace ceres_gait {
 
 enum class KktOrdering {
-  kPrimalFirst,  // AMD on the primal graph, each dual row after its columns
-  kAmd,          // AMD on the whole pattern of K
+  kPrimalFirst,   // AMD on the primal graph, each dual row after its columns
+  kMatchedPairs,  // each dual row paired with a column, AMD on the pairs
+  kAmd,           // AMD on the whole pattern of K
 };
 
 class KktSystem {
@@ -61,14 +79,17 @@ class KktSystem {
   // The pattern: the lower-triangle Hessian entries (row >= column, primal
   // indices; repeats allowed) and the Jacobian entries (dual row, primal
   // column; repeats allowed). Computes the ordering and the symbolic
-  // factorisation.
+  // factorisation. bounded_columns (optional, num_primal): the columns whose
+  // diagonal carries a barrier term (D > 0, a bounded variable), which
+  // kMatchedPairs pairs first.
   void Analyze(int num_primal,
                int num_dual,
                const std::vector<int>& hessian_rows,
                const std::vector<int>& hessian_columns,
                const std::vector<int>& jacobian_rows,
                const std::vector<int>& jacobian_columns,
-               KktOrdering ordering = KktOrdering::kAmd);
+               KktOrdering ordering = KktOrdering::kAmd,
+               const std::vector<bool>& bounded_columns = {});
 
   // Assembles K from the values in pattern order (hessian_values null: W =
   // 0; primal_diagonal [num_primal]) and factorises it. False when a pivot
@@ -113,14 +134,29 @@ class KktSystem {
 
  private:
   using Matrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
+  using Permutation =
+      Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int>;
   using Factorization =
       Eigen::SimplicialLDLT<Matrix, Eigen::Lower, Eigen::NaturalOrdering<int>>;
 
   // The elimination position of every primal and dual index.
-  void ComputeOrdering(const std::vector<int>& hessian_rows,
-                       const std::vector<int>& hessian_columns,
-                       const std::vector<int>& jacobian_rows,
-                       const std::vector<int>& jacobian_columns);
+  struct Pattern;
+  Pattern AnalyzePattern(const std::vector<int>& hessian_rows,
+                         const std::vector<int>& hessian_columns,
+                         const std::vector<int>& jacobian_rows,
+                         const std::vector<int>& jacobian_columns) const;
+  int PlacePrivateRows(const Pattern& pattern);
+  void PlaceColumnsAndRows(const Pattern& pattern,
+                           const Permutation& order,
+                           const std::vector<int>& pair_row,
+                           int next);
+  void ComputePrimalFirstOrdering(const Pattern& pattern,
+                                  const std::vector<int>& hessian_rows,
+                                  const std::vector<int>& hessian_columns);
+  void ComputeMatchedPairOrdering(const Pattern& pattern,
+                                  const std::vector<int>& hessian_rows,
+                                  const std::vector<int>& hessian_columns,
+                                  const std::vector<bool>& bounded_columns);
   void ComputeAmdOrdering(const std::vector<int>& hessian_rows,
                           const std::vector<int>& hessian_columns,
                           const std::vector<int>& jacobian_rows,

@@ -132,6 +132,7 @@ const std::vector<HomotopyField>& HomotopyFields() {
       {"trust_region_strategy", nullptr, nullptr, &H::trust_region_strategy},
       {"method", nullptr, nullptr, &H::method},
       {"first_stage", nullptr, nullptr, &H::first_stage},
+      {"kkt_ordering", nullptr, nullptr, &H::kkt_ordering},
   };
   return fields;
 }

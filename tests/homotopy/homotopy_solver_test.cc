@@ -131,6 +131,35 @@ TEST(HomotopySolver, RelaxationFollowsTheBarrierToTheFinalRelaxation) {
   EXPECT_NE(error.find("relaxation_per_barrier"), std::string::npos) << error;
 }
 
+// The KKT ordering changes the pivots, not the problem: every ordering ends
+// the passive drop usable at the objective of the default (1e-6 relative:
+// KKT points of the same final problem). An unknown name is rejected, naming
+// the field.
+TEST(HomotopySolver, EveryKktOrderingEndsAtTheSameDrop) {
+  auto reference = PassiveProblem(0.2);
+  HomotopyOptions options = reference->spec().homotopy;
+  ASSERT_EQ(options.kkt_ordering, "primal_first");
+  HomotopySummary summary;
+  SolveHomotopy(options, reference.get(), &summary);
+  ASSERT_TRUE(summary.IsSolutionUsable()) << summary.message;
+  for (const char* ordering : {"matched_pairs", "amd"}) {
+    SCOPED_TRACE(ordering);
+    auto problem = PassiveProblem(0.2);
+    options.kkt_ordering = ordering;
+    HomotopySummary other;
+    SolveHomotopy(options, problem.get(), &other);
+    ASSERT_TRUE(other.IsSolutionUsable()) << other.message;
+    EXPECT_GT(other.num_factorizations, 0);
+    EXPECT_NEAR(problem->Objective(),
+                reference->Objective(),
+                1e-6 * std::abs(reference->Objective()) + 1e-12);
+  }
+  options.kkt_ordering = "nested_dissection";
+  std::string error;
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_NE(error.find("kkt_ordering"), std::string::npos) << error;
+}
+
 TEST(HomotopyOptions, SparseLibrariesAreCeresNamesInLowerCase) {
   ceres::SparseLinearAlgebraLibraryType type;
   ASSERT_TRUE(ParseSparseLinearAlgebra("suite_sparse", &type));

@@ -110,10 +110,12 @@ void ExpectMatchesDense(const RandomKkt& kkt,
   EXPECT_LT((solution - reference).norm(), 1e-10 * reference.norm());
 }
 
-// Primal-first, without regularisation: the inertia is (n, m, 0).
-void ExpectInertiaNM(const RandomKkt& kkt) {
+// Without regularisation (an ordering that takes no dual pivot before one
+// of its columns): the inertia is (n, m, 0).
+void ExpectInertiaNM(const RandomKkt& kkt,
+                     KktOrdering ordering = KktOrdering::kPrimalFirst) {
   KktSystem system;
-  Analyze(kkt, KktOrdering::kPrimalFirst, &system);
+  Analyze(kkt, ordering, &system);
   ASSERT_TRUE(system.Factorize(
       kkt.hessian.data(), kkt.jacobian.data(), kkt.diagonal.data(), 0.0, 0.0));
   EXPECT_TRUE(system.InertiaIsCorrect());
@@ -126,8 +128,10 @@ TEST(KktSystem, QuasiDefiniteMatchesTheDenseSolveAndHasInertiaNM) {
     // delta_c = 0 needs the primal-first order (AMD may pivot on a dual
     // zero first); with delta_c > 0 any order factorises.
     ExpectMatchesDense(kkt, 0.0, 0.0, KktOrdering::kPrimalFirst);
+    ExpectMatchesDense(kkt, 0.0, 0.0, KktOrdering::kMatchedPairs);
     ExpectMatchesDense(kkt, 0.0, 1e-8, KktOrdering::kAmd);
     ExpectInertiaNM(kkt);
+    ExpectInertiaNM(kkt, KktOrdering::kMatchedPairs);
   }
 }
 
@@ -135,8 +139,9 @@ TEST(KktSystem, IndefiniteHessianGivesTheDenseInertia) {
   for (unsigned seed = 11; seed <= 15; ++seed) {
     SCOPED_TRACE(seed);
     const RandomKkt kkt = MakeRandomKkt(10, 3, -1.5, seed);
-    for (KktOrdering ordering :
-         {KktOrdering::kPrimalFirst, KktOrdering::kAmd}) {
+    for (KktOrdering ordering : {KktOrdering::kPrimalFirst,
+                                 KktOrdering::kMatchedPairs,
+                                 KktOrdering::kAmd}) {
       ExpectMatchesDense(kkt, 0.0, 1e-3, ordering);
       // A large delta_w makes the (1,1) block definite: inertia (n, m, 0).
       ExpectMatchesDense(kkt, 50.0, 1e-3, ordering);
@@ -202,12 +207,15 @@ TEST(KktSystem, SlackRowsFirstMatchTheDenseSolveAndInertia) {
   for (unsigned seed = 31; seed <= 35; ++seed) {
     SCOPED_TRACE(seed);
     const RandomKkt definite = WithSlackRows(MakeRandomKkt(9, 5, 6.0, seed), 3);
-    ExpectMatchesDense(definite, 0.0, 0.0, KktOrdering::kPrimalFirst);
-    ExpectInertiaNM(definite);
     const RandomKkt indefinite =
         WithSlackRows(MakeRandomKkt(10, 4, -1.5, seed), 2);
-    ExpectMatchesDense(indefinite, 0.0, 1e-3, KktOrdering::kPrimalFirst);
-    ExpectMatchesDense(indefinite, 50.0, 1e-3, KktOrdering::kPrimalFirst);
+    for (KktOrdering ordering :
+         {KktOrdering::kPrimalFirst, KktOrdering::kMatchedPairs}) {
+      ExpectMatchesDense(definite, 0.0, 0.0, ordering);
+      ExpectInertiaNM(definite, ordering);
+      ExpectMatchesDense(indefinite, 0.0, 1e-3, ordering);
+      ExpectMatchesDense(indefinite, 50.0, 1e-3, ordering);
+    }
   }
 }
 
@@ -230,6 +238,65 @@ TEST(KktSystem, RefinementRemovesTheRegularisation) {
   system.Solve(rhs, &refined, 10, 1e-6, 1e-6);
   EXPECT_GT((plain - reference).norm(), 1e-9 * reference.norm());
   EXPECT_LT((refined - reference).norm(), 1e-12 * reference.norm());
+}
+
+// A chain like a transcription's: states x_0 ... x_N (2 each) and inputs
+// u_0 ... u_{N-1} (1 each), the rows x_{k+1} - x_k - h A x_k - h b u_k = 0
+// (2 per interval), a positive diagonal W + D (small, 1e-3, on every second
+// state: a coordinate that enters almost linearly; the inputs bounded, D =
+// 0.5). Without regularisation a dual pivot taken before its columns would
+// be exactly zero; the matched pairs take none, so the factorisation exists,
+// matches the dense solve and has inertia (n, m, 0), with and without the
+// bounded columns' hint.
+TEST(KktSystem, MatchedPairsFactorChainsWithoutRegularisation) {
+  const int intervals = 12;
+  RandomKkt kkt;
+  kkt.n = 2 * (intervals + 1) + intervals;
+  kkt.m = 2 * intervals;
+  const auto state = [](int k, int i) { return 2 * k + i; };
+  const auto input = [&](int k) { return 2 * (intervals + 1) + k; };
+  for (int j = 0; j < kkt.n; ++j) {
+    kkt.hessian_rows.push_back(j);
+    kkt.hessian_columns.push_back(j);
+    kkt.hessian.push_back(j < 2 * (intervals + 1) && j % 2 == 1 ? 1e-3 : 1.0);
+    kkt.diagonal.push_back(j >= 2 * (intervals + 1) ? 0.5 : 0.0);
+  }
+  const double h = 0.1;
+  for (int k = 0; k < intervals; ++k) {
+    for (int i = 0; i < 2; ++i) {
+      const int row = 2 * k + i;
+      const auto add = [&](int column, double value) {
+        kkt.jacobian_rows.push_back(row);
+        kkt.jacobian_columns.push_back(column);
+        kkt.jacobian.push_back(value);
+      };
+      add(state(k + 1, i), 1.0);
+      add(state(k, i), -1.0);
+      add(state(k, 1 - i), -h * (i == 0 ? 1.0 : -2.0));
+      if (i == 1) add(input(k), -h);
+    }
+  }
+  ExpectMatchesDense(kkt, 0.0, 0.0, KktOrdering::kMatchedPairs);
+  ExpectInertiaNM(kkt, KktOrdering::kMatchedPairs);
+  std::vector<bool> bounded(kkt.n, false);
+  for (int k = 0; k < intervals; ++k) bounded[input(k)] = true;
+  KktSystem system;
+  system.Analyze(kkt.n,
+                 kkt.m,
+                 kkt.hessian_rows,
+                 kkt.hessian_columns,
+                 kkt.jacobian_rows,
+                 kkt.jacobian_columns,
+                 KktOrdering::kMatchedPairs,
+                 bounded);
+  ASSERT_TRUE(system.Factorize(
+      kkt.hessian.data(), kkt.jacobian.data(), kkt.diagonal.data(), 0.0, 0.0));
+  EXPECT_TRUE(system.InertiaIsCorrect());
+  const Eigen::VectorXd rhs = Eigen::VectorXd::LinSpaced(kkt.n + kkt.m, -1, 2);
+  Eigen::VectorXd solution;
+  system.Solve(rhs, &solution, 1);
+  const Eigen::VectorXd reference = Dense(kkt, 0.0, 0.0).fullPivLu().solve(rhs);
+  EXPECT_LT((solution - reference).norm(), 1e-10 * reference.norm());
 }
 
 }  // namespace
