@@ -73,9 +73,10 @@ struct HomotopyOptions {
   // (solvers/kkt_system.h). "primal_first" (the default): AMD on the
   // variables, each constraint row after its last variable; "matched_pairs":
   // each row paired with one of its variables, AMD on the pairs (2 times
-  // faster factorisations on the biped, less accurate solves, costlier
-  // optima in 6 of the main job's 8 sweep points); "amd": AMD on the whole
-  // matrix (least fill, least accurate). docs/experiments/interior_point.md.
+  // faster factorisations on the biped, less accurate solves; the main
+  // job's sweep 1.5 times faster, 6 of its 8 optima costlier); "amd": AMD on
+  // the whole matrix (least fill, least accurate).
+  // docs/experiments/interior_point.md.
   std::string kkt_ordering = "primal_first";
   // ---- relaxation schedule ------------------------------------------------
   // epsilon of stage 0 (complementarity phi * lambda = epsilon). Larger

@@ -192,8 +192,9 @@ struct InteriorPointOptions {
   // kMatchedPairs factorises 2 times faster (biped, 6.0 against 12.0 ms,
   // the same iterations and optimum at v = 0.3) but its solves are less
   // accurate (unrefined residual 12 times larger, a few refinements stall
-  // above 1e-8), and elsewhere it reached costlier optima: the main job's
-  // sweep 1.5 times faster, 6 of its 8 optima costlier
+  // above 1e-8); where the paths part, its optima were cheaper in 15 and
+  // costlier in 17 of 32 comparisons, among them 6 of the main job's 8
+  // sweep points, its sweep 1.5 times faster
   // (docs/experiments/interior_point.md).
   KktOrdering kkt_ordering = KktOrdering::kPrimalFirst;
 

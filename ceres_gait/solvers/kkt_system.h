@@ -53,7 +53,7 @@
 // the bounded preference) 154k, 9.4e6, 2e-9. Over whole solves
 // (docs/experiments/interior_point.md): kMatchedPairs factorises 2 times
 // faster than kPrimalFirst, its unrefined solves are 12 times less accurate
-// (median), and it reached costlier optima on most biped speeds.
+// (median), and where the paths part the optima differ both ways.
 // The symbolic analysis (elimination tree, column counts) is done once per
 // pattern (Eigen::SimplicialLDLT with the ordering applied beforehand);
 // Factorize assembles the values into the fixed pattern and factorises.
