@@ -150,7 +150,7 @@ GaitAnalysis AnalyseGait(const std::vector<std::vector<double>>& normal_forces,
     }
   }
 
-  if (analysis.stances.empty() || any_contact == 0) {
+  if (analysis.stances.empty() || any_contact == 0 || num_contacts > 2) {
     analysis.label = "other";
   } else if (none == 0 && all == num_intervals) {
     analysis.label = "standing";

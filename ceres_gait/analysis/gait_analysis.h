@@ -36,9 +36,12 @@
 //                               stride;
 //               elastic_walking no flight, single-hump stances and double
 //                               support of at most elastic_double_support;
-//               other           nothing in contact, no stance found, or
+//               other           nothing in contact, no stance found,
 //                               flight with some double support and
-//                               alternating feet.
+//                               alternating feet, or a model with more
+//                               than two contacts (the labels above are
+//                               the biped's; the statistics are computed
+//                               for any number of contacts).
 // footfall_order: the contacts in the order their stances begin over the
 // (cyclic) stride; the feet alternate when no contact appears twice in a row
 // (cyclically).

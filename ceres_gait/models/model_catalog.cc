@@ -78,9 +78,17 @@ std::string KnownModelNames() {
 std::string ContactSetName(const ModelDescription& model, unsigned closed) {
   if (closed == 0) return "flight";
   if (model.contacts.size() == 1) return "stance";
+  // One-letter names concatenate ("LR"); longer ones are joined by '+'
+  // ("HL+FR"), so that every set reads back unambiguously.
+  bool one_letter = true;
+  for (const std::string& contact : model.contacts) {
+    one_letter = one_letter && contact.size() == 1;
+  }
   std::string name;
   for (size_t c = 0; c < model.contacts.size(); ++c) {
-    if (closed >> c & 1u) name += model.contacts[c];
+    if (!(closed >> c & 1u)) continue;
+    if (!name.empty() && !one_letter) name += "+";
+    name += model.contacts[c];
   }
   return name;
 }

@@ -40,7 +40,9 @@ std::string KnownModelNames();
 // The name of a set of closed contacts (bit c of `closed`: contact c is
 // closed), as contact sequences spell phases: "flight" when none is closed;
 // "stance" for the one contact of a one-contact model; otherwise the names of
-// the closed contacts in order ("L", "R", "LR" for the biped).
+// the closed contacts in order, concatenated when every contact name is one
+// letter ("L", "R", "LR" for the biped) and joined by '+' otherwise ("HL",
+// "HL+FR", "HL+HR+FL+FR" for the quadruped).
 std::string ContactSetName(const ModelDescription& model, unsigned closed);
 // The inverse of ContactSetName: false when `name` names no set of `model`.
 bool ParseContactSet(const ModelDescription& model,

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "ceres/jet.h"
 #include "ceres/solver.h"
 #include "ceres_gait/models/contact_dynamics.h"
 #include "ceres_gait/models/model_catalog.h"
@@ -497,8 +498,22 @@ bool SolveForModel(const ProblemSpec& spec,
   return true;
 }
 
+// Whether the shooting can be built for Model: its widest Jets carry an
+// interval's start state, duration and both ends' inputs
+// (ShootingFlow::kInputs = 2 n + 2 n_u + 1 components), and the contact
+// dynamics factor n x n matrices of them, which Eigen holds on the stack
+// only up to EIGEN_STACK_ALLOCATION_LIMIT bytes. The quadruped (n = 19,
+// n_u = 8: 158 KiB) is beyond it.
+template <typename Model>
+constexpr bool ShootingFitsOnTheStack() {
+  constexpr int kN = Model::kNumCoordinates;
+  return kN * kN * sizeof(ceres::Jet<double, ShootingFlow<Model>::kInputs>) <=
+         EIGEN_STACK_ALLOCATION_LIMIT;
+}
+
 // SolveForModel for the model `spec` names, from the collocation
-// trajectory or the coarse solution (the other is null).
+// trajectory or the coarse solution (the other is null); an error for a
+// model the shooting cannot be built for (ShootingFitsOnTheStack).
 bool SolveForNamedModel(const ProblemSpec& spec,
                         const Trajectory* collocation,
                         const ShootingSolution* coarse,
@@ -527,14 +542,22 @@ bool SolveForNamedModel(const ProblemSpec& spec,
       spec.model,
       [&](auto tag) {
         using Model = typename decltype(tag)::type;
-        return SolveForModel<Model>(spec,
-                                    description,
-                                    collocation,
-                                    coarse,
-                                    phases,
-                                    options,
-                                    solution,
-                                    error);
+        if constexpr (ShootingFitsOnTheStack<Model>()) {
+          return SolveForModel<Model>(spec,
+                                      description,
+                                      collocation,
+                                      coarse,
+                                      phases,
+                                      options,
+                                      solution,
+                                      error);
+        } else {
+          *error = "multiple shooting: not available for model " + spec.model +
+                   " (" + std::to_string(num_coordinates) +
+                   " coordinates: its automatic derivatives exceed Eigen's "
+                   "fixed-size limit)";
+          return false;
+        }
       },
       error);
 }

@@ -13,6 +13,8 @@
 //                  which satisfies the half-stride conditions alpha_L(T) =
 //                  alpha_R(T) and mirror symmetry.
 //   linear_swing   standing, with alpha_L = A (1 - 2 t / T) = -alpha_R.
+// A model with more legs swings its even legs as L and its odd ones as R
+// (the quadruped: HL and FL as L, HR and FR as R).
 // A = ProblemSpec::swing_amplitude. The hip motors follow the hip angles
 // (u_alpha = alpha - alpha0, springs at rest); leg lengths and leg motors keep
 // the nominal posture. Velocities are the time derivatives of the guess.
@@ -62,8 +64,10 @@ void FillGenericGuess(const ProblemSpec& spec,
       }
       if (spec.initial_guess == "legs_crossing" ||
           spec.initial_guess == "linear_swing") {
-        for (int leg = 0; leg < 2; ++leg) {
-          const double sign = leg == 0 ? -1.0 : 1.0;
+        // One foot per leg; the even legs (L; HL and FL of the quadruped)
+        // swing one way, the odd ones the other.
+        for (int leg = 0; leg < Model::kNumContacts; ++leg) {
+          const double sign = leg % 2 == 0 ? -1.0 : 1.0;
           const int alpha = Model::AlphaIndex(leg);
           q[alpha] = q0[alpha] + sign * angle;
           qd[alpha] = sign * rate;
