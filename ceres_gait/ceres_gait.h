@@ -1,7 +1,7 @@
 // The public API of ceres_gait in one include.
 //
 //   Models          ceres_gait/models/hopper1d.h,
-//   ceres_gait/models/planar_biped.h (and the model
+//   ceres_gait/models/planar_biped.h, planar_quadruped.h (and the model
 //                   contract of docs/embedding.md, "User models" for your own),
 //                   ceres_gait/models/continuous_coordinates.h
 //   Residuals       ceres_gait/transcription/residual_factories.h: a
@@ -36,6 +36,7 @@
 #include "ceres_gait/models/continuous_coordinates.h"
 #include "ceres_gait/models/hopper1d.h"
 #include "ceres_gait/models/planar_biped.h"
+#include "ceres_gait/models/planar_quadruped.h"
 #include "ceres_gait/residuals/augmented_lagrangian_cost_function.h"
 #include "ceres_gait/shooting/hybrid_simulation.h"
 #include "ceres_gait/shooting/multiple_shooting.h"

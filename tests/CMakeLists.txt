@@ -19,6 +19,7 @@ endfunction()
 ceres_gait_add_test(hopper1d_test models/hopper1d_test.cc)
 ceres_gait_add_test(continuous_coordinates_test models/continuous_coordinates_test.cc)
 ceres_gait_add_test(planar_biped_test models/planar_biped_test.cc)
+ceres_gait_add_test(planar_quadruped_test models/planar_quadruped_test.cc)
 ceres_gait_add_test(known_models_test models/known_models_test.cc)
 # residuals/
 ceres_gait_add_test(residual_gradient_test residuals/residual_gradient_test.cc)

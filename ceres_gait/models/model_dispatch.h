@@ -1,10 +1,10 @@
 // The one place that maps a model's name to its C++ type.
 //
 // Problem files, result files and the command line name a model by a string
-// ("hopper1d", "planar_biped"); the transcription, the shooting and the
-// simulation are templates on the model type. KnownModels lists every model
-// type the library knows, and the functions below visit the type whose
-// Name() matches:
+// ("hopper1d", "planar_biped", "planar_quadruped"); the transcription, the
+// shooting and the simulation are templates on the model type. KnownModels
+// lists every model type the library knows, and the functions below visit the
+// type whose Name() matches:
 //
 //   bool built = false;
 //   if (!VisitModel(spec.model, [&](auto tag) {
@@ -24,6 +24,7 @@
 
 #include "ceres_gait/models/hopper1d.h"
 #include "ceres_gait/models/planar_biped.h"
+#include "ceres_gait/models/planar_quadruped.h"
 
 namespace ceres_gait {
 
@@ -31,7 +32,7 @@ template <typename... Models>
 struct ModelList {};
 
 // Every model type of the library, in catalogue order.
-using KnownModels = ModelList<Hopper1D, PlanarBiped>;
+using KnownModels = ModelList<Hopper1D, PlanarBiped, PlanarQuadruped>;
 
 // A value that carries a model type to a generic lambda.
 template <typename Model>

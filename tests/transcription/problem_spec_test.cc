@@ -192,6 +192,30 @@ TEST(ProblemSpec, BadGaitInputNamesTheField) {
             std::string::npos);
 }
 
+// The quadruped's names are those of its catalogue entry; it declares no
+// mirror, so that a half stride is refused with a message naming it.
+TEST(ProblemSpec, QuadrupedFullStrideAndNoHalfStride) {
+  const std::string quadruped =
+      R"("name": "a", "model": {"name": "planar_quadruped"},
+         "time": {"h": 0.03, "knots": 30})";
+  ProblemSpec spec;
+  std::string error;
+  EXPECT_TRUE(ParseProblemSpec("{" + quadruped + R"(, "periodic": true,
+      "coordinate_limits": {"u_alphaFR": [-0.78, 0.78], "u_lHL": [-0.15, 0.15]},
+      "initial_guess": {"kind": "legs_crossing"}})",
+                               "file.json",
+                               &spec,
+                               &error))
+      << error;
+  EXPECT_EQ(spec.model, "planar_quadruped");
+  const std::string half_stride =
+      ErrorOf("{" + quadruped + R"(, "half_stride": {"speed": 0.5}})");
+  EXPECT_NE(half_stride.find("half_stride"), std::string::npos) << half_stride;
+  EXPECT_NE(half_stride.find("planar_quadruped has no left/right mirror"),
+            std::string::npos)
+      << half_stride;
+}
+
 TEST(ProblemSpec, BipedRoundTripKeepsTheGaitFields) {
   ProblemSpec spec;
   std::string error;
