@@ -380,11 +380,14 @@ bool ApplyProblemFlags(const std::set<std::string>& set_flags,
       *error = "--speed=" + Show(FLAGS_speed) + ": must be > 0";
       return false;
     }
-    if (!problem->contains("half_stride")) {
-      *error = "--speed: the problem is not a half-stride gait";
+    const char* stride = problem->contains("half_stride")   ? "half_stride"
+                         : problem->contains("full_stride") ? "full_stride"
+                                                            : nullptr;
+    if (stride == nullptr) {
+      *error = "--speed: the problem is not a half- or full-stride gait";
       return false;
     }
-    (*problem)["half_stride"]["speed"] = FLAGS_speed;
+    (*problem)[stride]["speed"] = FLAGS_speed;
   }
   if (given("restarts")) {
     if (FLAGS_restarts < 1) {

@@ -184,7 +184,7 @@ int Solve(const ParsedCommandLine& command_line) {
             << solved.starts.size() << " start(s), "
             << solved.wall_time_in_seconds << " s wall)\n"
             << summary.message << "\n";
-  if (spec.half_stride) {
+  if (spec.half_stride || spec.full_stride) {
     const GaitAnalysis gait = AnalyseGait(*problem);
     std::cout << "gait: " << gait.label << ", cost of transport "
               << problem->Objective() << ", stride time " << gait.stride_time
@@ -344,7 +344,7 @@ int Sweep(const ParsedCommandLine& command_line) {
     return UsageError(error);
   }
   SetProvenanceThreads(options.problem.homotopy.num_threads);
-  if (options.problem.half_stride) {
+  if (options.problem.half_stride || options.problem.full_stride) {
     return SpeedSweepCommand(command_line, options.problem);
   }
   if (command_line.set_flags.count("restarts") &&

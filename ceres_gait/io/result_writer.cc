@@ -140,7 +140,7 @@ std::string ResultJson(const GaitProblem& problem,
   metrics[std::string("positive_work_") + ToString(other)] =
       Number(PositiveWork(trajectory, model.motor_coordinates, other));
   metrics["cost_of_transport"] = nullptr;
-  if (spec.half_stride) {
+  if (spec.half_stride || spec.full_stride) {
     // W / (x_N - x_1), eq. 15, recomputed from the solution.
     const double distance = problem.Distance();
     metrics["distance"] = Number(distance);

@@ -526,6 +526,10 @@ bool SolveForNamedModel(const ProblemSpec& spec,
     *error = "model.name: '" + spec.model + "' is not a known model";
     return false;
   }
+  if (spec.full_stride) {
+    *error = "multiple shooting: a full_stride problem has no shooting yet";
+    return false;
+  }
   const size_t num_coordinates = description.coordinates.size();
   if (coarse != nullptr && (coarse->q.front().size() != num_coordinates ||
                             coarse->qd.front().size() != num_coordinates)) {

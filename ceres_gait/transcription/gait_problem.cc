@@ -78,7 +78,7 @@ bool GaitProblem::InputsAt(int knot, double* tau, double* lambda) const {
     return true;
   }
   const int last = trajectory_.num_knots() - 1;
-  if (spec_.periodic) return InputsAt(last, tau, lambda);
+  if (spec_.periodic || spec_.full_stride) return InputsAt(last, tau, lambda);
   if (!spec_.half_stride) return false;
   functions_.mirror_inputs(trajectory_.tau(last), tau);
   functions_.mirror_contact_forces(trajectory_.lambda(last), lambda);
@@ -443,8 +443,9 @@ void AddCoordinateLimits(const GaitProblemAssembly& assembly) {
 }
 
 // The boundary conditions: the fixed initial q and q' entries on knot 0, the
-// periodicity of a periodic problem and the mirrored periodicity of a half
-// stride (false with *error for a model without a left/right mirror).
+// periodicity of a periodic problem, the advanced periodicity of a full
+// stride and the mirrored periodicity of a half stride (false with *error for
+// a model without a left/right mirror).
 template <typename Model>
 bool AddBoundaryConditions(const InitialStateIndices& initial_state,
                            const GaitProblemAssembly& assembly,
@@ -474,6 +475,17 @@ bool AddBoundaryConditions(const InitialStateIndices& initial_state,
                             trajectory->qd(0),
                             trajectory->q(last),
                             trajectory->qd(last)});
+  }
+  if (spec.full_stride) {
+    assembly.AddConstraint(
+        CreateStridePeriodicResidual<Model>(spec.speed, spec.knots),
+        ConstraintGroup::kBoundary,
+        last,
+        {trajectory->q(0),
+         trajectory->qd(0),
+         trajectory->q(last),
+         trajectory->qd(last),
+         trajectory->h()});
   }
   if (!spec.half_stride) return true;
   if constexpr (HasMirror<Model>::value && HasLegs<Model>::value) {

@@ -120,7 +120,9 @@ class GaitProblem {
   }
   // True when knot 0 is the last knot (periodic) or its mirror (half
   // stride): then tau_0 and lambda_0 are not variables.
-  bool cyclic() const { return spec_.periodic || spec_.half_stride; }
+  bool cyclic() const {
+    return spec_.periodic || spec_.half_stride || spec_.full_stride;
+  }
   // The tau and lambda acting on the interval that ends at `knot`: those of
   // the knot itself; for knot 0 of a cyclic problem those of the last
   // interval (mirrored for a half stride). False (outputs untouched) for

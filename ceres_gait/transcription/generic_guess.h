@@ -7,7 +7,8 @@
 //   hold           q_k = q0, q'_k = q'0 at every knot (q0: the model's
 //                  nominal configuration with the fixed initial entries).
 //   standing       hold, moving forward at the gait speed: x_k = x0 + v t,
-//                  x'_k = v (half-stride problems; otherwise as hold).
+//                  x'_k = v (half- and full-stride problems; otherwise as
+//                  hold).
 //   legs_crossing  standing, with the legs swinging past each other:
 //                  alpha_L = -A sin(pi t / T), alpha_R = +A sin(pi t / T),
 //                  which satisfies the half-stride conditions alpha_L(T) =
@@ -47,7 +48,8 @@ void FillGenericGuess(const ProblemSpec& spec,
     Vec<double, kN> q = q0;
     Vec<double, kN> qd = qd0;
     const double t = h * k;
-    const bool moving = spec.initial_guess != "hold" && spec.half_stride;
+    const bool moving =
+        spec.initial_guess != "hold" && (spec.half_stride || spec.full_stride);
     if (moving) {
       q[0] += spec.speed * t;
       qd[0] = spec.speed;

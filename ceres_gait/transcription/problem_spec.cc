@@ -209,9 +209,31 @@ bool ParseGaitFields(const json& root,
     }
     spec->half_stride = true;
   }
-  if (spec->cost == "cost_of_transport" && !spec->half_stride) {
-    return errors->Fail("cost",
-                        "cost_of_transport needs half_stride (a distance)");
+  if (root.contains("full_stride")) {
+    const json& stride = root["full_stride"];
+    if (!CheckKeys(stride, "full_stride", {"speed"}, errors)) return false;
+    if (!stride.contains("speed")) {
+      return errors->Fail("full_stride.speed", "missing");
+    }
+    if (!ReadNumber(stride["speed"], "full_stride.speed", &spec->speed, errors))
+      return false;
+    if (!(spec->speed > 0.0)) {
+      return errors->Fail("full_stride.speed",
+                          Show(spec->speed) + ": must be > 0");
+    }
+    if (spec->half_stride) {
+      return errors->Fail("full_stride", "excludes half_stride");
+    }
+    if (spec->periodic) {
+      return errors->Fail("full_stride", "excludes \"periodic\": true");
+    }
+    spec->full_stride = true;
+  }
+  if (spec->cost == "cost_of_transport" && !spec->half_stride &&
+      !spec->full_stride) {
+    return errors->Fail(
+        "cost",
+        "cost_of_transport needs half_stride or full_stride (a distance)");
   }
   if (root.contains("coordinate_limits")) {
     const json& limits = root["coordinate_limits"];
@@ -496,6 +518,7 @@ const std::set<std::string>& DocumentKeys() {
                                              "periodic",
                                              "cost",
                                              "half_stride",
+                                             "full_stride",
                                              "coordinate_limits",
                                              "contact",
                                              "initial_guess",
@@ -831,6 +854,7 @@ std::string ProblemSpecToJson(const ProblemSpec& spec) {
   root["initial_state"] = {{"q", spec.initial_q}, {"qd", spec.initial_qd}};
   root["locked_coordinates"] = spec.locked_coordinates;
   if (spec.half_stride) root["half_stride"] = {{"speed", spec.speed}};
+  if (spec.full_stride) root["full_stride"] = {{"speed", spec.speed}};
   json limits = json::object();
   for (const auto& [name, range] : spec.coordinate_limits) {
     limits[name] = {range.first, range.second};

@@ -22,6 +22,8 @@
 //                                               // equal those of the first
 //     "half_stride": {"speed": 0.3},            // mirrored half-stride gait
 //                                               // at average speed v
+//     "full_stride": {"speed": 0.5},            // full stride at average
+//                                               // speed v, no mirror
 //     "coordinate_limits": {"u_l": [-0.15, 0.15]},   // lower, upper
 //     "contact": {"no_slip_floor": 3e-7},       // feet with friction
 //     "initial_guess": {"kind": "legs_crossing",     // generic first guess
@@ -97,7 +99,13 @@ struct ProblemSpec {
   // speed * (t_end - t_0), and the hip angles are equal at the end. Excludes
   // `periodic`.
   bool half_stride = false;
-  double speed = 0.0;  // average forward speed v [sqrt(l0 g)], > 0
+  // Full-stride gait boundary (any model;
+  // ceres_gait/residuals/stride_periodicity.h): the last knot equals the
+  // first with x advanced by speed * (t_end - t_0); no mirror is assumed.
+  // Excludes `periodic` and `half_stride`.
+  bool full_stride = false;
+  // Average forward speed v of a half or full stride [sqrt(l0 g)], > 0.
+  double speed = 0.0;
   // Box limits lower <= q_i <= upper at every knot, by coordinate name, as
   // augmented-Lagrangian inequalities (the biped's actuator ranges).
   std::map<std::string, std::pair<double, double>> coordinate_limits;
@@ -120,7 +128,7 @@ struct ProblemSpec {
   int restarts = 1;
   // The objective: "none" (a pure simulation), "positive_work" (the
   // positive actuator work W, eqs. 14 and 18) or "cost_of_transport"
-  // (W / (x_N - x_1), eq. 15; needs half_stride).
+  // (W / (x_N - x_1), eq. 15; needs half_stride or full_stride).
   std::string cost = "none";
   // How positive work is charged per interval
   // (ceres_gait/transcription/metrics.h): "displacement", "trapezoidal_power",

@@ -45,6 +45,7 @@
 #include "ceres_gait/residuals/periodic_state.h"
 #include "ceres_gait/residuals/positive_power_cost.h"
 #include "ceres_gait/residuals/positive_work_cost.h"
+#include "ceres_gait/residuals/stride_periodicity.h"
 #include "ceres_gait/residuals/time_step_bounds.h"
 #include "ceres_gait/residuals/trapezoidal_positive_work_cost.h"
 #include "ceres_gait/transcription/metrics.h"
@@ -177,6 +178,14 @@ ceres::CostFunction* CreateMirroredPeriodicResidual(double speed,
                                                     int right_angle) {
   return MirroredPeriodicity<Model>::Create(
       speed, num_knots, left_angle, right_angle);
+}
+
+// Full-stride boundary: the last knot is the first, advanced by v (N - 1) h
+// in x (ceres_gait/residuals/stride_periodicity.h), 2n residuals. Blocks:
+// q_first [n], q'_first [n], q_last [n], q'_last [n], h [1].
+template <typename Model>
+ceres::CostFunction* CreateStridePeriodicResidual(double speed, int num_knots) {
+  return StridePeriodicity<Model>::Create(speed, num_knots);
 }
 
 // Selected entries of one q or q' block held at values: r_j = x[i_j] - v_j

@@ -1,10 +1,10 @@
 // The constraint residuals of the biped gait problem on the planar biped:
 // the linear friction cone, the banded no-slip condition, the mirrored
-// half-stride boundary and the actuator limits. ceres::GradientChecker at
-// random points, the values that define each constraint (zero crossings,
-// the band floor, the exact zero of a mirrored state, the sign inside and
-// outside a box), and one of each evaluated through the
-// augmented-Lagrangian wrapper.
+// half-stride boundary, the full-stride boundary and the actuator limits.
+// ceres::GradientChecker at random points, the values that define each
+// constraint (zero crossings, the band floor, the exact zero of a mirrored
+// state, the sign inside and outside a box), and one of each evaluated through
+// the augmented-Lagrangian wrapper.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -18,6 +18,7 @@
 #include "ceres_gait/residuals/friction_cone.h"
 #include "ceres_gait/residuals/mirrored_periodicity.h"
 #include "ceres_gait/residuals/no_slip.h"
+#include "ceres_gait/residuals/stride_periodicity.h"
 #include "gtest/gtest.h"
 #include "tests/biped_sampling.h"
 #include "tests/gradient_check.h"
@@ -247,6 +248,62 @@ TEST_F(BipedConstraints, MirroredPeriodicityVanishesOnAMirroredHalfStride) {
   const std::vector<double> rf = Evaluate(*mirrored, first);
   EXPECT_NEAR(rf[right - 1], -delta, 1e-15);
   EXPECT_NEAR(rf[left - 1], 0.0, 1e-15);
+}
+
+// ------------------------------------------------------- stride periodicity
+
+TEST_F(BipedConstraints, StridePeriodicityVanishesOnAnAdvancedFullStride) {
+  // Exactly representable: v (N - 1) h = 0.75 * 32 * 0.03125 = 0.75.
+  const double v = 0.75, h = 0.03125;
+  std::unique_ptr<ceres::CostFunction> stride(
+      StridePeriodicity<PlanarBiped>::Create(v, 33));
+  ASSERT_EQ(stride->num_residuals(), 2 * kN);
+  std::vector<double> q_first = RandomState(0.05);
+  q_first[PlanarBiped::kX] = 0.25;
+  const std::vector<double> qd_first = RandomVector(kN, 0.5);
+  std::vector<double> q_last = q_first;  // no mirror
+  q_last[PlanarBiped::kX] = 1.0;         // x_first + v (N - 1) h
+  const Blocks blocks = {q_first, qd_first, q_last, qd_first, {h}};
+  for (double r : Evaluate(*stride, blocks)) EXPECT_EQ(r, 0.0);
+  // Each row responds, with unit slope, to its own entry of the last knot,
+  // and with slope -1 to the same entry of the first.
+  const double delta = 0.125;
+  for (int block = 0; block <= 3; ++block) {
+    for (int j = 0; j < kN; ++j) {
+      Blocks perturbed = blocks;
+      perturbed[block][j] += delta;
+      const std::vector<double> r = Evaluate(*stride, perturbed);
+      std::vector<double> expected(r.size(), 0.0);
+      const double slope = block >= 2 ? delta : -delta;
+      if (block % 2 == 0) {
+        expected[j == 0 ? 2 * kN - 1 : j - 1] = slope;
+      } else {
+        expected[kN - 1 + j] = slope;
+      }
+      for (size_t row = 0; row < r.size(); ++row) {
+        EXPECT_NEAR(r[row], expected[row], 1e-15)
+            << "block " << block << ", entry " << j << ", row " << row;
+      }
+    }
+  }
+  // The time step enters only the distance row.
+  Blocks longer = blocks;
+  longer[4][0] = 2.0 * h;
+  const std::vector<double> r = Evaluate(*stride, longer);
+  for (size_t row = 0; row < r.size(); ++row) {
+    EXPECT_NEAR(r[row], row == 2 * kN - 1 ? -0.75 : 0.0, 1e-15) << row;
+  }
+  for (int point = 0; point < kNumPoints; ++point) {
+    EXPECT_TRUE(JacobiansCorrect(*stride,
+                                 {RandomState(0.05),
+                                  RandomVector(kN, 0.5),
+                                  RandomState(0.05),
+                                  RandomVector(kN, 0.5),
+                                  {0.03 + 0.01 * point}},
+                                 RiddersOptions(kBipedStep),
+                                 kBipedRoundOff))
+        << "stride periodicity, point " << point;
+  }
 }
 
 TEST_F(BipedConstraints, MirroredPeriodicityWithoutTheAngleRow) {

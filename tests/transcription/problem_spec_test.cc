@@ -208,12 +208,64 @@ TEST(ProblemSpec, QuadrupedFullStrideAndNoHalfStride) {
                                &error))
       << error;
   EXPECT_EQ(spec.model, "planar_quadruped");
+  EXPECT_FALSE(spec.full_stride);
   const std::string half_stride =
       ErrorOf("{" + quadruped + R"(, "half_stride": {"speed": 0.5}})");
   EXPECT_NE(half_stride.find("half_stride"), std::string::npos) << half_stride;
   EXPECT_NE(half_stride.find("planar_quadruped has no left/right mirror"),
             std::string::npos)
       << half_stride;
+}
+
+// A full stride at an average speed: any model, no mirror, a distance for the
+// cost of transport; it survives a round trip.
+TEST(ProblemSpec, FullStride) {
+  const std::string quadruped =
+      R"("name": "a", "model": {"name": "planar_quadruped"},
+         "time": {"h": 0.03, "knots": 30})";
+  ProblemSpec spec;
+  std::string error;
+  ASSERT_TRUE(ParseProblemSpec("{" + quadruped + R"(,
+      "full_stride": {"speed": 0.5}, "cost": "cost_of_transport"})",
+                               "file.json",
+                               &spec,
+                               &error))
+      << error;
+  EXPECT_TRUE(spec.full_stride);
+  EXPECT_FALSE(spec.half_stride);
+  EXPECT_FALSE(spec.periodic);
+  EXPECT_EQ(spec.speed, 0.5);
+  ProblemSpec again;
+  ASSERT_TRUE(
+      ParseProblemSpec(ProblemSpecToJson(spec), "again", &again, &error))
+      << error;
+  EXPECT_TRUE(again.full_stride);
+  EXPECT_EQ(again.speed, 0.5);
+  EXPECT_EQ(again.cost, "cost_of_transport");
+
+  const auto error_of = [&quadruped](const std::string& fields) {
+    return ErrorOf("{" + quadruped + ", " + fields + "}");
+  };
+  EXPECT_NE(
+      error_of(R"("full_stride": {"speed": 0})").find("full_stride.speed"),
+      std::string::npos);
+  EXPECT_NE(error_of(R"("full_stride": {})").find("full_stride.speed"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"("full_stride": {"speed": 0.5, "mirror": true})")
+                .find("full_stride"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"("full_stride": {"speed": 0.5}, "periodic": true)")
+                .find("excludes \"periodic\""),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(R"({"name": "a", "model": {"name": "planar_biped"},
+                        "time": {"h": 0.03, "knots": 30},
+                        "half_stride": {"speed": 0.3},
+                        "full_stride": {"speed": 0.3}})")
+                .find("excludes half_stride"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"("cost": "cost_of_transport")")
+                .find("needs half_stride or full_stride"),
+            std::string::npos);
 }
 
 TEST(ProblemSpec, BipedRoundTripKeepsTheGaitFields) {
