@@ -154,7 +154,12 @@ struct HomotopyOptions {
   // partial trapezoid went from not usable (629 s) to usable in 48 s at
   // N = 4000, the biped at N = 100 from COT 0.45-0.57 to 0.03-0.18
   // (docs/experiments/benchmarks.md). Problems with tracking measurements
-  // (which name knots) are never coarsened.
+  // (which name knots) are never coarsened. mesh_initial_relaxation under
+  // the interior point (docs/experiments/interior_point.md): hopper_hop
+  // starts its fine grid at 1e-2 (the whole tied schedule, warm-started):
+  // at N = 400 and 1000, 1.5-2.9 times fewer iterations than at 1e-9 and the
+  // same or a lower W; on the biped at N = 100, 1e-9 reached the lower COT
+  // in three of four cases, so biped.json keeps the default.
   int mesh_continuation_knots = 0;
   double mesh_coarsening = 0.25;
   double mesh_initial_relaxation = 1e-9;
