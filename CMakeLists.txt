@@ -111,6 +111,7 @@ add_library(ceres_gait
   ceres_gait/shooting/solution_shape.cc
   # analysis/
   ceres_gait/analysis/gait_analysis.cc
+  ceres_gait/analysis/quadruped_gait_label.cc
   ceres_gait/analysis/passive_hopper_analytic.cc
   ceres_gait/analysis/gait_transitions.cc
   # homotopy/

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "ceres_gait/analysis/quadruped_gait_label.h"
 #include "glog/logging.h"
 
 namespace ceres_gait {
@@ -150,7 +151,9 @@ GaitAnalysis AnalyseGait(const std::vector<std::vector<double>>& normal_forces,
     }
   }
 
-  if (analysis.stances.empty() || any_contact == 0 || num_contacts > 2) {
+  if (num_contacts == 4 && !analysis.stances.empty()) {
+    analysis.label = QuadrupedGaitLabel(analysis);
+  } else if (analysis.stances.empty() || any_contact == 0 || num_contacts > 2) {
     analysis.label = "other";
   } else if (none == 0 && all == num_intervals) {
     analysis.label = "standing";

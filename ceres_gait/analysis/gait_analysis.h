@@ -38,10 +38,13 @@
 //                               support of at most elastic_double_support;
 //               other           nothing in contact, no stance found,
 //                               flight with some double support and
-//                               alternating feet, or a model with more
-//                               than two contacts (the labels above are
-//                               the biped's; the statistics are computed
-//                               for any number of contacts).
+//                               alternating feet, or a model with three or
+//                               more than four contacts (the labels above
+//                               are the biped's; the statistics are
+//                               computed for any number of contacts).
+//   Four contacts (HL, HR, FL, FR, the quadruped's) are labelled by
+//   ceres_gait/analysis/quadruped_gait_label.h (walk, trot, pace, bound,
+//   half_bound, transverse_gallop, rotary_gallop, pronk, other).
 // footfall_order: the contacts in the order their stances begin over the
 // (cyclic) stride; the feet alternate when no contact appears twice in a row
 // (cyclically).
