@@ -524,10 +524,9 @@ bool SolveOnGridWithInteriorPoint(const HomotopyOptions& options,
   const int num_knots = problem->trajectory().num_knots();
   InteriorPointHomotopyOptions interior_point;
   interior_point.relaxation_per_barrier = options.relaxation_per_barrier;
-  interior_point.interior_point.kkt_ordering =
-      options.kkt_ordering == "matched_pairs" ? KktOrdering::kMatchedPairs
-      : options.kkt_ordering == "amd"         ? KktOrdering::kAmd
-                                              : KktOrdering::kPrimalFirst;
+  // IsValid() has accepted the name.
+  ParseKktOrdering(options.kkt_ordering,
+                   &interior_point.interior_point.kkt_ordering);
   interior_point.interior_point.stop_requested = options.stop_requested;
   // verbosity >= 2: the interior point's iteration log (as Ceres's for the
   // augmented Lagrangian), on stdout.

@@ -67,8 +67,8 @@ bool HomotopyOptions::IsValid(std::string* error) const {
                 "0 < final_relaxation <= initial_relaxation",
                 error);
   }
-  if (kkt_ordering != "primal_first" && kkt_ordering != "matched_pairs" &&
-      kkt_ordering != "amd") {
+  KktOrdering ordering;
+  if (!ParseKktOrdering(kkt_ordering, &ordering)) {
     *error = "kkt_ordering = '" + kkt_ordering +
              "': expected primal_first, matched_pairs or amd";
     return false;
@@ -201,6 +201,19 @@ bool ParseSparseLinearAlgebra(const std::string& name,
   return ceres::StringToSparseLinearAlgebraLibraryType(upper, type) &&
          *type != ceres::NO_SPARSE &&
          ceres::IsSparseLinearAlgebraLibraryTypeAvailable(*type);
+}
+
+bool ParseKktOrdering(const std::string& name, KktOrdering* ordering) {
+  if (name == "primal_first") {
+    *ordering = KktOrdering::kPrimalFirst;
+  } else if (name == "matched_pairs") {
+    *ordering = KktOrdering::kMatchedPairs;
+  } else if (name == "amd") {
+    *ordering = KktOrdering::kAmd;
+  } else {
+    return false;
+  }
+  return true;
 }
 
 }  // namespace ceres_gait

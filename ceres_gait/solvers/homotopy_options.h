@@ -14,6 +14,7 @@
 #include <string>
 
 #include "ceres/types.h"
+#include "ceres_gait/solvers/kkt_system.h"
 
 namespace ceres_gait {
 
@@ -246,6 +247,10 @@ struct HomotopyOptions {
 // name or the installed Ceres was built without it.
 bool ParseSparseLinearAlgebra(const std::string& name,
                               ceres::SparseLinearAlgebraLibraryType* type);
+
+// The ordering named by HomotopyOptions::kkt_ordering ("primal_first",
+// "matched_pairs", "amd"); false for any other name.
+bool ParseKktOrdering(const std::string& name, KktOrdering* ordering);
 
 }  // namespace ceres_gait
 

@@ -20,6 +20,32 @@ constexpr double kDenseColumnRatio = 10.0;
 constexpr double kRefinementTolerance = 1e-12;
 constexpr double kRefinementStall = 0.5;
 
+// The graph edges every ordering starts from: the diagonal of `size` nodes
+// and W's pattern, both ways.
+std::vector<Eigen::Triplet<double, int>> DiagonalAndHessianEdges(
+    int size,
+    const std::vector<int>& hessian_rows,
+    const std::vector<int>& hessian_columns) {
+  std::vector<Eigen::Triplet<double, int>> edges;
+  for (int k = 0; k < size; ++k) edges.emplace_back(k, k, 1.0);
+  for (size_t e = 0; e < hessian_rows.size(); ++e) {
+    edges.emplace_back(hessian_rows[e], hessian_columns[e], 1.0);
+    edges.emplace_back(hessian_columns[e], hessian_rows[e], 1.0);
+  }
+  return edges;
+}
+
+// AMD on the graph of `size` nodes with these edges: order.indices()[k] is
+// the node eliminated k-th.
+Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> AmdOrder(
+    int size, const std::vector<Eigen::Triplet<double, int>>& edges) {
+  Eigen::SparseMatrix<double, Eigen::ColMajor, int> graph(size, size);
+  graph.setFromTriplets(edges.begin(), edges.end());
+  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> order;
+  Eigen::AMDOrdering<int>()(graph, order);
+  return order;
+}
+
 // The last of a row's sparse columns in `rank` (the last of all its columns
 // when every one is dense).
 int LastColumn(const std::vector<int>& columns,
@@ -150,12 +176,8 @@ void KktSystem::ComputePrimalFirstOrdering(
   const int np = num_primal_;
   // The primal graph: W's pattern, the diagonal and every pair of columns
   // that share a Jacobian row, private columns left out.
-  std::vector<Eigen::Triplet<double, int>> edges;
-  for (int j = 0; j < np; ++j) edges.emplace_back(j, j, 1.0);
-  for (size_t e = 0; e < hessian_rows.size(); ++e) {
-    edges.emplace_back(hessian_rows[e], hessian_columns[e], 1.0);
-    edges.emplace_back(hessian_columns[e], hessian_rows[e], 1.0);
-  }
+  std::vector<Eigen::Triplet<double, int>> edges =
+      DiagonalAndHessianEdges(np, hessian_rows, hessian_columns);
   for (const std::vector<int>& columns : pattern.columns_of_row) {
     for (int a : columns) {
       if (pattern.private_column[a]) continue;
@@ -164,10 +186,7 @@ void KktSystem::ComputePrimalFirstOrdering(
       }
     }
   }
-  Matrix graph(np, np);
-  graph.setFromTriplets(edges.begin(), edges.end());
-  Permutation order;
-  Eigen::AMDOrdering<int>()(graph, order);
+  const Permutation order = AmdOrder(np, edges);
   const int next = PlacePrivateRows(pattern);
   PlaceColumnsAndRows(pattern, order, std::vector<int>(np, -1), next);
 }
@@ -215,12 +234,8 @@ void KktSystem::ComputeMatchedPairOrdering(
   for (int j = 0; j < np; ++j) {
     if (pair_row[j] >= 0) node_of_row[pair_row[j]] = j;
   }
-  std::vector<Eigen::Triplet<double, int>> edges;
-  for (int j = 0; j < np; ++j) edges.emplace_back(j, j, 1.0);
-  for (size_t e = 0; e < hessian_rows.size(); ++e) {
-    edges.emplace_back(hessian_rows[e], hessian_columns[e], 1.0);
-    edges.emplace_back(hessian_columns[e], hessian_rows[e], 1.0);
-  }
+  std::vector<Eigen::Triplet<double, int>> edges =
+      DiagonalAndHessianEdges(np, hessian_rows, hessian_columns);
   for (int i = 0; i < num_dual_; ++i) {
     const int node = node_of_row[i];
     if (node < 0) continue;
@@ -229,10 +244,7 @@ void KktSystem::ComputeMatchedPairOrdering(
       edges.emplace_back(j, node, 1.0);
     }
   }
-  Matrix graph(np, np);
-  graph.setFromTriplets(edges.begin(), edges.end());
-  Permutation order;
-  Eigen::AMDOrdering<int>()(graph, order);
+  const Permutation order = AmdOrder(np, edges);
   const int next = PlacePrivateRows(pattern);
   PlaceColumnsAndRows(pattern, order, pair_row, next);
 }
@@ -244,22 +256,15 @@ void KktSystem::ComputeAmdOrdering(const std::vector<int>& hessian_rows,
                                    const std::vector<int>& jacobian_rows,
                                    const std::vector<int>& jacobian_columns) {
   const int size = num_primal_ + num_dual_;
-  std::vector<Eigen::Triplet<double, int>> edges;
-  for (int k = 0; k < size; ++k) edges.emplace_back(k, k, 1.0);
-  for (size_t e = 0; e < hessian_rows.size(); ++e) {
-    edges.emplace_back(hessian_rows[e], hessian_columns[e], 1.0);
-    edges.emplace_back(hessian_columns[e], hessian_rows[e], 1.0);
-  }
+  std::vector<Eigen::Triplet<double, int>> edges =
+      DiagonalAndHessianEdges(size, hessian_rows, hessian_columns);
   for (size_t e = 0; e < jacobian_rows.size(); ++e) {
     edges.emplace_back(
         num_primal_ + jacobian_rows[e], jacobian_columns[e], 1.0);
     edges.emplace_back(
         jacobian_columns[e], num_primal_ + jacobian_rows[e], 1.0);
   }
-  Matrix graph(size, size);
-  graph.setFromTriplets(edges.begin(), edges.end());
-  Permutation order;
-  Eigen::AMDOrdering<int>()(graph, order);
+  const Permutation order = AmdOrder(size, edges);
   position_.assign(size, -1);
   for (int k = 0; k < size; ++k) position_[order.indices()[k]] = k;
 }

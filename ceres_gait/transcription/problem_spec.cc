@@ -183,23 +183,30 @@ bool ParseStateValues(const json& object,
   return true;
 }
 
+// The object root[key] = {"speed": v > 0} of a half or full stride: v into
+// spec->speed.
+bool ReadStrideSpeed(const json& root,
+                     const std::string& key,
+                     ProblemSpec* spec,
+                     ErrorSink* errors) {
+  const json& stride = root[key];
+  if (!CheckKeys(stride, key, {"speed"}, errors)) return false;
+  const std::string field = key + ".speed";
+  if (!stride.contains("speed")) return errors->Fail(field, "missing");
+  if (!ReadNumber(stride["speed"], field, &spec->speed, errors)) return false;
+  if (!(spec->speed > 0.0)) {
+    return errors->Fail(field, Show(spec->speed) + ": must be > 0");
+  }
+  return true;
+}
+
 // half_stride, coordinate_limits, contact, initial_guess, restarts.
 bool ParseGaitFields(const json& root,
                      const ModelDescription& model,
                      ProblemSpec* spec,
                      ErrorSink* errors) {
   if (root.contains("half_stride")) {
-    const json& stride = root["half_stride"];
-    if (!CheckKeys(stride, "half_stride", {"speed"}, errors)) return false;
-    if (!stride.contains("speed")) {
-      return errors->Fail("half_stride.speed", "missing");
-    }
-    if (!ReadNumber(stride["speed"], "half_stride.speed", &spec->speed, errors))
-      return false;
-    if (!(spec->speed > 0.0)) {
-      return errors->Fail("half_stride.speed",
-                          Show(spec->speed) + ": must be > 0");
-    }
+    if (!ReadStrideSpeed(root, "half_stride", spec, errors)) return false;
     if (!model.has_mirror || !model.has_legs) {
       return errors->Fail(
           "half_stride",
@@ -211,17 +218,7 @@ bool ParseGaitFields(const json& root,
     spec->half_stride = true;
   }
   if (root.contains("full_stride")) {
-    const json& stride = root["full_stride"];
-    if (!CheckKeys(stride, "full_stride", {"speed"}, errors)) return false;
-    if (!stride.contains("speed")) {
-      return errors->Fail("full_stride.speed", "missing");
-    }
-    if (!ReadNumber(stride["speed"], "full_stride.speed", &spec->speed, errors))
-      return false;
-    if (!(spec->speed > 0.0)) {
-      return errors->Fail("full_stride.speed",
-                          Show(spec->speed) + ": must be > 0");
-    }
+    if (!ReadStrideSpeed(root, "full_stride", spec, errors)) return false;
     if (spec->half_stride) {
       return errors->Fail("full_stride", "excludes half_stride");
     }
