@@ -60,6 +60,7 @@ set(CERES_GAIT_PROBLEM_FILES
   ${PROJECT_SOURCE_DIR}/problems/hopper_passive.json
   ${PROJECT_SOURCE_DIR}/problems/hopper_stand.json
   ${PROJECT_SOURCE_DIR}/problems/quadruped.json
+  ${PROJECT_SOURCE_DIR}/problems/quadruped_symmetric.json
 )
 set(CERES_GAIT_BUILTIN_SOURCE ${PROJECT_BINARY_DIR}/generated/builtin_problems_data.cc)
 # The list goes to the script with "|" separators (a ";" would split the

@@ -45,6 +45,8 @@ ceres_gait_add_test(interior_point_homotopy_test homotopy/interior_point_homotop
 ceres_gait_add_test(gait_analysis_test analysis/gait_analysis_test.cc)
 ceres_gait_add_test(quadruped_gait_label_test analysis/quadruped_gait_label_test.cc)
 ceres_gait_add_test(biped_gait_problem_test transcription/biped_gait_problem_test.cc)
+ceres_gait_add_test(quadruped_gait_problem_test
+                    transcription/quadruped_gait_problem_test.cc)
 ceres_gait_add_test(gait_transitions_test analysis/gait_transitions_test.cc)
 ceres_gait_add_test(speed_sweep_test studies/speed_sweep_test.cc)
 ceres_gait_add_test(speed_sweep_reference_test

@@ -34,10 +34,10 @@ DEFINE_string(apex_heights,
               "sweep: apex heights FROM:TO:STEP.");
 DEFINE_string(speeds,
               "0.1:1.3:0.05",
-              "sweep of a half-stride gait: speeds FROM:TO:STEP.");
+              "sweep of a half- or full-stride gait: speeds FROM:TO:STEP.");
 DEFINE_string(directions,
               "up,down",
-              "sweep of a half-stride gait: the continuation chains, up, "
+              "sweep of a half- or full-stride gait: the continuation chains, up, "
               "down or up,down.");
 DEFINE_string(shard,
               "1/1",
@@ -85,7 +85,7 @@ DEFINE_int32(num_threads,
              "refine: ShootingOptions::num_threads (default: 2).");
 DEFINE_double(speed,
               0.0,
-              "Average forward speed v of a half-stride gait [sqrt(l0 g)] "
+              "Average forward speed v of a half- or full-stride gait [sqrt(l0 g)] "
               "(default: the problem's).");
 DEFINE_int32(restarts,
              0,

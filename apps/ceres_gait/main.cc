@@ -275,7 +275,7 @@ int RefineSweep(const std::string& sweep_dir,
   return Finished(UsableExitCode(result.references));
 }
 
-// `sweep` of a half-stride gait over speed.
+// `sweep` of a half- or full-stride gait over speed.
 int SpeedSweepCommand(const ParsedCommandLine& command_line,
                       ProblemSpec problem) {
   SpeedSweepOptions options;

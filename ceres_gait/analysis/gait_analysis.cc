@@ -46,22 +46,21 @@ int CountHumps(const std::vector<double>& forces, double relative_prominence) {
 
 GaitAnalysis AnalyseGait(const std::vector<std::vector<double>>& normal_forces,
                          double time_step,
-                         bool half_stride,
+                         const std::vector<int>& mirror,
                          bool cyclic,
                          const GaitAnalysisOptions& options) {
   GaitAnalysis analysis;
   const int num_contacts = static_cast<int>(normal_forces.size());
   if (num_contacts == 0 || normal_forces[0].empty()) return analysis;
-  CHECK(!half_stride || num_contacts == 2)
-      << "a half stride mirrors exactly two contacts";
+  CHECK(mirror.empty() || static_cast<int>(mirror.size()) == num_contacts)
+      << "a half stride's mirror names a partner for every contact";
   // The full stride's forces: the half stride, then its mirror.
   std::vector<std::vector<double>> forces = normal_forces;
-  if (half_stride) {
-    for (int c = 0; c < 2; ++c) {
-      forces[c].insert(forces[c].end(),
-                       normal_forces[1 - c].begin(),
-                       normal_forces[1 - c].end());
-    }
+  for (int c = 0; c < static_cast<int>(mirror.size()); ++c) {
+    CHECK(mirror[c] >= 0 && mirror[c] < num_contacts);
+    forces[c].insert(forces[c].end(),
+                     normal_forces[mirror[c]].begin(),
+                     normal_forces[mirror[c]].end());
   }
   const int num_intervals = static_cast<int>(forces[0].size());
   analysis.stride_time = num_intervals * time_step;
@@ -183,10 +182,9 @@ GaitAnalysis AnalyseGait(const GaitProblem& problem,
       forces[c].push_back(trajectory.lambda(k)[problem.normal_force_index(c)]);
     }
   }
-  const ProblemSpec& spec = problem.spec();
   return AnalyseGait(forces,
                      trajectory.h_value(),
-                     spec.half_stride,
+                     problem.MirroredContacts(),
                      problem.cyclic(),
                      options);
 }

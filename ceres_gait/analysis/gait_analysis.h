@@ -4,9 +4,9 @@
 // Input: the normal force of every contact on every interval of the grid
 // (lambda_y,k acts on (t_{k-1}, t_k], k = 1 .. N-1), the time step, and
 // whether the grid is a half stride. A half stride is completed into the full
-// stride by its mirror (the same intervals with the contacts swapped, for two
-// contacts), so that every statistic below is over one full, cyclic stride.
-// Other grids are analysed as they are (cyclic when `cyclic`).
+// stride by its mirror (the same intervals with each contact's forces those of
+// its left/right partner), so that every statistic below is over one full,
+// cyclic stride. Other grids are analysed as they are (cyclic when `cyclic`).
 //
 // Rules (GaitAnalysisOptions holds the thresholds):
 //   contact     a foot is in contact on an interval where its normal force
@@ -95,17 +95,21 @@ struct GaitAnalysis {
 
 // `normal_forces[c][j]` is the normal force of contact c on interval j
 // (j = 0 .. N-2, interval j ending at knot j + 1); every contact has the same
-// number of intervals. `half_stride` mirrors two contacts into the full
-// stride. `cyclic`: the last interval is followed by the first (periodic and
+// number of intervals. A half stride gives `mirror`, each contact's
+// partner under the left/right mirror ({1, 0} for two legs): the full stride
+// is the half stride followed by its mirror, contact c continuing with the
+// forces of contact mirror[c]. Empty `mirror`: the grid is the whole stride.
+// `cyclic`: the last interval is followed by the first (periodic and
 // half-stride problems).
 GaitAnalysis AnalyseGait(const std::vector<std::vector<double>>& normal_forces,
                          double time_step,
-                         bool half_stride,
+                         const std::vector<int>& mirror,
                          bool cyclic,
                          const GaitAnalysisOptions& options = {});
 
 // The analysis of a solved problem: its normal forces on intervals 1 .. N-1,
-// its time step, half stride and cyclic (periodic or half stride) as set.
+// its time step, the mirror of a half stride (GaitProblem::MirroredContacts)
+// and cyclic (periodic, half or full stride) as set.
 GaitAnalysis AnalyseGait(const GaitProblem& problem,
                          const GaitAnalysisOptions& options = {});
 

@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "ceres_gait/analysis/gait_analysis.h"
+#include "ceres_gait/models/model_catalog.h"
 
 namespace ceres_gait {
 namespace {
@@ -100,16 +101,52 @@ bool IsBetterResult(const MultiStartResult& candidate,
   return candidate.problem->Objective() < incumbent->problem->Objective();
 }
 
-ProblemSpec GenericStartSpec(const ProblemSpec& spec, int index) {
-  ProblemSpec start = spec;
-  std::vector<std::string> kinds = {spec.initial_guess};
-  if (spec.initial_guess != "hold") {
-    for (const char* kind : {"legs_crossing", "linear_swing", "standing"}) {
-      if (kind != spec.initial_guess) kinds.push_back(kind);
+namespace {
+
+// A generic guess: its kind and, for the swinging kinds, its swing pairing.
+struct GuessKind {
+  std::string kind;
+  std::string pairing;
+};
+
+// The guess kinds generic starts cycle through: the spec's first, then the
+// other swinging kinds, then standing; on a four-legged model each swinging
+// kind with every pairing (the spec's first).
+std::vector<GuessKind> GuessKinds(const ProblemSpec& spec) {
+  if (spec.initial_guess == "hold") return {{"hold", spec.swing_pairing}};
+  ModelDescription model;
+  const bool four_legs = FindModelDescription(spec.model, &model) &&
+                         model.has_legs && model.contacts.size() == 4;
+  std::vector<std::string> pairings = {spec.swing_pairing};
+  if (four_legs) {
+    for (const char* pairing : {"lateral", "diagonal", "fore_aft"}) {
+      if (pairing != spec.swing_pairing) pairings.push_back(pairing);
     }
   }
+  std::vector<GuessKind> kinds;
+  const auto add = [&](const std::string& kind) {
+    if (kind == "standing") {
+      kinds.push_back({kind, spec.swing_pairing});
+      return;
+    }
+    for (const std::string& pairing : pairings)
+      kinds.push_back({kind, pairing});
+  };
+  add(spec.initial_guess);
+  for (const char* kind : {"legs_crossing", "linear_swing", "standing"}) {
+    if (kind != spec.initial_guess) add(kind);
+  }
+  return kinds;
+}
+
+}  // namespace
+
+ProblemSpec GenericStartSpec(const ProblemSpec& spec, int index) {
+  ProblemSpec start = spec;
+  const std::vector<GuessKind> kinds = GuessKinds(spec);
   const int num_kinds = static_cast<int>(kinds.size());
-  start.initial_guess = kinds[index % num_kinds];
+  start.initial_guess = kinds[index % num_kinds].kind;
+  start.swing_pairing = kinds[index % num_kinds].pairing;
   const double kStrideFactors[] = {1.0, 1.6, 0.65};
   const int stride = (index / num_kinds) % 3;
   if (spec.free_time_step) {
@@ -124,10 +161,15 @@ ProblemSpec GenericStartSpec(const ProblemSpec& spec, int index) {
 
 std::string DescribeStart(const ProblemSpec& start) {
   char text[128];
+  const std::string kind =
+      start.swing_pairing == "lateral" || start.initial_guess == "standing" ||
+              start.initial_guess == "hold"
+          ? start.initial_guess
+          : start.initial_guess + " " + start.swing_pairing;
   std::snprintf(text,
                 sizeof(text),
                 "%s, h %.4g (T %.3g), seed %d",
-                start.initial_guess.c_str(),
+                kind.c_str(),
                 start.h,
                 start.h * (start.knots - 1),
                 start.seed);

@@ -6,7 +6,9 @@
 //   - with an initial guess: that guess only;
 //   - otherwise ProblemSpec::restarts generic starts (GenericStartSpec): start
 //     i cycles through the guess kinds (for legged models legs_crossing,
-//     linear_swing, standing, beginning with the spec's kind), then through
+//     linear_swing, standing, beginning with the spec's kind; on a
+//     four-legged model each swinging kind with the swing pairings lateral,
+//     diagonal and fore_aft, the spec's first), then through
 //     stride times (the spec's h times 1, 1.6, 0.65, within [h_min, h_max]),
 //     then through perturbation seeds. None encodes a contact schedule;
 //   - for the partial trapezoidal scheme when ProblemSpec::scheme_continuation

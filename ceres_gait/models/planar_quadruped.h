@@ -47,13 +47,13 @@
 // are off the main body's centre, so a foot impulse has a moment about it:
 // only the motor velocities are continuous through impacts.
 //
-// Mirror: swapping left and right (HL <-> HR, FL <-> FR) is a symmetry of the
-// model, but the model does not declare Mirror (ceres_gait/models/
-// model_traits.h): the half-stride machinery (the mirrored periodicity with
-// equal hip angles of legs 0 and 1, the two-contact mirror of the gait
-// analysis) is the biped's, and the quadruped's problems are full strides, so
-// that asymmetric gaits (gallops) are possible. A half stride on this model
-// is refused when the problem is read.
+// Mirror: swapping left and right (HL <-> HR, FL <-> FR; x, y and phi kept)
+// is a symmetry of the model, declared by Mirror, MirrorInputs and
+// MirrorContactForces (ceres_gait/models/model_traits.h). The built-in
+// quadruped problem is a full stride, so that asymmetric gaits (gallops) are
+// possible; quadruped_symmetric is the half stride whose second half is the
+// mirror of the first (walk, trot, pace; a bound or a pronk as two of its
+// cycles), with the hind hip angles equal at the end (docs/quadruped.md).
 //
 // All quantities are normalised by total mass m0, leg length l0 and gravity
 // g. The model knows nothing of Ceres: every function is templated on the
@@ -256,6 +256,37 @@ class PlanarQuadruped {
     return {11, 12, 13, 14, 15, 16, 17, 18};
   }
 
+  // The left/right partner of `leg` (HL <-> HR, FL <-> FR).
+  static constexpr int MirrorLeg(int leg) { return leg ^ 1; }
+
+  // Swaps the left and right legs and their motors, keeping x, y and phi.
+  // Applies equally to q, q' and q''.
+  template <typename T>
+  static Vec<T, kNumCoordinates> Mirror(const Vec<T, kNumCoordinates>& q) {
+    Vec<T, kNumCoordinates> mirrored = q;
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      const int other = MirrorLeg(leg);
+      mirrored[AlphaIndex(leg)] = q[AlphaIndex(other)];
+      mirrored[LengthIndex(leg)] = q[LengthIndex(other)];
+      mirrored[HipMotorIndex(leg)] = q[HipMotorIndex(other)];
+      mirrored[LegMotorIndex(leg)] = q[LegMotorIndex(other)];
+    }
+    return mirrored;
+  }
+
+  // The mirrors of the inputs and of the contact forces: each leg's pair of
+  // entries (tau_alpha, tau_l) or (lambda_x, lambda_y) swapped with its
+  // partner's.
+  template <typename T>
+  static Vec<T, kNumInputs> MirrorInputs(const Vec<T, kNumInputs>& tau) {
+    return SwapLegPairs(tau);
+  }
+  template <typename T>
+  static Vec<T, kNumContactForces> MirrorContactForces(
+      const Vec<T, kNumContactForces>& lambda) {
+    return SwapLegPairs(lambda);
+  }
+
   PlanarQuadruped() = default;
   explicit PlanarQuadruped(const Parameters& parameters)
       : parameters_(parameters) {}
@@ -447,6 +478,17 @@ class PlanarQuadruped {
   }
 
  private:
+  // Entries (2 leg, 2 leg + 1) exchanged with those of MirrorLeg(leg).
+  template <typename T>
+  static Vec<T, 2 * kNumLegs> SwapLegPairs(const Vec<T, 2 * kNumLegs>& v) {
+    Vec<T, 2 * kNumLegs> swapped;
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      swapped[2 * leg] = v[2 * MirrorLeg(leg)];
+      swapped[2 * leg + 1] = v[2 * MirrorLeg(leg) + 1];
+    }
+    return swapped;
+  }
+
   using Affine = AffineFunction<kNumCoordinates>;
 
   // The hip of `leg`, h_i = (x, y) + s_i l1 e(phi + pi/2).

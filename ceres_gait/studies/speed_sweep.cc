@@ -76,8 +76,11 @@ bool ReadOutcome(const std::string& result_dir,
   nlohmann::json result;
   try {
     result = nlohmann::json::parse(text.str());
-    const double speed =
-        result.at("problem").at("half_stride").at("speed").get<double>();
+    const nlohmann::json& problem = result.at("problem");
+    const bool half_stride = problem.contains("half_stride");
+    const double speed = problem.at(half_stride ? "half_stride" : "full_stride")
+                             .at("speed")
+                             .get<double>();
     if (result.at("scheme").get<std::string>() != ToString(spec.scheme) ||
         result.at("knots").get<int>() != spec.knots ||
         std::abs(speed - spec.speed) > 1e-9) {
@@ -95,7 +98,8 @@ bool ReadOutcome(const std::string& result_dir,
                                   ? metrics["cost_of_transport"].get<double>()
                                   : HUGE_VAL;
     point.positive_work = metrics.at("positive_work").get<double>();
-    point.stride_length = 2.0 * metrics.at("distance").get<double>();
+    point.stride_length =
+        (half_stride ? 2.0 : 1.0) * metrics.at("distance").get<double>();
     point.solve_time_s = metrics.at("solve_time_s").get<double>();
     if (result.contains("starts") && result["starts"].is_array()) {
       double total = 0.0;
@@ -707,9 +711,10 @@ void FindSweepTransitions(SpeedSweepResult* result) {
 bool RunSpeedSweep(const SpeedSweepOptions& options,
                    SpeedSweepResult* result,
                    std::string* error) {
-  if (!options.problem.half_stride) {
+  if (!options.problem.half_stride && !options.problem.full_stride) {
     *error = "sweep: " + options.problem.name +
-             " is not a half-stride gait problem (no half_stride.speed)";
+             " is not a half- or full-stride gait problem (no "
+             "half_stride.speed or full_stride.speed)";
     return false;
   }
   if (options.speeds.empty() || options.schemes.empty()) {

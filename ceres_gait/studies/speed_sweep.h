@@ -71,7 +71,8 @@
 namespace ceres_gait {
 
 struct SpeedSweepOptions {
-  // A half-stride problem (normally the built-in biped); its speed and
+  // A half- or full-stride problem (the built-in biped, quadruped or
+  // quadruped_symmetric); its speed and
   // scheme are replaced per point.
   ProblemSpec problem;
   // The speed grid [sqrt(l0 g)]; sorted and deduplicated by the sweep.

@@ -85,6 +85,21 @@ bool GaitProblem::InputsAt(int knot, double* tau, double* lambda) const {
   return true;
 }
 
+std::vector<int> GaitProblem::MirroredContacts() const {
+  if (!spec_.half_stride) return {};
+  // Mirror force vectors that mark each contact's normal force with its
+  // contact number, and read where each mark lands.
+  const int nc = trajectory_.num_contact_forces();
+  std::vector<double> marks(nc, -1.0), mirrored(nc);
+  for (int c = 0; c < num_contacts(); ++c) marks[normal_force_index(c)] = c;
+  functions_.mirror_contact_forces(marks.data(), mirrored.data());
+  std::vector<int> partners(num_contacts());
+  for (int c = 0; c < num_contacts(); ++c) {
+    partners[c] = static_cast<int>(mirrored[normal_force_index(c)]);
+  }
+  return partners;
+}
+
 void GaitProblem::HoldTimeStep(bool hold) {
   if (!spec_.free_time_step) return;
   if (hold) {

@@ -133,6 +133,10 @@ class GaitProblem {
   int normal_force_index(int contact) const {
     return functions_.normal_force_indices[contact];
   }
+  // For a half stride, contact c's partner under the mirror (the contact
+  // whose force Model::MirrorContactForces moves onto c: the biped {1, 0},
+  // the quadruped {1, 0, 3, 2}); empty for other problems.
+  std::vector<int> MirroredContacts() const;
 
  private:
   ProblemSpec spec_;

@@ -14,8 +14,9 @@
 //                  which satisfies the half-stride conditions alpha_L(T) =
 //                  alpha_R(T) and mirror symmetry.
 //   linear_swing   standing, with alpha_L = A (1 - 2 t / T) = -alpha_R.
-// A model with more legs swings its even legs as L and its odd ones as R
-// (the quadruped: HL and FL as L, HR and FR as R).
+// A model with four legs (HL, HR, FL, FR) swings the pairs of
+// ProblemSpec::swing_pairing as L and R: "lateral" HL and FL as L, HR and FR
+// as R; "diagonal" HL and FR as L; "fore_aft" HL and HR as L.
 // A = ProblemSpec::swing_amplitude. The hip motors follow the hip angles
 // (u_alpha = alpha - alpha0, springs at rest); leg lengths and leg motors keep
 // the nominal posture. Velocities are the time derivatives of the guess.
@@ -24,6 +25,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "ceres_gait/models/model_traits.h"
 #include "ceres_gait/numerics/eigen_types.h"
@@ -31,6 +33,16 @@
 #include "ceres_gait/transcription/trajectory.h"
 
 namespace ceres_gait {
+
+// True when `leg` swings with the left leg (leg 0) under `pairing`: legs
+// 0, 2 (lateral), 0, 3 (diagonal) or 0, 1 (fore_aft) of a four-legged model;
+// for two legs, leg 0.
+inline bool SwingsAsLeft(const std::string& pairing, int leg) {
+  const bool side = leg % 2 == 0, hind = leg < 2;
+  if (pairing == "diagonal") return side == hind;
+  if (pairing == "fore_aft") return hind;
+  return side;
+}
 
 // Writes the guess of spec.initial_guess into every knot of *trajectory,
 // whose time step must be set.
@@ -66,10 +78,10 @@ void FillGenericGuess(const ProblemSpec& spec,
       }
       if (spec.initial_guess == "legs_crossing" ||
           spec.initial_guess == "linear_swing") {
-        // One foot per leg; the even legs (L; HL and FL of the quadruped)
-        // swing one way, the odd ones the other.
+        // One foot per leg; the legs swinging as L go one way.
         for (int leg = 0; leg < Model::kNumContacts; ++leg) {
-          const double sign = leg % 2 == 0 ? -1.0 : 1.0;
+          const double sign =
+              SwingsAsLeft(spec.swing_pairing, leg) ? -1.0 : 1.0;
           const int alpha = Model::AlphaIndex(leg);
           q[alpha] = q0[alpha] + sign * angle;
           qd[alpha] = sign * rate;

@@ -276,7 +276,10 @@ bool ParseGaitFields(const json& root,
   }
   if (root.contains("initial_guess")) {
     const json& guess = root["initial_guess"];
-    if (!CheckKeys(guess, "initial_guess", {"kind", "swing_amplitude"}, errors))
+    if (!CheckKeys(guess,
+                   "initial_guess",
+                   {"kind", "swing_amplitude", "swing_pairing"},
+                   errors))
       return false;
     if (guess.contains("kind")) {
       if (!ReadString(guess["kind"],
@@ -304,6 +307,26 @@ bool ParseGaitFields(const json& root,
                     &spec->swing_amplitude,
                     errors)) {
       return false;
+    }
+    if (guess.contains("swing_pairing")) {
+      if (!ReadString(guess["swing_pairing"],
+                      "initial_guess.swing_pairing",
+                      &spec->swing_pairing,
+                      errors))
+        return false;
+      const std::set<std::string> pairings = {
+          "lateral", "diagonal", "fore_aft"};
+      if (pairings.count(spec->swing_pairing) == 0) {
+        return errors->Fail("initial_guess.swing_pairing",
+                            "'" + spec->swing_pairing +
+                                "' (expected lateral, diagonal or fore_aft)");
+      }
+      if (spec->swing_pairing != "lateral" &&
+          !(model.has_legs && model.contacts.size() == 4)) {
+        return errors->Fail(
+            "initial_guess.swing_pairing",
+            "'" + spec->swing_pairing + "' needs a model with four legs");
+      }
     }
   }
   if (root.contains("restarts")) {
@@ -860,7 +883,8 @@ std::string ProblemSpecToJson(const ProblemSpec& spec) {
   root["coordinate_limits"] = limits;
   root["contact"] = {{"no_slip_floor", spec.no_slip_floor}};
   root["initial_guess"] = {{"kind", spec.initial_guess},
-                           {"swing_amplitude", spec.swing_amplitude}};
+                           {"swing_amplitude", spec.swing_amplitude},
+                           {"swing_pairing", spec.swing_pairing}};
   root["restarts"] = spec.restarts;
   root["cost"] = spec.cost;
   root["work_quadrature"] = spec.work_quadrature;

@@ -27,7 +27,8 @@
 //     "coordinate_limits": {"u_l": [-0.15, 0.15]},   // lower, upper
 //     "contact": {"no_slip_floor": 3e-7},       // feet with friction
 //     "initial_guess": {"kind": "legs_crossing",     // generic first guess
-//                       "swing_amplitude": 0.3},
+//                       "swing_amplitude": 0.3,
+//                       "swing_pairing": "lateral"},
 //     "restarts": 1,                            // generic starts tried
 //     "cost": "positive_work",                  // none, positive_work or
 //                                               // cost_of_transport
@@ -121,6 +122,12 @@ struct ProblemSpec {
   // from +swing_amplitude to -swing_amplitude). None encodes contact.
   std::string initial_guess = "hold";
   double swing_amplitude = 0.3;  // [rad]
+  // Which legs of a four-legged model swing together in legs_crossing and
+  // linear_swing (ceres_gait/transcription/generic_guess.h): "lateral" (the
+  // legs of one side: HL and FL against HR and FR; a two-legged model has
+  // only this), "diagonal" (HL and FR against HR and FL) or "fore_aft" (the
+  // hind pair against the front pair). A swing, not a contact schedule.
+  std::string swing_pairing = "lateral";
   // Starts tried by `solve` when no initial guess is given: start i varies
   // the guess kind, the stride time and the seed
   // (ceres_gait/homotopy/multi_start.h); the usable result of lowest objective

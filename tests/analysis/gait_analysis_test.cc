@@ -67,7 +67,7 @@ TEST(AnalyseGait, WalkingWithDoubleSupportAndTwoHumps) {
   const std::vector<double> left_end(stance.begin() + 12, stance.end());
   const std::vector<double> right_start(stance.begin(), stance.begin() + 12);
   const auto forces = HalfStride(left_end, 0, right_start, 8);
-  const GaitAnalysis gait = AnalyseGait(forces, 0.05, true, true);
+  const GaitAnalysis gait = AnalyseGait(forces, 0.05, {1, 0}, true);
   EXPECT_NEAR(gait.stride_time, 2.0, 1e-12);
   EXPECT_EQ(gait.in_contact.size(), 2u);
   EXPECT_NEAR(gait.flight_fraction, 0.0, 1e-12);
@@ -87,7 +87,7 @@ TEST(AnalyseGait, ElasticWalkingIsSingleHumpWithShortDoubleSupport) {
   std::vector<double> right_start(stance.begin(), stance.begin() + 10);
   // Left loaded 0..10, right 10..19: one interval of double support per half.
   const GaitAnalysis gait =
-      AnalyseGait(HalfStride(left_end, 0, right_start, 10), 0.05, true, true);
+      AnalyseGait(HalfStride(left_end, 0, right_start, 10), 0.05, {1, 0}, true);
   EXPECT_NEAR(gait.double_support_fraction, 2.0 / 40.0, 1e-12);
   EXPECT_EQ(gait.max_humps, 1);
   EXPECT_EQ(gait.label, "elastic_walking");
@@ -97,7 +97,7 @@ TEST(AnalyseGait, RunningHasFlightAndAlternatingFeet) {
   // One step per half stride: the left foot loaded on 0..5, then flight;
   // the mirror loads the right foot on 20..25.
   const GaitAnalysis gait =
-      AnalyseGait(HalfStride(StanceForce(6, 1), 0, {}, 0), 0.05, true, true);
+      AnalyseGait(HalfStride(StanceForce(6, 1), 0, {}, 0), 0.05, {1, 0}, true);
   EXPECT_NEAR(gait.flight_fraction, 28.0 / 40.0, 1e-12);
   EXPECT_NEAR(gait.double_support_fraction, 0.0, 1e-12);
   EXPECT_EQ(gait.label, "running");
@@ -112,22 +112,25 @@ TEST(AnalyseGait, HoppingStandingAndNothing) {
   // Both feet together with a flight phase: hopping.
   EXPECT_EQ(AnalyseGait(HalfStride(StanceForce(8, 1), 2, StanceForce(8, 1), 2),
                         0.05,
-                        true,
+                        {1, 0},
                         true)
                 .label,
             "hopping");
   // One contact (the hopper) with flight: hopping.
   std::vector<std::vector<double>> hop(1, std::vector<double>(20, 0.0));
   for (int i = 0; i < 8; ++i) hop[0][i] = StanceForce(8, 1)[i];
-  EXPECT_EQ(AnalyseGait(hop, 0.1, false, true).label, "hopping");
+  EXPECT_EQ(AnalyseGait(hop, 0.1, {}, true).label, "hopping");
   // Always loaded: standing.
   std::vector<std::vector<double>> stand(1, std::vector<double>(20, 1.0));
-  EXPECT_EQ(AnalyseGait(stand, 0.1, false, true).label, "standing");
+  EXPECT_EQ(AnalyseGait(stand, 0.1, {}, true).label, "standing");
   // Flight, and the feet landing apart with overlapping stances, one step
   // and the mirrored one per stride (L 0..7, R 5..12, R 20..27, L 25..32):
   // the right foot lands twice in a row, a skip.
-  const GaitAnalysis skip = AnalyseGait(
-      HalfStride(StanceForce(8, 1), 0, StanceForce(8, 1), 5), 0.05, true, true);
+  const GaitAnalysis skip =
+      AnalyseGait(HalfStride(StanceForce(8, 1), 0, StanceForce(8, 1), 5),
+                  0.05,
+                  {1, 0},
+                  true);
   EXPECT_EQ(skip.footfall_order, (std::vector<int>{0, 1, 1, 0}));
   EXPECT_FALSE(skip.alternating);
   EXPECT_EQ(skip.label, "skipping");
@@ -138,12 +141,12 @@ TEST(AnalyseGait, HoppingStandingAndNothing) {
     overlap[0][i] = StanceForce(12, 1)[i];
     overlap[1][10 + i] = StanceForce(12, 1)[i];
   }
-  const GaitAnalysis mixed = AnalyseGait(overlap, 0.05, false, true);
+  const GaitAnalysis mixed = AnalyseGait(overlap, 0.05, {}, true);
   EXPECT_TRUE(mixed.alternating);
   EXPECT_EQ(mixed.label, "other");
   // Never loaded (forces of a relaxed swing, below the threshold): other.
   std::vector<std::vector<double>> air(2, std::vector<double>(20, 1e-9));
-  EXPECT_EQ(AnalyseGait(air, 0.1, true, true).label, "other");
+  EXPECT_EQ(AnalyseGait(air, 0.1, {1, 0}, true).label, "other");
 }
 
 TEST(AnalyseGait, StanceWrapsAroundACyclicGrid) {
@@ -151,13 +154,13 @@ TEST(AnalyseGait, StanceWrapsAroundACyclicGrid) {
   std::vector<std::vector<double>> forces(1, std::vector<double>(20, 0.0));
   const std::vector<double> stance = StanceForce(10, 1);
   for (int i = 0; i < 10; ++i) forces[0][(15 + i) % 20] = stance[i];
-  const GaitAnalysis gait = AnalyseGait(forces, 0.1, false, true);
+  const GaitAnalysis gait = AnalyseGait(forces, 0.1, {}, true);
   ASSERT_EQ(gait.stances.size(), 1u);
   EXPECT_NEAR(gait.stances[0].start_time, 1.5, 1e-12);
   EXPECT_NEAR(gait.stances[0].duration, 1.0, 1e-12);
   EXPECT_EQ(gait.stances[0].humps, 1);
   // Not cyclic: two stances.
-  EXPECT_EQ(AnalyseGait(forces, 0.1, false, false).stances.size(), 2u);
+  EXPECT_EQ(AnalyseGait(forces, 0.1, {}, false).stances.size(), 2u);
 }
 
 }  // namespace

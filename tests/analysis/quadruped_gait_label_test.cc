@@ -9,6 +9,7 @@
 #include <array>
 #include <cmath>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "ceres_gait/analysis/gait_analysis.h"
@@ -42,7 +43,7 @@ std::string Label(const std::array<double, 4>& touchdown, double duty_factor) {
       duty_factor, duty_factor, duty_factor, duty_factor};
   const GaitAnalysis analysis = AnalyseGait(Schedule(touchdown, duty),
                                             kTimeStep,
-                                            /*half_stride=*/false,
+                                            /*mirror=*/{},
                                             /*cyclic=*/true);
   return analysis.label;
 }
@@ -66,7 +67,7 @@ TEST(QuadrupedGaitLabel, RecoversThePhasesAndDutyFactors) {
   const std::array<double, 4> touchdown = {0.1, 0.6, 0.35, 0.85};
   const std::array<double, 4> duty = {0.7, 0.72, 0.68, 0.7};
   const GaitAnalysis analysis =
-      AnalyseGait(Schedule(touchdown, duty), kTimeStep, false, true);
+      AnalyseGait(Schedule(touchdown, duty), kTimeStep, {}, true);
   const std::array<double, 4> phases = TouchdownPhases(analysis);
   for (int c = 0; c < 4; ++c) {
     SCOPED_TRACE(c);
@@ -74,6 +75,36 @@ TEST(QuadrupedGaitLabel, RecoversThePhasesAndDutyFactors) {
     EXPECT_NEAR(analysis.duty_factors[c], duty[c], 1.0 / kIntervals);
   }
   EXPECT_EQ(analysis.label, "walk");
+}
+
+// A half stride of a symmetric gait, completed by the left/right mirror
+// {1, 0, 3, 2}, is the whole stride: the first half of each textbook
+// schedule gives the same label, phases and duty factors as the whole.
+TEST(QuadrupedGaitLabel, HalfStrideMirroredIsTheWholeStride) {
+  const std::vector<int> mirror = {1, 0, 3, 2};
+  for (const auto& [touchdown, duty] :
+       std::vector<std::pair<std::array<double, 4>, double>>{
+           {{0.0, 0.5, 0.25, 0.75}, 0.75},  // walk
+           {{0.1, 0.6, 0.6, 0.1}, 0.4},     // trot
+           {{0.2, 0.7, 0.2, 0.7}, 0.4}}) {  // pace
+    const std::vector<std::vector<double>> whole =
+        Schedule(touchdown, {duty, duty, duty, duty});
+    std::vector<std::vector<double>> half;
+    for (const std::vector<double>& leg : whole) {
+      half.emplace_back(leg.begin(), leg.begin() + kIntervals / 2);
+    }
+    const GaitAnalysis expected = AnalyseGait(whole, kTimeStep, {}, true);
+    const GaitAnalysis mirrored = AnalyseGait(half, kTimeStep, mirror, true);
+    SCOPED_TRACE(expected.label);
+    EXPECT_EQ(mirrored.label, expected.label);
+    EXPECT_NE(mirrored.label, "other");
+    EXPECT_DOUBLE_EQ(mirrored.stride_time, expected.stride_time);
+    for (int c = 0; c < 4; ++c) {
+      EXPECT_DOUBLE_EQ(mirrored.duty_factors[c], expected.duty_factors[c]);
+      EXPECT_DOUBLE_EQ(TouchdownPhases(mirrored)[c],
+                       TouchdownPhases(expected)[c]);
+    }
+  }
 }
 
 // A leg that lands twice in a stride, or never, has no single touchdown
@@ -85,12 +116,12 @@ TEST(QuadrupedGaitLabel, ALegWithoutExactlyOneStanceIsOther) {
     const double phase = (j + 0.5) / kIntervals;
     if (phase > 0.6 && phase < 0.7) forces[0][j] = 0.5;  // a second stance
   }
-  GaitAnalysis analysis = AnalyseGait(forces, kTimeStep, false, true);
+  GaitAnalysis analysis = AnalyseGait(forces, kTimeStep, {}, true);
   EXPECT_EQ(TouchdownPhases(analysis)[kHindLeft], -1.0);
   EXPECT_EQ(analysis.label, "other");
   forces = Schedule({0.0, 0.5, 0.5, 0.0}, {0.3, 0.3, 0.3, 0.3});
   forces[kFrontRight].assign(kIntervals, 0.0);  // never lands
-  analysis = AnalyseGait(forces, kTimeStep, false, true);
+  analysis = AnalyseGait(forces, kTimeStep, {}, true);
   EXPECT_EQ(analysis.label, "other");
 }
 
@@ -100,7 +131,7 @@ TEST(QuadrupedGaitLabel, PhaseToleranceDecidesInPhase) {
   const GaitAnalysis analysis =
       AnalyseGait(Schedule({0.0, 0.5, 0.58, 0.08}, {0.4, 0.4, 0.4, 0.4}),
                   kTimeStep,
-                  false,
+                  {},
                   true);
   EXPECT_EQ(QuadrupedGaitLabel(analysis), "trot");
   QuadrupedGaitOptions strict;

@@ -739,7 +739,8 @@ TEST(PlanarQuadrupedTest, ContinuousCoordinatesAreTheMotors) {
 }
 
 // Swapping left and right (HL <-> HR, FL <-> FR) maps solutions to
-// solutions: M, f and J transform with the permutation.
+// solutions: M, f and J transform with the permutation, which is what
+// Mirror, MirrorInputs and MirrorContactForces apply (twice: the identity).
 TEST(PlanarQuadrupedTest, LeftRightSwapIsASymmetry) {
   std::mt19937 rng(10);
   const PlanarQuadruped model;
@@ -758,6 +759,10 @@ TEST(PlanarQuadrupedTest, LeftRightSwapIsASymmetry) {
     const RandomState s = DrawState(model, 1.0, &rng);
     const VecU tau = VecU::Random();
     const VecN q = coordinates * s.q, qd = coordinates * s.qd;
+    EXPECT_EQ(PlanarQuadruped::Mirror(s.q), q);
+    EXPECT_EQ(PlanarQuadruped::Mirror(q), s.q);
+    EXPECT_EQ(PlanarQuadruped::MirrorInputs(tau), (pairs * tau).eval());
+    EXPECT_EQ(PlanarQuadruped::MirrorContactForces(tau), (pairs * tau).eval());
     EXPECT_LT(MaxAbs(model.MassMatrix(q) - coordinates * model.MassMatrix(s.q) *
                                                coordinates.transpose()),
               kTol);
@@ -778,7 +783,7 @@ TEST(PlanarQuadrupedTest, ContactSetNames) {
   ASSERT_TRUE(FindModelDescription("planar_quadruped", &quadruped));
   ASSERT_TRUE(FindModelDescription("planar_biped", &biped));
   ASSERT_TRUE(FindModelDescription("hopper1d", &hopper));
-  EXPECT_FALSE(quadruped.has_mirror);
+  EXPECT_TRUE(quadruped.has_mirror);
   EXPECT_TRUE(quadruped.has_legs);
   EXPECT_EQ(ContactSetName(quadruped, 0u), "flight");
   EXPECT_EQ(ContactSetName(quadruped, 1u), "HL");

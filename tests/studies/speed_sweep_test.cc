@@ -496,6 +496,49 @@ TEST(SpeedSweep, SmallSweepEndToEnd) {
   fs::remove_all(directory);
 }
 
+// A full-stride problem sweeps too (the quadruped's kind): the biped at
+// N = 12 as a full stride, backward Euler only. Every point's stride is the
+// whole grid, so its length is v times its stride time (a half stride's
+// would be counted twice), and a rerun reads each candidate back at its
+// speed from full_stride.speed.
+TEST(SpeedSweep, FullStrideSweepsAndReadsBack) {
+  const fs::path directory =
+      fs::temp_directory_path() /
+      ("ceres_gait_full_stride_sweep_" + std::to_string(::getpid()));
+  fs::remove_all(directory);
+  SpeedSweepOptions options = SmallSweep(directory);
+  options.problem.half_stride = false;
+  options.problem.full_stride = true;
+  options.schemes = {Scheme::kBackwardEuler};
+  options.neighbour_passes = 0;
+  options.penalty_first_stage_starts = false;
+  SpeedSweepResult result;
+  std::string error;
+  ASSERT_TRUE(RunSpeedSweep(options, &result, &error)) << error;
+  ASSERT_EQ(result.points.size(), 2u);
+  for (const SpeedSweepPoint& point : result.points) {
+    SCOPED_TRACE(point.speed);
+    EXPECT_EQ(point.scheme, Scheme::kBackwardEuler);
+    EXPECT_GT(point.stride_time, 0.0);
+    EXPECT_NEAR(point.stride_length, point.speed * point.stride_time, 1e-3);
+    const nlohmann::json written =
+        ReadJson(directory / point.directory / "result.json");
+    EXPECT_TRUE(written["problem"].contains("full_stride"));
+    EXPECT_FALSE(written["problem"].contains("half_stride"));
+  }
+  SpeedSweepResult again;
+  ASSERT_TRUE(RunSpeedSweep(options, &again, &error)) << error;
+  ASSERT_EQ(again.points.size(), result.points.size());
+  for (size_t i = 0; i < again.points.size(); ++i) {
+    for (const SweepCandidate& candidate : again.points[i].candidates) {
+      EXPECT_TRUE(candidate.reused) << candidate.directory;
+    }
+    EXPECT_EQ(again.points[i].cost_of_transport,
+              result.points[i].cost_of_transport);
+  }
+  fs::remove_all(directory);
+}
+
 TEST(SpeedSweepOptionsTest, BadOptionsAreOneLineErrorsNamingTheSetting) {
   SpeedSweepOptions options;
   std::string error;
@@ -506,6 +549,7 @@ TEST(SpeedSweepOptionsTest, BadOptionsAreOneLineErrorsNamingTheSetting) {
   SpeedSweepResult result;
   EXPECT_FALSE(RunSpeedSweep(options, &result, &error));
   EXPECT_NE(error.find("half_stride"), std::string::npos) << error;
+  EXPECT_NE(error.find("full_stride"), std::string::npos) << error;
   ASSERT_TRUE(LoadProblem("biped", &options.problem, &error)) << error;
   options.shard_index = 3;
   options.shard_count = 2;

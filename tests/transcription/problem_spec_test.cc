@@ -192,9 +192,10 @@ TEST(ProblemSpec, BadGaitInputNamesTheField) {
             std::string::npos);
 }
 
-// The quadruped's names are those of its catalogue entry; it declares no
-// mirror, so that a half stride is refused with a message naming it.
-TEST(ProblemSpec, QuadrupedFullStrideAndNoHalfStride) {
+// The quadruped's names are those of its catalogue entry; it declares its
+// left/right mirror, so that a half stride is read, while a model without one
+// (the hopper) is refused with a message naming it.
+TEST(ProblemSpec, QuadrupedHalfStrideAndNoMirrorRefused) {
   const std::string quadruped =
       R"("name": "a", "model": {"name": "planar_quadruped"},
          "time": {"h": 0.03, "knots": 30})";
@@ -209,12 +210,52 @@ TEST(ProblemSpec, QuadrupedFullStrideAndNoHalfStride) {
       << error;
   EXPECT_EQ(spec.model, "planar_quadruped");
   EXPECT_FALSE(spec.full_stride);
-  const std::string half_stride =
-      ErrorOf("{" + quadruped + R"(, "half_stride": {"speed": 0.5}})");
-  EXPECT_NE(half_stride.find("half_stride"), std::string::npos) << half_stride;
-  EXPECT_NE(half_stride.find("planar_quadruped has no left/right mirror"),
-            std::string::npos)
-      << half_stride;
+  ASSERT_TRUE(
+      ParseProblemSpec("{" + quadruped + R"(, "half_stride": {"speed": 0.5}})",
+                       "file.json",
+                       &spec,
+                       &error))
+      << error;
+  EXPECT_TRUE(spec.half_stride);
+  EXPECT_EQ(spec.speed, 0.5);
+  const std::string hopper = ErrorOf(
+      R"({"name": "a", "model": {"name": "hopper1d"},
+          "time": {"h": 0.03, "knots": 30}, "half_stride": {"speed": 0.5}})");
+  EXPECT_NE(hopper.find("half_stride"), std::string::npos) << hopper;
+  EXPECT_NE(hopper.find("hopper1d has no left/right mirror"), std::string::npos)
+      << hopper;
+}
+
+// The swing pairing of the generic guesses: a four-legged model takes
+// lateral, diagonal or fore_aft; a two-legged one only lateral; it survives
+// a round trip.
+TEST(ProblemSpec, SwingPairingNeedsFourLegs) {
+  const std::string quadruped =
+      R"({"name": "a", "model": {"name": "planar_quadruped"},
+          "time": {"h": 0.03, "knots": 30}, "half_stride": {"speed": 0.5},
+          "initial_guess": {"kind": "legs_crossing", "swing_pairing": ")";
+  ProblemSpec spec;
+  std::string error;
+  ASSERT_TRUE(ParseProblemSpec(
+      quadruped + R"(diagonal"}})", "file.json", &spec, &error))
+      << error;
+  EXPECT_EQ(spec.swing_pairing, "diagonal");
+  ProblemSpec again;
+  ASSERT_TRUE(
+      ParseProblemSpec(ProblemSpecToJson(spec), "again", &again, &error))
+      << error;
+  EXPECT_EQ(again.swing_pairing, "diagonal");
+  const std::string unknown = ErrorOf(quadruped + R"(sideways"}})");
+  EXPECT_NE(unknown.find("initial_guess.swing_pairing"), std::string::npos)
+      << unknown;
+  EXPECT_NE(unknown.find("'sideways'"), std::string::npos) << unknown;
+  const std::string biped = ErrorOf(
+      R"({"name": "a", "model": {"name": "planar_biped"},
+          "time": {"h": 0.03, "knots": 30}, "half_stride": {"speed": 0.5},
+          "initial_guess": {"kind": "legs_crossing",
+                            "swing_pairing": "fore_aft"}})");
+  EXPECT_NE(biped.find("needs a model with four legs"), std::string::npos)
+      << biped;
 }
 
 // A full stride at an average speed: any model, no mirror, a distance for the
