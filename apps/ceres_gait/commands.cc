@@ -160,7 +160,8 @@ const std::vector<Command>& Commands() {
        "  ceres_gait sweep --merge PART... --output_dir=DIR",
        "W vs apex height, or the optimal gait and COT vs speed",
        "An apex sweep solves every apex height, each warm-started from its "
-       "neighbour; a speed sweep (a half- or full-stride problem) continues the "
+       "neighbour; a speed sweep (a half- or full-stride problem) continues "
+       "the "
        "gait up and down in speed from generic starts. With "
        "--reference=shooting every point is refined by multiple shooting "
        "(the shooting flags apply). --merge joins the sweep files of a "
@@ -171,6 +172,7 @@ const std::vector<Command>& Commands() {
               "apex_heights",
               "speeds",
               "directions",
+              "penalty_first_starts",
               "schemes",
               "shard",
               "merge",

@@ -6,6 +6,7 @@
 
 #include "apps/ceres_gait/commands.h"
 #include "ceres_gait/io/input_limits.h"
+#include "ceres_gait/studies/speed_sweep.h"
 #include "ceres_gait/transcription/builtin_problems.h"
 #include "ceres_gait/transcription/loss_functions.h"
 #include "ceres_gait/transcription/scheme.h"
@@ -35,14 +36,20 @@ DEFINE_string(apex_heights,
 DEFINE_string(speeds,
               "0.1:1.3:0.05",
               "sweep of a half- or full-stride gait: speeds FROM:TO:STEP.");
-DEFINE_string(directions,
-              "up,down",
-              "sweep of a half- or full-stride gait: the continuation chains, up, "
-              "down or up,down.");
+DEFINE_string(
+    directions,
+    "up,down",
+    "sweep of a half- or full-stride gait: the continuation chains, up, "
+    "down or up,down.");
 DEFINE_string(shard,
               "1/1",
               "sweep: solve part I of N of the speed grid (contiguous "
               "blocks); join the parts with --merge.");
+DEFINE_bool(penalty_first_starts,
+            ceres_gait::SpeedSweepOptions().penalty_first_stage_starts,
+            "speed sweep: also solve every generic start with an "
+            "augmented-Lagrangian stage 0 (the generic_al_first candidates; "
+            "--nopenalty_first_starts skips them).");
 DEFINE_bool(merge,
             false,
             "sweep --merge PART...: join sweep files (or directories holding "
@@ -83,10 +90,11 @@ DEFINE_int32(num_threads,
              0,
              "HomotopyOptions::num_threads (default: the problem's); "
              "refine: ShootingOptions::num_threads (default: 2).");
-DEFINE_double(speed,
-              0.0,
-              "Average forward speed v of a half- or full-stride gait [sqrt(l0 g)] "
-              "(default: the problem's).");
+DEFINE_double(
+    speed,
+    0.0,
+    "Average forward speed v of a half- or full-stride gait [sqrt(l0 g)] "
+    "(default: the problem's).");
 DEFINE_int32(restarts,
              0,
              "Generic starts to try; the usable result of lowest objective "
@@ -553,6 +561,7 @@ bool ShardFlag(int* index, int* count, std::string* error) {
 }
 
 bool Merge() { return FLAGS_merge; }
+bool PenaltyFirstStartsFlag() { return FLAGS_penalty_first_starts; }
 
 int RestartsFlag() { return FLAGS_restarts; }
 

@@ -65,6 +65,8 @@ bool DirectionsFlag(bool* upward, bool* downward, std::string* error);
 bool ShardFlag(int* index, int* count, std::string* error);
 // --merge of `sweep`.
 bool Merge();
+// --penalty_first_starts of a speed sweep.
+bool PenaltyFirstStartsFlag();
 // The value of --restarts (meaningful when it was given).
 int RestartsFlag();
 // The shooting reference's flags into *options, checked: --intervals,

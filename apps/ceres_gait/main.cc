@@ -313,6 +313,7 @@ int SpeedSweepCommand(const ParsedCommandLine& command_line,
                         ": must be >= 0");
     }
   }
+  options.penalty_first_stage_starts = PenaltyFirstStartsFlag();
   options.output_dir =
       OutputDirectory(command_line.set_flags, options.problem.name + "_sweep");
   options.verbosity = LibraryVerbosity();
