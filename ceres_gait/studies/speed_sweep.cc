@@ -1,6 +1,7 @@
 #include "ceres_gait/studies/speed_sweep.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -76,6 +77,10 @@ bool ReadOutcome(const std::string& result_dir,
   nlohmann::json result;
   try {
     result = nlohmann::json::parse(text.str());
+    if (result.value("termination", "") == "INTERRUPTED") {
+      *reason = "interrupted";
+      return false;
+    }
     const nlohmann::json& problem = result.at("problem");
     const bool half_stride = problem.contains("half_stride");
     const double speed = problem.at(half_stride ? "half_stride" : "full_stride")
@@ -170,6 +175,9 @@ class SpeedSweep {
                  const std::string& start,
                  std::string* error);
   bool Chain(bool upward, std::string* error);
+  // True once HomotopyOptions::stop_requested is set: no candidate starts
+  // after it (the one it stopped is written, marked interrupted).
+  bool Stopped() const;
   // One neighbour pass (see SpeedSweepOptions::neighbour_passes); false
   // with *error. *solved: how many candidates it added.
   bool NeighbourPass(int* solved, std::string* error);
@@ -214,10 +222,16 @@ ProblemSpec SpeedSweep::WarmSpec(Scheme scheme,
   return spec;
 }
 
+bool SpeedSweep::Stopped() const {
+  const std::atomic<bool>* stop = options_.problem.homotopy.stop_requested;
+  return stop != nullptr && stop->load();
+}
+
 bool SpeedSweep::Candidate(const ProblemSpec& spec,
                            const Trajectory* guess,
                            const std::string& start,
                            std::string* error) {
+  if (Stopped()) return true;
   const size_t index =
       std::lower_bound(speeds_.begin(), speeds_.end(), spec.speed - 1e-12) -
       speeds_.begin();
@@ -316,6 +330,7 @@ bool SpeedSweep::Chain(bool upward, std::string* error) {
           best = &found->second;
         }
       }
+      if (best == nullptr && Stopped()) return true;
       if (best == nullptr) {
         *error =
             "sweep: no solution at v = " + std::to_string(speeds_[previous]) +

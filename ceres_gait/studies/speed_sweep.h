@@ -50,9 +50,11 @@
 //   sweep.json                      the points and transitions (a shard
 //                                   writes sweep_shard<i>of<n>.json)
 //   <scheme>/v<speed>/<start>/      one result directory per candidate
-// Resumable: a candidate whose result.json exists, is readable, and was
-// solved for the same scheme, speed and knots is read instead of solved
-// (delete its directory to solve it again).
+// Resumable: a candidate whose result.json exists, is readable, was solved
+// for the same scheme, speed and knots and not interrupted is read instead
+// of solved (delete its directory to solve it again). Once
+// problem.homotopy.stop_requested is set no further candidate starts: the
+// one it stopped is written as interrupted, solved again by the next run.
 //
 // Sharding: shard i of n (1-based) takes the i-th of n contiguous blocks of
 // the speed grid and runs both chains within it; `MergeSpeedSweeps` joins

@@ -738,42 +738,85 @@ TEST(PlanarQuadrupedTest, ContinuousCoordinatesAreTheMotors) {
   }
 }
 
-// Swapping left and right (HL <-> HR, FL <-> FR) maps solutions to
-// solutions: M, f and J transform with the permutation, which is what
-// Mirror, MirrorInputs and MirrorContactForces apply (twice: the identity).
-TEST(PlanarQuadrupedTest, LeftRightSwapIsASymmetry) {
-  std::mt19937 rng(10);
-  const PlanarQuadruped model;
-  const std::array<int, 4> swapped = {1, 0, 3, 2};
-  MatN coordinates = MatN::Zero();  // (P q)_i = q_perm(i)
+// The permutation matrices of a relabelling of the legs: (P q)_i =
+// q_perm(i) on the coordinates, the same on the (tau_alpha, tau_l) and
+// (lambda_x, lambda_y) pairs.
+struct LegPermutation {
+  MatN coordinates = MatN::Zero();
   Mat<double, kNu, kNu> pairs = Mat<double, kNu, kNu>::Zero();
-  for (int i = 0; i < 3; ++i) coordinates(i, i) = 1.0;
+};
+
+LegPermutation PermuteLegs(const std::array<int, 4>& swapped) {
+  LegPermutation p;
+  for (int i = 0; i < 3; ++i) p.coordinates(i, i) = 1.0;
   for (int leg = 0; leg < 4; ++leg) {
     const int other = swapped[leg];
     for (int offset : {3, 4, 11, 12}) {
-      coordinates(offset + 2 * leg, offset + 2 * other) = 1.0;
+      p.coordinates(offset + 2 * leg, offset + 2 * other) = 1.0;
     }
-    pairs(2 * leg, 2 * other) = pairs(2 * leg + 1, 2 * other + 1) = 1.0;
+    p.pairs(2 * leg, 2 * other) = p.pairs(2 * leg + 1, 2 * other + 1) = 1.0;
   }
+  return p;
+}
+
+// A relabelling maps solutions to solutions when M, f and J transform with
+// it: M(P q) = P M(q) P^T, f(P q, P q', P tau) = P f, J(P q) = P J(q) P^T.
+void ExpectSymmetry(const LegPermutation& p, std::mt19937* rng) {
+  const PlanarQuadruped model;
   for (int trial = 0; trial < 5; ++trial) {
-    const RandomState s = DrawState(model, 1.0, &rng);
+    const RandomState s = DrawState(model, 1.0, rng);
     const VecU tau = VecU::Random();
-    const VecN q = coordinates * s.q, qd = coordinates * s.qd;
-    EXPECT_EQ(PlanarQuadruped::Mirror(s.q), q);
-    EXPECT_EQ(PlanarQuadruped::Mirror(q), s.q);
-    EXPECT_EQ(PlanarQuadruped::MirrorInputs(tau), (pairs * tau).eval());
-    EXPECT_EQ(PlanarQuadruped::MirrorContactForces(tau), (pairs * tau).eval());
-    EXPECT_LT(MaxAbs(model.MassMatrix(q) - coordinates * model.MassMatrix(s.q) *
-                                               coordinates.transpose()),
-              kTol);
-    EXPECT_LT(MaxAbs(model.GeneralizedForces(q, qd, (pairs * tau).eval()) -
-                     coordinates * model.GeneralizedForces(s.q, s.qd, tau)),
+    const VecN q = p.coordinates * s.q, qd = p.coordinates * s.qd;
+    EXPECT_LT(
+        MaxAbs(model.MassMatrix(q) - p.coordinates * model.MassMatrix(s.q) *
+                                         p.coordinates.transpose()),
+        kTol);
+    EXPECT_LT(MaxAbs(model.GeneralizedForces(q, qd, (p.pairs * tau).eval()) -
+                     p.coordinates * model.GeneralizedForces(s.q, s.qd, tau)),
               kTol);
     EXPECT_LT(
-        MaxAbs(model.ContactJacobian(q) -
-               pairs * model.ContactJacobian(s.q) * coordinates.transpose()),
+        MaxAbs(model.ContactJacobian(q) - p.pairs * model.ContactJacobian(s.q) *
+                                              p.coordinates.transpose()),
         kTol);
   }
+}
+
+// Swapping left and right (HL <-> HR, FL <-> FR) maps solutions to
+// solutions, and it is what Mirror, MirrorInputs and MirrorContactForces
+// apply (twice: the identity).
+TEST(PlanarQuadrupedTest, LeftRightSwapIsASymmetry) {
+  std::mt19937 rng(10);
+  const LegPermutation p = PermuteLegs({1, 0, 3, 2});
+  ExpectSymmetry(p, &rng);
+  for (int trial = 0; trial < 5; ++trial) {
+    const RandomState s = DrawState(PlanarQuadruped(), 1.0, &rng);
+    const VecU tau = VecU::Random();
+    const VecN q = p.coordinates * s.q;
+    EXPECT_EQ(PlanarQuadruped::Mirror(s.q), q);
+    EXPECT_EQ(PlanarQuadruped::Mirror(q), s.q);
+    EXPECT_EQ(PlanarQuadruped::MirrorInputs(tau), (p.pairs * tau).eval());
+    EXPECT_EQ(PlanarQuadruped::MirrorContactForces(tau),
+              (p.pairs * tau).eval());
+  }
+}
+
+// In the plane the left and right leg of a pair are interchangeable on their
+// own: swapping only the front legs (or only the hind legs) is a symmetry
+// too. It maps a pace onto a trot and a transverse gallop onto a rotary one
+// at the same cost (docs/quadruped.md).
+TEST(PlanarQuadrupedTest, SwappingOnePairAloneIsASymmetry) {
+  std::mt19937 rng(11);
+  ExpectSymmetry(PermuteLegs({0, 1, 3, 2}), &rng);
+  ExpectSymmetry(PermuteLegs({1, 0, 2, 3}), &rng);
+  // A hind leg and a front leg are not interchangeable (their hips are at
+  // -l1 and +l1): the check can fail.
+  const LegPermutation hind_front = PermuteLegs({2, 1, 0, 3});
+  const RandomState s = DrawState(PlanarQuadruped(), 1.0, &rng);
+  const VecN q = hind_front.coordinates * s.q;
+  EXPECT_GT(MaxAbs(PlanarQuadruped().MassMatrix(q) -
+                   hind_front.coordinates * PlanarQuadruped().MassMatrix(s.q) *
+                       hind_front.coordinates.transpose()),
+            1e-3);
 }
 
 // Four contacts: names joined by '+', read back; the biped's and the

@@ -10,6 +10,7 @@
 
 #include <unistd.h>
 
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -500,7 +501,8 @@ TEST(SpeedSweep, SmallSweepEndToEnd) {
 // N = 12 as a full stride, backward Euler only. Every point's stride is the
 // whole grid, so its length is v times its stride time (a half stride's
 // would be counted twice), and a rerun reads each candidate back at its
-// speed from full_stride.speed.
+// speed from full_stride.speed; an interrupted candidate is solved again,
+// and a sweep asked to stop starts none.
 TEST(SpeedSweep, FullStrideSweepsAndReadsBack) {
   const fs::path directory =
       fs::temp_directory_path() /
@@ -536,6 +538,33 @@ TEST(SpeedSweep, FullStrideSweepsAndReadsBack) {
     EXPECT_EQ(again.points[i].cost_of_transport,
               result.points[i].cost_of_transport);
   }
+  // A candidate written as interrupted is solved again, not reused.
+  const fs::path interrupted =
+      directory / result.points[0].directory / "result.json";
+  nlohmann::json document = ReadJson(interrupted);
+  document["termination"] = "INTERRUPTED";
+  document["usable"] = false;
+  std::ofstream(interrupted) << document.dump();
+  SpeedSweepResult resumed;
+  ASSERT_TRUE(RunSpeedSweep(options, &resumed, &error)) << error;
+  for (const SweepCandidate& candidate : resumed.points[0].candidates) {
+    EXPECT_EQ(candidate.reused,
+              candidate.directory != result.points[0].directory)
+        << candidate.directory;
+  }
+  EXPECT_EQ(resumed.points[0].cost_of_transport,
+            result.points[0].cost_of_transport);
+  EXPECT_NE(ReadJson(interrupted)["termination"], "INTERRUPTED");
+  // Once a stop is requested no candidate starts: nothing is solved or
+  // written, and the sweep still returns its (empty) points.
+  const fs::path stopped_dir = directory / "stopped";
+  std::atomic<bool> stop{true};
+  options.output_dir = stopped_dir.string();
+  options.problem.homotopy.stop_requested = &stop;
+  SpeedSweepResult stopped;
+  ASSERT_TRUE(RunSpeedSweep(options, &stopped, &error)) << error;
+  EXPECT_TRUE(stopped.points.empty());
+  EXPECT_FALSE(fs::exists(stopped_dir / "backward_euler"));
   fs::remove_all(directory);
 }
 
