@@ -40,6 +40,7 @@
 #include <string>
 #include <vector>
 
+#include "ceres_gait/models/leg_mirror.h"
 #include "ceres_gait/models/parameter_fields.h"
 #include "ceres_gait/models/planar_kinematics.h"
 #include "ceres_gait/numerics/eigen_types.h"
@@ -237,15 +238,7 @@ class PlanarBiped {
   // Applies equally to q, q' and q''.
   template <typename T>
   static Vec<T, kNumCoordinates> Mirror(const Vec<T, kNumCoordinates>& q) {
-    Vec<T, kNumCoordinates> mirrored = q;
-    for (int leg = 0; leg < 2; ++leg) {
-      const int other = 1 - leg;
-      mirrored[AlphaIndex(leg)] = q[AlphaIndex(other)];
-      mirrored[LengthIndex(leg)] = q[LengthIndex(other)];
-      mirrored[HipMotorIndex(leg)] = q[HipMotorIndex(other)];
-      mirrored[LegMotorIndex(leg)] = q[LegMotorIndex(other)];
-    }
-    return mirrored;
+    return SwapLeftAndRightLegs<PlanarBiped, T>(q);
   }
 
   // The mirror of the inputs (tau_alphaL, tau_lL, tau_alphaR, tau_lR) and of
@@ -253,16 +246,12 @@ class PlanarBiped {
   // left and right pairs swapped.
   template <typename T>
   static Vec<T, kNumInputs> MirrorInputs(const Vec<T, kNumInputs>& tau) {
-    Vec<T, kNumInputs> mirrored;
-    mirrored << tau[2], tau[3], tau[0], tau[1];
-    return mirrored;
+    return SwapLeftAndRightPairs(tau);
   }
   template <typename T>
   static Vec<T, kNumContactForces> MirrorContactForces(
       const Vec<T, kNumContactForces>& lambda) {
-    Vec<T, kNumContactForces> mirrored;
-    mirrored << lambda[2], lambda[3], lambda[0], lambda[1];
-    return mirrored;
+    return SwapLeftAndRightPairs(lambda);
   }
 
   template <typename T>

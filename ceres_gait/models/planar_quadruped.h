@@ -66,6 +66,7 @@
 #include <string>
 #include <vector>
 
+#include "ceres_gait/models/leg_mirror.h"
 #include "ceres_gait/models/parameter_fields.h"
 #include "ceres_gait/models/planar_kinematics.h"
 #include "ceres_gait/numerics/eigen_types.h"
@@ -256,22 +257,11 @@ class PlanarQuadruped {
     return {11, 12, 13, 14, 15, 16, 17, 18};
   }
 
-  // The left/right partner of `leg` (HL <-> HR, FL <-> FR).
-  static constexpr int MirrorLeg(int leg) { return leg ^ 1; }
-
   // Swaps the left and right legs and their motors, keeping x, y and phi.
   // Applies equally to q, q' and q''.
   template <typename T>
   static Vec<T, kNumCoordinates> Mirror(const Vec<T, kNumCoordinates>& q) {
-    Vec<T, kNumCoordinates> mirrored = q;
-    for (int leg = 0; leg < kNumLegs; ++leg) {
-      const int other = MirrorLeg(leg);
-      mirrored[AlphaIndex(leg)] = q[AlphaIndex(other)];
-      mirrored[LengthIndex(leg)] = q[LengthIndex(other)];
-      mirrored[HipMotorIndex(leg)] = q[HipMotorIndex(other)];
-      mirrored[LegMotorIndex(leg)] = q[LegMotorIndex(other)];
-    }
-    return mirrored;
+    return SwapLeftAndRightLegs<PlanarQuadruped, T>(q);
   }
 
   // The mirrors of the inputs and of the contact forces: each leg's pair of
@@ -279,12 +269,12 @@ class PlanarQuadruped {
   // partner's.
   template <typename T>
   static Vec<T, kNumInputs> MirrorInputs(const Vec<T, kNumInputs>& tau) {
-    return SwapLegPairs(tau);
+    return SwapLeftAndRightPairs(tau);
   }
   template <typename T>
   static Vec<T, kNumContactForces> MirrorContactForces(
       const Vec<T, kNumContactForces>& lambda) {
-    return SwapLegPairs(lambda);
+    return SwapLeftAndRightPairs(lambda);
   }
 
   PlanarQuadruped() = default;
@@ -478,17 +468,6 @@ class PlanarQuadruped {
   }
 
  private:
-  // Entries (2 leg, 2 leg + 1) exchanged with those of MirrorLeg(leg).
-  template <typename T>
-  static Vec<T, 2 * kNumLegs> SwapLegPairs(const Vec<T, 2 * kNumLegs>& v) {
-    Vec<T, 2 * kNumLegs> swapped;
-    for (int leg = 0; leg < kNumLegs; ++leg) {
-      swapped[2 * leg] = v[2 * MirrorLeg(leg)];
-      swapped[2 * leg + 1] = v[2 * MirrorLeg(leg) + 1];
-    }
-    return swapped;
-  }
-
   using Affine = AffineFunction<kNumCoordinates>;
 
   // The hip of `leg`, h_i = (x, y) + s_i l1 e(phi + pi/2).

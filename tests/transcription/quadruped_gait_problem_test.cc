@@ -3,6 +3,7 @@
 // boundary block and contact mirror, the generic guesses of every swing
 // pairing against that boundary, the generic starts that cycle through the
 // pairings, and the gait analysis of a half stride completed by the mirror.
+#include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
@@ -57,10 +58,13 @@ TEST(QuadrupedGaitProblem, HalfStrideMirrorsTheLeftAndRightFeet) {
   EXPECT_EQ(Build(Load("biped"))->MirroredContacts(), (std::vector<int>{1, 0}));
 }
 
-// Every pairing's legs-crossing guess meets the whole half-stride boundary
-// (mirror, speed, equal hind hip angles) exactly; mid-stride the legs
-// swinging as left (HL and its pair) are behind, the others in front.
-TEST(QuadrupedGaitProblem, EverySwingPairingMeetsTheHalfStrideBoundary) {
+// The lateral and diagonal legs-crossing guesses meet the whole half-stride
+// boundary (mirror, speed, equal hind hip angles) exactly. fore_aft swings
+// each left/right pair together, so its end velocities are not the mirror
+// of its start: alpha' = -/+ A pi / T at t = 0 and T misses by 2 A pi / T.
+// Mid-stride the legs swinging as left (HL and its pair) are behind, the
+// others in front.
+TEST(QuadrupedGaitProblem, SwingPairingsAgainstTheHalfStrideBoundary) {
   const std::vector<std::pair<std::string, std::vector<int>>> pairings = {
       {"lateral", {0, 2}}, {"diagonal", {0, 3}}, {"fore_aft", {0, 1}}};
   for (const auto& [pairing, left] : pairings) {
@@ -69,7 +73,11 @@ TEST(QuadrupedGaitProblem, EverySwingPairingMeetsTheHalfStrideBoundary) {
     spec.initial_guess = "legs_crossing";
     spec.swing_pairing = pairing;
     const std::unique_ptr<GaitProblem> problem = Build(spec);
-    EXPECT_LE(BoundaryViolation(*problem), 1e-12);
+    const double duration = spec.h * (spec.knots - 1);
+    const double expected = pairing == "fore_aft"
+                                ? 2.0 * spec.swing_amplitude * M_PI / duration
+                                : 0.0;
+    EXPECT_NEAR(BoundaryViolation(*problem), expected, 1e-12);
     const double* middle = problem->trajectory().q(15);
     for (int leg = 0; leg < Q::kNumLegs; ++leg) {
       const bool as_left = leg == left[0] || leg == left[1];
