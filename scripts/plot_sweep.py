@@ -24,6 +24,9 @@ SWEEP_DIR):
       middle usable speeds;
   <scheme>/animation_v<speed>_<label>.gif  the full stride of each of those
       speeds, for the last scheme of the sweep (plot_biped.py animate).
+Figs. 6-7 and the animations are drawn for a planar-biped sweep only; a
+sweep of another model (the quadruped's) gets Figs. 8-9 and a note on
+stderr.
 
 Exit status: 0 on success (the written paths are printed, one per line), 2
 with a one-line message on stderr when the input is missing or malformed, 1
@@ -46,7 +49,7 @@ sys.dont_write_bytecode = True
 try:
     import plot_biped  # noqa: E402
     from result_files import (  # noqa: E402
-        ArgumentParser, InputError, is_number, load_json,
+        ArgumentParser, InputError, is_number, load_json, load_result,
         run_reporting_errors)
 finally:
     sys.dont_write_bytecode = _dont_write_bytecode
@@ -60,6 +63,15 @@ GAIT_COLOURS = {
     "hopping": "tab:purple",
     "standing": "tab:gray",
     "other": "tab:orange",
+    # the quadruped's (ceres_gait/analysis/quadruped_gait_label.h)
+    "walk": "tab:blue",
+    "trot": "tab:red",
+    "pace": "tab:pink",
+    "bound": "tab:olive",
+    "half_bound": "tab:green",
+    "transverse_gallop": "tab:brown",
+    "rotary_gallop": "tab:cyan",
+    "pronk": "tab:purple",
 }
 SCHEME_NAMES = {"backward_euler": "backward Euler",
                 "partial_trapezoid": "partial trapezoidal"}
@@ -213,6 +225,15 @@ def plot_speed_figures(sweep_dir, out_dir, schemes):
     return written
 
 
+def model_name(directory):
+    """The model name of the result in `directory`."""
+    root, where = load_result(directory)
+    model = root.get("model")
+    if not isinstance(model, dict) or not isinstance(model.get("name"), str):
+        raise InputError(f"{where}: model.name missing")
+    return model["name"]
+
+
 def plot_sweep(sweep_dir, out_dir):
     out_dir = out_dir or sweep_dir
     schemes = read_sweep(sweep_dir)
@@ -222,6 +243,12 @@ def plot_sweep(sweep_dir, out_dir):
         shown = representative_points(points)
         if not shown:
             continue
+        model = model_name(shown[0]["directory"])
+        if model != "planar_biped":
+            print(f"plot_sweep.py: Figs. 6-7 and the animations are the "
+                  f"planar biped's; a {model} sweep gets Figs. 8-9 only",
+                  file=sys.stderr)
+            break
         scheme_dir = os.path.join(out_dir, scheme)
         written += plot_biped.plot_gaits(scheme_dir,
                                          [p["directory"] for p in shown])

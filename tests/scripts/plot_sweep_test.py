@@ -6,7 +6,8 @@ result per point, from plot_biped_test.write_result), runs the script as a
 subprocess and checks the figures and animations it writes: Figs. 8 and 9
 name every gait, Figs. 6 and 7 are drawn per scheme, and each GIF loops with
 one frame per knot of the full stride and frames that differ (the legs
-move). Also the shooting references of a refined sweep in Fig. 8, the
+move). A sweep of another model (the quadruped's) gets Figs. 8 and 9
+only. Also the shooting references of a refined sweep in Fig. 8, the
 choice of the three speeds shown and the errors for missing or malformed
 input.
 
@@ -185,6 +186,45 @@ class PlotSweepTest(unittest.TestCase):
         with self.assertRaises(module.InputError) as raised:
             module.read_references(refined)
         self.assertIn("reference[0].speed", str(raised.exception))
+
+    def test_a_quadruped_sweep_gets_figures_8_and_9_only(self):
+        # The same sweep relabelled as the quadruped's: its results name
+        # planar_quadruped, its gaits the quadruped's labels.
+        quadruped = os.path.join(self.tmp, "quadruped")
+        write_sweep(quadruped)
+        path = os.path.join(quadruped, "sweep.json")
+        with open(path) as f:
+            sweep = json.load(f)
+        labels = {"walking": "walk", "elastic_walking": "other",
+                  "running": "trot"}
+        for point in sweep["points"]:
+            point["gait"]["label"] = labels[point["gait"]["label"]]
+            result = os.path.join(quadruped, point["directory"], "result.json")
+            with open(result) as f:
+                root = json.load(f)
+            root["model"]["name"] = "planar_quadruped"
+            with open(result, "w") as f:
+                json.dump(root, f)
+        with open(path, "w") as f:
+            json.dump(sweep, f)
+        result = plot_test_support.run_script(SCRIPT, quadruped)
+        self.assertEqual(result.returncode, 0, result.stderr)
+        self.assertIn("planar_quadruped sweep gets Figs. 8-9 only",
+                      result.stderr)
+        self.assertEqual(sorted(os.path.basename(p)
+                                for p in result.stdout.split()),
+                         ["fig8_cost_of_transport.png",
+                          "fig8_cost_of_transport.svg",
+                          "fig9_support_and_flight.png",
+                          "fig9_support_and_flight.svg"])
+        with open(os.path.join(quadruped, "fig8_cost_of_transport.svg"),
+                  encoding="utf-8") as f:
+            svg = f.read()
+        for text in ("walk", "trot", "other"):
+            self.assertTrue(text in svg, text)
+        for scheme in ("backward_euler", "partial_trapezoid"):
+            self.assertFalse(os.path.exists(
+                os.path.join(quadruped, scheme, "fig6_stick_figures.svg")))
 
     def test_missing_or_malformed_sweep(self):
         result = plot_test_support.run_script(
