@@ -209,6 +209,7 @@ install(PROGRAMS
   scripts/parallel_sweep.sh
   scripts/plot_active_hopper.py
   scripts/plot_biped.py
+  scripts/plot_quadruped.py
   scripts/plot_passive_hopper.py
   scripts/plot_sweep.py
   scripts/report.py

@@ -24,9 +24,10 @@ SWEEP_DIR):
       middle usable speeds;
   <scheme>/animation_v<speed>_<label>.gif  the full stride of each of those
       speeds, for the last scheme of the sweep (plot_biped.py animate).
-Figs. 6-7 and the animations are drawn for a planar-biped sweep only; a
-sweep of another model (the quadruped's) gets Figs. 8-9 and a note on
-stderr.
+A quadruped sweep gets, in place of Figs. 6-7, <scheme>/quadruped_stick_figures
+and <scheme>/quadruped_footfalls (scripts/plot_quadruped.py) at the same
+three speeds, and the same animations; a sweep of another model gets Figs.
+8-9 and a note on stderr.
 
 Exit status: 0 on success (the written paths are printed, one per line), 2
 with a one-line message on stderr when the input is missing or malformed, 1
@@ -48,6 +49,7 @@ _dont_write_bytecode = sys.dont_write_bytecode
 sys.dont_write_bytecode = True
 try:
     import plot_biped  # noqa: E402
+    import plot_quadruped  # noqa: E402
     from result_files import (  # noqa: E402
         ArgumentParser, InputError, is_number, load_json, load_result,
         run_reporting_errors)
@@ -73,6 +75,9 @@ GAIT_COLOURS = {
     "rotary_gallop": "tab:cyan",
     "pronk": "tab:purple",
 }
+# The gait figures of each model: Figs. 6-7 for the biped, stick figures and
+# footfall diagrams for the quadruped.
+GAIT_SCRIPTS = {"planar_biped": plot_biped, "planar_quadruped": plot_quadruped}
 SCHEME_NAMES = {"backward_euler": "backward Euler",
                 "partial_trapezoid": "partial trapezoidal"}
 
@@ -244,19 +249,20 @@ def plot_sweep(sweep_dir, out_dir):
         if not shown:
             continue
         model = model_name(shown[0]["directory"])
-        if model != "planar_biped":
-            print(f"plot_sweep.py: Figs. 6-7 and the animations are the "
-                  f"planar biped's; a {model} sweep gets Figs. 8-9 only",
-                  file=sys.stderr)
+        if model not in GAIT_SCRIPTS:
+            print(f"plot_sweep.py: stick figures and animations are drawn "
+                  f"for the planar biped and quadruped; a {model} sweep "
+                  f"gets Figs. 8-9 only", file=sys.stderr)
             break
+        gait_script = GAIT_SCRIPTS[model]
         scheme_dir = os.path.join(out_dir, scheme)
-        written += plot_biped.plot_gaits(scheme_dir,
-                                         [p["directory"] for p in shown])
+        written += gait_script.plot_gaits(scheme_dir,
+                                          [p["directory"] for p in shown])
         if scheme != last:
             continue
         for p in shown:
             name = f"animation_v{p['speed']:g}_{p['label']}.gif"
-            written += plot_biped.animate_gait(
+            written += gait_script.animate_gait(
                 os.path.join(scheme_dir, name), p["directory"])
     return written
 

@@ -123,6 +123,8 @@ if(CERES_GAIT_PYTHON)
     COMMAND ${CERES_GAIT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/plot_active_hopper_test.py)
   add_test(NAME plot_biped_test
     COMMAND ${CERES_GAIT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/plot_biped_test.py)
+  add_test(NAME plot_quadruped_test
+    COMMAND ${CERES_GAIT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/plot_quadruped_test.py)
   add_test(NAME plot_sweep_test
     COMMAND ${CERES_GAIT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/plot_sweep_test.py)
   # `ceres_gait report` on each kind of directory, loaded in headless

@@ -96,16 +96,23 @@ bool PlotCommandFor(const std::string& directory,
     const bool half_stride = document.contains("problem") &&
                              document["problem"].is_object() &&
                              document["problem"].contains("half_stride");
-    if (half_stride) {
-      // Two scripts: a shell runs them in turn and fails with the first.
+    const bool quadruped =
+        document.contains("model") && document["model"].is_object() &&
+        document["model"].contains("name") &&
+        document["model"]["name"] == nlohmann::json("planar_quadruped");
+    if (half_stride || quadruped) {
+      // Two runs of the gait script: a shell runs them in turn and fails
+      // with the first.
+      const std::string gait_script =
+          quadruped ? "plot_quadruped.py" : "plot_biped.py";
       *command = {"/bin/sh",
                   "-c",
-                  "\"$0\" \"$1\"/plot_biped.py gait \"$2\" \"$2\" && "
-                  "\"$0\" \"$1\"/plot_biped.py animate "
-                  "\"$2\"/animation.gif \"$2\"",
+                  "\"$0\" \"$1\"/$3 gait \"$2\" \"$2\" && "
+                  "\"$0\" \"$1\"/$3 animate \"$2\"/animation.gif \"$2\"",
                   python,
                   scripts,
-                  directory};
+                  directory,
+                  gait_script};
     } else {
       *command = {python,
                   scripts + "/plot_active_hopper.py",

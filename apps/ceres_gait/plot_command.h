@@ -3,8 +3,11 @@
 //   DIR/sweep.json of a speed sweep     plot_sweep.py DIR (Figs. 6-9, GIFs)
 //   DIR/sweep.json of an apex sweep     plot_active_hopper.py sweep DIR
 //   DIR/comparison.json                 plot_passive_hopper.py DIR
+//   DIR/result.json of the quadruped    plot_quadruped.py gait DIR DIR and
+//                                       plot_quadruped.py animate
+//                                       DIR/animation.gif DIR
 //   DIR/result.json of a half stride    plot_biped.py gait DIR DIR and
-//                                       plot_biped.py animate
+//   (the biped's)                       plot_biped.py animate
 //                                       DIR/animation.gif DIR
 //   DIR/result.json otherwise           plot_active_hopper.py trajectories
 //                                       DIR/trajectory DIR

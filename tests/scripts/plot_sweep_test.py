@@ -6,8 +6,8 @@ result per point, from plot_biped_test.write_result), runs the script as a
 subprocess and checks the figures and animations it writes: Figs. 8 and 9
 name every gait, Figs. 6 and 7 are drawn per scheme, and each GIF loops with
 one frame per knot of the full stride and frames that differ (the legs
-move). A sweep of another model (the quadruped's) gets Figs. 8 and 9
-only. Also the shooting references of a refined sweep in Fig. 8, the
+move). A quadruped sweep gets its stick figures and footfall diagrams.
+Also the shooting references of a refined sweep in Fig. 8, the
 choice of the three speeds shown and the errors for missing or malformed
 input.
 
@@ -27,6 +27,8 @@ if HERE not in sys.path:
     sys.path.insert(0, HERE)
 import plot_test_support  # noqa: E402
 from plot_biped_test import KNOTS, write_result  # noqa: E402
+from plot_quadruped_test import (  # noqa: E402
+    write_result as write_quadruped_result)
 from plot_test_support import png_size  # noqa: E402
 from PIL import Image, ImageChops  # noqa: E402
 
@@ -187,9 +189,9 @@ class PlotSweepTest(unittest.TestCase):
             module.read_references(refined)
         self.assertIn("reference[0].speed", str(raised.exception))
 
-    def test_a_quadruped_sweep_gets_figures_8_and_9_only(self):
-        # The same sweep relabelled as the quadruped's: its results name
-        # planar_quadruped, its gaits the quadruped's labels.
+    def test_a_quadruped_sweep_gets_its_own_gait_figures(self):
+        # The same sweep with quadruped results and labels: stick figures
+        # and footfall diagrams in place of Figs. 6-7.
         quadruped = os.path.join(self.tmp, "quadruped")
         write_sweep(quadruped)
         path = os.path.join(quadruped, "sweep.json")
@@ -199,32 +201,26 @@ class PlotSweepTest(unittest.TestCase):
                   "running": "trot"}
         for point in sweep["points"]:
             point["gait"]["label"] = labels[point["gait"]["label"]]
-            result = os.path.join(quadruped, point["directory"], "result.json")
-            with open(result) as f:
-                root = json.load(f)
-            root["model"]["name"] = "planar_quadruped"
-            with open(result, "w") as f:
-                json.dump(root, f)
+            write_quadruped_result(
+                os.path.join(quadruped, point["directory"]), point["speed"],
+                point["gait"]["label"])
         with open(path, "w") as f:
             json.dump(sweep, f)
         result = plot_test_support.run_script(SCRIPT, quadruped)
         self.assertEqual(result.returncode, 0, result.stderr)
-        self.assertIn("planar_quadruped sweep gets Figs. 8-9 only",
-                      result.stderr)
-        self.assertEqual(sorted(os.path.basename(p)
-                                for p in result.stdout.split()),
-                         ["fig8_cost_of_transport.png",
-                          "fig8_cost_of_transport.svg",
-                          "fig9_support_and_flight.png",
-                          "fig9_support_and_flight.svg"])
+        written = result.stdout.split()
+        for scheme in ("backward_euler", "partial_trapezoid"):
+            for base in ("quadruped_stick_figures", "quadruped_footfalls"):
+                self.assertIn(os.path.join(quadruped, scheme, base + ".svg"),
+                              written)
+            self.assertFalse(os.path.exists(
+                os.path.join(quadruped, scheme, "fig6_stick_figures.svg")))
+        self.assertTrue(any(p.endswith(".gif") for p in written))
         with open(os.path.join(quadruped, "fig8_cost_of_transport.svg"),
                   encoding="utf-8") as f:
             svg = f.read()
         for text in ("walk", "trot", "other"):
             self.assertTrue(text in svg, text)
-        for scheme in ("backward_euler", "partial_trapezoid"):
-            self.assertFalse(os.path.exists(
-                os.path.join(quadruped, scheme, "fig6_stick_figures.svg")))
 
     def test_missing_or_malformed_sweep(self):
         result = plot_test_support.run_script(
