@@ -51,7 +51,7 @@ if HERE not in sys.path:
 _dont_write_bytecode = sys.dont_write_bytecode
 sys.dont_write_bytecode = True
 try:
-    from plot_biped import save  # noqa: E402
+    from plot_biped import CONTACT_THRESHOLD, save, title  # noqa: E402
     from result_files import (  # noqa: E402
         ArgumentParser, InputError, check_trajectory_lengths, is_number,
         load_result, require_trajectory_keys, run_reporting_errors,
@@ -59,7 +59,6 @@ try:
 finally:
     sys.dont_write_bytecode = _dont_write_bytecode
 
-CONTACT_THRESHOLD = 1e-3
 LEGS = ("HL", "HR", "FL", "FR")
 PARTNER = {"HL": "HR", "HR": "HL", "FL": "FR", "FR": "FL"}
 HIP_SIDE = {"HL": -1.0, "HR": -1.0, "FL": 1.0, "FR": 1.0}
@@ -152,14 +151,6 @@ def read_gait(directory):
         "knots": root.get("knots", len(t)),
         "usable": root.get("usable") is True,
     }
-
-
-def title(gait):
-    cot = gait["cot"]
-    cot_text = f"COT {cot:.3f}" if is_number(cot) else "COT -"
-    usable = "" if gait["usable"] else ", NOT usable"
-    return (f"v = {gait['speed']:.2f}: {gait['label']}, {cot_text} "
-            f"({gait['scheme']}, N = {gait['knots']}{usable})")
 
 
 def hip_position(gait, k, leg):
