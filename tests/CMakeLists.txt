@@ -125,6 +125,8 @@ if(CERES_GAIT_PYTHON)
     COMMAND ${CERES_GAIT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/plot_biped_test.py)
   add_test(NAME plot_quadruped_test
     COMMAND ${CERES_GAIT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/plot_quadruped_test.py)
+  set_tests_properties(plot_quadruped_test PROPERTIES
+    ENVIRONMENT "CERES_GAIT_BINARY=$<TARGET_FILE:ceres_gait_cli>")
   add_test(NAME plot_sweep_test
     COMMAND ${CERES_GAIT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/plot_sweep_test.py)
   # `ceres_gait report` on each kind of directory, loaded in headless

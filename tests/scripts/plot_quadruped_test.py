@@ -5,16 +5,18 @@ Builds synthetic quadruped results (a trot's half stride and a full
 stride) in a temporary directory, runs the script as a subprocess and
 checks the figures and the animation it writes, checks the mirrored
 completion of a half stride and the footfall bars on the script's reader,
-and checks the errors for a result that is not a quadruped's.
+checks the errors for a result that is not a quadruped's, and (with
+$CERES_GAIT_BINARY, as ctest sets it) that `ceres_gait plot` runs this
+script on a quadruped result.
 
 Run with
   /usr/bin/python3 -m unittest tests/scripts/plot_quadruped_test.py
 """
 
 import json
-import math
 import os
 import shutil
+import subprocess
 import sys
 import tempfile
 import unittest
@@ -137,6 +139,33 @@ class PlotQuadrupedTest(unittest.TestCase):
         self.assertEqual(result.returncode, 0, result.stderr)
         with Image.open(path) as gif:
             self.assertEqual(gif.n_frames, 2 * (KNOTS - 1))
+
+    def test_ceres_gait_plot_runs_this_script_on_a_quadruped_result(self):
+        # `ceres_gait plot DIR` ($CERES_GAIT_BINARY, set by ctest) picks
+        # the script by the result's model; a model name that is not a
+        # string falls through to the generic plot's one-line error.
+        binary = os.environ.get("CERES_GAIT_BINARY", "")
+        if not binary:
+            self.skipTest("CERES_GAIT_BINARY is not set")
+        directory = os.path.join(self.tmp, "dispatch")
+        write_result(directory, 1.5, "trot")
+        env = dict(os.environ, CERES_GAIT_SCRIPTS_DIR=os.path.dirname(SCRIPT))
+        run = subprocess.run([binary, "plot", directory], capture_output=True,
+                             text=True, timeout=300, env=env)
+        self.assertEqual(run.returncode, 0, run.stderr)
+        for name in ("quadruped_stick_figures.png", "quadruped_footfalls.svg",
+                     "animation.gif"):
+            self.assertIn(os.path.join(directory, name), run.stdout.split())
+        path = os.path.join(directory, "result.json")
+        with open(path) as f:
+            root = json.load(f)
+        root["model"]["name"] = 7
+        with open(path, "w") as f:
+            json.dump(root, f)
+        run = subprocess.run([binary, "plot", directory], capture_output=True,
+                             text=True, timeout=300, env=env)
+        self.assertEqual(run.returncode, 2, run.stderr)
+        self.assertEqual(len(run.stderr.strip().splitlines()), 1, run.stderr)
 
     def test_a_biped_result_is_refused_in_one_line(self):
         biped = os.path.join(self.tmp, "biped")
