@@ -49,6 +49,7 @@ ceres_gait_add_test(quadruped_gait_problem_test
                     transcription/quadruped_gait_problem_test.cc)
 ceres_gait_add_test(gait_transitions_test analysis/gait_transitions_test.cc)
 ceres_gait_add_test(speed_sweep_test studies/speed_sweep_test.cc)
+ceres_gait_add_test(apex_sweep_test studies/apex_sweep_test.cc)
 ceres_gait_add_test(speed_sweep_reference_test
                     studies/speed_sweep_reference_test.cc)
 ceres_gait_add_test(loss_functions_test transcription/loss_functions_test.cc)

@@ -7,7 +7,9 @@
 // minima: measured 0.138 from one and 0.125 from the other at y = 1.3). Writes
 // one result directory per point
 // (<scheme>_apex_height<y>/) and sweep.json; prints a progress line per point
-// on stderr.
+// on stderr. Once problem.homotopy.stop_requested is set no further height
+// (and no reference) is solved: the point it stopped is written, marked
+// interrupted, and sweep.json holds the points solved.
 //
 // With `shooting_reference`, each height is then refined by the
 // multiple-shooting reference (ceres_gait/studies/refine.h) from its
