@@ -234,10 +234,6 @@ void Measure(const GaitProblem& problem, HomotopyStage* stage) {
   stage->complementarity = problem.ComplementarityViolation();
 }
 
-bool StopRequested(const HomotopyOptions& options) {
-  return options.stop_requested != nullptr && options.stop_requested->load();
-}
-
 // Aborts a Ceres solve once HomotopyOptions::stop_requested is set.
 class StopWhenRequested : public ceres::IterationCallback {
  public:
@@ -245,8 +241,8 @@ class StopWhenRequested : public ceres::IterationCallback {
       : options_(options) {}
   ceres::CallbackReturnType operator()(
       const ceres::IterationSummary& /*summary*/) override {
-    return StopRequested(options_) ? ceres::SOLVER_ABORT
-                                   : ceres::SOLVER_CONTINUE;
+    return options_.StopRequested() ? ceres::SOLVER_ABORT
+                                    : ceres::SOLVER_CONTINUE;
   }
 
  private:
@@ -536,7 +532,7 @@ bool SolveOnGridWithInteriorPoint(const HomotopyOptions& options,
         static_cast<int>(summary->stages.size()), solved, *problem);
     summary->stages.push_back(stage);
     ReportProgress(options, num_knots, stage);
-    return !StopRequested(options);
+    return !options.StopRequested();
   };
   InteriorPointHomotopySummary solved;
   SolveInteriorPointHomotopy(interior_point, options, problem, &solved);
@@ -611,14 +607,14 @@ void SolveOnGrid(const HomotopyOptions& options,
   loop.relaxation = options.initial_relaxation;
 
   for (int index = 0;; ++index) {
-    if (StopRequested(options)) break;
+    if (options.StopRequested()) break;
     const auto stage_start = std::chrono::steady_clock::now();
     ceres::Solver::Summary ceres_summary;
     SolveStage(options, solver_options, loop, problem, &ceres_summary);
     HomotopyStage stage =
         RecordStage(index, loop, ceres_summary, *problem, summary);
     stage.time_in_seconds = Seconds(stage_start);
-    if (StopRequested(options)) {
+    if (options.StopRequested()) {
       // The aborted stage is logged; the point of the last completed one
       // is returned.
       summary->stages.push_back(stage);
@@ -811,7 +807,7 @@ void SolveHomotopy(const HomotopyOptions& options,
         coarse.num_coarse_stages + static_cast<int>(coarse.stages.size());
     AddEffort(coarse, summary);
   }
-  if (StopRequested(options)) {
+  if (options.StopRequested()) {
     summary->termination = HomotopyTermination::kInterrupted;
     summary->usable = false;
     summary->message = "interrupted";

@@ -10,6 +10,7 @@
 
 #include "ceres_gait/analysis/gait_analysis.h"
 #include "ceres_gait/models/model_catalog.h"
+#include "ceres_gait/transcription/generic_guess.h"
 
 namespace ceres_gait {
 namespace {
@@ -115,11 +116,9 @@ struct GuessKind {
 std::vector<GuessKind> GuessKinds(const ProblemSpec& spec) {
   if (spec.initial_guess == "hold") return {{"hold", spec.swing_pairing}};
   ModelDescription model;
-  const bool four_legs = FindModelDescription(spec.model, &model) &&
-                         model.has_legs && model.contacts.size() == 4;
   std::vector<std::string> pairings = {spec.swing_pairing};
-  if (four_legs) {
-    for (const char* pairing : {"lateral", "diagonal", "fore_aft"}) {
+  if (FindModelDescription(spec.model, &model) && TakesSwingPairings(model)) {
+    for (const std::string& pairing : SwingPairings()) {
       if (pairing != spec.swing_pairing) pairings.push_back(pairing);
     }
   }

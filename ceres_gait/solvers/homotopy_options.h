@@ -238,6 +238,10 @@ struct HomotopyOptions {
   // says kInterrupted, not usable, message "interrupted". The flag is only
   // read. Null (the default): never interrupted.
   const std::atomic<bool>* stop_requested = nullptr;
+  // True once stop_requested is set.
+  bool StopRequested() const {
+    return stop_requested != nullptr && stop_requested->load();
+  }
 
   bool IsValid(std::string* error) const;
 };

@@ -1,6 +1,5 @@
 #include "ceres_gait/studies/apex_sweep.h"
 
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -126,14 +125,12 @@ bool RunApexSweep(const ApexSweepOptions& options,
   nlohmann::json entries = nlohmann::json::array();
   const auto sweep_start = std::chrono::steady_clock::now();
   const size_t total = options.apex_heights.size() * options.schemes.size();
-  // Once a stop is requested no further height is solved.
-  const std::atomic<bool>* stop = options.problem.homotopy.stop_requested;
-  const auto stopped = [stop] { return stop != nullptr && stop->load(); };
   for (Scheme scheme : options.schemes) {
     std::unique_ptr<Trajectory> neighbour;
     std::string neighbour_directory;
     for (double apex_height : options.apex_heights) {
-      if (stopped()) break;
+      // Once a stop is requested no further height is solved.
+      if (options.problem.homotopy.StopRequested()) break;
       ProblemSpec spec = options.problem;
       spec.scheme = scheme;
       spec.initial_q["y"] = apex_height;
@@ -216,7 +213,7 @@ bool RunApexSweep(const ApexSweepOptions& options,
   nlohmann::json sweep = {{"problem", options.problem.name},
                           {"parameter", "apex_height"},
                           {"points", entries}};
-  if (options.shooting_reference && !stopped()) {
+  if (options.shooting_reference && !options.problem.homotopy.StopRequested()) {
     std::vector<ApexSweepReference> refined;
     if (!RefineHeights(options, points, &refined, error)) return false;
     nlohmann::json reference = nlohmann::json::array();

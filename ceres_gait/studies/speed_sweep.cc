@@ -1,7 +1,6 @@
 #include "ceres_gait/studies/speed_sweep.h"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -175,9 +174,6 @@ class SpeedSweep {
                  const std::string& start,
                  std::string* error);
   bool Chain(bool upward, std::string* error);
-  // True once HomotopyOptions::stop_requested is set: no candidate starts
-  // after it (the one it stopped is written, marked interrupted).
-  bool Stopped() const;
   // One neighbour pass (see SpeedSweepOptions::neighbour_passes); false
   // with *error. *solved: how many candidates it added.
   bool NeighbourPass(int* solved, std::string* error);
@@ -222,16 +218,13 @@ ProblemSpec SpeedSweep::WarmSpec(Scheme scheme,
   return spec;
 }
 
-bool SpeedSweep::Stopped() const {
-  const std::atomic<bool>* stop = options_.problem.homotopy.stop_requested;
-  return stop != nullptr && stop->load();
-}
-
 bool SpeedSweep::Candidate(const ProblemSpec& spec,
                            const Trajectory* guess,
                            const std::string& start,
                            std::string* error) {
-  if (Stopped()) return true;
+  // No candidate starts after a stop request (the one it stopped is
+  // written, marked interrupted).
+  if (options_.problem.homotopy.StopRequested()) return true;
   const size_t index =
       std::lower_bound(speeds_.begin(), speeds_.end(), spec.speed - 1e-12) -
       speeds_.begin();
@@ -330,7 +323,8 @@ bool SpeedSweep::Chain(bool upward, std::string* error) {
           best = &found->second;
         }
       }
-      if (best == nullptr && Stopped()) return true;
+      if (best == nullptr && options_.problem.homotopy.StopRequested())
+        return true;
       if (best == nullptr) {
         *error =
             "sweep: no solution at v = " + std::to_string(speeds_[previous]) +

@@ -26,13 +26,28 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
+#include "ceres_gait/models/model_catalog.h"
 #include "ceres_gait/models/model_traits.h"
 #include "ceres_gait/numerics/eigen_types.h"
 #include "ceres_gait/transcription/problem_spec.h"
 #include "ceres_gait/transcription/trajectory.h"
 
 namespace ceres_gait {
+
+// The swing pairings, the default ("lateral", every legged model's) first.
+inline const std::vector<std::string>& SwingPairings() {
+  static const std::vector<std::string> pairings = {
+      "lateral", "diagonal", "fore_aft"};
+  return pairings;
+}
+
+// True for a model whose legs take every pairing: four legs in left/right
+// pairs.
+inline bool TakesSwingPairings(const ModelDescription& model) {
+  return model.has_legs && model.contacts.size() == 4;
+}
 
 // True when `leg` swings with the left leg (leg 0) under `pairing`: legs
 // 0, 2 (lateral), 0, 3 (diagonal) or 0, 1 (fore_aft) of a four-legged model;

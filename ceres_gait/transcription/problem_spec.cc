@@ -1,5 +1,6 @@
 #include "ceres_gait/transcription/problem_spec.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <functional>
@@ -8,6 +9,7 @@
 #include <sstream>
 
 #include "ceres_gait/models/model_catalog.h"
+#include "ceres_gait/transcription/generic_guess.h"
 #include "ceres_gait/transcription/problem_document.h"
 #include "nlohmann/json.hpp"
 
@@ -314,15 +316,15 @@ bool ParseGaitFields(const json& root,
                       &spec->swing_pairing,
                       errors))
         return false;
-      const std::set<std::string> pairings = {
-          "lateral", "diagonal", "fore_aft"};
-      if (pairings.count(spec->swing_pairing) == 0) {
+      const std::vector<std::string>& pairings = SwingPairings();
+      if (std::find(pairings.begin(), pairings.end(), spec->swing_pairing) ==
+          pairings.end()) {
         return errors->Fail("initial_guess.swing_pairing",
                             "'" + spec->swing_pairing +
                                 "' (expected lateral, diagonal or fore_aft)");
       }
-      if (spec->swing_pairing != "lateral" &&
-          !(model.has_legs && model.contacts.size() == 4)) {
+      if (spec->swing_pairing != SwingPairings()[0] &&
+          !TakesSwingPairings(model)) {
         return errors->Fail(
             "initial_guess.swing_pairing",
             "'" + spec->swing_pairing + "' needs a model with four legs");
