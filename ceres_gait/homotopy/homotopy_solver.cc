@@ -1,3 +1,8 @@
+// SolveHomotopy (ceres_gait/homotopy/homotopy_solver.h): the one outer loop
+// of the collocation. It dispatches each grid to its method (the interior
+// point: interior_point_grid.h; the augmented Lagrangian's stage loop with
+// its back-off: here), and runs the mesh continuation and the restarts from
+// the solution around them, for both.
 #include "ceres_gait/homotopy/homotopy_solver.h"
 
 #include <algorithm>
@@ -11,15 +16,17 @@
 
 #include "ceres/ordered_groups.h"
 #include "ceres/solver.h"
-#include "ceres_gait/homotopy/interior_point_homotopy.h"
+#include "ceres_gait/homotopy/homotopy_stage_record.h"
+#include "ceres_gait/homotopy/interior_point_grid.h"
 
 namespace ceres_gait {
 namespace {
 
-double Seconds(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-      .count();
-}
+using homotopy_internal::Measure;
+using homotopy_internal::RelativeChange;
+using homotopy_internal::ReportProgress;
+using homotopy_internal::Seconds;
+using homotopy_internal::SolveOnGridWithInteriorPoint;
 
 ceres::Solver::Options StageSolverOptions(const HomotopyOptions& options,
                                           int num_knots) {
@@ -105,15 +112,6 @@ std::string FailedConstraint(const HomotopyStage& stage, double tolerance) {
                 worst->violation->knot,
                 tolerance);
   return line;
-}
-
-// Change of the objective relative to its size, with objectives below
-// kObjectiveScale counting as kObjectiveScale (a standing hopper has W ~ 1e-9,
-// whose relative changes mean nothing).
-constexpr double kObjectiveScale = 1e-6;
-double RelativeChange(double previous, double current) {
-  return std::abs(current - previous) /
-         std::max(std::abs(previous), kObjectiveScale);
 }
 
 }  // namespace
@@ -221,19 +219,6 @@ void Restore(const Snapshot& snapshot, GaitProblem* problem) {
   problem->mutable_constraints()->SetPenalty(snapshot.penalty);
 }
 
-// Violations and objective of the current point.
-void Measure(const GaitProblem& problem, HomotopyStage* stage) {
-  stage->objective = problem.Objective();
-  const auto violations = problem.constraints().Violations();
-  stage->dynamics = violations[static_cast<int>(ConstraintGroup::kDynamics)];
-  stage->boundary = violations[static_cast<int>(ConstraintGroup::kBoundary)];
-  stage->limits = violations[static_cast<int>(ConstraintGroup::kLimits)];
-  stage->friction = violations[static_cast<int>(ConstraintGroup::kFriction)];
-  stage->contact_residual =
-      violations[static_cast<int>(ConstraintGroup::kContact)];
-  stage->complementarity = problem.ComplementarityViolation();
-}
-
 // Aborts a Ceres solve once HomotopyOptions::stop_requested is set.
 class StopWhenRequested : public ceres::IterationCallback {
  public:
@@ -248,28 +233,6 @@ class StopWhenRequested : public ceres::IterationCallback {
  private:
   const HomotopyOptions& options_;
 };
-
-// Tells HomotopyOptions::progress about `stage`, solved on `num_knots`.
-void ReportProgress(const HomotopyOptions& options,
-                    int num_knots,
-                    const HomotopyStage& stage) {
-  if (options.verbosity > 0) {
-    std::cerr << stage.Report() << (stage.backed_off ? "  back-off" : "")
-              << std::endl;
-  }
-  if (!options.progress) return;
-  HomotopyProgress progress;
-  progress.label = options.progress_label;
-  progress.num_knots = num_knots;
-  progress.stage = stage.index;
-  progress.relaxation = stage.relaxation;
-  progress.ceres_iterations = stage.ceres_iterations;
-  progress.objective = stage.objective;
-  progress.worst_violation = stage.WorstViolation();
-  progress.time_in_seconds = stage.time_in_seconds;
-  progress.backed_off = stage.backed_off;
-  options.progress(progress);
-}
 
 // The state of the stage loop of one grid (SolveOnGrid).
 struct GridLoop {
@@ -460,90 +423,6 @@ void FinishGrid(const HomotopyOptions& options,
                          " over the last stage";
     }
   }
-}
-
-// HomotopyStage of an interior-point stage just solved (the problem holds
-// its point).
-HomotopyStage InteriorPointStage(int index,
-                                 const InteriorPointHomotopyStage& solved,
-                                 const GaitProblem& problem) {
-  HomotopyStage stage;
-  stage.index = index;
-  stage.relaxation = solved.relaxation;
-  stage.ceres_iterations = solved.iterations;
-  stage.ceres_termination = ToString(solved.termination);
-  stage.gradient_max_norm = solved.kkt_error;
-  Measure(problem, &stage);
-  stage.time_in_seconds = solved.time_s;
-  return stage;
-}
-
-// The verdict of an interior-point grid from its summary.
-void FinishInteriorPointGrid(const InteriorPointHomotopySummary& solved,
-                             HomotopySummary* summary) {
-  summary->usable = solved.usable;
-  summary->failed_constraint = solved.failed_constraint;
-  summary->total_ceres_iterations += solved.iterations;
-  summary->total_jacobian_evaluations += solved.iterations;
-  summary->residual_evaluation_time_in_seconds += solved.evaluation_time_s;
-  summary->linear_solver_time_in_seconds += solved.factorization_time_s;
-  summary->hessian_time_in_seconds += solved.hessian_time_s;
-  summary->num_factorizations += solved.num_factorizations;
-  const size_t count = summary->stages.size();
-  if (count > 0) summary->final_point = summary->stages.back();
-  if (count > 1) {
-    summary->final_objective_change = RelativeChange(
-        summary->stages[count - 2].objective, summary->final_point.objective);
-  }
-  if (solved.usable) {
-    summary->termination = HomotopyTermination::kConverged;
-    summary->message = "Converged: a KKT point at the final relaxation (" +
-                       solved.message + ").";
-  } else {
-    summary->termination = solved.no_finite_point
-                               ? HomotopyTermination::kFailure
-                               : HomotopyTermination::kNotConverged;
-    summary->message = "Not usable: " + solved.message;
-  }
-}
-
-// HomotopyOptions::method "interior_point" on the problem's own grid, from
-// its current point: SolveInteriorPointHomotopy over options' schedule,
-// each stage recorded and reported as a HomotopyStage. False (nothing
-// solved, *reason set) when the NLP cannot take the problem (a loss on a
-// constraint group, a manifold other than SubsetManifold).
-bool SolveOnGridWithInteriorPoint(const HomotopyOptions& options,
-                                  GaitProblem* problem,
-                                  HomotopySummary* summary,
-                                  std::string* reason) {
-  const auto start = std::chrono::steady_clock::now();
-  const int num_knots = problem->trajectory().num_knots();
-  InteriorPointHomotopyOptions interior_point;
-  interior_point.relaxation_per_barrier = options.relaxation_per_barrier;
-  // IsValid() has accepted the name.
-  ParseKktOrdering(options.kkt_ordering,
-                   &interior_point.interior_point.kkt_ordering);
-  interior_point.interior_point.stop_requested = options.stop_requested;
-  // verbosity >= 2: the interior point's iteration log (as Ceres's for the
-  // augmented Lagrangian), on stdout.
-  interior_point.interior_point.verbose = options.verbosity >= 2;
-  interior_point.on_stage = [&](const InteriorPointHomotopyStage& solved) {
-    const HomotopyStage stage = InteriorPointStage(
-        static_cast<int>(summary->stages.size()), solved, *problem);
-    summary->stages.push_back(stage);
-    ReportProgress(options, num_knots, stage);
-    return !options.StopRequested();
-  };
-  InteriorPointHomotopySummary solved;
-  SolveInteriorPointHomotopy(interior_point, options, problem, &solved);
-  problem->HoldTimeStep(false);
-  if (solved.nlp_unsupported) {
-    *reason = solved.message;
-    return false;
-  }
-  FinishInteriorPointGrid(solved, summary);
-  summary->total_time_in_seconds = Seconds(start);
-  return true;
 }
 
 void SolveOnGrid(const HomotopyOptions& options,
