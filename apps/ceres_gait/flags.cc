@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "apps/ceres_gait/commands.h"
+#include "apps/ceres_gait/interrupt.h"
 #include "ceres_gait/io/input_limits.h"
 #include "ceres_gait/studies/speed_sweep.h"
 #include "ceres_gait/transcription/builtin_problems.h"
@@ -613,6 +614,8 @@ bool ShootingFlags(ShootingOptions* options, std::string* error) {
     return false;
   }
   options->method = FLAGS_shooting_method;
+  // Ctrl-C or SIGTERM stops the interior point at its next iteration.
+  options->stop_requested = StopFlag();
   if (FLAGS_num_threads > 0) options->num_threads = FLAGS_num_threads;
   options->min_phase_duration = FLAGS_min_phase_duration;
   options->newton_iterations = FLAGS_newton_iterations;

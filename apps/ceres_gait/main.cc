@@ -428,9 +428,10 @@ std::string CheckpointDirectory(const std::string& output_dir) {
 }
 
 // `options` with a checkpoint (ShootingOptions::checkpoint) that writes the
-// solve `refinement` is running into output_dir/checkpoint after every outer
-// iteration (CheckpointOf): a grid stopped after hours leaves its last outer
-// iteration, which `refine OUTPUT_DIR/checkpoint --intervals=M
+// solve `refinement` is running into output_dir/checkpoint (CheckpointOf):
+// after every outer iteration of the augmented Lagrangian, and where Ctrl-C
+// stops the interior point. A grid stopped after hours leaves its last
+// iterate, which `refine OUTPUT_DIR/checkpoint --intervals=M
 // --output_dir=OUTPUT_DIR` continues. KeepGridSolved removes it once the
 // grid's result is written. A checkpoint that cannot be written is reported
 // once, and the solve goes on.
@@ -451,14 +452,16 @@ ShootingOptions WithCheckpoints(const ShootingOptions& options,
       *reported = true;
     }
     if (!Quiet()) PrintOuterIteration(iterate);
-    // The shooting solve has no stop hook of its own: it ends here, with
-    // its last outer iteration in the checkpoint just written.
+    // The augmented Lagrangian has no stop hook of its own: it ends here,
+    // with its last outer iteration in the checkpoint just written. The
+    // interior point calls this once, when stop_requested ended it.
     if (StopRequested()) {
-      throw Interrupted("interrupted; the last outer iteration is in " +
+      throw Interrupted("interrupted; the last iterate is in " +
                         CheckpointDirectory(output_dir) +
                         " (refine it with --intervals=M to continue)");
     }
   };
+  with.stop_requested = StopFlag();
   return with;
 }
 

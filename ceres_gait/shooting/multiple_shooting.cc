@@ -365,8 +365,9 @@ void RecordSolution(const ShootingTranscription<Model>& t,
 
 // ShootingOptions::method "interior_point": one interior-point solve of the
 // built problem (SolveShootingWithInteriorPoint), then the solution. A
-// checkpoint of the augmented-Lagrangian loop it continues starts it from
-// that checkpoint's point.
+// checkpoint it continues (of either method) starts it from that
+// checkpoint's point. Stopped (ShootingOptions::stop_requested), it hands
+// the point it reached to options.checkpoint first.
 template <typename Model>
 void RunInteriorPoint(std::chrono::steady_clock::time_point start_time,
                       ShootingTranscription<Model>* t,
@@ -377,6 +378,12 @@ void RunInteriorPoint(std::chrono::steady_clock::time_point start_time,
   loop->converged = result.converged;
   loop->smoothing = t->options.final_smoothing;
   ++loop->outer;
+  if (result.interrupted && t->options.checkpoint) {
+    RecordSolution(*t, *loop, false, true, loop->outer, start_time, solution);
+    solution->message = "Checkpoint of the interior point, " + result.message +
+                        ", still solving.";
+    t->options.checkpoint(*solution);
+  }
   RecordSolution(
       *t, *loop, result.converged, false, loop->outer, start_time, solution);
   std::ostringstream message;
@@ -390,6 +397,7 @@ void RunInteriorPoint(std::chrono::steady_clock::time_point start_time,
             << solution->worst_constraint << ").";
   }
   solution->message = message.str();
+  solution->interrupted = result.interrupted;
 }
 
 // The augmented-Lagrangian outer loop on the built problem, from the start

@@ -19,17 +19,22 @@
 // Open feet stay above the ground between the nodes as well (at every RK4
 // step: interior_clearance).
 //
-// Every condition is an augmented-Lagrangian constraint
-// (ceres_gait/residuals/augmented_lagrangian_cost_function.h). The outer loop
-// updates the multipliers, raises the penalty when the violation does not fall
-// by 4x, and lowers the softplus smoothing delta of the work rate to its floor,
-// until the violation is below `tolerance` at the final delta and the
+// Two optimisers solve it (ShootingOptions::method). The default, the
+// interior point, takes the work in exact epigraph form and every condition
+// as a hard row of one NLP read off the residual blocks, and ends at a KKT
+// point. The augmented Lagrangian, kept for comparison, makes every
+// condition an augmented-Lagrangian constraint
+// (ceres_gait/residuals/augmented_lagrangian_cost_function.h); its outer loop
+// updates the multipliers, raises the penalty when the violation does not
+// fall by 4x, and lowers the softplus smoothing delta of the work rate to its
+// floor, until the violation is below `tolerance` at the final delta and the
 // objective has settled. A solve that is feasible there but still creeps goes
 // back to a larger delta once (max_smoothing_restarts). The penalty is raised
 // only while the violation is above the tolerance.
 #ifndef CERES_GAIT_SHOOTING_MULTIPLE_SHOOTING_H_
 #define CERES_GAIT_SHOOTING_MULTIPLE_SHOOTING_H_
 
+#include <atomic>
 #include <functional>
 #include <limits>
 #include <string>
@@ -67,18 +72,22 @@ bool ParseTimeGauge(const std::string& text, TimeGauge* gauge);
 struct ShootingSolution;
 
 struct ShootingOptions {
-  // The optimiser. "augmented_lagrangian" (the default): the outer loop
-  // described above, with Gauss-Newton inner solves. "interior_point": the
-  // work in exact epigraph form (a slack per term of its RK4 quadrature, no
-  // softplus) and every condition a hard row of the NLP read off the same
-  // residual blocks (transcription/gait_nlp.h), solved by one run of the
-  // primal-dual interior point (solvers/interior_point.h;
+  // The optimiser. "interior_point" (the default): the work in exact
+  // epigraph form (a slack per term of its RK4 quadrature, no softplus) and
+  // every condition a hard row of the NLP read off the same residual blocks
+  // (transcription/gait_nlp.h), solved by one run of the primal-dual
+  // interior point (solvers/interior_point.h;
   // shooting/shooting_interior_point.h). Converged: a KKT point (scaled
   // error <= 1e-8) with the worst violation <= tolerance. The penalty,
-  // smoothing, creep, Newton and checkpoint options do not apply to it;
-  // max_iterations_per_solve caps its iterations. Measured in
+  // smoothing, creep and Newton options do not apply to it;
+  // max_iterations_per_solve caps its iterations, and `checkpoint` is called
+  // once, when stop_requested ends it. "augmented_lagrangian": the outer
+  // loop described above, with Gauss-Newton inner solves. Measured against
+  // each other (the interior point 16-60 times fewer iterations, 1.1-3.3
+  // times faster on the biped's references, a KKT point where the outer
+  // loop stalled on the v = 0.5 walk) in
   // docs/experiments/shooting_interior_point.md.
-  std::string method = "augmented_lagrangian";
+  std::string method = "interior_point";
   // Shooting intervals per phase. More intervals: more accurate torques
   // (piecewise constant) and easier convergence, larger problems.
   int intervals_per_phase = 8;
@@ -172,14 +181,21 @@ struct ShootingOptions {
   // constraints of its phase (closed feet on the ground, at rest) before
   // the solve.
   bool project_initial_guess = true;
-  // Called after every outer iteration that does not end the solve, with
-  // the solution at that point: not usable, its message "Checkpoint after
-  // outer iteration k, still solving: ...", and the penalty, smoothing and
-  // multipliers the next outer iteration starts from. On the biped a grid
-  // of 128 intervals per phase takes hours; a caller that writes each
-  // checkpoint (the CLI's refine: OUTPUT_DIR/checkpoint) leaves a stopped
-  // solve something to continue from. Empty (the default): none.
+  // The augmented Lagrangian calls it after every outer iteration that does
+  // not end the solve, with the solution at that point: not usable, its
+  // message "Checkpoint after outer iteration k, still solving: ...", and
+  // the penalty, smoothing and multipliers the next outer iteration starts
+  // from. The interior point calls it once, when stop_requested ends the
+  // solve, with the point it stopped at. On the biped a grid of 128
+  // intervals per phase takes hours; a caller that writes each checkpoint
+  // (the CLI's refine: OUTPUT_DIR/checkpoint) leaves a stopped solve
+  // something to continue from. Empty (the default): none.
   std::function<void(const ShootingSolution&)> checkpoint;
+  // Once set, the interior point stops at its next iteration
+  // (InteriorPointOptions::stop_requested), hands its point to `checkpoint`
+  // and returns it not usable. The augmented Lagrangian does not read it
+  // (its caller stops it from `checkpoint`). Not owned; null: never.
+  const std::atomic<bool>* stop_requested = nullptr;
   // Hold x at node 0 of a half stride (the translation gauge).
   bool pin_translation = true;
   // The time gauge of a cyclic sequence that starts inside a phase (its
@@ -187,6 +203,11 @@ struct ShootingOptions {
   // node 0: every condition and the cost are invariant under a shift of the
   // start along the motion (TimeGauge).
   TimeGauge time_gauge = TimeGauge::kAutomatic;
+
+  // True once stop_requested is set.
+  bool StopRequested() const {
+    return stop_requested != nullptr && stop_requested->load();
+  }
 
   bool IsValid(std::string* error) const;
 };
@@ -216,6 +237,9 @@ struct ShootingSolution {
   // The objective in the problem's terms (W, or the cost of transport).
   double objective = 0.0;
   bool usable = false;
+  // Ended by ShootingOptions::stop_requested before it converged (never
+  // usable): a rerun solves it again.
+  bool interrupted = false;
   std::string message;
   // The worst constraint violation of the solution, and where.
   double max_violation = 0.0;

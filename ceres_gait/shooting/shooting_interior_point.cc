@@ -3,6 +3,7 @@
 #include "ceres_gait/shooting/shooting_interior_point.h"
 
 #include <cstdio>
+#include <string>
 
 #include "ceres_gait/shooting/shooting_outer_loop.h"
 #include "ceres_gait/solvers/interior_point.h"
@@ -31,6 +32,7 @@ InteriorPointShootingResult SolveShootingWithInteriorPoint(
   interior_point.mu_init = 1e-4;  // the header's measurement
   interior_point.max_iterations = options.max_iterations_per_solve;
   interior_point.verbose = options.verbosity >= 2;
+  interior_point.stop_requested = options.stop_requested;
   PrimalDualPoint point;
   InteriorPointSummary summary;
   SolveInteriorPoint(interior_point, &nlp, nullptr, &point, &summary);
@@ -47,7 +49,13 @@ InteriorPointShootingResult SolveShootingWithInteriorPoint(
   const double violation = WorstViolation(constraints, &where);
   result.converged =
       summary.IsSolutionUsable() && violation <= options.tolerance;
-  if (!summary.IsSolutionUsable()) {
+  result.interrupted =
+      summary.termination == InteriorPointTermination::kInterrupted;
+  if (result.interrupted) {
+    result.message = "interrupted after " + std::to_string(summary.iterations) +
+                     " iterations, at KKT error " +
+                     std::to_string(summary.kkt_error);
+  } else if (!summary.IsSolutionUsable()) {
     result.message = std::string("the interior point ended ") +
                      ToString(summary.termination) + " at KKT error " +
                      std::to_string(summary.kkt_error);

@@ -14,7 +14,8 @@
 // mu_0 = 0.1 holds each of the hundreds of small work slacks near 0.1,
 // a hundred times the whole work). Converged: the interior point converged
 // (or reached its acceptable level) and the worst violation of the
-// ConstraintSet is <= options.tolerance.
+// ConstraintSet is <= options.tolerance. options.stop_requested ends it at
+// its next iteration, at the point it has reached.
 //
 // Internal to the shooting: not part of the public API.
 #ifndef CERES_GAIT_SHOOTING_SHOOTING_INTERIOR_POINT_H_
@@ -33,6 +34,8 @@ namespace internal {
 // interior point converged and only the violation decides).
 struct InteriorPointShootingResult {
   bool converged = false;
+  // Ended by options.stop_requested (InteriorPointTermination::kInterrupted).
+  bool interrupted = false;
   std::string message;
 };
 

@@ -209,6 +209,7 @@ bool RefineOnFinerGrids(const std::vector<int>& intervals_per_phase,
                         Refinement* refinement,
                         std::string* error) {
   for (int intervals : intervals_per_phase) {
+    if (options.StopRequested() || refinement->shooting.interrupted) break;
     ShootingOptions grid = options;
     grid.intervals_per_phase = intervals;
     ShootingSolution finer;

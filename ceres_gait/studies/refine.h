@@ -56,6 +56,8 @@ bool RefineCollocationResult(const std::string& result_path,
 // exact start on the nested grid an exact finer optimum is no worse, so the
 // change of the objective from grid to grid measures what the grid costs
 // (measured: end points reproducible to about 0.1 %, hopper_hop).
+// A grid ended by options.stop_requested (ShootingSolution::interrupted)
+// is adopted and ends the chain; no grid starts once the stop is requested.
 // False with *error for a grid that is not a multiple of the previous one.
 bool RefineOnFinerGrids(const std::vector<int>& intervals_per_phase,
                         const ShootingOptions& options,

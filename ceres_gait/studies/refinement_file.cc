@@ -183,6 +183,9 @@ bool ReadRefinement(const std::string& result_path,
   } catch (const json::exception&) {
     return fail("metrics", "needs objective, positive_work and max_violation");
   }
+  const json interrupted = root.value("interrupted", json(false));
+  if (!interrupted.is_boolean()) return fail("interrupted", "not a boolean");
+  s.interrupted = interrupted.get<bool>();
   try {
     refinement->collocation_path = collocation.at("path").get<std::string>();
     refinement->collocation_objective =
@@ -367,6 +370,7 @@ std::string RefinementJson(const Refinement& refinement,
   root["scheme"] = "multiple_shooting";
   root["knots"] = s.t.size();
   root["usable"] = s.usable;
+  if (s.interrupted) root["interrupted"] = true;
   root["message"] = s.message;
   root["failed_constraint"] =
       s.usable ? json(nullptr) : json(s.worst_constraint);

@@ -178,6 +178,8 @@ EarlierReference ReadEarlierReference(const std::string& directory,
       shooting.value("min_phase_duration",
                      ShootingOptions().min_phase_duration) !=
           options.min_phase_duration ||
+      result.value("interrupted", false) ||
+      shooting.value("optimizer", "augmented_lagrangian") != options.method ||
       !metrics.contains("cost_of_transport") ||
       !metrics["cost_of_transport"].is_number() || !result.contains("usable") ||
       !result["usable"].is_boolean()) {
@@ -246,7 +248,10 @@ std::string SequenceText(const std::string& sweep_dir,
 // the one before (RefineOnFinerGrids) and written as soon as it is solved,
 // so that a run stopped in between continues from there; with
 // `continue_saved`, from the result saved there on the first grids of the
-// chain. False only on an I/O failure.
+// chain. A solve ended by options.stop_requested is written only when it is
+// the first grid (marked interrupted, which a rerun solves again); a later
+// grid's is not, so that a rerun continues from the grid before. False only
+// on an I/O failure.
 bool RefineOne(const std::string& sweep_dir,
                const ShootingOptions& options,
                const std::vector<int>& chain,
@@ -275,10 +280,12 @@ bool RefineOne(const std::string& sweep_dir,
     if (!WriteRefinement(refinement, options, output_dir, error)) return false;
   }
   for (size_t g = refinement.grids.size(); g < chain.size(); ++g) {
+    if (refinement.shooting.interrupted || options.StopRequested()) break;
     if (!RefineOnFinerGrids({chain[g]}, options, &refinement, &refine_error)) {
       reference->message = refine_error;
       return true;
     }
+    if (refinement.shooting.interrupted) break;
     if (!WriteRefinement(refinement, options, output_dir, error)) return false;
     if (progress) {
       const GridLevel& level = refinement.grids.back();
@@ -506,6 +513,10 @@ bool RefineSpeedSweep(const std::string& sweep_dir,
         const bool continue_saved = earlier == EarlierReference::kToContinue;
         tasks.push_back([&, i, continue_saved](std::string* task_error) {
           SpeedSweepReference* solved = &result->references[i];
+          if (options.StopRequested()) {
+            solved->message = "interrupted before it started";
+            return true;
+          }
           if (!RefineOne(sweep_dir,
                          per_job,
                          chain,

@@ -295,7 +295,7 @@ TEST_F(CliInterfaceTest, SigintStopsARefineAtItsNextCheckpoint) {
                            Path("log")),
             3)
       << ReadText(Path("log"));
-  EXPECT_TRUE(Contains(ReadText(Path("log")), "interrupted; the last outer"))
+  EXPECT_TRUE(Contains(ReadText(Path("log")), "interrupted; the last iterate"))
       << ReadText(Path("log"));
   const nlohmann::json checkpoint =
       nlohmann::json::parse(ReadText(out + "/checkpoint/result.json"));

@@ -554,11 +554,14 @@ TEST_F(CliTest, RefineWritesTheShootingResult) {
 }
 
 // --min_phase_duration holds every phase of the prescribed sequence at least
-// that long. Below the hop's phases it changes nothing. Above its flights,
-// whose duration the fixed apex height sets (the fall from the apex to the
-// touchdown), the hop is infeasible: the flights end on the bound, are
-// reported there, and the result is written, marked not usable (exit 1),
-// naming the constraint that failed. A continuation keeps the bound.
+// that long. Below the hop's phases it changes nothing. Above its flights the
+// hop must change: the interior point (the default) finds it, a hop whose
+// leg retracts in the first flight and touches down later, dearer than the
+// free hop, with the last flight on the bound and reported there. The
+// augmented Lagrangian does not find it from the hop's start (it ends
+// infeasible), which is how a solve that does not converge is reported: the
+// result is written, marked not usable (exit 1), naming the constraint
+// that failed. A continuation keeps the bound.
 TEST_F(CliTest, RefineHoldsEveryPhaseAboveTheMinimumDuration) {
   const std::string hop = Path("hop");
   ASSERT_EQ(RunTool("solve hopper_hop --output_dir=" + hop).exit_code, 0);
@@ -577,49 +580,62 @@ TEST_F(CliTest, RefineHoldsEveryPhaseAboveTheMinimumDuration) {
   const nlohmann::json free = refine_hop("", "free", 0, &run);
   ASSERT_EQ(free["phases"].size(), 3u);  // flight, stance, flight
   EXPECT_TRUE(free["shooting"]["phases_at_lower_bound"].empty());
+  const double free_work = free["metrics"]["positive_work"].get<double>();
   double shortest = free["phases"][1]["duration"].get<double>();
   for (int p : {0, 2}) {
     shortest = std::min(shortest, free["phases"][p]["duration"].get<double>());
   }
 
+  // An inactive bound changes the interior point's path, not its KKT point:
+  // the same W up to the KKT tolerance.
   const nlohmann::json inactive =
       refine_hop("--min_phase_duration=" + std::to_string(0.5 * shortest),
                  "inactive",
                  0,
                  &run);
   EXPECT_NEAR(inactive["metrics"]["positive_work"].get<double>(),
-              free["metrics"]["positive_work"].get<double>(),
-              1e-9 * free["metrics"]["positive_work"].get<double>());
+              free_work,
+              1e-6 * free_work);
   EXPECT_TRUE(inactive["shooting"]["phases_at_lower_bound"].empty());
 
   const double bound = 1.1 * shortest;
   ASSERT_LT(bound, free["phases"][1]["duration"].get<double>());
-  const nlohmann::json bounded = refine_hop(
-      "--min_phase_duration=" + std::to_string(bound), "bounded", 1, &run);
+  const std::string bound_flag =
+      "--min_phase_duration=" + std::to_string(bound);
+  const nlohmann::json bounded = refine_hop(bound_flag, "bounded", 0, &run);
   EXPECT_NE(run.output.find("at the lower bound of a phase's"),
             std::string::npos)
       << run.output;
-  EXPECT_NE(run.output.find("Not converged"), std::string::npos) << run.output;
-  EXPECT_EQ(bounded["usable"], false);
+  EXPECT_EQ(bounded["usable"], true);
   const double recorded = bounded["shooting"]["min_phase_duration"];
   EXPECT_NEAR(recorded, bound, 1e-6 * bound);
+  // The interior point relaxes every bound by 1e-8 (bound_relax_factor).
   for (const nlohmann::json& phase : bounded["phases"]) {
+    EXPECT_GE(phase["duration"].get<double>(), recorded - 2e-8);
+  }
+  EXPECT_FALSE(bounded["shooting"]["phases_at_lower_bound"].empty());
+  EXPECT_GT(bounded["metrics"]["positive_work"].get<double>(), free_work);
+
+  const nlohmann::json stuck = refine_hop(
+      bound_flag + " --shooting_method=augmented_lagrangian", "stuck", 1, &run);
+  EXPECT_NE(run.output.find("Not converged"), std::string::npos) << run.output;
+  EXPECT_EQ(stuck["usable"], false);
+  EXPECT_TRUE(stuck["failed_constraint"].is_string());
+  for (const nlohmann::json& phase : stuck["phases"]) {
     EXPECT_GE(phase["duration"].get<double>(), recorded * (1.0 - 1e-9));
   }
-  EXPECT_EQ(bounded["shooting"]["phases_at_lower_bound"],
-            nlohmann::json::array({0, 2}));
-  EXPECT_GT(bounded["metrics"]["max_violation"].get<double>(), 1e-6);
+  EXPECT_GT(stuck["metrics"]["max_violation"].get<double>(), 1e-6);
 
   // A continuation from the file reads the bound back.
   const std::string finer_dir = Path("bounded_8");
   EXPECT_EQ(RunTool("refine " + Path("bounded") + " --finer_intervals=8 " +
                     "--output_dir=" + finer_dir)
                 .exit_code,
-            1);
+            0);
   const nlohmann::json finer = ReadJson(finer_dir + "/result.json");
   EXPECT_EQ(finer["shooting"]["min_phase_duration"], recorded);
   EXPECT_EQ(finer["shooting"]["phases_at_lower_bound"],
-            nlohmann::json::array({0, 2}));
+            bounded["shooting"]["phases_at_lower_bound"]);
 
   ExpectUsageError("refine " + hop + " --min_phase_duration=0",
                    "--min_phase_duration");

@@ -21,6 +21,7 @@
 #include "ceres_gait/shooting/multiple_shooting.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -1218,6 +1219,7 @@ TEST(MultipleShootingTest, FinerGridStartsOnTheCoarseSolution) {
 TEST(MultipleShootingTest, CheckpointsContinueToTheSameHop) {
   ProblemSpec spec;
   ShootingOptions options;
+  options.method = "augmented_lagrangian";  // the outer loop's checkpoints
   std::vector<ShootingSolution> checkpoints;
   options.checkpoint = [&checkpoints](const ShootingSolution& iterate) {
     checkpoints.push_back(iterate);
@@ -1424,6 +1426,7 @@ TEST(MultipleShootingTest, SmoothingRestartTriggersOnceOnACreep) {
   MultiStartResult collocation;
   ASSERT_TRUE(SolveFromStarts(spec, nullptr, 0, &collocation, &error)) << error;
   ShootingOptions options;
+  options.method = "augmented_lagrangian";  // the smoothing is its own
   options.intervals_per_phase = 4;
   options.substeps = 6;
   options.max_iterations_per_solve = 300;
@@ -1519,11 +1522,65 @@ void SolveAgainFromTheCollocation(const ProblemSpec& spec,
       << error;
 }
 
+// A stop request (ShootingOptions::stop_requested) ends the interior point
+// at its next iteration: here set before the solve, so it ends at the start.
+// The point goes to the checkpoint once, the solution is marked interrupted
+// and not usable, and the solve continued from the checkpoint on the same
+// grid ends at the uninterrupted KKT point (the same start, the same
+// problem: the same W up to the KKT tolerance).
+TEST(MultipleShootingTest, AStoppedInteriorPointContinuesFromItsCheckpoint) {
+  ProblemSpec spec;
+  ShootingOptions options;
+  ASSERT_EQ(options.method, "interior_point");  // the default
+  ShootingSolution uninterrupted;
+  double collocation_work = 0.0;
+  SolveHopperHopByShooting(
+      6, &spec, &options, &uninterrupted, &collocation_work);
+  if (HasFatalFailure()) return;
+  ASSERT_TRUE(uninterrupted.usable) << uninterrupted.message;
+  EXPECT_FALSE(uninterrupted.interrupted);
+
+  std::atomic<bool> stop{true};
+  std::vector<ShootingSolution> checkpoints;
+  options.stop_requested = &stop;
+  options.checkpoint = [&checkpoints](const ShootingSolution& iterate) {
+    checkpoints.push_back(iterate);
+  };
+  ShootingSolution stopped;
+  SolveAgainFromTheCollocation(spec, options, &stopped);
+  if (HasFatalFailure()) return;
+  EXPECT_FALSE(stopped.usable);
+  EXPECT_TRUE(stopped.interrupted);
+  EXPECT_NE(stopped.message.find("interrupted after 0 iterations"),
+            std::string::npos)
+      << stopped.message;
+  ASSERT_EQ(checkpoints.size(), 1u);
+  EXPECT_FALSE(checkpoints[0].usable);
+  EXPECT_TRUE(checkpoints[0].loop.in_progress);
+  EXPECT_EQ(checkpoints[0].message.rfind("Checkpoint of the interior point", 0),
+            0u)
+      << checkpoints[0].message;
+
+  stop = false;
+  options.checkpoint = nullptr;
+  ShootingSolution continued;
+  std::string error;
+  ASSERT_TRUE(SolveMultipleShootingOnFinerGrid(
+      spec, checkpoints[0], options, &continued, &error))
+      << error;
+  EXPECT_TRUE(continued.usable) << continued.message;
+  EXPECT_FALSE(continued.interrupted);
+  EXPECT_NEAR(continued.objective,
+              uninterrupted.objective,
+              1e-6 * uninterrupted.objective);
+}
+
 // Newton steps after every inner solve (ShootingOptions::newton_iterations):
 // the same hop, usable, with W within 1e-4 of the Gauss-Newton solve's.
 TEST(MultipleShootingTest, NewtonStepsReachTheSameHop) {
   ProblemSpec spec;
   ShootingOptions options;
+  options.method = "augmented_lagrangian";  // the Newton steps are its own
   ShootingSolution gauss_newton;
   double collocation_work = 0.0;
   SolveHopperHopByShooting(

@@ -462,6 +462,47 @@ void ExpectShootingReference(const fs::path& directory) {
                                 /*jobs=*/1,
                                 /*finer_intervals=*/{3}));
   EXPECT_NE(error.find("multiple"), std::string::npos) << error;
+
+  // After a stop request no reference starts: the one marked interrupted (a
+  // stop ended its solve) is left as it is, the others are read back. The
+  // next run solves the interrupted one again, from the start, to the same
+  // point as before.
+  const size_t stopped = refined_indices[0];
+  nlohmann::json marked = ReadJson(file_of(stopped));
+  marked["interrupted"] = true;
+  std::ofstream(file_of(stopped)) << marked.dump();
+  std::atomic<bool> stop{true};
+  ShootingOptions stopping = shooting;
+  stopping.stop_requested = &stop;
+  SpeedSweepResult not_started;
+  ASSERT_TRUE(RefineSpeedSweep(merged_dir.string(),
+                               stopping,
+                               &not_started,
+                               &error,
+                               /*progress=*/false,
+                               /*jobs=*/1,
+                               /*finer_intervals=*/{4}))
+      << error;
+  for (size_t i : refined_indices) {
+    EXPECT_EQ(not_started.references[i].reused, i != stopped);
+  }
+  EXPECT_EQ(not_started.references[stopped].message,
+            "interrupted before it started");
+  EXPECT_FALSE(not_started.references[stopped].usable);
+  EXPECT_EQ(ReadJson(file_of(stopped))["interrupted"], true);
+  SpeedSweepResult resolved;
+  ASSERT_TRUE(RefineSpeedSweep(merged_dir.string(),
+                               shooting,
+                               &resolved,
+                               &error,
+                               /*progress=*/false,
+                               /*jobs=*/1,
+                               /*finer_intervals=*/{4}))
+      << error;
+  EXPECT_FALSE(resolved.references[stopped].reused);
+  EXPECT_EQ(resolved.references[stopped].cost_of_transport,
+            chained.references[stopped].cost_of_transport);
+  EXPECT_FALSE(ReadJson(file_of(stopped)).contains("interrupted"));
 }
 
 // One test (one process, one solve of the small sweep) for all the checks.
