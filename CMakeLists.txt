@@ -119,6 +119,7 @@ add_library(ceres_gait
   ceres_gait/homotopy/homotopy_solver.cc
   ceres_gait/homotopy/homotopy_stage_record.cc
   ceres_gait/homotopy/interior_point_grid.cc
+  ceres_gait/homotopy/relaxation_stages.cc
   ceres_gait/homotopy/multi_start.cc
   ceres_gait/homotopy/interior_point_homotopy.cc
   # io/

@@ -1,8 +1,10 @@
 // The IPOPT peer of the homotopy solver (bench/ipopt_gait_solver.h): a thin
 // Ipopt::TNLP adapter over the library's GaitNlp
 // (ceres_gait/transcription/gait_nlp.h, which reads the NLP off the built
-// GaitProblem), IPOPT's options, and the epsilon-stage loop. The adapter
-// keeps the primal-dual point between stages (IPOPT's warm start).
+// GaitProblem), IPOPT's options, and the solve of one epsilon stage inside
+// the library's stage loop (ceres_gait/homotopy/relaxation_stages.h), which
+// the library's interior point runs too. The adapter keeps the primal-dual
+// point between stages (IPOPT's warm start).
 #include "bench/ipopt_gait_solver.h"
 
 #include <algorithm>
@@ -19,6 +21,7 @@
 #include "IpRegOptions.hpp"
 #include "IpSolveStatistics.hpp"
 #include "IpTNLP.hpp"
+#include "ceres_gait/homotopy/relaxation_stages.h"
 #include "ceres_gait/transcription/gait_nlp.h"
 #include "ceres_gait/transcription/problem_spec.h"
 #include "ceres_gait/transcription/trajectory.h"
@@ -299,13 +302,8 @@ void Solve(const IpoptPeerOptions& options,
            GaitProblem* problem,
            IpoptPeerSummary* summary) {
   const HomotopyOptions& homotopy = problem->spec().homotopy;
-  if (!(homotopy.initial_relaxation > 0.0) ||
-      !(homotopy.final_relaxation > 0.0) ||
-      !(homotopy.relaxation_reduction > 0.0 &&
-        homotopy.relaxation_reduction < 1.0)) {
-    summary->message = "the spec's relaxation schedule is not valid";
-    return;
-  }
+  summary->message = RelaxationScheduleError(homotopy);
+  if (!summary->message.empty()) return;
   Ipopt::SmartPtr<GaitTnlp> tnlp = new GaitTnlp(options, problem);
   std::string error;
   if (!tnlp->Build(&error)) {
@@ -334,15 +332,17 @@ void Solve(const IpoptPeerOptions& options,
     return;
   }
 
-  const std::vector<std::pair<double, double>> schedule =
-      RelaxationSchedule(homotopy, slack ? 0.0 : options.smoothing_hold);
-  for (size_t index = 0; index < schedule.size(); ++index) {
+  // The library's stages and stage loop (relaxation_stages.h), one IPOPT
+  // solve per epsilon of the schedule (IPOPT's barrier cannot carry epsilon
+  // down with it), each warm-started from the last.
+  RelaxationPlanOptions plan_options;
+  plan_options.smoothing_floor = slack ? 0.0 : options.smoothing_hold;
+  plan_options.hold_time_step_in_first_stage =
+      options.hold_time_step_in_first_stage;
+  const std::vector<RelaxationStage> plan =
+      PlanRelaxationStages(homotopy, plan_options);
+  const auto solve = [&](int index, const RelaxationStage& planned) {
     const auto stage_start = std::chrono::steady_clock::now();
-    const double relaxation = schedule[index].first;
-    problem->SetRelaxation(relaxation);
-    problem->SetSmoothing(schedule[index].second);
-    nlp->SetStage(relaxation,
-                  index == 0 && options.hold_time_step_in_first_stage);
     if (index == 1) {
       SetWarmStartOptions(options, Ipopt::GetRawPtr(app->Options()));
       SetExtraOptions(options, Ipopt::GetRawPtr(app), &error);  // they win
@@ -351,8 +351,8 @@ void Solve(const IpoptPeerOptions& options,
     status = app->OptimizeTNLP(Ipopt::GetRawPtr(tnlp));
 
     IpoptPeerStage stage;
-    stage.relaxation = relaxation;
-    stage.smoothing = slack ? 0.0 : schedule[index].second;
+    stage.relaxation = planned.relaxation;
+    stage.smoothing = slack ? 0.0 : planned.smoothing;
     stage.status = StatusName(status);
     if (Ipopt::IsValid(app->Statistics())) {
       stage.iterations = app->Statistics()->IterationCount();
@@ -364,20 +364,20 @@ void Solve(const IpoptPeerOptions& options,
         MeasureViolation(*problem, homotopy.feasibility_tolerance, &failed);
     stage.time_s = Seconds(stage_start);
     summary->stage_reports.push_back(stage);
-    summary->stages = static_cast<int>(index) + 1;
+    summary->stages = index + 1;
     char line[128];
     if (slack) {
       std::snprintf(line,
                     sizeof(line),
                     "IPOPT %s at epsilon %.1e (slack work cost)",
                     stage.status.c_str(),
-                    relaxation);
+                    planned.relaxation);
     } else {
       std::snprintf(line,
                     sizeof(line),
                     "IPOPT %s at epsilon %.1e, smoothing %.1e",
                     stage.status.c_str(),
-                    relaxation,
+                    planned.relaxation,
                     stage.smoothing);
     }
     summary->message = line;
@@ -387,13 +387,15 @@ void Solve(const IpoptPeerOptions& options,
         summary->message +=
             "; last evaluation error: " + nlp->evaluation_error();
       }
-      break;
+      return false;
     }
     if (!problem->trajectory().AllFinite()) {
       summary->message += " (non-finite point; stopped)";
-      break;
+      return false;
     }
-  }
+    return true;
+  };
+  RunRelaxationStages(plan, nlp, problem, solve);
   summary->function_evaluations = nlp->function_evaluations();
   summary->jacobian_evaluations = nlp->jacobian_evaluations();
   summary->hessian_evaluations = nlp->hessian_evaluations();
@@ -402,7 +404,7 @@ void Solve(const IpoptPeerOptions& options,
   summary->objective = problem->Objective();
   summary->max_violation = MeasureViolation(
       *problem, homotopy.feasibility_tolerance, &summary->failed_constraint);
-  const bool final_stage = summary->stages == static_cast<int>(schedule.size());
+  const bool final_stage = summary->stages == static_cast<int>(plan.size());
   summary->usable = final_stage && tnlp->finalized() && Converged(status) &&
                     summary->failed_constraint.empty() &&
                     problem->trajectory().AllFinite();

@@ -1,5 +1,6 @@
 // SolveInteriorPointHomotopy (ceres_gait/homotopy/interior_point_homotopy.h):
-// the epsilon-stage loop over the interior-point core.
+// the interior-point core run over the relaxation stages
+// (relaxation_stages.h), each warm-started from the last.
 #include "ceres_gait/homotopy/interior_point_homotopy.h"
 
 #include <algorithm>
@@ -9,6 +10,7 @@
 #include <sstream>
 #include <utility>
 
+#include "ceres_gait/homotopy/relaxation_stages.h"
 #include "ceres_gait/transcription/trajectory.h"
 
 namespace ceres_gait {
@@ -19,66 +21,12 @@ double Seconds(std::chrono::steady_clock::time_point start) {
       .count();
 }
 
-// One interior-point solve of the homotopy: its relaxation (the largest, when
-// it follows the barrier), smoothing, whether epsilon follows mu down to
-// `lowest`, whether the time step is held, and the barrier target at which
-// the solve hands over to the next stage (0: none).
-struct StagePlan {
-  double relaxation = 0.0;
-  double smoothing = 0.0;
-  bool follows_barrier = false;
-  double lowest = 0.0;
-  bool hold_time_step = false;
-  double barrier_target = 0.0;
-};
-
-// The stages: the schedule's; or, with relaxation_per_barrier kappa > 0 and
-// epsilon_0 / kappa above the barrier's floor, the first epsilon until mu =
-// epsilon_0 / kappa, one stage in which epsilon follows mu from epsilon_0
-// down, and one at the schedule's last epsilon (no iterations when the
-// barrier's stage reached it).
-std::vector<StagePlan> PlanStages(const InteriorPointHomotopyOptions& options,
-                                  const HomotopyOptions& homotopy) {
-  const std::vector<std::pair<double, double>> schedule =
-      RelaxationSchedule(homotopy, 0.0);
-  std::vector<StagePlan> plan;
-  for (size_t index = 0; index < schedule.size(); ++index) {
-    StagePlan stage;
-    stage.relaxation = schedule[index].first;
-    stage.smoothing = schedule[index].second;
-    stage.hold_time_step = index == 0 && options.hold_time_step_in_first_stage;
-    plan.push_back(stage);
-  }
-  // epsilon follows mu only where mu has room to fall: from epsilon_0 /
-  // kappa above the barrier's floor (tolerance / 10); a schedule that starts
-  // lower (a restart or continuation from epsilon = 1e-8) keeps its stages.
-  const double ratio = options.relaxation_per_barrier;
-  const double floor = options.interior_point.tolerance / 10.0;
-  if (!(ratio > 0.0) || schedule.size() < 2 ||
-      !(plan[0].relaxation / ratio > floor)) {
-    return plan;
-  }
-  plan.resize(1);
-  plan[0].barrier_target = plan[0].relaxation / ratio;
-  StagePlan follow;
-  follow.relaxation = plan[0].relaxation;
-  follow.smoothing = schedule.back().second;
-  follow.follows_barrier = true;
-  follow.lowest = schedule.back().first;
-  plan.push_back(follow);
-  StagePlan last;
-  last.relaxation = schedule.back().first;
-  last.smoothing = schedule.back().second;
-  plan.push_back(last);
-  return plan;
-}
-
 // The interior-point options of stage `index`: stage 0 at most at
 // first_stage_mu_per_relaxation epsilon_0, warm stages at
 // warm_start_mu_init, a stage that follows the barrier at relaxation /
 // relaxation_per_barrier.
 InteriorPointOptions StageOptions(const InteriorPointHomotopyOptions& options,
-                                  const StagePlan& plan,
+                                  const RelaxationStage& plan,
                                   int index) {
   InteriorPointOptions stage = options.interior_point;
   if (index > 0) {
@@ -116,34 +64,28 @@ void AddTimes(const InteriorPointSummary& stage,
   summary->factor_nonzeros = stage.factor_nonzeros;
 }
 
-// The stages of `plan`; returns the last stage's interior-point summary.
+// The stages of `plan` (RunRelaxationStages), each warm-started from the
+// last; returns the last stage's interior-point summary.
 InteriorPointSummary RunStages(const InteriorPointHomotopyOptions& options,
                                const HomotopyOptions& homotopy,
-                               const std::vector<StagePlan>& plan,
+                               const std::vector<RelaxationStage>& plan,
                                GaitNlp* nlp,
                                GaitProblem* problem,
                                InteriorPointHomotopySummary* summary) {
   PrimalDualPoint point;
   InteriorPointSummary stage_summary;
-  for (size_t index = 0; index < plan.size(); ++index) {
+  const auto solve = [&](int index, const RelaxationStage& planned) {
     const auto start = std::chrono::steady_clock::now();
-    problem->SetRelaxation(plan[index].relaxation);
-    problem->SetSmoothing(plan[index].smoothing);
-    nlp->SetStage(plan[index].relaxation, plan[index].hold_time_step);
-    if (plan[index].follows_barrier) {
-      nlp->RelaxWithBarrier(options.relaxation_per_barrier, plan[index].lowest);
-    }
     PrimalDualPoint next;
-    SolveInteriorPoint(
-        StageOptions(options, plan[index], static_cast<int>(index)),
-        nlp,
-        index == 0 ? nullptr : &point,
-        &next,
-        &stage_summary);
+    SolveInteriorPoint(StageOptions(options, planned, index),
+                       nlp,
+                       index == 0 ? nullptr : &point,
+                       &next,
+                       &stage_summary);
     AddTimes(stage_summary, summary);
     InteriorPointHomotopyStage stage;
     stage.relaxation = nlp->relaxation();
-    stage.follows_barrier = plan[index].follows_barrier;
+    stage.follows_barrier = planned.follows_barrier;
     stage.termination = stage_summary.termination;
     stage.iterations = stage_summary.iterations;
     stage.objective = problem->Objective();
@@ -153,24 +95,26 @@ InteriorPointSummary RunStages(const InteriorPointHomotopyOptions& options,
     stage.kkt_error = stage_summary.kkt_error;
     stage.time_s = Seconds(start);
     summary->stage_reports.push_back(stage);
-    summary->stages = static_cast<int>(index) + 1;
+    summary->stages = index + 1;
     if (options.verbose)
       std::printf("%s\n", stage_summary.BriefReport().c_str());
     if (next.x.empty() || !problem->trajectory().AllFinite()) {
       summary->no_finite_point = true;
       summary->message = "stage " + std::to_string(index) + ": " +
                          stage_summary.message + " (no finite point; stopped)";
-      break;
+      return false;
     }
     if ((options.on_stage && !options.on_stage(stage)) ||
         stage_summary.termination == InteriorPointTermination::kInterrupted) {
       summary->interrupted = true;
       summary->message =
           "interrupted after stage " + std::to_string(index) + " (stopped)";
-      break;
+      return false;
     }
     point = std::move(next);
-  }
+    return true;
+  };
+  RunRelaxationStages(plan, nlp, problem, solve);
   return stage_summary;
 }
 
@@ -189,11 +133,9 @@ void SolveInteriorPointHomotopy(const InteriorPointHomotopyOptions& options,
                                 InteriorPointHomotopySummary* summary) {
   const auto start = std::chrono::steady_clock::now();
   *summary = InteriorPointHomotopySummary();
-  if (!(homotopy.initial_relaxation > 0.0) ||
-      !(homotopy.final_relaxation > 0.0) ||
-      !(homotopy.relaxation_reduction > 0.0 &&
-        homotopy.relaxation_reduction < 1.0)) {
-    summary->message = "the spec's relaxation schedule is not valid";
+  const std::string schedule_error = RelaxationScheduleError(homotopy);
+  if (!schedule_error.empty()) {
+    summary->message = schedule_error;
     return;
   }
   if (!(std::isfinite(options.relaxation_per_barrier) &&
@@ -217,7 +159,14 @@ void SolveInteriorPointHomotopy(const InteriorPointHomotopyOptions& options,
   }
   summary->num_variables = nlp.num_variables();
   summary->num_rows = nlp.num_rows();
-  const std::vector<StagePlan> plan = PlanStages(options, homotopy);
+  RelaxationPlanOptions plan_options;
+  plan_options.hold_time_step_in_first_stage =
+      options.hold_time_step_in_first_stage;
+  plan_options.relaxation_per_barrier = options.relaxation_per_barrier;
+  // The barrier's floor (InteriorPoint's: tolerance / 10).
+  plan_options.barrier_floor = options.interior_point.tolerance / 10.0;
+  const std::vector<RelaxationStage> plan =
+      PlanRelaxationStages(homotopy, plan_options);
   const InteriorPointSummary last =
       RunStages(options, homotopy, plan, &nlp, problem, summary);
   summary->objective = problem->Objective();
