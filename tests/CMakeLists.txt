@@ -124,6 +124,8 @@ if(CERES_GAIT_PYTHON)
     COMMAND ${CERES_GAIT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/plot_active_hopper_test.py)
   add_test(NAME plot_biped_test
     COMMAND ${CERES_GAIT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/plot_biped_test.py)
+  set_tests_properties(plot_biped_test PROPERTIES
+    ENVIRONMENT "CERES_GAIT_BINARY=$<TARGET_FILE:ceres_gait_cli>")
   add_test(NAME plot_quadruped_test
     COMMAND ${CERES_GAIT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/plot_quadruped_test.py)
   set_tests_properties(plot_quadruped_test PROPERTIES

@@ -1,3 +1,6 @@
+// `ceres_gait plot`: which script draws a result directory (a speed or apex
+// sweep, a comparison, a gait of a legged model, the hopper's trajectories),
+// where the scripts and the interpreter are, and running them.
 #include "apps/ceres_gait/plot_command.h"
 
 #include <sys/wait.h>
@@ -6,6 +9,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "nlohmann/json.hpp"
@@ -44,6 +48,24 @@ bool ReadJson(const std::string& path,
     return false;
   }
   return true;
+}
+
+// The gait script (stick figures, forces, an animation) that draws a
+// legged model's result; "" for a model without one (the hopper: its
+// trajectories). The one place `plot` reads a model's name.
+std::string GaitScriptOf(const nlohmann::json& result) {
+  static const std::map<std::string, std::string> kGaitScripts = {
+      {"planar_biped", "plot_biped.py"},
+      {"planar_quadruped", "plot_quadruped.py"},
+  };
+  if (!result.is_object()) return "";
+  const nlohmann::json model = result.value("model", nlohmann::json());
+  if (!model.is_object() || !model.contains("name") ||
+      !model["name"].is_string()) {
+    return "";
+  }
+  const auto found = kGaitScripts.find(model["name"].get<std::string>());
+  return found == kGaitScripts.end() ? "" : found->second;
 }
 
 }  // namespace
@@ -93,18 +115,10 @@ bool PlotCommandFor(const std::string& directory,
     return true;
   }
   if (ReadJson(directory + "/result.json", &document, &exists, error)) {
-    const bool half_stride = document.contains("problem") &&
-                             document["problem"].is_object() &&
-                             document["problem"].contains("half_stride");
-    const bool quadruped =
-        document.contains("model") && document["model"].is_object() &&
-        document["model"].contains("name") &&
-        document["model"]["name"] == nlohmann::json("planar_quadruped");
-    if (half_stride || quadruped) {
+    const std::string gait_script = GaitScriptOf(document);
+    if (!gait_script.empty()) {
       // Two runs of the gait script: a shell runs them in turn and fails
       // with the first.
-      const std::string gait_script =
-          quadruped ? "plot_quadruped.py" : "plot_biped.py";
       *command = {"/bin/sh",
                   "-c",
                   "\"$0\" \"$1\"/$3 gait \"$2\" \"$2\" && "

@@ -14,6 +14,7 @@ import json
 import math
 import os
 import shutil
+import subprocess
 import sys
 import tempfile
 import unittest
@@ -59,12 +60,6 @@ def write_result(directory, speed, label):
     os.makedirs(directory, exist_ok=True)
     with open(os.path.join(directory, "result.json"), "w") as f:
         json.dump(root, f)
-
-
-
-
-
-
 
 
 def run_script(*args):
@@ -133,6 +128,30 @@ class PlotBipedTest(unittest.TestCase):
         for j in range(KNOTS - 1):
             self.assertEqual(left[KNOTS - 1 + j], right[j])
             self.assertEqual(right[KNOTS - 1 + j], left[j])
+
+    def test_ceres_gait_plot_draws_a_full_stride_biped(self):
+        # `ceres_gait plot DIR` ($CERES_GAIT_BINARY, set by ctest) picks
+        # the script by the result's model, so a full-stride biped result
+        # is drawn by this script as a half stride is (it went to the
+        # hopper's script, which refused it).
+        binary = os.environ.get("CERES_GAIT_BINARY", "")
+        if not binary:
+            self.skipTest("CERES_GAIT_BINARY is not set")
+        directory = os.path.join(self.tmp, "full_stride")
+        write_result(directory, 0.3, "walking")
+        path = os.path.join(directory, "result.json")
+        with open(path) as f:
+            root = json.load(f)
+        root["problem"] = {"name": "biped_full", "full_stride": {"speed": 0.3}}
+        with open(path, "w") as f:
+            json.dump(root, f)
+        env = dict(os.environ, CERES_GAIT_SCRIPTS_DIR=os.path.dirname(SCRIPT))
+        run = subprocess.run([binary, "plot", directory], capture_output=True,
+                             text=True, timeout=300, env=env)
+        self.assertEqual(run.returncode, 0, run.stderr)
+        for name in ("fig6_stick_figures.png", "fig7_vertical_forces.svg",
+                     "animation.gif"):
+            self.assertIn(os.path.join(directory, name), run.stdout.split())
 
     def test_missing_result_directory(self):
         result = run_script("gait", self.out,
