@@ -101,6 +101,7 @@
 #include "bench/time_limited_call.h"
 #include "ceres_gait/homotopy/homotopy_solver.h"
 #include "ceres_gait/homotopy/interior_point_homotopy.h"
+#include "ceres_gait/numerics/number_text.h"
 #include "ceres_gait/transcription/builtin_problems.h"
 #include "ceres_gait/transcription/gait_problem.h"
 #include "ceres_gait/transcription/problem_spec.h"
@@ -239,6 +240,9 @@ DEFINE_string(json,
 
 namespace {
 
+using ceres_gait::ShowNumber;
+using ceres_gait::SplitCommas;
+
 constexpr int kUsageError = 2;
 
 const std::vector<std::string>& BenchFlags() {
@@ -348,20 +352,6 @@ void CheckArguments(int argc, char** argv) {
   }
 }
 
-std::vector<std::string> SplitCommas(const std::string& text) {
-  std::vector<std::string> items;
-  std::stringstream stream(text);
-  std::string item;
-  while (std::getline(stream, item, ',')) items.push_back(item);
-  return items;
-}
-
-std::string Show(double value) {
-  std::ostringstream out;
-  out << value;
-  return out.str();
-}
-
 // The positive numbers of a comma-separated flag value.
 std::vector<double> PositiveNumbers(const std::string& flag,
                                     const std::string& text) {
@@ -384,8 +374,9 @@ std::vector<double> TimeSteps(double duration) {
   for (double h : steps) {
     const double rounded = std::round(duration / h);
     if (rounded < 1.0 || std::abs(duration - h * rounded) > 1e-9 * duration) {
-      UsageError("--time_steps: h = " + Show(h) + " does not divide the " +
-                 "duration T = " + Show(duration));
+      UsageError("--time_steps: h = " + ShowNumber(h) +
+                 " does not divide the " +
+                 "duration T = " + ShowNumber(duration));
     }
   }
   return steps;
@@ -725,7 +716,8 @@ Run SolveWithinTimeLimit(const Case& c) {
   Figures& f = run.figures;
   if (outcome == ceres_gait::TimeLimitedOutcome::kTimedOut) {
     f.stopped = true;
-    f.message = "stopped at the time limit (" + Show(FLAGS_time_limit) + " s)";
+    f.message =
+        "stopped at the time limit (" + ShowNumber(FLAGS_time_limit) + " s)";
     return run;
   }
   if (outcome == ceres_gait::TimeLimitedOutcome::kFailed) {
@@ -951,7 +943,7 @@ void PrintRow(const Row& row) {
       row.median_cpu_s);
   if (f.stopped) {
     std::printf("       (stopped at the time limit: more than %s s)\n",
-                Show(FLAGS_time_limit).c_str());
+                ShowNumber(FLAGS_time_limit).c_str());
   }
   if (std::isfinite(f.callbacks_s)) {
     std::printf("       (IPOPT callbacks: %s of the median run)\n",

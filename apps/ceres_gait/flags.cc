@@ -7,6 +7,7 @@
 #include "apps/ceres_gait/commands.h"
 #include "apps/ceres_gait/interrupt.h"
 #include "ceres_gait/io/input_limits.h"
+#include "ceres_gait/numerics/number_text.h"
 #include "ceres_gait/studies/speed_sweep.h"
 #include "ceres_gait/transcription/builtin_problems.h"
 #include "ceres_gait/transcription/loss_functions.h"
@@ -229,20 +230,6 @@ const char* ImpliedValue(const std::string& name) {
   return name == "verbose" ? "1" : nullptr;
 }
 
-std::vector<std::string> SplitCommas(const std::string& text) {
-  std::vector<std::string> items;
-  std::stringstream stream(text);
-  std::string item;
-  while (std::getline(stream, item, ',')) items.push_back(item);
-  return items;
-}
-
-std::string Show(double value) {
-  std::ostringstream out;
-  out << value;
-  return out.str();
-}
-
 // Splits --name[=value] (or --noname for a bool) into the flag's name and
 // value. False with *error for a flag of no command or a missing value.
 bool SplitFlag(const std::string& arg,
@@ -325,12 +312,12 @@ bool ApplyProblemFlags(const std::set<std::string>& set_flags,
     (*problem)["scheme"] = FLAGS_scheme;
   }
   if (given("h") && !(FLAGS_h > 0.0 && std::isfinite(FLAGS_h))) {
-    *error = "--h=" + Show(FLAGS_h) + ": the time step must be > 0";
+    *error = "--h=" + ShowNumber(FLAGS_h) + ": the time step must be > 0";
     return false;
   }
   if (given("duration") &&
       !(FLAGS_duration > 0.0 && std::isfinite(FLAGS_duration))) {
-    *error = "--duration=" + Show(FLAGS_duration) + ": must be > 0";
+    *error = "--duration=" + ShowNumber(FLAGS_duration) + ": must be > 0";
     return false;
   }
   if (given("knots") && FLAGS_knots < 2) {
@@ -372,7 +359,8 @@ bool ApplyProblemFlags(const std::set<std::string>& set_flags,
   }
   if (given("apex_height")) {
     if (!(FLAGS_apex_height > 0.0 && std::isfinite(FLAGS_apex_height))) {
-      *error = "--apex_height=" + Show(FLAGS_apex_height) + ": must be > 0";
+      *error =
+          "--apex_height=" + ShowNumber(FLAGS_apex_height) + ": must be > 0";
       return false;
     }
     (*problem)["initial_state"]["q"]["y"] = FLAGS_apex_height;
@@ -386,7 +374,7 @@ bool ApplyProblemFlags(const std::set<std::string>& set_flags,
   }
   if (given("speed")) {
     if (!(FLAGS_speed > 0.0 && std::isfinite(FLAGS_speed))) {
-      *error = "--speed=" + Show(FLAGS_speed) + ": must be > 0";
+      *error = "--speed=" + ShowNumber(FLAGS_speed) + ": must be > 0";
       return false;
     }
     const char* stride = problem->contains("half_stride")   ? "half_stride"
@@ -587,8 +575,9 @@ bool ShootingFlags(ShootingOptions* options, std::string* error) {
   }
   if (!(FLAGS_finer_grid_smoothing > 0.0) ||
       !std::isfinite(FLAGS_finer_grid_smoothing)) {
-    *error = "--finer_grid_smoothing=" + Show(FLAGS_finer_grid_smoothing) +
-             ": must be a finite width > 0";
+    *error =
+        "--finer_grid_smoothing=" + ShowNumber(FLAGS_finer_grid_smoothing) +
+        ": must be a finite width > 0";
     return false;
   }
   if (FLAGS_newton_iterations < 0) {
@@ -603,7 +592,7 @@ bool ShootingFlags(ShootingOptions* options, std::string* error) {
   }
   if (!(FLAGS_min_phase_duration > 0.0) ||
       !std::isfinite(FLAGS_min_phase_duration)) {
-    *error = "--min_phase_duration=" + Show(FLAGS_min_phase_duration) +
+    *error = "--min_phase_duration=" + ShowNumber(FLAGS_min_phase_duration) +
              ": must be a finite duration > 0";
     return false;
   }

@@ -6,6 +6,8 @@
 #include <sstream>
 #include <utility>
 
+#include "ceres_gait/numerics/number_text.h"
+
 namespace ceres_gait {
 namespace {
 
@@ -21,12 +23,6 @@ constexpr std::array<std::pair<ResidualGroup, const char*>, 7> kGroupNames = {{
 
 constexpr std::array<const char*, 6> kLossNames = {
     "trivial", "huber", "soft_l1", "cauchy", "arctan", "tukey"};
-
-std::string Show(double value) {
-  std::ostringstream out;
-  out << value;
-  return out.str();
-}
 
 }  // namespace
 
@@ -71,7 +67,7 @@ bool LossSpec::IsValid(std::string* error) const {
     return false;
   }
   if (!(scale > 0.0) || !std::isfinite(scale)) {
-    *error = "scale " + Show(scale) + ": must be a finite number > 0";
+    *error = "scale " + ShowNumber(scale) + ": must be a finite number > 0";
     return false;
   }
   return true;

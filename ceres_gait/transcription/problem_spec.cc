@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "ceres_gait/models/model_catalog.h"
+#include "ceres_gait/numerics/number_text.h"
 #include "ceres_gait/transcription/generic_guess.h"
 #include "ceres_gait/transcription/problem_document.h"
 #include "nlohmann/json.hpp"
@@ -32,12 +33,6 @@ class ErrorSink {
   std::string source_;
   std::string message_;
 };
-
-std::string Show(double value) {
-  std::ostringstream out;
-  out << value;
-  return out.str();
-}
 
 bool CheckKeys(const json& object,
                const std::string& path,
@@ -76,7 +71,8 @@ bool ReadInteger(const json& value,
   const double wide = value.get<double>();
   if (wide < std::numeric_limits<int>::min() ||
       wide > std::numeric_limits<int>::max()) {
-    return errors->Fail(path, Show(wide) + ": out of range of an integer");
+    return errors->Fail(path,
+                        ShowNumber(wide) + ": out of range of an integer");
   }
   *out = value.get<int>();
   return true;
@@ -197,7 +193,7 @@ bool ReadStrideSpeed(const json& root,
   if (!stride.contains("speed")) return errors->Fail(field, "missing");
   if (!ReadNumber(stride["speed"], field, &spec->speed, errors)) return false;
   if (!(spec->speed > 0.0)) {
-    return errors->Fail(field, Show(spec->speed) + ": must be > 0");
+    return errors->Fail(field, ShowNumber(spec->speed) + ": must be > 0");
   }
   return true;
 }
@@ -255,8 +251,9 @@ bool ParseGaitFields(const json& root,
         return false;
       }
       if (!(lower < upper)) {
-        return errors->Fail(
-            field, "lower " + Show(lower) + " must be < upper " + Show(upper));
+        return errors->Fail(field,
+                            "lower " + ShowNumber(lower) + " must be < upper " +
+                                ShowNumber(upper));
       }
       spec->coordinate_limits[item.key()] = {lower, upper};
     }
@@ -394,7 +391,7 @@ bool ParseTracking(const json& list,
       }
       if (!(measurement.sigma > 0.0) || !std::isfinite(measurement.sigma)) {
         return errors->Fail(path + ".sigma",
-                            Show(measurement.sigma) + ": must be > 0");
+                            ShowNumber(measurement.sigma) + ": must be > 0");
       }
     }
     spec->tracking.push_back(measurement);
@@ -459,9 +456,10 @@ bool ParseTime(const json& object, ProblemSpec* spec, ErrorSink* errors) {
       return false;
     }
     if (!(spec->h_min > 0.0 && spec->h_min < spec->h_max)) {
-      return errors->Fail(
-          "time.h_min",
-          Show(spec->h_min) + ": must be > 0 and < h_max " + Show(spec->h_max));
+      return errors->Fail("time.h_min",
+                          ShowNumber(spec->h_min) +
+                              ": must be > 0 and < h_max " +
+                              ShowNumber(spec->h_max));
     }
   } else if (object.contains("h_min") || object.contains("h_max")) {
     return errors->Fail("time", "h_min and h_max need \"free\": true");
@@ -482,11 +480,11 @@ bool ParseTime(const json& object, ProblemSpec* spec, ErrorSink* errors) {
     return false;
   }
   if (has_h && !(spec->h > 0.0)) {
-    return errors->Fail("time.h", Show(spec->h) + ": must be > 0");
+    return errors->Fail("time.h", ShowNumber(spec->h) + ": must be > 0");
   }
   if (has_duration && !(spec->duration > 0.0)) {
     return errors->Fail("time.duration",
-                        Show(spec->duration) + ": must be > 0");
+                        ShowNumber(spec->duration) + ": must be > 0");
   }
   if (has_knots && spec->knots < 2) {
     return errors->Fail("time.knots",
@@ -502,8 +500,8 @@ bool ParseTime(const json& object, ProblemSpec* spec, ErrorSink* errors) {
         rounded < 1.0) {
       return errors->Fail(
           "time",
-          "duration " + Show(spec->duration) +
-              " is not a whole number of steps h = " + Show(spec->h));
+          "duration " + ShowNumber(spec->duration) +
+              " is not a whole number of steps h = " + ShowNumber(spec->h));
     }
     if (rounded > 1e7) {
       return errors->Fail("time", "more than 1e7 knots");
@@ -516,15 +514,15 @@ bool ParseTime(const json& object, ProblemSpec* spec, ErrorSink* errors) {
   } else if (std::abs(spec->duration - spec->h * (spec->knots - 1)) >
              1e-9 * spec->duration) {
     return errors->Fail("time",
-                        "inconsistent: duration " + Show(spec->duration) +
-                            " != h " + Show(spec->h) + " * (knots " +
+                        "inconsistent: duration " + ShowNumber(spec->duration) +
+                            " != h " + ShowNumber(spec->h) + " * (knots " +
                             std::to_string(spec->knots) + " - 1)");
   }
   if (spec->free_time_step &&
       !(spec->h >= spec->h_min && spec->h <= spec->h_max)) {
     return errors->Fail(
         "time.h",
-        Show(spec->h) + ": the initial step must lie in [h_min, h_max]");
+        ShowNumber(spec->h) + ": the initial step must lie in [h_min, h_max]");
   }
   return true;
 }
@@ -802,8 +800,8 @@ bool SetTimeStep(double h, ProblemSpec* spec, std::string* error) {
   const double rounded = std::round(intervals);
   if (!(h > 0.0) || !std::isfinite(intervals) || rounded < 1.0 ||
       std::abs(intervals - rounded) > 1e-6 * std::max(1.0, intervals)) {
-    *error = "h = " + Show(h) + " does not divide the duration " +
-             Show(spec->duration) + " into whole steps";
+    *error = "h = " + ShowNumber(h) + " does not divide the duration " +
+             ShowNumber(spec->duration) + " into whole steps";
     return false;
   }
   spec->h = h;
