@@ -14,7 +14,6 @@ import json
 import math
 import os
 import shutil
-import subprocess
 import sys
 import tempfile
 import unittest
@@ -134,9 +133,6 @@ class PlotBipedTest(unittest.TestCase):
         # the script by the result's model, so a full-stride biped result
         # is drawn by this script as a half stride is (it went to the
         # hopper's script, which refused it).
-        binary = os.environ.get("CERES_GAIT_BINARY", "")
-        if not binary:
-            self.skipTest("CERES_GAIT_BINARY is not set")
         directory = os.path.join(self.tmp, "full_stride")
         write_result(directory, 0.3, "walking")
         path = os.path.join(directory, "result.json")
@@ -145,9 +141,10 @@ class PlotBipedTest(unittest.TestCase):
         root["problem"] = {"name": "biped_full", "full_stride": {"speed": 0.3}}
         with open(path, "w") as f:
             json.dump(root, f)
-        env = dict(os.environ, CERES_GAIT_SCRIPTS_DIR=os.path.dirname(SCRIPT))
-        run = subprocess.run([binary, "plot", directory], capture_output=True,
-                             text=True, timeout=300, env=env)
+        run = plot_test_support.run_ceres_gait_plot(directory,
+                                                    os.path.dirname(SCRIPT))
+        if run is None:
+            self.skipTest("CERES_GAIT_BINARY is not set")
         self.assertEqual(run.returncode, 0, run.stderr)
         for name in ("fig6_stick_figures.png", "fig7_vertical_forces.svg",
                      "animation.gif"):

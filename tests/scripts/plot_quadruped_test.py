@@ -16,7 +16,6 @@ Run with
 import json
 import os
 import shutil
-import subprocess
 import sys
 import tempfile
 import unittest
@@ -144,14 +143,12 @@ class PlotQuadrupedTest(unittest.TestCase):
         # `ceres_gait plot DIR` ($CERES_GAIT_BINARY, set by ctest) picks
         # the script by the result's model; a model name that is not a
         # string falls through to the generic plot's one-line error.
-        binary = os.environ.get("CERES_GAIT_BINARY", "")
-        if not binary:
-            self.skipTest("CERES_GAIT_BINARY is not set")
         directory = os.path.join(self.tmp, "dispatch")
         write_result(directory, 1.5, "trot")
-        env = dict(os.environ, CERES_GAIT_SCRIPTS_DIR=os.path.dirname(SCRIPT))
-        run = subprocess.run([binary, "plot", directory], capture_output=True,
-                             text=True, timeout=300, env=env)
+        scripts = os.path.dirname(SCRIPT)
+        run = plot_test_support.run_ceres_gait_plot(directory, scripts)
+        if run is None:
+            self.skipTest("CERES_GAIT_BINARY is not set")
         self.assertEqual(run.returncode, 0, run.stderr)
         for name in ("quadruped_stick_figures.png", "quadruped_footfalls.svg",
                      "animation.gif"):
@@ -162,8 +159,7 @@ class PlotQuadrupedTest(unittest.TestCase):
         root["model"]["name"] = 7
         with open(path, "w") as f:
             json.dump(root, f)
-        run = subprocess.run([binary, "plot", directory], capture_output=True,
-                             text=True, timeout=300, env=env)
+        run = plot_test_support.run_ceres_gait_plot(directory, scripts)
         self.assertEqual(run.returncode, 2, run.stderr)
         self.assertEqual(len(run.stderr.strip().splitlines()), 1, run.stderr)
 

@@ -1,7 +1,7 @@
 """Helpers shared by the tests of the plotting scripts: running a script as
-a subprocess with a private matplotlib configuration, reading a PNG's size
-from its header, and loading a script as a module without writing bytecode
-next to it."""
+a subprocess with a private matplotlib configuration, running `ceres_gait
+plot` on a directory, reading a PNG's size from its header, and loading a
+script as a module without writing bytecode next to it."""
 
 import importlib.util
 import os
@@ -24,6 +24,18 @@ def run_script(script, *args):
         return subprocess.run([PYTHON, script] + list(args),
                               capture_output=True, text=True, timeout=300,
                               env=env)
+
+
+def run_ceres_gait_plot(directory, scripts_dir):
+    """`ceres_gait plot directory` ($CERES_GAIT_BINARY, as ctest sets it)
+    with the scripts of `scripts_dir`; the CompletedProcess (text), or None
+    when $CERES_GAIT_BINARY is not set."""
+    binary = os.environ.get("CERES_GAIT_BINARY", "")
+    if not binary:
+        return None
+    env = dict(os.environ, CERES_GAIT_SCRIPTS_DIR=scripts_dir)
+    return subprocess.run([binary, "plot", directory], capture_output=True,
+                          text=True, timeout=300, env=env)
 
 
 def png_size(path):
