@@ -127,12 +127,15 @@ std::vector<SweepReferenceGrid> ReferenceGrids(
 // lower bound of a phase's duration (ShootingOptions::min_phase_duration;
 // the default when not recorded), from
 // the same collocation result (reference->refined) and with the same
-// prescribed sequence (reference->sequence_from). A refinement that does
-// not record its sequence is solved again.
-EarlierReference ReadEarlierReference(const std::string& directory,
-                                      const ShootingOptions& options,
-                                      const std::vector<int>& chain,
-                                      SpeedSweepReference* reference) {
+// prescribed sequence (reference->sequence_from), by the same optimiser
+// (ShootingOptions::method; the augmented Lagrangian when not recorded) and
+// not interrupted. A refinement that does not record its sequence is solved
+// again, and so is one whose fields have the wrong JSON type
+// (ReadEarlierReference).
+EarlierReference ReadEarlierReferenceFields(const std::string& directory,
+                                            const ShootingOptions& options,
+                                            const std::vector<int>& chain,
+                                            SpeedSweepReference* reference) {
   std::ifstream file(directory + "/result.json");
   if (!file) return EarlierReference::kNone;
   const nlohmann::json result = nlohmann::json::parse(file, nullptr, false);
@@ -229,6 +232,27 @@ EarlierReference ReadEarlierReference(const std::string& directory,
       shooting.value("min_phase_duration", options.min_phase_duration));
   reference->reused = true;
   return EarlierReference::kComplete;
+}
+
+// ReadEarlierReferenceFields; kNone for a result.json whose fields have
+// another JSON type than they should (a file edited by hand, say).
+EarlierReference ReadEarlierReference(const std::string& directory,
+                                      const ShootingOptions& options,
+                                      const std::vector<int>& chain,
+                                      SpeedSweepReference* reference) {
+  try {
+    return ReadEarlierReferenceFields(directory, options, chain, reference);
+  } catch (const nlohmann::json::exception&) {
+    // What the caller set; nothing read from the file.
+    SpeedSweepReference fresh;
+    fresh.speed = reference->speed;
+    fresh.gait = reference->gait;
+    fresh.directory = reference->directory;
+    fresh.refined = reference->refined;
+    fresh.sequence_from = reference->sequence_from;
+    *reference = fresh;
+    return EarlierReference::kNone;
+  }
 }
 
 // The sequence RefineCollocationResult is given for `reference`: empty for

@@ -503,6 +503,24 @@ void ExpectShootingReference(const fs::path& directory) {
   EXPECT_EQ(resolved.references[stopped].cost_of_transport,
             chained.references[stopped].cost_of_transport);
   EXPECT_FALSE(ReadJson(file_of(stopped)).contains("interrupted"));
+  // A saved reference whose fields have the wrong JSON type is solved again
+  // (nlohmann's type errors are not thrown out of the sweep).
+  nlohmann::json mistyped = ReadJson(file_of(stopped));
+  mistyped["interrupted"] = "no";
+  mistyped["shooting"]["substeps"] = "eight";
+  std::ofstream(file_of(stopped)) << mistyped.dump();
+  SpeedSweepResult retyped;
+  ASSERT_TRUE(RefineSpeedSweep(merged_dir.string(),
+                               shooting,
+                               &retyped,
+                               &error,
+                               /*progress=*/false,
+                               /*jobs=*/1,
+                               /*finer_intervals=*/{4}))
+      << error;
+  EXPECT_FALSE(retyped.references[stopped].reused);
+  EXPECT_EQ(retyped.references[stopped].cost_of_transport,
+            chained.references[stopped].cost_of_transport);
 }
 
 // One test (one process, one solve of the small sweep) for all the checks.
