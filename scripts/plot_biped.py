@@ -216,6 +216,36 @@ def save(figure, out_dir, base):
     return written
 
 
+def write_animation(path, figure, t, draw_frame):
+    """Writes the looping GIF at `path` of draw_frame(k) for every knot k of
+    the stride but the last, each frame's artists (draw_frame's return)
+    removed before the next is drawn, at one normalised time unit
+    sqrt(l0/g) per second (1 / h frames per second, at most 50); closes
+    `figure` and returns [path]."""
+    from matplotlib.animation import FuncAnimation, PillowWriter
+
+    drawn = []
+
+    def frame(k):
+        for artist in drawn:
+            artist.remove()
+        drawn.clear()
+        drawn.extend(draw_frame(k))
+        return drawn
+
+    n = len(t)
+    step = float(np.median(np.diff(t))) if n > 1 else 1.0
+    fps = max(1, min(50, int(round(1.0 / max(step, 1e-3)))))
+    animation = FuncAnimation(figure, frame, frames=range(n - 1),
+                              blit=False)
+    directory_name = os.path.dirname(path)
+    if directory_name:
+        os.makedirs(directory_name, exist_ok=True)
+    animation.save(path, writer=PillowWriter(fps=fps), dpi=80)
+    plt.close(figure)
+    return [path]
+
+
 def plot_gaits(out_dir, directories):
     gaits = [read_gait(d) for d in directories]
     figure, axes = plt.subplots(len(gaits), 1,
@@ -236,12 +266,9 @@ def plot_gaits(out_dir, directories):
 def animate_gait(path, directory):
     """Writes the full stride of the result in `directory` as a looping GIF
     at `path`; returns [path]."""
-    from matplotlib.animation import FuncAnimation, PillowWriter
-
     gait = read_gait(directory)
     q = gait["q"]
     t = gait["t"]
-    n = len(t)
     figure, axis = plt.subplots(figsize=(6.4, 3.2))
     reach = 1.3
     axis.set_xlim(float(np.nanmin(q["x"])) - reach,
@@ -253,26 +280,12 @@ def animate_gait(path, directory):
     axis.set_xlabel("x [l0]")
     axis.set_title(title(gait), fontsize=9)
     clock = axis.text(0.02, 0.92, "", transform=axis.transAxes, fontsize=8)
-    drawn = []
 
-    def frame(k):
-        for artist in drawn:
-            artist.remove()
-        drawn.clear()
-        drawn.extend(draw_posture(axis, gait, k))
+    def draw_frame(k):
         clock.set_text(f"t = {t[k] - t[0]:.2f}")
-        return drawn + [clock]
+        return draw_posture(axis, gait, k)
 
-    step = float(np.median(np.diff(t))) if n > 1 else 1.0
-    fps = max(1, min(50, int(round(1.0 / max(step, 1e-3)))))
-    animation = FuncAnimation(figure, frame, frames=range(n - 1),
-                              blit=False)
-    directory_name = os.path.dirname(path)
-    if directory_name:
-        os.makedirs(directory_name, exist_ok=True)
-    animation.save(path, writer=PillowWriter(fps=fps), dpi=80)
-    plt.close(figure)
-    return [path]
+    return write_animation(path, figure, t, draw_frame)
 
 
 def main(argv):

@@ -51,7 +51,8 @@ if HERE not in sys.path:
 _dont_write_bytecode = sys.dont_write_bytecode
 sys.dont_write_bytecode = True
 try:
-    from plot_biped import CONTACT_THRESHOLD, save, title  # noqa: E402
+    from plot_biped import (  # noqa: E402
+        CONTACT_THRESHOLD, save, title, write_animation)
     from result_files import (  # noqa: E402
         ArgumentParser, InputError, check_trajectory_lengths, is_number,
         load_result, require_trajectory_keys, run_reporting_errors,
@@ -262,8 +263,6 @@ def plot_gaits(out_dir, directories):
 def animate_gait(path, directory):
     """Writes the full stride of the result in `directory` as a looping GIF
     at `path`; returns [path]."""
-    from matplotlib.animation import FuncAnimation, PillowWriter
-
     gait = read_gait(directory)
     q, t = gait["q"], gait["t"]
     figure, axis = plt.subplots(figsize=(7.2, 3.0))
@@ -275,24 +274,8 @@ def animate_gait(path, directory):
     axis.axhline(0.0, color="0.3", linewidth=1.0)
     axis.set_xlabel("x [l0]")
     axis.set_title(title(gait), fontsize=9)
-    drawn = []
-
-    def frame(k):
-        for artist in drawn:
-            artist.remove()
-        drawn.clear()
-        drawn.extend(draw_posture(axis, gait, k))
-        return drawn
-
-    step = float(np.median(np.diff(t)))
-    fps = max(1, min(50, int(round(1.0 / max(step, 1e-3)))))
-    animation = FuncAnimation(figure, frame, frames=range(len(t) - 1),
-                              blit=False)
-    if os.path.dirname(path):
-        os.makedirs(os.path.dirname(path), exist_ok=True)
-    animation.save(path, writer=PillowWriter(fps=fps), dpi=80)
-    plt.close(figure)
-    return [path]
+    return write_animation(path, figure, t,
+                           lambda k: draw_posture(axis, gait, k))
 
 
 def main(argv):

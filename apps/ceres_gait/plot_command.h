@@ -6,8 +6,8 @@
 //   DIR/result.json of the quadruped    plot_quadruped.py gait DIR DIR and
 //                                       plot_quadruped.py animate
 //                                       DIR/animation.gif DIR
-//   DIR/result.json of a half stride    plot_biped.py gait DIR DIR and
-//   (the biped's)                       plot_biped.py animate
+//   DIR/result.json of the biped        plot_biped.py gait DIR DIR and
+//   (half or full stride)               plot_biped.py animate
 //                                       DIR/animation.gif DIR
 //   DIR/result.json otherwise           plot_active_hopper.py trajectories
 //                                       DIR/trajectory DIR
