@@ -397,15 +397,19 @@ void ExpectShootingReference(const fs::path& directory) {
   // continued from its saved solution (not solved again), so its first grid
   // is the one read back; a second run reads the whole chain back. A grid
   // that is not a multiple of the one before is refused.
+  // The merged sweep's references on 2 and then 4 intervals, one at a time.
+  const auto refine_on_two_grids = [&](const ShootingOptions& options,
+                                       SpeedSweepResult* refined_again) {
+    return RefineSpeedSweep(merged_dir.string(),
+                            options,
+                            refined_again,
+                            &error,
+                            /*progress=*/false,
+                            /*jobs=*/1,
+                            /*finer_intervals=*/{4});
+  };
   SpeedSweepResult chained;
-  ASSERT_TRUE(RefineSpeedSweep(merged_dir.string(),
-                               shooting,
-                               &chained,
-                               &error,
-                               /*progress=*/false,
-                               /*jobs=*/1,
-                               /*finer_intervals=*/{4}))
-      << error;
+  ASSERT_TRUE(refine_on_two_grids(shooting, &chained)) << error;
   ASSERT_EQ(chained.references.size(), num_references);
   for (size_t i : refined_indices) {
     const SpeedSweepReference& reference = chained.references[i];
@@ -427,14 +431,7 @@ void ExpectShootingReference(const fs::path& directory) {
   const std::string table = SpeedSweepTable(chained);
   EXPECT_NE(table.find("grids of v "), std::string::npos) << table;
   SpeedSweepResult chained_again;
-  ASSERT_TRUE(RefineSpeedSweep(merged_dir.string(),
-                               shooting,
-                               &chained_again,
-                               &error,
-                               /*progress=*/false,
-                               /*jobs=*/1,
-                               /*finer_intervals=*/{4}))
-      << error;
+  ASSERT_TRUE(refine_on_two_grids(shooting, &chained_again)) << error;
   for (size_t i : refined_indices) {
     EXPECT_TRUE(chained_again.references[i].reused)
         << chained_again.references[i].directory;
@@ -475,14 +472,7 @@ void ExpectShootingReference(const fs::path& directory) {
   ShootingOptions stopping = shooting;
   stopping.stop_requested = &stop;
   SpeedSweepResult not_started;
-  ASSERT_TRUE(RefineSpeedSweep(merged_dir.string(),
-                               stopping,
-                               &not_started,
-                               &error,
-                               /*progress=*/false,
-                               /*jobs=*/1,
-                               /*finer_intervals=*/{4}))
-      << error;
+  ASSERT_TRUE(refine_on_two_grids(stopping, &not_started)) << error;
   for (size_t i : refined_indices) {
     EXPECT_EQ(not_started.references[i].reused, i != stopped);
   }
@@ -491,14 +481,7 @@ void ExpectShootingReference(const fs::path& directory) {
   EXPECT_FALSE(not_started.references[stopped].usable);
   EXPECT_EQ(ReadJson(file_of(stopped))["interrupted"], true);
   SpeedSweepResult resolved;
-  ASSERT_TRUE(RefineSpeedSweep(merged_dir.string(),
-                               shooting,
-                               &resolved,
-                               &error,
-                               /*progress=*/false,
-                               /*jobs=*/1,
-                               /*finer_intervals=*/{4}))
-      << error;
+  ASSERT_TRUE(refine_on_two_grids(shooting, &resolved)) << error;
   EXPECT_FALSE(resolved.references[stopped].reused);
   EXPECT_EQ(resolved.references[stopped].cost_of_transport,
             chained.references[stopped].cost_of_transport);
@@ -510,14 +493,7 @@ void ExpectShootingReference(const fs::path& directory) {
   mistyped["shooting"]["substeps"] = "eight";
   std::ofstream(file_of(stopped)) << mistyped.dump();
   SpeedSweepResult retyped;
-  ASSERT_TRUE(RefineSpeedSweep(merged_dir.string(),
-                               shooting,
-                               &retyped,
-                               &error,
-                               /*progress=*/false,
-                               /*jobs=*/1,
-                               /*finer_intervals=*/{4}))
-      << error;
+  ASSERT_TRUE(refine_on_two_grids(shooting, &retyped)) << error;
   EXPECT_FALSE(retyped.references[stopped].reused);
   EXPECT_EQ(retyped.references[stopped].cost_of_transport,
             chained.references[stopped].cost_of_transport);
