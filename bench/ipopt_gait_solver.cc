@@ -22,17 +22,13 @@
 #include "IpSolveStatistics.hpp"
 #include "IpTNLP.hpp"
 #include "ceres_gait/homotopy/relaxation_stages.h"
+#include "ceres_gait/numerics/seconds_since.h"
 #include "ceres_gait/transcription/gait_nlp.h"
 #include "ceres_gait/transcription/problem_spec.h"
 #include "ceres_gait/transcription/trajectory.h"
 
 namespace ceres_gait {
 namespace {
-
-double Seconds(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-      .count();
-}
 
 GaitNlpOptions NlpOptionsOf(const IpoptPeerOptions& options) {
   GaitNlpOptions nlp;
@@ -362,7 +358,7 @@ void Solve(const IpoptPeerOptions& options,
     std::string failed;
     stage.max_violation =
         MeasureViolation(*problem, homotopy.feasibility_tolerance, &failed);
-    stage.time_s = Seconds(stage_start);
+    stage.time_s = SecondsSince(stage_start);
     summary->stage_reports.push_back(stage);
     summary->stages = index + 1;
     char line[128];
@@ -467,7 +463,7 @@ void SolveWithIpopt(const IpoptPeerOptions& options,
     summary->usable = false;
     summary->message = "unknown exception";
   }
-  summary->time_s = Seconds(start);
+  summary->time_s = SecondsSince(start);
 }
 
 }  // namespace ceres_gait

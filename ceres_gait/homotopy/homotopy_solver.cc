@@ -18,6 +18,7 @@
 #include "ceres/solver.h"
 #include "ceres_gait/homotopy/homotopy_stage_record.h"
 #include "ceres_gait/homotopy/interior_point_grid.h"
+#include "ceres_gait/numerics/seconds_since.h"
 
 namespace ceres_gait {
 namespace {
@@ -25,7 +26,6 @@ namespace {
 using homotopy_internal::Measure;
 using homotopy_internal::RelativeChange;
 using homotopy_internal::ReportProgress;
-using homotopy_internal::Seconds;
 using homotopy_internal::SolveOnGridWithInteriorPoint;
 
 ceres::Solver::Options StageSolverOptions(const HomotopyOptions& options,
@@ -492,7 +492,7 @@ void SolveOnGrid(const HomotopyOptions& options,
     SolveStage(options, solver_options, loop, problem, &ceres_summary);
     HomotopyStage stage =
         RecordStage(index, loop, ceres_summary, *problem, summary);
-    stage.time_in_seconds = Seconds(stage_start);
+    stage.time_in_seconds = SecondsSince(stage_start);
     if (options.StopRequested()) {
       // The aborted stage is logged; the point of the last completed one
       // is returned.
@@ -523,7 +523,7 @@ void SolveOnGrid(const HomotopyOptions& options,
   }
   problem->HoldTimeStep(false);
   FinishGrid(options, loop, problem, summary);
-  summary->total_time_in_seconds = Seconds(start);
+  summary->total_time_in_seconds = SecondsSince(start);
 }
 
 // Adds the work of `other` (iterations, evaluations, Ceres's time split,
@@ -657,7 +657,7 @@ void SolveHomotopy(const HomotopyOptions& options,
   if (!options.IsValid(&error)) {
     summary->termination = HomotopyTermination::kInvalidOptions;
     summary->message = error;
-    summary->total_time_in_seconds = Seconds(start);
+    summary->total_time_in_seconds = SecondsSince(start);
     return;
   }
   HomotopyOptions grid_options = options;
@@ -691,7 +691,7 @@ void SolveHomotopy(const HomotopyOptions& options,
     summary->usable = false;
     summary->message = "interrupted";
   }
-  summary->total_time_in_seconds = Seconds(start);
+  summary->total_time_in_seconds = SecondsSince(start);
 }
 
 }  // namespace ceres_gait

@@ -9,11 +9,6 @@
 namespace ceres_gait {
 namespace homotopy_internal {
 
-double Seconds(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-      .count();
-}
-
 constexpr double kObjectiveScale = 1e-6;
 double RelativeChange(double previous, double current) {
   return std::abs(current - previous) /

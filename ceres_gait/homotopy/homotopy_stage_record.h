@@ -9,15 +9,10 @@
 #ifndef CERES_GAIT_HOMOTOPY_HOMOTOPY_STAGE_RECORD_H_
 #define CERES_GAIT_HOMOTOPY_HOMOTOPY_STAGE_RECORD_H_
 
-#include <chrono>
-
 #include "ceres_gait/homotopy/homotopy_solver.h"
 
 namespace ceres_gait {
 namespace homotopy_internal {
-
-// Seconds since `start`.
-double Seconds(std::chrono::steady_clock::time_point start);
 
 // |current - previous| / max(|previous|, 1e-6): objectives below 1e-6 count
 // as 1e-6 (a standing hopper has W ~ 1e-9, whose relative changes mean

@@ -6,6 +6,7 @@
 
 #include "ceres_gait/homotopy/homotopy_stage_record.h"
 #include "ceres_gait/homotopy/interior_point_homotopy.h"
+#include "ceres_gait/numerics/seconds_since.h"
 
 namespace ceres_gait {
 namespace homotopy_internal {
@@ -88,7 +89,7 @@ bool SolveOnGridWithInteriorPoint(const HomotopyOptions& options,
     return false;
   }
   FinishInteriorPointGrid(solved, summary);
-  summary->total_time_in_seconds = Seconds(start);
+  summary->total_time_in_seconds = SecondsSince(start);
   return true;
 }
 

@@ -11,15 +11,11 @@
 #include <utility>
 
 #include "ceres_gait/homotopy/relaxation_stages.h"
+#include "ceres_gait/numerics/seconds_since.h"
 #include "ceres_gait/transcription/trajectory.h"
 
 namespace ceres_gait {
 namespace {
-
-double Seconds(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-      .count();
-}
 
 // The interior-point options of stage `index`: stage 0 at most at
 // first_stage_mu_per_relaxation epsilon_0, warm stages at
@@ -93,7 +89,7 @@ InteriorPointSummary RunStages(const InteriorPointHomotopyOptions& options,
     stage.max_violation =
         MeasureViolation(*problem, homotopy.feasibility_tolerance, &failed);
     stage.kkt_error = stage_summary.kkt_error;
-    stage.time_s = Seconds(start);
+    stage.time_s = SecondsSince(start);
     summary->stage_reports.push_back(stage);
     summary->stages = index + 1;
     if (options.verbose)
@@ -195,7 +191,7 @@ void SolveInteriorPointHomotopy(const InteriorPointHomotopyOptions& options,
   if (!summary->failed_constraint.empty()) {
     summary->message += "; not usable: " + summary->failed_constraint;
   }
-  summary->time_s = Seconds(start);
+  summary->time_s = SecondsSince(start);
 }
 
 std::string InteriorPointHomotopySummary::FullReport() const {

@@ -16,6 +16,7 @@
 #include <utility>
 
 #include "Eigen/Core"
+#include "ceres_gait/numerics/seconds_since.h"
 #include "ceres_gait/solvers/interior_point_iteration.h"
 #include "ceres_gait/solvers/kkt_system.h"
 
@@ -899,7 +900,7 @@ void SolveInteriorPoint(const InteriorPointOptions& options,
   }
   solver.Run();
   solver.Finish(solution);
-  summary->time_s = interior_point_internal::Seconds(start);
+  summary->time_s = SecondsSince(start);
   summary->message = ToString(summary->termination);
 }
 

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "Eigen/Core"
+#include "ceres_gait/numerics/seconds_since.h"
 #include "ceres_gait/solvers/interior_point.h"
 #include "ceres_gait/solvers/kkt_system.h"
 #include "ceres_gait/solvers/nlp.h"
@@ -26,17 +27,12 @@ constexpr double kScalingMax = 100.0;  // s_max of eq. (6)
 // A pivot below this times the largest marks the KKT matrix singular.
 constexpr double kSingularPivot = 1e-14;
 
-inline double Seconds(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-      .count();
-}
-
 // Adds the seconds since construction to *total on destruction.
 class ScopedTimer {
  public:
   explicit ScopedTimer(double* total)
       : total_(total), start_(std::chrono::steady_clock::now()) {}
-  ~ScopedTimer() { *total_ += Seconds(start_); }
+  ~ScopedTimer() { *total_ += SecondsSince(start_); }
 
  private:
   double* total_;

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <limits>
 
+#include "ceres_gait/numerics/seconds_since.h"
 #include "ceres_gait/solvers/interior_point_iteration.h"
 
 namespace ceres_gait {
@@ -330,7 +331,7 @@ bool InteriorPoint::SearchStep(const Step& step,
     }
   }
   summary_->line_search_time_s +=
-      Seconds(start) - (summary_->evaluation_time_s - evaluation) -
+      SecondsSince(start) - (summary_->evaluation_time_s - evaluation) -
       (summary_->factorization_time_s - factorization);
   return stepped;
 }

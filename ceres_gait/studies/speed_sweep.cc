@@ -16,6 +16,7 @@
 #include "ceres_gait/io/result_reader.h"
 #include "ceres_gait/io/result_writer.h"
 #include "ceres_gait/models/model_catalog.h"
+#include "ceres_gait/numerics/seconds_since.h"
 #include "ceres_gait/studies/grid_extrapolation.h"
 #include "ceres_gait/studies/run_in_parallel.h"
 #include "ceres_gait/studies/speed_sweep_file.h"
@@ -29,10 +30,6 @@ namespace {
 constexpr char kAlFirst[] = "generic_al_first";
 
 using Clock = std::chrono::steady_clock;
-
-double SecondsSince(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 // A candidate with what the sweep needs of its result: the record, the
 // point's fields, and the trajectory (to warm-start the next speed from).

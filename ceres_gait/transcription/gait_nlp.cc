@@ -40,6 +40,7 @@
 #include "ceres_gait/models/model_dispatch.h"
 #include "ceres_gait/models/model_parameters.h"
 #include "ceres_gait/numerics/eigen_types.h"
+#include "ceres_gait/numerics/seconds_since.h"
 #include "ceres_gait/solvers/constraint_set.h"
 #include "ceres_gait/transcription/gait_nlp_term.h"
 #include "ceres_gait/transcription/problem_spec.h"
@@ -50,11 +51,6 @@ namespace ceres_gait {
 namespace {
 
 constexpr double kInfinity = kNlpInfinity;
-double Seconds(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-      .count();
-}
-
 bool AllFinite(const double* values, int size) {
   for (int i = 0; i < size; ++i) {
     if (!std::isfinite(values[i])) return false;
@@ -781,7 +777,7 @@ bool GaitNlp::Objective(const double* x, double* f) {
     sum += weight * x[variable];
   }
   *f = sum;
-  evaluation_time_ += Seconds(start);
+  evaluation_time_ += SecondsSince(start);
   return ok && std::isfinite(sum);
 }
 
@@ -803,7 +799,7 @@ bool GaitNlp::Gradient(const double* x, double* gradient) {
   for (const auto& [variable, weight] : linear_costs_) {
     gradient[variable] += weight;
   }
-  evaluation_time_ += Seconds(start);
+  evaluation_time_ += SecondsSince(start);
   return ok;
 }
 
@@ -819,7 +815,7 @@ bool GaitNlp::Rows(const double* x, double* c) {
     }
     std::copy(term.values.begin(), term.values.end(), c + term.first_row);
   }
-  evaluation_time_ += Seconds(start);
+  evaluation_time_ += SecondsSince(start);
   return ok;
 }
 
@@ -863,7 +859,7 @@ bool GaitNlp::JacobianValues(const double* x, double* values) {
       }
     }
   }
-  evaluation_time_ += Seconds(start);
+  evaluation_time_ += SecondsSince(start);
   return ok;
 }
 

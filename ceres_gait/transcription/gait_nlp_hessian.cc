@@ -10,6 +10,7 @@
 #include <thread>
 #include <vector>
 
+#include "ceres_gait/numerics/seconds_since.h"
 #include "ceres_gait/transcription/gait_nlp.h"
 #include "ceres_gait/transcription/gait_nlp_term.h"
 
@@ -21,11 +22,6 @@ namespace {
 constexpr int kParallelHessianTerms = 32;
 // The forward-difference step of the Hessian (about sqrt(machine epsilon)).
 constexpr double kForwardStep = 1.5e-8;
-
-double Seconds(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-      .count();
-}
 
 }  // namespace
 
@@ -110,7 +106,7 @@ bool GaitNlp::HessianValues(const double* x,
   for (int i = 1; i < threads; ++i) helpers.emplace_back(work);
   work();
   for (std::thread& helper : helpers) helper.join();
-  const double seconds = Seconds(start);
+  const double seconds = SecondsSince(start);
   evaluation_time_ += seconds;
   hessian_time_ += seconds;
   return ok;
