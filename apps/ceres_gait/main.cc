@@ -461,7 +461,6 @@ ShootingOptions WithCheckpoints(const ShootingOptions& options,
                         " (refine it with --intervals=M to continue)");
     }
   };
-  with.stop_requested = StopFlag();
   return with;
 }
 
@@ -553,6 +552,7 @@ int ContinueRefinement(const ParsedCommandLine& command_line,
     options.newton_iterations = flags.newton_iterations;
   }
   if (set.count("shooting_method")) options.method = flags.method;
+  options.stop_requested = flags.stop_requested;  // not in the file
   if (set.count("finer_grid_smoothing")) {
     options.finer_grid_smoothing = flags.finer_grid_smoothing;
   }

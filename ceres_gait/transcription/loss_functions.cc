@@ -3,7 +3,6 @@
 #include <array>
 #include <cmath>
 #include <cstdlib>
-#include <sstream>
 #include <utility>
 
 #include "ceres_gait/numerics/number_text.h"
