@@ -132,8 +132,10 @@ DEFINE_int32(substeps,
              "RK4 steps per interval).");
 DEFINE_int32(iterations_per_solve,
              ceres_gait::ShootingOptions().max_iterations_per_solve,
-             "refine: Ceres iterations per inner solve of the shooting "
-             "reference (fewer: more frequent multiplier updates).");
+             "refine: iterations of the shooting reference's interior "
+             "point per grid, or Ceres iterations per inner solve of the "
+             "augmented Lagrangian (fewer: more frequent multiplier "
+             "updates).");
 DEFINE_double(finer_grid_smoothing,
               ceres_gait::ShootingOptions().finer_grid_smoothing,
               "refine: the softplus width of the positive power a solve on a "

@@ -75,7 +75,7 @@ std::function<void(const HomotopyProgress&)> StageProgressToStderr() {
 
 void PrintOuterIteration(const ShootingSolution& iterate) {
   std::fprintf(stderr,
-               "[outer %d] objective %.6g, max violation %.1e, %d Ceres "
+               "[outer %d] objective %.6g, max violation %.1e, %d "
                "iterations, %.1f s\n",
                iterate.outer_iterations,
                iterate.objective,
