@@ -79,6 +79,8 @@ add_custom_command(
 add_library(ceres_gait
   # The layers, lowest first: a file includes only from its own layer and
   # the layers listed before it (tests/check_layers.py checks it).
+  # numerics/
+  ceres_gait/numerics/supernodal_ldlt.cc
   # models/
   ceres_gait/models/model_catalog.cc
   # residuals/

@@ -42,3 +42,12 @@ add_executable(ceres_gait_dynamics_bench dynamics_bench.cc)
 target_compile_options(ceres_gait_dynamics_bench PRIVATE ${CERES_GAIT_WARNINGS})
 target_link_libraries(ceres_gait_dynamics_bench
   PRIVATE ceres_gait::ceres_gait gflags)
+
+# ceres_gait_kkt_factorization_bench: one factorisation of the interior
+# point's KKT matrix, supernodal (the library's) against Eigen's simplicial
+# LDL^T (header of kkt_factorization_bench.cc). Run:
+#   build/bench/ceres_gait_kkt_factorization_bench --problem=biped --knots=40
+add_executable(ceres_gait_kkt_factorization_bench kkt_factorization_bench.cc)
+target_compile_options(ceres_gait_kkt_factorization_bench PRIVATE ${CERES_GAIT_WARNINGS})
+target_link_libraries(ceres_gait_kkt_factorization_bench
+  PRIVATE ceres_gait::ceres_gait gflags)

@@ -175,15 +175,28 @@ void KktSystem::ComputePrimalFirstOrdering(
     const std::vector<int>& hessian_columns) {
   const int np = num_primal_;
   // The primal graph: W's pattern, the diagonal and every pair of columns
-  // that share a Jacobian row, private columns left out.
+  // that share a Jacobian row (the pattern of J^T J, private columns left
+  // out: one sparse product, not a pair list per row).
+  std::vector<Eigen::Triplet<double, int>> jacobian_entries;
+  for (size_t i = 0; i < pattern.columns_of_row.size(); ++i) {
+    for (int j : pattern.columns_of_row[i]) {
+      if (!pattern.private_column[j]) {
+        jacobian_entries.emplace_back(static_cast<int>(i), j, 1.0);
+      }
+    }
+  }
+  Eigen::SparseMatrix<double, Eigen::ColMajor, int> jacobian(num_dual_, np);
+  jacobian.setFromTriplets(jacobian_entries.begin(), jacobian_entries.end());
+  const Eigen::SparseMatrix<double, Eigen::ColMajor, int> shared =
+      jacobian.transpose() * jacobian;
   std::vector<Eigen::Triplet<double, int>> edges =
       DiagonalAndHessianEdges(np, hessian_rows, hessian_columns);
-  for (const std::vector<int>& columns : pattern.columns_of_row) {
-    for (int a : columns) {
-      if (pattern.private_column[a]) continue;
-      for (int b : columns) {
-        if (!pattern.private_column[b]) edges.emplace_back(a, b, 1.0);
-      }
+  for (int j = 0; j < shared.outerSize(); ++j) {
+    for (Eigen::SparseMatrix<double, Eigen::ColMajor, int>::InnerIterator it(
+             shared, j);
+         it;
+         ++it) {
+      edges.emplace_back(it.row(), j, 1.0);
     }
   }
   const Permutation order = AmdOrder(np, edges);
@@ -330,7 +343,7 @@ void KktSystem::Analyze(int num_primal,
     jacobian_index_[e] =
         ValueIndex(num_primal + jacobian_rows[e], jacobian_columns[e]);
   }
-  factorization_.analyzePattern(matrix_);
+  factorization_.Analyze(matrix_);
 }
 
 bool KktSystem::Factorize(const double* hessian_values,
@@ -354,13 +367,10 @@ bool KktSystem::Factorize(const double* hessian_values,
   for (int i = 0; i < num_dual_; ++i) {
     values[diagonal_index_[num_primal_ + i]] -= delta_c;
   }
-  factorization_.factorize(matrix_);
   num_positive_ = num_negative_ = 0;
-  if (factorization_.info() != Eigen::Success) return false;
-  // Read only after a factorisation that succeeded (Eigen asserts it).
-  factor_nonzeros_ =
-      static_cast<int>(factorization_.matrixL().nestedExpression().nonZeros());
-  const Eigen::VectorXd& d = factorization_.vectorD();
+  if (!factorization_.Factorize(matrix_)) return false;
+  factor_nonzeros_ = factorization_.factor_nonzeros();
+  const Eigen::VectorXd& d = factorization_.pivots();
   min_abs_pivot_ = d.size() > 0 ? std::abs(d[0]) : 0.0;
   max_abs_pivot_ = 0.0;
   for (int k = 0; k < d.size(); ++k) {
@@ -387,7 +397,7 @@ void KktSystem::Solve(const Eigen::VectorXd& rhs,
     permuted[position_[k]] = rhs[k];
     shift[position_[k]] = k < num_primal_ ? remove_delta_w : -remove_delta_c;
   }
-  Eigen::VectorXd u = factorization_.solve(permuted);
+  Eigen::VectorXd u = factorization_.Solve(permuted);
   const double tolerance =
       kRefinementTolerance * std::max(1.0, permuted.lpNorm<Eigen::Infinity>());
   double last = std::numeric_limits<double>::infinity();
@@ -399,7 +409,7 @@ void KktSystem::Solve(const Eigen::VectorXd& rhs,
     const double norm = residual.lpNorm<Eigen::Infinity>();
     if (norm <= tolerance || norm > kRefinementStall * last) break;
     last = norm;
-    u += factorization_.solve(residual);
+    u += factorization_.Solve(residual);
   }
   solution->resize(size);
   for (int k = 0; k < size; ++k) (*solution)[k] = u[position_[k]];

@@ -54,17 +54,20 @@
 // (docs/experiments/interior_point.md): kMatchedPairs factorises 2 times
 // faster than kPrimalFirst, its unrefined solves are 12 times less accurate
 // (median), and where the paths part the optima differ both ways.
-// The symbolic analysis (elimination tree, column counts) is done once per
-// pattern (Eigen::SimplicialLDLT with the ordering applied beforehand);
-// Factorize assembles the values into the fixed pattern and factorises.
+// The symbolic analysis (elimination tree, rows of L, supernodes) is done
+// once per pattern, in the ordering above (SupernodalLdlt); Factorize
+// assembles the values into the fixed pattern and factorises in dense
+// panels. On the biped's KKT matrix above (primal first, 232k nonzeros in
+// L) it factorises about 3 times faster than Eigen::SimplicialLDLT, with
+// the same pivots (bench/kkt_factorization_bench).
 #ifndef CERES_GAIT_SOLVERS_KKT_SYSTEM_H_
 #define CERES_GAIT_SOLVERS_KKT_SYSTEM_H_
 
 #include <vector>
 
 #include "Eigen/Core"
-#include "Eigen/SparseCholesky"
 #include "Eigen/SparseCore"
+#include "ceres_gait/numerics/supernodal_ldlt.h"
 
 namespace ceres_gait {
 
@@ -131,13 +134,18 @@ class KktSystem {
   // factorisation that succeeded (0 before one has).
   int matrix_nonzeros() const { return static_cast<int>(matrix_.nonZeros()); }
   int factor_nonzeros() const { return factor_nonzeros_; }
+  // The matrix the last Factorize assembled: P K P^T, its lower triangle in
+  // the elimination order (for comparing factorisations of it).
+  const Eigen::SparseMatrix<double, Eigen::ColMajor, int>& permuted_matrix()
+      const {
+    return matrix_;
+  }
+  int num_supernodes() const { return factorization_.num_supernodes(); }
 
  private:
   using Matrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
   using Permutation =
       Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int>;
-  using Factorization =
-      Eigen::SimplicialLDLT<Matrix, Eigen::Lower, Eigen::NaturalOrdering<int>>;
 
   // The elimination position of every primal and dual index.
   struct Pattern;
@@ -172,7 +180,7 @@ class KktSystem {
   // Where each pattern entry's value goes in matrix_.valuePtr().
   std::vector<int> hessian_index_, jacobian_index_, diagonal_index_;
   Matrix matrix_;  // P K P^T, lower triangle
-  Factorization factorization_;
+  SupernodalLdlt factorization_;
   int num_positive_ = 0, num_negative_ = 0;
   double min_abs_pivot_ = 0.0, max_abs_pivot_ = 0.0;
   int factor_nonzeros_ = 0;

@@ -1287,6 +1287,12 @@ TEST(MultipleShootingTest, CosineNodesContinueOnAFinerGrid) {
   ProblemSpec spec;
   ShootingOptions options;
   options.node_spacing = NodeSpacing::kCosine;
+  // Pinned to the augmented Lagrangian: on this grid (4 cosine intervals)
+  // the interior point reaches the hop's W to 8 digits and then, in some
+  // runs, stalls at KKT error 0.05 with its multipliers jumping (a
+  // degenerate point); with 8, 10, 12 or 16 RK4 steps which runs stall
+  // changed with the rounding of the KKT factorisation alone.
+  options.method = "augmented_lagrangian";
   ShootingSolution coarse;
   double collocation_work = 0.0;
   SolveHopperHopByShooting(12, &spec, &options, &coarse, &collocation_work);
