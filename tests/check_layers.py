@@ -15,7 +15,7 @@ import sys
 
 # Lowest first. A new layer is added here and in CMakeLists.txt.
 LAYERS = [
-    "numerics",       # Eigen types, fixed-size Cholesky, Runge-Kutta, smooth max
+    "numerics",       # Eigen types, Cholesky and supernodal LDL^T, RK4, smooth max
     "models",         # hopper, biped, kinematics, contact dynamics, catalogue
     "residuals",      # one Ceres functor per file
     "solvers",        # constraint set, optimisers on Ceres residual blocks
