@@ -173,6 +173,7 @@ const std::vector<Command>& Commands() {
               "speeds",
               "directions",
               "penalty_first_starts",
+              "seed_sweep",
               "schemes",
               "shard",
               "merge",

@@ -52,6 +52,12 @@ DEFINE_bool(penalty_first_starts,
             "speed sweep: also solve every generic start with an "
             "augmented-Lagrangian stage 0 (the generic_al_first candidates; "
             "--nopenalty_first_starts skips them).");
+DEFINE_string(seed_sweep,
+              "",
+              "speed sweep: a finished sweep's directory whose winner at "
+              "each speed and scheme seeds the starts seed and seed_relaxed, "
+              "resampled to --knots (SpeedSweepOptions::seed_sweep; a fine "
+              "grid continues a coarse sweep's gaits); default: none.");
 DEFINE_bool(merge,
             false,
             "sweep --merge PART...: join sweep files (or directories holding "
@@ -553,6 +559,7 @@ bool ShardFlag(int* index, int* count, std::string* error) {
 
 bool Merge() { return FLAGS_merge; }
 bool PenaltyFirstStartsFlag() { return FLAGS_penalty_first_starts; }
+std::string SeedSweepFlag() { return FLAGS_seed_sweep; }
 
 int RestartsFlag() { return FLAGS_restarts; }
 

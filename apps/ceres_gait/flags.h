@@ -67,6 +67,8 @@ bool ShardFlag(int* index, int* count, std::string* error);
 bool Merge();
 // --penalty_first_starts of a speed sweep.
 bool PenaltyFirstStartsFlag();
+// --seed_sweep of a speed sweep ("": none).
+std::string SeedSweepFlag();
 // The value of --restarts (meaningful when it was given).
 int RestartsFlag();
 // The shooting reference's flags into *options, checked: --intervals,

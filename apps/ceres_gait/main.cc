@@ -314,6 +314,7 @@ int SpeedSweepCommand(const ParsedCommandLine& command_line,
     }
   }
   options.penalty_first_stage_starts = PenaltyFirstStartsFlag();
+  options.seed_sweep = SeedSweepFlag();
   options.output_dir =
       OutputDirectory(command_line.set_flags, options.problem.name + "_sweep");
   options.verbosity = LibraryVerbosity();
@@ -355,6 +356,11 @@ int Sweep(const ParsedCommandLine& command_line) {
   if (options.problem.initial_q.count("y") == 0) {
     return UsageError("sweep: " + options.problem.name +
                       " has no apex height (initial_state.q.y) to sweep");
+  }
+  if (command_line.set_flags.count("seed_sweep")) {
+    return UsageError(
+        "--seed_sweep: seeds a speed sweep; an apex sweep continues each "
+        "height from its neighbour");
   }
   if (!SweepApexHeights(&options.apex_heights, &error) ||
       !SchemesFlag(&options.schemes, &error) ||

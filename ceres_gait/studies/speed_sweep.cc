@@ -21,6 +21,7 @@
 #include "ceres_gait/studies/run_in_parallel.h"
 #include "ceres_gait/studies/speed_sweep_file.h"
 #include "ceres_gait/transcription/gait_problem.h"
+#include "ceres_gait/transcription/scheme.h"
 #include "nlohmann/json.hpp"
 
 namespace ceres_gait {
@@ -174,6 +175,12 @@ class SpeedSweep {
   // One neighbour pass (see SpeedSweepOptions::neighbour_passes); false
   // with *error. *solved: how many candidates it added.
   bool NeighbourPass(int* solved, std::string* error);
+  // The winners of options_.seed_sweep (SpeedSweepOptions::seed_sweep) at
+  // this sweep's speeds and schemes, resampled, into seeds_; false with
+  // *error when that sweep or a winner's result cannot be read. Then the
+  // starts "seed" and "seed_relaxed" from them.
+  bool ReadSeeds(std::string* error);
+  bool SeedStarts(std::string* error);
   // The best candidate of `scheme` at speed index i (null: none).
   const Outcome* Best(Scheme scheme, size_t i) const;
   void Progress(const Outcome& outcome, const std::string& start);
@@ -187,6 +194,13 @@ class SpeedSweep {
   // Per chain (0 up, 1 down), per speed index: the start (at the previous
   // speed of the chain) its warm starts began from.
   std::vector<std::string> chain_source_[2];
+  // A seed sweep's winner at speed index `index` (ReadSeeds).
+  struct Seed {
+    Scheme scheme = Scheme::kBackwardEuler;
+    size_t index = 0;
+    Trajectory guess;
+  };
+  std::vector<Seed> seeds_;
   int done_ = 0;    // candidates finished
   int solved_ = 0;  // of those, solved in this run (not reused)
   int expected_ = 0;
@@ -400,6 +414,78 @@ bool SpeedSweep::NeighbourPass(int* solved, std::string* error) {
   return RunInParallel(options_.jobs, tasks, error);
 }
 
+bool SpeedSweep::ReadSeeds(std::string* error) {
+  if (options_.seed_sweep.empty()) return true;
+  const std::string file = options_.seed_sweep + "/sweep.json";
+  std::ifstream stream(file);
+  if (!stream) {
+    *error = "seed_sweep: cannot read " + file;
+    return false;
+  }
+  ModelDescription model;
+  if (!FindModelDescription(options_.problem.model, &model)) {
+    *error = "seed_sweep: unknown model " + options_.problem.model;
+    return false;
+  }
+  try {
+    const nlohmann::json sweep = nlohmann::json::parse(stream);
+    for (const nlohmann::json& point : sweep.at("points")) {
+      Seed seed;
+      if (!SchemeFromString(point.at("scheme").get<std::string>(),
+                            &seed.scheme) ||
+          !point.at("usable").get<bool>() ||
+          std::count(options_.schemes.begin(),
+                     options_.schemes.end(),
+                     seed.scheme) == 0) {
+        continue;
+      }
+      const double speed = point.at("speed").get<double>();
+      const auto found =
+          std::find_if(speeds_.begin(), speeds_.end(), [speed](double v) {
+            return std::abs(v - speed) <= 1e-9;
+          });
+      if (found == speeds_.end()) continue;
+      seed.index = found - speeds_.begin();
+      const std::string directory =
+          options_.seed_sweep + "/" + point.at("directory").get<std::string>();
+      std::string reason;
+      if (!ReadInitialGuess(
+              directory, model, options_.problem.knots, &seed.guess, &reason)) {
+        *error = "seed_sweep: " + directory + ": " + reason;
+        return false;
+      }
+      seeds_.push_back(std::move(seed));
+    }
+  } catch (const nlohmann::json::exception& exception) {
+    *error = "seed_sweep: " + file + ": " + exception.what();
+    return false;
+  }
+  return true;
+}
+
+bool SpeedSweep::SeedStarts(std::string* error) {
+  std::vector<ParallelTask> tasks;
+  for (const Seed& seed : seeds_) {
+    const auto add = [&](double relaxation, const char* name) {
+      tasks.push_back([this, &seed, relaxation, name](std::string* e) {
+        return Candidate(WarmSpec(seed.scheme, speeds_[seed.index], relaxation),
+                         &seed.guess,
+                         name,
+                         e);
+      });
+    };
+    add(options_.warm_start_relaxation, "seed");
+    if (options_.relaxed_warm_start) {
+      add(options_.problem.homotopy.initial_relaxation, "seed_relaxed");
+    }
+  }
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    expected_ += static_cast<int>(tasks.size());
+  }
+  return RunInParallel(options_.jobs, tasks, error);
+}
+
 bool SpeedSweep::Run(SpeedSweepResult* result, std::string* error) {
   const size_t n = speeds_.size();
   for (Scheme scheme : {Scheme::kBackwardEuler, Scheme::kPartialTrapezoid}) {
@@ -407,6 +493,7 @@ bool SpeedSweep::Run(SpeedSweepResult* result, std::string* error) {
   }
   chain_source_[0].assign(n, "");
   chain_source_[1].assign(n, "");
+  if (!ReadSeeds(error)) return false;
   const bool want_partial_trapezoid = std::count(options_.schemes.begin(),
                                                  options_.schemes.end(),
                                                  Scheme::kPartialTrapezoid) > 0;
@@ -449,6 +536,7 @@ bool SpeedSweep::Run(SpeedSweepResult* result, std::string* error) {
     }
   }
   if (!RunInParallel(options_.jobs, tasks, error)) return false;
+  if (!SeedStarts(error)) return false;
 
   tasks.clear();
   if (options_.upward) {

@@ -103,6 +103,15 @@ struct SpeedSweepOptions {
   int neighbour_passes = 2;
   // Backward-Euler candidates each partial trapezoidal point starts from.
   int partial_trapezoid_starts = 2;
+  // A finished sweep's directory (its sweep.json; default "": none) whose
+  // winner at a speed and scheme of this sweep seeds the starts "seed" (from
+  // warm_start_relaxation) and "seed_relaxed" (from the problem's initial
+  // relaxation, with relaxed_warm_start) there, resampled to this sweep's
+  // knots: a fine grid continues the coarse sweep's gaits. The backward-Euler
+  // seeds take part in the chains, neighbour passes and partial-trapezoid
+  // starts like any candidate. A speed or scheme the seed sweep lacks, or
+  // where its winner is not usable, gets no seed.
+  std::string seed_sweep;
   // Solves run at a time (threads); each solve keeps
   // problem.homotopy.num_threads Ceres threads, so that the points do not
   // depend on jobs.

@@ -147,6 +147,41 @@ void ExpectRerunReuses(const fs::path& directory,
   }
 }
 
+// A finer sweep (N = 16) seeded by the small one: every speed and scheme
+// has the start "seed", resampled from the coarse winner, usable, written,
+// and no cheaper than the point's winner (its gait label may differ: at
+// N = 12 the short double support of a walk can be no knot at all); a seed
+// sweep that does not exist is an error naming seed_sweep.
+void ExpectSeededFinerSweep(const fs::path& directory,
+                            const SpeedSweepResult& coarse) {
+  SpeedSweepOptions options = SmallSweep(directory / "seeded");
+  options.problem = SmallBipedSpec(16);
+  options.seed_sweep = (directory / "sweep").string();
+  SpeedSweepResult result;
+  std::string error;
+  ASSERT_TRUE(RunSpeedSweep(options, &result, &error)) << error;
+  ASSERT_EQ(result.points.size(), coarse.points.size());
+  for (size_t p = 0; p < result.points.size(); ++p) {
+    const SpeedSweepPoint& point = result.points[p];
+    SCOPED_TRACE(std::string(ToString(point.scheme)) + " v " +
+                 std::to_string(point.speed));
+    EXPECT_EQ(point.knots, 16);
+    const auto seed = std::find_if(
+        point.candidates.begin(),
+        point.candidates.end(),
+        [](const SweepCandidate& c) { return c.start == "seed"; });
+    ASSERT_NE(seed, point.candidates.end());
+    EXPECT_TRUE(seed->usable);
+    EXPECT_TRUE(fs::exists(directory / "seeded" / seed->directory /
+                           "result.json"));
+    EXPECT_LE(point.cost_of_transport, seed->cost_of_transport);
+  }
+  options.seed_sweep = (directory / "no_such_sweep").string();
+  options.output_dir = (directory / "unseeded").string();
+  EXPECT_FALSE(RunSpeedSweep(options, &result, &error));
+  EXPECT_NE(error.find("seed_sweep"), std::string::npos) << error;
+}
+
 void ExpectShardsMerge(const fs::path& directory,
                        const SpeedSweepResult& result) {
   // Both shards run in the sweep's directory, so that they reuse its
@@ -524,6 +559,10 @@ TEST(SpeedSweep, SmallSweepEndToEnd) {
   {
     SCOPED_TRACE("shards and merge");
     ExpectShardsMerge(directory, result);
+  }
+  {
+    SCOPED_TRACE("seeded finer sweep");
+    ExpectSeededFinerSweep(directory, result);
   }
   {
     SCOPED_TRACE("shooting reference");
