@@ -166,14 +166,14 @@ void ExpectSeededFinerSweep(const fs::path& directory,
     SCOPED_TRACE(std::string(ToString(point.scheme)) + " v " +
                  std::to_string(point.speed));
     EXPECT_EQ(point.knots, 16);
-    const auto seed = std::find_if(
-        point.candidates.begin(),
-        point.candidates.end(),
-        [](const SweepCandidate& c) { return c.start == "seed"; });
+    const auto seed =
+        std::find_if(point.candidates.begin(),
+                     point.candidates.end(),
+                     [](const SweepCandidate& c) { return c.start == "seed"; });
     ASSERT_NE(seed, point.candidates.end());
     EXPECT_TRUE(seed->usable);
-    EXPECT_TRUE(fs::exists(directory / "seeded" / seed->directory /
-                           "result.json"));
+    EXPECT_TRUE(
+        fs::exists(directory / "seeded" / seed->directory / "result.json"));
     EXPECT_LE(point.cost_of_transport, seed->cost_of_transport);
   }
   options.seed_sweep = (directory / "no_such_sweep").string();
