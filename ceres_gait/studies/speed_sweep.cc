@@ -416,10 +416,10 @@ bool SpeedSweep::NeighbourPass(int* solved, std::string* error) {
 
 bool SpeedSweep::ReadSeeds(std::string* error) {
   if (options_.seed_sweep.empty()) return true;
-  const std::string file = options_.seed_sweep + "/sweep.json";
-  std::ifstream stream(file);
-  if (!stream) {
-    *error = "seed_sweep: cannot read " + file;
+  SpeedSweepResult seed_sweep;
+  if (!ReadSpeedSweepFile(
+          options_.seed_sweep + "/sweep.json", &seed_sweep, error)) {
+    *error = "seed_sweep: " + *error;
     return false;
   }
   ModelDescription model;
@@ -427,38 +427,28 @@ bool SpeedSweep::ReadSeeds(std::string* error) {
     *error = "seed_sweep: unknown model " + options_.problem.model;
     return false;
   }
-  try {
-    const nlohmann::json sweep = nlohmann::json::parse(stream);
-    for (const nlohmann::json& point : sweep.at("points")) {
-      Seed seed;
-      if (!SchemeFromString(point.at("scheme").get<std::string>(),
-                            &seed.scheme) ||
-          !point.at("usable").get<bool>() ||
-          std::count(options_.schemes.begin(),
-                     options_.schemes.end(),
-                     seed.scheme) == 0) {
-        continue;
-      }
-      const double speed = point.at("speed").get<double>();
-      const auto found =
-          std::find_if(speeds_.begin(), speeds_.end(), [speed](double v) {
-            return std::abs(v - speed) <= 1e-9;
-          });
-      if (found == speeds_.end()) continue;
-      seed.index = found - speeds_.begin();
-      const std::string directory =
-          options_.seed_sweep + "/" + point.at("directory").get<std::string>();
-      std::string reason;
-      if (!ReadInitialGuess(
-              directory, model, options_.problem.knots, &seed.guess, &reason)) {
-        *error = "seed_sweep: " + directory + ": " + reason;
-        return false;
-      }
-      seeds_.push_back(std::move(seed));
+  for (const SpeedSweepPoint& point : seed_sweep.points) {
+    if (!point.usable || std::count(options_.schemes.begin(),
+                                    options_.schemes.end(),
+                                    point.scheme) == 0) {
+      continue;
     }
-  } catch (const nlohmann::json::exception& exception) {
-    *error = "seed_sweep: " + file + ": " + exception.what();
-    return false;
+    const auto found =
+        std::find_if(speeds_.begin(), speeds_.end(), [&point](double v) {
+          return std::abs(v - point.speed) <= 1e-9;
+        });
+    if (found == speeds_.end()) continue;
+    Seed seed;
+    seed.scheme = point.scheme;
+    seed.index = found - speeds_.begin();
+    const std::string directory = options_.seed_sweep + "/" + point.directory;
+    std::string reason;
+    if (!ReadInitialGuess(
+            directory, model, options_.problem.knots, &seed.guess, &reason)) {
+      *error = "seed_sweep: " + directory + ": " + reason;
+      return false;
+    }
+    seeds_.push_back(std::move(seed));
   }
   return true;
 }
