@@ -96,6 +96,18 @@ void SupernodalLdlt::Analyze(const Matrix& lower) {
   FormSupernodes(new_parent);
   MapEntries(lower);
   values_.assign(value_begin_.back(), 0.0);
+  // Workspace for the widest panel and the tallest update (Factorize
+  // allocates nothing).
+  int max_width = 0, max_below = 0;
+  for (int s = 0; s + 1 < static_cast<int>(first_.size()); ++s) {
+    const int width = first_[s + 1] - first_[s];
+    max_width = std::max(max_width, width);
+    max_below = std::max(max_below, row_begin_[s + 1] - row_begin_[s] - width);
+  }
+  scaled_row_.resize(max_width);
+  scaled_.resize(static_cast<size_t>(max_below) * max_width);
+  update_.resize(static_cast<size_t>(max_below) * max_below);
+  relative_.resize(max_below);
   postorder_pivots_.resize(n);
   pivots_.resize(n);
 }
@@ -193,10 +205,9 @@ bool SupernodalLdlt::Factorize(const Matrix& lower) {
   for (size_t e = 0; e < entry_target_.size(); ++e) {
     values_[entry_target_[e]] += a[e];
   }
-  Eigen::MatrixXd update;
   for (int s = 0; s + 1 < static_cast<int>(first_.size()); ++s) {
     if (!FactorPanel(s)) return false;
-    UpdateAncestors(s, &update);
+    UpdateAncestors(s);
   }
   for (int k = 0; k < size_; ++k) pivots_[k] = postorder_pivots_[new_index_[k]];
   return true;
@@ -213,7 +224,7 @@ bool SupernodalLdlt::FactorPanel(int s) {
   // Left-looking within the top block: column k gets the updates of the
   // columns before it, L(k:, k) -= L(k:, :k) D(:k) L(k, :k)^T, then its
   // pivot d_k and its scaling (only the lower triangle is read or written).
-  Eigen::VectorXd scaled_row(width);
+  Eigen::Map<Eigen::VectorXd> scaled_row(scaled_row_.data(), width);
   for (int k = 0; k < width; ++k) {
     auto column = panel.col(k).segment(k, width - k);
     if (k > 0) {
@@ -231,15 +242,15 @@ bool SupernodalLdlt::FactorPanel(int s) {
   auto l21 = panel.bottomRows(below);
   const auto l11 = panel.topRows(width).triangularView<Eigen::UnitLower>();
   l11.transpose().solveInPlace<Eigen::OnTheRight>(l21);
-  const Eigen::VectorXd d = postorder_pivots_.segment(first_[s], width);
-  l21 = l21 * d.cwiseInverse().asDiagonal();
+  l21 = l21 *
+        postorder_pivots_.segment(first_[s], width).cwiseInverse().asDiagonal();
   return true;
 }
 
 // U = L21 D L21^T (lower triangle) subtracted from the ancestors' panels:
 // U's columns that fall in one ancestor t are scattered with one map of
 // their rows into t's rows.
-void SupernodalLdlt::UpdateAncestors(int s, Eigen::MatrixXd* update) {
+void SupernodalLdlt::UpdateAncestors(int s) {
   const int width = first_[s + 1] - first_[s];
   const int height = row_begin_[s + 1] - row_begin_[s];
   const int below = height - width;
@@ -247,12 +258,12 @@ void SupernodalLdlt::UpdateAncestors(int s, Eigen::MatrixXd* update) {
   Eigen::Map<const Eigen::MatrixXd> panel(
       values_.data() + value_begin_[s], height, width);
   const auto l21 = panel.bottomRows(below);
-  const Eigen::MatrixXd scaled =
-      l21 * postorder_pivots_.segment(first_[s], width).asDiagonal();
-  update->resize(below, below);
-  update->triangularView<Eigen::Lower>() = l21 * scaled.transpose();
+  Eigen::Map<Eigen::MatrixXd> scaled(scaled_.data(), below, width);
+  scaled = l21 * postorder_pivots_.segment(first_[s], width).asDiagonal();
+  Eigen::Map<Eigen::MatrixXd> update(update_.data(), below, below);
+  update.triangularView<Eigen::Lower>() = l21 * scaled.transpose();
   const int* rows = rows_.data() + row_begin_[s] + width;
-  std::vector<int> relative(below);
+  int* relative = relative_.data();
   for (int c = 0; c < below;) {
     const int t = supernode_of_[rows[c]];
     int end = c;
@@ -267,7 +278,7 @@ void SupernodalLdlt::UpdateAncestors(int s, Eigen::MatrixXd* update) {
       double* target = values_.data() + value_begin_[t] +
                        (rows[column] - first_[t]) * target_height;
       for (int q = column; q < below; ++q) {
-        target[relative[q - c]] -= (*update)(q, column);
+        target[relative[q - c]] -= update(q, column);
       }
     }
     c = end;

@@ -75,7 +75,7 @@ class SupernodalLdlt {
   void FormSupernodes(const std::vector<int>& parent);
   void MapEntries(const Matrix& lower);
   bool FactorPanel(int s);
-  void UpdateAncestors(int s, Eigen::MatrixXd* update);
+  void UpdateAncestors(int s);
 
   Options options_;
   int size_ = 0;
@@ -94,6 +94,11 @@ class SupernodalLdlt {
   std::vector<long> entry_target_;
   std::vector<double> values_;
   Eigen::VectorXd pivots_, postorder_pivots_;
+  // Factorize's workspace, sized by Analyze for the widest panel and the
+  // tallest update: a row of L times D, L21 D, the update U, and U's rows
+  // in its target panel.
+  std::vector<double> scaled_row_, scaled_, update_;
+  std::vector<int> relative_;
   int factor_nonzeros_ = 0;
 };
 
