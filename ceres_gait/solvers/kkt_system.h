@@ -58,8 +58,8 @@
 // once per pattern, in the ordering above (SupernodalLdlt); Factorize
 // assembles the values into the fixed pattern and factorises in dense
 // panels. On the biped's KKT matrix above (primal first, 232k nonzeros in
-// L) it factorises about 3 times faster than Eigen::SimplicialLDLT, with
-// the same pivots (bench/kkt_factorization_bench).
+// L) it factorises 2.6 times faster than Eigen::SimplicialLDLT, with the
+// same pivots (bench/kkt_factorization_bench.cc).
 #ifndef CERES_GAIT_SOLVERS_KKT_SYSTEM_H_
 #define CERES_GAIT_SOLVERS_KKT_SYSTEM_H_
 
@@ -140,7 +140,6 @@ class KktSystem {
       const {
     return matrix_;
   }
-  int num_supernodes() const { return factorization_.num_supernodes(); }
 
  private:
   using Matrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
