@@ -131,12 +131,15 @@ add_library(ceres_gait
   ceres_gait/io/result_reader.cc
   ceres_gait/io/shooting_result_reader.cc
   ceres_gait/io/input_limits.cc
+  ceres_gait/io/part_files.cc
   # studies/
   ceres_gait/studies/passive_comparison.cc
   ceres_gait/studies/apex_sweep.cc
   ceres_gait/studies/speed_sweep.cc
   ceres_gait/studies/speed_sweep_file.cc
   ceres_gait/studies/speed_sweep_reference.cc
+  ceres_gait/studies/gait_atlas.cc
+  ceres_gait/studies/gait_atlas_file.cc
   ceres_gait/studies/run_in_parallel.cc
   ceres_gait/studies/grid_extrapolation.cc
   ceres_gait/studies/refine.cc
@@ -213,6 +216,7 @@ install(PROGRAMS
   scripts/gait_table.py
   scripts/parallel_sweep.sh
   scripts/plot_active_hopper.py
+  scripts/plot_atlas.py
   scripts/plot_biped.py
   scripts/plot_quadruped.py
   scripts/plot_passive_hopper.py

@@ -49,6 +49,7 @@ ceres_gait_add_test(quadruped_gait_problem_test
                     transcription/quadruped_gait_problem_test.cc)
 ceres_gait_add_test(gait_transitions_test analysis/gait_transitions_test.cc)
 ceres_gait_add_test(speed_sweep_test studies/speed_sweep_test.cc)
+ceres_gait_add_test(gait_atlas_test studies/gait_atlas_test.cc)
 ceres_gait_add_test(apex_sweep_test studies/apex_sweep_test.cc)
 ceres_gait_add_test(speed_sweep_reference_test
                     studies/speed_sweep_reference_test.cc)
@@ -133,6 +134,10 @@ if(CERES_GAIT_PYTHON)
     ENVIRONMENT "CERES_GAIT_BINARY=$<TARGET_FILE:ceres_gait_cli>")
   add_test(NAME plot_sweep_test
     COMMAND ${CERES_GAIT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/plot_sweep_test.py)
+  add_test(NAME plot_atlas_test
+    COMMAND ${CERES_GAIT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/plot_atlas_test.py)
+  set_tests_properties(plot_atlas_test PROPERTIES
+    ENVIRONMENT "CERES_GAIT_BINARY=$<TARGET_FILE:ceres_gait_cli>")
   # `ceres_gait report` on each kind of directory, loaded in headless
   # Chromium (skipped, exit 77, without it).
   add_test(NAME report_browser_test

@@ -65,6 +65,7 @@ const std::map<std::string, std::map<std::string, std::string>>& Equivalents() {
            {{"speed", "--speeds"},
             {"scheme", "--schemes"},
             {"apex_height", "--apex_heights"}}},
+          {"atlas", {{"speed", "--speeds"}, {"scheme", "--schemes"}}},
           {"compare",
            {{"h", "--time_steps"},
             {"knots", "--time_steps"},
@@ -180,6 +181,31 @@ const std::vector<Command>& Commands() {
               "jobs",
               "reference"},
              kShootingFlags,
+             kOutputFlags})},
+      {"atlas",
+       "atlas biped [--parameter=k_l] [--values=5,10,...] "
+       "[--speeds=FROM:TO:STEP] [--shard=I/N] [flags]\n"
+       "  ceres_gait atlas --merge PART... --output_dir=DIR",
+       "the optimal gait and COT over speed x a model parameter",
+       "Runs the speed sweep of a half- or full-stride problem at every "
+       "value of a model parameter (the sweep flags apply) and writes "
+       "OUTPUT_DIR/atlas.json with the gait map and its transitions "
+       "(ceres_gait/studies/gait_atlas.h); each value's sweep is under "
+       "OUTPUT_DIR/<parameter>_<value>/. Resumable: run it again to "
+       "finish a stopped atlas. --shard splits the values; --merge joins "
+       "the atlas files of the shards.",
+       Join({kProblemFlags,
+             {"h",
+              "knots",
+              "parameter",
+              "values",
+              "speeds",
+              "directions",
+              "penalty_first_starts",
+              "schemes",
+              "shard",
+              "merge",
+              "jobs"},
              kOutputFlags})},
       {"refine",
        "refine RESULT_DIR [flags]\n"

@@ -61,7 +61,16 @@ DEFINE_string(seed_sweep,
 DEFINE_bool(merge,
             false,
             "sweep --merge PART...: join sweep files (or directories holding "
-            "them) into OUTPUT_DIR/sweep.json.");
+            "them) into OUTPUT_DIR/sweep.json; atlas --merge PART...: atlas "
+            "files into OUTPUT_DIR/atlas.json.");
+DEFINE_string(parameter,
+              "k_l",
+              "atlas: the model parameter of the second axis (a field of the "
+              "problem's model, e.g. k_l or k_alpha).");
+DEFINE_string(values,
+              "5,10,15,20,30,40",
+              "atlas: comma-separated values of --parameter (or FROM:TO:STEP), "
+              "one speed sweep each.");
 DEFINE_string(output_dir,
               "",
               "Directory for result.json and trajectory.csv "
@@ -558,6 +567,28 @@ bool ShardFlag(int* index, int* count, std::string* error) {
 }
 
 bool Merge() { return FLAGS_merge; }
+std::string ParameterFlag() { return FLAGS_parameter; }
+
+bool ValuesFlag(std::vector<double>* values, std::string* error) {
+  if (FLAGS_values.find(':') != std::string::npos) {
+    return ParseRange("values", FLAGS_values, values, error);
+  }
+  values->clear();
+  for (const std::string& item : SplitCommas(FLAGS_values)) {
+    char* end = nullptr;
+    const double value = std::strtod(item.c_str(), &end);
+    if (item.empty() || *end != '\0' || !std::isfinite(value)) {
+      *error = "--values=" + FLAGS_values + ": '" + item + "' is not a number";
+      return false;
+    }
+    values->push_back(value);
+  }
+  if (values->empty()) {
+    *error = "--values: give at least one value";
+    return false;
+  }
+  return true;
+}
 bool PenaltyFirstStartsFlag() { return FLAGS_penalty_first_starts; }
 std::string SeedSweepFlag() { return FLAGS_seed_sweep; }
 

@@ -63,8 +63,13 @@ bool DirectionsFlag(bool* upward, bool* downward, std::string* error);
 // --shard=I/N of `sweep` (1-based), parsed; RunSpeedSweep checks the range.
 // False with *error.
 bool ShardFlag(int* index, int* count, std::string* error);
-// --merge of `sweep`.
+// --merge of `sweep` and `atlas`.
 bool Merge();
+// --parameter of `atlas`.
+std::string ParameterFlag();
+// --values of `atlas`: a comma-separated list or FROM:TO:STEP; false with
+// *error naming the item that is not a number.
+bool ValuesFlag(std::vector<double>* values, std::string* error);
 // --penalty_first_starts of a speed sweep.
 bool PenaltyFirstStartsFlag();
 // --seed_sweep of a speed sweep ("": none).

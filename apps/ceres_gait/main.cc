@@ -34,6 +34,7 @@
 #include "ceres_gait/models/model_catalog.h"
 #include "ceres_gait/shooting/resimulation.h"
 #include "ceres_gait/studies/apex_sweep.h"
+#include "ceres_gait/studies/gait_atlas.h"
 #include "ceres_gait/studies/grid_extrapolation.h"
 #include "ceres_gait/studies/passive_comparison.h"
 #include "ceres_gait/studies/refine.h"
@@ -275,17 +276,41 @@ int RefineSweep(const std::string& sweep_dir,
   return Finished(UsableExitCode(result.references));
 }
 
+// The options of a speed sweep of `problem` from the sweep flags (speeds,
+// schemes, directions, shard, jobs, restarts, starts, seed sweep); false
+// with *error, a usage error. output_dir is the caller's.
+bool SpeedSweepFlags(const ParsedCommandLine& command_line,
+                     ProblemSpec problem,
+                     SpeedSweepOptions* options,
+                     std::string* error) {
+  options->problem = std::move(problem);
+  if (!SweepSpeeds(&options->speeds, error) ||
+      !SchemesFlag(&options->schemes, error) ||
+      !DirectionsFlag(&options->upward, &options->downward, error) ||
+      !ShardFlag(&options->shard_index, &options->shard_count, error) ||
+      !JobsFlag(&options->jobs, error)) {
+    return false;
+  }
+  if (command_line.set_flags.count("restarts")) {
+    options->restarts = RestartsFlag();
+    if (options->restarts < 0) {
+      *error =
+          "--restarts=" + std::to_string(options->restarts) + ": must be >= 0";
+      return false;
+    }
+  }
+  options->penalty_first_stage_starts = PenaltyFirstStartsFlag();
+  options->seed_sweep = SeedSweepFlag();
+  options->verbosity = LibraryVerbosity();
+  return true;
+}
+
 // `sweep` of a half- or full-stride gait over speed.
 int SpeedSweepCommand(const ParsedCommandLine& command_line,
                       ProblemSpec problem) {
   SpeedSweepOptions options;
   std::string error;
-  options.problem = std::move(problem);
-  if (!SweepSpeeds(&options.speeds, &error) ||
-      !SchemesFlag(&options.schemes, &error) ||
-      !DirectionsFlag(&options.upward, &options.downward, &error) ||
-      !ShardFlag(&options.shard_index, &options.shard_count, &error) ||
-      !JobsFlag(&options.jobs, &error)) {
+  if (!SpeedSweepFlags(command_line, std::move(problem), &options, &error)) {
     return UsageError(error);
   }
   bool shooting_reference = false;
@@ -306,18 +331,8 @@ int SpeedSweepCommand(const ParsedCommandLine& command_line,
         "--reference=shooting: a shard is not the whole sweep; merge the "
         "shards, then `ceres_gait refine MERGED_DIR`");
   }
-  if (command_line.set_flags.count("restarts")) {
-    options.restarts = RestartsFlag();
-    if (options.restarts < 0) {
-      return UsageError("--restarts=" + std::to_string(options.restarts) +
-                        ": must be >= 0");
-    }
-  }
-  options.penalty_first_stage_starts = PenaltyFirstStartsFlag();
-  options.seed_sweep = SeedSweepFlag();
   options.output_dir =
       OutputDirectory(command_line.set_flags, options.problem.name + "_sweep");
-  options.verbosity = LibraryVerbosity();
   SpeedSweepResult result;
   if (!RunSpeedSweep(options, &result, &error)) return StudyError(error);
   std::cout << SpeedSweepTable(result) << "wall time " << result.wall_time_s
@@ -383,6 +398,67 @@ int Sweep(const ParsedCommandLine& command_line) {
   // A reference that did not converge makes the sweep not usable too.
   const int status = UsableExitCode(points);
   return Finished(status == kUsable ? UsableExitCode(references) : status);
+}
+
+// `atlas --merge PART... [--output_dir=DIR]`.
+int MergeAtlases(const ParsedCommandLine& command_line) {
+  if (command_line.positional.empty()) {
+    return UsageError(
+        "atlas --merge: give the parts (atlas files or directories)");
+  }
+  const std::string output_dir =
+      OutputDirectory(command_line.set_flags, "biped_atlas");
+  GaitAtlasResult result;
+  std::string error;
+  if (!MergeGaitAtlases(command_line.positional, output_dir, &result, &error)) {
+    return StudyError(error);
+  }
+  std::cout << GaitAtlasTable(result) << "wrote " << output_dir
+            << "/atlas.json\n";
+  int status = kUsable;
+  for (const GaitAtlasRow& row : result.rows) {
+    status = std::max(status, UsableExitCode(row.sweep.points));
+  }
+  return Finished(status);
+}
+
+// `atlas PROBLEM`: the speed sweep at every value of a model parameter.
+int Atlas(const ParsedCommandLine& command_line) {
+  if (Merge()) return MergeAtlases(command_line);
+  // --restarts is the sweep's generic starts per speed (see Sweep).
+  ParsedCommandLine problem_flags = command_line;
+  problem_flags.set_flags.erase("restarts");
+  ProblemSpec problem;
+  std::string error;
+  if (!LoadSpec(problem_flags, &problem, &error)) return UsageError(error);
+  SetProvenanceThreads(problem.homotopy.num_threads);
+  if (!problem.half_stride && !problem.full_stride) {
+    return UsageError("atlas: " + problem.name +
+                      " is not a half- or full-stride gait problem (no "
+                      "half_stride.speed or full_stride.speed)");
+  }
+  GaitAtlasOptions options;
+  if (!SpeedSweepFlags(command_line, problem, &options.sweep, &error) ||
+      !ValuesFlag(&options.values, &error)) {
+    return UsageError(error);
+  }
+  options.shard_index = options.sweep.shard_index;
+  options.shard_count = options.sweep.shard_count;
+  options.parameter = ParameterFlag();
+  options.output_dir =
+      OutputDirectory(command_line.set_flags, problem.name + "_atlas");
+  GaitAtlasResult result;
+  if (!RunGaitAtlas(options, &result, &error)) return StudyError(error);
+  std::cout << GaitAtlasTable(result) << "wall time " << result.wall_time_s
+            << " s; wrote " << options.output_dir
+            << (options.shard_count > 1 ? "/atlas_shard*.json" : "/atlas.json")
+            << " and one speed sweep per value under " << options.output_dir
+            << "/" << options.parameter << "_<value>/\n";
+  int status = kUsable;
+  for (const GaitAtlasRow& row : result.rows) {
+    status = std::max(status, UsableExitCode(row.sweep.points));
+  }
+  return Finished(status);
 }
 
 // `plot DIR`: the figures of a result, sweep or comparison directory.
@@ -766,13 +842,14 @@ int Dispatch(const ParsedCommandLine& command_line) {
   if (command == "check") return Check(command_line);
   if (command == "compare") return Compare(command_line);
   if (command == "sweep") return Sweep(command_line);
+  if (command == "atlas") return Atlas(command_line);
   if (command == "plot") return Plot(command_line);
   if (command == "report") return Report(command_line);
   if (command == "refine") return Refine(command_line);
   if (command == "resimulate") return Resimulate(command_line);
   return UsageError("unknown command '" + command +
-                    "' (expected solve, check, compare, sweep, plot, report, "
-                    "refine or resimulate; see --help)");
+                    "' (expected solve, check, compare, sweep, atlas, plot, "
+                    "report, refine or resimulate; see --help)");
 }
 
 // `ceres_gait help [COMMAND]`, `--help`, `COMMAND --help`.

@@ -1,6 +1,6 @@
 // `ceres_gait plot`: which script draws a result directory (a speed or apex
-// sweep, a comparison, a gait of a legged model, the hopper's trajectories),
-// where the scripts and the interpreter are, and running them.
+// sweep, a gait atlas, a comparison, a gait of a legged model, the hopper's
+// trajectories), where the scripts and the interpreter are, and running them.
 #include "apps/ceres_gait/plot_command.h"
 
 #include <sys/wait.h>
@@ -109,6 +109,11 @@ bool PlotCommandFor(const std::string& directory,
     return true;
   }
   if (exists) return false;
+  std::ifstream atlas(directory + "/atlas.json");
+  if (atlas) {
+    *command = {python, scripts + "/plot_atlas.py", directory};
+    return true;
+  }
   std::ifstream comparison(directory + "/comparison.json");
   if (comparison) {
     *command = {python, scripts + "/plot_passive_hopper.py", directory};
@@ -138,7 +143,7 @@ bool PlotCommandFor(const std::string& directory,
   }
   if (!exists) {
     *error = "plot: " + directory +
-             " holds no sweep.json, comparison.json or result.json";
+             " holds no sweep.json, atlas.json, comparison.json or result.json";
   }
   return false;
 }

@@ -13,6 +13,7 @@
 #include "ceres_gait/analysis/gait_analysis.h"
 #include "ceres_gait/homotopy/multi_start.h"
 #include "ceres_gait/io/atomic_file.h"
+#include "ceres_gait/io/part_files.h"
 #include "ceres_gait/io/result_reader.h"
 #include "ceres_gait/io/result_writer.h"
 #include "ceres_gait/models/model_catalog.h"
@@ -852,33 +853,7 @@ bool MergeSpeedSweeps(const std::vector<std::string>& parts,
                       std::string* error) {
   namespace fs = std::filesystem;
   std::vector<fs::path> files;
-  for (const std::string& part : parts) {
-    const fs::path path(part);
-    std::error_code code;
-    if (fs::is_directory(path, code)) {
-      std::vector<fs::path> found;
-      for (const fs::directory_entry& entry : fs::directory_iterator(path)) {
-        const std::string name = entry.path().filename().string();
-        if (name == "sweep.json" || (name.rfind("sweep_shard", 0) == 0 &&
-                                     entry.path().extension() == ".json")) {
-          found.push_back(entry.path());
-        }
-      }
-      if (found.empty()) {
-        *error = "sweep --merge: " + part + ": no sweep.json or sweep_shard*";
-        return false;
-      }
-      std::sort(found.begin(), found.end());
-      files.insert(files.end(), found.begin(), found.end());
-    } else if (fs::is_regular_file(path, code)) {
-      files.push_back(path);
-    } else {
-      *error = "sweep --merge: " + part + ": no such file or directory";
-      return false;
-    }
-  }
-  if (files.empty()) {
-    *error = "sweep --merge: give the parts (sweep files or directories)";
+  if (!FindPartFiles(parts, "sweep", "sweep --merge", &files, error)) {
     return false;
   }
   const fs::path output = fs::absolute(output_dir).lexically_normal();

@@ -1,9 +1,8 @@
 #include "ceres_gait/studies/speed_sweep_file.h"
 
 #include <cmath>
-#include <fstream>
-#include <sstream>
 
+#include "ceres_gait/io/json_field_reader.h"
 #include "ceres_gait/io/provenance.h"
 #include "nlohmann/json.hpp"
 
@@ -95,65 +94,9 @@ json TransitionJson(const GaitTransition& transition) {
           {"abrupt_flight", transition.abrupt_flight}};
 }
 
-// The JSON type check and the error text of each field type.
-bool IsA(const json& value, const double*) { return value.is_number(); }
-bool IsA(const json& value, const int*) { return value.is_number_integer(); }
-bool IsA(const json& value, const bool*) { return value.is_boolean(); }
-bool IsA(const json& value, const std::string*) { return value.is_string(); }
-const char* Expected(const double*) { return "must be a number"; }
-const char* Expected(const int*) { return "must be an integer"; }
-const char* Expected(const bool*) { return "must be true or false"; }
-const char* Expected(const std::string*) { return "must be a string"; }
-
-// Typed access with the path of the field in the error.
-class Reader {
- public:
-  Reader(std::string source, std::string* error)
-      : source_(std::move(source)), error_(error) {}
-
-  // object[key] as a T (double, int, bool or std::string); false with the
-  // field's path in the error when it is missing or of another type.
-  template <typename T>
-  bool Get(const json& object,
-           const char* key,
-           const std::string& where,
-           T* value) {
-    if (!Has(object, key, where) || !IsA(object[key], value)) {
-      return Fail(where + key, Expected(value));
-    }
-    *value = object[key].get<T>();
-    return true;
-  }
-  // A number, or null for an undefined value (HUGE_VAL).
-  bool GetOrNull(const json& object,
-                 const char* key,
-                 const std::string& where,
-                 double* value) {
-    if (Has(object, key, where) && object[key].is_null()) {
-      *value = HUGE_VAL;
-      return true;
-    }
-    return Get(object, key, where, value);
-  }
-  bool Fail(const std::string& field, const std::string& what) {
-    if (error_->empty()) *error_ = source_ + ": " + field + ": " + what;
-    return false;
-  }
-
- private:
-  bool Has(const json& object, const char* key, const std::string& where) {
-    return object.is_object() && object.contains(key)
-               ? true
-               : Fail(where + key, "missing");
-  }
-
-  std::string source_;
-  std::string* error_;
-};
-
 bool ReadCandidate(const json& value,
                    const std::string& where,
-                   Reader* reader,
+                   JsonFieldReader* reader,
                    SweepCandidate* candidate) {
   return reader->Get(value, "start", where, &candidate->start) &&
          reader->Get(value, "directory", where, &candidate->directory) &&
@@ -169,7 +112,7 @@ bool ReadCandidate(const json& value,
 
 bool ReadPoint(const json& value,
                const std::string& where,
-               Reader* reader,
+               JsonFieldReader* reader,
                SpeedSweepPoint* point) {
   std::string scheme;
   if (!reader->Get(value, "scheme", where, &scheme)) return false;
@@ -228,7 +171,7 @@ bool ReadPoint(const json& value,
 
 bool ReadReference(const json& value,
                    const std::string& where,
-                   Reader* reader,
+                   JsonFieldReader* reader,
                    SpeedSweepReference* reference) {
   if (!(reader->Get(value, "speed", where, &reference->speed) &&
         reader->Get(value, "gait", where, &reference->gait) &&
@@ -316,22 +259,9 @@ bool ReadSpeedSweepFile(const std::string& path,
                         SpeedSweepResult* result,
                         std::string* error) {
   error->clear();
-  std::ifstream file(path);
-  if (!file) {
-    *error = path + ": cannot open";
-    return false;
-  }
-  std::stringstream text;
-  text << file.rdbuf();
   json sweep;
-  try {
-    sweep = json::parse(text.str());
-  } catch (const json::exception& parse_error) {
-    *error = path + ": JSON: " + parse_error.what();
-    return false;
-  }
-  if (!CheckFormatVersion(sweep, path, error)) return false;
-  Reader reader(path, error);
+  if (!ReadJsonDocument(path, &sweep, error)) return false;
+  JsonFieldReader reader(path, error);
   std::string parameter;
   *result = SpeedSweepResult();
   if (!reader.Get(sweep, "problem", "", &result->problem) ||

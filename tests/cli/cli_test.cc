@@ -782,6 +782,36 @@ TEST_F(CliTest, SpeedSweepAndPlotFlagErrors) {
   ExpectUsageError("plot", "DIR");
 }
 
+TEST_F(CliTest, AtlasFlagErrorsAndASmallAtlas) {
+  ExpectUsageError("atlas hopper_hop", "not a half- or full-stride");
+  ExpectUsageError("atlas biped --parameter=k_x", "--parameter=k_x");
+  ExpectUsageError("atlas biped --values=5,-1", "k_l");
+  ExpectUsageError("atlas biped --values=5,a", "--values");
+  ExpectUsageError("atlas biped --values=5 --shard=1/2", "--shard");
+  ExpectUsageError("atlas biped --shard=3/2", "--shard");
+  ExpectUsageError("atlas biped --seed_sweep=" + Path("x"), "seed_sweep");
+  ExpectUsageError("atlas --merge", "parts");
+  ExpectUsageError("atlas --merge " + Path("no_such_part"), "no_such_part");
+  const std::string atlas = Path("atlas");
+  const ToolRun run = RunTool(
+      "atlas biped --knots=12 --speeds=0.4:0.5:0.1 --values=5,10 "
+      "--schemes=backward_euler --directions=up --restarts=0 "
+      "--nopenalty_first_starts --jobs=2 --quiet --output_dir=" +
+      atlas);
+  EXPECT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("by speed (rows) and k_l (columns)"),
+            std::string::npos)
+      << run.output;
+  const nlohmann::json file = ReadJson(atlas + "/atlas.json");
+  ASSERT_EQ(file["rows"].size(), 2u);
+  EXPECT_EQ(file["rows"][0]["directory"], "k_l_5");
+  EXPECT_EQ(file["points"].size(), 4u);
+  const ToolRun merged =
+      RunTool("atlas --merge " + atlas + " --output_dir=" + Path("merged"));
+  EXPECT_EQ(merged.exit_code, 0) << merged.output;
+  EXPECT_EQ(ReadJson(Path("merged") + "/atlas.json")["rows"].size(), 2u);
+}
+
 TEST_F(CliTest, InitialGuessAndSeed) {
   const std::string first = Path("first");
   ASSERT_EQ(
