@@ -20,11 +20,17 @@ namespace {
 // The interior-point options of stage `index`: stage 0 at most at
 // first_stage_mu_per_relaxation epsilon_0, warm stages at
 // warm_start_mu_init, a stage that follows the barrier at relaxation /
-// relaxation_per_barrier.
+// relaxation_per_barrier; every stage but the last at most
+// intermediate_stage_max_iterations iterations.
 InteriorPointOptions StageOptions(const InteriorPointHomotopyOptions& options,
                                   const RelaxationStage& plan,
-                                  int index) {
+                                  int index,
+                                  bool last) {
   InteriorPointOptions stage = options.interior_point;
+  if (!last) {
+    stage.max_iterations = std::min(stage.max_iterations,
+                                    options.intermediate_stage_max_iterations);
+  }
   if (index > 0) {
     stage.mu_init = options.warm_start_mu_init;
     stage.bound_push = options.warm_start_bound_push;
@@ -73,7 +79,8 @@ InteriorPointSummary RunStages(const InteriorPointHomotopyOptions& options,
   const auto solve = [&](int index, const RelaxationStage& planned) {
     const auto start = std::chrono::steady_clock::now();
     PrimalDualPoint next;
-    SolveInteriorPoint(StageOptions(options, planned, index),
+    const bool last = index + 1 == static_cast<int>(plan.size());
+    SolveInteriorPoint(StageOptions(options, planned, index, last),
                        nlp,
                        index == 0 ? nullptr : &point,
                        &next,
@@ -141,6 +148,10 @@ void SolveInteriorPointHomotopy(const InteriorPointHomotopyOptions& options,
     summary->message =
         "relaxation_per_barrier and first_stage_mu_per_relaxation must be "
         "finite and >= 0";
+    return;
+  }
+  if (options.intermediate_stage_max_iterations < 1) {
+    summary->message = "intermediate_stage_max_iterations must be >= 1";
     return;
   }
   GaitNlpOptions nlp_options = options.nlp;

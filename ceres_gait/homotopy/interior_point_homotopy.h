@@ -77,6 +77,16 @@ struct InteriorPointHomotopyOptions {
   double relaxation_per_barrier = 30.0;
   // Hold a free time step in stage 0 (as SolveHomotopy does).
   bool hold_time_step_in_first_stage = true;
+  // Iterations of every stage but the last, at most (>= 1; the last keeps
+  // interior_point.max_iterations). An intermediate stage need not
+  // converge: the next one starts from where it stopped. Measured on the
+  // biped speed sweeps at N = 40: stages that converged took at most 829
+  // iterations, while the interior point started from an augmented-
+  // Lagrangian stage 0 (the sweep's generic_al_first) sometimes stalled in
+  // its first stage, infeasible, for all 3,000 (92 s of the 442 s default
+  // sweep; 9 stages and 679 of 946 s of interior-point time in the first 44
+  // solves at k_l = 5), and the next stage converged from there.
+  int intermediate_stage_max_iterations = 1000;
   // Print one line per stage to stdout.
   bool verbose = false;
   // Called after every stage (the problem holds the stage's point); false

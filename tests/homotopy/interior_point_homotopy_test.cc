@@ -178,6 +178,32 @@ TEST(InteriorPointHomotopy, RestartFromAUsableResultMovesTheObjectiveLittle) {
       << objective << " -> " << restart->Objective();
 }
 
+// Every stage but the last stops at intermediate_stage_max_iterations; the
+// last one still converges (hopper_hop, BE, N = 40: three stages).
+TEST(InteriorPointHomotopy, IntermediateStagesStopAtTheirIterationCap) {
+  ProblemSpec spec = Load("hopper_hop", Scheme::kBackwardEuler);
+  SetKnots(40, &spec);
+  std::unique_ptr<GaitProblem> problem;
+  std::string error;
+  ASSERT_TRUE(BuildGaitProblem(spec, nullptr, &problem, &error)) << error;
+  InteriorPointHomotopyOptions options;
+  options.intermediate_stage_max_iterations = 5;
+  InteriorPointHomotopySummary summary;
+  SolveInteriorPointHomotopy(options, problem.get(), &summary);
+  ASSERT_GE(summary.stage_reports.size(), 2u) << summary.FullReport();
+  for (size_t i = 0; i + 1 < summary.stage_reports.size(); ++i) {
+    EXPECT_LE(summary.stage_reports[i].iterations, 5) << "stage " << i;
+  }
+  EXPECT_GT(summary.stage_reports.back().iterations, 5);
+  EXPECT_TRUE(summary.usable) << summary.FullReport();
+  options.intermediate_stage_max_iterations = 0;
+  SolveInteriorPointHomotopy(options, problem.get(), &summary);
+  EXPECT_FALSE(summary.usable);
+  EXPECT_NE(summary.message.find("intermediate_stage_max_iterations"),
+            std::string::npos)
+      << summary.message;
+}
+
 TEST(InteriorPointHomotopy, ReportsAnUnknownCostFormulation) {
   ProblemSpec spec = Load("hopper_hop", Scheme::kBackwardEuler);
   std::unique_ptr<GaitProblem> problem;
