@@ -159,9 +159,18 @@ bool RunGaitAtlas(const GaitAtlasOptions& options,
   for (size_t i = 0; i < values.size(); ++i) {
     if (options.sweep.problem.homotopy.StopRequested()) break;
     if (options.progress) {
+      // The rest estimated from the values done so far.
+      const double elapsed = SecondsSince(start);
       std::cerr << "atlas: " << options.parameter << " = "
                 << ShowNumber(values[i]) << " (" << i + 1 << " of "
-                << values.size() << ")\n";
+                << values.size() << "), elapsed "
+                << static_cast<long long>(elapsed) << " s";
+      if (i > 0) {
+        std::cerr << ", about "
+                  << static_cast<long long>(elapsed / i * (values.size() - i))
+                  << " s left";
+      }
+      std::cerr << "\n";
     }
     GaitAtlasRow row;
     row.value = values[i];

@@ -44,7 +44,8 @@ struct GaitAtlasOptions {
   int shard_index = 1;
   int shard_count = 1;
   std::string output_dir = "out/biped_atlas";
-  // One line per value and one per solve on stderr.
+  // One line per value (elapsed time and an estimate of the rest) and one
+  // per solve on stderr.
   bool progress = true;
 };
 
