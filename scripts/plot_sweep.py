@@ -2,7 +2,7 @@
 """Plot a biped speed sweep (`ceres_gait sweep biped`) as the paper's
 Figs. 6-9, with an animation of each gait shown.
 
-  plot_sweep.py SWEEP_DIR [--out_dir=DIR]
+  plot_sweep.py SWEEP_DIR [--out_dir=DIR] [--with=OTHER_SWEEP_DIR ...]
 
 Reads SWEEP_DIR/sweep.json (ceres_gait/studies/speed_sweep_file.h): per point scheme,
 speed, usable, cost_of_transport, stride_time, gait.label,
@@ -15,6 +15,10 @@ SWEEP_DIR):
       drawn hollow; in a refined sweep (ceres_gait/studies/speed_sweep_reference.h)
       the multiple-shooting COT of the prescribed walking and running
       sequences as dashed lines in every panel (usable references only);
+      with --with (repeatable), each other sweep's usable points of the
+      same scheme as smaller hollow markers of another shape, labelled by
+      its grid ("N = 100"), and its references as dotted lines: e.g. the
+      same speeds at two grids in one figure;
   fig9_support_and_flight.png/.svg  double-support time and flight time of
       the full stride against speed, per scheme;
   <scheme>/fig6_stick_figures.png/.svg, <scheme>/fig7_vertical_forces...
@@ -112,6 +116,8 @@ def read_sweep(sweep_dir):
         cot = point.get("cost_of_transport")
         schemes.setdefault(point["scheme"], []).append({
             "speed": float(point["speed"]),
+            "knots": point["knots"] if isinstance(point.get("knots"), int)
+            else None,
             "usable": point.get("usable") is True,
             "cot": float(cot) if is_number(cot) else float("nan"),
             "label": str(gait.get("label", "other")),
@@ -155,12 +161,12 @@ def colour(label):
 
 
 def per_scheme_figure(out_dir, schemes, base, ylabel, draw):
-    """One panel per scheme against speed, draw(axis, points) filling each;
-    saved as out_dir/base.png/.svg."""
+    """One panel per scheme against speed, draw(axis, scheme, points)
+    filling each; saved as out_dir/base.png/.svg."""
     figure, axes = plt.subplots(1, len(schemes), sharey=True, squeeze=False,
                                 figsize=(5.0 * len(schemes), 3.6))
     for axis, (scheme, points) in zip(axes[0], schemes.items()):
-        draw(axis, points)
+        draw(axis, scheme, points)
         axis.set_xlabel("speed [sqrt(l0 g)]")
         axis.set_title(SCHEME_NAMES.get(scheme, scheme), fontsize=10)
         axis.legend(fontsize=8)
@@ -170,9 +176,46 @@ def per_scheme_figure(out_dir, schemes, base, ylabel, draw):
     return plot_biped.save(figure, out_dir, base)
 
 
-def draw_cost_of_transport(axis, points, references=None):
+# The markers of the --with sweeps, in turn.
+OTHER_MARKERS = ("s", "^", "D", "v")
+
+
+def grid_name(points):
+    """"N = <knots>" of a sweep's points (knots as the sweep file has them;
+    several: "N = 40/100"), or "" without knots."""
+    knots = sorted({p["knots"] for p in points if p.get("knots")})
+    return "N = " + "/".join(str(k) for k in knots) if knots else ""
+
+
+def draw_other_sweep(axis, points, references, marker):
+    """Another sweep's usable points (hollow, `marker`) and references
+    (dotted) in a Fig. 8 panel."""
+    usable = [p for p in points if p["usable"]]
+    name = grid_name(points) or "other sweep"
+    axis.plot([p["speed"] for p in usable], [p["cot"] for p in usable],
+              color="0.75", linewidth=0.6, linestyle=":", zorder=1)
+    for i, p in enumerate(usable):
+        axis.scatter(p["speed"], p["cot"], s=22, marker=marker, zorder=2,
+                     color="none", edgecolors=colour(p["label"]),
+                     label=name if i == 0 else None)
+    for gait, entries in (references or {}).items():
+        axis.plot([speed for speed, _ in entries],
+                  [cot for _, cot in entries], ":", color=colour(gait),
+                  linewidth=1.0, zorder=1,
+                  label=f"shooting, {gait} ({name} sweep)")
+
+
+def draw_cost_of_transport(axis, points, references=None, others=()):
+    """Fig. 8 of one scheme: the points by gait, the references (dashed),
+    and each of `others` ((points, references) of another sweep)."""
     axis.plot([p["speed"] for p in points], [p["cot"] for p in points],
               color="0.6", linewidth=0.8, zorder=1)
+    if others and grid_name(points):
+        axis.plot([], [], color="0.6", marker="o",
+                  label=f"{grid_name(points)} (filled)")
+    for k, (other_points, other_references) in enumerate(others):
+        draw_other_sweep(axis, other_points, other_references,
+                         OTHER_MARKERS[k % len(OTHER_MARKERS)])
     for gait, entries in (references or {}).items():
         axis.plot([speed for speed, _ in entries],
                   [cot for _, cot in entries], "--", marker="x",
@@ -217,16 +260,22 @@ def representative_points(points, count=3):
     return sorted(chosen, key=lambda p: p["speed"])
 
 
-def plot_speed_figures(sweep_dir, out_dir, schemes):
-    """Figs. 8 and 9 of the points `schemes` (read_sweep) into out_dir;
-    returns the paths written."""
+def plot_speed_figures(sweep_dir, out_dir, schemes, other_dirs=()):
+    """Figs. 8 and 9 of the points `schemes` (read_sweep) into out_dir, with
+    the sweeps of other_dirs in Fig. 8; returns the paths written."""
     references = read_references(sweep_dir)
+    others = [(read_sweep(d), read_references(d)) for d in other_dirs]
+
+    def fig8(axis, scheme, points):
+        draw_cost_of_transport(
+            axis, points, references,
+            [(o.get(scheme, []), r) for o, r in others])
     written = per_scheme_figure(
-        out_dir, schemes, "fig8_cost_of_transport", "cost of transport",
-        lambda axis, points: draw_cost_of_transport(axis, points, references))
-    written += per_scheme_figure(out_dir, schemes, "fig9_support_and_flight",
-                                 "time per stride [sqrt(l0/g)]",
-                                 draw_support_and_flight)
+        out_dir, schemes, "fig8_cost_of_transport", "cost of transport", fig8)
+    written += per_scheme_figure(
+        out_dir, schemes, "fig9_support_and_flight",
+        "time per stride [sqrt(l0/g)]",
+        lambda axis, scheme, points: draw_support_and_flight(axis, points))
     return written
 
 
@@ -239,10 +288,10 @@ def model_name(directory):
     return model["name"]
 
 
-def plot_sweep(sweep_dir, out_dir):
+def plot_sweep(sweep_dir, out_dir, other_dirs=()):
     out_dir = out_dir or sweep_dir
     schemes = read_sweep(sweep_dir)
-    written = plot_speed_figures(sweep_dir, out_dir, schemes)
+    written = plot_speed_figures(sweep_dir, out_dir, schemes, other_dirs)
     last = list(schemes)[-1]
     for scheme, points in schemes.items():
         shown = representative_points(points)
@@ -273,9 +322,13 @@ def main(argv):
         description="Figs. 6-9 and gait animations of a biped speed sweep.")
     parser.add_argument("sweep_dir")
     parser.add_argument("--out_dir", default=None)
+    parser.add_argument("--with", dest="other_dirs", action="append",
+                        default=[], metavar="OTHER_SWEEP_DIR",
+                        help="another sweep drawn in Fig. 8 (repeatable)")
     args = parser.parse_args(argv)
     return run_reporting_errors(
-        "plot_sweep.py", lambda: plot_sweep(args.sweep_dir, args.out_dir))
+        "plot_sweep.py",
+        lambda: plot_sweep(args.sweep_dir, args.out_dir, args.other_dirs))
 
 
 if __name__ == "__main__":

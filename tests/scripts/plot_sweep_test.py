@@ -63,6 +63,11 @@ def write_sweep(directory):
                   f)
 
 
+def grid_label(module, sweep_dir):
+    """The grid name plot_sweep gives the first scheme's points."""
+    return module.grid_name(next(iter(module.read_sweep(sweep_dir).values())))
+
+
 class PlotSweepTest(unittest.TestCase):
 
     @classmethod
@@ -173,7 +178,7 @@ class PlotSweepTest(unittest.TestCase):
         written = module.per_scheme_figure(
             refined, module.read_sweep(refined), "fig8_cost_of_transport",
             "cost of transport",
-            lambda axis, points: module.draw_cost_of_transport(
+            lambda axis, scheme, points: module.draw_cost_of_transport(
                 axis, points, references))
         svg_path = os.path.join(refined, "fig8_cost_of_transport.svg")
         self.assertIn(svg_path, written)
@@ -221,6 +226,33 @@ class PlotSweepTest(unittest.TestCase):
             svg = f.read()
         for text in ("walk", "trot", "other"):
             self.assertTrue(text in svg, text)
+
+    def test_with_draws_another_grid_in_figure_8(self):
+        other = os.path.join(self.tmp, "fine")
+        write_sweep(other)
+        path = os.path.join(other, "sweep.json")
+        with open(path) as f:
+            root = json.load(f)
+        for point in root["points"]:
+            point["knots"] = 100
+            point["cost_of_transport"] *= 0.9
+        with open(path, "w") as f:
+            json.dump(root, f)
+        out = os.path.join(self.tmp, "two_grids")
+        module = plot_test_support.load_module("plot_sweep", SCRIPT)
+        written = module.plot_speed_figures(
+            self.sweep, out, module.read_sweep(self.sweep), [other])
+        svg_path = os.path.join(out, "fig8_cost_of_transport.svg")
+        self.assertIn(svg_path, written)
+        with open(svg_path, encoding="utf-8") as f:
+            svg = f.read()
+        self.assertIn("N = 100", svg)
+        self.assertIn(f"N = {KNOTS}", grid_label(module, self.sweep))
+        result = plot_test_support.run_script(
+            SCRIPT, self.sweep, "--out_dir=" + out,
+            "--with=" + os.path.join(self.tmp, "nowhere"))
+        self.assertEqual(result.returncode, 2)
+        self.assertIn("nowhere", result.stderr)
 
     def test_missing_or_malformed_sweep(self):
         result = plot_test_support.run_script(
