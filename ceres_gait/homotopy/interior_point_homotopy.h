@@ -85,7 +85,9 @@ struct InteriorPointHomotopyOptions {
   // Lagrangian stage 0 (the sweep's generic_al_first) sometimes stalled in
   // its first stage, infeasible, for all 3,000 (92 s of the 442 s default
   // sweep; 9 stages and 679 of 946 s of interior-point time in the first 44
-  // solves at k_l = 5), and the next stage converged from there.
+  // solves at k_l = 5), and the next stage converged from there. With the
+  // cap the default sweep took 345 s and found the same 50 points
+  // (docs/experiments/interior_point.md, "Capped intermediate stages").
   int intermediate_stage_max_iterations = 1000;
   // Print one line per stage to stdout.
   bool verbose = false;
