@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""One self-contained HTML page for a ceres_gait result, sweep or comparison.
+"""One self-contained HTML page for a ceres_gait result, sweep, atlas or
+comparison.
 
   report.py DIR [--output=FILE] [--prog=NAME]
 
@@ -13,6 +14,10 @@ order `ceres_gait plot` looks for it, and writes DIR/report.html (or FILE):
       plot_sweep.py shows (when their result directories are there);
   DIR/sweep.json of an apex sweep (`ceres_gait sweep hopper_hop`): the table
       of points and Fig. 5 (scripts/plot_active_hopper.py);
+  DIR/atlas.json of a gait atlas (ceres_gait/studies/gait_atlas_file.h):
+      per scheme the map of the winning gait and COT by speed and value,
+      the transitions, the two atlas figures (scripts/plot_atlas.py) and
+      the rows' sweep directories;
   DIR/comparison.json (ceres_gait/studies/passive_comparison.h): the table
       of runs and Figs. 2 and 3 (scripts/plot_passive_hopper.py);
   DIR/result.json (ceres_gait/io/result_writer.h): the verdict, the table of
@@ -56,6 +61,7 @@ _dont_write_bytecode = sys.dont_write_bytecode
 sys.dont_write_bytecode = True
 try:
     import plot_active_hopper  # noqa: E402
+    import plot_atlas  # noqa: E402
     import plot_biped  # noqa: E402
     import plot_passive_hopper  # noqa: E402
     import plot_sweep  # noqa: E402
@@ -725,6 +731,51 @@ def speed_sweep_report(directory, root):
                 f"{len(points)} points, {len(schemes)} scheme(s)", sections)
 
 
+def atlas_report(directory):
+    parameter, _, schemes, transitions = plot_atlas.read_atlas(directory)
+    root = load_json(os.path.join(directory, "atlas.json"), "atlas file")
+    sections = []
+    for scheme, points in schemes.items():
+        speeds, values, at = plot_atlas.grid_of(points)
+        rows = []
+        for speed in speeds:
+            row = [speed]
+            for value in values:
+                p = at.get((value, speed))
+                row.append("-" if p is None or not p["usable"] else
+                           f"{p['label']} {fmt(p['cot'])}")
+            rows.append(row)
+        sections.append(section(
+            f"Map: {plot_sweep.SCHEME_NAMES.get(scheme, scheme)}",
+            table(["speed"] + [f"{parameter} = {fmt(v)}" for v in values],
+                  rows, "atlas"), f"map_{scheme}"))
+    rows = [(t["scheme"], t["value"], t["from"], t["to"],
+             t.get("speed_below"), t.get("speed_above"))
+            for entries in transitions.values() for t in entries]
+    sections.append(section("Gait transitions", table(
+        ("scheme", parameter, "from", "to", "speed below", "speed above"),
+        rows, "transitions") if rows else '<p class="note">None.</p>',
+        "transitions"))
+    sections.append(section("Figures", figures(
+        lambda out: plot_atlas.make_figures(directory, out),
+        {"atlas_gaits": f"The winning gait by speed and {parameter}, with "
+                        "the transition lines (dashed: the problem's own "
+                        "value)",
+         "atlas_cot": "The cost of transport by speed and "
+                      f"{parameter}"}), "figures"))
+    rows = [(r.get("value"), r.get("directory")) for r in
+            root.get("rows", []) if isinstance(r, dict)]
+    sections.append(section("Sweeps", table(
+        (parameter, "speed sweep (its own report: ceres_gait report DIR)"),
+        rows, "rows"), "sweeps"))
+    sections.append(section("Provenance", provenance(
+        root, ("rows", "points", "transitions")), "provenance"))
+    count = sum(len(points) for points in schemes.values())
+    return page(f"ceres_gait atlas: {root.get('problem', '?')} over "
+                f"{parameter}", f"{count} points, {len(schemes)} scheme(s)",
+                sections)
+
+
 def apex_sweep_report(directory, root):
     sweep = plot_active_hopper.read_sweep(directory)
     parameter = sweep["parameter"]
@@ -791,12 +842,14 @@ def report(directory):
         if root.get("parameter") == "speed":
             return speed_sweep_report(directory, root)
         return apex_sweep_report(directory, root)
+    if os.path.isfile(os.path.join(directory, "atlas.json")):
+        return atlas_report(directory)
     if os.path.isfile(os.path.join(directory, "comparison.json")):
         return comparison_report(directory)
     if os.path.isfile(os.path.join(directory, "result.json")):
         return result_report(directory)
-    raise InputError(f"{directory} holds no sweep.json, comparison.json or "
-                     f"result.json")
+    raise InputError(f"{directory} holds no sweep.json, atlas.json, "
+                     f"comparison.json or result.json")
 
 
 def write_report(directory, output):

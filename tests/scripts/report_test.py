@@ -7,7 +7,8 @@ result tests/data/biped_walk_n16_result.json (`ceres_gait solve biped
 --knots=16 --speed=0.5`: a walk, solved once because a biped solve takes
 minutes), a synthetic speed sweep (tests/scripts/plot_sweep_test.py), an
 apex sweep of hopper_hop at two heights and a passive comparison at two time
-steps. For each it runs `ceres_gait report`, loads report.html in headless
+steps, and a synthetic gait atlas (tests/scripts/plot_atlas_test.py). For
+each it runs `ceres_gait report`, loads report.html in headless
 Chromium (--dump-dom after 3 s of virtual time, and a 1200x2000 screenshot)
 and checks: the page is self-contained (no external resource), no script
 error was caught (#page-errors, the console log), the table values of the
@@ -39,6 +40,7 @@ import unittest
 HERE = os.path.dirname(os.path.abspath(__file__))
 if HERE not in sys.path:
     sys.path.insert(0, HERE)
+from plot_atlas_test import write_atlas  # noqa: E402
 from plot_sweep_test import write_sweep  # noqa: E402
 from PIL import Image, ImageStat  # noqa: E402
 
@@ -162,7 +164,7 @@ class ReportTest(unittest.TestCase):
         self.assertEqual(dom.external, [], "the page loads other files")
         self.assertNotRegex(text, r"(?i)\b(traceback|exception)\b")
         self.assertRegex(text, r"ceres_gait (result|speed sweep|"
-                               r"apex_height sweep|comparison)")
+                               r"apex_height sweep|atlas|comparison)")
         shot = os.path.join(self.shots, f"{name}.png")
         browser(page, "--virtual-time-budget=2000", f"--screenshot={shot}",
                 "--window-size=1200,2000", "--hide-scrollbars")
@@ -229,6 +231,19 @@ class ReportTest(unittest.TestCase):
         for label in ("walking", "elastic_walking", "running"):
             self.assertIn(label, text)
         self.assertGreaterEqual(dom.images, 2)  # Figs. 8 and 9
+
+    def test_atlas(self):
+        directory = self.path("atlas")
+        write_atlas(directory)
+        with open(os.path.join(directory, "atlas.json")) as f:
+            atlas = json.load(f)
+        dom, text = self.load(directory, "atlas")
+        for point in atlas["points"]:
+            if point["usable"]:
+                self.assertIn(f"{point['cost_of_transport']:.6g}", text)
+        for label in ("walking", "running", "k_l = 5", "k_l = 20"):
+            self.assertIn(label, text)
+        self.assertGreaterEqual(dom.images, 2)  # the gait and COT maps
 
     def test_apex_sweep(self):
         directory = self.path("apex_sweep")
