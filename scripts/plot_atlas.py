@@ -13,7 +13,8 @@ Writes under DIR (default ATLAS_DIR):
       y, each point a cell coloured by its winning gait (blank where it is
       not usable); the transition lines, one per pair of gaits (from -> to),
       through each value's transition speed (the midpoint between the two
-      speeds it lies between); a dashed line at the problem's own value;
+      speeds it lies between), named in the legend; a dotted white line at
+      the problem's own value;
   atlas_cot.png/.svg    the same cells coloured by log10 of the COT, with
       the same transition lines.
 
@@ -117,19 +118,23 @@ def grid_of(points):
     return speeds, values, at
 
 
+# The transition lines' styles, one per pair of gaits in turn.
+TRANSITION_STYLES = (("-", "o"), ("--", "s"), (":", "^"), ("-.", "D"))
+
+
 def draw_transitions(axes, transitions):
-    """A line per pair of gaits through each value's transition speed."""
+    """A line per pair of gaits (from -> to) through each value's transition
+    speed, named in the panel's legend."""
     pairs = {}
     for entry in transitions:
         pairs.setdefault((entry["from"], entry["to"]), []).append(
             (float(entry["value"]), float(entry["speed"])))
-    for (low, high), marks in sorted(pairs.items()):
+    for k, ((low, high), marks) in enumerate(sorted(pairs.items())):
         marks.sort()
-        axes.plot([m[1] for m in marks], [m[0] for m in marks], "k-",
-                  marker="o", markersize=3, linewidth=1.2)
-        value, speed = marks[-1]
-        axes.annotate(f"{low}\u2192{high}", (speed, value), fontsize=7,
-                      textcoords="offset points", xytext=(3, 3))
+        line, marker = TRANSITION_STYLES[k % len(TRANSITION_STYLES)]
+        axes.plot([m[1] for m in marks], [m[0] for m in marks], color="k",
+                  linestyle=line, marker=marker, markersize=4,
+                  linewidth=1.2, label=f"{low} \u2192 {high}")
 
 
 def draw_panel(axes, points, transitions, parameter, problem_value, colour):
@@ -150,7 +155,11 @@ def draw_panel(axes, points, transitions, parameter, problem_value, colour):
                               color=image[i, j], linewidth=0)
     draw_transitions(axes, transitions)
     if problem_value is not None:
-        axes.axhline(problem_value, color="k", linestyle="--", linewidth=0.8)
+        axes.axhline(problem_value, color="white", linestyle=(0, (1, 2)),
+                     linewidth=1.5, label=f"the problem's {parameter}")
+    if axes.get_legend_handles_labels()[0]:
+        axes.legend(fontsize=7, loc="lower right", framealpha=0.9,
+                    facecolor="0.85")
     axes.set_xlim(x[0], x[-1])
     axes.set_ylim(y[0], y[-1])
     axes.set_xlabel("speed [sqrt(l0 g)]")
@@ -178,7 +187,7 @@ def make_figures(atlas_dir, out_dir):
     def gait_colour(point):
         return mcolors.to_rgba(GAIT_COLOURS.get(point["label"], "tab:orange"))
 
-    figure, axes = plt.subplots(1, len(order), figsize=(5.5 * len(order), 4),
+    figure, axes = plt.subplots(1, len(order), figsize=(5.5 * len(order), 4.4),
                                 squeeze=False)
     for k, scheme in enumerate(order):
         draw_panel(axes[0][k], schemes[scheme], transitions.get(scheme, []),
@@ -187,7 +196,7 @@ def make_figures(atlas_dir, out_dir):
     figure.legend(handles=[Patch(color=GAIT_COLOURS.get(l, "tab:orange"),
                                  label=l) for l in labels],
                   loc="upper center", ncol=max(1, len(labels)), fontsize=8)
-    figure.tight_layout(rect=(0, 0, 1, 0.9))
+    figure.tight_layout(rect=(0, 0, 1, 0.92))
     written += save(figure, out_dir, "atlas_gaits")
 
     cots = [p["cot"] for ps in schemes.values() for p in ps
@@ -202,7 +211,7 @@ def make_figures(atlas_dir, out_dir):
         return cmap(norm(point["cot"])) if point["cot"] > 0 else None
 
     figure, axes = plt.subplots(1, len(order), figsize=(5.5 * len(order), 4),
-                                squeeze=False)
+                                squeeze=False, constrained_layout=True)
     for k, scheme in enumerate(order):
         draw_panel(axes[0][k], schemes[scheme], transitions.get(scheme, []),
                    parameter, problem_value, cot_colour)
