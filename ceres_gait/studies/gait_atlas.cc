@@ -133,6 +133,77 @@ std::string ShortLabel(const std::string& label) {
   return found == names.end() ? label : found->second;
 }
 
+// One line per speed, one column per value: the winner's short label and
+// COT, "-" where it is not usable; the labels shown are added to *labels.
+void AppendSchemeMap(const GaitAtlasResult& result,
+                     Scheme scheme,
+                     std::ostringstream* table,
+                     std::set<std::string>* labels) {
+  // speed -> column (row index) -> point
+  std::map<long long, std::map<size_t, const SpeedSweepPoint*>> grid;
+  for (size_t column = 0; column < result.rows.size(); ++column) {
+    for (const SpeedSweepPoint& point : result.rows[column].sweep.points) {
+      if (point.scheme == scheme) grid[ValueKey(point.speed)][column] = &point;
+    }
+  }
+  char cell[64];
+  *table << ToString(scheme) << ": gait and COT by speed (rows) and "
+         << result.parameter << " (columns)\n";
+  std::snprintf(cell, sizeof(cell), "%6s", "speed");
+  *table << cell;
+  for (const GaitAtlasRow& row : result.rows) {
+    std::snprintf(cell, sizeof(cell), " %10.4g", row.value);
+    *table << cell;
+  }
+  *table << "\n";
+  for (const auto& [key, columns] : grid) {
+    std::snprintf(cell, sizeof(cell), "%6.3f", key * 1e-9);
+    *table << cell;
+    for (size_t column = 0; column < result.rows.size(); ++column) {
+      const auto found = columns.find(column);
+      if (found == columns.end() || !found->second->usable) {
+        std::snprintf(cell, sizeof(cell), " %10s", "-");
+      } else {
+        labels->insert(found->second->label);
+        std::snprintf(cell,
+                      sizeof(cell),
+                      " %3s %6.4f",
+                      ShortLabel(found->second->label).c_str(),
+                      found->second->cost_of_transport);
+      }
+      *table << cell;
+    }
+    *table << "\n";
+  }
+}
+
+// One line per value: its transitions in this scheme, with the speeds they
+// lie between.
+void AppendTransitions(const GaitAtlasResult& result,
+                       Scheme scheme,
+                       std::ostringstream* table) {
+  char cell[96];
+  for (const GaitAtlasRow& row : result.rows) {
+    *table << "  " << result.parameter << " = " << ShowNumber(row.value) << ":";
+    const auto found = row.sweep.transitions.find(scheme);
+    if (found == row.sweep.transitions.end() || found->second.empty()) {
+      *table << " no transition";
+    } else {
+      for (const GaitTransition& transition : found->second) {
+        std::snprintf(cell,
+                      sizeof(cell),
+                      " %s->%s %.3f..%.3f",
+                      ShortLabel(transition.from).c_str(),
+                      ShortLabel(transition.to).c_str(),
+                      transition.speed_below,
+                      transition.speed_above);
+        *table << cell;
+      }
+    }
+    *table << "\n";
+  }
+}
+
 }  // namespace
 
 std::string GaitAtlasRowDirectory(const std::string& parameter, double value) {
@@ -241,66 +312,16 @@ std::string GaitAtlasTable(const GaitAtlasResult& result) {
       schemes.insert(point.scheme);
     }
   }
-  char cell[64];
+  std::set<std::string> labels;
   for (Scheme scheme : schemes) {
-    // speed -> column (row index) -> point
-    std::map<long long, std::map<size_t, const SpeedSweepPoint*>> grid;
-    for (size_t column = 0; column < result.rows.size(); ++column) {
-      for (const SpeedSweepPoint& point : result.rows[column].sweep.points) {
-        if (point.scheme == scheme)
-          grid[ValueKey(point.speed)][column] = &point;
-      }
-    }
-    table << ToString(scheme) << ": gait and COT by speed (rows) and "
-          << result.parameter << " (columns)\n";
-    std::snprintf(cell, sizeof(cell), "%6s", "speed");
-    table << cell;
-    for (const GaitAtlasRow& row : result.rows) {
-      std::snprintf(cell, sizeof(cell), " %10.4g", row.value);
-      table << cell;
-    }
-    table << "\n";
-    for (const auto& [key, columns] : grid) {
-      std::snprintf(cell, sizeof(cell), "%6.3f", key * 1e-9);
-      table << cell;
-      for (size_t column = 0; column < result.rows.size(); ++column) {
-        const auto found = columns.find(column);
-        if (found == columns.end() || !found->second->usable) {
-          std::snprintf(cell, sizeof(cell), " %10s", "-");
-        } else {
-          std::snprintf(cell,
-                        sizeof(cell),
-                        " %3s %6.4f",
-                        ShortLabel(found->second->label).c_str(),
-                        found->second->cost_of_transport);
-        }
-        table << cell;
-      }
-      table << "\n";
-    }
-    for (const GaitAtlasRow& row : result.rows) {
-      table << "  " << result.parameter << " = " << ShowNumber(row.value)
-            << ":";
-      const auto found = row.sweep.transitions.find(scheme);
-      if (found == row.sweep.transitions.end() || found->second.empty()) {
-        table << " no transition";
-      } else {
-        for (const GaitTransition& transition : found->second) {
-          std::snprintf(cell,
-                        sizeof(cell),
-                        " %s->%s %.3f..%.3f",
-                        ShortLabel(transition.from).c_str(),
-                        ShortLabel(transition.to).c_str(),
-                        transition.speed_below,
-                        transition.speed_above);
-          table << cell;
-        }
-      }
-      table << "\n";
-    }
+    AppendSchemeMap(result, scheme, &table, &labels);
+    AppendTransitions(result, scheme, &table);
   }
-  table << "W walking, E elastic_walking, R running, S skipping, H hopping, "
-           "T standing, O other; - not usable\n";
+  std::string legend;
+  for (const std::string& label : labels) {
+    legend += ShortLabel(label) + " " + label + ", ";
+  }
+  table << legend << "- not usable\n";
   return table.str();
 }
 

@@ -88,9 +88,11 @@ bool MergeGaitAtlases(const std::vector<std::string>& parts,
 
 // Per scheme, a map with one line per speed and one column per value: the
 // winning gait's short name and its COT ("W 0.0337"; "-" where the point is
-// not usable), then each value's transitions; as printed by the CLI. The
-// short names: W walking, E elastic_walking, R running, S skipping, H
-// hopping, T standing, O other.
+// not usable), then each value's transitions; then the short names shown
+// (W walking, E elastic_walking, R running, S skipping, H hopping, T
+// standing, O other; the quadruped's Wk walk, Tr trot, Pa pace, Bd bound, HB
+// half_bound, TG transverse_gallop, RG rotary_gallop, Pr pronk); as printed
+// by the CLI.
 std::string GaitAtlasTable(const GaitAtlasResult& result);
 
 }  // namespace ceres_gait
