@@ -4,6 +4,41 @@
 
 namespace ceres_gait {
 
+bool CheckShard(int index,
+                int count,
+                const std::string& command,
+                std::string* error) {
+  if (count >= 1 && index >= 1 && index <= count) return true;
+  *error = command + ": --shard=" + std::to_string(index) + "/" +
+           std::to_string(count) + ": expected I/N with 1 <= I <= N";
+  return false;
+}
+
+bool ShardBlock(size_t size,
+                int index,
+                int count,
+                const std::string& command,
+                const std::string& items,
+                size_t* first,
+                size_t* last,
+                std::string* error) {
+  const size_t shards = static_cast<size_t>(count);
+  if (shards > size) {
+    *error = command + ": --shard: " + std::to_string(shards) +
+             " shards for only " + std::to_string(size) + " " + items;
+    return false;
+  }
+  *first = size * (index - 1) / shards;
+  *last = size * index / shards;
+  return true;
+}
+
+std::string PartFileName(const std::string& stem, int index, int count) {
+  if (count == 1) return stem + ".json";
+  return stem + "_shard" + std::to_string(index) + "of" +
+         std::to_string(count) + ".json";
+}
+
 bool FindPartFiles(const std::vector<std::string>& parts,
                    const std::string& stem,
                    const std::string& command,

@@ -68,21 +68,11 @@ bool CheckParameter(const GaitAtlasOptions& options,
   return true;
 }
 
-std::string AtlasFileName(const GaitAtlasOptions& options) {
-  if (options.shard_count == 1) return "atlas.json";
-  return "atlas_shard" + std::to_string(options.shard_index) + "of" +
-         std::to_string(options.shard_count) + ".json";
-}
-
 // This shard's block of the sorted, deduplicated values.
 bool ShardValues(const GaitAtlasOptions& options,
                  std::vector<double>* values,
                  std::string* error) {
-  if (options.shard_count < 1 || options.shard_index < 1 ||
-      options.shard_index > options.shard_count) {
-    *error = "atlas: --shard=" + std::to_string(options.shard_index) + "/" +
-             std::to_string(options.shard_count) +
-             ": expected I/N with 1 <= I <= N";
+  if (!CheckShard(options.shard_index, options.shard_count, "atlas", error)) {
     return false;
   }
   *values = options.values;
@@ -93,19 +83,21 @@ bool ShardValues(const GaitAtlasOptions& options,
                               return ValueKey(a) == ValueKey(b);
                             }),
                 values->end());
-  const size_t count = values->size();
-  const size_t shards = static_cast<size_t>(options.shard_count);
-  if (count == 0) {
+  if (values->empty()) {
     *error = "atlas: --values: give at least one value";
     return false;
   }
-  if (shards > count) {
-    *error = "atlas: --shard: " + std::to_string(shards) + " shards for only " +
-             std::to_string(count) + " values";
+  size_t first = 0, last = 0;
+  if (!ShardBlock(values->size(),
+                  options.shard_index,
+                  options.shard_count,
+                  "atlas",
+                  "values",
+                  &first,
+                  &last,
+                  error)) {
     return false;
   }
-  const size_t first = count * (options.shard_index - 1) / shards;
-  const size_t last = count * options.shard_index / shards;
   *values =
       std::vector<double>(values->begin() + first, values->begin() + last);
   return true;
@@ -259,9 +251,11 @@ bool RunGaitAtlas(const GaitAtlasOptions& options,
     result->rows.push_back(std::move(row));
   }
   result->wall_time_s = SecondsSince(start);
-  return WriteFileAtomically(options.output_dir + "/" + AtlasFileName(options),
-                             GaitAtlasJson(*result),
-                             error);
+  return WriteFileAtomically(
+      options.output_dir + "/" +
+          PartFileName("atlas", options.shard_index, options.shard_count),
+      GaitAtlasJson(*result),
+      error);
 }
 
 bool MergeGaitAtlases(const std::vector<std::string>& parts,

@@ -614,12 +614,6 @@ bool SpeedSweep::Run(SpeedSweepResult* result, std::string* error) {
   return true;
 }
 
-std::string SweepFileName(const SpeedSweepOptions& options) {
-  if (options.shard_count == 1) return "sweep.json";
-  return "sweep_shard" + std::to_string(options.shard_index) + "of" +
-         std::to_string(options.shard_count) + ".json";
-}
-
 // The energetic error of the `scheme` point at `speed` with `gait`, as
 // text ("-" without one).
 std::string ErrorText(const SpeedSweepResult& result,
@@ -810,11 +804,7 @@ bool RunSpeedSweep(const SpeedSweepOptions& options,
     *error = "sweep: --directions: give up, down or both";
     return false;
   }
-  if (options.shard_count < 1 || options.shard_index < 1 ||
-      options.shard_index > options.shard_count) {
-    *error = "sweep: --shard=" + std::to_string(options.shard_index) + "/" +
-             std::to_string(options.shard_count) +
-             ": expected I/N with 1 <= I <= N";
+  if (!CheckShard(options.shard_index, options.shard_count, "sweep", error)) {
     return false;
   }
   std::vector<double> speeds = options.speeds;
@@ -829,22 +819,26 @@ bool RunSpeedSweep(const SpeedSweepOptions& options,
                            speeds.end(),
                            [](double a, double b) { return b - a < 1e-9; }),
                speeds.end());
-  const size_t count = speeds.size();
-  const size_t shards = static_cast<size_t>(options.shard_count);
-  if (shards > count) {
-    *error = "sweep: --shard: " + std::to_string(shards) + " shards for only " +
-             std::to_string(count) + " speeds";
+  size_t first = 0, last = 0;
+  if (!ShardBlock(speeds.size(),
+                  options.shard_index,
+                  options.shard_count,
+                  "sweep",
+                  "speeds",
+                  &first,
+                  &last,
+                  error)) {
     return false;
   }
-  const size_t first = count * (options.shard_index - 1) / shards;
-  const size_t last = count * options.shard_index / shards;
   speeds = std::vector<double>(speeds.begin() + first, speeds.begin() + last);
   if (!MakeDirectories(options.output_dir, error)) return false;
   SpeedSweep sweep(options, speeds);
   if (!sweep.Run(result, error)) return false;
-  return WriteFileAtomically(options.output_dir + "/" + SweepFileName(options),
-                             SpeedSweepJson(*result),
-                             error);
+  return WriteFileAtomically(
+      options.output_dir + "/" +
+          PartFileName("sweep", options.shard_index, options.shard_count),
+      SpeedSweepJson(*result),
+      error);
 }
 
 bool MergeSpeedSweeps(const std::vector<std::string>& parts,
