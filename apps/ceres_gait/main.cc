@@ -400,6 +400,15 @@ int Sweep(const ParsedCommandLine& command_line) {
   return Finished(status == kUsable ? UsableExitCode(references) : status);
 }
 
+// kUsable when every point of every row of the atlas is usable.
+int AtlasExitCode(const GaitAtlasResult& result) {
+  int status = kUsable;
+  for (const GaitAtlasRow& row : result.rows) {
+    status = std::max(status, UsableExitCode(row.sweep.points));
+  }
+  return status;
+}
+
 // `atlas --merge PART... [--output_dir=DIR]`.
 int MergeAtlases(const ParsedCommandLine& command_line) {
   if (command_line.positional.empty()) {
@@ -415,11 +424,7 @@ int MergeAtlases(const ParsedCommandLine& command_line) {
   }
   std::cout << GaitAtlasTable(result) << "wrote " << output_dir
             << "/atlas.json\n";
-  int status = kUsable;
-  for (const GaitAtlasRow& row : result.rows) {
-    status = std::max(status, UsableExitCode(row.sweep.points));
-  }
-  return Finished(status);
+  return Finished(AtlasExitCode(result));
 }
 
 // `atlas PROBLEM`: the speed sweep at every value of a model parameter.
@@ -454,11 +459,7 @@ int Atlas(const ParsedCommandLine& command_line) {
             << (options.shard_count > 1 ? "/atlas_shard*.json" : "/atlas.json")
             << " and one speed sweep per value under " << options.output_dir
             << "/" << options.parameter << "_<value>/\n";
-  int status = kUsable;
-  for (const GaitAtlasRow& row : result.rows) {
-    status = std::max(status, UsableExitCode(row.sweep.points));
-  }
-  return Finished(status);
+  return Finished(AtlasExitCode(result));
 }
 
 // `plot DIR`: the figures of a result, sweep or comparison directory.
