@@ -49,6 +49,19 @@ finally:
     sys.dont_write_bytecode = _dont_write_bytecode
 
 
+def check_entry(entry, where, numbers, strings):
+    """An InputError naming the field unless entry is an object with a
+    number at each key of `numbers` and a string at each of `strings`."""
+    if not isinstance(entry, dict):
+        raise InputError(f"{where}: not an object")
+    for key in numbers:
+        if not is_number(entry.get(key)):
+            raise InputError(f"{where}.{key} must be a number")
+    for key in strings:
+        if not isinstance(entry.get(key), str):
+            raise InputError(f"{where}.{key} must be a string")
+
+
 def read_atlas(atlas_dir):
     """(parameter, problem_value, {scheme: [point]}, {scheme: [transition]})
     from atlas.json; every point and transition checked field by field."""
@@ -65,15 +78,8 @@ def read_atlas(atlas_dir):
         raise InputError(f"{path}: points is missing or empty")
     schemes = {}
     for i, point in enumerate(points):
-        where = f"{path}: points[{i}]"
-        if not isinstance(point, dict):
-            raise InputError(f"{where}: not an object")
-        for key in ("value", "speed"):
-            if not is_number(point.get(key)):
-                raise InputError(f"{where}.{key} must be a number")
-        for key in ("scheme", "label"):
-            if not isinstance(point.get(key), str):
-                raise InputError(f"{where}.{key} must be a string")
+        check_entry(point, f"{path}: points[{i}]", ("value", "speed"),
+                    ("scheme", "label"))
         cot = point.get("cost_of_transport")
         schemes.setdefault(point["scheme"], []).append({
             "value": float(point["value"]),
@@ -86,15 +92,8 @@ def read_atlas(atlas_dir):
     if not isinstance(entries, list):
         raise InputError(f"{path}: transitions must be a list")
     for i, entry in enumerate(entries):
-        where = f"{path}: transitions[{i}]"
-        if not isinstance(entry, dict):
-            raise InputError(f"{where}: not an object")
-        for key in ("value", "speed"):
-            if not is_number(entry.get(key)):
-                raise InputError(f"{where}.{key} must be a number")
-        for key in ("scheme", "from", "to"):
-            if not isinstance(entry.get(key), str):
-                raise InputError(f"{where}.{key} must be a string")
+        check_entry(entry, f"{path}: transitions[{i}]", ("value", "speed"),
+                    ("scheme", "from", "to"))
         transitions.setdefault(entry["scheme"], []).append(entry)
     return (parameter, problem_value if is_number(problem_value) else None,
             schemes, transitions)
