@@ -8,7 +8,9 @@
 //          (the NLP IPOPT solves below), the same epsilon schedule, stopping
 //          rule (scaled KKT error 1e-8, constraint violation 1e-8), start,
 //          threads and Hessian (forward differences of the exact Jacobians
-//          per residual block, --hessian_differences) as IPOPT;
+//          per residual block, --hessian_differences; the dynamics blocks
+//          difference their forward dynamics alone, --dynamics_hessian) as
+//          IPOPT;
 //   augmented_lagrangian  SolveHomotopy with method augmented_lagrangian
 //          (augmented-Lagrangian constraints, Ceres trust-region stages,
 //          the contact as a smoothed Fischer-Burmeister equality);
@@ -218,6 +220,11 @@ DEFINE_string(hessian_differences,
               "The exact Hessian's differences of the exact Jacobians, for "
               "the interior-point core and IPOPT's exact Hessian alike: "
               "forward or central (GaitNlpOptions::hessian_differences).");
+DEFINE_string(dynamics_hessian,
+              "",
+              "HomotopyOptions::dynamics_hessian, for the interior-point core "
+              "and IPOPT's exact Hessian alike: own or differenced (default: "
+              "the problem's).");
 DEFINE_double(cross_starts,
               0.0,
               "> 0: where both solvers ran a case, also solve it once more "
@@ -273,6 +280,7 @@ const std::vector<std::string>& BenchFlags() {
       "kkt_ordering",
       "ipopt_hessian",
       "hessian_differences",
+      "dynamics_hessian",
       "cross_starts",
       "time_limit",
       "json"};
@@ -490,6 +498,10 @@ void ApplySolverFlags(ceres_gait::HomotopyOptions* options) {
   if (!FLAGS_kkt_ordering.empty()) {
     options->kkt_ordering = FLAGS_kkt_ordering;
   }
+  options->hessian_differences = FLAGS_hessian_differences;
+  if (!FLAGS_dynamics_hessian.empty()) {
+    options->dynamics_hessian = FLAGS_dynamics_hessian;
+  }
   if (FLAGS_cost_change_tolerance >= 0.0) {
     options->cost_change_tolerance = FLAGS_cost_change_tolerance;
   }
@@ -645,7 +657,8 @@ Run SolveOnce(const Case& c) {
 #ifdef CERES_GAIT_HAVE_IPOPT
   ceres_gait::IpoptPeerOptions options;
   options.exact_hessian = FLAGS_ipopt_hessian == "exact";
-  options.hessian_differences = FLAGS_hessian_differences;
+  options.hessian_differences = c.spec.homotopy.hessian_differences;
+  options.own_block_hessians = c.spec.homotopy.dynamics_hessian == "own";
   ceres_gait::IpoptPeerSummary summary;
   ceres_gait::SolveWithIpopt(options, problem.get(), &summary);
   run.wall_s =

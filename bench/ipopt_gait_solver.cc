@@ -36,6 +36,7 @@ GaitNlpOptions NlpOptionsOf(const IpoptPeerOptions& options) {
   nlp.slack_margin = options.slack_margin;
   nlp.hessian_step = options.hessian_step;
   nlp.hessian_differences = options.hessian_differences;
+  nlp.own_block_hessians = options.own_block_hessians;
   return nlp;
 }
 

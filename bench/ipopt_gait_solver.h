@@ -117,6 +117,8 @@ struct IpoptPeerOptions {
   // iterations on the passive hopper (124 vs 158), no help on hopper_hop.
   bool exact_hessian = false;
   std::string hessian_differences = GaitNlpOptions().hessian_differences;
+  // The dynamics blocks' own Hessian (GaitNlpOptions::own_block_hessians).
+  bool own_block_hessians = GaitNlpOptions().own_block_hessians;
   double hessian_step = 1e-5;
   // IPOPT print_level (0: silent).
   int print_level = 0;

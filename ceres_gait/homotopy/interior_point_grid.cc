@@ -70,6 +70,8 @@ bool SolveOnGridWithInteriorPoint(const HomotopyOptions& options,
   // IsValid() has accepted the name.
   ParseKktOrdering(options.kkt_ordering,
                    &interior_point.interior_point.kkt_ordering);
+  interior_point.nlp.hessian_differences = options.hessian_differences;
+  interior_point.nlp.own_block_hessians = options.dynamics_hessian == "own";
   interior_point.interior_point.stop_requested = options.stop_requested;
   // verbosity >= 2: the interior point's iteration log (as Ceres's for the
   // augmented Lagrangian), on stdout.

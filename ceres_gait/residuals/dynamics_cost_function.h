@@ -19,6 +19,24 @@
 // the biped, N = 40: see tests/residuals/dynamics_cost_function_test.cc and
 // docs/experiments/collocation.md, "Exact Jacobians of the dynamics").
 //
+// Its own Hessian of w^T r (WeightedResidualHessian, for the interior
+// point), with w = (w_v, w_a) the velocity and acceleration rows' weights:
+// the F terms' by ForwardDynamicsWeightedHessian (y = w_a, times -w1 over
+// (q_{k+1}, q'_{k+1}, tau, lambda) and -w0 over (q_k, q'_k, tau, lambda),
+// each differenced along its own arguments that the caller marks: the two
+// share only the inputs and forces, in which F is affine), and the step's
+// exactly:
+//
+//   d^2/dh^2      = 2 (w_v^T (q_{k+1} - q_k) + w_a^T (q'_{k+1} - q'_k)) / h^3
+//   d^2/dh dq_k   = w_v / h^2,   d^2/dh dq_{k+1}  = -w_v / h^2
+//   d^2/dh dq'_k  = w_a / h^2,   d^2/dh dq'_{k+1} = -w_a / h^2
+//
+// (the rest of the kinematic rows is linear). That is |D_1| + 1 (backward
+// Euler) or |D_1| + |D_0| + 2 (partial trapezoid) gradient evaluations of
+// F, D_1 and D_0 the marked arguments of each evaluation, against one
+// Jacobian of the whole block (one or two evaluations of F with their
+// Jacobians) per marked variable when differencing the block.
+//
 // Parameter blocks, in order:
 //   q_k [n], q'_k [n], q_{k+1} [n], q'_{k+1} [n], tau_{k+1} [kNumInputs],
 //   lambda_{k+1} [kNumContactForces], h [1].
@@ -29,7 +47,9 @@
 
 #include "ceres/sized_cost_function.h"
 #include "ceres_gait/numerics/eigen_types.h"
+#include "ceres_gait/residuals/forward_dynamics_hessian.h"
 #include "ceres_gait/residuals/forward_dynamics_jacobian.h"
+#include "ceres_gait/residuals/weighted_residual_hessian.h"
 
 namespace ceres_gait {
 
@@ -42,7 +62,8 @@ class DynamicsCostFunction
                                       Model::kNumCoordinates,
                                       Model::kNumInputs,
                                       Model::kNumContactForces,
-                                      1> {
+                                      1>,
+      public WeightedResidualHessian {
  public:
   static constexpr int kN = Model::kNumCoordinates;
   static constexpr int kNu = Model::kNumInputs;
@@ -136,6 +157,65 @@ class DynamicsCostFunction
       VecMap<double, 2 * kN> j(jacobians[6]);
       j.template head<kN>() = -(q1 - q0) / (h * h);
       j.template tail<kN>() = -(qd1 - qd0) / (h * h);
+    }
+    return true;
+  }
+
+  bool EvaluateWeightedHessian(double const* const* parameters,
+                               const double* weights,
+                               const bool* differenced,
+                               const HessianDifferences& differences,
+                               double* hessian_values) const override {
+    constexpr int kZ = ForwardDynamicsArguments<Model>();
+    constexpr int kTau = 4 * kN, kStep = 4 * kN + kNu + kNc;
+    constexpr int kSize = kStep + 1;
+    const Vec<double, kN> q0 = ConstVecMap<double, kN>(parameters[0]);
+    const Vec<double, kN> qd0 = ConstVecMap<double, kN>(parameters[1]);
+    const Vec<double, kN> q1 = ConstVecMap<double, kN>(parameters[2]);
+    const Vec<double, kN> qd1 = ConstVecMap<double, kN>(parameters[3]);
+    const double h = parameters[6][0];
+    const Vec<double, kN> w_v = ConstVecMap<double, kN>(weights);
+    const Vec<double, kN> w_a = ConstVecMap<double, kN>(weights + kN);
+    Eigen::Map<Eigen::Matrix<double, kSize, kSize, Eigen::RowMajor>> hessian(
+        hessian_values);
+    hessian.setZero();
+    // -w F(z), z = (q, q', tau, lambda) with (q, q') at `coordinates` in x.
+    const auto add_dynamics = [&](double w, int coordinates) {
+      // z index -> x position.
+      const auto position = [&](int z) {
+        return z < 2 * kN ? coordinates + z : kTau + (z - 2 * kN);
+      };
+      Vec<double, kZ> z;
+      std::array<bool, kZ> z_differenced;
+      for (int a = 0; a < kZ; ++a) {
+        const int p = position(a);
+        z[a] = p < kN           ? parameters[0][p]
+               : p < 2 * kN     ? parameters[1][p - kN]
+               : p < 3 * kN     ? parameters[2][p - 2 * kN]
+               : p < 4 * kN     ? parameters[3][p - 3 * kN]
+               : p < kTau + kNu ? parameters[4][p - kTau]
+                                : parameters[5][p - kTau - kNu];
+        z_differenced[a] = differenced[p];
+      }
+      const Mat<double, kZ, kZ> part = ForwardDynamicsWeightedHessian(
+          model_, z, w_a, z_differenced, differences);
+      for (int a = 0; a < kZ; ++a) {
+        for (int b = 0; b < kZ; ++b) {
+          hessian(position(a), position(b)) -= w * part(a, b);
+        }
+      }
+    };
+    add_dynamics(1.0 - start_weight_, 2 * kN);
+    if (start_weight_ != 0.0) add_dynamics(start_weight_, 0);
+    const double h2 = h * h;
+    hessian(kStep, kStep) =
+        2.0 * (w_v.dot(q1 - q0) + w_a.dot(qd1 - qd0)) / (h2 * h);
+    for (int i = 0; i < kN; ++i) {
+      const double velocity = w_v[i] / h2, acceleration = w_a[i] / h2;
+      hessian(kStep, i) = hessian(i, kStep) = velocity;
+      hessian(kStep, kN + i) = hessian(kN + i, kStep) = acceleration;
+      hessian(kStep, 2 * kN + i) = hessian(2 * kN + i, kStep) = -velocity;
+      hessian(kStep, 3 * kN + i) = hessian(3 * kN + i, kStep) = -acceleration;
     }
     return true;
   }

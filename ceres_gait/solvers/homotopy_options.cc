@@ -81,6 +81,18 @@ bool ScheduleIsValid(const HomotopyOptions& options, std::string* error) {
              "': expected primal_first, matched_pairs or amd";
     return false;
   }
+  if (options.hessian_differences != "forward" &&
+      options.hessian_differences != "central") {
+    *error = "hessian_differences = '" + options.hessian_differences +
+             "': expected forward or central";
+    return false;
+  }
+  if (options.dynamics_hessian != "own" &&
+      options.dynamics_hessian != "differenced") {
+    *error = "dynamics_hessian = '" + options.dynamics_hessian +
+             "': expected own or differenced";
+    return false;
+  }
   if (!(std::isfinite(options.relaxation_per_barrier) &&
         options.relaxation_per_barrier >= 0.0)) {
     return Fail("relaxation_per_barrier",

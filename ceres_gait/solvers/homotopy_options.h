@@ -79,6 +79,18 @@ struct HomotopyOptions {
   // the whole matrix (least fill, least accurate).
   // docs/experiments/interior_point.md.
   std::string kkt_ordering = "primal_first";
+  // interior_point only: the Hessian of the Lagrangian's differences of the
+  // exact Jacobians, "forward" (the default; half the time of central, the
+  // same optima) or "central" (GaitNlpOptions::hessian_differences).
+  std::string hessian_differences = "forward";
+  // interior_point only: "own" (the default): each dynamics block computes
+  // its Hessian itself, differencing the forward dynamics alone over each of
+  // its evaluations' own (q, q') (residuals/dynamics_cost_function.h);
+  // "differenced": the block's gradient is differenced over all its
+  // variables like every other block's (GaitNlpOptions::
+  // own_block_hessians). Measured: docs/experiments/interior_point.md,
+  // "The dynamics' own Hessian".
+  std::string dynamics_hessian = "own";
   // ---- relaxation schedule ------------------------------------------------
   // epsilon of stage 0 (complementarity phi * lambda = epsilon). Larger
   // values smooth the first stage more; lower it when warm-starting from a

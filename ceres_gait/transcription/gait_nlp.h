@@ -51,7 +51,10 @@
 // GaitNlpOptions::exploit_linearity); H_b[i, j] for i in A_b, j in P_b from
 // column j, symmetrised where both are in P_b; the dense lower triangle of
 // every block (2 |P_b| gradient evaluations; blocks whose weight is zero
-// are skipped).
+// are skipped). A dynamics block computes its own H_b instead
+// (GaitNlpOptions::own_block_hessians): differences of the forward dynamics
+// alone, each of its evaluations over its own (q, q')
+// (ceres_gait/residuals/dynamics_cost_function.h).
 //
 // Built from a ceres::Problem and its ConstraintSet alone (the second
 // constructor; the multiple shooting's interior point), the NLP has no
@@ -105,6 +108,13 @@ struct GaitNlpOptions {
   // backward-Euler dynamics q_k, q'_k, tau_{k+1} and lambda_{k+1} enter
   // affinely given (q_{k+1}, q'_{k+1}, h). false: P_b = every variable.
   bool exploit_linearity = true;
+  // Ask a constraint block that computes its own Hessian of w^T r
+  // (ceres_gait/residuals/weighted_residual_hessian.h: the dynamics
+  // defects, which difference the forward dynamics alone and each of its
+  // two evaluations over its own coordinates) for it, with the rule above;
+  // false: difference its gradient like every other block's. Measured:
+  // docs/experiments/interior_point.md, "The dynamics' own Hessian".
+  bool own_block_hessians = true;
   // Threads of the Hessian's differences (over residual blocks, from 32
   // blocks on); 0: the problem's homotopy.num_threads, the threads the
   // Ceres path uses.
@@ -245,6 +255,10 @@ class GaitNlp final : public Nlp {
                      const std::vector<double>& center,
                      TermPoint* point,
                      std::vector<double>* column);
+  bool OwnTermHessian(const Term& term,
+                      const double* weights,
+                      double scale,
+                      double* values);
   void CopyTermPoint(const Term& term, TermPoint* point) const;
   void FindPerturbedVariables();
   bool JointlyAffine(Term* term, const std::vector<int>& affine);

@@ -7,6 +7,8 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <memory>
+#include <mutex>
 #include <thread>
 #include <vector>
 
@@ -32,12 +34,19 @@ void GaitNlp::BuildHessianStructure() {
     for (Term& term : *terms) {
       const std::vector<int32_t>& sizes =
           term.function->parameter_block_sizes();
-      for (size_t p = 0; p < term.offsets.size(); ++p) {
+      int position = 0;
+      for (size_t p = 0; p < term.offsets.size(); position += sizes[p++]) {
         if (term.offsets[p] < 0) continue;
         for (int j = 0; j < sizes[p]; ++j) {
           const int variable = term.offsets[p] + j;
-          if (!held_[variable]) term.variables.push_back(variable);
+          if (held_[variable]) continue;
+          term.variables.push_back(variable);
+          term.positions.push_back(position + j);
         }
+      }
+      if (terms == &constraints_ && options_.own_block_hessians) {
+        term.own_hessian =
+            dynamic_cast<const WeightedResidualHessian*>(term.function);
       }
       term.first_hessian = num_hessian_nonzeros_;
       const int size = static_cast<int>(term.variables.size());
@@ -171,6 +180,9 @@ bool GaitNlp::TermHessian(Term* term,
                           const double* weights,
                           double scale,
                           double* values) {
+  if (term->own_hessian != nullptr && weights != nullptr) {
+    return OwnTermHessian(*term, weights, scale, values);
+  }
   const int size = static_cast<int>(term->variables.size());
   TermPoint point;
   CopyTermPoint(*term, &point);
@@ -198,6 +210,48 @@ bool GaitNlp::TermHessian(Term* term,
         value = columns[b][a];
       }
       values[nonzero++] = value;
+    }
+  }
+  return true;
+}
+
+// The term's own Hessian over all its parameters (at the problem's current
+// point: Scatter ran), its variables' lower triangle times `scale`.
+bool GaitNlp::OwnTermHessian(const Term& term,
+                             const double* weights,
+                             double scale,
+                             double* values) {
+  int width = 0;
+  for (int32_t size : term.function->parameter_block_sizes()) width += size;
+  std::vector<double> hessian(static_cast<size_t>(width) * width);
+  HessianDifferences differences;
+  differences.forward = options_.hessian_differences == "forward";
+  differences.step = differences.forward ? kForwardStep : options_.hessian_step;
+  // The variables outside the term's jointly affine set
+  // (FindPerturbedVariables); held and constant entries are not in the Hessian
+  // and need no column.
+  std::unique_ptr<bool[]> differenced(new bool[width]);
+  std::fill(differenced.get(), differenced.get() + width, false);
+  for (int local : term.perturbed) differenced[term.positions[local]] = true;
+  if (!term.own_hessian->EvaluateWeightedHessian(term.parameters.data(),
+                                                 weights,
+                                                 differenced.get(),
+                                                 differences,
+                                                 hessian.data()) ||
+      !std::all_of(hessian.begin(), hessian.end(), [](double v) {
+        return std::isfinite(v);
+      })) {
+    std::lock_guard<std::mutex> lock(error_mutex_);
+    evaluation_error_ = "non-finite Hessian value of a dynamics block";
+    return false;
+  }
+  int nonzero = term.first_hessian;
+  const std::vector<int>& positions = term.positions;
+  for (size_t a = 0; a < positions.size(); ++a) {
+    for (size_t b = 0; b <= a; ++b) {
+      values[nonzero++] =
+          scale *
+          hessian[static_cast<size_t>(positions[a]) * width + positions[b]];
     }
   }
   return true;

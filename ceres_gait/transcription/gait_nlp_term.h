@@ -10,6 +10,7 @@
 
 #include "ceres/cost_function.h"
 #include "ceres/loss_function.h"
+#include "ceres_gait/residuals/weighted_residual_hessian.h"
 
 namespace ceres_gait {
 
@@ -45,6 +46,11 @@ struct GaitNlpTerm {
   // by differences; the others enter the term jointly affinely, so their
   // block of the Hessian is zero and the rest follows by symmetry.
   std::vector<int> perturbed;
+  // Constraint terms whose function computes its own Hessian of w^T r (the
+  // dynamics; GaitNlpOptions::own_block_hessians), else null; and the position
+  // of each of `variables` in the function's concatenated parameter blocks.
+  const WeightedResidualHessian* own_hessian = nullptr;
+  std::vector<int> positions;
   // Scratch: one row-major num_residuals x block size Jacobian per block.
   std::vector<std::vector<double>> jacobians;
   std::vector<double*> jacobian_pointers;

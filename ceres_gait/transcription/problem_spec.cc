@@ -131,6 +131,8 @@ const std::vector<HomotopyField>& HomotopyFields() {
       {"method", nullptr, nullptr, &H::method},
       {"first_stage", nullptr, nullptr, &H::first_stage},
       {"kkt_ordering", nullptr, nullptr, &H::kkt_ordering},
+      {"hessian_differences", nullptr, nullptr, &H::hessian_differences},
+      {"dynamics_hessian", nullptr, nullptr, &H::dynamics_hessian},
   };
   return fields;
 }

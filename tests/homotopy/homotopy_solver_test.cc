@@ -251,6 +251,43 @@ std::unique_ptr<GaitProblem> HoppingProblem() {
   return problem;
 }
 
+// The dynamics' own Hessian and the differenced one, forward and central,
+// are the same second derivatives to the differences' error: on hopper_hop
+// (backward Euler, N = 40) every combination ends usable at the default's
+// W to 1e-6 relative (KKT points of the same problem). Unknown names are
+// rejected, naming the field.
+TEST(HomotopySolver, EveryHessianAssemblyEndsAtTheSameHop) {
+  auto reference = HoppingProblem();
+  HomotopyOptions options = reference->spec().homotopy;
+  ASSERT_EQ(options.dynamics_hessian, "own");
+  ASSERT_EQ(options.hessian_differences, "forward");
+  HomotopySummary summary;
+  SolveHomotopy(options, reference.get(), &summary);
+  ASSERT_TRUE(summary.IsSolutionUsable()) << summary.message;
+  for (const char* assembly : {"own", "differenced"}) {
+    for (const char* differences : {"forward", "central"}) {
+      SCOPED_TRACE(std::string(assembly) + ", " + differences);
+      auto problem = HoppingProblem();
+      options.dynamics_hessian = assembly;
+      options.hessian_differences = differences;
+      HomotopySummary other;
+      SolveHomotopy(options, problem.get(), &other);
+      ASSERT_TRUE(other.IsSolutionUsable()) << other.message;
+      EXPECT_NEAR(problem->Objective(),
+                  reference->Objective(),
+                  1e-6 * std::abs(reference->Objective()));
+    }
+  }
+  std::string error;
+  options.dynamics_hessian = "exact";
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_NE(error.find("dynamics_hessian"), std::string::npos) << error;
+  options.dynamics_hessian = "own";
+  options.hessian_differences = "backward";
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_NE(error.find("hessian_differences"), std::string::npos) << error;
+}
+
 // A looser function tolerance above the final epsilon only shortens the
 // intermediate stages: the solve stays usable, and the final-epsilon stages,
 // which keep stage_function_tolerance, reach the same W (backward Euler,

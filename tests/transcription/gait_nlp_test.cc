@@ -1,7 +1,9 @@
 // GaitNlp (ceres_gait/transcription/gait_nlp.h): the Hessian of the
 // Lagrangian sigma f + y^T c against central differences of the gradient of
 // the Lagrangian, grad f and J^T y from the NLP's own Gradient and
-// JacobianValues, on the hopper (hopper_hop, both schemes, N = 12) at a
+// JacobianValues, on the hopper (hopper_hop, both schemes, N = 12) and the
+// biped (both schemes, N = 6), with the dynamics blocks' own Hessian and
+// with every block differenced (GaitNlpOptions::own_block_hessians), at a
 // point off the initial guess and with multipliers y_r = sin(r): every
 // column j, (grad L(x + t e_j) - grad L(x - t e_j)) / 2t with t = 1e-6 (1 +
 // |x_j|), must equal H e_j (assembled from the lower-triangle triplets, both
@@ -41,17 +43,22 @@ std::vector<double> LagrangianGradient(GaitNlp* nlp,
   return gradient;
 }
 
-void ExpectHessianMatchesDifferences(Scheme scheme) {
+void ExpectHessianMatchesDifferences(const std::string& problem_name,
+                                     int knots,
+                                     Scheme scheme,
+                                     bool own_block_hessians) {
   ProblemSpec spec;
   std::string error;
-  ASSERT_TRUE(LoadProblem("hopper_hop", &spec, &error)) << error;
+  ASSERT_TRUE(LoadProblem(problem_name, &spec, &error)) << error;
   spec.scheme = scheme;
-  SetKnots(12, &spec);
+  SetKnots(knots, &spec);
   std::unique_ptr<GaitProblem> problem;
   ASSERT_TRUE(BuildGaitProblem(spec, nullptr, &problem, &error)) << error;
   problem->SetRelaxation(1e-3);
   problem->SetSmoothing(1e-2);
-  GaitNlp nlp(GaitNlpOptions(), problem.get());
+  GaitNlpOptions options;
+  options.own_block_hessians = own_block_hessians;
+  GaitNlp nlp(options, problem.get());
   ASSERT_TRUE(nlp.Build(&error)) << error;
   const int n = nlp.num_variables(), m = nlp.num_rows();
   std::vector<double> x(n), lower(n), upper(n), row_lower(m), row_upper(m);
@@ -97,11 +104,24 @@ void ExpectHessianMatchesDifferences(Scheme scheme) {
 }
 
 TEST(GaitNlp, HessianMatchesDifferencesOfTheLagrangianGradientBackwardEuler) {
-  ExpectHessianMatchesDifferences(Scheme::kBackwardEuler);
+  ExpectHessianMatchesDifferences(
+      "hopper_hop", 12, Scheme::kBackwardEuler, true);
+  ExpectHessianMatchesDifferences(
+      "hopper_hop", 12, Scheme::kBackwardEuler, false);
 }
 
 TEST(GaitNlp, HessianMatchesDifferencesOfTheLagrangianGradientTrapezoid) {
-  ExpectHessianMatchesDifferences(Scheme::kPartialTrapezoid);
+  ExpectHessianMatchesDifferences(
+      "hopper_hop", 12, Scheme::kPartialTrapezoid, true);
+  ExpectHessianMatchesDifferences(
+      "hopper_hop", 12, Scheme::kPartialTrapezoid, false);
+}
+
+TEST(GaitNlp, BipedHessianMatchesDifferencesOfTheLagrangianGradient) {
+  for (Scheme scheme : {Scheme::kBackwardEuler, Scheme::kPartialTrapezoid}) {
+    ExpectHessianMatchesDifferences("biped", 6, scheme, true);
+    ExpectHessianMatchesDifferences("biped", 6, scheme, false);
+  }
 }
 
 }  // namespace
