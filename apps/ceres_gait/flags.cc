@@ -51,7 +51,7 @@ DEFINE_bool(penalty_first_starts,
             ceres_gait::SpeedSweepOptions().penalty_first_stage_starts,
             "speed sweep: also solve every generic start with an "
             "augmented-Lagrangian stage 0 (the generic_al_first candidates; "
-            "--nopenalty_first_starts skips them).");
+            "off by default).");
 DEFINE_string(seed_sweep,
               "",
               "speed sweep: a finished sweep's directory whose winner at "

@@ -87,8 +87,13 @@ struct SpeedSweepOptions {
   // Generic starts at every speed (0: only where a chain begins, with the
   // problem's restarts).
   int restarts = 1;
-  // With the interior point, also the generic starts "generic_al_first".
-  bool penalty_first_stage_starts = true;
+  // With the interior point, also the generic starts "generic_al_first"
+  // (each generic start again with an augmented-Lagrangian stage 0). Off by
+  // default: on the default sweep (25 speeds x 2 schemes, N = 40) they took
+  // 39 % of the solve time and changed none of the 50 winners (320 s with
+  // them, 203 s without; docs/experiments/interior_point.md, "The dynamics'
+  // own Hessian").
+  bool penalty_first_stage_starts = false;
   // First relaxation of the warm starts "up" and "down", and Ceres
   // iterations per stage of every sweep solve (generic ones included).
   double warm_start_relaxation = 1e-6;

@@ -7,7 +7,7 @@
 # the merged sweep.json with both speeds, every point usable with its result
 # directory, the same schemes and speeds as the unsharded sweep, and the
 # measured difference's bound: each shard has one speed and so runs only its
-# generic starts (generic and generic_al_first), which the unsharded sweep
+# generic start (generic), which the unsharded sweep
 # also runs (the same solves, bit for bit), so no merged point is better than
 # the unsharded one, and a point whose unsharded winner is a generic start is
 # the same. Skipped (exit 77)
@@ -68,10 +68,9 @@ for point in merged:
                                        "result.json")), point["directory"]
     full = by_key[key(point)]
     assert full["usable"], full
-    # The shard's only candidates, its generic starts (the interior point's
-    # and the one with an augmented-Lagrangian stage 0), are candidates of
-    # the unsharded sweep.
-    generic_starts = ["generic", "generic_al_first"]
+    # The shard's only candidate, its generic start, is a candidate of the
+    # unsharded sweep.
+    generic_starts = ["generic"]
     assert [c["start"] for c in point["candidates"]] == generic_starts, point
     assert full["cost_of_transport"] <= point["cost_of_transport"] * (
         1 + 1e-9), (full["cost_of_transport"], point["cost_of_transport"])

@@ -42,6 +42,7 @@ SpeedSweepOptions SmallSweep(const fs::path& directory) {
   options.problem = SmallBipedSpec(12);
   options.speeds = {0.5, 0.4};  // unsorted on purpose
   options.restarts = 0;         // generic starts where the chains begin
+  options.penalty_first_stage_starts = true;  // the opt-in starts too
   options.relaxed_warm_start = false;
   options.partial_trapezoid_starts = 1;
   options.jobs = 2;
