@@ -2,10 +2,10 @@
 # The main job: installs what is missing, builds, and runs the built-in
 # default studies, printing their tables and writing their figures under out/:
 #   out/biped_sweep/  the biped's optimal gait against speed, both schemes,
-#       N = 40, at v = 0.25, 0.5, 0.75, 1.0 (a coarse grid; `ceres_gait
-#       sweep biped` alone runs the paper's 0.1:1.3:0.05): the table of
-#       speed, gait and COT with the transitions found, Figs. 6-9 and an
-#       animation of each gait shown (paper Figs. 6-9);
+#       N = 40, over the paper's grid v = 0.1 ... 1.3 step 0.05 (about 3.5
+#       minutes on 2 cores): the table of speed, gait and COT with the
+#       transitions found, Figs. 6-9 and an animation of each gait shown
+#       (paper Figs. 6-9);
 #   out/hopper_passive_comparison/  the passive hopper with both schemes at
 #       h = 0.5 ... 0.02 against the analytic solution (paper Figs. 2-3);
 #   out/hopper_active/  the optimal hop and stand of the active hopper with
@@ -21,8 +21,8 @@ python=/usr/bin/python3
 status=0
 
 echo "== Biped: optimal gait against speed (N = 40, both schemes)"
-build/ceres_gait sweep biped --speeds=0.25:1.0:0.25 --jobs=2 \
-  --output_dir=out/biped_sweep || status=$?
+build/ceres_gait sweep biped --jobs=2 --output_dir=out/biped_sweep ||
+  status=$?
 if [ -f out/biped_sweep/sweep.json ]; then
   build/ceres_gait plot out/biped_sweep || status=$?
 fi
