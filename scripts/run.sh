@@ -2,7 +2,7 @@
 # The main job: installs what is missing, builds, and runs the built-in
 # default studies, printing their tables and writing their figures under out/:
 #   out/biped_sweep/  the biped's optimal gait against speed, both schemes,
-#       N = 40, over the paper's grid v = 0.1 ... 1.3 step 0.05 (about 3.5
+#       N = 40, over the paper's grid v = 0.1 ... 1.3 step 0.05 (about 3
 #       minutes on 2 cores): the table of speed, gait and COT with the
 #       transitions found, Figs. 6-9 and an animation of each gait shown
 #       (paper Figs. 6-9);
