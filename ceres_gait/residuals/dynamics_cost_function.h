@@ -169,11 +169,19 @@ class DynamicsCostFunction
     constexpr int kZ = ForwardDynamicsArguments<Model>();
     constexpr int kTau = 4 * kN, kStep = 4 * kN + kNu + kNc;
     constexpr int kSize = kStep + 1;
-    const Vec<double, kN> q0 = ConstVecMap<double, kN>(parameters[0]);
-    const Vec<double, kN> qd0 = ConstVecMap<double, kN>(parameters[1]);
-    const Vec<double, kN> q1 = ConstVecMap<double, kN>(parameters[2]);
-    const Vec<double, kN> qd1 = ConstVecMap<double, kN>(parameters[3]);
-    const double h = parameters[6][0];
+    // x: the parameter blocks concatenated, in their order.
+    Vec<double, kSize> x;
+    const std::array<int, 7> sizes = {kN, kN, kN, kN, kNu, kNc, 1};
+    for (int block = 0, offset = 0; block < 7; offset += sizes[block++]) {
+      for (int i = 0; i < sizes[block]; ++i) {
+        x[offset + i] = parameters[block][i];
+      }
+    }
+    const Vec<double, kN> q0 = x.template segment<kN>(0);
+    const Vec<double, kN> qd0 = x.template segment<kN>(kN);
+    const Vec<double, kN> q1 = x.template segment<kN>(2 * kN);
+    const Vec<double, kN> qd1 = x.template segment<kN>(3 * kN);
+    const double h = x[kStep];
     const Vec<double, kN> w_v = ConstVecMap<double, kN>(weights);
     const Vec<double, kN> w_a = ConstVecMap<double, kN>(weights + kN);
     Eigen::Map<Eigen::Matrix<double, kSize, kSize, Eigen::RowMajor>> hessian(
@@ -188,14 +196,8 @@ class DynamicsCostFunction
       Vec<double, kZ> z;
       std::array<bool, kZ> z_differenced;
       for (int a = 0; a < kZ; ++a) {
-        const int p = position(a);
-        z[a] = p < kN           ? parameters[0][p]
-               : p < 2 * kN     ? parameters[1][p - kN]
-               : p < 3 * kN     ? parameters[2][p - 2 * kN]
-               : p < 4 * kN     ? parameters[3][p - 3 * kN]
-               : p < kTau + kNu ? parameters[4][p - kTau]
-                                : parameters[5][p - kTau - kNu];
-        z_differenced[a] = differenced[p];
+        z[a] = x[position(a)];
+        z_differenced[a] = differenced[position(a)];
       }
       const Mat<double, kZ, kZ> part = ForwardDynamicsWeightedHessian(
           model_, z, w_a, z_differenced, differences);

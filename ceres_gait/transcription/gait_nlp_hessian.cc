@@ -230,8 +230,7 @@ bool GaitNlp::OwnTermHessian(const Term& term,
   // The variables outside the term's jointly affine set
   // (FindPerturbedVariables); held and constant entries are not in the Hessian
   // and need no column.
-  std::unique_ptr<bool[]> differenced(new bool[width]);
-  std::fill(differenced.get(), differenced.get() + width, false);
+  std::unique_ptr<bool[]> differenced(new bool[width]());
   for (int local : term.perturbed) differenced[term.positions[local]] = true;
   if (!term.own_hessian->EvaluateWeightedHessian(term.parameters.data(),
                                                  weights,
